@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.21)  # PROJECT_IS_TOP_LEVEL
+project(bdd VERSION 0.1.0 DESCRIPTION "Bellman Deviation Detection: MITM attack detection for RL controllers"
+        LANGUAGES CXX)
+include(GNUInstallDirs)
+
+# ---- the library: header-only, freestanding -------------------------------------------------------
+add_library(bdd INTERFACE)
+add_library(bdd::bdd ALIAS bdd)
+target_include_directories(bdd INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(bdd INTERFACE cxx_std_17)
+
+option(BDD_BUILD_TESTS "Build the bdd test suite" ${PROJECT_IS_TOP_LEVEL})
+option(BDD_BUILD_EXAMPLES "Build the bdd examples and the bdd-sim harness" ${PROJECT_IS_TOP_LEVEL})
+option(BDD_BUILD_BENCHMARKS "Build the bdd benchmarks (needs Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+option(BDD_INSTALL "Generate the install and export rules" ${PROJECT_IS_TOP_LEVEL})
+
+# Warnings as errors on the project's own targets only, never on consumers of bdd::bdd.
+add_library(bdd_warnings INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(bdd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion
+                                                -Wshadow -Werror)
+endif()
+
+# ---- host-only code -----------------------------------------------------------------------------
+if(BDD_BUILD_EXAMPLES OR BDD_BUILD_TESTS OR BDD_BUILD_BENCHMARKS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/CMakeLists.txt)
+    add_subdirectory(src)
+  endif()
+endif()
+if(BDD_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(BDD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BDD_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
+  add_subdirectory(benchmarks)
+endif()
+
+# ---- install and export: find_package(bdd) gives bdd::bdd -----------------------------------------
+if(BDD_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS bdd EXPORT bddTargets)
+  install(DIRECTORY include/bdd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT bddTargets NAMESPACE bdd:: DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/bdd)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bddConfig.cmake.in
+       "@PACKAGE_INIT@\ninclude(\"\${CMAKE_CURRENT_LIST_DIR}/bddTargets.cmake\")\ncheck_required_components(bdd)\n")
+  configure_package_config_file(${CMAKE_CURRENT_BINARY_DIR}/bddConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/bddConfig.cmake
+                                INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/bdd)
+  # Header-only and architecture-independent: any 32- or 64-bit consumer may use it.
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/bddConfigVersion.cmake
+                                   COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bddConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/bddConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/bdd)
+endif()

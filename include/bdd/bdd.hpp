@@ -1,0 +1,12 @@
+// bdd/bdd.hpp -- the whole embeddable library.
+#ifndef BDD_BDD_HPP
+#define BDD_BDD_HPP
+
+#include "bdd/config.hpp"
+#include "bdd/detector.hpp"
+#include "bdd/fixed.hpp"
+#include "bdd/numeric.hpp"
+#include "bdd/sample_distribution.hpp"
+#include "bdd/status.hpp"
+
+#endif  // BDD_BDD_HPP

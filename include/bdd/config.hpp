@@ -1,0 +1,53 @@
+// bdd/config.hpp -- version, compiler feature detection and the user configuration macros.
+//
+// Every feature macro here is always defined, to 0 or 1, so code tests `#if BDD_X` and never a
+// double negative (the ETL convention). Nothing in this header changes numeric behaviour: rounding
+// and saturation are properties of the arithmetic types (fixed.hpp, numeric.hpp), never of a macro.
+#ifndef BDD_CONFIG_HPP
+#define BDD_CONFIG_HPP
+
+#define BDD_VERSION_MAJOR 0
+#define BDD_VERSION_MINOR 1
+#define BDD_VERSION_PATCH 0
+#define BDD_VERSION_STRING "0.1.0"
+
+#if __cplusplus < 201703L && !(defined(_MSVC_LANG) && _MSVC_LANG >= 201703L)
+#error "bdd needs C++17 or later"
+#endif
+
+// __builtin_bit_cast is what makes the float classification below constexpr without <cstring>.
+#if defined(__has_builtin)
+#if __has_builtin(__builtin_bit_cast)
+#define BDD_HAS_BUILTIN_BIT_CAST 1
+#endif
+#endif
+#ifndef BDD_HAS_BUILTIN_BIT_CAST
+#define BDD_HAS_BUILTIN_BIT_CAST 0
+#endif
+
+// Rejections are rare; keeping their bookkeeping out of line keeps update() short.
+#if defined(__GNUC__) || defined(__clang__)
+#define BDD_COLD __attribute__((cold, noinline))
+// Tells the optimiser an invariant the class maintains; costs no instruction.
+#define BDD_ASSUME(cond) \
+  do {                   \
+    if (!(cond)) __builtin_unreachable(); \
+  } while (0)
+#define BDD_LIKELY(x) __builtin_expect(!!(x), 1)
+#define BDD_UNLIKELY(x) __builtin_expect(!!(x), 0)
+#else
+#define BDD_COLD
+#define BDD_ASSUME(cond) ((void)0)
+#define BDD_LIKELY(x) (x)
+#define BDD_UNLIKELY(x) (x)
+#endif
+
+// Kahan summation is destroyed by value-changing floating-point optimisation: under -ffast-math the
+// compiler may prove the compensation term is zero and delete it. Refuse to build rather than
+// silently lose the accuracy the float detector promises.
+#if defined(__FAST_MATH__) && !defined(BDD_ALLOW_FAST_MATH)
+#error "bdd: -ffast-math breaks the compensated float accumulator; build bdd code without it \
+(or define BDD_ALLOW_FAST_MATH=1 and accept plain float summation accuracy)"
+#endif
+
+#endif  // BDD_CONFIG_HPP

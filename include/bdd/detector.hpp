@@ -1,0 +1,340 @@
+// bdd/detector.hpp -- Algorithm 1 of the paper: the streaming Bellman Deviation Detector.
+//
+// For every observed transition (x, u, r, x') the detector adds the Bellman deviation
+//     d = Q-hat(x,u) - r - gamma * V-hat(x'),   V-hat(k) = max_u Q-hat(k,u)
+// to its cell: D[x][u] += d, T[x][u] += 1. check() is Algorithm 1 at the current t_c: cells with
+// T <= t_c / (2*States*Actions) are pruned, and a breach is declared iff the largest |D/T| of the
+// kept cells exceeds the security bound xi = (1 + gamma) * epsilon_bar.
+//
+// Cost: update() is O(1) -- no loop over cells, no division, no heap; check() is one pass over the
+// cells with no division on the decision path (one division reports the winning cell's mean).
+// State is a plain object the caller owns and places (static storage, stack, a linker section):
+// sizeof(detector) is fixed at compile time and nothing is allocated.
+#ifndef BDD_DETECTOR_HPP
+#define BDD_DETECTOR_HPP
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "bdd/config.hpp"
+#include "bdd/detail/float_bits.hpp"
+#include "bdd/numeric.hpp"
+#include "bdd/status.hpp"
+
+namespace bdd {
+
+/// The index reported when there is no cell to report (nothing kept, no alarm raised).
+inline constexpr std::size_t no_cell = static_cast<std::size_t>(-1);
+
+/// The result of Algorithm 1 at one instant.
+template <typename Value> struct verdict {
+  bool breach = false;      ///< some kept cell has |D/T| > bound (decided without division)
+  Value max_abs_mean{};     ///< the largest |D/T| over kept cells, rounded to Value; 0 if none kept
+  std::size_t x = no_cell;  ///< the cell holding it (no_cell if none kept)
+  std::size_t u = no_cell;
+  int sign = 0;             ///< sign of that cell's mean D/T: +1, -1, or 0
+  std::size_t cells_kept = 0;
+  std::uint64_t samples = 0;  ///< t_c: accepted transitions so far
+  Value bound{};              ///< xi = (1 + gamma) * epsilon_bar, as used in the decision
+};
+
+/// The first time the latched alarm fired.
+struct alarm_record {
+  bool raised = false;
+  std::uint64_t sample = 0;  ///< t_c at which it fired
+  std::size_t x = no_cell;
+  std::size_t u = no_cell;
+  int sign = 0;
+};
+
+namespace detail {
+struct detector_test_access;  // defined by the test suite only: starts counters near their limits
+}
+
+template <std::size_t States, std::size_t Actions, typename Value> class detector {
+  static_assert(States >= 1 && Actions >= 1, "a detector needs at least one state and one action");
+  using traits = numeric_traits<Value>;
+
+ public:
+  using value_type = Value;
+  using count_type = std::uint32_t;
+  using accumulator_type = typename traits::accumulator;
+  static constexpr std::size_t states = States;
+  static constexpr std::size_t actions = Actions;
+  static constexpr std::size_t cells = States * Actions;
+  /// A cell's visit counter stops here (status::count_saturated); see numeric.hpp for why.
+  static constexpr count_type max_visits = traits::max_visits;
+  /// Pruning multiplier: a cell is kept iff prune_factor * T > t_c, i.e. T > t_c / (2*States*Actions)
+  /// exactly as Algorithm 1's PRUNE, in integers, so T == t_c / (2*States*Actions) is pruned.
+  static constexpr std::uint64_t prune_factor = 2u * static_cast<std::uint64_t>(States) * Actions;
+
+  static_assert(States <= std::numeric_limits<std::size_t>::max() / Actions, "States * Actions overflows");
+  static_assert(static_cast<std::uint64_t>(States) * Actions <=
+                    std::numeric_limits<std::uint64_t>::max() / 2u / max_visits,
+                "prune_factor * max_visits (and t_c = sum of all visits) must fit in 64 bits");
+
+  /// Not configured: every update() is refused with status::not_configured until configure().
+  constexpr detector() noexcept = default;
+
+  /// Configures from Q-hat, gamma and epsilon_bar in Value arithmetic: gamma * V-hat and
+  /// xi = epsilon_bar + gamma * epsilon_bar round once per product in Value (see fixed.hpp).
+  /// A refused configuration leaves an unconfigured detector; configuration() says why.
+  detector(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar,
+           std::uint64_t min_samples = 0) noexcept {
+    configure(q_hat, gamma, epsilon_bar, min_samples);
+  }
+
+  /// Builds a detector of any Value type from double-precision Q-hat, gamma and epsilon_bar:
+  /// V-hat, gamma * V-hat and xi = (1 + gamma) * epsilon_bar are computed in double and each
+  /// rounded once to Value. Prefer this for fixed point: rounding gamma first costs precision
+  /// (0.4 in Q16.16 is off by 6e-6, and that error is multiplied by V-hat).
+  static detector from_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
+                              std::uint64_t min_samples = 0) noexcept {
+    detector d;
+    d.configure_from_double(q_hat, gamma, epsilon_bar, min_samples);
+    return d;
+  }
+
+  /// (Re)configures and resets. Validates everything before writing: a refused call returns the
+  /// reason and changes nothing.
+  ///   gamma:        in [0, 1]                       else status::bad_gamma
+  ///   epsilon_bar:  >= 0, and xi accepted by Value  else status::bad_epsilon_bar
+  ///   Q-hat:        every entry, and every gamma * V-hat, accepted by Value (numeric.hpp)
+  ///                                                 else status::bad_q_table
+  /// min_samples: the latched alarm (breached()) starts testing once t_c reaches it.
+  status configure(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar,
+                   std::uint64_t min_samples = 0) noexcept {
+    return record(configure_in_value_arithmetic(q_hat, gamma, epsilon_bar, min_samples));
+  }
+
+  /// As from_double(), on an existing object (firmware: configure a detector in static storage).
+  status configure_from_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
+                               std::uint64_t min_samples = 0) noexcept {
+    return record(configure_in_double(q_hat, gamma, epsilon_bar, min_samples));
+  }
+
+  /// Accumulates one transition. Tests, in this order: x, u, x_next, r (finite and in range), the
+  /// cell's visit counter. A refused sample changes no table, counter or alarm; only the count of
+  /// refusals for its reason goes up (saturating).
+  status update(std::size_t x, std::size_t u, Value r, std::size_t x_next) noexcept {
+    BDD_ASSUME(state_limit_ == 0 || state_limit_ == States);
+    if (BDD_UNLIKELY(x >= state_limit_)) return reject(state_limit_ == 0 ? status::not_configured : status::bad_state);
+    if (BDD_UNLIKELY(u >= Actions)) return reject(status::bad_action);
+    if (BDD_UNLIKELY(x_next >= States)) return reject(status::bad_next_state);
+    if (BDD_UNLIKELY(!traits::accepts(r))) return reject(traits::classify_rejected(r));
+    const std::size_t i = x * Actions + u;
+    cell_state& c = cells_[i];
+    if (BDD_UNLIKELY(c.visits >= max_visits)) return reject(status::count_saturated);
+    traits::accumulate(c.sum, q_hat_[i], r, discounted_value_[x_next]);
+    ++c.visits;
+    ++samples_;
+    if (samples_ >= latch_from_) test_for_alarm(i);
+    return status::ok;
+  }
+
+  /// Algorithm 1 at the current t_c.
+  verdict<Value> check() const noexcept {
+    verdict<Value> v;
+    v.samples = samples_;
+    v.bound = bound_;
+    std::size_t best = no_cell;
+    for (std::size_t i = 0; i < cells; ++i) {
+      const cell_state& c = cells_[i];
+      if (!kept(c)) continue;
+      ++v.cells_kept;
+      if (traits::exceeds(c.sum, c.visits, bound_)) v.breach = true;
+      if (best == no_cell || traits::abs_mean_greater(c.sum, c.visits, cells_[best].sum, cells_[best].visits)) {
+        best = i;
+      }
+    }
+    if (best != no_cell) {
+      v.max_abs_mean = traits::abs(traits::mean(cells_[best].sum, cells_[best].visits));
+      v.sign = traits::sign(cells_[best].sum);
+      v.x = best / Actions;
+      v.u = best % Actions;
+    }
+    return v;
+  }
+
+  /// The latched alarm: true once check() would have declared a breach at some t_c >= min_samples.
+  ///
+  /// Why testing only the updated cell is enough: between two visits of a cell its mean D/T does
+  /// not change, while the pruning boundary t_c / (2*States*Actions) only rises, so a cell can go
+  /// from kept to pruned between visits but never from pruned to kept. Hence if check() at time t
+  /// finds cell k kept with |mean| > xi, then at k's last visit t_k <= t it had the same mean and was
+  /// kept too (2SA*T_k > t >= t_k), and the test after that update fired. The one exception is a
+  /// last visit before the warm-up ended (t_k < min_samples <= t): that is why the first update at
+  /// t_c == min_samples runs a full check() once. Conversely the latch fires only on a cell that is
+  /// kept and over the bound at that very t_c, i.e. exactly when check() would say breach.
+  /// tests/detector.cpp checks this equivalence on random streams.
+  bool breached() const noexcept { return alarm_.raised; }
+  const alarm_record& alarm() const noexcept { return alarm_; }
+
+  /// Clears D, T, t_c, the alarm and the refusal counts; keeps the configuration.
+  void reset() noexcept {
+    for (std::size_t i = 0; i < cells; ++i) cells_[i] = cell_state{};
+    for (std::size_t s = 0; s < status_count; ++s) rejections_[s] = 0;
+    samples_ = 0;
+    alarm_ = alarm_record{};
+    latch_from_ = state_limit_ == 0 ? never : (min_samples_ > 1 ? min_samples_ : 1);
+  }
+
+  // ---- observers -------------------------------------------------------------------------------
+  status configuration() const noexcept { return configured_status_; }
+  bool configured() const noexcept { return state_limit_ != 0; }
+  std::uint64_t samples() const noexcept { return samples_; }
+  std::uint64_t min_samples() const noexcept { return min_samples_; }
+  Value bound() const noexcept { return bound_; }
+  /// Q-hat(x,u) as stored (rounded to Value); 0 for an index out of range.
+  Value q_hat(std::size_t x, std::size_t u) const noexcept {
+    return in_range(x, u) ? q_hat_[x * Actions + u] : traits::zero();
+  }
+  /// gamma * V-hat(x) as stored; 0 for an index out of range.
+  Value discounted_value(std::size_t x) const noexcept { return x < States ? discounted_value_[x] : traits::zero(); }
+  count_type visits(std::size_t x, std::size_t u) const noexcept {
+    return in_range(x, u) ? cells_[x * Actions + u].visits : 0;
+  }
+  /// D/T rounded to Value; NaN (the NaN marker for fixed) for an unvisited cell or a bad index.
+  Value mean(std::size_t x, std::size_t u) const noexcept {
+    if (!in_range(x, u) || cells_[x * Actions + u].visits == 0) return traits::nan();
+    return traits::mean(cells_[x * Actions + u].sum, cells_[x * Actions + u].visits);
+  }
+  /// D as a double (exact for fixed while |raw| < 2^53); NaN for a bad index.
+  double sum_as_double(std::size_t x, std::size_t u) const noexcept {
+    if (!in_range(x, u)) return std::numeric_limits<double>::quiet_NaN();
+    return traits::sum_as_double(cells_[x * Actions + u].sum);
+  }
+  /// Whether Algorithm 1 would prune the cell now (true for a bad index: it is not tested).
+  bool pruned(std::size_t x, std::size_t u) const noexcept {
+    return !in_range(x, u) || !kept(cells_[x * Actions + u]);
+  }
+  std::uint32_t rejections(status reason) const noexcept {
+    const auto s = static_cast<std::size_t>(reason);
+    return s < status_count ? rejections_[s] : 0;
+  }
+  std::uint64_t rejected() const noexcept {
+    std::uint64_t n = 0;
+    for (std::size_t s = 0; s < status_count; ++s) n += rejections_[s];
+    return n;
+  }
+
+ private:
+  friend struct detail::detector_test_access;
+
+  struct cell_state {
+    accumulator_type sum{};
+    count_type visits = 0;
+  };
+  static constexpr std::uint64_t never = std::numeric_limits<std::uint64_t>::max();
+
+  // Records the outcome of a configure call: a refusal keeps an earlier configuration, and with it
+  // configuration() == ok; on an unconfigured detector it tells why.
+  status record(status s) noexcept {
+    if (s == status::ok || !configured()) configured_status_ = s;
+    return s;
+  }
+
+  status configure_in_value_arithmetic(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar,
+                                       std::uint64_t min_samples) noexcept {
+    if (!traits::accepts(gamma) || gamma < traits::zero() || gamma > Value(1)) return status::bad_gamma;
+    if (!traits::accepts(epsilon_bar) || epsilon_bar < traits::zero()) return status::bad_epsilon_bar;
+    const Value xi = epsilon_bar + gamma * epsilon_bar;  // not (1 + gamma): 1 + gamma may not fit Value
+    if (!traits::accepts(xi)) return status::bad_epsilon_bar;
+    for (std::size_t k = 0; k < States; ++k) {
+      for (std::size_t j = 0; j < Actions; ++j) {
+        if (!traits::accepts(q_hat[k][j])) return status::bad_q_table;
+      }
+      if (!traits::accepts(gamma * row_max(q_hat[k]))) return status::bad_q_table;
+    }
+    for (std::size_t k = 0; k < States; ++k) {
+      for (std::size_t j = 0; j < Actions; ++j) q_hat_[k * Actions + j] = q_hat[k][j];
+      discounted_value_[k] = gamma * row_max(q_hat[k]);
+    }
+    finish_configuration(xi, min_samples);
+    return status::ok;
+  }
+
+  status configure_in_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
+                             std::uint64_t min_samples) noexcept {
+    if (!detail::is_finite(gamma) || gamma < 0.0 || gamma > 1.0) return status::bad_gamma;
+    if (!detail::is_finite(epsilon_bar) || epsilon_bar < 0.0) return status::bad_epsilon_bar;
+    const Value xi = traits::from_double((1.0 + gamma) * epsilon_bar);
+    if (!traits::accepts(xi)) return status::bad_epsilon_bar;
+    for (std::size_t k = 0; k < States; ++k) {
+      for (std::size_t j = 0; j < Actions; ++j) {
+        if (!detail::is_finite(q_hat[k][j]) || !traits::accepts(traits::from_double(q_hat[k][j]))) {
+          return status::bad_q_table;
+        }
+      }
+      if (!traits::accepts(traits::from_double(gamma * row_max(q_hat[k])))) return status::bad_q_table;
+    }
+    for (std::size_t k = 0; k < States; ++k) {
+      for (std::size_t j = 0; j < Actions; ++j) q_hat_[k * Actions + j] = traits::from_double(q_hat[k][j]);
+      discounted_value_[k] = traits::from_double(gamma * row_max(q_hat[k]));
+    }
+    finish_configuration(xi, min_samples);
+    return status::ok;
+  }
+
+  template <typename Real> static constexpr Real row_max(const Real (&row)[Actions]) noexcept {
+    Real m = row[0];
+    for (std::size_t j = 1; j < Actions; ++j) m = row[j] > m ? row[j] : m;
+    return m;
+  }
+  static constexpr bool in_range(std::size_t x, std::size_t u) noexcept { return x < States && u < Actions; }
+  bool kept(const cell_state& c) const noexcept { return prune_factor * c.visits > samples_; }
+
+  void finish_configuration(Value xi, std::uint64_t min_samples) noexcept {
+    bound_ = xi;
+    min_samples_ = min_samples;
+    state_limit_ = States;
+    reset();
+  }
+
+  // The O(1) half of the latch: only the cell just updated can have newly crossed the bound.
+  void test_for_alarm(std::size_t i) noexcept {
+    if (BDD_UNLIKELY(samples_ == latch_from_)) {
+      scan_for_alarm();  // first test after the warm-up: cells last visited before it count too
+      return;
+    }
+    const cell_state& c = cells_[i];
+    if (kept(c) && traits::exceeds(c.sum, c.visits, bound_)) raise_alarm(i);
+  }
+  BDD_COLD void scan_for_alarm() noexcept {
+    const verdict<Value> v = check();
+    if (!v.breach) return;
+    // The breaching cell with the largest mean is the one check() reports.
+    raise_alarm(v.x * Actions + v.u);
+  }
+  BDD_COLD void raise_alarm(std::size_t i) noexcept {
+    alarm_.raised = true;
+    alarm_.sample = samples_;
+    alarm_.x = i / Actions;
+    alarm_.u = i % Actions;
+    alarm_.sign = traits::sign(cells_[i].sum);
+    latch_from_ = never;
+  }
+  BDD_COLD status reject(status reason) noexcept {
+    std::uint32_t& n = rejections_[static_cast<std::size_t>(reason)];
+    if (n != std::numeric_limits<std::uint32_t>::max()) ++n;
+    return reason;
+  }
+
+  // Hot data first: what update() touches.
+  std::size_t state_limit_ = 0;  // States once configured, 0 before: one comparison refuses both
+  std::uint64_t samples_ = 0;
+  std::uint64_t latch_from_ = never;
+  cell_state cells_[cells]{};
+  Value q_hat_[cells]{};
+  Value discounted_value_[States]{};
+  Value bound_{};
+  std::uint64_t min_samples_ = 0;
+  alarm_record alarm_{};
+  std::uint32_t rejections_[status_count]{};
+  status configured_status_ = status::not_configured;
+};
+
+}  // namespace bdd
+
+#endif  // BDD_DETECTOR_HPP

@@ -1,0 +1,186 @@
+// bdd/numeric.hpp -- what the detector needs of an arithmetic type: bdd::numeric_traits<Value>.
+//
+// The detector is written once against these traits; each specialisation decides, and documents,
+// how a Bellman deviation d = Q-hat(x,u) - r - gamma*V-hat(x') is accumulated, how |sum| is compared
+// with bound * count, and what rounds or saturates on the way.
+//
+//                 accepted input           per-cell accumulator        |sum| > bound*T decision
+//   float         finite, |v| < 2^64       Kahan-compensated float     float: bound*T rounds once
+//   double        finite, |v| < 2^64       plain double                double: bound*T rounds once
+//   fixed<F,S>    -max < raw < max         int64 raw, F fraction bits  exact (int64 products)
+//
+// Why these accumulators:
+// * float: a plain float running sum stops absorbing O(1) terms once it reaches ~2^24 of them;
+//   after ~10^7 samples the mean is garbage. Kahan's compensation keeps the error of the sum below
+//   2u*sum|d_k| (u = 2^-24) whatever the number of terms: for 10^8 unit-size samples an error of the
+//   mean of ~1e-7. It costs three more float operations and one float of RAM per cell, and needs no
+//   double arithmetic (soft-float on a Cortex-M4F, where it would cost far more).
+// * double: with u = 2^-53, even the worst-case plain-sum bound n*u over 10^8 terms is 1.1e-8 of
+//   sum|d_k|; compensation would cost soft-float time on a Cortex-M for no visible gain.
+// * fixed: integer sums are exact. The inputs are bounded (|raw| < 2^31 each, so |d| < 3*2^31), and
+//   the visit counter is capped at max_visits = floor((2^63-1) / (3*(2^31-1))) for int32 storage,
+//   so the int64 sum provably cannot overflow and needs no saturation test per sample. A cell that
+//   reaches the cap refuses further samples with status::count_saturated.
+// * The |v| < 2^64 limit for float and double bounds every sum by 3 * 2^64 * 2^32 < 2^98, far inside
+//   float's range: nothing overflows to infinity, and the check is one integer comparison of the
+//   value's bit pattern (which also rejects NaN and infinities).
+#ifndef BDD_NUMERIC_HPP
+#define BDD_NUMERIC_HPP
+
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+#include "bdd/config.hpp"
+#include "bdd/detail/float_bits.hpp"
+#include "bdd/fixed.hpp"
+#include "bdd/status.hpp"
+
+namespace bdd {
+
+template <typename Value, typename = void> struct numeric_traits;  // float, double, fixed<F, S>
+
+namespace detail {
+
+/// Kahan's compensated sum. The represented total is sum - compensation.
+template <typename Real> struct compensated_sum {
+  Real sum = 0;
+  Real compensation = 0;  // the low-order part lost by the last additions, with a minus sign
+};
+
+template <typename Real> struct floating_traits_base {
+  using value_type = Real;
+  static constexpr std::uint32_t max_visits = std::numeric_limits<std::uint32_t>::max();
+  static constexpr bool exact_decision = false;
+
+  static constexpr bool accepts(Real v) noexcept { return is_below_two_pow_64(v); }
+  static constexpr status classify_rejected(Real v) noexcept {
+    return is_finite(v) ? status::reward_out_of_range : status::reward_not_finite;
+  }
+  static constexpr Real from_double(double v) noexcept { return static_cast<Real>(v); }
+  static constexpr double to_double(Real v) noexcept { return static_cast<double>(v); }
+  static constexpr Real zero() noexcept { return Real(0); }
+  static constexpr Real nan() noexcept { return std::numeric_limits<Real>::quiet_NaN(); }
+  static constexpr bool is_nan(Real v) noexcept { return detail::is_nan(v); }
+  static constexpr Real abs(Real v) noexcept { return detail::abs(v); }
+};
+
+/// |a| * b > |c| * d for a, c < 2^63 in magnitude and b, d < 2^32, exactly: 64x32-bit products are
+/// formed as 96-bit (high 64, low 32) pairs, because __int128 does not exist on 32-bit targets.
+constexpr bool product_greater(std::uint64_t a, std::uint32_t b, std::uint64_t c, std::uint32_t d) noexcept {
+  const std::uint64_t a_low = (a & 0xFFFFFFFFu) * b;
+  const std::uint64_t a_high = (a >> 32) * b + (a_low >> 32);
+  const std::uint64_t c_low = (c & 0xFFFFFFFFu) * d;
+  const std::uint64_t c_high = (c >> 32) * d + (c_low >> 32);
+  if (a_high != c_high) return a_high > c_high;
+  return (a_low & 0xFFFFFFFFu) > (c_low & 0xFFFFFFFFu);
+}
+
+constexpr std::uint64_t magnitude(std::int64_t v) noexcept {
+  return v < 0 ? static_cast<std::uint64_t>(-(v + 1)) + 1u : static_cast<std::uint64_t>(v);
+}
+
+}  // namespace detail
+
+template <> struct numeric_traits<float> : detail::floating_traits_base<float> {
+  using accumulator = detail::compensated_sum<float>;
+
+  /// Adds d = q - r - gv with Kahan compensation. q - r - gv itself rounds twice (relative u).
+  static constexpr void accumulate(accumulator& a, float q, float r, float gv) noexcept {
+    const float y = (q - r - gv) - a.compensation;
+    const float t = a.sum + y;
+    a.compensation = (t - a.sum) - y;
+    a.sum = t;
+  }
+  static constexpr float total(const accumulator& a) noexcept { return a.sum - a.compensation; }
+  static constexpr bool exceeds(const accumulator& a, std::uint32_t count, float bound) noexcept {
+    return detail::abs(total(a)) > bound * static_cast<float>(count);
+  }
+  static constexpr bool abs_mean_greater(const accumulator& a, std::uint32_t na, const accumulator& b,
+                                         std::uint32_t nb) noexcept {
+    return detail::abs(total(a)) * static_cast<float>(nb) > detail::abs(total(b)) * static_cast<float>(na);
+  }
+  static constexpr float mean(const accumulator& a, std::uint32_t count) noexcept {
+    return total(a) / static_cast<float>(count);
+  }
+  static constexpr int sign(const accumulator& a) noexcept { return total(a) > 0 ? 1 : (total(a) < 0 ? -1 : 0); }
+  static constexpr double sum_as_double(const accumulator& a) noexcept {
+    return static_cast<double>(a.sum) - static_cast<double>(a.compensation);
+  }
+};
+
+template <> struct numeric_traits<double> : detail::floating_traits_base<double> {
+  using accumulator = double;
+
+  static constexpr void accumulate(accumulator& a, double q, double r, double gv) noexcept { a += q - r - gv; }
+  static constexpr double total(const accumulator& a) noexcept { return a; }
+  static constexpr bool exceeds(const accumulator& a, std::uint32_t count, double bound) noexcept {
+    return detail::abs(a) > bound * static_cast<double>(count);
+  }
+  static constexpr bool abs_mean_greater(const accumulator& a, std::uint32_t na, const accumulator& b,
+                                         std::uint32_t nb) noexcept {
+    return detail::abs(a) * static_cast<double>(nb) > detail::abs(b) * static_cast<double>(na);
+  }
+  static constexpr double mean(const accumulator& a, std::uint32_t count) noexcept {
+    return a / static_cast<double>(count);
+  }
+  static constexpr int sign(const accumulator& a) noexcept { return a > 0 ? 1 : (a < 0 ? -1 : 0); }
+  static constexpr double sum_as_double(const accumulator& a) noexcept { return a; }
+};
+
+template <int F, typename Storage> struct numeric_traits<fixed<F, Storage>> {
+  using value_type = fixed<F, Storage>;
+  using accumulator = wide_accumulator<F>;
+  static constexpr bool exact_decision = true;
+
+  /// Largest |d| = |q - r - gv| for accepted inputs (each |raw| <= max - 1) is below 3 * max.
+  static constexpr std::uint64_t max_deviation_raw = 3u * static_cast<std::uint64_t>(value_type::raw_max);
+  static constexpr std::uint32_t max_visits = static_cast<std::uint32_t>(
+      accumulator::terms_within_budget(max_deviation_raw) < std::numeric_limits<std::uint32_t>::max()
+          ? accumulator::terms_within_budget(max_deviation_raw)
+          : std::numeric_limits<std::uint32_t>::max());
+  static_assert(static_cast<std::uint64_t>(max_visits) * max_deviation_raw <=
+                    static_cast<std::uint64_t>(accumulator::raw_max),
+                "bit budget: a cell at max_visits cannot overflow its int64 sum");
+  static_assert(max_visits >= (std::uint32_t{1} << 30), "at least 2^30 visits per cell before saturation");
+
+  /// The open interval (-max, max): raw minimum is the NaN marker and +-max may be a saturated
+  /// conversion of something larger, so neither is taken as a measurement.
+  static constexpr bool accepts(value_type v) noexcept {
+    // -max < raw < max  <=>  raw + (max - 1) in [0, 2*(max - 1)], one unsigned comparison.
+    using wide = typename value_type::wide_type;
+    using uwide = std::make_unsigned_t<wide>;
+    return static_cast<uwide>(static_cast<wide>(v.raw()) + (value_type::raw_max - 1)) <=
+           static_cast<uwide>(2 * static_cast<wide>(value_type::raw_max - 1));
+  }
+  static constexpr status classify_rejected(value_type v) noexcept {
+    return v.is_nan() ? status::reward_not_finite : status::reward_out_of_range;
+  }
+  static constexpr value_type from_double(double v) noexcept { return value_type(v); }
+  static constexpr double to_double(value_type v) noexcept { return v.to_double(); }
+  static constexpr value_type zero() noexcept { return value_type{}; }
+  static constexpr value_type nan() noexcept { return value_type::nan(); }
+  static constexpr bool is_nan(value_type v) noexcept { return v.is_nan(); }
+  static constexpr value_type abs(value_type v) noexcept { return v.raw() < 0 ? -v : v; }
+
+  static constexpr void accumulate(accumulator& a, value_type q, value_type r, value_type gv) noexcept {
+    a.add_within_budget(static_cast<std::int64_t>(q.raw()) - r.raw() - gv.raw());
+  }
+  /// |sum| > bound * count exactly: bound.raw() >= 0 (< 2^31) times count (< 2^32) fits int64.
+  static constexpr bool exceeds(const accumulator& a, std::uint32_t count, value_type bound) noexcept {
+    return detail::magnitude(a.raw()) > static_cast<std::uint64_t>(bound.raw()) * count;
+  }
+  static constexpr bool abs_mean_greater(const accumulator& a, std::uint32_t na, const accumulator& b,
+                                         std::uint32_t nb) noexcept {
+    return detail::product_greater(detail::magnitude(a.raw()), nb, detail::magnitude(b.raw()), na);
+  }
+  static constexpr value_type mean(const accumulator& a, std::uint32_t count) noexcept {
+    return a.template mean<Storage>(count);
+  }
+  static constexpr int sign(const accumulator& a) noexcept { return a.raw() > 0 ? 1 : (a.raw() < 0 ? -1 : 0); }
+  static constexpr double sum_as_double(const accumulator& a) noexcept { return a.to_double(); }
+};
+
+}  // namespace bdd
+
+#endif  // BDD_NUMERIC_HPP

@@ -1,0 +1,51 @@
+// bdd/status.hpp -- what an operation of the library reports.
+//
+// Every call that can refuse its input returns a bdd::status; a refused call changes no table or
+// counter of the object it was called on (only that object's count of refusals by reason).
+#ifndef BDD_STATUS_HPP
+#define BDD_STATUS_HPP
+
+#include <cstdint>
+
+namespace bdd {
+
+enum class status : std::uint8_t {
+  ok = 0,
+  // Per-sample input (detector::update, sample_distribution::observe), in the order they are tested:
+  bad_state,            ///< x is not below States
+  bad_action,           ///< u is not below Actions
+  bad_next_state,       ///< x_next is not below States
+  reward_not_finite,    ///< NaN or infinity (for fixed point: the NaN marker, raw minimum)
+  reward_out_of_range,  ///< finite, but outside what the arithmetic type accepts (see numeric.hpp)
+  count_saturated,      ///< the cell's visit counter is at its limit; the sample is not counted
+  not_configured,       ///< the object was default-constructed or its configuration was refused
+  // Configuration (detector::configure):
+  bad_gamma,            ///< the discount is not in [0, 1] or not representable
+  bad_epsilon_bar,      ///< the error over-estimate is negative, non-finite, or its bound overflows
+  bad_q_table,          ///< an entry of Q-hat (or gamma * V-hat) is non-finite or out of range
+};
+
+/// Number of enumerators; rejection counters are indexed by status.
+inline constexpr std::uint8_t status_count = 11;
+
+/// A stable, lower-case name for logs and key=value output.
+constexpr const char* to_string(status s) noexcept {
+  switch (s) {
+    case status::ok: return "ok";
+    case status::bad_state: return "bad_state";
+    case status::bad_action: return "bad_action";
+    case status::bad_next_state: return "bad_next_state";
+    case status::reward_not_finite: return "reward_not_finite";
+    case status::reward_out_of_range: return "reward_out_of_range";
+    case status::count_saturated: return "count_saturated";
+    case status::not_configured: return "not_configured";
+    case status::bad_gamma: return "bad_gamma";
+    case status::bad_epsilon_bar: return "bad_epsilon_bar";
+    case status::bad_q_table: return "bad_q_table";
+  }
+  return "unknown";
+}
+
+}  // namespace bdd
+
+#endif  // BDD_STATUS_HPP

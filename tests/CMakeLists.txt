@@ -1,0 +1,57 @@
+find_package(doctest REQUIRED)
+include(doctest)
+
+# ---- unit suites --------------------------------------------------------------------------------
+add_executable(bdd_tests main.cpp fixed.cpp detector.cpp sample_distribution.cpp)
+target_link_libraries(bdd_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
+target_compile_definitions(bdd_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
+if(TARGET bdd_sim_tests_sources)
+  target_link_libraries(bdd_tests PRIVATE bdd_sim_tests_sources)
+endif()
+doctest_discover_tests(bdd_tests TEST_PREFIX "unit: " PROPERTIES LABELS unit)
+
+# ---- the usage snippet in README.md is compiled and run --------------------------------------------
+set(readme ${PROJECT_SOURCE_DIR}/README.md)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${readme})
+file(READ ${readme} readme_text)
+string(REGEX MATCH "<!-- usage-snippet -->[ \n]*```cpp\n(.*)\n```[ \n]*<!-- /usage-snippet -->" _ "${readme_text}")
+if(NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "README.md has no <!-- usage-snippet --> ```cpp block")
+endif()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/readme_usage.cpp "${CMAKE_MATCH_1}\n")
+add_executable(bdd_readme_usage ${CMAKE_CURRENT_BINARY_DIR}/readme_usage.cpp)
+target_link_libraries(bdd_readme_usage PRIVATE bdd::bdd bdd_warnings)
+add_test(NAME "readme: usage snippet runs" COMMAND bdd_readme_usage)
+set_tests_properties("readme: usage snippet runs" PROPERTIES LABELS unit)
+
+# ---- freestanding: every public header compiles alone, without the hosted library ----------------
+file(GLOB_RECURSE public_headers RELATIVE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/include/bdd/*.hpp)
+foreach(header IN LISTS public_headers)
+  add_test(NAME "freestanding: ${header}"
+           COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -ffreestanding -fno-exceptions -fno-rtti -fsyntax-only
+                   -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror
+                   -I${PROJECT_SOURCE_DIR}/include -x c++ ${PROJECT_SOURCE_DIR}/include/${header})
+  set_tests_properties("freestanding: ${header}" PROPERTIES LABELS freestanding)
+endforeach()
+add_test(NAME "freestanding: no hosted header is included"
+         COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/include -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
+set_tests_properties("freestanding: no hosted header is included" PROPERTIES LABELS freestanding)
+
+# ---- no heap, no exceptions: the symbols of a freestanding instantiation ---------------------------
+add_library(bdd_freestanding_object OBJECT freestanding_instantiation.cpp)
+target_link_libraries(bdd_freestanding_object PRIVATE bdd::bdd bdd_warnings)
+target_compile_options(bdd_freestanding_object PRIVATE -ffreestanding -fno-exceptions -fno-rtti -O2)
+add_test(NAME "freestanding: no heap or exception symbols"
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DOBJECTS=$<TARGET_OBJECTS:bdd_freestanding_object>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.cmake)
+set_tests_properties("freestanding: no heap or exception symbols" PROPERTIES LABELS freestanding)
+
+# ---- CMake consumers: find_package from an install prefix, add_subdirectory, FetchContent ----------
+foreach(mode find_package add_subdirectory fetchcontent)
+  add_test(NAME "consumer: ${mode}"
+           COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DBDD_SOURCE=${PROJECT_SOURCE_DIR}
+                   -DBDD_BUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-${mode}
+                   -DCXX=${CMAKE_CXX_COMPILER} -DGENERATOR=${CMAKE_GENERATOR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  set_tests_properties("consumer: ${mode}" PROPERTIES LABELS consumer)
+endforeach()

@@ -1,0 +1,455 @@
+// tests/detector.cpp -- bdd::detector: Algorithm 1 worked by hand, the pruning boundary and the
+// threshold exactly, agreement with a plain double reference, the latched-alarm equivalence,
+// bad input, counter and accumulator limits, and float accuracy over 10^8 samples.
+#include <bdd/detector.hpp>
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "support.hpp"
+
+using bdd::q16_16;
+using bdd::status;
+using access = bdd::detail::detector_test_access;
+
+namespace {
+
+template <typename Value> Value v(double x) { return test::from_double<Value>(x); }
+
+// The next representable value above x (x >= 0).
+template <typename Value> Value next_up(Value x) {
+  if constexpr (bdd::is_fixed_v<Value>) {
+    return Value::from_raw(static_cast<typename Value::storage_type>(x.raw() + 1));
+  } else {
+    return std::nextafter(x, std::numeric_limits<Value>::infinity());
+  }
+}
+
+// Everything an update could change, to prove that a refused one changed nothing.
+template <typename Detector> struct snapshot {
+  std::uint64_t samples;
+  std::vector<std::uint32_t> visits;
+  std::vector<double> sums;
+  bool breached;
+  std::uint64_t alarm_sample;
+  explicit snapshot(const Detector& d) : samples(d.samples()), breached(d.breached()), alarm_sample(d.alarm().sample) {
+    for (std::size_t x = 0; x < Detector::states; ++x) {
+      for (std::size_t u = 0; u < Detector::actions; ++u) {
+        visits.push_back(d.visits(x, u));
+        sums.push_back(d.sum_as_double(x, u));
+      }
+    }
+  }
+  bool operator==(const snapshot& o) const {
+    return samples == o.samples && visits == o.visits && sums == o.sums && breached == o.breached &&
+           alarm_sample == o.alarm_sample;
+  }
+};
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("detector: a 2x2 example worked by hand", Value, float, double, q16_16) {
+  // Q-hat = [[1, 2], [3, 0.5]], gamma = 0.5: V-hat = [2, 3], gamma*V-hat = [1, 1.5];
+  // epsilon_bar = 0.25: xi = 0.375. Every number is a short binary fraction: exact in all types.
+  const Value q[2][2] = {{v<Value>(1.0), v<Value>(2.0)}, {v<Value>(3.0), v<Value>(0.5)}};
+  bdd::detector<2, 2, Value> d(q, v<Value>(0.5), v<Value>(0.25));
+  REQUIRE(d.configuration() == status::ok);
+  CHECK(test::to_double(d.bound()) == 0.375);
+  CHECK(test::to_double(d.discounted_value(0)) == 1.0);
+  CHECK(test::to_double(d.discounted_value(1)) == 1.5);
+
+  CHECK(d.update(0, 0, v<Value>(0.5), 1) == status::ok);    // d = 1 - 0.5 - 1.5 = -1
+  CHECK(d.update(0, 0, v<Value>(0.0), 0) == status::ok);    // d = 1 - 0 - 1 = 0
+  CHECK(d.update(1, 1, v<Value>(-0.75), 0) == status::ok);  // d = 0.5 + 0.75 - 1 = 0.25
+  CHECK(d.samples() == 3);
+  CHECK(d.visits(0, 0) == 2);
+  CHECK(d.visits(1, 1) == 1);
+  CHECK(d.sum_as_double(0, 0) == -1.0);
+  CHECK(test::to_double(d.mean(0, 0)) == -0.5);
+  CHECK(test::to_double(d.mean(1, 1)) == 0.25);
+  CHECK(bdd::numeric_traits<Value>::is_nan(d.mean(0, 1)));  // never visited
+
+  // t_c = 3, 2*N*M = 8: kept iff 8*T > 3, so both visited cells are kept.
+  const auto verdict = d.check();
+  CHECK(verdict.cells_kept == 2);
+  CHECK(verdict.samples == 3);
+  CHECK(verdict.x == 0);
+  CHECK(verdict.u == 0);
+  CHECK(verdict.sign == -1);
+  CHECK(test::to_double(verdict.max_abs_mean) == 0.5);
+  CHECK(verdict.breach);  // 0.5 > 0.375
+  CHECK(test::to_double(verdict.bound) == 0.375);
+}
+
+TEST_CASE_TEMPLATE("detector: the pruning boundary T = t_c / (2NM) is pruned, one more visit keeps it", Value,
+                   float, double, q16_16) {
+  // Q-hat = 0 and gamma = 0 make d = -r; xi = epsilon_bar = 0.25.
+  const Value q[2][2] = {};
+  bdd::detector<2, 2, Value> d(q, v<Value>(0.0), v<Value>(0.25));
+  for (int k = 0; k < 14; ++k) REQUIRE(d.update(1, 1, v<Value>(0.0), 0) == status::ok);
+  for (int k = 0; k < 2; ++k) REQUIRE(d.update(0, 0, v<Value>(-1.0), 0) == status::ok);
+  // t_c = 16, so the boundary is 16 / 8 = 2 = T(0,0): pruned, although its mean 1 > xi.
+  CHECK(d.samples() == 16);
+  CHECK(d.pruned(0, 0));
+  CHECK_FALSE(d.pruned(1, 1));
+  auto at_boundary = d.check();
+  CHECK(at_boundary.cells_kept == 1);
+  CHECK_FALSE(at_boundary.breach);
+  CHECK(at_boundary.x == 1);
+  CHECK(at_boundary.u == 1);
+  CHECK(at_boundary.sign == 0);
+
+  SUBCASE("one more visit of the cell keeps it: 8*3 > 17") {
+    REQUIRE(d.update(0, 0, v<Value>(-1.0), 1) == status::ok);
+    CHECK_FALSE(d.pruned(0, 0));
+    const auto kept = d.check();
+    CHECK(kept.cells_kept == 2);
+    CHECK(kept.breach);
+    CHECK(kept.x == 0);
+    CHECK(kept.u == 0);
+    CHECK(kept.sign == 1);
+    CHECK(test::to_double(kept.max_abs_mean) == 1.0);
+  }
+  SUBCASE("a visit elsewhere keeps it pruned: 8*2 <= 17") {
+    REQUIRE(d.update(1, 1, v<Value>(0.0), 1) == status::ok);
+    CHECK(d.pruned(0, 0));
+    CHECK_FALSE(d.check().breach);
+  }
+}
+
+TEST_CASE_TEMPLATE("detector: the threshold is strict: |mean| == xi is no breach, one ulp more is", Value, float,
+                   double, q16_16) {
+  const Value q[1][1] = {};
+  bdd::detector<1, 1, Value> at(q, v<Value>(0.0), v<Value>(0.25));
+  REQUIRE(at.update(0, 0, v<Value>(-0.25), 0) == status::ok);  // d = 0.25 = xi
+  CHECK_FALSE(at.check().breach);
+  CHECK_FALSE(at.breached());
+
+  bdd::detector<1, 1, Value> above(q, v<Value>(0.0), v<Value>(0.25));
+  REQUIRE(above.update(0, 0, -next_up(v<Value>(0.25)), 0) == status::ok);
+  CHECK(above.check().breach);
+  CHECK(above.breached());
+
+  // The same with a mean over many samples: 1000 * xi summed is exactly at the bound.
+  bdd::detector<1, 1, Value> many(q, v<Value>(0.0), v<Value>(0.25));
+  for (int k = 0; k < 1000; ++k) REQUIRE(many.update(0, 0, v<Value>(-0.25), 0) == status::ok);
+  CHECK_FALSE(many.check().breach);
+  REQUIRE(many.update(0, 0, v<Value>(-0.5), 0) == status::ok);
+  CHECK(many.check().breach);
+}
+
+TEST_CASE("detector: no kept cell gives an empty verdict") {
+  const double q[3][2] = {{1, 2}, {3, 4}, {5, 6}};
+  auto d = bdd::detector<3, 2, double>::from_double(q, 0.5, 0.1);
+  const auto empty = d.check();
+  CHECK_FALSE(empty.breach);
+  CHECK(empty.cells_kept == 0);
+  CHECK(empty.x == bdd::no_cell);
+  CHECK(empty.u == bdd::no_cell);
+  CHECK(empty.sign == 0);
+  CHECK(empty.max_abs_mean == 0.0);
+  CHECK(empty.samples == 0);
+}
+
+namespace {
+
+// A random stream with skewed visits (some cells rare enough to be pruned) and per-cell drifts.
+struct stream_maker {
+  static constexpr std::size_t n = 5, m = 3;
+  double q[n][m];
+  double weight[n * m];
+  double drift[n * m];
+  test::rng g;
+  explicit stream_maker(std::uint64_t seed) : g(seed) {
+    for (std::size_t x = 0; x < n; ++x) {
+      for (std::size_t u = 0; u < m; ++u) q[x][u] = g.uniform(0.0, 10.0);
+    }
+    for (std::size_t i = 0; i < n * m; ++i) {
+      weight[i] = g.uniform() < 0.3 ? 0.05 : 1.0;
+      drift[i] = g.uniform(-0.8, 0.8);
+    }
+  }
+  struct transition {
+    std::size_t x, u, xn;
+    double r;
+  };
+  transition next() {
+    double total = 0;
+    for (double w : weight) total += w;
+    double pick = g.uniform(0.0, total);
+    std::size_t i = 0;
+    while (i + 1 < n * m && pick >= weight[i]) pick -= weight[i++];
+    const std::size_t xn = g.below(n);
+    // reward chosen so that d = q - r - gamma*V(xn) has mean drift[i] plus noise
+    double vmax = q[xn][0];
+    for (std::size_t u = 1; u < m; ++u) vmax = std::max(vmax, q[xn][u]);
+    const double r = q[i / m][i % m] - 0.4 * vmax - drift[i] + g.uniform(-2.0, 2.0);
+    return {i / m, i % m, xn, r};
+  }
+};
+
+template <typename Value> double mean_tolerance() {
+  if constexpr (std::is_same_v<Value, double>) return 1e-9;
+  if constexpr (std::is_same_v<Value, float>) return 2e-5;
+  // q16_16 from double: Q-hat, gamma*V-hat and r each round by <= 2^-17, the mean once more.
+  return 4.0 * std::ldexp(1.0, -17) + 1e-12;
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("detector: agrees with a plain double reference on random streams", Value, float, double, q16_16) {
+  const double tol = mean_tolerance<Value>();
+  int decided = 0, breaches = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    stream_maker s(seed);
+    const double gamma = 0.4, eps = 0.3 + 0.02 * static_cast<double>(seed % 10);
+    auto d = bdd::detector<stream_maker::n, stream_maker::m, Value>::from_double(s.q, gamma, eps);
+    REQUIRE(d.configuration() == status::ok);
+    test::reference_detector ref(stream_maker::n, stream_maker::m, &s.q[0][0], gamma, eps);
+    const double bound_error = std::fabs(test::to_double(d.bound()) - ref.bound());
+    CHECK(bound_error <= std::ldexp(1.0, -17));
+    for (int k = 1; k <= 3000; ++k) {
+      const auto t = s.next();
+      REQUIRE(d.update(t.x, t.u, v<Value>(t.r), t.xn) == status::ok);
+      ref.update(t.x, t.u, t.r, t.xn);
+      if (k % 250 != 0) continue;
+      const auto got = d.check();
+      const auto want = ref.check();
+      REQUIRE(got.samples == ref.samples);
+      REQUIRE(got.cells_kept == want.kept);  // pruning is integer logic: identical in every type
+      for (std::size_t i = 0; i < stream_maker::n * stream_maker::m; ++i) {
+        if (ref.t[i] == 0) continue;
+        REQUIRE(std::fabs(test::to_double(d.mean(i / stream_maker::m, i % stream_maker::m)) - ref.mean(i)) <= tol);
+      }
+      if (want.cell == bdd::no_cell) continue;
+      CHECK(std::fabs(test::to_double(got.max_abs_mean) - want.max_abs_mean) <= tol);
+      if (want.max_abs_mean - want.second > 2 * tol) CHECK(got.x * stream_maker::m + got.u == want.cell);
+      if (std::fabs(want.max_abs_mean - ref.bound()) > tol + bound_error) {
+        ++decided;
+        breaches += want.breach ? 1 : 0;
+        CHECK(got.breach == want.breach);
+      }
+    }
+  }
+  // The comparison must have seen both outcomes, or it proved nothing about the threshold.
+  CHECK(decided > 200);
+  CHECK(breaches > 20);
+  CHECK(breaches < decided - 20);
+}
+
+TEST_CASE_TEMPLATE("detector: the latched alarm equals check() after every sample, latched", Value, float, double,
+                   q16_16) {
+  int raised = 0, quiet = 0;
+  for (std::uint64_t seed = 100; seed < 160; ++seed) {
+    stream_maker s(seed);
+    const std::uint64_t warm_up[] = {0, 1, 7, 60, 400};
+    const std::uint64_t min_samples = warm_up[seed % 5];
+    // A bound near the largest drift, so alarms come at very different times, or never.
+    const double eps = 0.4 + 0.2 * static_cast<double>(seed % 7);
+    auto d = bdd::detector<stream_maker::n, stream_maker::m, Value>::from_double(s.q, 0.4, eps, min_samples);
+    bool expected = false;
+    for (std::uint64_t t = 1; t <= 1500; ++t) {
+      const auto tr = s.next();
+      REQUIRE(d.update(tr.x, tr.u, v<Value>(tr.r), tr.xn) == status::ok);
+      const auto now = d.check();
+      const bool first = !expected && t >= min_samples && now.breach;
+      expected = expected || (t >= min_samples && now.breach);
+      REQUIRE(d.breached() == expected);
+      if (first) {
+        CHECK(d.alarm().sample == t);
+        CHECK(d.alarm().x == now.x);
+        CHECK(d.alarm().u == now.u);
+        CHECK(d.alarm().sign == now.sign);
+      }
+    }
+    (expected ? raised : quiet) += 1;
+  }
+  CHECK(raised >= 10);  // both outcomes occur, so the property was exercised
+  CHECK(quiet >= 5);
+}
+
+TEST_CASE_TEMPLATE("detector: every refused sample leaves the state as it was", Value, float, double, q16_16) {
+  const double q[3][2] = {{1, 2}, {0.5, 0.25}, {2, 1}};
+  auto d = bdd::detector<3, 2, Value>::from_double(q, 0.5, 0.01);
+  for (int k = 0; k < 20; ++k) REQUIRE(d.update(static_cast<std::size_t>(k % 3), static_cast<std::size_t>(k % 2), v<Value>(0.3), 1) == status::ok);
+  REQUIRE(d.breached());  // so that the alarm state is part of what must not change
+  using traits = bdd::numeric_traits<Value>;
+  const snapshot<decltype(d)> before(d);
+
+  struct bad_case {
+    std::size_t x, u, xn;
+    Value r;
+    status expected;
+  };
+  std::vector<bad_case> cases = {
+      {3, 0, 0, v<Value>(1.0), status::bad_state},
+      {static_cast<std::size_t>(-1), 0, 0, v<Value>(1.0), status::bad_state},
+      {0, 2, 0, v<Value>(1.0), status::bad_action},
+      {0, 0, 3, v<Value>(1.0), status::bad_next_state},
+      {0, 0, 0, traits::nan(), status::reward_not_finite},
+      {5, 7, 9, traits::nan(), status::bad_state},  // the first failed test is the one reported
+  };
+  if constexpr (bdd::is_fixed_v<Value>) {
+    cases.push_back({0, 0, 0, Value::max(), status::reward_out_of_range});
+    cases.push_back({0, 0, 0, Value::lowest(), status::reward_out_of_range});
+    cases.push_back({0, 0, 0, Value(1e9), status::reward_out_of_range});  // saturated conversion
+  } else {
+    cases.push_back({0, 0, 0, std::numeric_limits<Value>::infinity(), status::reward_not_finite});
+    cases.push_back({0, 0, 0, -std::numeric_limits<Value>::infinity(), status::reward_not_finite});
+    cases.push_back({0, 0, 0, static_cast<Value>(0x1p64), status::reward_out_of_range});
+    cases.push_back({0, 0, 0, static_cast<Value>(-0x1p64), status::reward_out_of_range});
+  }
+  for (const auto& c : cases) {
+    CAPTURE(bdd::to_string(c.expected));
+    const auto count_before = d.rejections(c.expected);
+    CHECK(d.update(c.x, c.u, c.r, c.xn) == c.expected);
+    CHECK(d.rejections(c.expected) == count_before + 1);
+    CHECK(snapshot<decltype(d)>(d) == before);
+  }
+  CHECK(d.rejected() == cases.size());
+  // the largest accepted reward is accepted
+  if constexpr (bdd::is_fixed_v<Value>) {
+    CHECK(d.update(0, 0, Value::from_raw(Value::raw_max - 1), 0) == status::ok);
+  } else {
+    CHECK(d.update(0, 0, std::nextafter(static_cast<Value>(0x1p64), Value(0)), 0) == status::ok);
+  }
+}
+
+TEST_CASE_TEMPLATE("detector: a cell's counter stops at max_visits and says so", Value, float, double, q16_16) {
+  using D = bdd::detector<2, 1, Value>;
+  const Value q[2][1] = {{v<Value>(1.0)}, {v<Value>(2.0)}};
+  D d(q, v<Value>(0.5), v<Value>(0.1));
+  typename D::accumulator_type sum{};
+  access::set_cell(d, 0, 0, sum, D::max_visits - 1);
+  CHECK(d.samples() == D::max_visits - 1);
+  CHECK(d.update(0, 0, v<Value>(0.0), 1) == status::ok);
+  CHECK(d.visits(0, 0) == D::max_visits);
+  const snapshot<D> full(d);
+  CHECK(d.update(0, 0, v<Value>(0.0), 1) == status::count_saturated);
+  CHECK(snapshot<D>(d) == full);
+  CHECK(d.rejections(status::count_saturated) == 1);
+  CHECK(d.update(1, 0, v<Value>(0.0), 1) == status::ok);  // other cells go on
+  CHECK(d.samples() == static_cast<std::uint64_t>(D::max_visits) + 1);
+}
+
+TEST_CASE("detector<q16_16>: the int64 sum at the extreme of its bit budget neither overflows nor wraps") {
+  using D = bdd::detector<2, 1, q16_16>;
+  constexpr std::int32_t big = q16_16::raw_max - 1;  // the largest accepted magnitude
+  const q16_16 q[2][1] = {{q16_16::from_raw(-big)}, {q16_16::from_raw(big)}};
+  D d(q, q16_16(1), q16_16(0.5));  // gamma = 1: gamma * V-hat(1) = big exactly
+  REQUIRE(d.configuration() == status::ok);
+  REQUIRE(d.discounted_value(1).raw() == big);
+  // d = -big - big - big, the most negative deviation there is.
+  const std::int64_t extreme = -3 * static_cast<std::int64_t>(big);
+  auto sum = bdd::wide_accumulator<16>::from_raw(extreme * static_cast<std::int64_t>(D::max_visits - 1));
+  access::set_cell(d, 0, 0, sum, D::max_visits - 1);
+  CHECK(d.update(0, 0, q16_16::from_raw(big), 1) == status::ok);
+  CHECK(d.visits(0, 0) == D::max_visits);
+  const std::int64_t expected = extreme * static_cast<std::int64_t>(D::max_visits);
+  CHECK(d.sum_as_double(0, 0) == std::ldexp(static_cast<double>(expected), -16));
+  const auto verdict = d.check();  // |D| vs xi*T and the cross products run at their limits (UBSan watches)
+  CHECK(verdict.breach);
+  CHECK(verdict.sign == -1);
+  CHECK(verdict.max_abs_mean == q16_16::max());  // |mean| = 3 * big saturates when reported
+  CHECK(d.update(0, 0, q16_16::from_raw(big), 1) == status::count_saturated);
+  static_assert(static_cast<test::u128>(D::max_visits) * 3u * static_cast<unsigned>(q16_16::raw_max) <=
+                static_cast<test::u128>(std::numeric_limits<std::int64_t>::max()));
+  static_assert(D::max_visits == 1431655766u);  // floor((2^63 - 1) / (3 * (2^31 - 1)))
+}
+
+TEST_CASE("detector: refusal counters saturate instead of wrapping") {
+  const double q[1][1] = {{0}};
+  auto d = bdd::detector<1, 1, double>::from_double(q, 0.5, 0.1);
+  for (int k = 0; k < 3; ++k) CHECK(d.update(1, 0, 0.0, 0) == status::bad_state);
+  CHECK(d.rejections(status::bad_state) == 3);
+  CHECK(d.rejections(static_cast<status>(200)) == 0);
+}
+
+TEST_CASE_TEMPLATE("detector: configuration is validated before anything is written", Value, float, double, q16_16) {
+  const double q[2][2] = {{1, 2}, {3, 4}};
+  using D = bdd::detector<2, 2, Value>;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK(D::from_double(q, -0.1, 0.1).configuration() == status::bad_gamma);
+  CHECK(D::from_double(q, 1.5, 0.1).configuration() == status::bad_gamma);
+  CHECK(D::from_double(q, nan, 0.1).configuration() == status::bad_gamma);
+  CHECK(D::from_double(q, 0.5, -0.1).configuration() == status::bad_epsilon_bar);
+  CHECK(D::from_double(q, 0.5, nan).configuration() == status::bad_epsilon_bar);
+  CHECK(D::from_double(q, 0.5, bdd::is_fixed_v<Value> ? 30000.0 : 0x1p64).configuration() == status::bad_epsilon_bar);
+  const double bad_q[2][2] = {{1, nan}, {3, 4}};
+  CHECK(D::from_double(bad_q, 0.5, 0.1).configuration() == status::bad_q_table);
+  const double huge_q[2][2] = {{1, 2}, {bdd::is_fixed_v<Value> ? 40000.0 : 1e30, 4}};
+  CHECK(D::from_double(huge_q, 0.5, 0.1).configuration() == status::bad_q_table);
+  CHECK(D::from_double(q, 1.0, 0.0).configuration() == status::ok);  // the closed ends are accepted
+
+  // Value arithmetic path
+  const Value vq[2][2] = {{v<Value>(1), v<Value>(2)}, {v<Value>(3), v<Value>(4)}};
+  CHECK(D(vq, v<Value>(-0.5), v<Value>(0.1)).configuration() == status::bad_gamma);
+  CHECK(D(vq, v<Value>(0.5), v<Value>(-0.1)).configuration() == status::bad_epsilon_bar);
+  Value bad_vq[2][2] = {{v<Value>(1), v<Value>(2)}, {v<Value>(3), bdd::numeric_traits<Value>::nan()}};
+  CHECK(D(bad_vq, v<Value>(0.5), v<Value>(0.1)).configuration() == status::bad_q_table);
+
+  // An unconfigured detector refuses samples; a refused reconfiguration keeps the old one.
+  D unconfigured;
+  CHECK(unconfigured.update(0, 0, v<Value>(1), 0) == status::not_configured);
+  CHECK(unconfigured.rejections(status::not_configured) == 1);
+  CHECK(unconfigured.samples() == 0);
+  CHECK_FALSE(unconfigured.check().breach);
+
+  D d(vq, v<Value>(0.5), v<Value>(0.1));
+  REQUIRE(d.update(0, 1, v<Value>(1), 1) == status::ok);
+  const snapshot<D> before(d);
+  CHECK(d.configure(vq, v<Value>(2.0), v<Value>(0.1)) == status::bad_gamma);
+  CHECK(d.configuration() == status::ok);
+  CHECK(snapshot<D>(d) == before);
+  CHECK(test::to_double(d.q_hat(1, 1)) == 4.0);
+  // reset keeps the configuration
+  d.reset();
+  CHECK(d.samples() == 0);
+  CHECK(d.visits(0, 1) == 0);
+  CHECK(d.update(0, 1, v<Value>(1), 1) == status::ok);
+}
+
+TEST_CASE("detector<q16_16>: from_double rounds gamma*V-hat once; Value arithmetic rounds gamma first") {
+  const double q[1][3] = {{7.0, 1.0, 2.0}};
+  const auto once = bdd::detector<1, 3, q16_16>::from_double(q, 0.4, 0.3);
+  const q16_16 qf[1][3] = {{q16_16(7.0), q16_16(1.0), q16_16(2.0)}};
+  const bdd::detector<1, 3, q16_16> twice(qf, q16_16(0.4), q16_16(0.3));
+  const double ulp = std::ldexp(1.0, -16);
+  CHECK(std::fabs(once.discounted_value(0).to_double() - 2.8) <= ulp / 2);
+  CHECK(std::fabs(once.bound().to_double() - 0.42) <= ulp / 2);
+  // 0.4 rounds to 26214 * 2^-16 = 0.39999390; times 7 that is 3 ulps below 2.8.
+  CHECK(twice.discounted_value(0).raw() == 26214 * 7);
+  CHECK(std::fabs(twice.discounted_value(0).to_double() - 2.8) > 2 * ulp);
+}
+
+TEST_CASE("detector<float>: the compensated sum keeps the mean of 10^8 samples accurate") {
+  // d = 7.3 - r - 0.4*7.3 with r = 3.38 + noise in [-1, 1): mean about 1, sum about 10^8, where a
+  // float's ulp is 8 and a plain running sum drops most increments.
+  const float q[1][1] = {{7.3f}};
+  bdd::detector<1, 1, float> d(q, 0.4f, 0.001f);
+  const float gv = d.discounted_value(0);
+  test::rng g(42);
+  double reference = 0.0;
+  float plain = 0.0f;  // what a plain float running sum gives, to show the test has teeth
+  constexpr std::uint32_t n = 100'000'000;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const auto r = static_cast<float>(3.38 + (static_cast<double>(g.next() >> 40) * 0x1p-23 - 1.0));
+    d.update(0, 0, r, 0);
+    const float inc = 7.3f - r - gv;
+    reference += static_cast<double>(7.3f) - static_cast<double>(r) - static_cast<double>(gv);
+    plain += inc;
+  }
+  REQUIRE(d.visits(0, 0) == n);
+  const double want = reference / n;
+  const double got = static_cast<double>(d.mean(0, 0));
+  // Tolerance: the increment rounds once or twice in float (<= 2^-24 * 2 relative to |d| <= 2),
+  // Kahan adds <= 2u * mean|d|, and the final division rounds: about 3e-7 in all.
+  const double tolerance = 3e-7;
+  CHECK(std::fabs(got - want) <= tolerance);
+  CHECK(std::fabs(static_cast<double>(plain) / n - want) > 100 * tolerance);
+  CHECK(std::fabs(d.sum_as_double(0, 0) - reference) <= tolerance * n);
+}

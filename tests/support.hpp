@@ -1,0 +1,104 @@
+// tests/support.hpp -- what several suites share: a seeded generator and a plain reference of
+// Algorithm 1 in double precision, written as directly from the paper as possible.
+#ifndef BDD_TESTS_SUPPORT_HPP
+#define BDD_TESTS_SUPPORT_HPP
+
+#include <bdd/detector.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace bdd::detail {
+// Test-only door into the detector: start counters and sums near their limits.
+struct detector_test_access {
+  template <typename Detector>
+  static void set_cell(Detector& d, std::size_t x, std::size_t u, typename Detector::accumulator_type sum,
+                       std::uint32_t visits) {
+    auto& c = d.cells_[x * Detector::actions + u];
+    d.samples_ = d.samples_ - c.visits + visits;
+    c.sum = sum;
+    c.visits = visits;
+  }
+};
+}  // namespace bdd::detail
+
+namespace test {
+
+__extension__ typedef unsigned __int128 u128;  // exact references for 64x32-bit products
+
+/// splitmix64: tiny, seedable, good enough for test streams.
+struct rng {
+  std::uint64_t state;
+  explicit rng(std::uint64_t seed) : state(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  std::size_t below(std::size_t n) { return static_cast<std::size_t>(uniform() * static_cast<double>(n)); }
+};
+
+/// Algorithm 1 in double, from the paper: D += Q(x,u) - r - gamma*max_u Q(x',u); prune
+/// T <= t_c / (2NM); breach iff max |D/T| > (1+gamma)*eps.
+struct reference_detector {
+  std::size_t states, actions;
+  std::vector<double> q, d;
+  std::vector<std::uint64_t> t;
+  double gamma, epsilon_bar;
+  std::uint64_t samples = 0;
+
+  reference_detector(std::size_t n, std::size_t m, const double* q_hat, double g, double eps)
+      : states(n), actions(m), q(q_hat, q_hat + n * m), d(n * m, 0.0), t(n * m, 0), gamma(g), epsilon_bar(eps) {}
+
+  double v_hat(std::size_t k) const {
+    double best = q[k * actions];
+    for (std::size_t j = 1; j < actions; ++j) best = std::max(best, q[k * actions + j]);
+    return best;
+  }
+  void update(std::size_t x, std::size_t u, double r, std::size_t xn) {
+    d[x * actions + u] += q[x * actions + u] - r - gamma * v_hat(xn);
+    t[x * actions + u] += 1;
+    samples += 1;
+  }
+  bool kept(std::size_t i) const {
+    return static_cast<double>(t[i]) > static_cast<double>(samples) / (2.0 * double(states * actions));
+  }
+  double mean(std::size_t i) const { return d[i] / static_cast<double>(t[i]); }
+  double bound() const { return (1.0 + gamma) * epsilon_bar; }
+  struct result {
+    bool breach = false;
+    double max_abs_mean = 0;
+    std::size_t cell = bdd::no_cell;
+    double second = 0;  // second largest |mean| among kept cells
+    std::size_t kept = 0;
+  };
+  result check() const {
+    result r;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (!kept(i)) continue;
+      ++r.kept;
+      const double m = std::fabs(mean(i));
+      if (r.cell == bdd::no_cell || m > r.max_abs_mean) {
+        r.second = r.max_abs_mean;
+        r.max_abs_mean = m;
+        r.cell = i;
+      } else if (m > r.second) {
+        r.second = m;
+      }
+    }
+    r.breach = r.cell != bdd::no_cell && r.max_abs_mean > bound();
+    return r;
+  }
+};
+
+template <typename Value> double to_double(Value v) { return bdd::numeric_traits<Value>::to_double(v); }
+template <typename Value> Value from_double(double v) { return bdd::numeric_traits<Value>::from_double(v); }
+
+}  // namespace test
+
+#endif  // BDD_TESTS_SUPPORT_HPP
