@@ -5,10 +5,20 @@ include(doctest)
 add_executable(bdd_tests main.cpp fixed.cpp detector.cpp sample_distribution.cpp)
 target_link_libraries(bdd_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
 target_compile_definitions(bdd_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
-if(TARGET bdd_sim_tests_sources)
-  target_link_libraries(bdd_tests PRIVATE bdd_sim_tests_sources)
-endif()
 doctest_discover_tests(bdd_tests TEST_PREFIX "unit: " PROPERTIES LABELS unit)
+
+# ---- the simulation library ------------------------------------------------------------------------
+if(TARGET bdd_sim)
+  add_executable(bdd_sim_tests main.cpp sim/mdp.cpp sim/experiment.cpp sim/io.cpp)
+  target_link_libraries(bdd_sim_tests PRIVATE bdd::sim doctest::doctest bdd_warnings)
+  doctest_discover_tests(bdd_sim_tests TEST_PREFIX "sim: " PROPERTIES LABELS sim)
+endif()
+if(TARGET bdd-sim)
+  add_test(NAME "cli: bdd-sim end to end"
+           COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:bdd-sim> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli.cmake)
+  set_tests_properties("cli: bdd-sim end to end" PROPERTIES LABELS sim)
+endif()
 
 # ---- the usage snippet in README.md is compiled and run --------------------------------------------
 set(readme ${PROJECT_SOURCE_DIR}/README.md)

@@ -1,0 +1,118 @@
+#include "args.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace cli {
+
+args::args(int argc, char** argv, int first, const std::vector<std::string>& flags,
+           const std::vector<std::string>& switches) {
+  for (int i = first; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      help_ = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0) {
+      positional_.push_back(a);
+      continue;
+    }
+    std::string name = a.substr(2), value;
+    bool inline_value = false;
+    if (const auto eq = name.find('='); eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      inline_value = true;
+    }
+    if (std::find(switches.begin(), switches.end(), name) != switches.end()) {
+      if (inline_value) throw usage_error{"--" + name + " takes no value"};
+      switches_[name] = true;
+      continue;
+    }
+    if (std::find(flags.begin(), flags.end(), name) == flags.end()) {
+      throw usage_error{"unknown option --" + name + " (see --help)"};
+    }
+    if (!inline_value) {
+      if (i + 1 >= argc) throw usage_error{"--" + name + " needs a value"};
+      value = argv[++i];
+    }
+    if (values_.count(name)) throw usage_error{"--" + name + " given twice"};
+    values_[name] = value;
+  }
+}
+
+std::string args::text(const std::string& flag, const std::string& fallback) const {
+  const auto it = values_.find(flag);
+  return it == values_.end() ? fallback : it->second;
+}
+
+std::uint64_t args::count(const std::string& flag, std::uint64_t fallback, std::uint64_t min, std::uint64_t max) const {
+  const auto it = values_.find(flag);
+  if (it == values_.end()) return fallback;
+  const std::string& s = it->second;
+  if (s.empty() || s.size() > 19 || s.find_first_not_of("0123456789") != std::string::npos) {
+    throw usage_error{"--" + flag + " '" + s + "': expected a non-negative integer"};
+  }
+  const std::uint64_t v = std::strtoull(s.c_str(), nullptr, 10);
+  if (v < min || v > max) {
+    throw usage_error{"--" + flag + " " + s + ": must be between " + std::to_string(min) + " and " + std::to_string(max)};
+  }
+  return v;
+}
+
+double args::real(const std::string& flag, double fallback, double min, double max) const {
+  const auto it = values_.find(flag);
+  if (it == values_.end()) return fallback;
+  const std::string& s = it->second;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) {
+    throw usage_error{"--" + flag + " '" + s + "': expected a number"};
+  }
+  if (v < min || v > max) {
+    throw usage_error{"--" + flag + " " + s + ": must be between " + std::to_string(min) + " and " + std::to_string(max)};
+  }
+  return v;
+}
+
+std::vector<std::size_t> args::list(const std::string& flag, const std::vector<std::size_t>& fallback) const {
+  const auto it = values_.find(flag);
+  if (it == values_.end()) return fallback;
+  const std::string& s = it->second;
+  const auto bad = [&] {
+    return usage_error{"--" + flag + " '" + s + "': expected a list like 1,2,5 or a range 1..10 or 10..100:10"};
+  };
+  auto number = [&](const std::string& t) -> std::size_t {
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    return static_cast<std::size_t>(std::stoul(t));
+  };
+  std::vector<std::size_t> out;
+  if (const auto dots = s.find(".."); dots != std::string::npos) {
+    std::string rest = s.substr(dots + 2);
+    std::size_t step = 1;
+    if (const auto colon = rest.find(':'); colon != std::string::npos) {
+      step = number(rest.substr(colon + 1));
+      rest = rest.substr(0, colon);
+    }
+    const std::size_t lo = number(s.substr(0, dots)), hi = number(rest);
+    if (lo > hi || step == 0) throw bad();
+    for (std::size_t v = lo; v <= hi; v += step) out.push_back(v);
+  } else {
+    std::size_t start = 0;
+    for (;;) {
+      const auto comma = s.find(',', start);
+      out.push_back(number(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+  if (!std::is_sorted(out.begin(), out.end()) || std::adjacent_find(out.begin(), out.end()) != out.end()) {
+    throw usage_error{"--" + flag + " '" + s + "': values must be increasing"};
+  }
+  return out;
+}
+
+}  // namespace cli

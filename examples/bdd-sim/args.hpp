@@ -1,0 +1,43 @@
+// examples/bdd-sim/args.hpp -- a small, strict command-line parser: --flag VALUE pairs, each flag
+// known to the subcommand, every value checked; a problem is reported by flag name (exit status 2).
+#ifndef BDD_SIM_ARGS_HPP
+#define BDD_SIM_ARGS_HPP
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace cli {
+
+struct usage_error {
+  std::string message;
+};
+
+class args {
+ public:
+  /// flags: the names this subcommand accepts (without "--"); switches take no value.
+  args(int argc, char** argv, int first, const std::vector<std::string>& flags, const std::vector<std::string>& switches);
+
+  bool help() const { return help_; }
+  bool has(const std::string& flag) const { return values_.count(flag) != 0; }
+  bool on(const std::string& sw) const { return switches_.count(sw) != 0; }
+  const std::vector<std::string>& positional() const { return positional_; }
+
+  std::string text(const std::string& flag, const std::string& fallback) const;
+  std::uint64_t count(const std::string& flag, std::uint64_t fallback, std::uint64_t min = 0,
+                      std::uint64_t max = UINT64_MAX) const;
+  double real(const std::string& flag, double fallback, double min, double max) const;
+  /// "1,2,5" or "1..10" (or "10..100:10" with a step)
+  std::vector<std::size_t> list(const std::string& flag, const std::vector<std::size_t>& fallback) const;
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::map<std::string, bool> switches_;
+  std::vector<std::string> positional_;
+  bool help_ = false;
+};
+
+}  // namespace cli
+
+#endif

@@ -1,0 +1,471 @@
+#include "bdd/sim/experiment.hpp"
+
+#include <bdd/detector.hpp>
+#include <bdd/fixed.hpp>
+#include <bdd/sample_distribution.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace bdd::sim {
+
+// ---- option parsing ---------------------------------------------------------------------------
+const char* to_string(arithmetic a) {
+  switch (a) {
+    case arithmetic::f64: return "double";
+    case arithmetic::f32: return "float";
+    case arithmetic::q16_16: return "q16_16";
+  }
+  return "?";
+}
+bool parse_arithmetic(const std::string& text, arithmetic& out) {
+  if (text == "double") out = arithmetic::f64;
+  else if (text == "float") out = arithmetic::f32;
+  else if (text == "q16_16") out = arithmetic::q16_16;
+  else return false;
+  return true;
+}
+
+namespace {
+bool parse_number(const std::string& text, double& out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(out);
+}
+bool parse_count(const std::string& text, std::uint64_t& out) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 18) return false;
+  out = std::stoull(text);
+  return true;
+}
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t at = text.find(sep, start);
+    parts.push_back(text.substr(start, at == std::string::npos ? std::string::npos : at - start));
+    if (at == std::string::npos) return parts;
+    start = at + 1;
+  }
+}
+}  // namespace
+
+bool attack_schedule::attacked(std::uint64_t t) const {
+  switch (type) {
+    case kind::none: return false;
+    case kind::synchronous: return true;
+    case kind::asynchronous: return t >= lag;
+    case kind::intermittent: {
+      const auto on = static_cast<std::uint64_t>(std::llround(fraction * static_cast<double>(period)));
+      return (t % period) < on;
+    }
+  }
+  return false;
+}
+double attack_schedule::attack_fraction(std::uint64_t steps) const {
+  std::uint64_t n = 0;
+  for (std::uint64_t t = 0; t < steps; ++t) n += attacked(t) ? 1u : 0u;
+  return steps == 0 ? 0.0 : static_cast<double>(n) / static_cast<double>(steps);
+}
+std::string attack_schedule::describe() const {
+  switch (type) {
+    case kind::none: return "none";
+    case kind::synchronous: return "sync";
+    case kind::asynchronous: return "async:" + std::to_string(lag);
+    case kind::intermittent: return "intermittent:" + std::to_string(fraction) + ":" + std::to_string(period);
+  }
+  return "?";
+}
+bool parse_attack(const std::string& text, attack_schedule& out, std::string& error) {
+  const auto parts = split(text, ':');
+  attack_schedule s;
+  if (parts[0] == "none" && parts.size() == 1) {
+    s.type = attack_schedule::kind::none;
+  } else if (parts[0] == "sync" && parts.size() == 1) {
+    s.type = attack_schedule::kind::synchronous;
+  } else if (parts[0] == "async" && parts.size() == 2 && parse_count(parts[1], s.lag)) {
+    s.type = attack_schedule::kind::asynchronous;
+  } else if (parts[0] == "intermittent" && (parts.size() == 2 || parts.size() == 3) &&
+             parse_number(parts[1], s.fraction) && s.fraction >= 0.0 && s.fraction <= 1.0 &&
+             (parts.size() == 2 || (parse_count(parts[2], s.period) && s.period > 0))) {
+    s.type = attack_schedule::kind::intermittent;
+  } else {
+    error = "--attack '" + text + "': expected none, sync, async:LAG or intermittent:NU[:PERIOD] with 0 <= NU <= 1";
+    return false;
+  }
+  out = s;
+  return true;
+}
+bool parse_noise(const std::string& text, reward_noise& out, std::string& error) {
+  const auto parts = split(text, ':');
+  reward_noise n;
+  if (parts[0] == "none" && parts.size() == 1) {
+    n.type = reward_noise::kind::none;
+  } else if ((parts[0] == "gaussian" || parts[0] == "cauchy") && parts.size() == 2 && parse_number(parts[1], n.scale) &&
+             n.scale >= 0.0) {
+    n.type = parts[0] == "gaussian" ? reward_noise::kind::gaussian : reward_noise::kind::cauchy;
+  } else {
+    error = "--reward-noise '" + text + "': expected none, gaussian:SIGMA or cauchy:SCALE with a scale >= 0";
+    return false;
+  }
+  out = n;
+  return true;
+}
+double epsilon_bar_policy::apply(double true_epsilon) const {
+  switch (type) {
+    case kind::true_error: return true_epsilon;
+    case kind::fixed: return value;
+    case kind::multiple: return value * true_epsilon;
+  }
+  return true_epsilon;
+}
+bool parse_epsilon_bar(const std::string& text, epsilon_bar_policy& out, std::string& error) {
+  const auto parts = split(text, ':');
+  epsilon_bar_policy p;
+  if (parts[0] == "true" && parts.size() == 1) {
+    p.type = epsilon_bar_policy::kind::true_error;
+  } else if ((parts[0] == "fixed" || parts[0] == "multiple") && parts.size() == 2 && parse_number(parts[1], p.value) &&
+             p.value >= 0.0) {
+    p.type = parts[0] == "fixed" ? epsilon_bar_policy::kind::fixed : epsilon_bar_policy::kind::multiple;
+  } else {
+    error = "--epsilon-bar '" + text + "': expected true, fixed:X or multiple:K with X, K >= 0";
+    return false;
+  }
+  out = p;
+  return true;
+}
+
+// ---- the plant ----------------------------------------------------------------------------------
+plant::plant(const finite_mdp& m, const random_walk_options& w) : plant(m, w, m.transition) {}
+plant::plant(const finite_mdp& m, const random_walk_options& w, const std::vector<double>& transition)
+    : mdp(&m), next_state(transition.data(), m.states * m.actions, m.states), walk(w) {
+  if (m.states > 64) throw std::invalid_argument("plant: at most 64 states");
+  for (std::size_t x = 0; x < m.states; ++x) {
+    if (!m.absorbing[x]) interior.push_back(static_cast<std::uint32_t>(x));
+    if (m.absorbing[x]) absorbing_mask |= std::uint64_t{1} << x;
+  }
+}
+
+namespace {
+
+constexpr std::size_t n_states = walk_states, n_actions = walk_actions, n_cells = n_states * n_actions;
+
+// alpha = 1/n without a division in the loop for the first 2^16 visits of a cell.
+const double* reciprocal_table() {
+  static const std::vector<double> table = [] {
+    std::vector<double> t(1u << 16);
+    t[0] = 0.0;
+    for (std::size_t n = 1; n < t.size(); ++n) t[n] = 1.0 / static_cast<double>(n);
+    return t;
+  }();
+  return table.data();
+}
+
+// Draws from the noise distribution (only called when there is noise).
+double draw_noise(const reward_noise& noise, rng& g) {
+  if (noise.type == reward_noise::kind::gaussian) {
+    // Box-Muller: one normal from two uniforms (the second one is discarded; noise is off the hot path).
+    const double a = 1.0 - g.uniform(), b = g.uniform();
+    return noise.scale * std::sqrt(-2.0 * std::log(a)) * std::cos(6.283185307179586 * b);
+  }
+  if (noise.type == reward_noise::kind::cauchy) {
+    return noise.scale * std::tan(3.141592653589793 * (g.uniform() - 0.5));
+  }
+  return 0.0;
+}
+
+// Exploration from 24 random bits e: explore iff e < threshold; the action is then (e*mult) >> 32,
+// uniform over the actions to within 1/threshold.
+struct explorer {
+  std::uint32_t threshold = 0;
+  std::uint64_t mult = 0;
+  explicit explorer(double epsilon) {
+    const double t = std::clamp(epsilon, 0.0, 1.0) * 16777216.0;
+    threshold = static_cast<std::uint32_t>(std::llround(t));
+    if (threshold > 0) mult = (static_cast<std::uint64_t>(n_actions) << 32) / threshold;
+  }
+  bool explores(std::uint32_t e) const { return e < threshold; }
+  std::uint32_t action(std::uint32_t e) const {
+    return std::min(static_cast<std::uint32_t>((e * mult) >> 32), static_cast<std::uint32_t>(n_actions - 1));
+  }
+};
+
+std::uint32_t greedy_action(const double* q_row) {
+  std::uint32_t best = 0;
+  for (std::uint32_t j = 1; j < n_actions; ++j) best = q_row[j] > q_row[best] ? j : best;
+  return best;
+}
+
+// Moves the walk on after an observed transition into x_next (restart at an edge, episode ends).
+struct walker {
+  const plant& world;
+  std::size_t step_in_episode = 0;
+  std::uint32_t start(rng& g) const { return world.interior[g.below(static_cast<std::uint32_t>(world.interior.size()))]; }
+  std::uint32_t after(std::uint32_t x_next, rng& g) {
+    if (++step_in_episode == world.walk.episode_length) {
+      step_in_episode = 0;
+      return start(g);
+    }
+    if (((world.absorbing_mask >> x_next) & 1u) != 0 && world.walk.edge == random_walk_options::at_edge::restart) {
+      return start(g);
+    }
+    return x_next;
+  }
+};
+
+}  // namespace
+
+std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration,
+                                const reward_noise& noise, rng& g, std::vector<std::uint32_t>* visits_out) {
+  const finite_mdp& mdp = *world.mdp;
+  std::vector<double> q(n_cells, 0.0);
+  std::uint32_t visits[n_cells] = {};
+  const double* inverse = reciprocal_table();
+  const explorer explore(exploration);
+  const bool noisy = noise.type != reward_noise::kind::none;
+  walker walk{world};
+  std::uint32_t x = walk.start(g);
+  const std::uint64_t steps = static_cast<std::uint64_t>(episodes) * world.walk.episode_length;
+  for (std::uint64_t t = 0; t < steps; ++t) {
+    const std::uint64_t bits = g.next();
+    const auto e = static_cast<std::uint32_t>(bits >> 40);
+    const std::uint32_t u = explore.explores(e) ? explore.action(e) : greedy_action(&q[x * n_actions]);
+    const std::size_t cell = x * n_actions + u;
+    const std::uint32_t xn = world.next_state.sample(cell, static_cast<std::uint32_t>(bits));
+    double r = mdp.reward[cell * n_states + xn];
+    if (noisy) r += draw_noise(noise, g);
+    const std::uint32_t n = ++visits[cell];
+    const double alpha = n < (1u << 16) ? inverse[n] : 1.0 / static_cast<double>(n);
+    const double* next_row = &q[xn * n_actions];
+    const double v_next = std::max(next_row[0], std::max(next_row[1], next_row[2]));
+    q[cell] += alpha * (r + mdp.gamma * v_next - q[cell]);
+    x = walk.after(xn, g);
+  }
+  if (visits_out) visits_out->assign(visits, visits + n_cells);
+  return q;
+}
+
+std::vector<double> learn_plant(const plant& world, const std::vector<double>& q_hat, std::size_t episodes,
+                                double exploration, rng& g) {
+  bdd::sample_distribution<n_states, n_actions> estimator;
+  std::uint32_t greedy[n_states];
+  for (std::size_t x = 0; x < n_states; ++x) greedy[x] = greedy_action(&q_hat[x * n_actions]);
+  const explorer explore(exploration);
+  walker walk{world};
+  std::uint32_t x = walk.start(g);
+  const std::uint64_t steps = static_cast<std::uint64_t>(episodes) * world.walk.episode_length;
+  for (std::uint64_t t = 0; t < steps; ++t) {
+    const std::uint64_t bits = g.next();
+    const auto e = static_cast<std::uint32_t>(bits >> 40);
+    const std::uint32_t u = explore.explores(e) ? explore.action(e) : greedy[x];
+    const std::uint32_t xn = world.next_state.sample(x * n_actions + u, static_cast<std::uint32_t>(bits));
+    estimator.observe(x, u, xn);
+    x = walk.after(xn, g);
+  }
+  std::vector<double> p_hat(n_cells * n_states);
+  for (std::size_t x0 = 0; x0 < n_states; ++x0) {
+    for (std::size_t u = 0; u < n_actions; ++u) {
+      double row[n_states];
+      estimator.row(x0, u, row);
+      std::copy(row, row + n_states, &p_hat[(x0 * n_actions + u) * n_states]);
+    }
+  }
+  return p_hat;
+}
+
+namespace {
+
+template <typename Value> double as_double(Value v) { return bdd::numeric_traits<Value>::to_double(v); }
+
+template <typename Value, bool Noisy>
+detection_outcome detect(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
+  using detector_type = bdd::detector<n_states, n_actions, Value>;
+  using traits = bdd::numeric_traits<Value>;
+  const finite_mdp& mdp = *rq.truth->mdp;
+  double q[n_states][n_actions];
+  for (std::size_t i = 0; i < n_cells; ++i) q[i / n_actions][i % n_actions] = q_hat[i];
+  // min_samples = t_c: the latch tests once, at the end, which is Algorithm 1's single check.
+  detector_type d = detector_type::from_double(q, mdp.gamma, rq.epsilon_bar, rq.steps);
+  if (d.configuration() != bdd::status::ok) {
+    throw std::runtime_error(std::string("detector configuration refused: ") + bdd::to_string(d.configuration()));
+  }
+  std::uint32_t greedy[n_states];
+  for (std::size_t x = 0; x < n_states; ++x) greedy[x] = greedy_action(&q_hat[x * n_actions]);
+  std::vector<Value> reward(mdp.reward.size());
+  for (std::size_t i = 0; i < reward.size(); ++i) reward[i] = traits::from_double(mdp.reward[i]);
+
+  // Log-spaced trace points.
+  std::vector<std::uint64_t> trace_at;
+  for (std::size_t k = 0; k < rq.trace_points; ++k) {
+    const double f = rq.trace_points == 1 ? 1.0 : static_cast<double>(k) / static_cast<double>(rq.trace_points - 1);
+    const auto t = static_cast<std::uint64_t>(std::llround(std::pow(static_cast<double>(rq.steps), f)));
+    if (trace_at.empty() || t > trace_at.back()) trace_at.push_back(std::max<std::uint64_t>(t, 1));
+  }
+  std::size_t next_trace = 0;
+
+  detection_outcome out;
+  const explorer explore(rq.exploration);
+  const plant* spoof = rq.schedule.type == attack_schedule::kind::none ? rq.truth : rq.spoof;
+  const bool always = rq.schedule.type == attack_schedule::kind::synchronous;
+  const bool never = rq.schedule.type == attack_schedule::kind::none;
+  const auto on_steps = static_cast<std::uint64_t>(std::llround(rq.schedule.fraction * static_cast<double>(rq.schedule.period)));
+  std::uint64_t phase = 0;
+  walker walk{*rq.truth};
+  std::uint32_t x = walk.start(g);
+  for (std::uint64_t t = 0; t < rq.steps; ++t) {
+    const std::uint64_t bits = g.next();
+    const auto e = static_cast<std::uint32_t>(bits >> 40);
+    const std::uint32_t u = explore.explores(e) ? explore.action(e) : greedy[x];
+    bool attacked;
+    if (always) {
+      attacked = true;
+    } else if (never) {
+      attacked = false;
+    } else if (rq.schedule.type == attack_schedule::kind::asynchronous) {
+      attacked = t >= rq.schedule.lag;
+    } else {
+      attacked = phase < on_steps;
+      if (++phase == rq.schedule.period) phase = 0;
+    }
+    out.attacked_steps += attacked ? 1u : 0u;
+    const std::size_t cell = x * n_actions + u;
+    const std::uint32_t xn = (attacked ? spoof : rq.truth)->next_state.sample(cell, static_cast<std::uint32_t>(bits));
+    Value r;
+    if constexpr (Noisy) {
+      r = traits::from_double(mdp.reward[cell * n_states + xn] + draw_noise(rq.noise, g));
+    } else {
+      r = reward[cell * n_states + xn];
+    }
+    d.update(x, u, r, xn);  // a refusal (e.g. a Cauchy outlier beyond Q16.16) is counted, not fatal
+    if (next_trace < trace_at.size() && d.samples() == trace_at[next_trace]) {
+      out.trace_time.push_back(d.samples());
+      out.trace_max.push_back(as_double(d.check().max_abs_mean));
+      ++next_trace;
+    }
+    x = walk.after(xn, g);
+  }
+  const auto v = d.check();
+  out.breach = v.breach;
+  out.latched = d.breached();
+  out.max_abs_mean = as_double(v.max_abs_mean);
+  out.x = v.x;
+  out.u = v.u;
+  out.sign = v.sign;
+  out.cells_kept = v.cells_kept;
+  out.samples = v.samples;
+  out.bound = as_double(v.bound);
+  out.means.resize(n_cells);
+  out.visits.resize(n_cells);
+  for (std::size_t i = 0; i < n_cells; ++i) {
+    out.means[i] = as_double(d.mean(i / n_actions, i % n_actions));
+    out.visits[i] = d.visits(i / n_actions, i % n_actions);
+  }
+  return out;
+}
+
+template <typename Value>
+detection_outcome detect_dispatch(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
+  return rq.noise.type == reward_noise::kind::none ? detect<Value, false>(rq, q_hat, g) : detect<Value, true>(rq, q_hat, g);
+}
+
+}  // namespace
+
+detection_outcome run_detection(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
+  if (rq.truth == nullptr || q_hat.size() != n_cells || rq.truth->mdp->states != n_states ||
+      rq.truth->mdp->actions != n_actions) {
+    throw std::invalid_argument("run_detection: the harness runs the 11x3 random walk");
+  }
+  if (rq.schedule.type != attack_schedule::kind::none && rq.spoof == nullptr) {
+    throw std::invalid_argument("run_detection: an attack needs the adversary's plant");
+  }
+  switch (rq.arith) {
+    case arithmetic::f64: return detect_dispatch<double>(rq, q_hat, g);
+    case arithmetic::f32: return detect_dispatch<float>(rq, q_hat, g);
+    case arithmetic::q16_16: return detect_dispatch<bdd::q16_16>(rq, q_hat, g);
+  }
+  throw std::invalid_argument("run_detection: unknown arithmetic");
+}
+
+drift_report value_drift(const finite_mdp& mdp, const std::vector<double>& p_hat, const std::vector<double>& v_star) {
+  drift_report out;
+  out.drift.resize(mdp.states * mdp.actions);
+  out.phi_min = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < mdp.states * mdp.actions; ++c) {
+    double s = 0.0;
+    for (std::size_t k = 0; k < mdp.states; ++k) {
+      const std::size_t i = c * mdp.states + k;
+      s += (mdp.transition[i] - p_hat[i]) * (mdp.reward[i] + mdp.gamma * v_star[k]);
+    }
+    out.drift[c] = s;
+    out.phi_min = std::min(out.phi_min, std::fabs(s));
+  }
+  return out;
+}
+
+theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_hat, const std::vector<double>& p_hat,
+                          double nu) {
+  const std::size_t n = mdp.states, m = mdp.actions;
+  std::vector<double> v_hat(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    v_hat[k] = *std::max_element(q_hat.begin() + static_cast<std::ptrdiff_t>(k * m),
+                                 q_hat.begin() + static_cast<std::ptrdiff_t>(k * m + m));
+  }
+  theory_limits out;
+  out.secure.resize(n * m);
+  out.attacked.resize(n * m);
+  out.intermittent.resize(n * m);
+  for (std::size_t c = 0; c < n * m; ++c) {
+    double under_p = 0.0, under_p_hat = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = c * n + k;
+      const double target = mdp.reward[i] + mdp.gamma * v_hat[k];
+      under_p += mdp.transition[i] * target;
+      under_p_hat += p_hat[i] * target;
+    }
+    // Theorem 1: Q-hat - Q* + gamma p (v - v-hat) = Q-hat - p (r + gamma v-hat); Theorem 3 the
+    // same under P-hat; Theorem 9 under the mixture (1 - nu) P + nu P-hat.
+    out.secure[c] = q_hat[c] - under_p;
+    out.attacked[c] = q_hat[c] - under_p_hat;
+    out.intermittent[c] = q_hat[c] - ((1.0 - nu) * under_p + nu * under_p_hat);
+  }
+  return out;
+}
+
+trial_result run_trial(const experiment_config& config, const finite_mdp& mdp, const optimal_values& optimum,
+                       std::uint64_t stream_key, const trial_options& options) {
+  const plant truth(mdp, config.walk);
+  rng agent_stream(derive_seed(stream_key, 1)), adversary_stream(derive_seed(stream_key, 2));
+  rng clean_stream(derive_seed(stream_key, 3)), attack_stream(derive_seed(stream_key, 4));
+
+  trial_result out;
+  auto q_hat = train_agent(truth, config.agent_episodes, config.training_exploration, config.noise, agent_stream);
+  for (std::size_t c = 0; c < q_hat.size(); ++c) out.epsilon = std::max(out.epsilon, std::fabs(q_hat[c] - optimum.q[c]));
+  out.epsilon_bar = config.epsilon_bar.apply(out.epsilon);
+  out.bound = (1.0 + mdp.gamma) * out.epsilon_bar;
+  auto p_hat = learn_plant(truth, q_hat, config.adversary_episodes, config.detection_exploration, adversary_stream);
+  const plant spoof(mdp, config.walk, p_hat);
+  out.phi_min = value_drift(mdp, p_hat, optimum.v).phi_min;
+
+  detection_request rq;
+  rq.truth = &truth;
+  rq.steps = config.detect_steps;
+  rq.exploration = config.detection_exploration;
+  rq.noise = config.noise;
+  rq.arith = config.arith;
+  rq.epsilon_bar = out.epsilon_bar;
+  rq.trace_points = options.trace_points;
+  rq.schedule.type = attack_schedule::kind::none;
+  out.clean = run_detection(rq, q_hat, clean_stream);
+  rq.spoof = &spoof;
+  rq.schedule = config.attack;
+  out.attacked = run_detection(rq, q_hat, attack_stream);
+  if (options.keep_tables) {
+    out.q_hat = std::move(q_hat);
+    out.p_hat = std::move(p_hat);
+  }
+  return out;
+}
+
+}  // namespace bdd::sim

@@ -1,0 +1,151 @@
+// bdd/sim/experiment.hpp -- the paper's MITM experiment: a Q-learning agent, an adversary that
+// learns P-hat by Algorithm 2, attacks (synchronous, asynchronous, intermittent), and the very
+// bdd::detector that firmware runs, fed every observed transition.
+#ifndef BDD_SIM_EXPERIMENT_HPP
+#define BDD_SIM_EXPERIMENT_HPP
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bdd/sim/alias.hpp"
+#include "bdd/sim/mdp.hpp"
+#include "bdd/sim/rng.hpp"
+
+namespace bdd::sim {
+
+enum class arithmetic { f64, f32, q16_16 };
+const char* to_string(arithmetic a);
+bool parse_arithmetic(const std::string& text, arithmetic& out);
+
+/// When the adversary feeds spoofed transitions, during a detection run of t_c steps.
+struct attack_schedule {
+  enum class kind { none, synchronous, asynchronous, intermittent } type = kind::synchronous;
+  std::uint64_t lag = 0;        ///< asynchronous: clean steps before the attack starts (t_L)
+  double fraction = 1.0;        ///< intermittent: nu, the share of attacked steps
+  std::uint64_t period = 100;   ///< intermittent: the first round(nu*period) steps of every period
+  bool attacked(std::uint64_t t) const;  // t from 0
+  double attack_fraction(std::uint64_t steps) const;  // the realised nu over a run
+  std::string describe() const;
+};
+/// "none", "sync", "async:LAG", "intermittent:NU[:PERIOD]"
+bool parse_attack(const std::string& text, attack_schedule& out, std::string& error);
+
+struct reward_noise {
+  enum class kind { none, gaussian, cauchy } type = kind::none;
+  double scale = 0.0;  ///< gaussian: standard deviation; cauchy: scale (infinite variance, as the paper allows)
+};
+/// "none", "gaussian:SIGMA", "cauchy:SCALE"
+bool parse_noise(const std::string& text, reward_noise& out, std::string& error);
+
+/// How epsilon_bar is set: the true epsilon(t_a) = max |Q-hat - Q*| as in the paper's simulations,
+/// a fixed value, or a multiple of the true value.
+struct epsilon_bar_policy {
+  enum class kind { true_error, fixed, multiple } type = kind::true_error;
+  double value = 1.0;
+  double apply(double true_epsilon) const;
+};
+/// "true", "fixed:X", "multiple:K"
+bool parse_epsilon_bar(const std::string& text, epsilon_bar_policy& out, std::string& error);
+
+struct experiment_config {
+  random_walk_options walk{};
+  double training_exploration = 1.0;   ///< epsilon of the epsilon-greedy policy while learning Q-hat
+  double detection_exploration = 0.3;  ///< epsilon while the adversary eavesdrops and while detecting
+  std::size_t agent_episodes = 5;      ///< t_a in episodes
+  std::size_t adversary_episodes = 1;  ///< t_b in episodes
+  std::uint64_t detect_steps = 10000;  ///< t_c
+  arithmetic arith = arithmetic::f64;
+  attack_schedule attack{};
+  reward_noise noise{};
+  epsilon_bar_policy epsilon_bar{};
+  std::uint64_t seed = 1;
+};
+
+/// The plant the simulation steps: alias tables for P, rewards, edges, interior states.
+struct plant {
+  const finite_mdp* mdp = nullptr;
+  alias_tables next_state;  // one row per (x, u)
+  std::vector<std::uint32_t> interior;
+  std::uint64_t absorbing_mask = 0;  // bit x set: state x is absorbing
+  random_walk_options walk;
+  plant(const finite_mdp& m, const random_walk_options& w);
+  plant(const finite_mdp& m, const random_walk_options& w, const std::vector<double>& transition);
+};
+
+/// Q-learning with alpha = 1/n(x,u) and epsilon-greedy exploration, for `episodes` episodes.
+/// Returns Q-hat (x*M + u).
+std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration,
+                                const reward_noise& noise, rng& g, std::vector<std::uint32_t>* visits = nullptr);
+
+/// Algorithm 2 over the adversary's eavesdropping: `episodes` episodes of the agent's
+/// epsilon-greedy policy on the true plant. Returns P-hat in finite_mdp layout.
+std::vector<double> learn_plant(const plant& world, const std::vector<double>& q_hat, std::size_t episodes,
+                                double exploration, rng& g);
+
+/// What a run of the detector ends with, in double whatever the arithmetic.
+struct detection_outcome {
+  bool breach = false;      ///< check() at t_c
+  bool latched = false;     ///< breached() with min_samples = t_c (equal to breach by construction)
+  double max_abs_mean = 0;  ///< largest |BDPM| among kept cells
+  std::size_t x = 0, u = 0;
+  int sign = 0;
+  std::size_t cells_kept = 0;
+  std::uint64_t samples = 0;
+  double bound = 0;
+  std::uint64_t attacked_steps = 0;
+  std::vector<double> means;              ///< per cell D/T (NaN if unvisited)
+  std::vector<std::uint32_t> visits;      ///< per cell T
+  std::vector<std::uint64_t> trace_time;  ///< when a trace was asked for: t_c at each point
+  std::vector<double> trace_max;          ///< ... and the largest |BDPM| among kept cells then
+};
+
+struct detection_request {
+  const plant* truth = nullptr;
+  const plant* spoof = nullptr;  ///< the adversary's P-hat; ignored when the schedule is none
+  attack_schedule schedule{};
+  std::uint64_t steps = 10000;
+  double exploration = 0.3;
+  reward_noise noise{};
+  arithmetic arith = arithmetic::f64;
+  double epsilon_bar = 0.0;
+  std::size_t trace_points = 0;  ///< log-spaced points of the largest |BDPM| to record (0: none)
+};
+/// One detection run with the real bdd::detector<11, 3, Value>.
+detection_outcome run_detection(const detection_request& request, const std::vector<double>& q_hat, rng& g);
+
+/// Minimum value drift (the paper's Phi_min) and the per-cell drift |p~ (r + gamma v)|.
+struct drift_report {
+  double phi_min = 0;
+  std::vector<double> drift;  // per cell, signed p~ (r + gamma v)
+};
+drift_report value_drift(const finite_mdp& mdp, const std::vector<double>& p_hat, const std::vector<double>& v_star);
+
+/// Per cell, the limits the theorems give: Theorem 1 (no attack), Theorem 3 (attack), Theorem 9 (a
+/// fraction nu of attacked transitions). Exact expectations of d under P, P-hat and their mixture.
+struct theory_limits {
+  std::vector<double> secure, attacked, intermittent;
+};
+theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_hat, const std::vector<double>& p_hat,
+                          double nu);
+
+/// One trial of the experiment: train, eavesdrop, a clean and an attacked detection run.
+struct trial_result {
+  double epsilon = 0;   ///< epsilon(t_a) = max |Q-hat - Q*|
+  double epsilon_bar = 0;
+  double phi_min = 0;
+  double bound = 0;     ///< (1 + gamma) * epsilon_bar
+  detection_outcome clean, attacked;
+  std::vector<double> q_hat, p_hat;
+};
+struct trial_options {
+  std::size_t trace_points = 0;
+  bool keep_tables = false;
+};
+trial_result run_trial(const experiment_config& config, const finite_mdp& mdp, const optimal_values& optimum,
+                       std::uint64_t stream_key, const trial_options& options = {});
+
+}  // namespace bdd::sim
+
+#endif  // BDD_SIM_EXPERIMENT_HPP

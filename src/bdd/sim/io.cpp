@@ -1,0 +1,237 @@
+#include "bdd/sim/io.hpp"
+
+#include <bdd/fixed.hpp>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace bdd::sim {
+namespace {
+
+// A line with a comma is split on commas (each field trimmed; an empty field stays, to be refused);
+// a line without one is split on blanks.
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> out;
+  auto trim = [](const std::string& f) {
+    const auto a = f.find_first_not_of(" \t"), b = f.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : f.substr(a, b - a + 1);
+  };
+  if (line.find(',') != std::string::npos) {
+    std::size_t start = 0;
+    for (;;) {
+      const auto at = line.find(',', start);
+      out.push_back(trim(line.substr(start, at == std::string::npos ? std::string::npos : at - start)));
+      if (at == std::string::npos) break;
+      start = at + 1;
+    }
+  } else {
+    std::istringstream words(line);
+    std::string w;
+    while (words >> w) out.push_back(w);
+  }
+  return out;
+}
+
+bool parse_real(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  const char* begin = s.c_str();
+  char* end = nullptr;
+  errno = 0;
+  v = std::strtod(begin, &end);
+  return end == begin + s.size();  // "nan", "inf" parse; overflow gives +-inf, which is a number here
+}
+bool parse_index(const std::string& s, std::size_t& v) {
+  if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos) return false;
+  v = static_cast<std::size_t>(std::stoull(s));
+  return true;
+}
+std::string where(const std::string& name, std::size_t line) { return name + ":" + std::to_string(line) + ": "; }
+bool skip(const std::string& line) {
+  const auto first = line.find_first_not_of(" \t\r");
+  return first == std::string::npos || line[first] == '#';
+}
+
+}  // namespace
+
+bool read_text_file(const std::string& path, std::string& out, std::string& error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = path + ": cannot open for reading";
+    return false;
+  }
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  out = buf.str();
+  return true;
+}
+
+bool parse_q_table(const std::string& text, const std::string& name, q_table& out, std::string& error) {
+  std::istringstream in(text);
+  std::string line;
+  std::size_t number = 0;
+  q_table q;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (skip(line)) continue;
+    const auto cells = fields_of(line);
+    if (q.states == 0) {
+      q.actions = cells.size();
+    } else if (cells.size() != q.actions) {
+      error = where(name, number) + "expected " + std::to_string(q.actions) + " columns (as on the first row), found " +
+              std::to_string(cells.size());
+      return false;
+    }
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      double v;
+      if (!parse_real(cells[k], v)) {
+        error = where(name, number) + "column " + std::to_string(k + 1) + ": '" + cells[k] + "' is not a number";
+        return false;
+      }
+      if (!std::isfinite(v)) {
+        error = where(name, number) + "column " + std::to_string(k + 1) + ": Q-hat entries must be finite";
+        return false;
+      }
+      q.values.push_back(v);
+    }
+    ++q.states;
+  }
+  if (q.states == 0) {
+    error = name + ": empty file (no Q-table rows)";
+    return false;
+  }
+  out = q;
+  return true;
+}
+
+bool read_q_table(const std::string& path, q_table& out, std::string& error) {
+  std::string text;
+  return read_text_file(path, text, error) && parse_q_table(text, path, out, error);
+}
+
+std::string format_q_table(const q_table& q) {
+  std::string out;
+  char buf[40];
+  for (std::size_t x = 0; x < q.states; ++x) {
+    for (std::size_t u = 0; u < q.actions; ++u) {
+      std::snprintf(buf, sizeof buf, "%.17g", q.values[x * q.actions + u]);
+      out += (u ? "," : "");
+      out += buf;
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+bool parse_trajectory(const std::string& text, const std::string& name, std::size_t states, std::size_t actions,
+                      std::vector<transition_record>& out, std::string& error) {
+  std::istringstream in(text);
+  std::string line;
+  std::size_t number = 0;
+  std::vector<transition_record> records;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (skip(line)) continue;
+    const auto cells = fields_of(line);
+    if (cells.size() != 4) {
+      error = where(name, number) + "expected 4 columns (x, u, r, x_next), found " + std::to_string(cells.size());
+      return false;
+    }
+    transition_record t{};
+    t.line = number;
+    const char* names[4] = {"x", "u", "r", "x_next"};
+    std::size_t* indices[4] = {&t.x, &t.u, nullptr, &t.x_next};
+    for (int k = 0; k < 4; ++k) {
+      if (k == 2) {
+        if (!parse_real(cells[2], t.r)) {
+          error = where(name, number) + "r: '" + cells[2] + "' is not a number";
+          return false;
+        }
+        continue;
+      }
+      if (!parse_index(cells[static_cast<std::size_t>(k)], *indices[k])) {
+        error = where(name, number) + names[k] + ": '" + cells[static_cast<std::size_t>(k)] +
+                "' is not a non-negative integer";
+        return false;
+      }
+    }
+    if (t.x >= states || t.x_next >= states) {
+      error = where(name, number) + (t.x >= states ? "x" : "x_next") + " = " +
+              std::to_string(t.x >= states ? t.x : t.x_next) + " is out of range: the Q-table has " +
+              std::to_string(states) + " states";
+      return false;
+    }
+    if (t.u >= actions) {
+      error = where(name, number) + "u = " + std::to_string(t.u) + " is out of range: the Q-table has " +
+              std::to_string(actions) + " actions";
+      return false;
+    }
+    records.push_back(t);
+  }
+  if (records.empty()) {
+    error = name + ": empty file (no transitions)";
+    return false;
+  }
+  out = std::move(records);
+  return true;
+}
+
+bool read_trajectory(const std::string& path, std::size_t states, std::size_t actions,
+                     std::vector<transition_record>& out, std::string& error) {
+  std::string text;
+  return read_text_file(path, text, error) && parse_trajectory(text, path, states, actions, out, error);
+}
+
+std::string format_trajectory(const std::vector<transition_record>& records) {
+  std::string out = "# x,u,r,x_next\n";
+  char buf[96];
+  for (const auto& t : records) {
+    std::snprintf(buf, sizeof buf, "%zu,%zu,%.17g,%zu\n", t.x, t.u, t.r, t.x_next);
+    out += buf;
+  }
+  return out;
+}
+
+std::string format_firmware_header(const q_table& q, double gamma, double epsilon_bar, const std::string& ns,
+                                   const std::string& provenance) {
+  std::ostringstream o;
+  char buf[64];
+  o << "// Generated by bdd-sim train: " << provenance << "\n"
+    << "// Q-hat in double and as Q16.16 raw values (each rounded once from the double), with gamma,\n"
+    << "// epsilon_bar and the security bound xi = (1 + gamma) * epsilon_bar. Freestanding.\n"
+    << "#ifndef BDD_EXPORT_" << ns << "_HPP\n#define BDD_EXPORT_" << ns << "_HPP\n\n"
+    << "#include <cstddef>\n#include <cstdint>\n\nnamespace " << ns << " {\n\n"
+    << "inline constexpr std::size_t states = " << q.states << ";\n"
+    << "inline constexpr std::size_t actions = " << q.actions << ";\n";
+  std::snprintf(buf, sizeof buf, "%.17g", gamma);
+  o << "inline constexpr double gamma = " << buf << ";\n";
+  std::snprintf(buf, sizeof buf, "%.17g", epsilon_bar);
+  o << "inline constexpr double epsilon_bar = " << buf << ";\n";
+  std::snprintf(buf, sizeof buf, "%.17g", (1.0 + gamma) * epsilon_bar);
+  o << "inline constexpr double bound = " << buf << ";\n";
+  o << "inline constexpr std::int32_t bound_q16_16 = " << bdd::q16_16((1.0 + gamma) * epsilon_bar).raw() << ";\n\n";
+  o << "inline constexpr double q_hat[" << q.states << "][" << q.actions << "] = {\n";
+  for (std::size_t x = 0; x < q.states; ++x) {
+    o << "    {";
+    for (std::size_t u = 0; u < q.actions; ++u) {
+      std::snprintf(buf, sizeof buf, "%.17g", q.values[x * q.actions + u]);
+      o << (u ? ", " : "") << buf;
+    }
+    o << "},\n";
+  }
+  o << "};\n\ninline constexpr std::int32_t q_hat_q16_16[" << q.states << "][" << q.actions << "] = {\n";
+  for (std::size_t x = 0; x < q.states; ++x) {
+    o << "    {";
+    for (std::size_t u = 0; u < q.actions; ++u) o << (u ? ", " : "") << bdd::q16_16(q.values[x * q.actions + u]).raw();
+    o << "},\n";
+  }
+  o << "};\n\n}  // namespace " << ns << "\n\n#endif\n";
+  return o.str();
+}
+
+}  // namespace bdd::sim

@@ -1,0 +1,48 @@
+// bdd/sim/io.hpp -- the harness's file formats: Q-tables, trajectories, the firmware header.
+//
+// Readers never throw and never crash on malformed input: they return false with a message that
+// names the file, the line and the problem.
+#ifndef BDD_SIM_IO_HPP
+#define BDD_SIM_IO_HPP
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace bdd::sim {
+
+struct q_table {
+  std::size_t states = 0, actions = 0;
+  std::vector<double> values;  // x*actions + u
+};
+
+/// States rows x Actions columns of numbers, separated by commas and/or blanks. Blank lines and
+/// lines starting with '#' are skipped. Every row must have the same number of columns.
+bool read_q_table(const std::string& path, q_table& out, std::string& error);
+bool parse_q_table(const std::string& text, const std::string& name, q_table& out, std::string& error);
+std::string format_q_table(const q_table& q);
+
+struct transition_record {
+  std::size_t x, u, x_next;
+  double r;  ///< may be NaN or infinite: the detector, not the reader, refuses those
+  std::size_t line;
+};
+/// One transition per line: x, u, r, x_next. x, u, x_next are non-negative integers below the
+/// table's states/actions; r is a number (nan and inf are read as such and left to the detector).
+bool read_trajectory(const std::string& path, std::size_t states, std::size_t actions,
+                     std::vector<transition_record>& out, std::string& error);
+bool parse_trajectory(const std::string& text, const std::string& name, std::size_t states, std::size_t actions,
+                      std::vector<transition_record>& out, std::string& error);
+std::string format_trajectory(const std::vector<transition_record>& records);
+
+bool read_text_file(const std::string& path, std::string& out, std::string& error);
+
+/// A C++17 header holding constexpr tables for firmware: Q-hat in double and as Q16.16 raw values,
+/// gamma, epsilon_bar and the security bound, in namespace `ns`. Freestanding: <cstddef>/<cstdint>.
+std::string format_firmware_header(const q_table& q, double gamma, double epsilon_bar, const std::string& ns,
+                                   const std::string& provenance);
+
+}  // namespace bdd::sim
+
+#endif  // BDD_SIM_IO_HPP

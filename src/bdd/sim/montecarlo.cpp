@@ -1,0 +1,237 @@
+#include "bdd/sim/montecarlo.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+namespace bdd::sim {
+
+interval wilson(std::uint64_t k, std::uint64_t n, double z) {
+  if (n == 0) return {0.0, 1.0};
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
+  const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
+  const double half = z * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn)) / (1 + z2 / nn);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+std::vector<point_result> run_grid(const grid_request& rq) {
+  const finite_mdp mdp = make_random_walk(rq.base.walk);
+  const optimal_values optimum = value_iteration(mdp);
+  std::vector<point_result> points;
+  for (std::size_t ia = 0; ia < rq.agent_episodes.size(); ++ia) {
+    for (std::size_t ib = 0; ib < rq.adversary_episodes.size(); ++ib) {
+      const std::size_t index = ia * rq.adversary_episodes.size() + ib;
+      if (index % rq.shard_count != rq.shard_index) continue;
+      point_result p;
+      p.agent_episodes = rq.agent_episodes[ia];
+      p.adversary_episodes = rq.adversary_episodes[ib];
+      points.push_back(p);
+    }
+  }
+  // Work items: blocks of trials of one point. Each trial writes only its own slot.
+  constexpr std::uint64_t block = 25;
+  struct item {
+    std::size_t point;
+    std::uint64_t first, last;
+  };
+  std::vector<item> items;
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    for (std::uint64_t t = 0; t < rq.trials; t += block) items.push_back({p, t, std::min(rq.trials, t + block)});
+  }
+  struct slot {
+    bool detected, false_alarm;
+    double epsilon, phi_min, bound;
+  };
+  std::vector<slot> slots(points.size() * rq.trials);
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::uint64_t> done{0};
+  std::mutex progress_lock;
+  const std::uint64_t total = points.size() * rq.trials;
+  auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= items.size()) return;
+      const item& it = items[i];
+      experiment_config config = rq.base;
+      config.agent_episodes = points[it.point].agent_episodes;
+      config.adversary_episodes = points[it.point].adversary_episodes;
+      for (std::uint64_t t = it.first; t < it.last; ++t) {
+        const std::uint64_t key = derive_seed(config.seed, config.agent_episodes, config.adversary_episodes, t);
+        const trial_result r = run_trial(config, mdp, optimum, key);
+        slots[it.point * rq.trials + t] = {r.attacked.breach, r.clean.breach, r.epsilon, r.phi_min, r.bound};
+      }
+      const std::uint64_t now = done.fetch_add(it.last - it.first) + (it.last - it.first);
+      if (rq.progress) {
+        std::lock_guard<std::mutex> lock(progress_lock);
+        rq.progress(now, total);
+      }
+    }
+  };
+  unsigned threads = rq.threads ? rq.threads : std::max(1u, std::thread::hardware_concurrency());
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, items.size())));
+  std::vector<std::thread> pool;
+  for (unsigned k = 1; k < threads; ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  // Sums in trial order: the same floating-point result whatever thread ran which block.
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    for (std::uint64_t t = 0; t < rq.trials; ++t) {
+      const slot& s = slots[p * rq.trials + t];
+      points[p].trials += 1;
+      points[p].detections += s.detected ? 1u : 0u;
+      points[p].false_alarms += s.false_alarm ? 1u : 0u;
+      points[p].sum_epsilon += s.epsilon;
+      points[p].sum_phi_min += s.phi_min;
+      points[p].sum_bound += s.bound;
+    }
+  }
+  return points;
+}
+
+std::string format_points(const std::vector<point_result>& points) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "agent_episodes,adversary_episodes,trials,detections,false_alarms,sum_epsilon,sum_phi_min,sum_bound\n";
+  for (const auto& p : points) {
+    out << p.agent_episodes << ',' << p.adversary_episodes << ',' << p.trials << ',' << p.detections << ','
+        << p.false_alarms << ',' << p.sum_epsilon << ',' << p.sum_phi_min << ',' << p.sum_bound << '\n';
+  }
+  return out.str();
+}
+
+bool parse_points(const std::string& text, const std::string& name, std::vector<point_result>& out, std::string& error) {
+  std::istringstream in(text);
+  std::string line;
+  std::size_t number = 0;
+  out.clear();
+  const std::string header =
+      "agent_episodes,adversary_episodes,trials,detections,false_alarms,sum_epsilon,sum_phi_min,sum_bound";
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (number == 1) {
+      if (line != header) {
+        error = name + ":1: not a bdd-sim shard file (expected the header '" + header + "')";
+        return false;
+      }
+      continue;
+    }
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    std::string cell;
+    while (std::getline(row, cell, ',')) cells.push_back(cell);
+    if (cells.size() != 8) {
+      error = name + ":" + std::to_string(number) + ": expected 8 columns, found " + std::to_string(cells.size());
+      return false;
+    }
+    point_result p;
+    try {
+      std::size_t used = 0;
+      auto integer = [&](const std::string& s) {
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) throw std::invalid_argument(s);
+        return std::stoull(s, &used);
+      };
+      auto real = [&](const std::string& s) {
+        const double v = std::stod(s, &used);
+        if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
+        return v;
+      };
+      p.agent_episodes = integer(cells[0]);
+      p.adversary_episodes = integer(cells[1]);
+      p.trials = integer(cells[2]);
+      p.detections = integer(cells[3]);
+      p.false_alarms = integer(cells[4]);
+      p.sum_epsilon = real(cells[5]);
+      p.sum_phi_min = real(cells[6]);
+      p.sum_bound = real(cells[7]);
+    } catch (const std::exception&) {
+      error = name + ":" + std::to_string(number) + ": a column is not a number";
+      return false;
+    }
+    if (p.detections > p.trials || p.false_alarms > p.trials) {
+      error = name + ":" + std::to_string(number) + ": more detections or false alarms than trials";
+      return false;
+    }
+    out.push_back(p);
+  }
+  if (number == 0) {
+    error = name + ": empty file";
+    return false;
+  }
+  return true;
+}
+
+std::vector<point_result> merge_points(const std::vector<std::vector<point_result>>& shards) {
+  std::map<std::pair<std::size_t, std::size_t>, point_result> merged;
+  for (const auto& shard : shards) {
+    for (const auto& p : shard) {
+      auto& m = merged[{p.agent_episodes, p.adversary_episodes}];
+      m.agent_episodes = p.agent_episodes;
+      m.adversary_episodes = p.adversary_episodes;
+      m.trials += p.trials;
+      m.detections += p.detections;
+      m.false_alarms += p.false_alarms;
+      m.sum_epsilon += p.sum_epsilon;
+      m.sum_phi_min += p.sum_phi_min;
+      m.sum_bound += p.sum_bound;
+    }
+  }
+  std::vector<point_result> out;
+  for (auto& kv : merged) out.push_back(kv.second);
+  return out;
+}
+
+boundary_fit fit_boundary(const std::vector<point_result>& points, const std::vector<std::size_t>& agent_axis,
+                          const std::vector<std::size_t>& adversary_axis, double level) {
+  boundary_fit fit;
+  auto find = [&](std::size_t a, std::size_t b) -> const point_result* {
+    for (const auto& p : points) {
+      if (p.agent_episodes == a && p.adversary_episodes == b) return &p;
+    }
+    return nullptr;
+  };
+  for (std::size_t b : adversary_axis) {
+    // first crossing from below `level` to at-or-above it along increasing agent episodes
+    for (std::size_t i = 0; i + 1 < agent_axis.size(); ++i) {
+      const point_result* lo = find(agent_axis[i], b);
+      const point_result* hi = find(agent_axis[i + 1], b);
+      if (!lo || !hi) continue;
+      const double p0 = lo->p_detect(), p1 = hi->p_detect();
+      if (p0 < level && p1 >= level) {
+        const double f = (level - p0) / (p1 - p0);
+        fit.adversary.push_back(static_cast<double>(b));
+        fit.agent.push_back(static_cast<double>(agent_axis[i]) +
+                            f * static_cast<double>(agent_axis[i + 1] - agent_axis[i]));
+        break;
+      }
+    }
+  }
+  const std::size_t n = fit.agent.size();
+  if (n < 2) return fit;
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mx += fit.adversary[i];
+    my += fit.agent[i];
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0, sxy = 0, syy = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxx += (fit.adversary[i] - mx) * (fit.adversary[i] - mx);
+    sxy += (fit.adversary[i] - mx) * (fit.agent[i] - my);
+    syy += (fit.agent[i] - my) * (fit.agent[i] - my);
+  }
+  if (sxx == 0) return fit;
+  fit.slope = sxy / sxx;
+  fit.intercept = my - fit.slope * mx;
+  fit.r_squared = syy == 0 ? 1.0 : (sxy * sxy) / (sxx * syy);
+  fit.ok = true;
+  return fit;
+}
+
+}  // namespace bdd::sim

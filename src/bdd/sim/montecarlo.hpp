@@ -1,0 +1,61 @@
+// bdd/sim/montecarlo.hpp -- the Monte Carlo grid of agent x adversary learning times.
+#ifndef BDD_SIM_MONTECARLO_HPP
+#define BDD_SIM_MONTECARLO_HPP
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bdd/sim/experiment.hpp"
+
+namespace bdd::sim {
+
+/// A 95% Wilson score interval for k successes in n trials.
+struct interval {
+  double low = 0, high = 0;
+};
+interval wilson(std::uint64_t successes, std::uint64_t trials, double z = 1.959963984540054);
+
+/// The totals of one grid point. Sums, not means, so that shards merge by adding.
+struct point_result {
+  std::size_t agent_episodes = 0, adversary_episodes = 0;
+  std::uint64_t trials = 0, detections = 0, false_alarms = 0;
+  double sum_epsilon = 0, sum_phi_min = 0, sum_bound = 0;
+  double p_detect() const { return trials ? static_cast<double>(detections) / static_cast<double>(trials) : 0.0; }
+  double p_false_alarm() const { return trials ? static_cast<double>(false_alarms) / static_cast<double>(trials) : 0.0; }
+};
+
+struct grid_request {
+  experiment_config base;  // agent/adversary episodes are overwritten per point
+  std::vector<std::size_t> agent_episodes, adversary_episodes;
+  std::uint64_t trials = 1000;
+  unsigned threads = 0;           ///< 0: all cores
+  std::size_t shard_index = 0, shard_count = 1;  ///< run points p with p % count == index
+  std::function<void(std::uint64_t done, std::uint64_t total)> progress;  ///< called from worker threads, serialised
+};
+
+/// Runs the grid on a work queue. Trial t of point (a, b) uses the stream derive_seed(seed, a, b, t),
+/// so results do not depend on the thread count, the shard, or the other points of the grid.
+std::vector<point_result> run_grid(const grid_request& request);
+
+/// Shard files: CSV with a header, one point per row; merge adds points with the same coordinates.
+std::string format_points(const std::vector<point_result>& points);
+/// Parses what format_points wrote. On a malformed file returns false and says where and why.
+bool parse_points(const std::string& text, const std::string& name, std::vector<point_result>& out, std::string& error);
+std::vector<point_result> merge_points(const std::vector<std::vector<point_result>>& shards);
+
+/// Where P(detect) crosses 0.5 along the agent axis, per adversary row, and the line
+/// t_a = slope * t_b + intercept fitted through those crossings by least squares.
+struct boundary_fit {
+  std::vector<double> adversary, agent;  // the crossings found
+  double slope = 0, intercept = 0, r_squared = 0;
+  bool ok = false;  ///< at least two crossings
+};
+boundary_fit fit_boundary(const std::vector<point_result>& points, const std::vector<std::size_t>& agent_axis,
+                          const std::vector<std::size_t>& adversary_axis, double level = 0.5);
+
+}  // namespace bdd::sim
+
+#endif  // BDD_SIM_MONTECARLO_HPP

@@ -1,0 +1,44 @@
+// bdd/sim/replay.hpp -- the detector over a logged trajectory, for a Q-table read from a file.
+//
+// The detector's tables are sized at compile time, so replay instantiates it for a fixed set of
+// shapes: every States x Actions with States <= 16 and Actions <= 4, plus 64 x 8 and 256 x 16.
+#ifndef BDD_SIM_REPLAY_HPP
+#define BDD_SIM_REPLAY_HPP
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bdd/sim/experiment.hpp"
+#include "bdd/sim/io.hpp"
+
+namespace bdd::sim {
+
+struct replay_result {
+  bool breach = false;
+  double max_abs_mean = 0;
+  std::size_t x = 0, u = 0;
+  int sign = 0;
+  std::size_t cells_kept = 0;
+  std::uint64_t samples = 0;
+  double bound = 0;
+  std::vector<std::pair<std::string, std::uint32_t>> rejected;  ///< reason, count (non-zero only)
+  bool alarm = false;                                           ///< the latched alarm
+  std::uint64_t alarm_sample = 0;
+  std::size_t alarm_x = 0, alarm_u = 0;
+};
+
+bool replay_shape_supported(std::size_t states, std::size_t actions);
+std::string replay_supported_shapes();
+
+/// Runs bdd::detector<S, A, arith> configured from_double(q, gamma, epsilon_bar, min_samples) over
+/// the records. Returns false (with a message) only if the shape is unsupported or the detector
+/// refuses its configuration.
+bool replay(const q_table& q, const std::vector<transition_record>& records, double gamma, double epsilon_bar,
+            arithmetic arith, std::uint64_t min_samples, replay_result& out, std::string& error);
+
+std::string format_replay(const replay_result& r);
+
+}  // namespace bdd::sim
+
+#endif  // BDD_SIM_REPLAY_HPP

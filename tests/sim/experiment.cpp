@@ -1,0 +1,217 @@
+// tests/sim/experiment.cpp -- agent, adversary, detection runs, theorem limits, Monte Carlo.
+#include <bdd/sim/experiment.hpp>
+#include <bdd/sim/montecarlo.hpp>
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace bdd::sim;
+
+TEST_CASE("alias tables sample the kernel") {
+  const finite_mdp m = make_random_walk({});
+  const plant p(m, {});
+  rng g(5);
+  std::size_t counts[11] = {};
+  constexpr int n = 1000000;
+  for (int k = 0; k < n; ++k) counts[p.next_state.sample(5 * 3 + 2, static_cast<std::uint32_t>(g.next()))] += 1;
+  for (std::size_t k = 0; k < 11; ++k) {
+    const double want = m.p(5, 2, k), got = static_cast<double>(counts[k]) / n;
+    CHECK(std::fabs(got - want) <= 5 * std::sqrt(want * (1 - want) / n) + 1e-12);  // 5 sigma
+  }
+}
+
+TEST_CASE("streams are reproducible and keyed by coordinates only") {
+  rng a(derive_seed(7, 1, 2, 3)), b(derive_seed(7, 1, 2, 3)), c(derive_seed(7, 1, 2, 4));
+  bool all_equal = true, any_diff = false;
+  for (int k = 0; k < 100; ++k) {
+    const auto va = a.next(), vb = b.next(), vc = c.next();
+    all_equal = all_equal && va == vb;
+    any_diff = any_diff || va != vc;
+  }
+  CHECK(all_equal);
+  CHECK(any_diff);
+}
+
+TEST_CASE("Algorithm 2 in the harness: P-hat converges to P as t_b grows") {
+  const finite_mdp m = make_random_walk({});
+  const plant truth(m, {});
+  rng g(9);
+  const std::vector<double> q(33, 0.0);  // the greedy policy of a zero table: action 0, plus exploration
+  double previous = 1e9;
+  for (std::size_t episodes : {1u, 10u, 100u}) {
+    const auto p_hat = learn_plant(truth, q, episodes, 1.0, g);
+    double worst = 0;
+    for (std::size_t c = 3; c < 30; ++c) {  // interior cells only: edges are never left in restart mode
+      for (std::size_t k = 0; k < 11; ++k) worst = std::max(worst, std::fabs(p_hat[c * 11 + k] - m.transition[c * 11 + k]));
+    }
+    CHECK(worst < previous);
+    previous = worst;
+  }
+  CHECK(previous < 0.05);
+}
+
+TEST_CASE("under no attack and long runs the BDPM sits at the Theorem 1 limit; under attack at Theorem 3's") {
+  experiment_config c;
+  c.agent_episodes = 20;
+  c.adversary_episodes = 2;
+  const finite_mdp m = make_random_walk(c.walk);
+  const plant truth(m, c.walk);
+  rng ga(1), gb(2), g1(3), g2(4);
+  const auto q_hat = train_agent(truth, c.agent_episodes, 1.0, {}, ga);
+  const auto p_hat = learn_plant(truth, q_hat, c.adversary_episodes, 0.3, gb);
+  const plant spoof(m, c.walk, p_hat);
+  const theory_limits lim = bdpm_limits(m, q_hat, p_hat, 1.0);
+  detection_request rq;
+  rq.truth = &truth;
+  rq.spoof = &spoof;
+  rq.steps = 2000000;
+  rq.exploration = 0.3;
+  rq.epsilon_bar = 1.0;
+  rq.schedule.type = attack_schedule::kind::none;
+  const auto clean = run_detection(rq, q_hat, g1);
+  rq.schedule.type = attack_schedule::kind::synchronous;
+  const auto attacked = run_detection(rq, q_hat, g2);
+  int tested = 0;
+  for (std::size_t i = 0; i < 33; ++i) {
+    // Tolerance: the TD error's spread per sample is below 6 here (rewards 0..5, values < 9), so the
+    // mean of T samples is off by more than 6 * 5 / sqrt(T) with negligible probability (5 sigma).
+    if (clean.visits[i] >= 10000) {
+      CHECK(std::fabs(clean.means[i] - lim.secure[i]) <= 30.0 / std::sqrt(double(clean.visits[i])));
+      ++tested;
+    }
+    if (attacked.visits[i] >= 10000) {
+      CHECK(std::fabs(attacked.means[i] - lim.attacked[i]) <= 30.0 / std::sqrt(double(attacked.visits[i])));
+      ++tested;
+    }
+  }
+  CHECK(tested >= 30);
+  // and the two limits differ where P-hat is wrong: the drift is what the detector sees
+  double largest_gap = 0;
+  for (std::size_t i = 3; i < 30; ++i) largest_gap = std::max(largest_gap, std::fabs(lim.attacked[i] - lim.secure[i]));
+  CHECK(largest_gap > 0.05);
+}
+
+TEST_CASE("the detection run uses the same verdict in every arithmetic on a clear case") {
+  experiment_config c;
+  c.agent_episodes = 10;
+  c.adversary_episodes = 1;
+  const finite_mdp m = make_random_walk(c.walk);
+  const optimal_values opt = value_iteration(m);
+  for (auto arith : {arithmetic::f64, arithmetic::f32, arithmetic::q16_16}) {
+    c.arith = arith;
+    const trial_result r = run_trial(c, m, opt, 12345);
+    CHECK(r.attacked.samples == c.detect_steps);
+    CHECK(r.clean.latched == r.clean.breach);  // min_samples = t_c: the latch is Algorithm 1's one check
+    CHECK(r.attacked.latched == r.attacked.breach);
+  }
+  // identical streams: the three arithmetics see the same trajectory, so their means agree closely
+  c.arith = arithmetic::f64;
+  const trial_result d = run_trial(c, m, opt, 777);
+  c.arith = arithmetic::q16_16;
+  const trial_result q = run_trial(c, m, opt, 777);
+  CHECK(d.attacked.cells_kept == q.attacked.cells_kept);
+  CHECK(std::fabs(d.attacked.max_abs_mean - q.attacked.max_abs_mean) <= 4 * std::ldexp(1.0, -17));
+}
+
+TEST_CASE("attack schedules") {
+  attack_schedule s;
+  std::string error;
+  REQUIRE(parse_attack("intermittent:0.25:8", s, error));
+  CHECK(s.attack_fraction(800) == 0.25);
+  CHECK(s.attacked(0));
+  CHECK(s.attacked(1));
+  CHECK_FALSE(s.attacked(2));
+  CHECK(s.attacked(8));
+  REQUIRE(parse_attack("async:100", s, error));
+  CHECK_FALSE(s.attacked(99));
+  CHECK(s.attacked(100));
+  CHECK(s.attack_fraction(400) == 0.75);
+  CHECK_FALSE(parse_attack("intermittent:1.5", s, error));
+  CHECK(error.find("intermittent") != std::string::npos);
+  CHECK_FALSE(parse_attack("async:-3", s, error));
+  CHECK_FALSE(parse_attack("sometimes", s, error));
+  reward_noise n;
+  CHECK(parse_noise("cauchy:0.5", n, error));
+  CHECK_FALSE(parse_noise("gaussian:", n, error));
+  epsilon_bar_policy p;
+  CHECK(parse_epsilon_bar("multiple:2", p, error));
+  CHECK(p.apply(0.5) == 1.0);
+  CHECK_FALSE(parse_epsilon_bar("fixed:-1", p, error));
+}
+
+TEST_CASE("Monte Carlo: results are bit-identical on 1 and 2 threads and independent of the grid") {
+  grid_request rq;
+  rq.base.detect_steps = 2000;
+  rq.agent_episodes = {2, 4};
+  rq.adversary_episodes = {1, 2};
+  rq.trials = 60;
+  rq.threads = 1;
+  const auto one = run_grid(rq);
+  rq.threads = 2;
+  const auto two = run_grid(rq);
+  REQUIRE(format_points(one) == format_points(two));
+  // a point's result does not depend on the other points of the grid
+  rq.agent_episodes = {4};
+  rq.adversary_episodes = {2};
+  const auto alone = run_grid(rq);
+  REQUIRE(alone.size() == 1);
+  CHECK(alone[0].detections == one[3].detections);
+  CHECK(alone[0].sum_epsilon == one[3].sum_epsilon);
+  // shards merge back into the whole
+  rq.agent_episodes = {2, 4};
+  rq.adversary_episodes = {1, 2};
+  rq.shard_count = 3;
+  std::vector<std::vector<point_result>> shards;
+  for (std::size_t i = 0; i < 3; ++i) {
+    rq.shard_index = i;
+    shards.push_back(run_grid(rq));
+  }
+  CHECK(format_points(merge_points(shards)) == format_points(merge_points({one})));
+}
+
+TEST_CASE("Monte Carlo: Wilson intervals and the boundary fit") {
+  const interval w = wilson(50, 100);
+  CHECK(w.low == doctest::Approx(0.4038).epsilon(1e-3));
+  CHECK(w.high == doctest::Approx(0.5962).epsilon(1e-3));
+  CHECK(wilson(0, 10).low == doctest::Approx(0.0));
+  CHECK(wilson(10, 10).high == doctest::Approx(1.0).epsilon(1e-12));
+  // P(detect) = clamp((a - 2b) / 4 + 0.5): crosses 0.5 exactly at a = 2b
+  std::vector<point_result> pts;
+  std::vector<std::size_t> agent = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, adv = {1, 2, 3, 4};
+  for (auto a : agent) {
+    for (auto b : adv) {
+      point_result p;
+      p.agent_episodes = a;
+      p.adversary_episodes = b;
+      p.trials = 1000;
+      const double pd = std::clamp((double(a) - 2.0 * double(b)) / 4.0 + 0.5, 0.0, 1.0);
+      p.detections = static_cast<std::uint64_t>(std::llround(pd * 1000));
+      pts.push_back(p);
+    }
+  }
+  const boundary_fit fit = fit_boundary(pts, agent, adv);
+  REQUIRE(fit.ok);
+  CHECK(fit.slope == doctest::Approx(2.0));
+  CHECK(fit.intercept == doctest::Approx(0.0).epsilon(1e-9));
+  CHECK(fit.r_squared == doctest::Approx(1.0));
+}
+
+TEST_CASE("shard files: malformed input is refused with file and line") {
+  std::vector<point_result> pts;
+  std::string error;
+  CHECK_FALSE(parse_points("", "s.csv", pts, error));
+  CHECK(error == "s.csv: empty file");
+  CHECK_FALSE(parse_points("a,b\n", "s.csv", pts, error));
+  CHECK(error.find("s.csv:1:") == 0);
+  const std::string header = "agent_episodes,adversary_episodes,trials,detections,false_alarms,sum_epsilon,sum_phi_min,sum_bound\n";
+  CHECK_FALSE(parse_points(header + "1,2,3\n", "s.csv", pts, error));
+  CHECK(error == "s.csv:2: expected 8 columns, found 3");
+  CHECK_FALSE(parse_points(header + "1,2,x,0,0,0,0,0\n", "s.csv", pts, error));
+  CHECK(error == "s.csv:2: a column is not a number");
+  CHECK_FALSE(parse_points(header + "1,2,3,4,0,0,0,0\n", "s.csv", pts, error));
+  CHECK(error.find("more detections") != std::string::npos);
+  CHECK(parse_points(header + "1,2,3,1,0,0.5,0.25,1\n", "s.csv", pts, error));
+  CHECK(pts.size() == 1);
+}
