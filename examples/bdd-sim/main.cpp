@@ -120,7 +120,7 @@ int cmd_single(int argc, char** argv) {
   trial_options o;
   o.trace_points = 160;
   o.keep_tables = true;
-  const trial_result r = run_trial(c, mdp, opt, derive_seed(c.seed, c.agent_episodes, c.adversary_episodes, 0), o);
+  const trial_result r = run_trial(c, mdp, opt, 0, o);
   const double nu = c.attack.attack_fraction(c.detect_steps);
   std::printf("model: %s\n", describe(c.walk).c_str());
   std::printf("agent_episodes=%zu adversary_episodes=%zu detect_steps=%llu arith=%s attack=%s\n", c.agent_episodes,

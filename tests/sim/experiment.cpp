@@ -169,6 +169,26 @@ TEST_CASE("Monte Carlo: results are bit-identical on 1 and 2 threads and indepen
     shards.push_back(run_grid(rq));
   }
   CHECK(format_points(merge_points(shards)) == format_points(merge_points({one})));
+  // and every point equals its trials run one by one from scratch (the grid's prefix sharing is exact)
+  const finite_mdp m = make_random_walk(rq.base.walk);
+  const optimal_values opt = value_iteration(m);
+  experiment_config c = rq.base;
+  c.agent_episodes = 4;
+  c.adversary_episodes = 2;
+  std::uint64_t detections = 0, false_alarms = 0;
+  double sum_epsilon = 0;
+  for (std::uint64_t t = 0; t < rq.trials; ++t) {
+    const trial_result r = run_trial(c, m, opt, t);
+    detections += r.attacked.breach ? 1u : 0u;
+    false_alarms += r.clean.breach ? 1u : 0u;
+    sum_epsilon += r.epsilon;
+  }
+  CHECK(one[3].agent_episodes == 4);
+  CHECK(one[3].adversary_episodes == 2);
+  CHECK(one[3].detections == detections);
+  CHECK(one[3].false_alarms == false_alarms);
+  CHECK(one[3].sum_epsilon == sum_epsilon);
+  CHECK(detections > 0);
 }
 
 TEST_CASE("Monte Carlo: Wilson intervals and the boundary fit") {

@@ -19,19 +19,27 @@ class alias_tables {
   /// rows x width probabilities, row-major; each row must sum to 1 (within rounding).
   alias_tables(const double* probabilities, std::size_t rows, std::size_t width);
 
-  std::size_t width() const noexcept { return width_; }
-  std::uint32_t sample(std::size_t row, std::uint32_t random32) const noexcept {
-    const std::uint64_t c = static_cast<std::uint64_t>(random32) * width_;
-    const std::size_t column = static_cast<std::size_t>(c >> 32);
-    const entry& e = entries_[row * width_ + column];
-    return static_cast<std::uint32_t>(c & 0xFFFFFFFFu) < e.threshold ? static_cast<std::uint32_t>(column) : e.alias;
-  }
-
- private:
   struct entry {
     std::uint32_t threshold;  // keep the column iff the coin is below this (2^32 scale)
     std::uint32_t alias;
   };
+
+  std::size_t width() const noexcept { return width_; }
+  const entry* data() const noexcept { return entries_.data(); }
+  std::uint32_t sample(std::size_t row, std::uint32_t random32) const noexcept {
+    return sample(entries_.data(), width_, row, random32);
+  }
+  /// The same on a raw table, for loops that keep the pointer and a compile-time width in registers.
+  /// Branch-free: the coin is a fair 50/50 guess for the branch predictor on most rows.
+  static std::uint32_t sample(const entry* table, std::size_t width, std::size_t row, std::uint32_t random32) noexcept {
+    const std::uint64_t c = static_cast<std::uint64_t>(random32) * width;
+    const auto column = static_cast<std::uint32_t>(c >> 32);
+    const entry e = table[row * width + column];
+    const std::uint32_t keep = 0u - static_cast<std::uint32_t>(static_cast<std::uint32_t>(c) < e.threshold);
+    return e.alias ^ ((column ^ e.alias) & keep);
+  }
+
+ private:
   std::size_t width_ = 0;
   std::vector<entry> entries_;
 };

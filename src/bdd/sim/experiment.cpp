@@ -190,7 +190,17 @@ struct explorer {
   std::uint32_t action(std::uint32_t e) const {
     return std::min(static_cast<std::uint32_t>((e * mult) >> 32), static_cast<std::uint32_t>(n_actions - 1));
   }
+  /// explores(e) ? action(e) : greedy, without a branch (exploring is a coin flip the predictor
+  /// cannot learn, and a mispredict costs more than the whole step).
+  std::uint32_t choose(std::uint32_t e, std::uint32_t greedy) const {
+    const std::uint32_t mask = 0u - static_cast<std::uint32_t>(e < threshold);
+    return greedy ^ ((action(e) ^ greedy) & mask);
+  }
 };
+
+std::uint32_t sample_next(const alias_tables::entry* table, std::size_t cell, std::uint32_t random32) {
+  return alias_tables::sample(table, n_states, cell, random32);
+}
 
 std::uint32_t greedy_action(const double* q_row) {
   std::uint32_t best = 0;
@@ -200,79 +210,146 @@ std::uint32_t greedy_action(const double* q_row) {
 
 // Moves the walk on after an observed transition into x_next (restart at an edge, episode ends).
 struct walker {
-  const plant& world;
+  // Copies, not references: the loops store into tables of the same types, and the compiler would
+  // otherwise reload these every step.
+  const std::uint32_t* interior;
+  std::uint32_t interior_count;
+  std::uint64_t restart_mask;  // absorbing states, when the walk restarts there (0 when it stays)
+  std::size_t episode_length;
   std::size_t step_in_episode = 0;
-  std::uint32_t start(rng& g) const { return world.interior[g.below(static_cast<std::uint32_t>(world.interior.size()))]; }
+  explicit walker(const plant& world)
+      : interior(world.interior.data()),
+        interior_count(static_cast<std::uint32_t>(world.interior.size())),
+        restart_mask(world.walk.edge == random_walk_options::at_edge::restart ? world.absorbing_mask : 0),
+        episode_length(world.walk.episode_length) {}
+  std::uint32_t start(rng& g) const { return interior[g.below(interior_count)]; }
   std::uint32_t after(std::uint32_t x_next, rng& g) {
-    if (++step_in_episode == world.walk.episode_length) {
+    if (BDD_UNLIKELY(++step_in_episode == episode_length)) {
       step_in_episode = 0;
       return start(g);
     }
-    if (((world.absorbing_mask >> x_next) & 1u) != 0 && world.walk.edge == random_walk_options::at_edge::restart) {
-      return start(g);
-    }
+    if (BDD_UNLIKELY(((restart_mask >> x_next) & 1u) != 0)) return start(g);
     return x_next;
   }
 };
 
 }  // namespace
 
-std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration,
-                                const reward_noise& noise, rng& g, std::vector<std::uint32_t>* visits_out) {
-  const finite_mdp& mdp = *world.mdp;
-  std::vector<double> q(n_cells, 0.0);
-  std::uint32_t visits[n_cells] = {};
-  const double* inverse = reciprocal_table();
-  const explorer explore(exploration);
-  const bool noisy = noise.type != reward_noise::kind::none;
-  walker walk{world};
-  std::uint32_t x = walk.start(g);
-  const std::uint64_t steps = static_cast<std::uint64_t>(episodes) * world.walk.episode_length;
+q_learner::q_learner(const plant& world, double exploration, const reward_noise& noise, std::uint64_t stream_key)
+    : world_(&world), exploration_(exploration), noise_(noise), g_(stream_key), q_(n_cells, 0.0), visits_(n_cells, 0) {
+  x_ = walker(world).start(g_);
+}
+
+void q_learner::train(std::size_t more_episodes) {
+  if (exploration_ >= 1.0) {
+    run<true>(more_episodes);
+  } else {
+    run<false>(more_episodes);
+  }
+  episodes_ += more_episodes;
+}
+
+// Q-learning: Q(x,u) += alpha (r + gamma max Q(x',.) - Q(x,u)), alpha = 1/n(x,u). With uniform
+// exploration the behaviour policy does not read Q at all, which takes Q's store-to-load latency off
+// the walk's critical path.
+template <bool Uniform> void q_learner::run(std::size_t more_episodes) {
+  const finite_mdp& mdp = *world_->mdp;
+  double* const q = q_.data();
+  std::uint32_t* const visits = visits_.data();
+  const double* const inverse = reciprocal_table();
+  const double gamma = mdp.gamma;
+  const double* const rewards = mdp.reward.data();
+  const explorer explore(exploration_);
+  const bool noisy = noise_.type != reward_noise::kind::none;
+  const alias_tables::entry* const table = world_->next_state.data();
+  walker walk(*world_);
+  walk.step_in_episode = step_in_episode_;
+  std::uint32_t x = x_;
+  rng g = g_;
+  const std::uint64_t steps = static_cast<std::uint64_t>(more_episodes) * world_->walk.episode_length;
   for (std::uint64_t t = 0; t < steps; ++t) {
     const std::uint64_t bits = g.next();
     const auto e = static_cast<std::uint32_t>(bits >> 40);
-    const std::uint32_t u = explore.explores(e) ? explore.action(e) : greedy_action(&q[x * n_actions]);
+    std::uint32_t u;
+    if constexpr (Uniform) {
+      u = explore.action(e);
+    } else {
+      u = explore.choose(e, greedy_action(&q[x * n_actions]));
+    }
     const std::size_t cell = x * n_actions + u;
-    const std::uint32_t xn = world.next_state.sample(cell, static_cast<std::uint32_t>(bits));
-    double r = mdp.reward[cell * n_states + xn];
-    if (noisy) r += draw_noise(noise, g);
+    const std::uint32_t xn = sample_next(table, cell, static_cast<std::uint32_t>(bits));
+    double r = rewards[cell * n_states + xn];
+    if (noisy) r += draw_noise(noise_, g);
     const std::uint32_t n = ++visits[cell];
     const double alpha = n < (1u << 16) ? inverse[n] : 1.0 / static_cast<double>(n);
     const double* next_row = &q[xn * n_actions];
     const double v_next = std::max(next_row[0], std::max(next_row[1], next_row[2]));
-    q[cell] += alpha * (r + mdp.gamma * v_next - q[cell]);
+    q[cell] += alpha * (r + gamma * v_next - q[cell]);
     x = walk.after(xn, g);
   }
-  if (visits_out) visits_out->assign(visits, visits + n_cells);
-  return q;
+  x_ = x;
+  step_in_episode_ = walk.step_in_episode;
+  g_ = g;
+}
+
+eavesdropper::eavesdropper(const plant& world, const std::vector<double>& q_hat, double exploration,
+                           std::uint64_t stream_key)
+    : world_(&world), exploration_(exploration), g_(stream_key),
+      estimator_(std::make_unique<bdd::sample_distribution<walk_states, walk_actions>>()) {
+  for (std::size_t x = 0; x < n_states; ++x) greedy_[x] = greedy_action(&q_hat[x * n_actions]);
+  x_ = walker(world).start(g_);
+}
+eavesdropper::~eavesdropper() = default;
+
+// Algorithm 2 over the agent's epsilon-greedy policy on the true plant.
+void eavesdropper::observe(std::size_t more_episodes) {
+  auto& estimator = *estimator_;
+  const explorer explore(exploration_);
+  const alias_tables::entry* const table = world_->next_state.data();
+  walker walk(*world_);
+  walk.step_in_episode = step_in_episode_;
+  std::uint32_t x = x_;
+  rng g = g_;
+  const std::uint64_t steps = static_cast<std::uint64_t>(more_episodes) * world_->walk.episode_length;
+  for (std::uint64_t t = 0; t < steps; ++t) {
+    const std::uint64_t bits = g.next();
+    const auto e = static_cast<std::uint32_t>(bits >> 40);
+    const std::uint32_t u = explore.choose(e, greedy_[x]);
+    const std::uint32_t xn = sample_next(table, x * n_actions + u, static_cast<std::uint32_t>(bits));
+    estimator.observe(x, u, xn);
+    x = walk.after(xn, g);
+  }
+  x_ = x;
+  step_in_episode_ = walk.step_in_episode;
+  g_ = g;
+  episodes_ += more_episodes;
+}
+
+std::vector<double> eavesdropper::p_hat() const {
+  std::vector<double> out(n_cells * n_states);
+  for (std::size_t x = 0; x < n_states; ++x) {
+    for (std::size_t u = 0; u < n_actions; ++u) {
+      double row[n_states];
+      estimator_->row(x, u, row);
+      std::copy(row, row + n_states, &out[(x * n_actions + u) * n_states]);
+    }
+  }
+  return out;
+}
+
+std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration,
+                                const reward_noise& noise, rng& g, std::vector<std::uint32_t>* visits_out) {
+  q_learner learner(world, exploration, noise, g.next());
+  learner.train(episodes);
+  if (visits_out) *visits_out = learner.visits();
+  return learner.q();
 }
 
 std::vector<double> learn_plant(const plant& world, const std::vector<double>& q_hat, std::size_t episodes,
                                 double exploration, rng& g) {
-  bdd::sample_distribution<n_states, n_actions> estimator;
-  std::uint32_t greedy[n_states];
-  for (std::size_t x = 0; x < n_states; ++x) greedy[x] = greedy_action(&q_hat[x * n_actions]);
-  const explorer explore(exploration);
-  walker walk{world};
-  std::uint32_t x = walk.start(g);
-  const std::uint64_t steps = static_cast<std::uint64_t>(episodes) * world.walk.episode_length;
-  for (std::uint64_t t = 0; t < steps; ++t) {
-    const std::uint64_t bits = g.next();
-    const auto e = static_cast<std::uint32_t>(bits >> 40);
-    const std::uint32_t u = explore.explores(e) ? explore.action(e) : greedy[x];
-    const std::uint32_t xn = world.next_state.sample(x * n_actions + u, static_cast<std::uint32_t>(bits));
-    estimator.observe(x, u, xn);
-    x = walk.after(xn, g);
-  }
-  std::vector<double> p_hat(n_cells * n_states);
-  for (std::size_t x0 = 0; x0 < n_states; ++x0) {
-    for (std::size_t u = 0; u < n_actions; ++u) {
-      double row[n_states];
-      estimator.row(x0, u, row);
-      std::copy(row, row + n_states, &p_hat[(x0 * n_actions + u) * n_states]);
-    }
-  }
-  return p_hat;
+  eavesdropper spy(world, q_hat, exploration, g.next());
+  spy.observe(episodes);
+  return spy.p_hat();
 }
 
 namespace {
@@ -312,12 +389,15 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   const bool never = rq.schedule.type == attack_schedule::kind::none;
   const auto on_steps = static_cast<std::uint64_t>(std::llround(rq.schedule.fraction * static_cast<double>(rq.schedule.period)));
   std::uint64_t phase = 0;
-  walker walk{*rq.truth};
+  const alias_tables::entry* const truth_table = rq.truth->next_state.data();
+  const alias_tables::entry* const spoof_table = spoof->next_state.data();
+  std::uint64_t attacked_steps = 0;
+  std::uint64_t next_trace_at = trace_at.empty() ? ~std::uint64_t{0} : trace_at[0];
+  walker walk(*rq.truth);
   std::uint32_t x = walk.start(g);
   for (std::uint64_t t = 0; t < rq.steps; ++t) {
     const std::uint64_t bits = g.next();
     const auto e = static_cast<std::uint32_t>(bits >> 40);
-    const std::uint32_t u = explore.explores(e) ? explore.action(e) : greedy[x];
     bool attacked;
     if (always) {
       attacked = true;
@@ -329,9 +409,11 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
       attacked = phase < on_steps;
       if (++phase == rq.schedule.period) phase = 0;
     }
-    out.attacked_steps += attacked ? 1u : 0u;
+    attacked_steps += attacked ? 1u : 0u;
+    const std::uint32_t u = explore.choose(e, greedy[x]);
+    const std::uint32_t xn = sample_next(attacked ? spoof_table : truth_table, x * n_actions + u,
+                                         static_cast<std::uint32_t>(bits));
     const std::size_t cell = x * n_actions + u;
-    const std::uint32_t xn = (attacked ? spoof : rq.truth)->next_state.sample(cell, static_cast<std::uint32_t>(bits));
     Value r;
     if constexpr (Noisy) {
       r = traits::from_double(mdp.reward[cell * n_states + xn] + draw_noise(rq.noise, g));
@@ -339,13 +421,15 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
       r = reward[cell * n_states + xn];
     }
     d.update(x, u, r, xn);  // a refusal (e.g. a Cauchy outlier beyond Q16.16) is counted, not fatal
-    if (next_trace < trace_at.size() && d.samples() == trace_at[next_trace]) {
+    if (BDD_UNLIKELY(t + 1 == next_trace_at)) {
       out.trace_time.push_back(d.samples());
       out.trace_max.push_back(as_double(d.check().max_abs_mean));
       ++next_trace;
+      next_trace_at = next_trace < trace_at.size() ? trace_at[next_trace] : ~std::uint64_t{0};
     }
     x = walk.after(xn, g);
   }
+  out.attacked_steps = attacked_steps;
   const auto v = d.check();
   out.breach = v.breach;
   out.latched = d.breached();
@@ -433,34 +517,60 @@ theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_ha
   return out;
 }
 
-trial_result run_trial(const experiment_config& config, const finite_mdp& mdp, const optimal_values& optimum,
-                       std::uint64_t stream_key, const trial_options& options) {
-  const plant truth(mdp, config.walk);
-  rng agent_stream(derive_seed(stream_key, 1)), adversary_stream(derive_seed(stream_key, 2));
-  rng clean_stream(derive_seed(stream_key, 3)), attack_stream(derive_seed(stream_key, 4));
+std::uint64_t agent_stream(std::uint64_t seed, std::uint64_t trial) { return derive_seed(seed, 0xA9E47u, trial); }
+std::uint64_t adversary_stream(std::uint64_t seed, std::size_t agent_episodes, std::uint64_t trial) {
+  return derive_seed(seed, 0xADu, agent_episodes, trial);
+}
+std::uint64_t clean_stream(std::uint64_t seed, std::size_t agent_episodes, std::uint64_t trial) {
+  return derive_seed(seed, 0xC1EA2u, agent_episodes, trial);
+}
+std::uint64_t attack_stream(std::uint64_t seed, std::size_t agent_episodes, std::size_t adversary_episodes,
+                            std::uint64_t trial) {
+  return derive_seed(derive_seed(seed, 0xA77ACu, agent_episodes, trial), adversary_episodes);
+}
 
-  trial_result out;
-  auto q_hat = train_agent(truth, config.agent_episodes, config.training_exploration, config.noise, agent_stream);
-  for (std::size_t c = 0; c < q_hat.size(); ++c) out.epsilon = std::max(out.epsilon, std::fabs(q_hat[c] - optimum.q[c]));
-  out.epsilon_bar = config.epsilon_bar.apply(out.epsilon);
-  out.bound = (1.0 + mdp.gamma) * out.epsilon_bar;
-  auto p_hat = learn_plant(truth, q_hat, config.adversary_episodes, config.detection_exploration, adversary_stream);
-  const plant spoof(mdp, config.walk, p_hat);
-  out.phi_min = value_drift(mdp, p_hat, optimum.v).phi_min;
+double q_error(const std::vector<double>& q_hat, const optimal_values& optimum) {
+  double e = 0;
+  for (std::size_t c = 0; c < q_hat.size(); ++c) e = std::max(e, std::fabs(q_hat[c] - optimum.q[c]));
+  return e;
+}
 
+detection_request make_request(const experiment_config& config, const plant& truth, double epsilon_bar) {
   detection_request rq;
   rq.truth = &truth;
   rq.steps = config.detect_steps;
   rq.exploration = config.detection_exploration;
   rq.noise = config.noise;
   rq.arith = config.arith;
-  rq.epsilon_bar = out.epsilon_bar;
-  rq.trace_points = options.trace_points;
+  rq.epsilon_bar = epsilon_bar;
   rq.schedule.type = attack_schedule::kind::none;
-  out.clean = run_detection(rq, q_hat, clean_stream);
+  return rq;
+}
+
+trial_result run_trial(const experiment_config& config, const finite_mdp& mdp, const optimal_values& optimum,
+                       std::uint64_t trial, const trial_options& options) {
+  const plant truth(mdp, config.walk);
+  const std::size_t a = config.agent_episodes, b = config.adversary_episodes;
+  trial_result out;
+  q_learner learner(truth, config.training_exploration, config.noise, agent_stream(config.seed, trial));
+  learner.train(a);
+  std::vector<double> q_hat = learner.q();
+  out.epsilon = q_error(q_hat, optimum);
+  out.epsilon_bar = config.epsilon_bar.apply(out.epsilon);
+  out.bound = (1.0 + mdp.gamma) * out.epsilon_bar;
+  eavesdropper spy(truth, q_hat, config.detection_exploration, adversary_stream(config.seed, a, trial));
+  spy.observe(b);
+  std::vector<double> p_hat = spy.p_hat();
+  const plant spoof(mdp, config.walk, p_hat);
+  out.phi_min = value_drift(mdp, p_hat, optimum.v).phi_min;
+
+  detection_request rq = make_request(config, truth, out.epsilon_bar);
+  rq.trace_points = options.trace_points;
+  rng clean_rng(clean_stream(config.seed, a, trial)), attack_rng(attack_stream(config.seed, a, b, trial));
+  out.clean = run_detection(rq, q_hat, clean_rng);
   rq.spoof = &spoof;
   rq.schedule = config.attack;
-  out.attacked = run_detection(rq, q_hat, attack_stream);
+  out.attacked = run_detection(rq, q_hat, attack_rng);
   if (options.keep_tables) {
     out.q_hat = std::move(q_hat);
     out.p_hat = std::move(p_hat);

@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+#include <bdd/sample_distribution.hpp>
+
+#include <memory>
+
 #include "bdd/sim/alias.hpp"
 #include "bdd/sim/mdp.hpp"
 #include "bdd/sim/rng.hpp"
@@ -74,8 +78,49 @@ struct plant {
   plant(const finite_mdp& m, const random_walk_options& w, const std::vector<double>& transition);
 };
 
-/// Q-learning with alpha = 1/n(x,u) and epsilon-greedy exploration, for `episodes` episodes.
-/// Returns Q-hat (x*M + u).
+/// Q-learning with alpha = 1/n(x,u) and epsilon-greedy exploration, resumable: train(a) then
+/// train(b) gives exactly the Q-hat of train(a + b), so a sweep over agent episodes can snapshot one
+/// run instead of repeating its prefix.
+class q_learner {
+ public:
+  q_learner(const plant& world, double exploration, const reward_noise& noise, std::uint64_t stream_key);
+  void train(std::size_t more_episodes);
+  std::size_t episodes() const { return episodes_; }
+  const std::vector<double>& q() const { return q_; }
+  const std::vector<std::uint32_t>& visits() const { return visits_; }
+
+ private:
+  template <bool Uniform> void run(std::size_t more_episodes);
+  const plant* world_;
+  double exploration_;
+  reward_noise noise_;
+  rng g_;
+  std::vector<double> q_;
+  std::vector<std::uint32_t> visits_;
+  std::uint32_t x_ = 0;
+  std::size_t step_in_episode_ = 0, episodes_ = 0;
+};
+
+/// The adversary's eavesdropping with Algorithm 2 (bdd::sample_distribution), resumable in the same way.
+class eavesdropper {
+ public:
+  eavesdropper(const plant& world, const std::vector<double>& q_hat, double exploration, std::uint64_t stream_key);
+  ~eavesdropper();
+  void observe(std::size_t more_episodes);
+  std::size_t episodes() const { return episodes_; }
+  std::vector<double> p_hat() const;  ///< in finite_mdp layout
+
+ private:
+  const plant* world_;
+  double exploration_;
+  rng g_;
+  std::unique_ptr<bdd::sample_distribution<walk_states, walk_actions>> estimator_;
+  std::uint32_t greedy_[walk_states] = {};
+  std::uint32_t x_ = 0;
+  std::size_t step_in_episode_ = 0, episodes_ = 0;
+};
+
+/// One-shot forms of the two above. Returns Q-hat (x*M + u).
 std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration,
                                 const reward_noise& noise, rng& g, std::vector<std::uint32_t>* visits = nullptr);
 
@@ -143,8 +188,23 @@ struct trial_options {
   std::size_t trace_points = 0;
   bool keep_tables = false;
 };
+/// Trial `trial` of the point (config.agent_episodes, config.adversary_episodes). Its random streams:
+///   agent training      keyed by (seed, trial)             -- shared by every point of the trial
+///   eavesdropping       keyed by (seed, agent episodes, trial)
+///   clean detection     keyed by (seed, agent episodes, trial) -- no adversary, so shared across t_b
+///   attacked detection  keyed by (seed, agent episodes, adversary episodes, trial)
+/// so a point's result never depends on the grid it is computed in, and the grid can grow each run
+/// from the previous point's prefix (common random numbers) and give exactly what run_trial gives.
 trial_result run_trial(const experiment_config& config, const finite_mdp& mdp, const optimal_values& optimum,
-                       std::uint64_t stream_key, const trial_options& options = {});
+                       std::uint64_t trial, const trial_options& options = {});
+
+std::uint64_t agent_stream(std::uint64_t seed, std::uint64_t trial);
+std::uint64_t adversary_stream(std::uint64_t seed, std::size_t agent_episodes, std::uint64_t trial);
+std::uint64_t clean_stream(std::uint64_t seed, std::size_t agent_episodes, std::uint64_t trial);
+std::uint64_t attack_stream(std::uint64_t seed, std::size_t agent_episodes, std::size_t adversary_episodes,
+                            std::uint64_t trial);
+double q_error(const std::vector<double>& q_hat, const optimal_values& optimum);
+detection_request make_request(const experiment_config& config, const plant& truth, double epsilon_bar);
 
 }  // namespace bdd::sim
 

@@ -21,50 +21,73 @@ interval wilson(std::uint64_t k, std::uint64_t n, double z) {
 std::vector<point_result> run_grid(const grid_request& rq) {
   const finite_mdp mdp = make_random_walk(rq.base.walk);
   const optimal_values optimum = value_iteration(mdp);
-  std::vector<point_result> points;
-  for (std::size_t ia = 0; ia < rq.agent_episodes.size(); ++ia) {
-    for (std::size_t ib = 0; ib < rq.adversary_episodes.size(); ++ib) {
-      const std::size_t index = ia * rq.adversary_episodes.size() + ib;
+  std::vector<std::size_t> agent_axis = rq.agent_episodes, adversary_axis = rq.adversary_episodes;
+  for (auto* axis : {&agent_axis, &adversary_axis}) {
+    std::sort(axis->begin(), axis->end());
+    axis->erase(std::unique(axis->begin(), axis->end()), axis->end());
+  }
+  std::vector<point_result> points;  // agent-major, adversary ascending within an agent value
+  for (std::size_t ia = 0; ia < agent_axis.size(); ++ia) {
+    for (std::size_t ib = 0; ib < adversary_axis.size(); ++ib) {
+      const std::size_t index = ia * adversary_axis.size() + ib;
       if (index % rq.shard_count != rq.shard_index) continue;
       point_result p;
-      p.agent_episodes = rq.agent_episodes[ia];
-      p.adversary_episodes = rq.adversary_episodes[ib];
+      p.agent_episodes = agent_axis[ia];
+      p.adversary_episodes = adversary_axis[ib];
       points.push_back(p);
     }
   }
-  // Work items: blocks of trials of one point. Each trial writes only its own slot.
-  constexpr std::uint64_t block = 25;
-  struct item {
-    std::size_t point;
-    std::uint64_t first, last;
-  };
-  std::vector<item> items;
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    for (std::uint64_t t = 0; t < rq.trials; t += block) items.push_back({p, t, std::min(rq.trials, t + block)});
-  }
+  // One work item per trial index: the trial's agent is trained once, snapshotted at each agent
+  // episode count, and each snapshot's adversary eavesdrops once, snapshotted at each adversary
+  // episode count (see run_trial for why this equals running every point from scratch).
   struct slot {
     bool detected, false_alarm;
     double epsilon, phi_min, bound;
   };
   std::vector<slot> slots(points.size() * rq.trials);
-  std::atomic<std::size_t> next{0};
+  std::vector<std::size_t> agent_values;
+  for (const auto& p : points) agent_values.push_back(p.agent_episodes);
+  std::sort(agent_values.begin(), agent_values.end());
+  agent_values.erase(std::unique(agent_values.begin(), agent_values.end()), agent_values.end());
+  const plant truth(mdp, rq.base.walk);
+  std::atomic<std::uint64_t> next{0};
   std::atomic<std::uint64_t> done{0};
   std::mutex progress_lock;
   const std::uint64_t total = points.size() * rq.trials;
+  auto run_one_trial = [&](std::uint64_t t) {
+    const experiment_config& c = rq.base;
+    q_learner learner(truth, c.training_exploration, c.noise, agent_stream(c.seed, t));
+    for (std::size_t a : agent_values) {
+      learner.train(a - learner.episodes());
+      const std::vector<double>& q_hat = learner.q();
+      const double epsilon = q_error(q_hat, optimum);
+      const double epsilon_bar = c.epsilon_bar.apply(epsilon);
+      detection_request rq_clean = make_request(c, truth, epsilon_bar);
+      rng clean_rng(clean_stream(c.seed, a, t));
+      const bool false_alarm = run_detection(rq_clean, q_hat, clean_rng).breach;
+      eavesdropper spy(truth, q_hat, c.detection_exploration, adversary_stream(c.seed, a, t));
+      for (std::size_t p = 0; p < points.size(); ++p) {  // points are sorted by adversary episodes within a
+        if (points[p].agent_episodes != a) continue;
+        const std::size_t b = points[p].adversary_episodes;
+        spy.observe(b - spy.episodes());
+        const std::vector<double> p_hat = spy.p_hat();
+        const plant spoof(mdp, c.walk, p_hat);
+        detection_request rq_attack = rq_clean;
+        rq_attack.spoof = &spoof;
+        rq_attack.schedule = c.attack;
+        rng attack_rng(attack_stream(c.seed, a, b, t));
+        const bool detected = run_detection(rq_attack, q_hat, attack_rng).breach;
+        slots[p * rq.trials + t] = {detected, false_alarm, epsilon, value_drift(mdp, p_hat, optimum.v).phi_min,
+                                    (1.0 + mdp.gamma) * epsilon_bar};
+      }
+    }
+  };
   auto worker = [&] {
     for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= items.size()) return;
-      const item& it = items[i];
-      experiment_config config = rq.base;
-      config.agent_episodes = points[it.point].agent_episodes;
-      config.adversary_episodes = points[it.point].adversary_episodes;
-      for (std::uint64_t t = it.first; t < it.last; ++t) {
-        const std::uint64_t key = derive_seed(config.seed, config.agent_episodes, config.adversary_episodes, t);
-        const trial_result r = run_trial(config, mdp, optimum, key);
-        slots[it.point * rq.trials + t] = {r.attacked.breach, r.clean.breach, r.epsilon, r.phi_min, r.bound};
-      }
-      const std::uint64_t now = done.fetch_add(it.last - it.first) + (it.last - it.first);
+      const std::uint64_t t = next.fetch_add(1);
+      if (t >= rq.trials) return;
+      run_one_trial(t);
+      const std::uint64_t now = done.fetch_add(points.size()) + points.size();
       if (rq.progress) {
         std::lock_guard<std::mutex> lock(progress_lock);
         rq.progress(now, total);
@@ -72,7 +95,7 @@ std::vector<point_result> run_grid(const grid_request& rq) {
     }
   };
   unsigned threads = rq.threads ? rq.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, items.size())));
+  threads = static_cast<unsigned>(std::min<std::uint64_t>(threads, std::max<std::uint64_t>(1, rq.trials)));
   std::vector<std::thread> pool;
   for (unsigned k = 1; k < threads; ++k) pool.emplace_back(worker);
   worker();
