@@ -2,3 +2,8 @@
 add_executable(bdd-sim bdd-sim/main.cpp bdd-sim/args.cpp)
 target_link_libraries(bdd-sim PRIVATE bdd::sim bdd_warnings)
 target_compile_features(bdd-sim PRIVATE cxx_std_17)
+
+# Host generator of the firmware example's data (examples/firmware/*.hpp); a test checks that the
+# committed headers are what it writes today.
+add_executable(make_firmware_data firmware/make_data.cpp)
+target_link_libraries(make_firmware_data PRIVATE bdd::sim bdd_warnings)

@@ -65,3 +65,21 @@ foreach(mode find_package add_subdirectory fetchcontent)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
   set_tests_properties("consumer: ${mode}" PROPERTIES LABELS consumer)
 endforeach()
+
+# ---- firmware: cross-built for Cortex-M4F and Cortex-M0+, run under QEMU -------------------------
+foreach(target cortex-m4f cortex-m0plus)
+  add_test(NAME "firmware: ${target}"
+           COMMAND ${CMAKE_COMMAND} -DTOOLCHAIN=${PROJECT_SOURCE_DIR}/toolchain/arm-${target}.cmake
+                   -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware-${target}
+                   -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware.cmake)
+  set_tests_properties("firmware: ${target}" PROPERTIES LABELS firmware TIMEOUT 600)
+endforeach()
+
+# ---- the firmware's committed data headers are what the host generator writes today ---------------
+if(TARGET make_firmware_data AND TARGET bdd-sim)
+  add_test(NAME "firmware: committed data matches the generator"
+           COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:make_firmware_data> -DSIM=$<TARGET_FILE:bdd-sim>
+                   -DDATA=${PROJECT_SOURCE_DIR}/examples/firmware -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware-data
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware_data.cmake)
+  set_tests_properties("firmware: committed data matches the generator" PROPERTIES LABELS sim)
+endif()

@@ -562,8 +562,10 @@ int cmd_train(int argc, char** argv) {
   const finite_mdp mdp = make_random_walk(c.walk);
   const optimal_values opt = value_iteration(mdp);
   const plant truth(mdp, c.walk);
-  rng g(derive_seed(c.seed, 31, c.agent_episodes));
-  q_table q{mdp.states, mdp.actions, train_agent(truth, c.agent_episodes, c.training_exploration, c.noise, g)};
+  // The same agent as trial 0 of the experiment with this seed.
+  q_learner learner(truth, c.training_exploration, c.noise, agent_stream(c.seed, 0));
+  learner.train(c.agent_episodes);
+  q_table q{mdp.states, mdp.actions, learner.q()};
   double epsilon = 0;
   for (std::size_t i = 0; i < q.values.size(); ++i) epsilon = std::max(epsilon, std::fabs(q.values[i] - opt.q[i]));
   const double eps_bar = c.epsilon_bar.apply(epsilon);

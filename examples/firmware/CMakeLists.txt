@@ -1,0 +1,47 @@
+# The bare-metal firmware example, built with a toolchain file from toolchain/:
+#   cmake -S examples/firmware -B build/fw-m4 --toolchain toolchain/arm-cortex-m4f.cmake
+#   cmake --build build/fw-m4 && ctest --test-dir build/fw-m4
+cmake_minimum_required(VERSION 3.21)
+project(bdd_firmware LANGUAGES CXX)
+if(NOT CMAKE_CROSSCOMPILING)
+  message(FATAL_ERROR "configure the firmware with a toolchain file from toolchain/")
+endif()
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../.. bdd)  # bdd::bdd, nothing else (a subproject)
+set(BDD_FIRMWARE_TARGET "${BDD_ARM_QEMU_MACHINE}" CACHE STRING "name of the target in reports")
+
+set(fw_options -O2 -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror)
+add_executable(bdd_firmware main.cpp ${BDD_ARM_STARTUP})
+set_target_properties(bdd_firmware PROPERTIES SUFFIX ".elf")
+target_link_libraries(bdd_firmware PRIVATE bdd::bdd)
+target_compile_options(bdd_firmware PRIVATE ${fw_options})
+target_compile_features(bdd_firmware PRIVATE cxx_std_17)
+
+add_library(bdd_size_probe OBJECT size_probe.cpp)
+target_link_libraries(bdd_size_probe PRIVATE bdd::bdd)
+target_compile_options(bdd_size_probe PRIVATE ${fw_options} -fstack-usage)
+
+enable_testing()
+# The emulator (CMAKE_CROSSCOMPILING_EMULATOR) runs it; QEMU's exit status is the firmware's.
+add_test(NAME firmware_matches_host COMMAND bdd_firmware)
+set_tests_properties(firmware_matches_host PROPERTIES TIMEOUT 120)
+
+add_test(NAME firmware_freestanding_symbols
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DREADELF=${BDD_ARM_READELF} -DELF=$<TARGET_FILE:bdd_firmware>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_firmware.cmake)
+
+file(GLOB_RECURSE bdd_headers ${CMAKE_CURRENT_SOURCE_DIR}/../../include/bdd/*.hpp)
+foreach(h IN LISTS bdd_headers)
+  get_filename_component(name ${h} NAME)
+  separate_arguments(cpu_flags UNIX_COMMAND "${BDD_ARM_CPU_FLAGS}")
+  add_test(NAME "cross_header_${name}"
+           COMMAND ${CMAKE_CXX_COMPILER} ${cpu_flags} -std=c++17 -ffreestanding -fno-exceptions -fno-rtti -fsyntax-only
+                   -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror
+                   -I${CMAKE_CURRENT_SOURCE_DIR}/../../include -x c++ ${h})
+endforeach()
+
+add_test(NAME firmware_size_report
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${BDD_ARM_SIZE} -DELF=$<TARGET_FILE:bdd_firmware>
+                 "-DPROBE=$<TARGET_OBJECTS:bdd_size_probe>" -DSTACK_DIR=${CMAKE_CURRENT_BINARY_DIR}
+                 -DTARGET_NAME=${BDD_FIRMWARE_TARGET} -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/size-report.md
+                 -DBOUNDS=${CMAKE_CURRENT_SOURCE_DIR}/size_bounds.cmake
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
