@@ -83,3 +83,13 @@ if(TARGET make_firmware_data AND TARGET bdd-sim)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware_data.cmake)
   set_tests_properties("firmware: committed data matches the generator" PROPERTIES LABELS sim)
 endif()
+
+# ---- deterministic instruction counts of the hot path (callgrind) -----------------------------------
+find_program(BDD_VALGRIND valgrind)
+if(TARGET bdd_count_driver AND BDD_VALGRIND)
+  add_test(NAME "counts: x86-64 instructions per update() and per check() cell"
+           COMMAND ${CMAKE_COMMAND} -DVALGRIND=${BDD_VALGRIND} -DDRIVER=$<TARGET_FILE:bdd_count_driver>
+                   -DBOUNDS=${PROJECT_SOURCE_DIR}/benchmarks/instruction_bounds.cmake
+                   -P ${PROJECT_SOURCE_DIR}/benchmarks/instruction_counts.cmake)
+  set_tests_properties("counts: x86-64 instructions per update() and per check() cell" PROPERTIES LABELS counts)
+endif()

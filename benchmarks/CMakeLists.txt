@@ -1,0 +1,13 @@
+# Google Benchmark programs (Debian's libbenchmark-dev); built only when the library is found.
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "bdd: Google Benchmark not found; benchmarks are not built")
+  return()
+endif()
+add_executable(bdd_benchmarks bench_detector.cpp)
+target_link_libraries(bdd_benchmarks PRIVATE bdd::sim benchmark::benchmark)
+target_compile_features(bdd_benchmarks PRIVATE cxx_std_17)
+
+# Deterministic instruction counts (callgrind): a driver that runs update() N times on a known stream.
+add_executable(bdd_count_driver count_driver.cpp)
+target_link_libraries(bdd_count_driver PRIVATE bdd::bdd bdd_warnings)

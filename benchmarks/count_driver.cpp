@@ -1,0 +1,81 @@
+// benchmarks/count_driver.cpp -- runs detector::update (or check) a given number of times on a fixed
+// stream, for instruction counting under callgrind: the difference between two runs with different
+// counts is the exact cost of the extra calls, setup cancelled out.
+//   bdd_count_driver q16_16|float|double|floor update|check N
+#include <bdd/detector.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+
+namespace {
+
+struct sample {
+  unsigned char x, u, xn, r;
+};
+sample stream[4096];
+
+template <typename Value> int run(bool check, unsigned long n) {
+  double q[11][3];
+  for (int x = 0; x < 11; ++x) {
+    for (int u = 0; u < 3; ++u) q[x][u] = 4.0 + 0.01 * ((x * 7 + u * 3) % 17);
+  }
+  static bdd::detector<11, 3, Value> d;
+  d.configure_from_double(q, 0.4, 1e3, std::numeric_limits<unsigned long long>::max());
+  using traits = bdd::numeric_traits<Value>;
+  Value rewards[6];
+  for (int k = 0; k < 6; ++k) rewards[k] = traits::from_double(k);
+  unsigned long long acc = 0;
+  if (!check) {
+    for (unsigned long i = 0; i < n; ++i) {
+      const sample& s = stream[i & 4095];
+      acc += static_cast<unsigned>(d.update(s.x, s.u, rewards[s.r], s.xn));
+    }
+  } else {
+    for (const sample& s : stream) d.update(s.x, s.u, rewards[s.r], s.xn);
+    for (unsigned long i = 0; i < n; ++i) acc += d.check().cells_kept;
+  }
+  std::printf("%llu\n", acc);
+  return 0;
+}
+
+// The same loop around the floor: one load of a stored sample, the RMW of a sum and a counter.
+int run_floor(unsigned long n) {
+  static long long sum[33];
+  static unsigned count[33];
+  static const int q[33] = {};
+  static const int gv[11] = {};
+  const int rewards[6] = {0, 65536, 131072, 196608, 262144, 327680};
+  for (unsigned long i = 0; i < n; ++i) {
+    const sample& s = stream[i & 4095];
+    const unsigned c = s.x * 3u + s.u;
+    sum[c] += static_cast<long long>(q[c]) - rewards[s.r] - gv[s.xn];
+    count[c] += 1;
+  }
+  std::printf("%lld %u\n", sum[0], count[0]);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: bdd_count_driver q16_16|float|double update|check N\n");
+    return 2;
+  }
+  unsigned long long z = 99;
+  for (sample& s : stream) {
+    z = z * 6364136223846793005ull + 1442695040888963407ull;
+    s = {static_cast<unsigned char>((z >> 33) % 11), static_cast<unsigned char>((z >> 40) % 3),
+         static_cast<unsigned char>((z >> 48) % 11), static_cast<unsigned char>((z >> 56) % 6)};
+  }
+  const bool check = std::strcmp(argv[2], "check") == 0;
+  if (std::strcmp(argv[1], "floor") == 0) return run_floor(std::strtoul(argv[3], nullptr, 10));
+  const unsigned long n = std::strtoul(argv[3], nullptr, 10);
+  if (std::strcmp(argv[1], "q16_16") == 0) return run<bdd::q16_16>(check, n);
+  if (std::strcmp(argv[1], "float") == 0) return run<float>(check, n);
+  if (std::strcmp(argv[1], "double") == 0) return run<double>(check, n);
+  std::fprintf(stderr, "unknown arithmetic %s\n", argv[1]);
+  return 2;
+}
