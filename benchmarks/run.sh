@@ -58,7 +58,10 @@ for name, label in [("sim/training_step", "training (Q-learning, uniform explora
 t1, t2 = float(sys.argv[3]), float(sys.argv[4])
 print(f"\nReference sweep (agent 1..10 x adversary 1..10 episodes, 1000 trials, t_c = 10,000; 3.1e9 steps if every point ran from scratch, "
       f"1.21e9 simulated with the exact prefix sharing): **{t1:.2f} s on 1 thread, {t2:.2f} s on 2 threads** ({t1/t2:.2f}x).\n")
-print("## Firmware\n\nSee docs/firmware-size.md (code bytes, stack, sizeof, flash and RAM on Cortex-M4F and Cortex-M0+).")
+print("## Cortex-M (QEMU instruction-count plugin, exact)\n")
+for t in ("cortex-m4f", "cortex-m0plus"):
+    print(open(f"build/firmware-{t}/instruction-counts.md").read())
+print("Code bytes, stack, sizeof, flash and RAM: docs/firmware-size.md.")
 PY
 rm -rf "$tmp"
 echo "wrote $out"

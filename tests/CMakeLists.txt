@@ -67,9 +67,14 @@ foreach(mode find_package add_subdirectory fetchcontent)
 endforeach()
 
 # ---- firmware: cross-built for Cortex-M4F and Cortex-M0+, run under QEMU -------------------------
+# The QEMU plugin that counts the firmware's instructions is a host library.
+add_library(bdd_qemu_icount MODULE ${PROJECT_SOURCE_DIR}/toolchain/qemu/icount_plugin.cpp)
+set_target_properties(bdd_qemu_icount PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
+target_compile_features(bdd_qemu_icount PRIVATE cxx_std_17)
 foreach(target cortex-m4f cortex-m0plus)
   add_test(NAME "firmware: ${target}"
            COMMAND ${CMAKE_COMMAND} -DTOOLCHAIN=${PROJECT_SOURCE_DIR}/toolchain/arm-${target}.cmake
+                   -DPLUGIN=$<TARGET_FILE:bdd_qemu_icount>
                    -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware-${target}
                    -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware.cmake)
   set_tests_properties("firmware: ${target}" PROPERTIES LABELS firmware TIMEOUT 600)

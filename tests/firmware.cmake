@@ -9,7 +9,7 @@ foreach(tool arm-none-eabi-g++ qemu-system-arm)
   endif()
 endforeach()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE}/examples/firmware -B ${WORK} -G ${GENERATOR}
-                        --toolchain ${TOOLCHAIN} RESULT_VARIABLE rc OUTPUT_QUIET)
+                        --toolchain ${TOOLCHAIN} -DBDD_QEMU_PLUGIN=${PLUGIN} RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "configuring the firmware with ${TOOLCHAIN} failed")
 endif()

@@ -5,6 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash toolchain/install-deps.sh cross
 out=docs/firmware-size.md
+cmake --preset default >/dev/null
+cmake --build --preset default --target bdd_qemu_icount >/dev/null
+plugin="$PWD/build/default/tests/libbdd_qemu_icount.so"
 {
   echo "# Firmware size and RAM"
   echo
@@ -14,13 +17,15 @@ out=docs/firmware-size.md
   echo "firmware example. Bounds that CI enforces: examples/firmware/size_bounds.cmake."
   for t in cortex-m4f cortex-m0plus; do
     dir=build/firmware-$t
-    cmake -S examples/firmware -B "$dir" -G Ninja --toolchain "$PWD/toolchain/arm-$t.cmake" >/dev/null
+    cmake -S examples/firmware -B "$dir" -G Ninja --toolchain "$PWD/toolchain/arm-$t.cmake" -DBDD_QEMU_PLUGIN="$plugin" >/dev/null
     cmake --build "$dir" >/dev/null
     ctest --test-dir "$dir" --output-on-failure >/dev/null
     echo
     echo "## $t (QEMU $(grep -o 'mps2-an386\|microbit' "$dir/size-report.md" | head -1))"
     echo
     cat "$dir/size-report.md"
+    echo
+    cat "$dir/instruction-counts.md"
   done
 } > "$out"
 echo "wrote $out"

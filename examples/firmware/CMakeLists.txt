@@ -45,3 +45,34 @@ add_test(NAME firmware_size_report
                  -DTARGET_NAME=${BDD_FIRMWARE_TARGET} -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/size-report.md
                  -DBOUNDS=${CMAKE_CURRENT_SOURCE_DIR}/size_bounds.cmake
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
+
+# ---- exact instruction counts under QEMU (needs the host-built plugin: -DBDD_QEMU_PLUGIN=path) -------
+foreach(arith q16 f32)
+  foreach(variant u1 u2 c1 c2)
+    set(rounds 1)
+    set(checks 0)
+    if(variant STREQUAL "u2")
+      set(rounds 3)
+    elseif(variant STREQUAL "c1")
+      set(checks 50)
+    elseif(variant STREQUAL "c2")
+      set(checks 100)
+    endif()
+    set(t bench_${arith}_${variant})
+    add_executable(${t} bench.cpp ${BDD_ARM_STARTUP})
+    set_target_properties(${t} PROPERTIES SUFFIX ".elf")
+    target_link_libraries(${t} PRIVATE bdd::bdd)
+    target_compile_options(${t} PRIVATE ${fw_options})
+    target_compile_definitions(${t} PRIVATE BENCH_ROUNDS=${rounds} BENCH_CHECKS=${checks}
+                                            BENCH_FLOAT=$<IF:$<STREQUAL:${arith},f32>,1,0>)
+    list(APPEND bench_targets ${t})
+  endforeach()
+endforeach()
+if(BDD_QEMU_PLUGIN)
+  add_test(NAME firmware_instruction_counts
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DQEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                   -DPLUGIN=${BDD_QEMU_PLUGIN} -DBIN_DIR=${CMAKE_CURRENT_BINARY_DIR} -DTARGET_NAME=${BDD_FIRMWARE_TARGET}
+                   -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/instruction-counts.md
+                   -DBOUNDS=${CMAKE_CURRENT_SOURCE_DIR}/instruction_bounds.cmake
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/instruction_counts.cmake)
+endif()

@@ -115,17 +115,21 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
   }
 
   /// Accumulates one transition. Tests, in this order: x, u, x_next, r (finite and in range), the
-  /// cell's visit counter. A refused sample changes no table, counter or alarm; only the count of
+  /// cell's visit counter (an unconfigured detector refuses an otherwise valid sample there, with
+  /// status::not_configured). A refused sample changes no table, counter or alarm; only the count of
   /// refusals for its reason goes up (saturating).
   status update(std::size_t x, std::size_t u, Value r, std::size_t x_next) noexcept {
-    BDD_ASSUME(state_limit_ == 0 || state_limit_ == States);
-    if (BDD_UNLIKELY(x >= state_limit_)) return reject(state_limit_ == 0 ? status::not_configured : status::bad_state);
+    if (BDD_UNLIKELY(x >= States)) return reject(status::bad_state);
     if (BDD_UNLIKELY(u >= Actions)) return reject(status::bad_action);
     if (BDD_UNLIKELY(x_next >= States)) return reject(status::bad_next_state);
     if (BDD_UNLIKELY(!traits::accepts(r))) return reject(traits::classify_rejected(r));
     const std::size_t i = x * Actions + u;
     cell_state& c = cells_[i];
-    if (BDD_UNLIKELY(c.visits >= max_visits)) return reject(status::count_saturated);
+    // visit_limit_ is max_visits once configured and 0 before, so this one comparison refuses both a
+    // full counter and an unconfigured detector.
+    if (BDD_UNLIKELY(c.visits >= visit_limit_)) {
+      return reject(visit_limit_ == 0 ? status::not_configured : status::count_saturated);
+    }
     traits::accumulate(c.sum, q_hat_[i], r, discounted_value_[x_next]);
     ++c.visits;
     ++samples_;
@@ -177,12 +181,12 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
     for (std::size_t s = 0; s < status_count; ++s) rejections_[s] = 0;
     samples_ = 0;
     alarm_ = alarm_record{};
-    latch_from_ = state_limit_ == 0 ? never : (min_samples_ > 1 ? min_samples_ : 1);
+    latch_from_ = visit_limit_ == 0 ? never : (min_samples_ > 1 ? min_samples_ : 1);
   }
 
   // ---- observers -------------------------------------------------------------------------------
   status configuration() const noexcept { return configured_status_; }
-  bool configured() const noexcept { return state_limit_ != 0; }
+  bool configured() const noexcept { return visit_limit_ != 0; }
   std::uint64_t samples() const noexcept { return samples_; }
   std::uint64_t min_samples() const noexcept { return min_samples_; }
   Value bound() const noexcept { return bound_; }
@@ -288,7 +292,7 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
   void finish_configuration(Value xi, std::uint64_t min_samples) noexcept {
     bound_ = xi;
     min_samples_ = min_samples;
-    state_limit_ = States;
+    visit_limit_ = max_visits;
     reset();
   }
 
@@ -322,7 +326,7 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
   }
 
   // Hot data first: what update() touches.
-  std::size_t state_limit_ = 0;  // States once configured, 0 before: one comparison refuses both
+  count_type visit_limit_ = 0;  // max_visits once configured, 0 before: one comparison refuses both
   std::uint64_t samples_ = 0;
   std::uint64_t latch_from_ = never;
   cell_state cells_[cells]{};

@@ -147,11 +147,11 @@ template <int F, typename Storage> struct numeric_traits<fixed<F, Storage>> {
   /// The open interval (-max, max): raw minimum is the NaN marker and +-max may be a saturated
   /// conversion of something larger, so neither is taken as a measurement.
   static constexpr bool accepts(value_type v) noexcept {
-    // -max < raw < max  <=>  raw + (max - 1) in [0, 2*(max - 1)], one unsigned comparison.
-    using wide = typename value_type::wide_type;
-    using uwide = std::make_unsigned_t<wide>;
-    return static_cast<uwide>(static_cast<wide>(v.raw()) + (value_type::raw_max - 1)) <=
-           static_cast<uwide>(2 * static_cast<wide>(value_type::raw_max - 1));
+    // -max < raw < max  <=>  raw + (max - 1) in [0, 2*(max - 1)]: one add and one unsigned
+    // comparison in the storage's own width (unsigned arithmetic wraps, by definition).
+    using ustorage = std::make_unsigned_t<std::conditional_t<(sizeof(Storage) < sizeof(unsigned)), int, Storage>>;
+    constexpr auto offset = static_cast<ustorage>(value_type::raw_max - 1);
+    return static_cast<ustorage>(static_cast<ustorage>(v.raw()) + offset) <= static_cast<ustorage>(2u * offset);
   }
   static constexpr status classify_rejected(value_type v) noexcept {
     return v.is_nan() ? status::reward_not_finite : status::reward_out_of_range;

@@ -1,0 +1,53 @@
+// Firmware benchmark for exact instruction counts under QEMU (toolchain/qemu/icount_plugin.cpp).
+// Built in variants: BENCH_FLOAT (0: q16_16, 1: float), BENCH_ROUNDS update rounds over the two
+// stored trajectories (4000 updates each), BENCH_CHECKS calls of check(). The counting script runs two
+// variants that differ only in one count and divides the difference of the instructions executed
+// inside update() or check() and the compiler's helper functions (libgcc: 64-bit multiply and
+// divide, soft float) by the difference in calls, so configuration, start-up and main's own loop
+// cancel out or are not counted.
+#include <bdd/detector.hpp>
+
+#include "q_hat.hpp"
+#include "trajectories.hpp"
+
+#if BENCH_FLOAT
+using value = float;
+value reward_of(unsigned r) { return static_cast<float>(r); }
+#else
+using value = bdd::q16_16;
+value reward_of(unsigned r) { return bdd::q16_16(static_cast<int>(r)); }
+#endif
+
+extern "C" void bdd_semihost_write(const char* text);
+
+namespace {
+using detector_type = bdd::detector<11, 3, value>;
+detector_type d;
+// Called through volatile member pointers, update() and check() cannot be inlined into this loop:
+// what executes inside them is the library's code alone.
+bdd::status (detector_type::*volatile update_fn)(std::size_t, std::size_t, value, std::size_t) = &detector_type::update;
+bdd::verdict<value> (detector_type::*volatile check_fn)() const = &detector_type::check;
+}  // namespace
+
+int main() {
+  // min_samples = max: the latch is never tested; update() is the accumulation path with validation
+  if (d.configure_from_double(bdd_firmware_q::q_hat, bdd_firmware_q::gamma, bdd_firmware_q::epsilon_bar, ~0ull) !=
+      bdd::status::ok) {
+    return 1;
+  }
+  unsigned bad = 0;
+  for (unsigned k = 0; k < BENCH_ROUNDS; ++k) {
+    const bdd_firmware_data::transition* const trajectories[2] = {bdd_firmware_data::clean, bdd_firmware_data::spoofed};
+    for (const auto* tr : trajectories) {
+      for (unsigned i = 0; i < bdd_firmware_data::steps; ++i) {
+        bad += (d.*update_fn)(tr[i].x, tr[i].u, reward_of(tr[i].reward), tr[i].x_next) != bdd::status::ok;
+      }
+    }
+  }
+  unsigned kept = 0;
+  constexpr unsigned checks = BENCH_CHECKS;
+  for (unsigned k = 0; k != checks; ++k) kept += static_cast<unsigned>((d.*check_fn)().cells_kept);
+  const bool ok = bad == 0 && (checks == 0 || kept > 0);
+  bdd_semihost_write(ok ? "bench done\n" : "bench FAILED\n");
+  return ok ? 0 : 1;
+}
