@@ -8,5 +8,6 @@
 #include "bdd/numeric.hpp"
 #include "bdd/sample_distribution.hpp"
 #include "bdd/status.hpp"
+#include "bdd/threshold.hpp"
 
 #endif  // BDD_BDD_HPP

@@ -21,43 +21,54 @@
 #include "bdd/detail/float_bits.hpp"
 #include "bdd/numeric.hpp"
 #include "bdd/status.hpp"
+#include "bdd/threshold.hpp"
 
 namespace bdd {
 
 /// The index reported when there is no cell to report (nothing kept, no alarm raised).
 inline constexpr std::size_t no_cell = static_cast<std::size_t>(-1);
 
-/// The result of Algorithm 1 at one instant.
+/// The result of Algorithm 1 (or the sequential test) at one instant.
 template <typename Value> struct verdict {
-  bool breach = false;      ///< some kept cell has |D/T| > bound (decided without division)
-  Value max_abs_mean{};     ///< the largest |D/T| over kept cells, rounded to Value; 0 if none kept
-  std::size_t x = no_cell;  ///< the cell holding it (no_cell if none kept)
+  bool breach = false;      ///< some kept cell is over its threshold (decided without division)
+  /// |D/T| of the reported cell, rounded to Value (0 if none kept). The reported cell is the
+  /// breaching cell with the largest |D/T| or, without a breach, the kept cell with the largest |D/T|.
+  Value max_abs_mean{};
+  std::size_t x = no_cell;  ///< the reported cell (no_cell if none kept)
   std::size_t u = no_cell;
   int sign = 0;             ///< sign of that cell's mean D/T: +1, -1, or 0
   std::size_t cells_kept = 0;
   std::uint64_t samples = 0;  ///< t_c: accepted transitions so far
-  Value bound{};              ///< xi = (1 + gamma) * epsilon_bar, as used in the decision
+  Value bound{};              ///< xi = (1 + gamma) * epsilon_bar
+  Value threshold{};          ///< the reported cell's threshold: xi (paper mode) or xi + r(T)
 };
 
-/// The first time the latched alarm fired.
-struct alarm_record {
+/// What the latched alarm recorded when it first fired.
+template <typename Value> struct alarm_record {
   bool raised = false;
   std::uint64_t sample = 0;  ///< t_c at which it fired
   std::size_t x = no_cell;
   std::size_t u = no_cell;
   int sign = 0;
+  Value statistic{};  ///< |D/T| of the cell then, rounded
+  Value threshold{};  ///< the threshold it crossed: xi, or xi + r(T) in sequential mode
 };
 
 namespace detail {
 struct detector_test_access;  // defined by the test suite only: starts counters near their limits
 }
 
-template <std::size_t States, std::size_t Actions, typename Value> class detector {
+/// Threshold: paper_threshold<Value> (Algorithm 1, the default) or sequential_threshold<Value>
+/// (the anytime-valid test); see threshold.hpp.
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold = paper_threshold<Value>>
+class detector {
   static_assert(States >= 1 && Actions >= 1, "a detector needs at least one state and one action");
   using traits = numeric_traits<Value>;
 
  public:
   using value_type = Value;
+  using threshold_type = Threshold;
+  using threshold_options = typename Threshold::options;
   using count_type = std::uint32_t;
   using accumulator_type = typename traits::accumulator;
   static constexpr std::size_t states = States;
@@ -80,9 +91,9 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
   /// Configures from Q-hat, gamma and epsilon_bar in Value arithmetic: gamma * V-hat and
   /// xi = epsilon_bar + gamma * epsilon_bar round once per product in Value (see fixed.hpp).
   /// A refused configuration leaves an unconfigured detector; configuration() says why.
-  detector(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar,
-           std::uint64_t min_samples = 0) noexcept {
-    configure(q_hat, gamma, epsilon_bar, min_samples);
+  detector(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
+           const threshold_options& options = {}) noexcept {
+    configure(q_hat, gamma, epsilon_bar, min_samples, options);
   }
 
   /// Builds a detector of any Value type from double-precision Q-hat, gamma and epsilon_bar:
@@ -90,28 +101,28 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
   /// rounded once to Value. Prefer this for fixed point: rounding gamma first costs precision
   /// (0.4 in Q16.16 is off by 6e-6, and that error is multiplied by V-hat).
   static detector from_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
-                              std::uint64_t min_samples = 0) noexcept {
+                              std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept {
     detector d;
-    d.configure_from_double(q_hat, gamma, epsilon_bar, min_samples);
+    d.configure_from_double(q_hat, gamma, epsilon_bar, min_samples, options);
     return d;
   }
 
   /// (Re)configures and resets. Validates everything before writing: a refused call returns the
-  /// reason and changes nothing.
+  /// reason and changes nothing. The threshold options are checked too (bad_threshold_options).
   ///   gamma:        in [0, 1]                       else status::bad_gamma
   ///   epsilon_bar:  >= 0, and xi accepted by Value  else status::bad_epsilon_bar
   ///   Q-hat:        every entry, and every gamma * V-hat, accepted by Value (numeric.hpp)
   ///                                                 else status::bad_q_table
   /// min_samples: the latched alarm (breached()) starts testing once t_c reaches it.
   status configure(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar,
-                   std::uint64_t min_samples = 0) noexcept {
-    return record(configure_in_value_arithmetic(q_hat, gamma, epsilon_bar, min_samples));
+                   std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept {
+    return record(configure_in_value_arithmetic(q_hat, gamma, epsilon_bar, min_samples, options));
   }
 
   /// As from_double(), on an existing object (firmware: configure a detector in static storage).
   status configure_from_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
-                               std::uint64_t min_samples = 0) noexcept {
-    return record(configure_in_double(q_hat, gamma, epsilon_bar, min_samples));
+                               std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept {
+    return record(configure_in_double(q_hat, gamma, epsilon_bar, min_samples, options));
   }
 
   /// Accumulates one transition. Tests, in this order: x, u, x_next, r (finite and in range), the
@@ -142,21 +153,24 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
     verdict<Value> v;
     v.samples = samples_;
     v.bound = bound_;
-    std::size_t best = no_cell;
+    std::size_t best = no_cell, best_breach = no_cell;
     for (std::size_t i = 0; i < cells; ++i) {
       const cell_state& c = cells_[i];
       if (!kept(c)) continue;
       ++v.cells_kept;
-      if (traits::exceeds(c.sum, c.visits, bound_)) v.breach = true;
-      if (best == no_cell || traits::abs_mean_greater(c.sum, c.visits, cells_[best].sum, cells_[best].visits)) {
-        best = i;
+      if (best == no_cell || larger_mean(i, best)) best = i;
+      if (threshold_.exceeds(c.sum, c.visits, bound_)) {
+        v.breach = true;
+        if (best_breach == no_cell || larger_mean(i, best_breach)) best_breach = i;
       }
     }
-    if (best != no_cell) {
-      v.max_abs_mean = traits::abs(traits::mean(cells_[best].sum, cells_[best].visits));
-      v.sign = traits::sign(cells_[best].sum);
-      v.x = best / Actions;
-      v.u = best % Actions;
+    const std::size_t shown = best_breach != no_cell ? best_breach : best;
+    if (shown != no_cell) {
+      v.max_abs_mean = traits::abs(traits::mean(cells_[shown].sum, cells_[shown].visits));
+      v.sign = traits::sign(cells_[shown].sum);
+      v.x = shown / Actions;
+      v.u = shown % Actions;
+      v.threshold = threshold_.threshold(cells_[shown].visits, bound_);
     }
     return v;
   }
@@ -172,15 +186,19 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
   /// t_c == min_samples runs a full check() once. Conversely the latch fires only on a cell that is
   /// kept and over the bound at that very t_c, i.e. exactly when check() would say breach.
   /// tests/detector.cpp checks this equivalence on random streams.
+  ///
+  /// In sequential mode the argument is simpler still: no cell is ever pruned, and a cell's
+  /// statistic and threshold (which depends on T only) are constant between its visits.
   bool breached() const noexcept { return alarm_.raised; }
-  const alarm_record& alarm() const noexcept { return alarm_; }
+  const alarm_record<Value>& alarm() const noexcept { return alarm_; }
+  const Threshold& threshold_policy() const noexcept { return threshold_; }
 
   /// Clears D, T, t_c, the alarm and the refusal counts; keeps the configuration.
   void reset() noexcept {
     for (std::size_t i = 0; i < cells; ++i) cells_[i] = cell_state{};
     for (std::size_t s = 0; s < status_count; ++s) rejections_[s] = 0;
     samples_ = 0;
-    alarm_ = alarm_record{};
+    alarm_ = alarm_record<Value>{};
     latch_from_ = visit_limit_ == 0 ? never : (min_samples_ > 1 ? min_samples_ : 1);
   }
 
@@ -240,7 +258,7 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
   }
 
   status configure_in_value_arithmetic(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar,
-                                       std::uint64_t min_samples) noexcept {
+                                       std::uint64_t min_samples, const threshold_options& options) noexcept {
     if (!traits::accepts(gamma) || gamma < traits::zero() || gamma > Value(1)) return status::bad_gamma;
     if (!traits::accepts(epsilon_bar) || epsilon_bar < traits::zero()) return status::bad_epsilon_bar;
     const Value xi = epsilon_bar + gamma * epsilon_bar;  // not (1 + gamma): 1 + gamma may not fit Value
@@ -251,16 +269,18 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
       }
       if (!traits::accepts(gamma * row_max(q_hat[k]))) return status::bad_q_table;
     }
+    Threshold threshold{};
+    if (const status s = threshold.configure(traits::to_double(xi), cells, options); s != status::ok) return s;
     for (std::size_t k = 0; k < States; ++k) {
       for (std::size_t j = 0; j < Actions; ++j) q_hat_[k * Actions + j] = q_hat[k][j];
       discounted_value_[k] = gamma * row_max(q_hat[k]);
     }
-    finish_configuration(xi, min_samples);
+    finish_configuration(xi, min_samples, threshold);
     return status::ok;
   }
 
   status configure_in_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
-                             std::uint64_t min_samples) noexcept {
+                             std::uint64_t min_samples, const threshold_options& options) noexcept {
     if (!detail::is_finite(gamma) || gamma < 0.0 || gamma > 1.0) return status::bad_gamma;
     if (!detail::is_finite(epsilon_bar) || epsilon_bar < 0.0) return status::bad_epsilon_bar;
     const Value xi = traits::from_double((1.0 + gamma) * epsilon_bar);
@@ -273,11 +293,13 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
       }
       if (!traits::accepts(traits::from_double(gamma * row_max(q_hat[k])))) return status::bad_q_table;
     }
+    Threshold threshold{};
+    if (const status s = threshold.configure(traits::to_double(xi), cells, options); s != status::ok) return s;
     for (std::size_t k = 0; k < States; ++k) {
       for (std::size_t j = 0; j < Actions; ++j) q_hat_[k * Actions + j] = traits::from_double(q_hat[k][j]);
       discounted_value_[k] = traits::from_double(gamma * row_max(q_hat[k]));
     }
-    finish_configuration(xi, min_samples);
+    finish_configuration(xi, min_samples, threshold);
     return status::ok;
   }
 
@@ -287,9 +309,13 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
     return m;
   }
   static constexpr bool in_range(std::size_t x, std::size_t u) noexcept { return x < States && u < Actions; }
-  bool kept(const cell_state& c) const noexcept { return prune_factor * c.visits > samples_; }
+  bool kept(const cell_state& c) const noexcept { return Threshold::kept(c.visits, samples_, prune_factor); }
+  bool larger_mean(std::size_t a, std::size_t b) const noexcept {
+    return traits::abs_mean_greater(cells_[a].sum, cells_[a].visits, cells_[b].sum, cells_[b].visits);
+  }
 
-  void finish_configuration(Value xi, std::uint64_t min_samples) noexcept {
+  void finish_configuration(Value xi, std::uint64_t min_samples, const Threshold& threshold) noexcept {
+    threshold_ = threshold;
     bound_ = xi;
     min_samples_ = min_samples;
     visit_limit_ = max_visits;
@@ -303,7 +329,7 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
       return;
     }
     const cell_state& c = cells_[i];
-    if (kept(c) && traits::exceeds(c.sum, c.visits, bound_)) raise_alarm(i);
+    if (kept(c) && threshold_.exceeds(c.sum, c.visits, bound_)) raise_alarm(i);
   }
   BDD_COLD void scan_for_alarm() noexcept {
     const verdict<Value> v = check();
@@ -317,6 +343,8 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
     alarm_.x = i / Actions;
     alarm_.u = i % Actions;
     alarm_.sign = traits::sign(cells_[i].sum);
+    alarm_.statistic = traits::abs(traits::mean(cells_[i].sum, cells_[i].visits));
+    alarm_.threshold = threshold_.threshold(cells_[i].visits, bound_);
     latch_from_ = never;
   }
   BDD_COLD status reject(status reason) noexcept {
@@ -334,7 +362,8 @@ template <std::size_t States, std::size_t Actions, typename Value> class detecto
   Value discounted_value_[States]{};
   Value bound_{};
   std::uint64_t min_samples_ = 0;
-  alarm_record alarm_{};
+  alarm_record<Value> alarm_{};
+  Threshold threshold_{};
   std::uint32_t rejections_[status_count]{};
   status configured_status_ = status::not_configured;
 };

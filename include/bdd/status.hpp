@@ -23,10 +23,11 @@ enum class status : std::uint8_t {
   bad_gamma,            ///< the discount is not in [0, 1] or not representable
   bad_epsilon_bar,      ///< the error over-estimate is negative, non-finite, or its bound overflows
   bad_q_table,          ///< an entry of Q-hat (or gamma * V-hat) is non-finite or out of range
+  bad_threshold_options,  ///< the threshold policy's options are invalid (e.g. alpha not in (0, 1))
 };
 
 /// Number of enumerators; rejection counters are indexed by status.
-inline constexpr std::uint8_t status_count = 11;
+inline constexpr std::uint8_t status_count = 12;
 
 /// A stable, lower-case name for logs and key=value output.
 constexpr const char* to_string(status s) noexcept {
@@ -42,6 +43,7 @@ constexpr const char* to_string(status s) noexcept {
     case status::bad_gamma: return "bad_gamma";
     case status::bad_epsilon_bar: return "bad_epsilon_bar";
     case status::bad_q_table: return "bad_q_table";
+    case status::bad_threshold_options: return "bad_threshold_options";
   }
   return "unknown";
 }

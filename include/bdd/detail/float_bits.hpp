@@ -57,6 +57,21 @@ template <typename Real> constexpr bool is_below_two_pow_64(Real v) noexcept {
 
 template <typename Real> constexpr Real abs(Real v) noexcept { return v < Real(0) ? -v : v; }
 
+/// The next representable value above a finite v >= 0.
+template <typename Real> constexpr Real next_up(Real v) noexcept {
+  using bits = typename float_layout<Real>::bits_type;
+#if BDD_HAS_BUILTIN_BIT_CAST
+  return __builtin_bit_cast(Real, static_cast<bits>(__builtin_bit_cast(bits, v) + 1u));
+#else
+  bits b{};
+  __builtin_memcpy(&b, &v, sizeof b);
+  ++b;
+  Real r{};
+  __builtin_memcpy(&r, &b, sizeof r);
+  return r;
+#endif
+}
+
 }  // namespace bdd::detail
 
 #endif  // BDD_DETAIL_FLOAT_BITS_HPP

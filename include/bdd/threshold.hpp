@@ -1,0 +1,167 @@
+// bdd/threshold.hpp -- when a cell's Bellman deviation mean counts as a breach: the detector's
+// threshold policies.
+//
+// paper_threshold (the default): Algorithm 1 exactly. A cell is tested once T > t_c / (2*S*A) and
+// breaches when |D/T| > xi = (1 + gamma) * epsilon_bar. The guarantee is asymptotic in t_c.
+//
+// sequential_threshold: a finite-sample, anytime-valid test. A cell is tested from its first visit
+// and breaches when |D/T| > xi + r(T), with r a time-uniform confidence radius (a confidence
+// sequence) for the mean of its TD errors. Under no attack, if every cell's true mean is within xi
+// of zero (epsilon_bar >= epsilon) and each cell's TD error deviates from its mean by a sigma-sub-
+// Gaussian amount (bounded by sigma in magnitude is enough: rewards and values are bounded), then
+//     P(any cell ever alarms, at any sample size, checked after every sample) <= alpha.
+// Why: for one cell, S_T = D_T - T mu is a sum of sigma-sub-Gaussian martingale increments along the
+// cell's own visits (the strong Markov property makes successive visits' next states independent
+// draws from P(.|x,u)). Robbins' normal mixture M_T = sqrt(rho/(V+rho)) exp(S_T^2 / (2(V+rho))),
+// V = sigma^2 T, is a nonnegative supermartingale with M_0 = 1, so by Ville's inequality
+//     P(exists T: |S_T| >= sqrt((V + rho) log((V + rho) / (rho a^2)))) <= a
+// (Howard, Ramdas, McAuliffe & Sekhon, "Time-uniform, nonparametric, nonasymptotic confidence
+// sequences", 2021, the normal mixture boundary). The boundary is two-sided, so a = alpha/(S*A) per
+// cell and a union bound over the cells give alpha. A false alarm needs |D_T| > (xi + r(T)) T, and
+// |D_T| <= |S_T| + T|mu| <= |S_T| + T xi, so it needs |S_T| > r(T) T: probability <= alpha.
+// Under the paper's infinite-variance reward noise the sub-Gaussian premise fails and the guarantee
+// holds only asymptotically (the radius still shrinks like sqrt(log T / T)).
+//
+// Cost in the loop: no sqrt or log. r(T) decreases in T, so the radius of the bucket
+// T in [2^k, 2^(k+1)) is taken at its lower end, 2^k (conservative), and xi + r(2^k) is precomputed
+// for the 32 buckets, rounded up to Value. The bucket is the position of T's highest set bit; the
+// test is the detector's usual division-free |D| > threshold * T. Pruning is unnecessary: a rarely
+// visited cell has a large radius. Buckets whose threshold Value cannot represent never alarm.
+#ifndef BDD_THRESHOLD_HPP
+#define BDD_THRESHOLD_HPP
+
+#include <cstddef>
+#include <cstdint>
+
+#include "bdd/config.hpp"
+#include "bdd/detail/float_bits.hpp"
+#include "bdd/detail/math.hpp"
+#include "bdd/numeric.hpp"
+#include "bdd/status.hpp"
+
+namespace bdd {
+
+/// Algorithm 1: prune T <= t_c / (2*S*A), threshold xi.
+template <typename Value> class paper_threshold {
+  using traits = numeric_traits<Value>;
+
+ public:
+  struct options {};
+  static constexpr bool prunes = true;
+
+  constexpr status configure(double /*xi*/, std::size_t /*cells*/, const options& /*o*/) noexcept { return status::ok; }
+  constexpr void begin_epoch(double /*alpha_share*/) noexcept {}
+  /// Kept iff prune_factor * T > t_c (an exact integer comparison).
+  static constexpr bool kept(std::uint32_t visits, std::uint64_t samples, std::uint64_t prune_factor) noexcept {
+    return prune_factor * visits > samples;
+  }
+  constexpr bool exceeds(const typename traits::accumulator& sum, std::uint32_t visits, Value bound) const noexcept {
+    return traits::exceeds(sum, visits, bound);
+  }
+  constexpr Value threshold(std::uint32_t /*visits*/, Value bound) const noexcept { return bound; }
+};
+
+struct sequential_options {
+  double alpha = 0.05;        ///< bound on P(any false alarm, ever), over all cells
+  double sigma = 1.0;         ///< sub-Gaussian scale of a cell's TD error about its mean (see above)
+  double rho_samples = 64.0;  ///< the mixture's tuning: the boundary is tightest near T = rho_samples
+};
+
+/// Position of the highest set bit of v > 0 (floor(log2 v)).
+constexpr unsigned highest_bit(std::uint32_t v) noexcept {
+#if defined(__GNUC__) || defined(__clang__)
+  return 31u - static_cast<unsigned>(__builtin_clz(v));
+#else
+  unsigned k = 0;
+  while (v >>= 1) ++k;
+  return k;
+#endif
+}
+
+/// The normal-mixture radius for the mean after T samples: sqrt((s^2 T + rho) log((s^2 T + rho)/(rho a^2))) / T
+/// with rho = s^2 * rho_samples. Double precision, no <cmath>.
+constexpr double mixture_radius(double t, double sigma, double rho_samples, double a) noexcept {
+  const double v = sigma * sigma * t, rho = sigma * sigma * rho_samples;
+  return detail::sqrt((v + rho) * detail::log((v + rho) / (rho * a * a))) / t;
+}
+
+template <typename Value> class sequential_threshold {
+  using traits = numeric_traits<Value>;
+
+ public:
+  using options = sequential_options;
+  static constexpr bool prunes = false;
+  static constexpr unsigned buckets = 32;
+
+  /// Validates the options and builds the table for level alpha. Changes nothing when refused.
+  status configure(double xi, std::size_t cells, const options& o) noexcept {
+    if (!(o.alpha > 0.0 && o.alpha < 1.0) || !(o.sigma > 0.0) || !detail::is_finite(o.sigma) ||
+        !(o.rho_samples > 0.0) || !detail::is_finite(o.rho_samples) || cells == 0) {
+      return status::bad_threshold_options;
+    }
+    xi_ = xi;
+    options_ = o;
+    cells_ = cells;
+    begin_epoch(1.0);
+    return status::ok;
+  }
+
+  /// Rebuilds the table for the share alpha_share * alpha of the error budget (the epoch detector
+  /// spends alpha over its epochs this way).
+  void begin_epoch(double alpha_share) noexcept {
+    const double a = options_.alpha * alpha_share / static_cast<double>(cells_);
+    first_testable_ = buckets;
+    for (unsigned k = buckets; k-- > 0;) {
+      const double t = static_cast<double>(std::uint64_t{1} << k);
+      // The factor covers the few ulps by which detail::log/sqrt may fall short of the true radius.
+      const double limit = xi_ + mixture_radius(t, options_.sigma, options_.rho_samples, a) * (1.0 + 0x1p-40);
+      radius_[k] = limit - xi_;
+      const Value v = round_up(limit);
+      if (!traits::accepts(v)) break;  // r grows toward small T: every lower bucket fails too
+      thresholds_[k] = v;
+      first_testable_ = k;
+    }
+  }
+
+  static constexpr bool kept(std::uint32_t visits, std::uint64_t /*samples*/, std::uint64_t /*prune*/) noexcept {
+    return visits > 0;
+  }
+  bool exceeds(const typename traits::accumulator& sum, std::uint32_t visits, Value /*bound*/) const noexcept {
+    const unsigned k = highest_bit(visits);
+    return k >= first_testable_ && traits::exceeds(sum, visits, thresholds_[k]);
+  }
+  /// xi + r at this visit count as used (the bucket's, rounded up); Value's NaN if it never alarms.
+  Value threshold(std::uint32_t visits, Value /*bound*/) const noexcept {
+    const unsigned k = visits == 0 ? 0 : highest_bit(visits);
+    return k >= first_testable_ ? thresholds_[k] : traits::nan();
+  }
+  /// r(2^k) in double, for tests and reports.
+  double radius_at_bucket(unsigned k) const noexcept { return k < buckets ? radius_[k] : 0.0; }
+  unsigned first_testable_bucket() const noexcept { return first_testable_; }
+
+ private:
+  // The smallest Value >= x (conservative: a threshold never rounds below the boundary).
+  static Value round_up(double x) noexcept {
+    Value v = traits::from_double(x);
+    if (!traits::accepts(v)) return v;
+    if (traits::to_double(v) < x) {
+      if constexpr (is_fixed_v<Value>) {
+        v = Value::from_raw(static_cast<typename Value::storage_type>(v.raw() + 1));
+      } else {
+        v = detail::next_up(v);  // x > 0 here: thresholds are xi + r with r > 0
+      }
+    }
+    return v;
+  }
+
+  Value thresholds_[buckets]{};
+  double radius_[buckets]{};
+  unsigned first_testable_ = buckets;
+  double xi_ = 0.0;
+  options options_{};
+  std::size_t cells_ = 1;
+};
+
+}  // namespace bdd
+
+#endif  // BDD_THRESHOLD_HPP

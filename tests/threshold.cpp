@@ -1,0 +1,183 @@
+// tests/threshold.cpp -- the sequential (anytime-valid) threshold: the freestanding log and sqrt,
+// the radius table against a <cmath> computation, monotonicity, the O(1) latch against a full check
+// after every sample, and Monte Carlo false-alarm and detection rates with fixed seeds.
+#include <bdd/detail/math.hpp>
+#include <bdd/detector.hpp>
+#include <bdd/threshold.hpp>
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "support.hpp"
+
+using bdd::q16_16;
+using bdd::status;
+
+static_assert(bdd::detail::sqrt(4.0) == 2.0 && bdd::detail::sqrt(0.0) == 0.0);
+static_assert(bdd::detail::log(1.0) == 0.0);
+static_assert(bdd::highest_bit(1) == 0 && bdd::highest_bit(2) == 1 && bdd::highest_bit(3) == 1 &&
+              bdd::highest_bit(0x80000000u) == 31);
+
+TEST_CASE("math: freestanding log and sqrt against <cmath>") {
+  test::rng g(11);
+  double worst_log = 0, worst_sqrt = 0;
+  for (int i = 0; i < 300000; ++i) {
+    const double x = std::exp(g.uniform(-700.0, 700.0));
+    const double l = bdd::detail::log(x), want_l = std::log(x);
+    if (want_l != 0) worst_log = std::max(worst_log, std::fabs(l - want_l) / std::fabs(std::nextafter(want_l, 2 * want_l) - want_l));
+    const double s = bdd::detail::sqrt(x), want_s = std::sqrt(x);
+    worst_sqrt = std::max(worst_sqrt, std::fabs(s - want_s) / (std::nextafter(want_s, 1e308) - want_s));
+  }
+  CHECK(worst_log <= 4.0);   // ulps
+  CHECK(worst_sqrt <= 1.0);
+  CHECK(bdd::detail::log(0x1p-1070) == doctest::Approx(std::log(0x1p-1070)));  // subnormal
+  CHECK(std::isnan(bdd::detail::log(-1.0)));
+  CHECK(std::isnan(bdd::detail::sqrt(-1.0)));
+  CHECK(std::isinf(bdd::detail::log(0.0)));
+}
+
+namespace {
+double reference_radius(double t, double sigma, double rho_samples, double a) {
+  const double v = sigma * sigma * t, rho = sigma * sigma * rho_samples;
+  return std::sqrt((v + rho) * std::log((v + rho) / (rho * a * a))) / t;
+}
+}  // namespace
+
+TEST_CASE_TEMPLATE("sequential threshold: the table against double precision, rounded up, monotone", Value, float,
+                   double, q16_16) {
+  bdd::sequential_threshold<Value> t;
+  bdd::sequential_options o;
+  o.alpha = 0.05;
+  o.sigma = 2.0;
+  o.rho_samples = 64;
+  REQUIRE(t.configure(0.3, 33, o) == status::ok);
+  const double a = 0.05 / 33;
+  double previous = 1e300;
+  for (unsigned k = t.first_testable_bucket(); k < 32; ++k) {
+    const double want = 0.3 + reference_radius(std::ldexp(1.0, static_cast<int>(k)), 2.0, 64, a);
+    const double got = test::to_double(t.threshold(std::uint32_t{1} << k, Value{}));
+    CHECK(got >= want);  // conservative: never below the boundary
+    if constexpr (bdd::is_fixed_v<Value>) {
+      CHECK(got - want <= std::ldexp(1.0, -16) + 1e-12);  // at most one ulp above
+    } else {
+      CHECK((got - want) / want <= 1e-6);
+    }
+    CHECK(got <= previous);  // r decreases with T
+    previous = got;
+    // every T in the bucket uses the bucket's lower end
+    CHECK(t.threshold((std::uint32_t{1} << k) | ((std::uint32_t{1} << k) - 1), Value{}) ==
+          t.threshold(std::uint32_t{1} << k, Value{}));
+  }
+  CHECK(t.radius_at_bucket(31) < 0.01);
+  if constexpr (bdd::is_fixed_v<Value>) {
+    // large sigma: the small buckets' thresholds do not fit Q16.16 and never alarm
+    o.sigma = 3000.0;
+    REQUIRE(t.configure(0.3, 33, o) == status::ok);
+    CHECK(t.first_testable_bucket() > 0);
+    CHECK(t.threshold(1, Value{}).is_nan());
+  }
+}
+
+TEST_CASE("sequential threshold: bad options are refused and change nothing") {
+  const double q[2][2] = {{1, 2}, {3, 4}};
+  using D = bdd::detector<2, 2, double, bdd::sequential_threshold<double>>;
+  bdd::sequential_options bad;
+  for (auto mutate : {+[](bdd::sequential_options& o) { o.alpha = 0.0; }, +[](bdd::sequential_options& o) { o.alpha = 1.0; },
+                      +[](bdd::sequential_options& o) { o.sigma = -1.0; }, +[](bdd::sequential_options& o) { o.sigma = NAN; },
+                      +[](bdd::sequential_options& o) { o.rho_samples = 0.0; }}) {
+    bad = {};
+    mutate(bad);
+    CHECK(D::from_double(q, 0.5, 0.1, 0, bad).configuration() == status::bad_threshold_options);
+  }
+  D d = D::from_double(q, 0.5, 0.1);
+  REQUIRE(d.configuration() == status::ok);
+  REQUIRE(d.update(0, 0, 1.0, 1) == status::ok);
+  bad = {};
+  bad.alpha = 2.0;
+  CHECK(d.configure_from_double(q, 0.5, 0.1, 0, bad) == status::bad_threshold_options);
+  CHECK(d.samples() == 1);
+  CHECK(d.configuration() == status::ok);
+}
+
+TEST_CASE_TEMPLATE("sequential mode: the O(1) latch equals a full check after every sample", Value, float, double,
+                   q16_16) {
+  int raised = 0, quiet = 0;
+  for (std::uint64_t seed = 300; seed < 340; ++seed) {
+    test::rng g(seed);
+    const Value q[3][2] = {};
+    bdd::sequential_options o;
+    o.alpha = 0.05;
+    o.sigma = 1.0;
+    const std::uint64_t warm_up[] = {0, 1, 9, 200};
+    const std::uint64_t min_samples = warm_up[seed % 4];
+    bdd::detector<3, 2, Value, bdd::sequential_threshold<Value>> d(q, Value(0.0), test::from_double<Value>(0.2),
+                                                                    min_samples, o);
+    REQUIRE(d.configuration() == status::ok);
+    double drift[6];
+    const double span = seed % 2 == 0 ? 0.3 : 0.9;  // half the streams can hardly alarm
+    for (double& m : drift) m = g.uniform(-span, span);
+    bool expected = false;
+    for (std::uint64_t t = 1; t <= 4000; ++t) {
+      const std::size_t i = g.below(6);
+      const double r = -(drift[i] + g.uniform(-1.0, 1.0));  // d = -r: mean drift, bounded noise
+      REQUIRE(d.update(i / 2, i % 2, test::from_double<Value>(r), 0) == status::ok);
+      const auto now = d.check();
+      const bool first = !expected && t >= min_samples && now.breach;
+      expected = expected || (t >= min_samples && now.breach);
+      REQUIRE(d.breached() == expected);
+      if (first) {
+        CHECK(d.alarm().sample == t);
+        CHECK(d.alarm().x == now.x);
+        CHECK(d.alarm().u == now.u);
+        CHECK(d.alarm().threshold == now.threshold);
+        CHECK(d.alarm().statistic == now.max_abs_mean);
+        CHECK(test::to_double(d.alarm().statistic) > test::to_double(d.alarm().threshold) - 1e-4);
+      }
+    }
+    (expected ? raised : quiet) += 1;
+  }
+  CHECK(raised >= 5);
+  CHECK(quiet >= 5);
+}
+
+namespace {
+// n streams of `length` samples on a 2x2 detector (Q = 0, gamma = 0, so d = -r), every cell's mean at
+// +-mean, noise uniform in [-sigma, sigma] (sub-Gaussian with scale sigma). Returns how many streams
+// ever alarmed, checking after every sample.
+template <typename Value> int streams_alarming(double mean, double xi, double sigma, double alpha, int n, int length,
+                                               std::uint64_t seed) {
+  int alarms = 0;
+  test::rng g(seed);
+  for (int s = 0; s < n; ++s) {
+    const Value q[2][2] = {};
+    bdd::sequential_options o;
+    o.alpha = alpha;
+    o.sigma = sigma;
+    bdd::detector<2, 2, Value, bdd::sequential_threshold<Value>> d(q, Value(0.0), test::from_double<Value>(xi), 0, o);
+    for (int t = 0; t < length && !d.breached(); ++t) {
+      const std::size_t i = g.below(4);
+      const double m = i % 2 == 0 ? mean : -mean;
+      d.update(i / 2, i % 2, test::from_double<Value>(-(m + g.uniform(-sigma, sigma))), 0);
+    }
+    alarms += d.breached() ? 1 : 0;
+  }
+  return alarms;
+}
+}  // namespace
+
+TEST_CASE_TEMPLATE("sequential mode: false alarms stay below alpha when |mean| = xi, and a shift is detected", Value,
+                   double, q16_16) {
+  // 400 streams of 20,000 samples, alpha = 0.1: the rate must be <= alpha; allowing 3 binomial
+  // standard deviations (sqrt(0.1 * 0.9 / 400) = 0.015) the count must be <= 58. The boundary is
+  // conservative (bucketing, union bound), so the observed rate is far lower.
+  const int false_alarms = streams_alarming<Value>(0.2, 0.2, 1.0, 0.1, 400, 20000, 77);
+  MESSAGE("false alarms at |mean| = xi: " << false_alarms << " of 400 (alpha = 0.1)");
+  CHECK(false_alarms <= 58);
+  // A mean 0.15 beyond the bound (0.15 sigma) is detected within 20,000 samples in at least 95% of
+  // streams (sampling a cell 5000 times, the radius is about 0.07 there).
+  const int detections = streams_alarming<Value>(0.35, 0.2, 1.0, 0.1, 200, 20000, 78);
+  MESSAGE("detections at |mean| = xi + 0.15: " << detections << " of 200");
+  CHECK(detections >= 190);
+}
