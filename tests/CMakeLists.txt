@@ -2,7 +2,7 @@ find_package(doctest REQUIRED)
 include(doctest)
 
 # ---- unit suites --------------------------------------------------------------------------------
-add_executable(bdd_tests main.cpp fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp)
+add_executable(bdd_tests main.cpp fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp epoch_detector.cpp)
 target_link_libraries(bdd_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
 target_compile_definitions(bdd_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
 doctest_discover_tests(bdd_tests TEST_PREFIX "unit: " PROPERTIES LABELS unit)

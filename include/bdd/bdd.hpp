@@ -4,6 +4,7 @@
 
 #include "bdd/config.hpp"
 #include "bdd/detector.hpp"
+#include "bdd/epoch_detector.hpp"
 #include "bdd/fixed.hpp"
 #include "bdd/numeric.hpp"
 #include "bdd/sample_distribution.hpp"

@@ -193,6 +193,10 @@ class detector {
   const alarm_record<Value>& alarm() const noexcept { return alarm_; }
   const Threshold& threshold_policy() const noexcept { return threshold_; }
 
+  /// Rebuilds the threshold table for a share of the error budget (sequential mode; the epoch
+  /// detector spends alpha over its windows with it). A no-op in paper mode.
+  void rebuild_threshold(double alpha_share) noexcept { threshold_.begin_epoch(alpha_share); }
+
   /// Clears D, T, t_c, the alarm and the refusal counts; keeps the configuration.
   void reset() noexcept {
     for (std::size_t i = 0; i < cells; ++i) cells_[i] = cell_state{};

@@ -1,0 +1,139 @@
+// bdd/epoch_detector.hpp -- bounded detection delay for late and intermittent attacks.
+//
+// With cumulative means, an attack that starts after a long clean period is diluted by everything
+// before it (the asynchronous and intermittent cases of the paper's Theorems 8 and 9): its drift
+// p~ (r + gamma v) enters the mean with weight (t_c - t_L) / t_c. The epoch detector keeps two banks
+// of accumulators -- two sequential-mode detectors -- restarted in turn so that each covers a window
+// of 2W samples and the windows overlap by W: bank 0 restarts at t = 0, 2W, 4W, ..., bank 1 at
+// W, 3W, 5W, ... Whatever the attack's start t_s, a bank restarts within W samples after it and then
+// sees nothing but attacked samples, so the delay is bounded by W plus the time a fresh sequential
+// detector needs for that drift -- independent of t_s.
+//
+// False alarms: the n-th window (counting the restarts of both banks in order, n = 1, 2, ...) is
+// tested at level alpha / (n (n + 1)); these sum to alpha, so P(any false alarm, ever) <= alpha under
+// the sequential mode's assumptions (threshold.hpp). Thresholds therefore grow slowly (like
+// sqrt(log n)) over a long deployment; rebuilding a bank's table costs 32 log/sqrt evaluations in
+// double once per W samples.
+//
+// Cost: update() is two detector updates (O(1)); every W samples one bank is reset (O(S*A)).
+// Memory: two detectors plus a few counters.
+#ifndef BDD_EPOCH_DETECTOR_HPP
+#define BDD_EPOCH_DETECTOR_HPP
+
+#include <cstddef>
+#include <cstdint>
+
+#include "bdd/config.hpp"
+#include "bdd/detector.hpp"
+#include "bdd/status.hpp"
+#include "bdd/threshold.hpp"
+
+namespace bdd {
+
+template <typename Value> struct epoch_alarm_record {
+  bool raised = false;
+  std::uint64_t sample = 0;  ///< samples since configuration when it fired
+  std::uint64_t window = 0;  ///< which window (n above) crossed its threshold
+  unsigned bank = 0;
+  std::size_t x = no_cell, u = no_cell;
+  int sign = 0;
+  Value statistic{}, threshold{};
+};
+
+template <std::size_t States, std::size_t Actions, typename Value> class epoch_detector {
+ public:
+  using bank_type = detector<States, Actions, Value, sequential_threshold<Value>>;
+  using value_type = Value;
+  static constexpr std::size_t states = States, actions = Actions;
+
+  /// Configures both banks; epoch_length is W (>= 1). Validates everything first.
+  status configure_from_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
+                               std::uint64_t epoch_length, const sequential_options& options) noexcept {
+    if (epoch_length == 0) return status::bad_threshold_options;
+    bank_type fresh;
+    if (const status s = fresh.configure_from_double(q_hat, gamma, epsilon_bar, 0, options); s != status::ok) return s;
+    banks_[0] = fresh;
+    banks_[1] = fresh;
+    epoch_length_ = epoch_length;
+    samples_ = 0;
+    windows_started_ = 0;
+    alarm_ = {};
+    for (auto& n : rejections_) n = 0;
+    start_window(0);
+    start_window(1);
+    next_bank_ = 1;
+    until_restart_ = epoch_length;
+    return status::ok;
+  }
+
+  /// Feeds both banks. A refusal (bad input) is the first bank's status; it changes nothing.
+  status update(std::size_t x, std::size_t u, Value r, std::size_t x_next) noexcept {
+    const status s = banks_[0].update(x, u, r, x_next);
+    if (BDD_UNLIKELY(s != status::ok)) {
+      std::uint32_t& n = rejections_[static_cast<std::size_t>(s)];
+      if (n != 0xFFFFFFFFu) ++n;
+      return s;
+    }
+    banks_[1].update(x, u, r, x_next);  // same input, same validation: cannot be refused
+    ++samples_;
+    if (BDD_UNLIKELY(!alarm_.raised)) {
+      for (unsigned b = 0; b < 2; ++b) {
+        if (banks_[b].breached()) raise(b);
+      }
+    }
+    // bank 1 restarts first at W, then every 2W; bank 0 at 2W, 4W, ... (a countdown: no division)
+    if (BDD_UNLIKELY(--until_restart_ == 0)) {
+      start_window(next_bank_);
+      next_bank_ ^= 1u;
+      until_restart_ = epoch_length_;
+    }
+    return status::ok;
+  }
+
+  bool breached() const noexcept { return alarm_.raised; }
+  const epoch_alarm_record<Value>& alarm() const noexcept { return alarm_; }
+  /// The verdict of the bank that has run longer (it covers between W and 2W samples once t >= W).
+  verdict<Value> check() const noexcept {
+    return banks_[0].samples() >= banks_[1].samples() ? banks_[0].check() : banks_[1].check();
+  }
+  const bank_type& bank(unsigned b) const noexcept { return banks_[b & 1u]; }
+  std::uint64_t samples() const noexcept { return samples_; }
+  std::uint64_t epoch_length() const noexcept { return epoch_length_; }
+  std::uint64_t windows_started() const noexcept { return windows_started_; }
+  std::uint32_t rejections(status reason) const noexcept {
+    const auto i = static_cast<std::size_t>(reason);
+    return i < status_count ? rejections_[i] : 0;
+  }
+
+ private:
+  void start_window(unsigned b) noexcept {
+    ++windows_started_;
+    window_of_[b] = windows_started_;
+    const double n = static_cast<double>(windows_started_);
+    banks_[b].reset();
+    banks_[b].rebuild_threshold(1.0 / (n * (n + 1.0)));
+  }
+  BDD_COLD void raise(unsigned b) noexcept {
+    const auto& a = banks_[b].alarm();
+    alarm_.raised = true;
+    alarm_.sample = samples_;
+    alarm_.window = window_of_[b];
+    alarm_.bank = b;
+    alarm_.x = a.x;
+    alarm_.u = a.u;
+    alarm_.sign = a.sign;
+    alarm_.statistic = a.statistic;
+    alarm_.threshold = a.threshold;
+  }
+
+  bank_type banks_[2]{};
+  std::uint64_t window_of_[2]{};
+  std::uint64_t epoch_length_ = 1, samples_ = 0, windows_started_ = 0, until_restart_ = 1;
+  unsigned next_bank_ = 1;
+  std::uint32_t rejections_[status_count]{};
+  epoch_alarm_record<Value> alarm_{};
+};
+
+}  // namespace bdd
+
+#endif  // BDD_EPOCH_DETECTOR_HPP

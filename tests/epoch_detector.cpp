@@ -1,0 +1,101 @@
+// tests/epoch_detector.cpp -- the two-bank epoch detector: window schedule, bounded delay for a late
+// attack where the cumulative detector is diluted, false alarms across many windows, bad input.
+#include <bdd/epoch_detector.hpp>
+
+#include <doctest/doctest.h>
+
+#include "support.hpp"
+
+using bdd::status;
+
+namespace {
+// A 2x2 problem with Q = 0, gamma = 0, so d = -r. Before `attack_at` every cell's mean is 0, after
+// it cell (0, 0) drifts by `drift`; noise is uniform in [-1, 1].
+struct late_attack {
+  std::uint64_t attack_at;
+  double drift;
+  test::rng g;
+  double next_reward(std::uint64_t t, std::size_t cell) {
+    const double mean = t >= attack_at && cell == 0 ? drift : 0.0;
+    return -(mean + g.uniform(-1.0, 1.0));
+  }
+};
+const double zero_q[2][2] = {};
+}  // namespace
+
+TEST_CASE("epoch detector: banks restart in turn every W samples, each window at its share of alpha") {
+  bdd::epoch_detector<2, 2, double> d;
+  bdd::sequential_options o;
+  o.sigma = 1.0;
+  REQUIRE(d.configure_from_double(zero_q, 0.0, 0.1, 100, o) == status::ok);
+  CHECK(d.windows_started() == 2);
+  for (int t = 1; t <= 100; ++t) REQUIRE(d.update(0, 0, 0.0, 0) == status::ok);
+  CHECK(d.windows_started() == 3);  // bank 1 restarted at W
+  CHECK(d.bank(0).samples() == 100);
+  CHECK(d.bank(1).samples() == 0);
+  for (int t = 1; t <= 100; ++t) REQUIRE(d.update(0, 0, 0.0, 0) == status::ok);
+  CHECK(d.windows_started() == 4);  // bank 0 at 2W
+  CHECK(d.bank(0).samples() == 0);
+  CHECK(d.bank(1).samples() == 100);
+  CHECK(d.check().samples == 100);
+  // later windows are tested at a smaller share of alpha: higher thresholds
+  const double early = d.bank(1).threshold_policy().radius_at_bucket(4);
+  for (int t = 1; t <= 2000; ++t) REQUIRE(d.update(0, 0, 0.0, 0) == status::ok);
+  CHECK(d.bank(1).threshold_policy().radius_at_bucket(4) > early);
+  CHECK(d.update(2, 0, 0.0, 0) == status::bad_state);
+  CHECK(d.rejections(status::bad_state) == 1);
+  CHECK(d.samples() == 2200);
+  CHECK(d.configure_from_double(zero_q, 0.0, 0.1, 0, o) == status::bad_threshold_options);
+}
+
+TEST_CASE("epoch detector: a late attack is caught within a bounded delay; the cumulative test is diluted") {
+  // 20 streams: clean for 200,000 samples, then cell (0,0) drifts by 0.4 beyond xi = 0.1.
+  int epoch_caught = 0, cumulative_caught = 0;
+  std::uint64_t worst_delay = 0;
+  constexpr std::uint64_t attack_at = 200000, horizon = 230000, window = 5000;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    bdd::sequential_options o;
+    o.sigma = 1.0;
+    o.alpha = 0.05;
+    bdd::epoch_detector<2, 2, double> epoch;
+    REQUIRE(epoch.configure_from_double(zero_q, 0.0, 0.1, window, o) == status::ok);
+    auto cumulative = bdd::detector<2, 2, double, bdd::sequential_threshold<double>>::from_double(zero_q, 0.0, 0.1, 0, o);
+    late_attack s{attack_at, 0.5, test::rng(seed)};
+    for (std::uint64_t t = 0; t < horizon; ++t) {
+      const std::size_t cell = s.g.below(4);
+      const double r = s.next_reward(t, cell);
+      epoch.update(cell / 2, cell % 2, r, 0);
+      cumulative.update(cell / 2, cell % 2, r, 0);
+    }
+    if (epoch.breached() && epoch.alarm().sample > attack_at) {
+      ++epoch_caught;
+      worst_delay = std::max(worst_delay, epoch.alarm().sample - attack_at);
+    }
+    cumulative_caught += cumulative.breached() ? 1 : 0;
+    CHECK_FALSE((epoch.breached() && epoch.alarm().sample <= attack_at));  // no false alarm before it
+  }
+  MESSAGE("late attack: epoch caught " << epoch_caught << "/20 (worst delay " << worst_delay << "), cumulative "
+                                       << cumulative_caught << "/20");
+  CHECK(epoch_caught == 20);
+  CHECK(worst_delay <= 2 * window);  // a fresh window starts within W and then needs < W samples here
+  CHECK(cumulative_caught <= 2);     // 30,000 attacked samples after 200,000 clean ones: diluted
+}
+
+TEST_CASE("epoch detector: no false alarm over many windows at |mean| = xi") {
+  int alarms = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    bdd::sequential_options o;
+    o.sigma = 1.0;
+    o.alpha = 0.1;
+    bdd::epoch_detector<2, 2, double> d;
+    REQUIRE(d.configure_from_double(zero_q, 0.0, 0.2, 2000, o) == status::ok);
+    test::rng g(seed + 1000);
+    for (int t = 0; t < 100000 && !d.breached(); ++t) {  // 50 windows
+      const std::size_t cell = g.below(4);
+      d.update(cell / 2, cell % 2, -((cell % 2 ? 0.2 : -0.2) + g.uniform(-1.0, 1.0)), 0);
+    }
+    alarms += d.breached() ? 1 : 0;
+  }
+  // P(any false alarm) <= 0.1 per stream; 40 streams: <= 4 expected at most, allow 3 sigma (~5.7)
+  CHECK(alarms <= 9);
+}
