@@ -48,11 +48,18 @@ constexpr const char* experiment_options =
     "  --edge restart|stay       at an absorbing edge: restart at a random interior state (default) or stay\n"
     "  --episode-length N        steps per episode (default 1000)\n"
     "  --gamma X                 discount (default 0.4)\n"
+    "  --mode paper|sequential|epoch  Algorithm 1 checked once at t_c (default), the anytime-valid test\n"
+    "                            checked after every sample, or two staggered sequential banks of 2W samples\n"
+    "  --alpha X                 sequential/epoch: bound on P(any false alarm) (default 0.05)\n"
+    "  --sigma X                 sequential/epoch: sub-Gaussian scale of the TD error (default: derived\n"
+    "                            from the reward range and Q-hat, (r_max - r_min + gamma (V_max - V_min)) / 2)\n"
+    "  --epoch-length N          epoch: W (default t_c / 10)\n"
     "  --out-dir DIR             where files go (default: the current folder)\n";
 
 const std::vector<std::string> experiment_flags = {
     "seed", "detect-steps", "arith", "attack", "reward-noise", "epsilon-bar", "train-explore", "detect-explore",
-    "reward", "edge", "episode-length", "gamma", "out-dir", "agent-episodes", "adversary-episodes"};
+    "reward", "edge", "episode-length", "gamma", "out-dir", "agent-episodes", "adversary-episodes",
+    "mode", "alpha", "sigma", "epoch-length"};
 
 experiment_config read_config(const cli::args& a) {
   experiment_config c;
@@ -75,6 +82,12 @@ experiment_config read_config(const cli::args& a) {
   c.walk.edge = edge == "restart" ? random_walk_options::at_edge::restart : random_walk_options::at_edge::stay;
   c.walk.episode_length = a.count("episode-length", 1000, 1, 100000000);
   c.walk.gamma = a.real("gamma", 0.4, 0.0, 0.999);
+  if (!parse_mode(a.text("mode", "paper"), c.mode)) {
+    throw usage_error{"--mode '" + a.text("mode", "") + "': expected paper, sequential or epoch"};
+  }
+  c.sequential.alpha = a.real("alpha", 0.05, 1e-12, 0.999999);
+  c.sequential.sigma = a.real("sigma", 0.0, 0.0, 1e6);
+  c.sequential.epoch_length = a.count("epoch-length", 0, 0, 4000000000ull);
   return c;
 }
 
@@ -130,10 +143,17 @@ int cmd_single(int argc, char** argv) {
               r.bound, r.phi_min, nu);
   std::printf("information_advantage: nu*phi_min=%.6g vs 2(1+gamma)epsilon_bar=%.6g -> %s\n", nu * r.phi_min,
               2 * r.bound, nu * r.phi_min > 2 * r.bound ? "met" : "not met");
+  std::printf("mode=%s", to_string(c.mode));
+  if (c.mode != detection_mode::paper) {
+    std::printf(" alpha=%g sigma=%g", c.sequential.alpha,
+                c.sequential.sigma > 0 ? c.sequential.sigma : sigma_bound(mdp, r.q_hat));
+  }
+  std::printf("\n");
   auto show = [](const char* name, const detection_outcome& d) {
-    std::printf("%s: breach=%d max_abs_mean=%.6g cell=(%zu,%zu) sign=%d cells_kept=%zu samples=%llu\n", name,
-                d.breach ? 1 : 0, d.max_abs_mean, d.x, d.u, d.sign, d.cells_kept,
-                static_cast<unsigned long long>(d.samples));
+    std::printf("%s: breach=%d max_abs_mean=%.6g threshold=%.6g cell=(%zu,%zu) sign=%d cells_kept=%zu samples=%llu "
+                "alarm_sample=%llu\n",
+                name, d.breach ? 1 : 0, d.max_abs_mean, d.threshold, d.x, d.u, d.sign, d.cells_kept,
+                static_cast<unsigned long long>(d.samples), static_cast<unsigned long long>(d.alarm_sample));
   };
   show("no_attack", r.clean);
   show("attack", r.attacked);
@@ -189,7 +209,8 @@ void draw_heatmaps(const cli::args& a, const std::vector<point_result>& points, 
   };
   std::ostringstream csv;
   csv << "agent_episodes,adversary_episodes,trials,p_detect,p_detect_low,p_detect_high,p_false_alarm,p_false_alarm_low,"
-         "p_false_alarm_high,mean_epsilon,mean_phi_min,mean_bound\n";
+         "p_false_alarm_high,mean_epsilon,mean_phi_min,mean_bound,mean_false_alarm_time,censored_clean_runs,"
+         "mean_detection_delay\n";
   heatmap_chart detect, false_alarm;
   for (auto* h : {&detect, &false_alarm}) {
     h->x_label = "agent training episodes (t_a / 1000)";
@@ -212,7 +233,11 @@ void draw_heatmaps(const cli::args& a, const std::vector<point_result>& points, 
       const double n = static_cast<double>(p->trials);
       csv << p->agent_episodes << ',' << p->adversary_episodes << ',' << p->trials << ',' << num(p->p_detect()) << ','
           << num(d.low) << ',' << num(d.high) << ',' << num(p->p_false_alarm()) << ',' << num(f.low) << ',' << num(f.high)
-          << ',' << num(p->sum_epsilon / n) << ',' << num(p->sum_phi_min / n) << ',' << num(p->sum_bound / n) << '\n';
+          << ',' << num(p->sum_epsilon / n) << ',' << num(p->sum_phi_min / n) << ',' << num(p->sum_bound / n) << ','
+          << (p->false_alarms ? num(p->sum_false_alarm_time / static_cast<double>(p->false_alarms)) : std::string("nan"))
+          << ',' << (p->trials - p->false_alarms) << ','
+          << (p->detections ? num(p->sum_detection_delay / static_cast<double>(p->detections)) : std::string("nan"))
+          << '\n';
     }
   }
   write_or_throw(out_path(a, "heatmap.csv"), csv.str());
@@ -307,17 +332,19 @@ int cmd_heatmap(int argc, char** argv) {
   };
   const auto points = run_grid(rq);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("grid: %zu points x %llu trials, t_c=%llu, arith=%s, attack=%s: %.2f s\n", points.size(),
+  std::printf("grid: %zu points x %llu trials, t_c=%llu, arith=%s, attack=%s, mode=%s: %.2f s\n", points.size(),
               static_cast<unsigned long long>(rq.trials), static_cast<unsigned long long>(rq.base.detect_steps),
-              to_string(rq.base.arith), rq.base.attack.describe().c_str(), seconds);
+              to_string(rq.base.arith), rq.base.attack.describe().c_str(), to_string(rq.base.mode), seconds);
   if (sharded) {
     const std::string file = a.text("shard-out", out_path(a, "shard-" + std::to_string(rq.shard_index) + "-of-" +
                                                                std::to_string(rq.shard_count) + ".csv"));
     write_or_throw(file, format_points(points));
     return 0;
   }
-  draw_heatmaps(a, points, rq.agent_episodes, rq.adversary_episodes,
-                "(" + std::to_string(rq.trials) + " trials, t_c = " + std::to_string(rq.base.detect_steps) + ")");
+  std::string subtitle = std::string(to_string(rq.base.mode)) + " mode, " + std::to_string(rq.trials) +
+                         " trials, t_c = " + std::to_string(rq.base.detect_steps);
+  if (rq.base.mode != detection_mode::paper) subtitle += ", alpha = " + num(rq.base.sequential.alpha, "%g");
+  draw_heatmaps(a, points, rq.agent_episodes, rq.adversary_episodes, "(" + subtitle + ")");
   return 0;
 }
 

@@ -225,13 +225,13 @@ TEST_CASE("shard files: malformed input is refused with file and line") {
   CHECK(error == "s.csv: empty file");
   CHECK_FALSE(parse_points("a,b\n", "s.csv", pts, error));
   CHECK(error.find("s.csv:1:") == 0);
-  const std::string header = "agent_episodes,adversary_episodes,trials,detections,false_alarms,sum_epsilon,sum_phi_min,sum_bound\n";
+  const std::string header = std::string(shard_header) + "\n";
   CHECK_FALSE(parse_points(header + "1,2,3\n", "s.csv", pts, error));
-  CHECK(error == "s.csv:2: expected 8 columns, found 3");
-  CHECK_FALSE(parse_points(header + "1,2,x,0,0,0,0,0\n", "s.csv", pts, error));
+  CHECK(error == "s.csv:2: expected 10 columns, found 3");
+  CHECK_FALSE(parse_points(header + "1,2,x,0,0,0,0,0,0,0\n", "s.csv", pts, error));
   CHECK(error == "s.csv:2: a column is not a number");
-  CHECK_FALSE(parse_points(header + "1,2,3,4,0,0,0,0\n", "s.csv", pts, error));
+  CHECK_FALSE(parse_points(header + "1,2,3,4,0,0,0,0,0,0\n", "s.csv", pts, error));
   CHECK(error.find("more detections") != std::string::npos);
-  CHECK(parse_points(header + "1,2,3,1,0,0.5,0.25,1\n", "s.csv", pts, error));
+  CHECK(parse_points(header + "1,2,3,1,0,0.5,0.25,1,0,2500\n", "s.csv", pts, error));
   CHECK(pts.size() == 1);
 }

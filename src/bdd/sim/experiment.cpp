@@ -1,6 +1,7 @@
 #include "bdd/sim/experiment.hpp"
 
 #include <bdd/detector.hpp>
+#include <bdd/epoch_detector.hpp>
 #include <bdd/fixed.hpp>
 #include <bdd/sample_distribution.hpp>
 
@@ -20,6 +21,34 @@ const char* to_string(arithmetic a) {
   }
   return "?";
 }
+const char* to_string(detection_mode m) {
+  switch (m) {
+    case detection_mode::paper: return "paper";
+    case detection_mode::sequential: return "sequential";
+    case detection_mode::epoch: return "epoch";
+  }
+  return "?";
+}
+bool parse_mode(const std::string& text, detection_mode& out) {
+  if (text == "paper") out = detection_mode::paper;
+  else if (text == "sequential") out = detection_mode::sequential;
+  else if (text == "epoch") out = detection_mode::epoch;
+  else return false;
+  return true;
+}
+
+double sigma_bound(const finite_mdp& mdp, const std::vector<double>& q_hat) {
+  const auto [r_lo, r_hi] = std::minmax_element(mdp.reward.begin(), mdp.reward.end());
+  double v_lo = 1e300, v_hi = -1e300;
+  for (std::size_t x = 0; x < mdp.states; ++x) {
+    double v = q_hat[x * mdp.actions];
+    for (std::size_t u = 1; u < mdp.actions; ++u) v = std::max(v, q_hat[x * mdp.actions + u]);
+    v_lo = std::min(v_lo, v);
+    v_hi = std::max(v_hi, v);
+  }
+  return 0.5 * ((*r_hi - *r_lo) + mdp.gamma * (v_hi - v_lo));
+}
+
 bool parse_arithmetic(const std::string& text, arithmetic& out) {
   if (text == "double") out = arithmetic::f64;
   else if (text == "float") out = arithmetic::f32;
@@ -356,17 +385,73 @@ namespace {
 
 template <typename Value> double as_double(Value v) { return bdd::numeric_traits<Value>::to_double(v); }
 
-template <typename Value, bool Noisy>
-detection_outcome detect(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
+// The three detection modes behind one interface, so the walk below is written once.
+bdd::sequential_options sequential_options_for(const detection_request& rq, const std::vector<double>& q_hat) {
+  bdd::sequential_options o;
+  o.alpha = rq.sequential.alpha;
+  o.sigma = rq.sequential.sigma > 0 ? rq.sequential.sigma : sigma_bound(*rq.truth->mdp, q_hat);
+  o.rho_samples = rq.sequential.rho_samples;
+  return o;
+}
+
+template <typename Value> struct paper_monitor {
+  using value_type = Value;
   using detector_type = bdd::detector<n_states, n_actions, Value>;
+  detector_type d;
+  // min_samples = t_c: the latch tests once, at the end, which is Algorithm 1's single check.
+  bdd::status configure(const double (&q)[n_states][n_actions], const detection_request& rq, const std::vector<double>&) {
+    return d.configure_from_double(q, rq.truth->mdp->gamma, rq.epsilon_bar, rq.steps);
+  }
+  bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t xn) { return d.update(x, u, r, xn); }
+  bdd::verdict<Value> check() const { return d.check(); }
+  bool final_breach(const bdd::verdict<Value>& v) const { return v.breach; }
+  bool breached() const { return d.breached(); }
+  std::uint64_t alarm_sample() const { return d.alarm().sample; }
+  const detector_type& cells() const { return d; }
+};
+
+template <typename Value> struct sequential_monitor {
+  using value_type = Value;
+  using detector_type = bdd::detector<n_states, n_actions, Value, bdd::sequential_threshold<Value>>;
+  detector_type d;
+  bdd::status configure(const double (&q)[n_states][n_actions], const detection_request& rq,
+                        const std::vector<double>& q_hat) {
+    return d.configure_from_double(q, rq.truth->mdp->gamma, rq.epsilon_bar, 0, sequential_options_for(rq, q_hat));
+  }
+  bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t xn) { return d.update(x, u, r, xn); }
+  bdd::verdict<Value> check() const { return d.check(); }
+  bool final_breach(const bdd::verdict<Value>&) const { return d.breached(); }
+  bool breached() const { return d.breached(); }
+  std::uint64_t alarm_sample() const { return d.alarm().sample; }
+  const detector_type& cells() const { return d; }
+};
+
+template <typename Value> struct epoch_monitor {
+  using value_type = Value;
+  bdd::epoch_detector<n_states, n_actions, Value> d;
+  bdd::status configure(const double (&q)[n_states][n_actions], const detection_request& rq,
+                        const std::vector<double>& q_hat) {
+    const std::uint64_t w = rq.sequential.epoch_length ? rq.sequential.epoch_length : std::max<std::uint64_t>(1, rq.steps / 10);
+    return d.configure_from_double(q, rq.truth->mdp->gamma, rq.epsilon_bar, w, sequential_options_for(rq, q_hat));
+  }
+  bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t xn) { return d.update(x, u, r, xn); }
+  bdd::verdict<Value> check() const { return d.check(); }
+  bool final_breach(const bdd::verdict<Value>&) const { return d.breached(); }
+  bool breached() const { return d.breached(); }
+  std::uint64_t alarm_sample() const { return d.alarm().sample; }
+  const auto& cells() const { return d.bank(0).samples() >= d.bank(1).samples() ? d.bank(0) : d.bank(1); }
+};
+
+template <typename Monitor, bool Noisy>
+detection_outcome detect(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
+  using Value = typename Monitor::value_type;
   using traits = bdd::numeric_traits<Value>;
   const finite_mdp& mdp = *rq.truth->mdp;
   double q[n_states][n_actions];
   for (std::size_t i = 0; i < n_cells; ++i) q[i / n_actions][i % n_actions] = q_hat[i];
-  // min_samples = t_c: the latch tests once, at the end, which is Algorithm 1's single check.
-  detector_type d = detector_type::from_double(q, mdp.gamma, rq.epsilon_bar, rq.steps);
-  if (d.configuration() != bdd::status::ok) {
-    throw std::runtime_error(std::string("detector configuration refused: ") + bdd::to_string(d.configuration()));
+  Monitor d;
+  if (const bdd::status s = d.configure(q, rq, q_hat); s != bdd::status::ok) {
+    throw std::runtime_error(std::string("detector configuration refused: ") + bdd::to_string(s));
   }
   std::uint32_t greedy[n_states];
   for (std::size_t x = 0; x < n_states; ++x) greedy[x] = greedy_action(&q_hat[x * n_actions]);
@@ -410,6 +495,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
       if (++phase == rq.schedule.period) phase = 0;
     }
     attacked_steps += attacked ? 1u : 0u;
+    if (attacked && out.first_attacked == 0) out.first_attacked = t + 1;
     const std::uint32_t u = explore.choose(e, greedy[x]);
     const std::uint32_t xn = sample_next(attacked ? spoof_table : truth_table, x * n_actions + u,
                                          static_cast<std::uint32_t>(bits));
@@ -422,7 +508,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     }
     d.update(x, u, r, xn);  // a refusal (e.g. a Cauchy outlier beyond Q16.16) is counted, not fatal
     if (BDD_UNLIKELY(t + 1 == next_trace_at)) {
-      out.trace_time.push_back(d.samples());
+      out.trace_time.push_back(t + 1);
       out.trace_max.push_back(as_double(d.check().max_abs_mean));
       ++next_trace;
       next_trace_at = next_trace < trace_at.size() ? trace_at[next_trace] : ~std::uint64_t{0};
@@ -431,8 +517,10 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   }
   out.attacked_steps = attacked_steps;
   const auto v = d.check();
-  out.breach = v.breach;
+  out.breach = d.final_breach(v);
   out.latched = d.breached();
+  out.alarm_sample = d.breached() ? d.alarm_sample() : 0;
+  out.threshold = as_double(v.threshold);
   out.max_abs_mean = as_double(v.max_abs_mean);
   out.x = v.x;
   out.u = v.u;
@@ -443,15 +531,25 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   out.means.resize(n_cells);
   out.visits.resize(n_cells);
   for (std::size_t i = 0; i < n_cells; ++i) {
-    out.means[i] = as_double(d.mean(i / n_actions, i % n_actions));
-    out.visits[i] = d.visits(i / n_actions, i % n_actions);
+    out.means[i] = as_double(d.cells().mean(i / n_actions, i % n_actions));
+    out.visits[i] = d.cells().visits(i / n_actions, i % n_actions);
   }
   return out;
 }
 
+template <typename Monitor>
+detection_outcome detect_noise(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
+  return rq.noise.type == reward_noise::kind::none ? detect<Monitor, false>(rq, q_hat, g)
+                                                   : detect<Monitor, true>(rq, q_hat, g);
+}
 template <typename Value>
 detection_outcome detect_dispatch(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
-  return rq.noise.type == reward_noise::kind::none ? detect<Value, false>(rq, q_hat, g) : detect<Value, true>(rq, q_hat, g);
+  switch (rq.mode) {
+    case detection_mode::paper: return detect_noise<paper_monitor<Value>>(rq, q_hat, g);
+    case detection_mode::sequential: return detect_noise<sequential_monitor<Value>>(rq, q_hat, g);
+    case detection_mode::epoch: return detect_noise<epoch_monitor<Value>>(rq, q_hat, g);
+  }
+  throw std::invalid_argument("run_detection: unknown mode");
 }
 
 }  // namespace
@@ -544,6 +642,8 @@ detection_request make_request(const experiment_config& config, const plant& tru
   rq.arith = config.arith;
   rq.epsilon_bar = epsilon_bar;
   rq.schedule.type = attack_schedule::kind::none;
+  rq.mode = config.mode;
+  rq.sequential = config.sequential;
   return rq;
 }
 

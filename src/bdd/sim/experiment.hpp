@@ -23,6 +23,25 @@ enum class arithmetic { f64, f32, q16_16 };
 const char* to_string(arithmetic a);
 bool parse_arithmetic(const std::string& text, arithmetic& out);
 
+/// paper: Algorithm 1, checked once at t_c. sequential: the anytime-valid test checked after every
+/// sample (an alarm at any t <= t_c counts). epoch: two staggered sequential banks of 2W samples.
+enum class detection_mode { paper, sequential, epoch };
+const char* to_string(detection_mode m);
+bool parse_mode(const std::string& text, detection_mode& out);
+
+struct sequential_settings {
+  double alpha = 0.05;
+  double sigma = 0.0;              ///< <= 0: derived from the reward range and Q-hat (see sigma_bound)
+  double rho_samples = 64.0;
+  std::uint64_t epoch_length = 0;  ///< W for the epoch mode; 0: t_c / 10
+};
+
+/// A sub-Gaussian scale every cell's TD error satisfies without knowing the model: d lies in an
+/// interval of width (r_max - r_min) + gamma (V-hat_max - V-hat_min), and a variable bounded in an
+/// interval of width w is sub-Gaussian with scale w / 2 (Hoeffding).
+double sigma_bound(const finite_mdp& mdp, const std::vector<double>& q_hat);
+
+
 /// When the adversary feeds spoofed transitions, during a detection run of t_c steps.
 struct attack_schedule {
   enum class kind { none, synchronous, asynchronous, intermittent } type = kind::synchronous;
@@ -64,6 +83,8 @@ struct experiment_config {
   attack_schedule attack{};
   reward_noise noise{};
   epsilon_bar_policy epsilon_bar{};
+  detection_mode mode = detection_mode::paper;
+  sequential_settings sequential{};
   std::uint64_t seed = 1;
 };
 
@@ -131,8 +152,11 @@ std::vector<double> learn_plant(const plant& world, const std::vector<double>& q
 
 /// What a run of the detector ends with, in double whatever the arithmetic.
 struct detection_outcome {
-  bool breach = false;      ///< check() at t_c
-  bool latched = false;     ///< breached() with min_samples = t_c (equal to breach by construction)
+  bool breach = false;      ///< paper: check() at t_c; sequential/epoch: an alarm at some t <= t_c
+  bool latched = false;     ///< breached(): the latched alarm
+  std::uint64_t alarm_sample = 0;  ///< when the latched alarm fired (0: never)
+  std::uint64_t first_attacked = 0;  ///< index (from 1) of the first attacked transition (0: none)
+  double threshold = 0;     ///< the reported cell's threshold (xi, or xi + r(T))
   double max_abs_mean = 0;  ///< largest |BDPM| among kept cells
   std::size_t x = 0, u = 0;
   int sign = 0;
@@ -156,6 +180,8 @@ struct detection_request {
   arithmetic arith = arithmetic::f64;
   double epsilon_bar = 0.0;
   std::size_t trace_points = 0;  ///< log-spaced points of the largest |BDPM| to record (0: none)
+  detection_mode mode = detection_mode::paper;
+  sequential_settings sequential{};
 };
 /// One detection run with the real bdd::detector<11, 3, Value>.
 detection_outcome run_detection(const detection_request& request, const std::vector<double>& q_hat, rng& g);

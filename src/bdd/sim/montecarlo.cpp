@@ -10,6 +10,10 @@
 
 namespace bdd::sim {
 
+const char* const shard_header =
+    "agent_episodes,adversary_episodes,trials,detections,false_alarms,sum_epsilon,sum_phi_min,sum_bound,"
+    "sum_false_alarm_time,sum_detection_delay";
+
 interval wilson(std::uint64_t k, std::uint64_t n, double z) {
   if (n == 0) return {0.0, 1.0};
   const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
@@ -42,7 +46,7 @@ std::vector<point_result> run_grid(const grid_request& rq) {
   // episode count (see run_trial for why this equals running every point from scratch).
   struct slot {
     bool detected, false_alarm;
-    double epsilon, phi_min, bound;
+    double epsilon, phi_min, bound, false_alarm_time, detection_delay;
   };
   std::vector<slot> slots(points.size() * rq.trials);
   std::vector<std::size_t> agent_values;
@@ -64,7 +68,9 @@ std::vector<point_result> run_grid(const grid_request& rq) {
       const double epsilon_bar = c.epsilon_bar.apply(epsilon);
       detection_request rq_clean = make_request(c, truth, epsilon_bar);
       rng clean_rng(clean_stream(c.seed, a, t));
-      const bool false_alarm = run_detection(rq_clean, q_hat, clean_rng).breach;
+      const detection_outcome clean = run_detection(rq_clean, q_hat, clean_rng);
+      const bool false_alarm = clean.breach;
+      const double false_alarm_time = false_alarm ? static_cast<double>(clean.alarm_sample) : 0.0;
       eavesdropper spy(truth, q_hat, c.detection_exploration, adversary_stream(c.seed, a, t));
       for (std::size_t p = 0; p < points.size(); ++p) {  // points are sorted by adversary episodes within a
         if (points[p].agent_episodes != a) continue;
@@ -76,9 +82,13 @@ std::vector<point_result> run_grid(const grid_request& rq) {
         rq_attack.spoof = &spoof;
         rq_attack.schedule = c.attack;
         rng attack_rng(attack_stream(c.seed, a, b, t));
-        const bool detected = run_detection(rq_attack, q_hat, attack_rng).breach;
+        const detection_outcome attacked = run_detection(rq_attack, q_hat, attack_rng);
+        const bool detected = attacked.breach;
+        const double delay = detected && attacked.alarm_sample >= attacked.first_attacked && attacked.first_attacked > 0
+                                 ? static_cast<double>(attacked.alarm_sample - attacked.first_attacked + 1)
+                                 : 0.0;
         slots[p * rq.trials + t] = {detected, false_alarm, epsilon, value_drift(mdp, p_hat, optimum.v).phi_min,
-                                    (1.0 + mdp.gamma) * epsilon_bar};
+                                    (1.0 + mdp.gamma) * epsilon_bar, false_alarm_time, delay};
       }
     }
   };
@@ -110,6 +120,8 @@ std::vector<point_result> run_grid(const grid_request& rq) {
       points[p].sum_epsilon += s.epsilon;
       points[p].sum_phi_min += s.phi_min;
       points[p].sum_bound += s.bound;
+      points[p].sum_false_alarm_time += s.false_alarm_time;
+      points[p].sum_detection_delay += s.detection_delay;
     }
   }
   return points;
@@ -118,10 +130,11 @@ std::vector<point_result> run_grid(const grid_request& rq) {
 std::string format_points(const std::vector<point_result>& points) {
   std::ostringstream out;
   out.precision(17);
-  out << "agent_episodes,adversary_episodes,trials,detections,false_alarms,sum_epsilon,sum_phi_min,sum_bound\n";
+  out << shard_header << "\n";
   for (const auto& p : points) {
     out << p.agent_episodes << ',' << p.adversary_episodes << ',' << p.trials << ',' << p.detections << ','
-        << p.false_alarms << ',' << p.sum_epsilon << ',' << p.sum_phi_min << ',' << p.sum_bound << '\n';
+        << p.false_alarms << ',' << p.sum_epsilon << ',' << p.sum_phi_min << ',' << p.sum_bound << ','
+        << p.sum_false_alarm_time << ',' << p.sum_detection_delay << '\n';
   }
   return out.str();
 }
@@ -131,8 +144,7 @@ bool parse_points(const std::string& text, const std::string& name, std::vector<
   std::string line;
   std::size_t number = 0;
   out.clear();
-  const std::string header =
-      "agent_episodes,adversary_episodes,trials,detections,false_alarms,sum_epsilon,sum_phi_min,sum_bound";
+  const std::string header = shard_header;
   while (std::getline(in, line)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -148,8 +160,8 @@ bool parse_points(const std::string& text, const std::string& name, std::vector<
     std::stringstream row(line);
     std::string cell;
     while (std::getline(row, cell, ',')) cells.push_back(cell);
-    if (cells.size() != 8) {
-      error = name + ":" + std::to_string(number) + ": expected 8 columns, found " + std::to_string(cells.size());
+    if (cells.size() != 10) {
+      error = name + ":" + std::to_string(number) + ": expected 10 columns, found " + std::to_string(cells.size());
       return false;
     }
     point_result p;
@@ -172,6 +184,8 @@ bool parse_points(const std::string& text, const std::string& name, std::vector<
       p.sum_epsilon = real(cells[5]);
       p.sum_phi_min = real(cells[6]);
       p.sum_bound = real(cells[7]);
+      p.sum_false_alarm_time = real(cells[8]);
+      p.sum_detection_delay = real(cells[9]);
     } catch (const std::exception&) {
       error = name + ":" + std::to_string(number) + ": a column is not a number";
       return false;
@@ -202,6 +216,8 @@ std::vector<point_result> merge_points(const std::vector<std::vector<point_resul
       m.sum_epsilon += p.sum_epsilon;
       m.sum_phi_min += p.sum_phi_min;
       m.sum_bound += p.sum_bound;
+      m.sum_false_alarm_time += p.sum_false_alarm_time;
+      m.sum_detection_delay += p.sum_detection_delay;
     }
   }
   std::vector<point_result> out;

@@ -23,6 +23,10 @@ struct point_result {
   std::size_t agent_episodes = 0, adversary_episodes = 0;
   std::uint64_t trials = 0, detections = 0, false_alarms = 0;
   double sum_epsilon = 0, sum_phi_min = 0, sum_bound = 0;
+  /// Sequential metrics: the sum of the alarm times of the false alarms (their mean is the average
+  /// run length to a false alarm among runs that had one; the other trials - false_alarms are
+  /// censored at t_c), and the sum over detections of the delay from the first attacked transition.
+  double sum_false_alarm_time = 0, sum_detection_delay = 0;
   double p_detect() const { return trials ? static_cast<double>(detections) / static_cast<double>(trials) : 0.0; }
   double p_false_alarm() const { return trials ? static_cast<double>(false_alarms) / static_cast<double>(trials) : 0.0; }
 };
@@ -40,7 +44,8 @@ struct grid_request {
 /// so results do not depend on the thread count, the shard, or the other points of the grid.
 std::vector<point_result> run_grid(const grid_request& request);
 
-/// Shard files: CSV with a header, one point per row; merge adds points with the same coordinates.
+/// Shard files: CSV with this header, one point per row; merge adds points with the same coordinates.
+extern const char* const shard_header;
 std::string format_points(const std::vector<point_result>& points);
 /// Parses what format_points wrote. On a malformed file returns false and says where and why.
 bool parse_points(const std::string& text, const std::string& name, std::vector<point_result>& out, std::string& error);
