@@ -31,6 +31,7 @@ constexpr const char* top_usage =
     "  heatmap   P(detect) and P(false alarm) over agent x adversary episodes (Fig. 3)\n"
     "  merge     combine heatmap shard files and draw the figures\n"
     "  theory    empirical BDPM against the theorems' limits; the adversary's drift against t_b\n"
+    "  delay     late and intermittent attacks: detection against the attack lag and fraction, by mode\n"
     "  replay    run the detector over a logged trajectory\n"
     "  train     train a Q-hat and export it as CSV and as a C++ header for firmware\n"
     "Each takes --help. Exit status: 0 success (replay: no breach), 1 breach (replay), 2 bad input.\n";
@@ -528,9 +529,135 @@ int cmd_theory(int argc, char** argv) {
   return 0;
 }
 
+
+// ---- delay --------------------------------------------------------------------------------------
+int cmd_delay(int argc, char** argv) {
+  auto flags = experiment_flags;
+  for (const char* f : {"trials", "lags", "horizon", "fractions"}) flags.push_back(f);
+  cli::args a(argc, argv, 2, flags, {});
+  if (a.help()) {
+    std::printf("usage: bdd-sim delay [options]\nLate and intermittent attacks. For each attack lag t_L (async:t_L, run for\n"
+                "t_L + horizon samples) the cumulative sequential detector and the epoch detector watch the same\n"
+                "trajectory: P(detect after the attack starts), the mean delay from the first attacked transition, and\n"
+                "false alarms before it. Then P(detect) against the attack fraction nu (intermittent:nu:100, horizon\n"
+                "samples) for the paper, sequential and epoch modes. Writes delay_lag.csv/.svg, delay_fraction.csv/.svg.\n"
+                "  --agent-episodes N  (default 20)   --adversary-episodes N  (default 2)   --trials N (default 50)\n"
+                "  --lags LIST         default 0,5000,20000,50000,100000\n"
+                "  --horizon N         samples after the attack starts (default 20000)\n"
+                "  --fractions LIST    attack fractions in percent (default 10,25,50,100)\n"
+                "  (--epoch-length defaults to horizon / 2 here)\n%s",
+                experiment_options);
+    return 0;
+  }
+  experiment_config c = read_config(a);
+  c.agent_episodes = a.list("agent-episodes", {20}).front();
+  c.adversary_episodes = a.list("adversary-episodes", {2}).front();
+  const std::uint64_t trials = a.count("trials", 50, 1, 1000000);
+  const auto lags = a.list("lags", {0, 5000, 20000, 50000, 100000});
+  const std::uint64_t horizon = a.count("horizon", 20000, 1, 100000000);
+  const auto fractions = a.list("fractions", {10, 25, 50, 100});
+  for (auto f : fractions) {
+    if (f == 0 || f > 100) throw usage_error{"--fractions: percentages between 1 and 100"};
+  }
+  if (c.sequential.epoch_length == 0) c.sequential.epoch_length = std::max<std::uint64_t>(1, horizon / 2);
+  const finite_mdp mdp = make_random_walk(c.walk);
+  const optimal_values opt = value_iteration(mdp);
+  const plant truth(mdp, c.walk);
+  struct tally {
+    std::uint64_t detected = 0, early_alarms = 0;
+    double delay_sum = 0;
+  };
+  auto run = [&](detection_mode mode, const attack_schedule& schedule, std::uint64_t steps, std::uint64_t t,
+                 std::uint64_t key, tally& out) {
+    q_learner learner(truth, c.training_exploration, c.noise, agent_stream(c.seed, t));
+    learner.train(c.agent_episodes);
+    const auto& q_hat = learner.q();
+    eavesdropper spy(truth, q_hat, c.detection_exploration, adversary_stream(c.seed, c.agent_episodes, t));
+    spy.observe(c.adversary_episodes);
+    const plant spoof(mdp, c.walk, spy.p_hat());
+    experiment_config cm = c;
+    cm.mode = mode;
+    cm.detect_steps = steps;
+    detection_request rq = make_request(cm, truth, c.epsilon_bar.apply(q_error(q_hat, opt)));
+    rq.spoof = &spoof;
+    rq.schedule = schedule;
+    rng g(derive_seed(c.seed, 0xDE1A7u, t, key));  // the same trajectory for every mode
+    const detection_outcome r = run_detection(rq, q_hat, g);
+    if (r.breach && r.first_attacked > 0 && (mode == detection_mode::paper || r.alarm_sample >= r.first_attacked)) {
+      ++out.detected;
+      out.delay_sum += mode == detection_mode::paper ? static_cast<double>(steps - r.first_attacked + 1)
+                                                     : static_cast<double>(r.alarm_sample - r.first_attacked + 1);
+    } else if (r.breach) {
+      ++out.early_alarms;
+    }
+  };
+  std::ostringstream lag_csv;
+  lag_csv << "lag,mode,trials,p_detect,p_detect_low,p_detect_high,mean_delay,alarms_before_attack\n";
+  series seq_line{"sequential (cumulative)", {}, {}, "#1f77b4"}, epoch_line{"epoch (W = " + std::to_string(
+      c.sequential.epoch_length ? c.sequential.epoch_length : 0) + ")", {}, {}, "#d62728"};
+  for (std::size_t li = 0; li < lags.size(); ++li) {
+    attack_schedule s;
+    s.type = attack_schedule::kind::asynchronous;
+    s.lag = lags[li];
+    for (detection_mode mode : {detection_mode::sequential, detection_mode::epoch}) {
+      tally t;
+      for (std::uint64_t k = 0; k < trials; ++k) run(mode, s, lags[li] + horizon, k, li, t);
+      const interval w = wilson(t.detected, trials);
+      const double p = static_cast<double>(t.detected) / static_cast<double>(trials);
+      lag_csv << lags[li] << ',' << to_string(mode) << ',' << trials << ',' << num(p) << ',' << num(w.low) << ','
+              << num(w.high) << ',' << (t.detected ? num(t.delay_sum / static_cast<double>(t.detected)) : "nan") << ','
+              << t.early_alarms << '\n';
+      auto& line = mode == detection_mode::sequential ? seq_line : epoch_line;
+      line.x.push_back(static_cast<double>(lags[li]));
+      line.y.push_back(p);
+      std::printf("lag=%llu mode=%s p_detect=%.3f mean_delay=%s alarms_before_attack=%llu\n",
+                  static_cast<unsigned long long>(lags[li]), to_string(mode), p,
+                  t.detected ? num(t.delay_sum / static_cast<double>(t.detected)).c_str() : "nan",
+                  static_cast<unsigned long long>(t.early_alarms));
+    }
+  }
+  write_or_throw(out_path(a, "delay_lag.csv"), lag_csv.str());
+  line_chart lag_chart;
+  lag_chart.title = "P(detect within " + std::to_string(horizon) + " samples of the attack) vs attack lag t_L";
+  lag_chart.x_label = "attack lag t_L (clean samples before the attack)";
+  lag_chart.y_label = "P(detect)";
+  lag_chart.lines = {seq_line, epoch_line};
+  write_or_throw(out_path(a, "delay_lag.svg"), render_svg(lag_chart));
+
+  std::ostringstream nu_csv;
+  nu_csv << "attack_fraction,mode,trials,p_alarm,p_alarm_low,p_alarm_high\n";
+  line_chart nu_chart;
+  nu_chart.title = "P(detect) vs attack fraction nu (" + std::to_string(horizon) + " samples)";
+  nu_chart.x_label = "attack fraction nu";
+  nu_chart.y_label = "P(detect)";
+  const char* colours[3] = {"#2ca02c", "#1f77b4", "#d62728"};
+  int ci = 0;
+  for (detection_mode mode : {detection_mode::paper, detection_mode::sequential, detection_mode::epoch}) {
+    series line{std::string(to_string(mode)) + " mode", {}, {}, colours[ci++]};
+    for (std::size_t fi = 0; fi < fractions.size(); ++fi) {
+      attack_schedule s;
+      s.type = attack_schedule::kind::intermittent;
+      s.fraction = static_cast<double>(fractions[fi]) / 100.0;
+      s.period = 100;
+      tally t;
+      for (std::uint64_t k = 0; k < trials; ++k) run(mode, s, horizon, k, 1000 + fi, t);
+      const interval w = wilson(t.detected + t.early_alarms, trials);
+      const double p = static_cast<double>(t.detected + t.early_alarms) / static_cast<double>(trials);
+      nu_csv << s.fraction << ',' << to_string(mode) << ',' << trials << ',' << num(p) << ',' << num(w.low) << ','
+             << num(w.high) << "\n";
+      line.x.push_back(s.fraction);
+      line.y.push_back(p);
+    }
+    nu_chart.lines.push_back(line);
+  }
+  write_or_throw(out_path(a, "delay_fraction.csv"), nu_csv.str());
+  write_or_throw(out_path(a, "delay_fraction.svg"), render_svg(nu_chart));
+  return 0;
+}
+
 // ---- replay -------------------------------------------------------------------------------------
 int cmd_replay(int argc, char** argv) {
-  cli::args a(argc, argv, 2, {"q", "trajectory", "gamma", "epsilon-bar", "arith", "min-samples"}, {});
+  cli::args a(argc, argv, 2, {"q", "trajectory", "gamma", "epsilon-bar", "arith", "min-samples", "mode", "alpha", "sigma"}, {});
   if (a.help()) {
     std::printf("usage: bdd-sim replay --q FILE --trajectory FILE --gamma X --epsilon-bar X [--arith double|float|q16_16]\n"
                 "                      [--min-samples N]\n"
@@ -538,6 +665,10 @@ int cmd_replay(int argc, char** argv) {
                 "  --q FILE           States rows x Actions columns of numbers (comma or blank separated)\n"
                 "  --trajectory FILE  one transition per line: x, u, r, x_next ('#' starts a comment)\n"
                 "  --min-samples N    warm-up of the latched alarm (default 0)\n"
+                "  --mode paper|sequential  Algorithm 1 (default) or the anytime-valid threshold; sequential needs\n"
+                "                     --sigma X (the TD error's sub-Gaussian scale) and takes --alpha X (default 0.05)\n"
+                "The latched alarm's diagnostics are printed: alarm_sample, alarm_x, alarm_u, alarm_sign, alarm_statistic\n"
+                "(|D/T| then) and alarm_threshold (the threshold it crossed).\n"
                 "Exit status: 0 no breach, 1 breach, 2 bad input. Lines the detector refuses (a non-finite reward, one\n"
                 "out of the arithmetic's range) are counted by reason, not fatal.\n");
     return 0;
@@ -560,8 +691,17 @@ int cmd_replay(int argc, char** argv) {
                       " table is not a shape replay is built for (" + replay_supported_shapes() + ")"};
   }
   if (!read_trajectory(a.text("trajectory", ""), q.states, q.actions, records, error)) throw usage_error{error};
+  replay_mode mode;
+  const std::string mode_text = a.text("mode", "paper");
+  if (mode_text != "paper" && mode_text != "sequential") {
+    throw usage_error{"--mode '" + mode_text + "': replay takes paper or sequential"};
+  }
+  mode.sequential = mode_text == "sequential";
+  if (mode.sequential && !a.has("sigma")) throw usage_error{"--mode sequential needs --sigma"};
+  mode.alpha = a.real("alpha", 0.05, 1e-12, 0.999999);
+  mode.sigma = a.real("sigma", 1.0, 1e-12, 1e12);
   replay_result r;
-  if (!replay(q, records, gamma, eps, arith, a.count("min-samples", 0), r, error)) throw usage_error{error};
+  if (!replay(q, records, gamma, eps, arith, a.count("min-samples", 0), r, error, mode)) throw usage_error{error};
   std::fputs(format_replay(r).c_str(), stdout);
   return r.breach ? 1 : 0;
 }
@@ -617,6 +757,7 @@ int main(int argc, char** argv) {
     if (sub == "heatmap") return cmd_heatmap(argc, argv);
     if (sub == "merge") return cmd_merge(argc, argv);
     if (sub == "theory") return cmd_theory(argc, argv);
+    if (sub == "delay") return cmd_delay(argc, argv);
     if (sub == "replay") return cmd_replay(argc, argv);
     if (sub == "train") return cmd_train(argc, argv);
     std::fprintf(stderr, "bdd-sim: unknown subcommand '%s'\n%s", sub.c_str(), top_usage);

@@ -52,6 +52,21 @@ if(NOT last_out MATCHES "breach=1\n" OR NOT last_out MATCHES "rejected_reward_no
   message(FATAL_ERROR "replay printed: ${last_out}")
 endif()
 
+expect(2 "--mode sequential needs --sigma" replay --q out/q_hat.csv --trajectory clean.csv --gamma 0.4 --epsilon-bar 0.2 --mode sequential)
+expect(2 "--mode 'epoch': replay takes paper or sequential" replay --q out/q_hat.csv --trajectory clean.csv --gamma 0.4 --epsilon-bar 0.2 --mode epoch)
+expect(1 "" replay --q out/q_hat.csv --trajectory spoofed.csv --gamma 0.4 --epsilon-bar 0.1 --mode sequential --sigma 0.01)
+if(NOT last_out MATCHES "alarm=1\n" OR NOT last_out MATCHES "alarm_threshold=")
+  message(FATAL_ERROR "sequential replay printed: ${last_out}")
+endif()
+expect(2 "--mode 'fast'" single --mode fast)
+expect(0 "wrote" delay --trials 3 --lags 0,2000 --horizon 3000 --fractions 50,100 --sigma 1.5 --out-dir delay)
+foreach(f delay_lag.csv delay_lag.svg delay_fraction.csv delay_fraction.svg)
+  if(NOT EXISTS ${WORK}/delay/${f})
+    message(FATAL_ERROR "delay wrote no ${f}")
+  endif()
+endforeach()
+expect(0 "wrote" heatmap --agent-episodes 2,4 --adversary-episodes 1 --trials 5 --detect-steps 2000 --mode sequential --sigma 1.5 --out-dir seq)
+
 # single and a small heatmap write their figures; sharded runs merge into the same numbers
 expect(0 "wrote" single --detect-steps 3000 --out-dir fig)
 foreach(f single.svg single.csv single_cells.csv)

@@ -235,3 +235,52 @@ TEST_CASE("shard files: malformed input is refused with file and line") {
   CHECK(parse_points(header + "1,2,3,1,0,0.5,0.25,1,0,2500\n", "s.csv", pts, error));
   CHECK(pts.size() == 1);
 }
+
+TEST_CASE("detection modes: sequential and epoch runs report alarm times; the same trajectory in every mode") {
+  experiment_config c;
+  c.agent_episodes = 20;
+  c.adversary_episodes = 1;
+  c.detect_steps = 30000;
+  c.sequential.sigma = 1.5;
+  const finite_mdp m = make_random_walk(c.walk);
+  const optimal_values opt = value_iteration(m);
+  const plant truth(m, c.walk);
+  q_learner learner(truth, 1.0, {}, agent_stream(c.seed, 0));
+  learner.train(c.agent_episodes);
+  eavesdropper spy(truth, learner.q(), 0.3, adversary_stream(c.seed, 20, 0));
+  spy.observe(1);
+  const plant spoof(m, c.walk, spy.p_hat());
+  int sequential_alarms = 0;
+  for (std::uint64_t trial = 0; trial < 8; ++trial) {
+    for (auto mode : {detection_mode::paper, detection_mode::sequential, detection_mode::epoch}) {
+      c.mode = mode;
+      detection_request rq = make_request(c, truth, q_error(learner.q(), opt));
+      rq.spoof = &spoof;
+      rq.schedule.type = attack_schedule::kind::synchronous;
+      rng g(derive_seed(5, trial));
+      const detection_outcome r = run_detection(rq, learner.q(), g);
+      CHECK(r.first_attacked == 1);
+      CHECK(r.attacked_steps == c.detect_steps);
+      CHECK((r.alarm_sample > 0) == r.latched);
+      CHECK(r.alarm_sample <= r.samples);
+      if (mode == detection_mode::paper) {
+        CHECK((r.latched ? r.alarm_sample == c.detect_steps : true));  // paper: one check, at t_c
+      } else {
+        CHECK(r.breach == r.latched);
+        sequential_alarms += mode == detection_mode::sequential && r.breach ? 1 : 0;
+      }
+    }
+  }
+  CHECK(sequential_alarms >= 2);  // the attack is visible to the sequential test at this length
+}
+
+TEST_CASE("sigma_bound: half the width of the TD error's range, from rewards and Q-hat only") {
+  const finite_mdp m = make_random_walk({});
+  const optimal_values opt = value_iteration(m);
+  double v_lo = 1e9, v_hi = -1e9;
+  for (double v : opt.v) {
+    v_lo = std::min(v_lo, v);
+    v_hi = std::max(v_hi, v);
+  }
+  CHECK(sigma_bound(m, opt.q) == doctest::Approx(0.5 * (5.0 + 0.4 * (v_hi - v_lo))));
+}

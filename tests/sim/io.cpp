@@ -106,6 +106,27 @@ TEST_CASE("replay's verdict equals the in-process detector's on the same traject
     CHECK(r.rejected[0].second == 1);
     CHECK(format_replay(r).find("rejected_reward_not_finite=1\n") != std::string::npos);
   }
+  // sequential mode: the same as the in-process sequential detector, diagnostics included
+  {
+    replay_mode mode;
+    mode.sequential = true;
+    mode.sigma = 1.0;
+    mode.alpha = 0.05;
+    replay_result r;
+    std::string error;
+    REQUIRE(replay(q, records, 0.5, 0.01, arithmetic::f64, 0, r, error, mode));
+    bdd::sequential_options o;
+    o.sigma = 1.0;
+    o.alpha = 0.05;
+    auto d = bdd::detector<3, 2, double, bdd::sequential_threshold<double>>::from_double(q_arr, 0.5, 0.01, 0, o);
+    for (const auto& t : records) d.update(t.x, t.u, t.r, t.x_next);
+    CHECK(r.alarm == d.breached());
+    CHECK(r.alarm_sample == d.alarm().sample);
+    CHECK(r.alarm_statistic == d.alarm().statistic);
+    CHECK(r.alarm_threshold == d.alarm().threshold);
+    CHECK(r.breach == d.check().breach);
+    if (r.alarm) CHECK(format_replay(r).find("alarm_threshold=") != std::string::npos);
+  }
   // shapes outside the built set are refused with a message
   q_table big{17, 1, std::vector<double>(17, 0.0)};
   replay_result r;

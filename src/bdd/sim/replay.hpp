@@ -26,6 +26,15 @@ struct replay_result {
   bool alarm = false;                                           ///< the latched alarm
   std::uint64_t alarm_sample = 0;
   std::size_t alarm_x = 0, alarm_u = 0;
+  int alarm_sign = 0;
+  double alarm_statistic = 0, alarm_threshold = 0;  ///< |D/T| then, and the threshold it crossed
+  double threshold = 0;                              ///< the reported cell's threshold now
+};
+
+/// The test to replay with: Algorithm 1 (paper) or the anytime-valid sequential threshold.
+struct replay_mode {
+  bool sequential = false;
+  double alpha = 0.05, sigma = 1.0, rho_samples = 64.0;
 };
 
 bool replay_shape_supported(std::size_t states, std::size_t actions);
@@ -35,7 +44,8 @@ std::string replay_supported_shapes();
 /// the records. Returns false (with a message) only if the shape is unsupported or the detector
 /// refuses its configuration.
 bool replay(const q_table& q, const std::vector<transition_record>& records, double gamma, double epsilon_bar,
-            arithmetic arith, std::uint64_t min_samples, replay_result& out, std::string& error);
+            arithmetic arith, std::uint64_t min_samples, replay_result& out, std::string& error,
+            const replay_mode& mode = {});
 
 std::string format_replay(const replay_result& r);
 
