@@ -1,10 +1,13 @@
 # bdd::sim -- the host-only simulation library of the experiment harness.
 add_library(bdd_sim STATIC
   bdd/sim/alias.cpp bdd/sim/experiment.cpp bdd/sim/io.cpp bdd/sim/mdp.cpp bdd/sim/montecarlo.cpp
-  bdd/sim/plot.cpp bdd/sim/replay.cpp)
+  bdd/sim/plot.cpp bdd/sim/replay.cpp bdd/sim/replay_paper.cpp bdd/sim/replay_sequential.cpp)
 add_library(bdd::sim ALIAS bdd_sim)
 target_include_directories(bdd_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bdd_sim PUBLIC bdd::bdd PRIVATE bdd_warnings)
 target_compile_features(bdd_sim PUBLIC cxx_std_17)
+# replay instantiates the detector for ~400 shape x arithmetic x mode combinations; none is hot, so
+# optimise it lightly to keep the build short.
+set_source_files_properties(bdd/sim/replay_paper.cpp bdd/sim/replay_sequential.cpp PROPERTIES COMPILE_OPTIONS "-O1")
 find_package(Threads REQUIRED)
 target_link_libraries(bdd_sim PUBLIC Threads::Threads)

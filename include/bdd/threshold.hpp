@@ -41,12 +41,15 @@
 
 namespace bdd {
 
+/// Algorithm 1 takes no options.
+struct paper_options {};
+
 /// Algorithm 1: prune T <= t_c / (2*S*A), threshold xi.
 template <typename Value> class paper_threshold {
   using traits = numeric_traits<Value>;
 
  public:
-  struct options {};
+  using options = paper_options;
   static constexpr bool prunes = true;
 
   constexpr status configure(double /*xi*/, std::size_t /*cells*/, const options& /*o*/) noexcept { return status::ok; }
