@@ -32,6 +32,7 @@ constexpr const char* top_usage =
     "  merge     combine heatmap shard files and draw the figures\n"
     "  theory    empirical BDPM against the theorems' limits; the adversary's drift against t_b\n"
     "  delay     late and intermittent attacks: detection against the attack lag and fraction, by mode\n"
+    "  epsilon   a bootstrap epsilon_bar from the training data alone: coverage and detection against the oracle\n"
     "  replay    run the detector over a logged trajectory\n"
     "  train     train a Q-hat and export it as CSV and as a C++ header for firmware\n"
     "Each takes --help. Exit status: 0 success (replay: no breach), 1 breach (replay), 2 bad input.\n";
@@ -42,7 +43,8 @@ constexpr const char* experiment_options =
     "  --arith double|float|q16_16   the detector's arithmetic (default double)\n"
     "  --attack SPEC             none | sync | async:LAG | intermittent:NU[:PERIOD] (default sync)\n"
     "  --reward-noise SPEC       none | gaussian:SIGMA | cauchy:SCALE (default none)\n"
-    "  --epsilon-bar SPEC        true (epsilon(t_a) = max|Q-hat - Q*|) | fixed:X | multiple:K (default true)\n"
+    "  --epsilon-bar SPEC        true (epsilon(t_a) = max|Q-hat - Q*|) | fixed:X | multiple:K |\n"
+    "                            bootstrap[:B[:QUANTILE]] (from the training data alone) (default true)\n"
     "  --train-explore X         epsilon-greedy epsilon while the agent learns (default 1: uniform)\n"
     "  --detect-explore X        epsilon while the adversary eavesdrops and while detecting (default 0.3)\n"
     "  --reward next|current     r(x,u,x') = R(x') (default) or R(x)\n"
@@ -570,6 +572,7 @@ int cmd_delay(int argc, char** argv) {
   auto run = [&](detection_mode mode, const attack_schedule& schedule, std::uint64_t steps, std::uint64_t t,
                  std::uint64_t key, tally& out) {
     q_learner learner(truth, c.training_exploration, c.noise, agent_stream(c.seed, t));
+    learner.record_history(c.epsilon_bar.type == epsilon_bar_policy::kind::bootstrap);
     learner.train(c.agent_episodes);
     const auto& q_hat = learner.q();
     eavesdropper spy(truth, q_hat, c.detection_exploration, adversary_stream(c.seed, c.agent_episodes, t));
@@ -578,7 +581,7 @@ int cmd_delay(int argc, char** argv) {
     experiment_config cm = c;
     cm.mode = mode;
     cm.detect_steps = steps;
-    detection_request rq = make_request(cm, truth, c.epsilon_bar.apply(q_error(q_hat, opt)));
+    detection_request rq = make_request(cm, truth, epsilon_bar_for(c, learner, q_error(q_hat, opt), t));
     rq.spoof = &spoof;
     rq.schedule = schedule;
     rng g(derive_seed(c.seed, 0xDE1A7u, t, key));  // the same trajectory for every mode
@@ -655,6 +658,82 @@ int cmd_delay(int argc, char** argv) {
   return 0;
 }
 
+
+// ---- epsilon ------------------------------------------------------------------------------------
+int cmd_epsilon(int argc, char** argv) {
+  auto flags = experiment_flags;
+  flags.push_back("trials");
+  cli::args a(argc, argv, 2, flags, {});
+  if (a.help()) {
+    std::printf("usage: bdd-sim epsilon [options]\nepsilon_bar without Q*: for each agent episode count, the bootstrap\n"
+                "estimate (--epsilon-bar bootstrap[:B[:QUANTILE]], default bootstrap:20:0.9) against the true\n"
+                "epsilon(t_a): its coverage (the share of trials where it is >= the true error), and what the detector\n"
+                "achieves with it against the oracle epsilon_bar on the same trajectories (P(detect), P(false alarm)).\n"
+                "Writes epsilon.csv.\n"
+                "  --agent-episodes LIST   (default 5,10,20,30)   --adversary-episodes N  (default 2)\n"
+                "  --trials N              (default 100)\n%s",
+                experiment_options);
+    return 0;
+  }
+  experiment_config c = read_config(a);
+  if (!a.has("epsilon-bar")) {
+    c.epsilon_bar.type = epsilon_bar_policy::kind::bootstrap;
+    c.epsilon_bar.value = 0.9;
+    c.epsilon_bar.resamples = 20;
+  }
+  if (c.epsilon_bar.type != epsilon_bar_policy::kind::bootstrap) throw usage_error{"epsilon compares a bootstrap --epsilon-bar"};
+  const auto agents = a.list("agent-episodes", {5, 10, 20, 30});
+  const std::size_t b = a.list("adversary-episodes", {2}).front();
+  const std::uint64_t trials = a.count("trials", 100, 1, 1000000);
+  const finite_mdp mdp = make_random_walk(c.walk);
+  const optimal_values opt = value_iteration(mdp);
+  const plant truth(mdp, c.walk);
+  std::ostringstream csv;
+  csv << "agent_episodes,trials,coverage,coverage_low,coverage_high,mean_true_epsilon,mean_bootstrap_epsilon_bar,"
+         "p_detect_oracle,p_false_alarm_oracle,p_detect_bootstrap,p_false_alarm_bootstrap\n";
+  for (std::size_t agent : agents) {
+    std::uint64_t covered = 0, d_oracle = 0, fa_oracle = 0, d_boot = 0, fa_boot = 0;
+    double sum_true = 0, sum_boot = 0;
+    for (std::uint64_t t = 0; t < trials; ++t) {
+      q_learner learner(truth, c.training_exploration, c.noise, agent_stream(c.seed, t));
+      learner.record_history(true);
+      learner.train(agent);
+      const auto& q_hat = learner.q();
+      const double truth_eps = q_error(q_hat, opt);
+      const double boot = epsilon_bar_for(c, learner, truth_eps, t);
+      covered += boot >= truth_eps ? 1u : 0u;
+      sum_true += truth_eps;
+      sum_boot += boot;
+      eavesdropper spy(truth, q_hat, c.detection_exploration, adversary_stream(c.seed, agent, t));
+      spy.observe(b);
+      const plant spoof(mdp, c.walk, spy.p_hat());
+      for (int which = 0; which < 2; ++which) {
+        detection_request rq = make_request(c, truth, which == 0 ? truth_eps : boot);
+        rng g1(clean_stream(c.seed, agent, t)), g2(attack_stream(c.seed, agent, b, t));
+        const bool fa = run_detection(rq, q_hat, g1).breach;
+        rq.spoof = &spoof;
+        rq.schedule = c.attack;
+        const bool det = run_detection(rq, q_hat, g2).breach;
+        (which == 0 ? fa_oracle : fa_boot) += fa ? 1u : 0u;
+        (which == 0 ? d_oracle : d_boot) += det ? 1u : 0u;
+      }
+    }
+    const double n = static_cast<double>(trials);
+    const interval w = wilson(covered, trials);
+    csv << agent << ',' << trials << ',' << num(static_cast<double>(covered) / n) << ',' << num(w.low) << ','
+        << num(w.high) << ',' << num(sum_true / n) << ',' << num(sum_boot / n) << ',' << num(static_cast<double>(d_oracle) / n)
+        << ',' << num(static_cast<double>(fa_oracle) / n) << ',' << num(static_cast<double>(d_boot) / n) << ','
+        << num(static_cast<double>(fa_boot) / n) << '\n';
+    std::printf("agent_episodes=%zu coverage=%.3f [%.3f, %.3f] mean_epsilon=%.4g mean_bootstrap=%.4g | oracle: "
+                "P_D=%.3f P_FA=%.3f | bootstrap: P_D=%.3f P_FA=%.3f\n",
+                agent, static_cast<double>(covered) / n, w.low, w.high, sum_true / n, sum_boot / n,
+                static_cast<double>(d_oracle) / n, static_cast<double>(fa_oracle) / n, static_cast<double>(d_boot) / n,
+                static_cast<double>(fa_boot) / n);
+  }
+  write_or_throw(out_path(a, "epsilon.csv"), csv.str());
+  return 0;
+}
+
 // ---- replay -------------------------------------------------------------------------------------
 int cmd_replay(int argc, char** argv) {
   cli::args a(argc, argv, 2, {"q", "trajectory", "gamma", "epsilon-bar", "arith", "min-samples", "mode", "alpha", "sigma"}, {});
@@ -714,7 +793,8 @@ int cmd_train(int argc, char** argv) {
   if (a.help()) {
     std::printf("usage: bdd-sim train [--agent-episodes N] [--seed N] [--namespace NAME] [--out-dir DIR] [options]\n"
                 "Trains a Q-hat and writes q_hat.csv and q_hat.hpp (constexpr double and Q16.16 raw tables, gamma,\n"
-                "epsilon_bar and the bound, for firmware). epsilon_bar follows --epsilon-bar (default: the true error).\n"
+                "epsilon_bar and the bound, for firmware). epsilon_bar follows --epsilon-bar (default: the true error;\n"
+                "--epsilon-bar bootstrap estimates it from the training data alone, as a deployment must).\n"
                 "  --agent-episodes N   (default 5)   --namespace NAME  C++ namespace of the header (default bdd_export)\n%s",
                 experiment_options);
     return 0;
@@ -731,11 +811,11 @@ int cmd_train(int argc, char** argv) {
   const plant truth(mdp, c.walk);
   // The same agent as trial 0 of the experiment with this seed.
   q_learner learner(truth, c.training_exploration, c.noise, agent_stream(c.seed, 0));
+  learner.record_history(c.epsilon_bar.type == epsilon_bar_policy::kind::bootstrap);
   learner.train(c.agent_episodes);
   q_table q{mdp.states, mdp.actions, learner.q()};
-  double epsilon = 0;
-  for (std::size_t i = 0; i < q.values.size(); ++i) epsilon = std::max(epsilon, std::fabs(q.values[i] - opt.q[i]));
-  const double eps_bar = c.epsilon_bar.apply(epsilon);
+  const double epsilon = q_error(q.values, opt);
+  const double eps_bar = epsilon_bar_for(c, learner, epsilon, 0);
   write_or_throw(out_path(a, "q_hat.csv"), format_q_table(q));
   const std::string provenance = "agent_episodes=" + std::to_string(c.agent_episodes) + " seed=" + std::to_string(c.seed) +
                                  " " + describe(c.walk) + " epsilon=" + num(epsilon);
@@ -758,6 +838,7 @@ int main(int argc, char** argv) {
     if (sub == "merge") return cmd_merge(argc, argv);
     if (sub == "theory") return cmd_theory(argc, argv);
     if (sub == "delay") return cmd_delay(argc, argv);
+    if (sub == "epsilon") return cmd_epsilon(argc, argv);
     if (sub == "replay") return cmd_replay(argc, argv);
     if (sub == "train") return cmd_train(argc, argv);
     std::fprintf(stderr, "bdd-sim: unknown subcommand '%s'\n%s", sub.c_str(), top_usage);

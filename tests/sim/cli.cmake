@@ -66,6 +66,12 @@ foreach(f delay_lag.csv delay_lag.svg delay_fraction.csv delay_fraction.svg)
   endif()
 endforeach()
 expect(0 "wrote" heatmap --agent-episodes 2,4 --adversary-episodes 1 --trials 5 --detect-steps 2000 --mode sequential --sigma 1.5 --out-dir seq)
+expect(0 "wrote" epsilon --agent-episodes 2 --trials 3 --detect-steps 2000 --out-dir eps)
+if(NOT last_out MATCHES "coverage=")
+  message(FATAL_ERROR "epsilon printed: ${last_out}")
+endif()
+expect(2 "--epsilon-bar 'bootstrap:1'" train --epsilon-bar bootstrap:1)
+expect(0 "wrote" train --agent-episodes 2 --epsilon-bar bootstrap:10 --out-dir boot)
 
 # single and a small heatmap write their figures; sharded runs merge into the same numbers
 expect(0 "wrote" single --detect-steps 3000 --out-dir fig)

@@ -284,3 +284,45 @@ TEST_CASE("sigma_bound: half the width of the TD error's range, from rewards and
   }
   CHECK(sigma_bound(m, opt.q) == doctest::Approx(0.5 * (5.0 + 0.4 * (v_hi - v_lo))));
 }
+
+TEST_CASE("bootstrap epsilon_bar: from the training data alone, reproducible, of the order of the true error") {
+  epsilon_bar_policy p;
+  std::string error;
+  REQUIRE(parse_epsilon_bar("bootstrap:30:0.95", p, error));
+  CHECK(p.type == epsilon_bar_policy::kind::bootstrap);
+  CHECK(p.resamples == 30);
+  CHECK(p.value == 0.95);
+  CHECK_FALSE(parse_epsilon_bar("bootstrap:1", p, error));
+  CHECK_FALSE(parse_epsilon_bar("bootstrap:20:1.5", p, error));
+  const finite_mdp m = make_random_walk({});
+  const optimal_values opt = value_iteration(m);
+  const plant truth(m, {});
+  int covered = 0;
+  for (std::uint64_t t = 0; t < 30; ++t) {
+    q_learner learner(truth, 1.0, {}, agent_stream(3, t));
+    learner.record_history(true);
+    learner.train(10);
+    REQUIRE(learner.history().size() == 10000);
+    // the recorded history replays to the learner's own Q-hat: the data are what it learned from
+    if (t == 0) {
+      std::vector<double> q(33, 0.0);
+      std::vector<std::uint32_t> n(33, 0);
+      for (const auto& s : learner.history()) {
+        const std::size_t c = s.x * 3u + s.u;
+        const std::size_t nx = s.x_next * 3u;
+        const double v = std::max(q[nx], std::max(q[nx + 1], q[nx + 2]));
+        q[c] += (1.0 / ++n[c]) * (s.r + 0.4 * v - q[c]);
+      }
+      for (std::size_t c = 0; c < 33; ++c) CHECK(q[c] == doctest::Approx(learner.q()[c]).epsilon(1e-12));
+    }
+    rng g1(99), g2(99);
+    const double a = bootstrap_epsilon_bar(learner.history(), learner.q(), 0.4, 20, 0.9, g1);
+    const double b = bootstrap_epsilon_bar(learner.history(), learner.q(), 0.4, 20, 0.9, g2);
+    CHECK(a == b);
+    const double eps = q_error(learner.q(), opt);
+    CHECK(a > 0.2 * eps);
+    CHECK(a < 5.0 * eps);
+    covered += a >= eps ? 1 : 0;
+  }
+  CHECK(covered >= 15);  // measured 83% at 10 episodes over 100 trials (bdd-sim epsilon); a loose floor
+}

@@ -147,6 +147,7 @@ double epsilon_bar_policy::apply(double true_epsilon) const {
     case kind::true_error: return true_epsilon;
     case kind::fixed: return value;
     case kind::multiple: return value * true_epsilon;
+    case kind::bootstrap: throw std::logic_error("epsilon_bar_policy::apply: a bootstrap needs the training data");
   }
   return true_epsilon;
 }
@@ -158,8 +159,18 @@ bool parse_epsilon_bar(const std::string& text, epsilon_bar_policy& out, std::st
   } else if ((parts[0] == "fixed" || parts[0] == "multiple") && parts.size() == 2 && parse_number(parts[1], p.value) &&
              p.value >= 0.0) {
     p.type = parts[0] == "fixed" ? epsilon_bar_policy::kind::fixed : epsilon_bar_policy::kind::multiple;
+  } else if (parts[0] == "bootstrap" && parts.size() <= 3) {
+    p.type = epsilon_bar_policy::kind::bootstrap;
+    p.value = 0.9;
+    std::uint64_t b = 20;
+    if ((parts.size() >= 2 && (!parse_count(parts[1], b) || b < 2 || b > 100000)) ||
+        (parts.size() == 3 && (!parse_number(parts[2], p.value) || p.value <= 0.0 || p.value > 1.0))) {
+      error = "--epsilon-bar '" + text + "': bootstrap[:B[:QUANTILE]] takes 2 <= B <= 100000 and 0 < QUANTILE <= 1";
+      return false;
+    }
+    p.resamples = static_cast<std::size_t>(b);
   } else {
-    error = "--epsilon-bar '" + text + "': expected true, fixed:X or multiple:K with X, K >= 0";
+    error = "--epsilon-bar '" + text + "': expected true, fixed:X, multiple:K (X, K >= 0) or bootstrap[:B[:QUANTILE]]";
     return false;
   }
   out = p;
@@ -270,18 +281,48 @@ q_learner::q_learner(const plant& world, double exploration, const reward_noise&
 }
 
 void q_learner::train(std::size_t more_episodes) {
+  if (recording_) history_.reserve(history_.size() + more_episodes * world_->walk.episode_length);
   if (exploration_ >= 1.0) {
-    run<true>(more_episodes);
+    recording_ ? run<true, true>(more_episodes) : run<true, false>(more_episodes);
   } else {
-    run<false>(more_episodes);
+    recording_ ? run<false, true>(more_episodes) : run<false, false>(more_episodes);
   }
   episodes_ += more_episodes;
+}
+
+double bootstrap_epsilon_bar(const std::vector<training_sample>& data, const std::vector<double>& q_hat, double gamma,
+                             std::size_t resamples, double quantile, rng& g) {
+  if (data.empty()) return 0.0;
+  const double* const inverse = reciprocal_table();
+  const auto n = static_cast<std::uint32_t>(std::min<std::size_t>(data.size(), 0xFFFFFFFFu));
+  std::vector<double> maxima;
+  std::vector<double> q(q_hat.size());
+  std::vector<std::uint32_t> visits(q_hat.size());
+  for (std::size_t b = 0; b < resamples; ++b) {
+    std::fill(q.begin(), q.end(), 0.0);
+    std::fill(visits.begin(), visits.end(), 0u);
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const training_sample& t = data[g.below(n)];
+      const std::size_t cell = t.x * n_actions + t.u;
+      const std::uint32_t m = ++visits[cell];
+      const double alpha = m < (1u << 16) ? inverse[m] : 1.0 / static_cast<double>(m);
+      const double* next_row = &q[t.x_next * n_actions];
+      const double v_next = std::max(next_row[0], std::max(next_row[1], next_row[2]));
+      q[cell] += alpha * (t.r + gamma * v_next - q[cell]);
+    }
+    double worst = 0.0;
+    for (std::size_t c = 0; c < q.size(); ++c) worst = std::max(worst, std::fabs(q[c] - q_hat[c]));
+    maxima.push_back(worst);
+  }
+  std::sort(maxima.begin(), maxima.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(quantile * static_cast<double>(maxima.size())));
+  return maxima[std::min(maxima.size(), std::max<std::size_t>(rank, 1)) - 1];
 }
 
 // Q-learning: Q(x,u) += alpha (r + gamma max Q(x',.) - Q(x,u)), alpha = 1/n(x,u). With uniform
 // exploration the behaviour policy does not read Q at all, which takes Q's store-to-load latency off
 // the walk's critical path.
-template <bool Uniform> void q_learner::run(std::size_t more_episodes) {
+template <bool Uniform, bool Record> void q_learner::run(std::size_t more_episodes) {
   const finite_mdp& mdp = *world_->mdp;
   double* const q = q_.data();
   std::uint32_t* const visits = visits_.data();
@@ -314,6 +355,9 @@ template <bool Uniform> void q_learner::run(std::size_t more_episodes) {
     const double* next_row = &q[xn * n_actions];
     const double v_next = std::max(next_row[0], std::max(next_row[1], next_row[2]));
     q[cell] += alpha * (r + gamma * v_next - q[cell]);
+    if constexpr (Record) {
+      history_.push_back({static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(u), static_cast<std::uint8_t>(xn), r});
+    }
     x = walk.after(xn, g);
   }
   x_ = x;
@@ -615,6 +659,14 @@ theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_ha
   return out;
 }
 
+double epsilon_bar_for(const experiment_config& config, const q_learner& learner, double true_epsilon,
+                       std::uint64_t trial) {
+  if (config.epsilon_bar.type != epsilon_bar_policy::kind::bootstrap) return config.epsilon_bar.apply(true_epsilon);
+  rng g(derive_seed(config.seed, 0xB0075u, learner.episodes(), trial));
+  return bootstrap_epsilon_bar(learner.history(), learner.q(), config.walk.gamma, config.epsilon_bar.resamples,
+                               config.epsilon_bar.value, g);
+}
+
 std::uint64_t agent_stream(std::uint64_t seed, std::uint64_t trial) { return derive_seed(seed, 0xA9E47u, trial); }
 std::uint64_t adversary_stream(std::uint64_t seed, std::size_t agent_episodes, std::uint64_t trial) {
   return derive_seed(seed, 0xADu, agent_episodes, trial);
@@ -653,10 +705,11 @@ trial_result run_trial(const experiment_config& config, const finite_mdp& mdp, c
   const std::size_t a = config.agent_episodes, b = config.adversary_episodes;
   trial_result out;
   q_learner learner(truth, config.training_exploration, config.noise, agent_stream(config.seed, trial));
+  learner.record_history(config.epsilon_bar.type == epsilon_bar_policy::kind::bootstrap);
   learner.train(a);
   std::vector<double> q_hat = learner.q();
   out.epsilon = q_error(q_hat, optimum);
-  out.epsilon_bar = config.epsilon_bar.apply(out.epsilon);
+  out.epsilon_bar = epsilon_bar_for(config, learner, out.epsilon, trial);
   out.bound = (1.0 + mdp.gamma) * out.epsilon_bar;
   eavesdropper spy(truth, q_hat, config.detection_exploration, adversary_stream(config.seed, a, trial));
   spy.observe(b);

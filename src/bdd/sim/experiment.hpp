@@ -64,13 +64,23 @@ bool parse_noise(const std::string& text, reward_noise& out, std::string& error)
 
 /// How epsilon_bar is set: the true epsilon(t_a) = max |Q-hat - Q*| as in the paper's simulations,
 /// a fixed value, or a multiple of the true value.
+/// ... or a bootstrap estimate from the agent's own training data alone, which a deployment can
+/// compute (it never knows Q*): resample the t_a training transitions with replacement, re-run the
+/// learner on each resample, and take a high quantile of max |Q-hat_b - Q-hat| over `resamples` runs.
 struct epsilon_bar_policy {
-  enum class kind { true_error, fixed, multiple } type = kind::true_error;
-  double value = 1.0;
-  double apply(double true_epsilon) const;
+  enum class kind { true_error, fixed, multiple, bootstrap } type = kind::true_error;
+  double value = 1.0;             ///< fixed: X; multiple: K; bootstrap: the quantile (default 0.9)
+  std::size_t resamples = 20;     ///< bootstrap: B
+  double apply(double true_epsilon) const;  ///< not for bootstrap (needs the data: bootstrap_epsilon_bar)
 };
-/// "true", "fixed:X", "multiple:K"
+/// "true", "fixed:X", "multiple:K", "bootstrap[:B[:QUANTILE]]"
 bool parse_epsilon_bar(const std::string& text, epsilon_bar_policy& out, std::string& error);
+
+/// One observed training transition.
+struct training_sample {
+  std::uint8_t x, u, x_next;
+  double r;
+};
 
 struct experiment_config {
   random_walk_options walk{};
@@ -109,9 +119,14 @@ class q_learner {
   std::size_t episodes() const { return episodes_; }
   const std::vector<double>& q() const { return q_; }
   const std::vector<std::uint32_t>& visits() const { return visits_; }
+  /// Keep every training transition from now on (for bootstrap_epsilon_bar).
+  void record_history(bool on) { recording_ = on; }
+  const std::vector<training_sample>& history() const { return history_; }
 
  private:
-  template <bool Uniform> void run(std::size_t more_episodes);
+  template <bool Uniform, bool Record> void run(std::size_t more_episodes);
+  bool recording_ = false;
+  std::vector<training_sample> history_;
   const plant* world_;
   double exploration_;
   reward_noise noise_;
@@ -140,6 +155,11 @@ class eavesdropper {
   std::uint32_t x_ = 0;
   std::size_t step_in_episode_ = 0, episodes_ = 0;
 };
+
+/// The bootstrap epsilon_bar: the `quantile` of max_cells |Q-hat_b - Q-hat| over `resamples` Q-learning
+/// runs (alpha = 1/n) on resamples of `data` drawn with replacement, in the resampled order.
+double bootstrap_epsilon_bar(const std::vector<training_sample>& data, const std::vector<double>& q_hat, double gamma,
+                             std::size_t resamples, double quantile, rng& g);
 
 /// One-shot forms of the two above. Returns Q-hat (x*M + u).
 std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration,
@@ -230,6 +250,9 @@ std::uint64_t clean_stream(std::uint64_t seed, std::size_t agent_episodes, std::
 std::uint64_t attack_stream(std::uint64_t seed, std::size_t agent_episodes, std::size_t adversary_episodes,
                             std::uint64_t trial);
 double q_error(const std::vector<double>& q_hat, const optimal_values& optimum);
+/// epsilon_bar under the config's policy: the bootstrap reads the learner's recorded history.
+double epsilon_bar_for(const experiment_config& config, const q_learner& learner, double true_epsilon,
+                       std::uint64_t trial);
 detection_request make_request(const experiment_config& config, const plant& truth, double epsilon_bar);
 
 }  // namespace bdd::sim

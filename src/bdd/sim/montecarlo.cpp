@@ -61,11 +61,12 @@ std::vector<point_result> run_grid(const grid_request& rq) {
   auto run_one_trial = [&](std::uint64_t t) {
     const experiment_config& c = rq.base;
     q_learner learner(truth, c.training_exploration, c.noise, agent_stream(c.seed, t));
+    learner.record_history(c.epsilon_bar.type == epsilon_bar_policy::kind::bootstrap);
     for (std::size_t a : agent_values) {
       learner.train(a - learner.episodes());
       const std::vector<double>& q_hat = learner.q();
       const double epsilon = q_error(q_hat, optimum);
-      const double epsilon_bar = c.epsilon_bar.apply(epsilon);
+      const double epsilon_bar = epsilon_bar_for(c, learner, epsilon, t);
       detection_request rq_clean = make_request(c, truth, epsilon_bar);
       rng clean_rng(clean_stream(c.seed, a, t));
       const detection_outcome clean = run_detection(rq_clean, q_hat, clean_rng);
