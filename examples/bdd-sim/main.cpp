@@ -261,7 +261,7 @@ void draw_heatmaps(const cli::args& a, const std::vector<point_result>& points, 
     std::printf("boundary: agent_episodes = %.4g * adversary_episodes + %.4g, R^2 = %.4f (%zu crossings)\n", fit.slope,
                 fit.intercept, fit.r_squared, fit.agent.size());
   } else {
-    std::printf("boundary: fewer than two rows cross P(detect) = 0.5 on this grid; no line fitted\n");
+    std::printf("boundary: fewer than three rows cross P(detect) = 0.5 on this grid; no line fitted\n");
   }
   write_or_throw(out_path(a, "heatmap_detect.svg"), render_svg(detect));
   write_or_throw(out_path(a, "heatmap_false_alarm.svg"), render_svg(false_alarm));

@@ -252,7 +252,7 @@ boundary_fit fit_boundary(const std::vector<point_result>& points, const std::ve
     }
   }
   const std::size_t n = fit.agent.size();
-  if (n < 2) return fit;
+  if (n < 3) return fit;  // a line through two points says nothing about linearity
   double mx = 0, my = 0;
   for (std::size_t i = 0; i < n; ++i) {
     mx += fit.adversary[i];

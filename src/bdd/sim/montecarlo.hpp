@@ -56,7 +56,7 @@ std::vector<point_result> merge_points(const std::vector<std::vector<point_resul
 struct boundary_fit {
   std::vector<double> adversary, agent;  // the crossings found
   double slope = 0, intercept = 0, r_squared = 0;
-  bool ok = false;  ///< at least two crossings
+  bool ok = false;  ///< at least three crossings
 };
 boundary_fit fit_boundary(const std::vector<point_result>& points, const std::vector<std::size_t>& agent_axis,
                           const std::vector<std::size_t>& adversary_axis, double level = 0.5);
