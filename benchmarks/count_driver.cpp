@@ -1,7 +1,7 @@
 // benchmarks/count_driver.cpp -- runs detector::update (or check) a given number of times on a fixed
 // stream, for instruction counting under callgrind: the difference between two runs with different
 // counts is the exact cost of the extra calls, setup cancelled out.
-//   bdd_count_driver q16_16|float|double|floor update|check N
+//   bdd_count_driver q16_16|float|double|q16_16_sequential|floor update|check N
 #include <bdd/detector.hpp>
 
 #include <cstdio>
@@ -16,13 +16,22 @@ struct sample {
 };
 sample stream[4096];
 
-template <typename Value> int run(bool check, unsigned long n) {
+template <typename Value, typename Threshold> int run(bool check, unsigned long n) {
   double q[11][3];
   for (int x = 0; x < 11; ++x) {
     for (int u = 0; u < 3; ++u) q[x][u] = 4.0 + 0.01 * ((x * 7 + u * 3) % 17);
   }
-  static bdd::detector<11, 3, Value> d;
-  d.configure_from_double(q, 0.4, 1e3, std::numeric_limits<unsigned long long>::max());
+  using detector_type = bdd::detector<11, 3, Value, Threshold>;
+  static detector_type d;
+  // Sequential: the latch is tested after every sample (min_samples 0) -- the path an always-on
+  // monitor runs; paper: min_samples = max, the plain accumulation path.
+  constexpr bool sequential = !Threshold::prunes;
+  d.configure_from_double(q, 0.4, 1e3, sequential ? 0 : std::numeric_limits<unsigned long long>::max());
+  // Through volatile member pointers: update() and check() stay out of line, so callgrind can
+  // attribute instructions to them alone (instruction_counts.cmake reads those per-function totals).
+  static bdd::status (detector_type::*volatile update_fn)(std::size_t, std::size_t, Value, std::size_t) =
+      &detector_type::update;
+  static bdd::verdict<Value> (detector_type::*volatile check_fn)() const = &detector_type::check;
   using traits = bdd::numeric_traits<Value>;
   Value rewards[6];
   for (int k = 0; k < 6; ++k) rewards[k] = traits::from_double(k);
@@ -30,11 +39,11 @@ template <typename Value> int run(bool check, unsigned long n) {
   if (!check) {
     for (unsigned long i = 0; i < n; ++i) {
       const sample& s = stream[i & 4095];
-      acc += static_cast<unsigned>(d.update(s.x, s.u, rewards[s.r], s.xn));
+      acc += static_cast<unsigned>((d.*update_fn)(s.x, s.u, rewards[s.r], s.xn));
     }
   } else {
     for (const sample& s : stream) d.update(s.x, s.u, rewards[s.r], s.xn);
-    for (unsigned long i = 0; i < n; ++i) acc += d.check().cells_kept;
+    for (unsigned long i = 0; i < n; ++i) acc += (d.*check_fn)().cells_kept;
   }
   std::printf("%llu\n", acc);
   return 0;
@@ -73,9 +82,12 @@ int main(int argc, char** argv) {
   const bool check = std::strcmp(argv[2], "check") == 0;
   if (std::strcmp(argv[1], "floor") == 0) return run_floor(std::strtoul(argv[3], nullptr, 10));
   const unsigned long n = std::strtoul(argv[3], nullptr, 10);
-  if (std::strcmp(argv[1], "q16_16") == 0) return run<bdd::q16_16>(check, n);
-  if (std::strcmp(argv[1], "float") == 0) return run<float>(check, n);
-  if (std::strcmp(argv[1], "double") == 0) return run<double>(check, n);
+  if (std::strcmp(argv[1], "q16_16") == 0) return run<bdd::q16_16, bdd::paper_threshold<bdd::q16_16>>(check, n);
+  if (std::strcmp(argv[1], "float") == 0) return run<float, bdd::paper_threshold<float>>(check, n);
+  if (std::strcmp(argv[1], "double") == 0) return run<double, bdd::paper_threshold<double>>(check, n);
+  if (std::strcmp(argv[1], "q16_16_sequential") == 0) {
+    return run<bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>>(check, n);
+  }
   std::fprintf(stderr, "unknown arithmetic %s\n", argv[1]);
   return 2;
 }

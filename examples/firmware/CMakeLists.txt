@@ -47,7 +47,7 @@ add_test(NAME firmware_size_report
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
 
 # ---- exact instruction counts under QEMU (needs the host-built plugin: -DBDD_QEMU_PLUGIN=path) -------
-foreach(arith q16 f32)
+foreach(arith q16 f32 q16s)
   foreach(variant u1 u2 c1 c2)
     set(rounds 1)
     set(checks 0)
@@ -64,7 +64,8 @@ foreach(arith q16 f32)
     target_link_libraries(${t} PRIVATE bdd::bdd)
     target_compile_options(${t} PRIVATE ${fw_options})
     target_compile_definitions(${t} PRIVATE BENCH_ROUNDS=${rounds} BENCH_CHECKS=${checks}
-                                            BENCH_FLOAT=$<IF:$<STREQUAL:${arith},f32>,1,0>)
+                                            BENCH_FLOAT=$<IF:$<STREQUAL:${arith},f32>,1,0>
+                                            BENCH_SEQUENTIAL=$<IF:$<STREQUAL:${arith},q16s>,1,0>)
     list(APPEND bench_targets ${t})
   endforeach()
 endforeach()

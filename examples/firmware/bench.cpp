@@ -17,11 +17,19 @@ value reward_of(unsigned r) { return static_cast<float>(r); }
 using value = bdd::q16_16;
 value reward_of(unsigned r) { return bdd::q16_16(static_cast<int>(r)); }
 #endif
+#if BENCH_SEQUENTIAL
+// the always-on monitor: sequential threshold, latch tested after every sample
+using threshold_type = bdd::sequential_threshold<value>;
+constexpr unsigned long long warm_up = 0;
+#else
+using threshold_type = bdd::paper_threshold<value>;
+constexpr unsigned long long warm_up = ~0ull;  // the latch never tests: the accumulation path
+#endif
 
 extern "C" void bdd_semihost_write(const char* text);
 
 namespace {
-using detector_type = bdd::detector<11, 3, value>;
+using detector_type = bdd::detector<11, 3, value, threshold_type>;
 detector_type d;
 // Called through volatile member pointers, update() and check() cannot be inlined into this loop:
 // what executes inside them is the library's code alone.
@@ -30,9 +38,9 @@ bdd::verdict<value> (detector_type::*volatile check_fn)() const = &detector_type
 }  // namespace
 
 int main() {
-  // min_samples = max: the latch is never tested; update() is the accumulation path with validation
-  if (d.configure_from_double(bdd_firmware_q::q_hat, bdd_firmware_q::gamma, bdd_firmware_q::epsilon_bar, ~0ull) !=
-      bdd::status::ok) {
+  typename threshold_type::options options{};
+  if (d.configure_from_double(bdd_firmware_q::q_hat, bdd_firmware_q::gamma, bdd_firmware_q::epsilon_bar, warm_up,
+                              options) != bdd::status::ok) {
     return 1;
   }
   unsigned bad = 0;

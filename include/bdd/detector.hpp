@@ -161,7 +161,11 @@ class detector {
       if (best == no_cell || larger_mean(i, best)) best = i;
       if (threshold_.exceeds(c.sum, c.visits, bound_)) {
         v.breach = true;
-        if (best_breach == no_cell || larger_mean(i, best_breach)) best_breach = i;
+        // With one threshold for every cell (paper mode) the largest mean is the largest breaching
+        // one whenever any cell breaches; only per-cell thresholds need the second argmax.
+        if constexpr (!Threshold::prunes) {
+          if (best_breach == no_cell || larger_mean(i, best_breach)) best_breach = i;
+        }
       }
     }
     const std::size_t shown = best_breach != no_cell ? best_breach : best;

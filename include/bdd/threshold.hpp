@@ -112,13 +112,11 @@ template <typename Value> class sequential_threshold {
   /// Rebuilds the table for the share alpha_share * alpha of the error budget (the epoch detector
   /// spends alpha over its epochs this way).
   void begin_epoch(double alpha_share) noexcept {
-    const double a = options_.alpha * alpha_share / static_cast<double>(cells_);
+    alpha_share_ = alpha_share;
     first_testable_ = buckets;
     for (unsigned k = buckets; k-- > 0;) {
-      const double t = static_cast<double>(std::uint64_t{1} << k);
       // The factor covers the few ulps by which detail::log/sqrt may fall short of the true radius.
-      const double limit = xi_ + mixture_radius(t, options_.sigma, options_.rho_samples, a) * (1.0 + 0x1p-40);
-      radius_[k] = limit - xi_;
+      const double limit = xi_ + radius_at_bucket(k) * (1.0 + 0x1p-40);
       const Value v = round_up(limit);
       if (!traits::accepts(v)) break;  // r grows toward small T: every lower bucket fails too
       thresholds_[k] = v;
@@ -138,8 +136,12 @@ template <typename Value> class sequential_threshold {
     const unsigned k = visits == 0 ? 0 : highest_bit(visits);
     return k >= first_testable_ ? thresholds_[k] : traits::nan();
   }
-  /// r(2^k) in double, for tests and reports.
-  double radius_at_bucket(unsigned k) const noexcept { return k < buckets ? radius_[k] : 0.0; }
+  /// r(2^k) in double at the current share of alpha (computed, not stored: it costs RAM per bank).
+  double radius_at_bucket(unsigned k) const noexcept {
+    if (k >= buckets) return 0.0;
+    const double a = options_.alpha * alpha_share_ / static_cast<double>(cells_);
+    return mixture_radius(static_cast<double>(std::uint64_t{1} << k), options_.sigma, options_.rho_samples, a);
+  }
   unsigned first_testable_bucket() const noexcept { return first_testable_; }
 
  private:
@@ -158,9 +160,8 @@ template <typename Value> class sequential_threshold {
   }
 
   Value thresholds_[buckets]{};
-  double radius_[buckets]{};
   unsigned first_testable_ = buckets;
-  double xi_ = 0.0;
+  double xi_ = 0.0, alpha_share_ = 1.0;
   options options_{};
   std::size_t cells_ = 1;
 };
