@@ -6,12 +6,21 @@ add_executable(bdd_tests main.cpp fixed.cpp detector.cpp sample_distribution.cpp
 target_link_libraries(bdd_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
 target_compile_definitions(bdd_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
 doctest_discover_tests(bdd_tests TEST_PREFIX "unit: " PROPERTIES LABELS unit)
+# Each discovered test runs one case by name; a name doctest's filter cannot match would run nothing
+# and pass. The whole binary, once, with every case, closes that hole.
+add_test(NAME "unit: every test case in one run" COMMAND bdd_tests)
+add_test(NAME "unit: test names are filterable"
+         COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
+set_tests_properties("unit: test names are filterable" PROPERTIES LABELS unit)
+set_tests_properties("unit: every test case in one run" PROPERTIES LABELS unit)
 
 # ---- the simulation library ------------------------------------------------------------------------
 if(TARGET bdd_sim)
   add_executable(bdd_sim_tests main.cpp sim/mdp.cpp sim/experiment.cpp sim/io.cpp)
   target_link_libraries(bdd_sim_tests PRIVATE bdd::sim doctest::doctest bdd_warnings)
   doctest_discover_tests(bdd_sim_tests TEST_PREFIX "sim: " PROPERTIES LABELS sim)
+  add_test(NAME "sim: every test case in one run" COMMAND bdd_sim_tests)
+  set_tests_properties("sim: every test case in one run" PROPERTIES LABELS sim)
 endif()
 if(TARGET bdd-sim)
   add_test(NAME "cli: bdd-sim end to end"

@@ -85,7 +85,7 @@ TEST_CASE_TEMPLATE("detector: a 2x2 example worked by hand", Value, float, doubl
   CHECK(test::to_double(verdict.bound) == 0.375);
 }
 
-TEST_CASE_TEMPLATE("detector: the pruning boundary T = t_c / (2NM) is pruned, one more visit keeps it", Value,
+TEST_CASE_TEMPLATE("detector: the pruning boundary T = t_c / (2NM) is pruned - one more visit keeps it", Value,
                    float, double, q16_16) {
   // Q-hat = 0 and gamma = 0 make d = -r; xi = epsilon_bar = 0.25.
   const Value q[2][2] = {};
@@ -121,7 +121,7 @@ TEST_CASE_TEMPLATE("detector: the pruning boundary T = t_c / (2NM) is pruned, on
   }
 }
 
-TEST_CASE_TEMPLATE("detector: the threshold is strict: |mean| == xi is no breach, one ulp more is", Value, float,
+TEST_CASE_TEMPLATE("detector: the threshold is strict: |mean| == xi is no breach - one ulp more is", Value, float,
                    double, q16_16) {
   const Value q[1][1] = {};
   bdd::detector<1, 1, Value> at(q, v<Value>(0.0), v<Value>(0.25));
@@ -241,7 +241,7 @@ TEST_CASE_TEMPLATE("detector: agrees with a plain double reference on random str
   CHECK(breaches < decided - 20);
 }
 
-TEST_CASE_TEMPLATE("detector: the latched alarm equals check() after every sample, latched", Value, float, double,
+TEST_CASE_TEMPLATE("detector: the latched alarm equals check() after every sample - latched", Value, float, double,
                    q16_16) {
   int raised = 0, quiet = 0;
   for (std::uint64_t seed = 100; seed < 160; ++seed) {
@@ -413,7 +413,7 @@ TEST_CASE_TEMPLATE("detector: configuration is validated before anything is writ
   CHECK(d.update(0, 1, v<Value>(1), 1) == status::ok);
 }
 
-TEST_CASE("detector<q16_16>: from_double rounds gamma*V-hat once; Value arithmetic rounds gamma first") {
+TEST_CASE("detector<q16_16>: from_double rounds gamma*V-hat once - Value arithmetic rounds gamma first") {
   const double q[1][3] = {{7.0, 1.0, 2.0}};
   const auto once = bdd::detector<1, 3, q16_16>::from_double(q, 0.4, 0.3);
   const q16_16 qf[1][3] = {{q16_16(7.0), q16_16(1.0), q16_16(2.0)}};

@@ -23,7 +23,7 @@ struct late_attack {
 const double zero_q[2][2] = {};
 }  // namespace
 
-TEST_CASE("epoch detector: banks restart in turn every W samples, each window at its share of alpha") {
+TEST_CASE("epoch detector: banks restart in turn every W samples - each window at its share of alpha") {
   bdd::epoch_detector<2, 2, double> d;
   bdd::sequential_options o;
   o.sigma = 1.0;
@@ -48,7 +48,7 @@ TEST_CASE("epoch detector: banks restart in turn every W samples, each window at
   CHECK(d.configure_from_double(zero_q, 0.0, 0.1, 0, o) == status::bad_threshold_options);
 }
 
-TEST_CASE("epoch detector: a late attack is caught within a bounded delay; the cumulative test is diluted") {
+TEST_CASE("epoch detector: a late attack is caught within a bounded delay - the cumulative test is diluted") {
   // 20 streams: clean for 200,000 samples, then cell (0,0) drifts by 0.4 beyond xi = 0.1.
   int epoch_caught = 0, cumulative_caught = 0;
   std::uint64_t worst_delay = 0;

@@ -71,7 +71,7 @@ template <typename Fixed> long long reference_mul(long long a, long long b) {
 
 }  // namespace
 
-TEST_CASE_TEMPLATE("fixed: conversion from double rounds to nearest, ties away from zero", Fixed, q16_16, q1_15) {
+TEST_CASE_TEMPLATE("fixed: conversion from double rounds to nearest - ties away from zero", Fixed, q16_16, q1_15) {
   const double ulp = std::ldexp(1.0, -Fixed::frac_bits);
   SUBCASE("half-ulp ties and their neighbours") {
     CHECK(Fixed(0.5 * ulp).raw() == 1);
@@ -121,7 +121,7 @@ TEST_CASE_TEMPLATE("fixed: conversion from double rounds to nearest, ties away f
   }
 }
 
-TEST_CASE_TEMPLATE("fixed: add, sub and mul against exact references", Fixed, q16_16, q1_15) {
+TEST_CASE_TEMPLATE("fixed: add - sub and mul against exact references", Fixed, q16_16, q1_15) {
   test::rng g(3);
   const auto span = static_cast<std::size_t>(Fixed::raw_max) * 2 + 1;
   auto random_raw = [&] {
@@ -175,7 +175,7 @@ TEST_CASE_TEMPLATE("fixed: raw min and max boundaries", Fixed, q16_16, q1_15) {
   CHECK_FALSE((nan + nan).is_nan());
 }
 
-TEST_CASE("wide_accumulator: exact sums, symmetric saturation, rounded mean") {
+TEST_CASE("wide_accumulator: exact sums - symmetric saturation - rounded mean") {
   using acc = bdd::wide_accumulator<16>;
   acc a;
   a.add(q16_16(1.25));

@@ -45,7 +45,7 @@ double reference_radius(double t, double sigma, double rho_samples, double a) {
 }
 }  // namespace
 
-TEST_CASE_TEMPLATE("sequential threshold: the table against double precision, rounded up, monotone", Value, float,
+TEST_CASE_TEMPLATE("sequential threshold: the table against double precision - rounded up - monotone", Value, float,
                    double, q16_16) {
   bdd::sequential_threshold<Value> t;
   bdd::sequential_options o;
@@ -167,7 +167,7 @@ template <typename Value> int streams_alarming(double mean, double xi, double si
 }
 }  // namespace
 
-TEST_CASE_TEMPLATE("sequential mode: false alarms stay below alpha when |mean| = xi, and a shift is detected", Value,
+TEST_CASE_TEMPLATE("sequential mode: false alarms stay below alpha when |mean| = xi - and a shift is detected", Value,
                    double, q16_16) {
   // 400 streams of 20,000 samples, alpha = 0.1: the rate must be <= alpha; allowing 3 binomial
   // standard deviations (sqrt(0.1 * 0.9 / 400) = 0.015) the count must be <= 58. The boundary is

@@ -52,7 +52,7 @@ TEST_CASE("Algorithm 2 in the harness: P-hat converges to P as t_b grows") {
   CHECK(previous < 0.05);
 }
 
-TEST_CASE("under no attack and long runs the BDPM sits at the Theorem 1 limit; under attack at Theorem 3's") {
+TEST_CASE("under no attack and long runs the BDPM sits at the Theorem 1 limit - under attack at Theorem 3's") {
   experiment_config c;
   c.agent_episodes = 20;
   c.adversary_episodes = 2;
@@ -236,7 +236,7 @@ TEST_CASE("shard files: malformed input is refused with file and line") {
   CHECK(pts.size() == 1);
 }
 
-TEST_CASE("detection modes: sequential and epoch runs report alarm times; the same trajectory in every mode") {
+TEST_CASE("detection modes: sequential and epoch runs report alarm times - the same trajectory in every mode") {
   experiment_config c;
   c.agent_episodes = 20;
   c.adversary_episodes = 1;
@@ -262,7 +262,7 @@ TEST_CASE("detection modes: sequential and epoch runs report alarm times; the sa
       CHECK(r.first_attacked == 1);
       CHECK(r.attacked_steps == c.detect_steps);
       CHECK((r.alarm_sample > 0) == r.latched);
-      CHECK(r.alarm_sample <= r.samples);
+      CHECK(r.alarm_sample <= c.detect_steps);  // (r.samples is the reporting bank's count in epoch mode)
       if (mode == detection_mode::paper) {
         CHECK((r.latched ? r.alarm_sample == c.detect_steps : true));  // paper: one check, at t_c
       } else {
@@ -274,7 +274,7 @@ TEST_CASE("detection modes: sequential and epoch runs report alarm times; the sa
   CHECK(sequential_alarms >= 2);  // the attack is visible to the sequential test at this length
 }
 
-TEST_CASE("sigma_bound: half the width of the TD error's range, from rewards and Q-hat only") {
+TEST_CASE("sigma_bound: half the width of the TD error's range - from rewards and Q-hat only") {
   const finite_mdp m = make_random_walk({});
   const optimal_values opt = value_iteration(m);
   double v_lo = 1e9, v_hi = -1e9;
@@ -285,7 +285,7 @@ TEST_CASE("sigma_bound: half the width of the TD error's range, from rewards and
   CHECK(sigma_bound(m, opt.q) == doctest::Approx(0.5 * (5.0 + 0.4 * (v_hi - v_lo))));
 }
 
-TEST_CASE("bootstrap epsilon_bar: from the training data alone, reproducible, of the order of the true error") {
+TEST_CASE("bootstrap epsilon_bar: from the training data alone - reproducible - of the order of the true error") {
   epsilon_bar_policy p;
   std::string error;
   REQUIRE(parse_epsilon_bar("bootstrap:30:0.95", p, error));

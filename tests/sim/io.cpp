@@ -9,7 +9,7 @@
 
 using namespace bdd::sim;
 
-TEST_CASE("Q-table reader: numbers in rows, comma or blank separated") {
+TEST_CASE("Q-table reader: numbers in rows - comma or blank separated") {
   q_table q;
   std::string error;
   REQUIRE(parse_q_table("# a comment\n1, 2 ,3\n\n4 5 6\n", "q.csv", q, error));
@@ -19,7 +19,7 @@ TEST_CASE("Q-table reader: numbers in rows, comma or blank separated") {
   CHECK(format_q_table(q) == "1,2,3\n4,5,6\n");
 }
 
-TEST_CASE("Q-table reader: every malformed input names the file, the line and the problem") {
+TEST_CASE("Q-table reader: every malformed input names the file - the line and the problem") {
   q_table q;
   std::string error;
   CHECK_FALSE(parse_q_table("", "q.csv", q, error));
@@ -39,7 +39,7 @@ TEST_CASE("Q-table reader: every malformed input names the file, the line and th
   CHECK(error == "/nonexistent/q.csv: cannot open for reading");
 }
 
-TEST_CASE("trajectory reader: every malformed input names the file, the line and the problem") {
+TEST_CASE("trajectory reader: every malformed input names the file - the line and the problem") {
   std::vector<transition_record> t;
   std::string error;
   REQUIRE(parse_trajectory("# x,u,r,x_next\n0,1,2.5,1\n1 0 -1 0\n1,0,nan,0\n", "t.csv", 2, 2, t, error));
@@ -138,7 +138,7 @@ TEST_CASE("replay's verdict equals the in-process detector's on the same traject
   CHECK_FALSE(replay_shape_supported(0, 3));
 }
 
-TEST_CASE("the firmware header holds the tables, each Q16.16 value rounded once") {
+TEST_CASE("the firmware header holds the tables - each Q16.16 value rounded once") {
   q_table q{1, 2, {1.5, -0.1}};
   const std::string h = format_firmware_header(q, 0.4, 0.25, "exported", "test");
   CHECK(h.find("namespace exported {") != std::string::npos);

@@ -7,7 +7,7 @@
 
 using namespace bdd::sim;
 
-TEST_CASE("random walk: the kernel matches the paper's table, rows sum to one, edges absorb") {
+TEST_CASE("random walk: the kernel matches the paper's table - rows sum to one - edges absorb") {
   const finite_mdp m = make_random_walk({});
   REQUIRE(m.states == 11);
   REQUIRE(m.actions == 3);
