@@ -7,8 +7,10 @@ find_program(ANNOTATE callgrind_annotate)
 if(NOT ANNOTATE)
   message(FATAL_ERROR "callgrind_annotate (valgrind) not found")
 endif()
+# callgrind's profiles go next to the driver (the build tree), never into the working directory.
+get_filename_component(work ${DRIVER} DIRECTORY)
 function(count_in out arith what n symbol)
-  set(file ${CMAKE_CURRENT_BINARY_DIR}/callgrind.${arith}.${what})
+  set(file ${work}/callgrind.${arith}.${what})
   execute_process(COMMAND ${VALGRIND} --tool=callgrind --callgrind-out-file=${file} ${DRIVER} ${arith} ${what} ${n}
                   RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
   if(NOT rc EQUAL 0)
