@@ -184,8 +184,9 @@ int cmd_single(int argc, char** argv) {
   chart.title = "Largest |BDPM| over time (agent " + std::to_string(c.agent_episodes) + " ep., adversary " +
                 std::to_string(c.adversary_episodes) + " ep.)";
   chart.x_label = "samples t_c (log)";
-  chart.y_label = "max |BDPM| over kept cells";
+  chart.y_label = "max |BDPM| over kept cells (log)";
   chart.log_x = true;
+  chart.log_y = true;  // early means are large and noisy; the converged ones sit near the bound
   series clean{"no attack", {}, {}, "#1f77b4"}, attacked{"attack", {}, {}, "#ff7f0e"};
   for (std::size_t k = 0; k < r.clean.trace_time.size(); ++k) {
     clean.x.push_back(static_cast<double>(r.clean.trace_time[k]));
