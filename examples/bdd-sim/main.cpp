@@ -572,21 +572,15 @@ int cmd_delay(int argc, char** argv) {
   };
   auto run = [&](detection_mode mode, const attack_schedule& schedule, std::uint64_t steps, std::uint64_t t,
                  std::uint64_t key, tally& out) {
-    q_learner learner(truth, c.training_exploration, c.noise, agent_stream(c.seed, t));
-    learner.record_history(c.epsilon_bar.type == epsilon_bar_policy::kind::bootstrap);
-    learner.train(c.agent_episodes);
-    const auto& q_hat = learner.q();
-    eavesdropper spy(truth, q_hat, c.detection_exploration, adversary_stream(c.seed, c.agent_episodes, t));
-    spy.observe(c.adversary_episodes);
-    const plant spoof(mdp, c.walk, spy.p_hat());
+    const trial_setup setup = prepare_trial(c, truth, opt, t);
     experiment_config cm = c;
     cm.mode = mode;
     cm.detect_steps = steps;
-    detection_request rq = make_request(cm, truth, epsilon_bar_for(c, learner, q_error(q_hat, opt), t));
-    rq.spoof = &spoof;
+    detection_request rq = make_request(cm, truth, setup.epsilon_bar);
+    rq.spoof = &setup.spoof;
     rq.schedule = schedule;
     rng g(derive_seed(c.seed, 0xDE1A7u, t, key));  // the same trajectory for every mode
-    const detection_outcome r = run_detection(rq, q_hat, g);
+    const detection_outcome r = run_detection(rq, setup.learner.q(), g);
     if (r.breach && r.first_attacked > 0 && (mode == detection_mode::paper || r.alarm_sample >= r.first_attacked)) {
       ++out.detected;
       out.delay_sum += mode == detection_mode::paper ? static_cast<double>(steps - r.first_attacked + 1)
@@ -696,18 +690,17 @@ int cmd_epsilon(int argc, char** argv) {
     std::uint64_t covered = 0, d_oracle = 0, fa_oracle = 0, d_boot = 0, fa_boot = 0;
     double sum_true = 0, sum_boot = 0;
     for (std::uint64_t t = 0; t < trials; ++t) {
-      q_learner learner(truth, c.training_exploration, c.noise, agent_stream(c.seed, t));
-      learner.record_history(true);
-      learner.train(agent);
-      const auto& q_hat = learner.q();
-      const double truth_eps = q_error(q_hat, opt);
-      const double boot = epsilon_bar_for(c, learner, truth_eps, t);
+      experiment_config ca = c;
+      ca.agent_episodes = agent;
+      ca.adversary_episodes = b;
+      const trial_setup setup = prepare_trial(ca, truth, opt, t);
+      const auto& q_hat = setup.learner.q();
+      const double truth_eps = setup.epsilon;
+      const double boot = setup.epsilon_bar;
       covered += boot >= truth_eps ? 1u : 0u;
       sum_true += truth_eps;
       sum_boot += boot;
-      eavesdropper spy(truth, q_hat, c.detection_exploration, adversary_stream(c.seed, agent, t));
-      spy.observe(b);
-      const plant spoof(mdp, c.walk, spy.p_hat());
+      const plant& spoof = setup.spoof;
       for (int which = 0; which < 2; ++which) {
         detection_request rq = make_request(c, truth, which == 0 ? truth_eps : boot);
         rng g1(clean_stream(c.seed, agent, t)), g2(attack_stream(c.seed, agent, b, t));

@@ -699,34 +699,43 @@ detection_request make_request(const experiment_config& config, const plant& tru
   return rq;
 }
 
+trial_setup prepare_trial(const experiment_config& config, const plant& truth, const optimal_values& optimum,
+                          std::uint64_t trial) {
+  q_learner learner(truth, config.training_exploration, config.noise, agent_stream(config.seed, trial));
+  learner.record_history(config.epsilon_bar.type == epsilon_bar_policy::kind::bootstrap);
+  learner.train(config.agent_episodes);
+  const double epsilon = q_error(learner.q(), optimum);
+  const double epsilon_bar = epsilon_bar_for(config, learner, epsilon, trial);
+  eavesdropper spy(truth, learner.q(), config.detection_exploration,
+                   adversary_stream(config.seed, config.agent_episodes, trial));
+  spy.observe(config.adversary_episodes);
+  std::vector<double> p_hat = spy.p_hat();
+  plant spoof(*truth.mdp, config.walk, p_hat);
+  return {std::move(learner), epsilon, epsilon_bar, std::move(p_hat), std::move(spoof)};
+}
+
 trial_result run_trial(const experiment_config& config, const finite_mdp& mdp, const optimal_values& optimum,
                        std::uint64_t trial, const trial_options& options) {
   const plant truth(mdp, config.walk);
-  const std::size_t a = config.agent_episodes, b = config.adversary_episodes;
+  const trial_setup setup = prepare_trial(config, truth, optimum, trial);
+  const std::vector<double>& q_hat = setup.learner.q();
   trial_result out;
-  q_learner learner(truth, config.training_exploration, config.noise, agent_stream(config.seed, trial));
-  learner.record_history(config.epsilon_bar.type == epsilon_bar_policy::kind::bootstrap);
-  learner.train(a);
-  std::vector<double> q_hat = learner.q();
-  out.epsilon = q_error(q_hat, optimum);
-  out.epsilon_bar = epsilon_bar_for(config, learner, out.epsilon, trial);
+  out.epsilon = setup.epsilon;
+  out.epsilon_bar = setup.epsilon_bar;
   out.bound = (1.0 + mdp.gamma) * out.epsilon_bar;
-  eavesdropper spy(truth, q_hat, config.detection_exploration, adversary_stream(config.seed, a, trial));
-  spy.observe(b);
-  std::vector<double> p_hat = spy.p_hat();
-  const plant spoof(mdp, config.walk, p_hat);
-  out.phi_min = value_drift(mdp, p_hat, optimum.v).phi_min;
+  out.phi_min = value_drift(mdp, setup.p_hat, optimum.v).phi_min;
 
   detection_request rq = make_request(config, truth, out.epsilon_bar);
   rq.trace_points = options.trace_points;
-  rng clean_rng(clean_stream(config.seed, a, trial)), attack_rng(attack_stream(config.seed, a, b, trial));
+  rng clean_rng(clean_stream(config.seed, config.agent_episodes, trial));
+  rng attack_rng(attack_stream(config.seed, config.agent_episodes, config.adversary_episodes, trial));
   out.clean = run_detection(rq, q_hat, clean_rng);
-  rq.spoof = &spoof;
+  rq.spoof = &setup.spoof;
   rq.schedule = config.attack;
   out.attacked = run_detection(rq, q_hat, attack_rng);
   if (options.keep_tables) {
-    out.q_hat = std::move(q_hat);
-    out.p_hat = std::move(p_hat);
+    out.q_hat = q_hat;
+    out.p_hat = setup.p_hat;
   }
   return out;
 }

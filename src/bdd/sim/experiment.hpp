@@ -230,6 +230,19 @@ struct trial_result {
   detection_outcome clean, attacked;
   std::vector<double> q_hat, p_hat;
 };
+/// What one trial's attack needs, built exactly as run_trial builds it: the agent trained for
+/// config.agent_episodes from the trial's agent stream (recording its history when epsilon_bar is a
+/// bootstrap), epsilon and epsilon_bar, and the adversary's P-hat and plant after
+/// config.adversary_episodes of eavesdropping.
+struct trial_setup {
+  q_learner learner;
+  double epsilon = 0, epsilon_bar = 0;
+  std::vector<double> p_hat;
+  plant spoof;
+};
+trial_setup prepare_trial(const experiment_config& config, const plant& truth, const optimal_values& optimum,
+                          std::uint64_t trial);
+
 struct trial_options {
   std::size_t trace_points = 0;
   bool keep_tables = false;
