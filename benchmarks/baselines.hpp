@@ -14,7 +14,8 @@
 
 namespace baseline {
 
-template <std::size_t S, std::size_t A> struct naive_detector {
+template <std::size_t S, std::size_t A>
+struct naive_detector {
   double q[S][A];
   double gamma, bound;
   double sum[S][A] = {}, mean[S][A] = {};
@@ -42,7 +43,8 @@ template <std::size_t S, std::size_t A> struct naive_detector {
   }
 };
 
-template <std::size_t S, std::size_t A> struct floor_loop {
+template <std::size_t S, std::size_t A>
+struct floor_loop {
   std::int64_t sum[S * A] = {};
   std::uint32_t count[S * A] = {};
   std::int32_t q[S * A] = {}, gv[S] = {};

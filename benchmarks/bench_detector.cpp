@@ -2,11 +2,11 @@
 // path, sample_distribution::observe, against the naive baseline and the floor; and the harness's
 // cost per simulated step. Run: build/default/benchmarks/bdd_benchmarks
 #include <benchmark/benchmark.h>
+
 #include <bdd/detector.hpp>
 #include <bdd/sample_distribution.hpp>
 #include <bdd/sim/experiment.hpp>
 #include <bdd/sim/mdp.hpp>
-
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -23,7 +23,8 @@ struct transition {
   double r;
 };
 
-template <std::size_t S, std::size_t A> const std::vector<transition>& random_stream() {
+template <std::size_t S, std::size_t A>
+const std::vector<transition>& random_stream() {
   static const std::vector<transition> s = [] {
     std::vector<transition> out(stream_length);
     std::uint64_t z = 12345;
@@ -42,13 +43,15 @@ const std::vector<transition>& repeated_stream() {
   return s;
 }
 
-template <std::size_t S, std::size_t A> void q_table(double (&q)[S][A]) {
+template <std::size_t S, std::size_t A>
+void q_table(double (&q)[S][A]) {
   for (std::size_t x = 0; x < S; ++x) {
     for (std::size_t u = 0; u < A; ++u) q[x][u] = 4.0 + 0.01 * static_cast<double>((x * 7 + u * 3) % 17);
   }
 }
 
-template <typename Value> std::vector<Value> rewards_of(const std::vector<transition>& s) {
+template <typename Value>
+std::vector<Value> rewards_of(const std::vector<transition>& s) {
   std::vector<Value> r;
   for (const auto& t : s) r.push_back(bdd::numeric_traits<Value>::from_double(t.r));
   return r;
@@ -72,7 +75,8 @@ void BM_update(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
-template <typename Value, std::size_t S, std::size_t A> void BM_check(benchmark::State& state) {
+template <typename Value, std::size_t S, std::size_t A>
+void BM_check(benchmark::State& state) {
   static double q[S][A];
   q_table(q);
   auto d = std::make_unique<bdd::detector<S, A, Value>>();
@@ -84,7 +88,8 @@ template <typename Value, std::size_t S, std::size_t A> void BM_check(benchmark:
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-template <std::size_t S, std::size_t A> void BM_naive_update(benchmark::State& state) {
+template <std::size_t S, std::size_t A>
+void BM_naive_update(benchmark::State& state) {
   auto d = std::make_unique<baseline::naive_detector<S, A>>();
   q_table(d->q);
   d->gamma = 0.4;
@@ -98,7 +103,8 @@ template <std::size_t S, std::size_t A> void BM_naive_update(benchmark::State& s
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
-template <std::size_t S, std::size_t A> void BM_naive_check(benchmark::State& state) {
+template <std::size_t S, std::size_t A>
+void BM_naive_check(benchmark::State& state) {
   auto d = std::make_unique<baseline::naive_detector<S, A>>();
   q_table(d->q);
   d->gamma = 0.4;
@@ -109,7 +115,8 @@ template <std::size_t S, std::size_t A> void BM_naive_check(benchmark::State& st
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-template <std::size_t S, std::size_t A> void BM_floor(benchmark::State& state) {
+template <std::size_t S, std::size_t A>
+void BM_floor(benchmark::State& state) {
   auto d = std::make_unique<baseline::floor_loop<S, A>>();
   const auto& s = random_stream<S, A>();
   std::vector<std::int32_t> r;
@@ -124,7 +131,8 @@ template <std::size_t S, std::size_t A> void BM_floor(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
-template <std::size_t S, std::size_t A> void BM_observe(benchmark::State& state) {
+template <std::size_t S, std::size_t A>
+void BM_observe(benchmark::State& state) {
   auto f = std::make_unique<bdd::sample_distribution<S, A>>();
   const auto& s = random_stream<S, A>();
   std::size_t i = 0;
@@ -158,7 +166,8 @@ void BM_sim_eavesdropping(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 10000);
 }
-template <bdd::sim::arithmetic Arith> void BM_sim_detection(benchmark::State& state) {
+template <bdd::sim::arithmetic Arith>
+void BM_sim_detection(benchmark::State& state) {
   const auto mdp = bdd::sim::make_random_walk({});
   const bdd::sim::plant truth(mdp, {});
   const auto opt = bdd::sim::value_iteration(mdp);
@@ -173,13 +182,13 @@ template <bdd::sim::arithmetic Arith> void BM_sim_detection(benchmark::State& st
 }  // namespace
 
 using bdd::q16_16;
-#define BDD_UPDATE_BENCHES(Value)                                            \
-  BENCHMARK(BM_update<Value, 11, 3, false, false>)->Name("update/" #Value "/11x3/random");   \
-  BENCHMARK(BM_update<Value, 11, 3, true, false>)->Name("update/" #Value "/11x3/repeated"); \
-  BENCHMARK(BM_update<Value, 64, 8, false, false>)->Name("update/" #Value "/64x8/random");   \
-  BENCHMARK(BM_update<Value, 256, 16, false, false>)->Name("update/" #Value "/256x16/random"); \
+#define BDD_UPDATE_BENCHES(Value)                                                                 \
+  BENCHMARK(BM_update<Value, 11, 3, false, false>)->Name("update/" #Value "/11x3/random");        \
+  BENCHMARK(BM_update<Value, 11, 3, true, false>)->Name("update/" #Value "/11x3/repeated");       \
+  BENCHMARK(BM_update<Value, 64, 8, false, false>)->Name("update/" #Value "/64x8/random");        \
+  BENCHMARK(BM_update<Value, 256, 16, false, false>)->Name("update/" #Value "/256x16/random");    \
   BENCHMARK(BM_update<Value, 11, 3, false, true>)->Name("latched_update/" #Value "/11x3/random"); \
-  BENCHMARK(BM_check<Value, 11, 3>)->Name("check/" #Value "/11x3");                    \
+  BENCHMARK(BM_check<Value, 11, 3>)->Name("check/" #Value "/11x3");                               \
   BENCHMARK(BM_check<Value, 256, 16>)->Name("check/" #Value "/256x16");
 BDD_UPDATE_BENCHES(q16_16)
 BDD_UPDATE_BENCHES(float)
@@ -193,6 +202,10 @@ BENCHMARK(BM_observe<11, 3>)->Name("observe/11x3/random");
 BENCHMARK(BM_observe<256, 16>)->Name("observe/256x16/random");
 BENCHMARK(BM_sim_training)->Name("sim/training_step")->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_sim_eavesdropping)->Name("sim/eavesdropping_step")->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_sim_detection<bdd::sim::arithmetic::f64>)->Name("sim/detection_step/double")->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_sim_detection<bdd::sim::arithmetic::q16_16>)->Name("sim/detection_step/q16_16")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_sim_detection<bdd::sim::arithmetic::f64>)
+    ->Name("sim/detection_step/double")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_sim_detection<bdd::sim::arithmetic::q16_16>)
+    ->Name("sim/detection_step/q16_16")
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

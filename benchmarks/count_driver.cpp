@@ -3,7 +3,6 @@
 // counts is the exact cost of the extra calls, setup cancelled out.
 //   bdd_count_driver q16_16|float|double|q16_16_sequential|floor update|check N
 #include <bdd/detector.hpp>
-
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -16,7 +15,8 @@ struct sample {
 };
 sample stream[4096];
 
-template <typename Value, typename Threshold> int run(bool check, unsigned long n) {
+template <typename Value, typename Threshold>
+int run(bool check, unsigned long n) {
   double q[11][3];
   for (int x = 0; x < 11; ++x) {
     for (int u = 0; u < 3; ++u) q[x][u] = 4.0 + 0.01 * ((x * 7 + u * 3) % 17);

@@ -107,3 +107,12 @@ if(TARGET bdd_count_driver AND BDD_VALGRIND)
                    -P ${PROJECT_SOURCE_DIR}/benchmarks/instruction_counts.cmake)
   set_tests_properties("counts: x86-64 instructions per update() and per check() cell" PROPERTIES LABELS counts)
 endif()
+
+# ---- formatting: the committed .clang-format holds for every hand-written source -------------------
+find_program(BDD_CLANG_FORMAT clang-format)
+if(BDD_CLANG_FORMAT)
+  add_test(NAME "lint: clang-format"
+           COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${BDD_CLANG_FORMAT} -DROOT=${PROJECT_SOURCE_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
+  set_tests_properties("lint: clang-format" PROPERTIES LABELS lint)
+endif()

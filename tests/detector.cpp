@@ -1,10 +1,9 @@
 // tests/detector.cpp -- bdd::detector: Algorithm 1 worked by hand, the pruning boundary and the
 // threshold exactly, agreement with a plain double reference, the latched-alarm equivalence,
 // bad input, counter and accumulator limits, and float accuracy over 10^8 samples.
-#include <bdd/detector.hpp>
-
 #include <doctest/doctest.h>
 
+#include <bdd/detector.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -18,10 +17,14 @@ using access = bdd::detail::detector_test_access;
 
 namespace {
 
-template <typename Value> Value v(double x) { return test::from_double<Value>(x); }
+template <typename Value>
+Value v(double x) {
+  return test::from_double<Value>(x);
+}
 
 // The next representable value above x (x >= 0).
-template <typename Value> Value next_up(Value x) {
+template <typename Value>
+Value next_up(Value x) {
   if constexpr (bdd::is_fixed_v<Value>) {
     return Value::from_raw(static_cast<typename Value::storage_type>(x.raw() + 1));
   } else {
@@ -30,7 +33,8 @@ template <typename Value> Value next_up(Value x) {
 }
 
 // Everything an update could change, to prove that a refused one changed nothing.
-template <typename Detector> struct snapshot {
+template <typename Detector>
+struct snapshot {
   std::uint64_t samples;
   std::vector<std::uint32_t> visits;
   std::vector<double> sums;
@@ -85,8 +89,8 @@ TEST_CASE_TEMPLATE("detector: a 2x2 example worked by hand", Value, float, doubl
   CHECK(test::to_double(verdict.bound) == 0.375);
 }
 
-TEST_CASE_TEMPLATE("detector: the pruning boundary T = t_c / (2NM) is pruned - one more visit keeps it", Value,
-                   float, double, q16_16) {
+TEST_CASE_TEMPLATE("detector: the pruning boundary T = t_c / (2NM) is pruned - one more visit keeps it", Value, float,
+                   double, q16_16) {
   // Q-hat = 0 and gamma = 0 make d = -r; xi = epsilon_bar = 0.25.
   const Value q[2][2] = {};
   bdd::detector<2, 2, Value> d(q, v<Value>(0.0), v<Value>(0.25));
@@ -192,7 +196,8 @@ struct stream_maker {
   }
 };
 
-template <typename Value> double mean_tolerance() {
+template <typename Value>
+double mean_tolerance() {
   if constexpr (std::is_same_v<Value, double>) return 1e-9;
   if constexpr (std::is_same_v<Value, float>) return 2e-5;
   // q16_16 from double: Q-hat, gamma*V-hat and r each round by <= 2^-17, the mean once more.
@@ -275,7 +280,8 @@ TEST_CASE_TEMPLATE("detector: the latched alarm equals check() after every sampl
 TEST_CASE_TEMPLATE("detector: every refused sample leaves the state as it was", Value, float, double, q16_16) {
   const double q[3][2] = {{1, 2}, {0.5, 0.25}, {2, 1}};
   auto d = bdd::detector<3, 2, Value>::from_double(q, 0.5, 0.01);
-  for (int k = 0; k < 20; ++k) REQUIRE(d.update(static_cast<std::size_t>(k % 3), static_cast<std::size_t>(k % 2), v<Value>(0.3), 1) == status::ok);
+  for (int k = 0; k < 20; ++k)
+    REQUIRE(d.update(static_cast<std::size_t>(k % 3), static_cast<std::size_t>(k % 2), v<Value>(0.3), 1) == status::ok);
   REQUIRE(d.breached());  // so that the alarm state is part of what must not change
   using traits = bdd::numeric_traits<Value>;
   const snapshot<decltype(d)> before(d);

@@ -1,8 +1,8 @@
 // tests/epoch_detector.cpp -- the two-bank epoch detector: window schedule, bounded delay for a late
 // attack where the cumulative detector is diluted, false alarms across many windows, bad input.
-#include <bdd/epoch_detector.hpp>
-
 #include <doctest/doctest.h>
+
+#include <bdd/epoch_detector.hpp>
 
 #include "support.hpp"
 
@@ -59,7 +59,8 @@ TEST_CASE("epoch detector: a late attack is caught within a bounded delay - the 
     o.alpha = 0.05;
     bdd::epoch_detector<2, 2, double> epoch;
     REQUIRE(epoch.configure_from_double(zero_q, 0.0, 0.1, window, o) == status::ok);
-    auto cumulative = bdd::detector<2, 2, double, bdd::sequential_threshold<double>>::from_double(zero_q, 0.0, 0.1, 0, o);
+    auto cumulative =
+        bdd::detector<2, 2, double, bdd::sequential_threshold<double>>::from_double(zero_q, 0.0, 0.1, 0, o);
     late_attack s{attack_at, 0.5, test::rng(seed)};
     for (std::uint64_t t = 0; t < horizon; ++t) {
       const std::size_t cell = s.g.below(4);

@@ -1,10 +1,9 @@
 // tests/fixed.cpp -- bdd::fixed and bdd::wide_accumulator: exact cases, compile-time proofs,
 // sweeps against double / long double references, and the raw boundaries.
-#include <bdd/fixed.hpp>
-#include <bdd/numeric.hpp>
-
 #include <doctest/doctest.h>
 
+#include <bdd/fixed.hpp>
+#include <bdd/numeric.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -52,7 +51,8 @@ static_assert(q1_15(0.5).raw() == 16384 && (q1_15(0.5) * q1_15(0.5)).raw() == 81
 namespace {
 
 // Reference rounding: std::round is exact on doubles and ties away from zero, as fixed<> promises.
-template <typename Fixed> typename Fixed::storage_type reference_raw(double v) {
+template <typename Fixed>
+typename Fixed::storage_type reference_raw(double v) {
   if (std::isnan(v)) return Fixed::raw_nan;
   const double scaled = std::round(std::ldexp(v, Fixed::frac_bits));
   const double hi = static_cast<double>(Fixed::raw_max);
@@ -60,11 +60,13 @@ template <typename Fixed> typename Fixed::storage_type reference_raw(double v) {
   if (scaled <= -hi) return static_cast<typename Fixed::storage_type>(-Fixed::raw_max);
   return static_cast<typename Fixed::storage_type>(scaled);
 }
-template <typename Fixed> long long clamp_raw(long long v) {
+template <typename Fixed>
+long long clamp_raw(long long v) {
   const long long hi = Fixed::raw_max;
   return v > hi ? hi : (v < -hi ? -hi : v);
 }
-template <typename Fixed> long long reference_mul(long long a, long long b) {
+template <typename Fixed>
+long long reference_mul(long long a, long long b) {
   const long double exact = static_cast<long double>(a) * static_cast<long double>(b);  // 64-bit mantissa
   return clamp_raw<Fixed>(static_cast<long long>(std::roundl(std::ldexp(exact, -Fixed::frac_bits))));
 }
@@ -150,7 +152,7 @@ TEST_CASE_TEMPLATE("fixed: multiplication rounds at the half ulp", Fixed, q16_16
   CHECK((one_ulp * half).raw() == 1);  // exactly half an ulp: away from zero
   CHECK(((-one_ulp) * half).raw() == -1);
   const Fixed quarter(0.25);
-  CHECK((one_ulp * quarter).raw() == 0);  // a quarter ulp: down
+  CHECK((one_ulp * quarter).raw() == 0);          // a quarter ulp: down
   CHECK((Fixed::from_raw(3) * half).raw() == 2);  // 1.5 ulp -> 2
   CHECK((Fixed::from_raw(-3) * half).raw() == -2);
 }

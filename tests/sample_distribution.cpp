@@ -1,9 +1,8 @@
 // tests/sample_distribution.cpp -- Algorithm 2: counts, normalisation, the uniform prior, bad input
 // and saturating counts.
-#include <bdd/sample_distribution.hpp>
-
 #include <doctest/doctest.h>
 
+#include <bdd/sample_distribution.hpp>
 #include <cmath>
 #include <cstdint>
 #include <string>

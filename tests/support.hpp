@@ -4,7 +4,6 @@
 #define BDD_TESTS_SUPPORT_HPP
 
 #include <bdd/detector.hpp>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -96,8 +95,14 @@ struct reference_detector {
   }
 };
 
-template <typename Value> double to_double(Value v) { return bdd::numeric_traits<Value>::to_double(v); }
-template <typename Value> Value from_double(double v) { return bdd::numeric_traits<Value>::from_double(v); }
+template <typename Value>
+double to_double(Value v) {
+  return bdd::numeric_traits<Value>::to_double(v);
+}
+template <typename Value>
+Value from_double(double v) {
+  return bdd::numeric_traits<Value>::from_double(v);
+}
 
 }  // namespace test
 

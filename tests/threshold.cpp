@@ -1,12 +1,11 @@
 // tests/threshold.cpp -- the sequential (anytime-valid) threshold: the freestanding log and sqrt,
 // the radius table against a <cmath> computation, monotonicity, the O(1) latch against a full check
 // after every sample, and Monte Carlo false-alarm and detection rates with fixed seeds.
+#include <doctest/doctest.h>
+
 #include <bdd/detail/math.hpp>
 #include <bdd/detector.hpp>
 #include <bdd/threshold.hpp>
-
-#include <doctest/doctest.h>
-
 #include <cmath>
 #include <vector>
 
@@ -26,11 +25,12 @@ TEST_CASE("math: freestanding log and sqrt against <cmath>") {
   for (int i = 0; i < 300000; ++i) {
     const double x = std::exp(g.uniform(-700.0, 700.0));
     const double l = bdd::detail::log(x), want_l = std::log(x);
-    if (want_l != 0) worst_log = std::max(worst_log, std::fabs(l - want_l) / std::fabs(std::nextafter(want_l, 2 * want_l) - want_l));
+    if (want_l != 0)
+      worst_log = std::max(worst_log, std::fabs(l - want_l) / std::fabs(std::nextafter(want_l, 2 * want_l) - want_l));
     const double s = bdd::detail::sqrt(x), want_s = std::sqrt(x);
     worst_sqrt = std::max(worst_sqrt, std::fabs(s - want_s) / (std::nextafter(want_s, 1e308) - want_s));
   }
-  CHECK(worst_log <= 4.0);   // ulps
+  CHECK(worst_log <= 4.0);  // ulps
   CHECK(worst_sqrt <= 1.0);
   CHECK(bdd::detail::log(0x1p-1070) == doctest::Approx(std::log(0x1p-1070)));  // subnormal
   CHECK(std::isnan(bdd::detail::log(-1.0)));
@@ -84,9 +84,10 @@ TEST_CASE("sequential threshold: bad options are refused and change nothing") {
   const double q[2][2] = {{1, 2}, {3, 4}};
   using D = bdd::detector<2, 2, double, bdd::sequential_threshold<double>>;
   bdd::sequential_options bad;
-  for (auto mutate : {+[](bdd::sequential_options& o) { o.alpha = 0.0; }, +[](bdd::sequential_options& o) { o.alpha = 1.0; },
-                      +[](bdd::sequential_options& o) { o.sigma = -1.0; }, +[](bdd::sequential_options& o) { o.sigma = NAN; },
-                      +[](bdd::sequential_options& o) { o.rho_samples = 0.0; }}) {
+  for (auto mutate :
+       {+[](bdd::sequential_options& o) { o.alpha = 0.0; }, +[](bdd::sequential_options& o) { o.alpha = 1.0; },
+        +[](bdd::sequential_options& o) { o.sigma = -1.0; }, +[](bdd::sequential_options& o) { o.sigma = NAN; },
+        +[](bdd::sequential_options& o) { o.rho_samples = 0.0; }}) {
     bad = {};
     mutate(bad);
     CHECK(D::from_double(q, 0.5, 0.1, 0, bad).configuration() == status::bad_threshold_options);
@@ -113,7 +114,7 @@ TEST_CASE_TEMPLATE("sequential mode: the O(1) latch equals a full check after ev
     const std::uint64_t warm_up[] = {0, 1, 9, 200};
     const std::uint64_t min_samples = warm_up[seed % 4];
     bdd::detector<3, 2, Value, bdd::sequential_threshold<Value>> d(q, Value(0.0), test::from_double<Value>(0.2),
-                                                                    min_samples, o);
+                                                                   min_samples, o);
     REQUIRE(d.configuration() == status::ok);
     double drift[6];
     const double span = seed % 2 == 0 ? 0.3 : 0.9;  // half the streams can hardly alarm
@@ -146,8 +147,8 @@ namespace {
 // n streams of `length` samples on a 2x2 detector (Q = 0, gamma = 0, so d = -r), every cell's mean at
 // +-mean, noise uniform in [-sigma, sigma] (sub-Gaussian with scale sigma). Returns how many streams
 // ever alarmed, checking after every sample.
-template <typename Value> int streams_alarming(double mean, double xi, double sigma, double alpha, int n, int length,
-                                               std::uint64_t seed) {
+template <typename Value>
+int streams_alarming(double mean, double xi, double sigma, double alpha, int n, int length, std::uint64_t seed) {
   int alarms = 0;
   test::rng g(seed);
   for (int s = 0; s < n; ++s) {

@@ -5,7 +5,7 @@
 #   toolchain/install-deps.sh cross      also the Cortex-M cross compiler and QEMU
 set -euo pipefail
 
-packages=(cmake ninja-build g++ doctest-dev libbenchmark-dev valgrind)
+packages=(cmake ninja-build g++ doctest-dev libbenchmark-dev valgrind clang-format)
 if [[ "${1:-}" == "cross" ]]; then
   packages+=(gcc-arm-none-eabi libnewlib-dev libstdc++-arm-none-eabi-dev qemu-system-arm)
 fi

@@ -57,7 +57,8 @@ std::uint64_t args::count(const std::string& flag, std::uint64_t fallback, std::
   }
   const std::uint64_t v = std::strtoull(s.c_str(), nullptr, 10);
   if (v < min || v > max) {
-    throw usage_error{"--" + flag + " " + s + ": must be between " + std::to_string(min) + " and " + std::to_string(max)};
+    throw usage_error{"--" + flag + " " + s + ": must be between " + std::to_string(min) + " and " +
+                      std::to_string(max)};
   }
   return v;
 }
@@ -73,7 +74,8 @@ double args::real(const std::string& flag, double fallback, double min, double m
     throw usage_error{"--" + flag + " '" + s + "': expected a number"};
   }
   if (v < min || v > max) {
-    throw usage_error{"--" + flag + " " + s + ": must be between " + std::to_string(min) + " and " + std::to_string(max)};
+    throw usage_error{"--" + flag + " " + s + ": must be between " + std::to_string(min) + " and " +
+                      std::to_string(max)};
   }
   return v;
 }

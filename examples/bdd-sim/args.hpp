@@ -17,7 +17,8 @@ struct usage_error {
 class args {
  public:
   /// flags: the names this subcommand accepts (without "--"); switches take no value.
-  args(int argc, char** argv, int first, const std::vector<std::string>& flags, const std::vector<std::string>& switches);
+  args(int argc, char** argv, int first, const std::vector<std::string>& flags,
+       const std::vector<std::string>& switches);
 
   bool help() const { return help_; }
   bool has(const std::string& flag) const { return values_.count(flag) != 0; }

@@ -1,15 +1,14 @@
 // bdd-sim: the paper's random-walk MITM experiment end to end, and the tools that take a trained
 // Q-hat onto firmware. `bdd-sim SUBCOMMAND --help` describes each subcommand.
+#include <unistd.h>
+
+#include <algorithm>
 #include <bdd/sim/experiment.hpp>
 #include <bdd/sim/io.hpp>
 #include <bdd/sim/mdp.hpp>
 #include <bdd/sim/montecarlo.hpp>
 #include <bdd/sim/plot.hpp>
 #include <bdd/sim/replay.hpp>
-
-#include <unistd.h>
-
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -60,9 +59,10 @@ constexpr const char* experiment_options =
     "  --out-dir DIR             where files go (default: the current folder)\n";
 
 const std::vector<std::string> experiment_flags = {
-    "seed", "detect-steps", "arith", "attack", "reward-noise", "epsilon-bar", "train-explore", "detect-explore",
-    "reward", "edge", "episode-length", "gamma", "out-dir", "agent-episodes", "adversary-episodes",
-    "mode", "alpha", "sigma", "epoch-length"};
+    "seed",           "detect-steps",  "arith",          "attack",         "reward-noise",
+    "epsilon-bar",    "train-explore", "detect-explore", "reward",         "edge",
+    "episode-length", "gamma",         "out-dir",        "agent-episodes", "adversary-episodes",
+    "mode",           "alpha",         "sigma",          "epoch-length"};
 
 experiment_config read_config(const cli::args& a) {
   experiment_config c;
@@ -79,7 +79,8 @@ experiment_config read_config(const cli::args& a) {
   c.detection_exploration = a.real("detect-explore", 0.3, 0.0, 1.0);
   const std::string reward = a.text("reward", "next");
   if (reward != "next" && reward != "current") throw usage_error{"--reward '" + reward + "': expected next or current"};
-  c.walk.reward = reward == "next" ? random_walk_options::reward_of::next_state : random_walk_options::reward_of::current_state;
+  c.walk.reward =
+      reward == "next" ? random_walk_options::reward_of::next_state : random_walk_options::reward_of::current_state;
   const std::string edge = a.text("edge", "restart");
   if (edge != "restart" && edge != "stay") throw usage_error{"--edge '" + edge + "': expected restart or stay"};
   c.walk.edge = edge == "restart" ? random_walk_options::at_edge::restart : random_walk_options::at_edge::stay;
@@ -118,12 +119,13 @@ std::string num(double v, const char* f = "%.6g") {
 int cmd_single(int argc, char** argv) {
   cli::args a(argc, argv, 2, experiment_flags, {});
   if (a.help()) {
-    std::printf("usage: bdd-sim single [options]\nOne instance of the experiment with and without attack "
-                "(the paper's Fig. 2): prints epsilon, Phi_min, the bound and both verdicts, and writes\n"
-                "single.csv and single.svg (the largest |BDPM| over time and the security bound).\n"
-                "  --agent-episodes N        agent training episodes (default 5, as in the paper)\n"
-                "  --adversary-episodes N    adversary eavesdropping episodes (default 1)\n%s",
-                experiment_options);
+    std::printf(
+        "usage: bdd-sim single [options]\nOne instance of the experiment with and without attack "
+        "(the paper's Fig. 2): prints epsilon, Phi_min, the bound and both verdicts, and writes\n"
+        "single.csv and single.svg (the largest |BDPM| over time and the security bound).\n"
+        "  --agent-episodes N        agent training episodes (default 5, as in the paper)\n"
+        "  --adversary-episodes N    adversary eavesdropping episodes (default 1)\n%s",
+        experiment_options);
     return 0;
   }
   experiment_config c = read_config(a);
@@ -153,10 +155,11 @@ int cmd_single(int argc, char** argv) {
   }
   std::printf("\n");
   auto show = [](const char* name, const detection_outcome& d) {
-    std::printf("%s: breach=%d max_abs_mean=%.6g threshold=%.6g cell=(%zu,%zu) sign=%d cells_kept=%zu samples=%llu "
-                "alarm_sample=%llu\n",
-                name, d.breach ? 1 : 0, d.max_abs_mean, d.threshold, d.x, d.u, d.sign, d.cells_kept,
-                static_cast<unsigned long long>(d.samples), static_cast<unsigned long long>(d.alarm_sample));
+    std::printf(
+        "%s: breach=%d max_abs_mean=%.6g threshold=%.6g cell=(%zu,%zu) sign=%d cells_kept=%zu samples=%llu "
+        "alarm_sample=%llu\n",
+        name, d.breach ? 1 : 0, d.max_abs_mean, d.threshold, d.x, d.u, d.sign, d.cells_kept,
+        static_cast<unsigned long long>(d.samples), static_cast<unsigned long long>(d.alarm_sample));
   };
   show("no_attack", r.clean);
   show("attack", r.attacked);
@@ -167,9 +170,9 @@ int cmd_single(int argc, char** argv) {
   std::ostringstream cells;
   cells << "x,u,visits_clean,bdpm_clean,limit_theorem1,visits_attack,bdpm_attack,limit_theorem3,limit_theorem9,drift\n";
   for (std::size_t i = 0; i < lim.secure.size(); ++i) {
-    cells << i / 3 << ',' << i % 3 << ',' << r.clean.visits[i] << ',' << num(r.clean.means[i]) << ',' << num(lim.secure[i])
-          << ',' << r.attacked.visits[i] << ',' << num(r.attacked.means[i]) << ',' << num(lim.attacked[i]) << ','
-          << num(lim.intermittent[i]) << ',' << num(drift.drift[i]) << '\n';
+    cells << i / 3 << ',' << i % 3 << ',' << r.clean.visits[i] << ',' << num(r.clean.means[i]) << ','
+          << num(lim.secure[i]) << ',' << r.attacked.visits[i] << ',' << num(r.attacked.means[i]) << ','
+          << num(lim.attacked[i]) << ',' << num(lim.intermittent[i]) << ',' << num(drift.drift[i]) << '\n';
   }
   write_or_throw(out_path(a, "single_cells.csv"), cells.str());
 
@@ -196,7 +199,8 @@ int cmd_single(int argc, char** argv) {
     attacked.x.push_back(static_cast<double>(r.attacked.trace_time[k]));
     attacked.y.push_back(r.attacked.trace_max[k]);
   }
-  series bound{"security bound (1+gamma) eps", {1.0, static_cast<double>(c.detect_steps)}, {r.bound, r.bound}, "#1f77b4", true};
+  series bound{
+      "security bound (1+gamma) eps", {1.0, static_cast<double>(c.detect_steps)}, {r.bound, r.bound}, "#1f77b4", true};
   chart.lines = {clean, attacked, bound};
   write_or_throw(out_path(a, "single.svg"), render_svg(chart));
   return 0;
@@ -236,9 +240,11 @@ void draw_heatmaps(const cli::args& a, const std::vector<point_result>& points, 
       const interval d = wilson(p->detections, p->trials), f = wilson(p->false_alarms, p->trials);
       const double n = static_cast<double>(p->trials);
       csv << p->agent_episodes << ',' << p->adversary_episodes << ',' << p->trials << ',' << num(p->p_detect()) << ','
-          << num(d.low) << ',' << num(d.high) << ',' << num(p->p_false_alarm()) << ',' << num(f.low) << ',' << num(f.high)
-          << ',' << num(p->sum_epsilon / n) << ',' << num(p->sum_phi_min / n) << ',' << num(p->sum_bound / n) << ','
-          << (p->false_alarms ? num(p->sum_false_alarm_time / static_cast<double>(p->false_alarms)) : std::string("nan"))
+          << num(d.low) << ',' << num(d.high) << ',' << num(p->p_false_alarm()) << ',' << num(f.low) << ','
+          << num(f.high) << ',' << num(p->sum_epsilon / n) << ',' << num(p->sum_phi_min / n) << ','
+          << num(p->sum_bound / n) << ','
+          << (p->false_alarms ? num(p->sum_false_alarm_time / static_cast<double>(p->false_alarms))
+                              : std::string("nan"))
           << ',' << (p->trials - p->false_alarms) << ','
           << (p->detections ? num(p->sum_detection_delay / static_cast<double>(p->detections)) : std::string("nan"))
           << '\n';
@@ -249,12 +255,13 @@ void draw_heatmaps(const cli::args& a, const std::vector<point_result>& points, 
   std::ostringstream b;
   b << "adversary_episodes,agent_episodes_at_p_detect_0.5\n";
   for (std::size_t i = 0; i < fit.agent.size(); ++i) b << num(fit.adversary[i]) << ',' << num(fit.agent[i]) << '\n';
-  b << "# fit: agent = " << num(fit.slope) << " * adversary + " << num(fit.intercept) << ", R^2 = " << num(fit.r_squared)
-    << ", crossings = " << fit.agent.size() << '\n';
+  b << "# fit: agent = " << num(fit.slope) << " * adversary + " << num(fit.intercept)
+    << ", R^2 = " << num(fit.r_squared) << ", crossings = " << fit.agent.size() << '\n';
   write_or_throw(out_path(a, "boundary.csv"), b.str());
   if (fit.ok) {
     detect.overlay_y = {detect.y_values.front(), detect.y_values.back()};
-    detect.overlay_x = {fit.slope * detect.overlay_y[0] + fit.intercept, fit.slope * detect.overlay_y[1] + fit.intercept};
+    detect.overlay_x = {fit.slope * detect.overlay_y[0] + fit.intercept,
+                        fit.slope * detect.overlay_y[1] + fit.intercept};
     detect.overlay_label = "P=0.5 boundary: t_a = " + num(fit.slope, "%.3g") + " t_b + " + num(fit.intercept, "%.3g") +
                            " (R^2 " + num(fit.r_squared, "%.3f") + ")";
     detect.marker_x = fit.agent;
@@ -285,17 +292,18 @@ int cmd_heatmap(int argc, char** argv) {
   for (const char* f : {"trials", "threads", "shard", "shard-out"}) flags.push_back(f);
   cli::args a(argc, argv, 2, flags, {});
   if (a.help()) {
-    std::printf("usage: bdd-sim heatmap [options]\nThe Monte Carlo grid (the paper's Fig. 3): for every agent x adversary\n"
-                "point, --trials trials of one clean and one attacked run. Writes heatmap.csv (P(detect), P(false alarm)\n"
-                "with 95%% Wilson intervals, mean epsilon, Phi_min, bound), boundary.csv (where P(detect) crosses 0.5 and\n"
-                "the fitted line t_a = c t_b + b), heatmap_detect.svg and heatmap_false_alarm.svg.\n"
-                "  --agent-episodes LIST     default 2..30:2 (a LIST is 1,2,5 or 1..10 or 10..100:10)\n"
-                "  --adversary-episodes LIST default 1..10\n"
-                "  --trials N                trials per point (default 1000)\n"
-                "  --threads N               worker threads (default: all cores)\n"
-                "  --shard I/N               run only points p with p %% N == I and write a shard file\n"
-                "  --shard-out FILE          the shard file (default shard-I-of-N.csv in --out-dir); combine with merge\n%s",
-                experiment_options);
+    std::printf(
+        "usage: bdd-sim heatmap [options]\nThe Monte Carlo grid (the paper's Fig. 3): for every agent x adversary\n"
+        "point, --trials trials of one clean and one attacked run. Writes heatmap.csv (P(detect), P(false alarm)\n"
+        "with 95%% Wilson intervals, mean epsilon, Phi_min, bound), boundary.csv (where P(detect) crosses 0.5 and\n"
+        "the fitted line t_a = c t_b + b), heatmap_detect.svg and heatmap_false_alarm.svg.\n"
+        "  --agent-episodes LIST     default 2..30:2 (a LIST is 1,2,5 or 1..10 or 10..100:10)\n"
+        "  --adversary-episodes LIST default 1..10\n"
+        "  --trials N                trials per point (default 1000)\n"
+        "  --threads N               worker threads (default: all cores)\n"
+        "  --shard I/N               run only points p with p %% N == I and write a shard file\n"
+        "  --shard-out FILE          the shard file (default shard-I-of-N.csv in --out-dir); combine with merge\n%s",
+        experiment_options);
     return 0;
   }
   grid_request rq;
@@ -326,12 +334,12 @@ int cmd_heatmap(int argc, char** argv) {
     const int pct = static_cast<int>(100.0 * static_cast<double>(done) / static_cast<double>(total));
     if (tty) {
       const int bar = pct / 4;
-      std::fprintf(stderr, "\r[%.*s%*s] %3d%%  %.1fs elapsed  ETA %.1fs ", bar, "=========================", 25 - bar, "",
-                   pct, elapsed, eta);
+      std::fprintf(stderr, "\r[%.*s%*s] %3d%%  %.1fs elapsed  ETA %.1fs ", bar, "=========================", 25 - bar,
+                   "", pct, elapsed, eta);
       if (done == total) std::fprintf(stderr, "\n");
     } else if (done == total || (done * 10 / total) != ((done - std::min<std::uint64_t>(done, 25)) * 10 / total)) {
-      std::fprintf(stderr, "progress: %llu/%llu trials, %.1fs elapsed, ETA %.1fs\n", static_cast<unsigned long long>(done),
-                   static_cast<unsigned long long>(total), elapsed, eta);
+      std::fprintf(stderr, "progress: %llu/%llu trials, %.1fs elapsed, ETA %.1fs\n",
+                   static_cast<unsigned long long>(done), static_cast<unsigned long long>(total), elapsed, eta);
     }
   };
   const auto points = run_grid(rq);
@@ -341,7 +349,7 @@ int cmd_heatmap(int argc, char** argv) {
               to_string(rq.base.arith), rq.base.attack.describe().c_str(), to_string(rq.base.mode), seconds);
   if (sharded) {
     const std::string file = a.text("shard-out", out_path(a, "shard-" + std::to_string(rq.shard_index) + "-of-" +
-                                                               std::to_string(rq.shard_count) + ".csv"));
+                                                                 std::to_string(rq.shard_count) + ".csv"));
     write_or_throw(file, format_points(points));
     return 0;
   }
@@ -355,8 +363,9 @@ int cmd_heatmap(int argc, char** argv) {
 int cmd_merge(int argc, char** argv) {
   cli::args a(argc, argv, 2, {"out-dir"}, {});
   if (a.help() || a.positional().empty()) {
-    std::printf("usage: bdd-sim merge [--out-dir DIR] SHARD.csv...\nAdds the points of heatmap shard files and draws "
-                "the heatmap figures (as heatmap does).\n");
+    std::printf(
+        "usage: bdd-sim merge [--out-dir DIR] SHARD.csv...\nAdds the points of heatmap shard files and draws "
+        "the heatmap figures (as heatmap does).\n");
     return a.help() ? 0 : 2;
   }
   std::vector<std::vector<point_result>> shards;
@@ -406,15 +415,16 @@ int cmd_theory(int argc, char** argv) {
   for (const char* f : {"trials", "detect-list", "adversary-list"}) flags.push_back(f);
   cli::args a(argc, argv, 2, flags, {});
   if (a.help()) {
-    std::printf("usage: bdd-sim theory [options]\nLong detection runs: per cell the empirical BDPM against the limits of\n"
-                "Theorem 1 (no attack) and Theorem 3 (attack), and the largest error against t_c (expected slope -1/2 on\n"
-                "log-log); and the adversary's drift |p~ (r + gamma v)| against t_b (Theorem 7: slope -1/2).\n"
-                "Writes theory_cells.csv, theory_tc.csv/.svg, theory_tb.csv/.svg.\n"
-                "  --agent-episodes N        (default 20)   --adversary-episodes N  (default 2)\n"
-                "  --detect-list LIST        t_c values (default 1000,10000,100000,1000000)\n"
-                "  --adversary-list LIST     t_b values in episodes (default 1,2,5,10,20,50,100)\n"
-                "  --trials N                runs averaged per point (default 8)\n%s",
-                experiment_options);
+    std::printf(
+        "usage: bdd-sim theory [options]\nLong detection runs: per cell the empirical BDPM against the limits of\n"
+        "Theorem 1 (no attack) and Theorem 3 (attack), and the largest error against t_c (expected slope -1/2 on\n"
+        "log-log); and the adversary's drift |p~ (r + gamma v)| against t_b (Theorem 7: slope -1/2).\n"
+        "Writes theory_cells.csv, theory_tc.csv/.svg, theory_tb.csv/.svg.\n"
+        "  --agent-episodes N        (default 20)   --adversary-episodes N  (default 2)\n"
+        "  --detect-list LIST        t_c values (default 1000,10000,100000,1000000)\n"
+        "  --adversary-list LIST     t_b values in episodes (default 1,2,5,10,20,50,100)\n"
+        "  --trials N                runs averaged per point (default 8)\n%s",
+        experiment_options);
     return 0;
   }
   experiment_config c = read_config(a);
@@ -456,7 +466,8 @@ int cmd_theory(int argc, char** argv) {
       double ec = 0, ea = 0;
       for (std::size_t i = 0; i < lim.secure.size(); ++i) {
         if (clean.visits[i] * 66ull > clean.samples) ec = std::max(ec, std::fabs(clean.means[i] - lim.secure[i]));
-        if (attacked.visits[i] * 66ull > attacked.samples) ea = std::max(ea, std::fabs(attacked.means[i] - lim.attacked[i]));
+        if (attacked.visits[i] * 66ull > attacked.samples)
+          ea = std::max(ea, std::fabs(attacked.means[i] - lim.attacked[i]));
         if (k + 1 == tc_list.size() && t == 0) {
           cells << t << ',' << tc_list[k] << ',' << i / 3 << ',' << i % 3 << ',' << clean.visits[i] << ','
                 << num(clean.means[i]) << ',' << num(lim.secure[i]) << ',' << attacked.visits[i] << ','
@@ -474,8 +485,10 @@ int cmd_theory(int argc, char** argv) {
   const double slope_clean = fit_log_slope(tcs, err_clean), slope_attack = fit_log_slope(tcs, err_attack);
   std::ostringstream tc_csv;
   tc_csv << "t_c,max_error_no_attack,max_error_attack\n";
-  for (std::size_t k = 0; k < tcs.size(); ++k) tc_csv << tcs[k] << ',' << num(err_clean[k]) << ',' << num(err_attack[k]) << '\n';
-  tc_csv << "# log-log slopes: no attack " << num(slope_clean) << ", attack " << num(slope_attack) << " (expected -0.5)\n";
+  for (std::size_t k = 0; k < tcs.size(); ++k)
+    tc_csv << tcs[k] << ',' << num(err_clean[k]) << ',' << num(err_attack[k]) << '\n';
+  tc_csv << "# log-log slopes: no attack " << num(slope_clean) << ", attack " << num(slope_attack)
+         << " (expected -0.5)\n";
   write_or_throw(out_path(a, "theory_tc.csv"), tc_csv.str());
   std::printf("BDPM error vs t_c: log-log slope %.3f without attack, %.3f under attack (LLN rate: -0.5)\n", slope_clean,
               slope_attack);
@@ -532,24 +545,24 @@ int cmd_theory(int argc, char** argv) {
   return 0;
 }
 
-
 // ---- delay --------------------------------------------------------------------------------------
 int cmd_delay(int argc, char** argv) {
   auto flags = experiment_flags;
   for (const char* f : {"trials", "lags", "horizon", "fractions"}) flags.push_back(f);
   cli::args a(argc, argv, 2, flags, {});
   if (a.help()) {
-    std::printf("usage: bdd-sim delay [options]\nLate and intermittent attacks. For each attack lag t_L (async:t_L, run for\n"
-                "t_L + horizon samples) the cumulative sequential detector and the epoch detector watch the same\n"
-                "trajectory: P(detect after the attack starts), the mean delay from the first attacked transition, and\n"
-                "false alarms before it. Then P(detect) against the attack fraction nu (intermittent:nu:100, horizon\n"
-                "samples) for the paper, sequential and epoch modes. Writes delay_lag.csv/.svg, delay_fraction.csv/.svg.\n"
-                "  --agent-episodes N  (default 20)   --adversary-episodes N  (default 2)   --trials N (default 50)\n"
-                "  --lags LIST         default 0,5000,20000,50000,100000\n"
-                "  --horizon N         samples after the attack starts (default 20000)\n"
-                "  --fractions LIST    attack fractions in percent (default 10,25,50,100)\n"
-                "  (--epoch-length defaults to horizon / 2 here)\n%s",
-                experiment_options);
+    std::printf(
+        "usage: bdd-sim delay [options]\nLate and intermittent attacks. For each attack lag t_L (async:t_L, run for\n"
+        "t_L + horizon samples) the cumulative sequential detector and the epoch detector watch the same\n"
+        "trajectory: P(detect after the attack starts), the mean delay from the first attacked transition, and\n"
+        "false alarms before it. Then P(detect) against the attack fraction nu (intermittent:nu:100, horizon\n"
+        "samples) for the paper, sequential and epoch modes. Writes delay_lag.csv/.svg, delay_fraction.csv/.svg.\n"
+        "  --agent-episodes N  (default 20)   --adversary-episodes N  (default 2)   --trials N (default 50)\n"
+        "  --lags LIST         default 0,5000,20000,50000,100000\n"
+        "  --horizon N         samples after the attack starts (default 20000)\n"
+        "  --fractions LIST    attack fractions in percent (default 10,25,50,100)\n"
+        "  (--epoch-length defaults to horizon / 2 here)\n%s",
+        experiment_options);
     return 0;
   }
   experiment_config c = read_config(a);
@@ -591,8 +604,11 @@ int cmd_delay(int argc, char** argv) {
   };
   std::ostringstream lag_csv;
   lag_csv << "lag,mode,trials,p_detect,p_detect_low,p_detect_high,mean_delay,alarms_before_attack\n";
-  series seq_line{"sequential (cumulative)", {}, {}, "#1f77b4"}, epoch_line{"epoch (W = " + std::to_string(
-      c.sequential.epoch_length ? c.sequential.epoch_length : 0) + ")", {}, {}, "#d62728"};
+  series seq_line{"sequential (cumulative)", {}, {}, "#1f77b4"},
+      epoch_line{"epoch (W = " + std::to_string(c.sequential.epoch_length ? c.sequential.epoch_length : 0) + ")",
+                 {},
+                 {},
+                 "#d62728"};
   for (std::size_t li = 0; li < lags.size(); ++li) {
     attack_schedule s;
     s.type = attack_schedule::kind::asynchronous;
@@ -653,21 +669,21 @@ int cmd_delay(int argc, char** argv) {
   return 0;
 }
 
-
 // ---- epsilon ------------------------------------------------------------------------------------
 int cmd_epsilon(int argc, char** argv) {
   auto flags = experiment_flags;
   flags.push_back("trials");
   cli::args a(argc, argv, 2, flags, {});
   if (a.help()) {
-    std::printf("usage: bdd-sim epsilon [options]\nepsilon_bar without Q*: for each agent episode count, the bootstrap\n"
-                "estimate (--epsilon-bar bootstrap[:B[:QUANTILE]], default bootstrap:20:0.9) against the true\n"
-                "epsilon(t_a): its coverage (the share of trials where it is >= the true error), and what the detector\n"
-                "achieves with it against the oracle epsilon_bar on the same trajectories (P(detect), P(false alarm)).\n"
-                "Writes epsilon.csv.\n"
-                "  --agent-episodes LIST   (default 5,10,20,30)   --adversary-episodes N  (default 2)\n"
-                "  --trials N              (default 100)\n%s",
-                experiment_options);
+    std::printf(
+        "usage: bdd-sim epsilon [options]\nepsilon_bar without Q*: for each agent episode count, the bootstrap\n"
+        "estimate (--epsilon-bar bootstrap[:B[:QUANTILE]], default bootstrap:20:0.9) against the true\n"
+        "epsilon(t_a): its coverage (the share of trials where it is >= the true error), and what the detector\n"
+        "achieves with it against the oracle epsilon_bar on the same trajectories (P(detect), P(false alarm)).\n"
+        "Writes epsilon.csv.\n"
+        "  --agent-episodes LIST   (default 5,10,20,30)   --adversary-episodes N  (default 2)\n"
+        "  --trials N              (default 100)\n%s",
+        experiment_options);
     return 0;
   }
   experiment_config c = read_config(a);
@@ -676,7 +692,8 @@ int cmd_epsilon(int argc, char** argv) {
     c.epsilon_bar.value = 0.9;
     c.epsilon_bar.resamples = 20;
   }
-  if (c.epsilon_bar.type != epsilon_bar_policy::kind::bootstrap) throw usage_error{"epsilon compares a bootstrap --epsilon-bar"};
+  if (c.epsilon_bar.type != epsilon_bar_policy::kind::bootstrap)
+    throw usage_error{"epsilon compares a bootstrap --epsilon-bar"};
   const auto agents = a.list("agent-episodes", {5, 10, 20, 30});
   const std::size_t b = a.list("adversary-episodes", {2}).front();
   const std::uint64_t trials = a.count("trials", 100, 1, 1000000);
@@ -715,14 +732,15 @@ int cmd_epsilon(int argc, char** argv) {
     const double n = static_cast<double>(trials);
     const interval w = wilson(covered, trials);
     csv << agent << ',' << trials << ',' << num(static_cast<double>(covered) / n) << ',' << num(w.low) << ','
-        << num(w.high) << ',' << num(sum_true / n) << ',' << num(sum_boot / n) << ',' << num(static_cast<double>(d_oracle) / n)
-        << ',' << num(static_cast<double>(fa_oracle) / n) << ',' << num(static_cast<double>(d_boot) / n) << ','
-        << num(static_cast<double>(fa_boot) / n) << '\n';
-    std::printf("agent_episodes=%zu coverage=%.3f [%.3f, %.3f] mean_epsilon=%.4g mean_bootstrap=%.4g | oracle: "
-                "P_D=%.3f P_FA=%.3f | bootstrap: P_D=%.3f P_FA=%.3f\n",
-                agent, static_cast<double>(covered) / n, w.low, w.high, sum_true / n, sum_boot / n,
-                static_cast<double>(d_oracle) / n, static_cast<double>(fa_oracle) / n, static_cast<double>(d_boot) / n,
-                static_cast<double>(fa_boot) / n);
+        << num(w.high) << ',' << num(sum_true / n) << ',' << num(sum_boot / n) << ','
+        << num(static_cast<double>(d_oracle) / n) << ',' << num(static_cast<double>(fa_oracle) / n) << ','
+        << num(static_cast<double>(d_boot) / n) << ',' << num(static_cast<double>(fa_boot) / n) << '\n';
+    std::printf(
+        "agent_episodes=%zu coverage=%.3f [%.3f, %.3f] mean_epsilon=%.4g mean_bootstrap=%.4g | oracle: "
+        "P_D=%.3f P_FA=%.3f | bootstrap: P_D=%.3f P_FA=%.3f\n",
+        agent, static_cast<double>(covered) / n, w.low, w.high, sum_true / n, sum_boot / n,
+        static_cast<double>(d_oracle) / n, static_cast<double>(fa_oracle) / n, static_cast<double>(d_boot) / n,
+        static_cast<double>(fa_boot) / n);
   }
   write_or_throw(out_path(a, "epsilon.csv"), csv.str());
   return 0;
@@ -730,20 +748,22 @@ int cmd_epsilon(int argc, char** argv) {
 
 // ---- replay -------------------------------------------------------------------------------------
 int cmd_replay(int argc, char** argv) {
-  cli::args a(argc, argv, 2, {"q", "trajectory", "gamma", "epsilon-bar", "arith", "min-samples", "mode", "alpha", "sigma"}, {});
+  cli::args a(argc, argv, 2,
+              {"q", "trajectory", "gamma", "epsilon-bar", "arith", "min-samples", "mode", "alpha", "sigma"}, {});
   if (a.help()) {
-    std::printf("usage: bdd-sim replay --q FILE --trajectory FILE --gamma X --epsilon-bar X [--arith double|float|q16_16]\n"
-                "                      [--min-samples N]\n"
-                "Runs bdd::detector over a logged trajectory and prints the verdict as key=value lines.\n"
-                "  --q FILE           States rows x Actions columns of numbers (comma or blank separated)\n"
-                "  --trajectory FILE  one transition per line: x, u, r, x_next ('#' starts a comment)\n"
-                "  --min-samples N    warm-up of the latched alarm (default 0)\n"
-                "  --mode paper|sequential  Algorithm 1 (default) or the anytime-valid threshold; sequential needs\n"
-                "                     --sigma X (the TD error's sub-Gaussian scale) and takes --alpha X (default 0.05)\n"
-                "The latched alarm's diagnostics are printed: alarm_sample, alarm_x, alarm_u, alarm_sign, alarm_statistic\n"
-                "(|D/T| then) and alarm_threshold (the threshold it crossed).\n"
-                "Exit status: 0 no breach, 1 breach, 2 bad input. Lines the detector refuses (a non-finite reward, one\n"
-                "out of the arithmetic's range) are counted by reason, not fatal.\n");
+    std::printf(
+        "usage: bdd-sim replay --q FILE --trajectory FILE --gamma X --epsilon-bar X [--arith double|float|q16_16]\n"
+        "                      [--min-samples N]\n"
+        "Runs bdd::detector over a logged trajectory and prints the verdict as key=value lines.\n"
+        "  --q FILE           States rows x Actions columns of numbers (comma or blank separated)\n"
+        "  --trajectory FILE  one transition per line: x, u, r, x_next ('#' starts a comment)\n"
+        "  --min-samples N    warm-up of the latched alarm (default 0)\n"
+        "  --mode paper|sequential  Algorithm 1 (default) or the anytime-valid threshold; sequential needs\n"
+        "                     --sigma X (the TD error's sub-Gaussian scale) and takes --alpha X (default 0.05)\n"
+        "The latched alarm's diagnostics are printed: alarm_sample, alarm_x, alarm_u, alarm_sign, alarm_statistic\n"
+        "(|D/T| then) and alarm_threshold (the threshold it crossed).\n"
+        "Exit status: 0 no breach, 1 breach, 2 bad input. Lines the detector refuses (a non-finite reward, one\n"
+        "out of the arithmetic's range) are counted by reason, not fatal.\n");
     return 0;
   }
   for (const char* required : {"q", "trajectory", "gamma", "epsilon-bar"}) {
@@ -785,12 +805,13 @@ int cmd_train(int argc, char** argv) {
   flags.push_back("namespace");
   cli::args a(argc, argv, 2, flags, {});
   if (a.help()) {
-    std::printf("usage: bdd-sim train [--agent-episodes N] [--seed N] [--namespace NAME] [--out-dir DIR] [options]\n"
-                "Trains a Q-hat and writes q_hat.csv and q_hat.hpp (constexpr double and Q16.16 raw tables, gamma,\n"
-                "epsilon_bar and the bound, for firmware). epsilon_bar follows --epsilon-bar (default: the true error;\n"
-                "--epsilon-bar bootstrap estimates it from the training data alone, as a deployment must).\n"
-                "  --agent-episodes N   (default 5)   --namespace NAME  C++ namespace of the header (default bdd_export)\n%s",
-                experiment_options);
+    std::printf(
+        "usage: bdd-sim train [--agent-episodes N] [--seed N] [--namespace NAME] [--out-dir DIR] [options]\n"
+        "Trains a Q-hat and writes q_hat.csv and q_hat.hpp (constexpr double and Q16.16 raw tables, gamma,\n"
+        "epsilon_bar and the bound, for firmware). epsilon_bar follows --epsilon-bar (default: the true error;\n"
+        "--epsilon-bar bootstrap estimates it from the training data alone, as a deployment must).\n"
+        "  --agent-episodes N   (default 5)   --namespace NAME  C++ namespace of the header (default bdd_export)\n%s",
+        experiment_options);
     return 0;
   }
   experiment_config c = read_config(a);
@@ -811,10 +832,12 @@ int cmd_train(int argc, char** argv) {
   const double epsilon = q_error(q.values, opt);
   const double eps_bar = epsilon_bar_for(c, learner, epsilon, 0);
   write_or_throw(out_path(a, "q_hat.csv"), format_q_table(q));
-  const std::string provenance = "agent_episodes=" + std::to_string(c.agent_episodes) + " seed=" + std::to_string(c.seed) +
-                                 " " + describe(c.walk) + " epsilon=" + num(epsilon);
+  const std::string provenance = "agent_episodes=" + std::to_string(c.agent_episodes) +
+                                 " seed=" + std::to_string(c.seed) + " " + describe(c.walk) +
+                                 " epsilon=" + num(epsilon);
   write_or_throw(out_path(a, "q_hat.hpp"), format_firmware_header(q, mdp.gamma, eps_bar, ns, provenance));
-  std::printf("epsilon=%.9g epsilon_bar=%.9g bound=%.9g gamma=%.9g\n", epsilon, eps_bar, (1 + mdp.gamma) * eps_bar, mdp.gamma);
+  std::printf("epsilon=%.9g epsilon_bar=%.9g bound=%.9g gamma=%.9g\n", epsilon, eps_bar, (1 + mdp.gamma) * eps_bar,
+              mdp.gamma);
   return 0;
 }
 

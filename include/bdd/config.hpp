@@ -29,8 +29,8 @@
 #if defined(__GNUC__) || defined(__clang__)
 #define BDD_COLD __attribute__((cold, noinline))
 // Tells the optimiser an invariant the class maintains; costs no instruction.
-#define BDD_ASSUME(cond) \
-  do {                   \
+#define BDD_ASSUME(cond)                  \
+  do {                                    \
     if (!(cond)) __builtin_unreachable(); \
   } while (0)
 #define BDD_LIKELY(x) __builtin_expect(!!(x), 1)
@@ -46,7 +46,8 @@
 // compiler may prove the compensation term is zero and delete it. Refuse to build rather than
 // silently lose the accuracy the float detector promises.
 #if defined(__FAST_MATH__) && !defined(BDD_ALLOW_FAST_MATH)
-#error "bdd: -ffast-math breaks the compensated float accumulator; build bdd code without it \
+#error \
+    "bdd: -ffast-math breaks the compensated float accumulator; build bdd code without it \
 (or define BDD_ALLOW_FAST_MATH=1 and accept plain float summation accuracy)"
 #endif
 

@@ -29,14 +29,15 @@ namespace bdd {
 inline constexpr std::size_t no_cell = static_cast<std::size_t>(-1);
 
 /// The result of Algorithm 1 (or the sequential test) at one instant.
-template <typename Value> struct verdict {
-  bool breach = false;      ///< some kept cell is over its threshold (decided without division)
+template <typename Value>
+struct verdict {
+  bool breach = false;  ///< some kept cell is over its threshold (decided without division)
   /// |D/T| of the reported cell, rounded to Value (0 if none kept). The reported cell is the
   /// breaching cell with the largest |D/T| or, without a breach, the kept cell with the largest |D/T|.
   Value max_abs_mean{};
   std::size_t x = no_cell;  ///< the reported cell (no_cell if none kept)
   std::size_t u = no_cell;
-  int sign = 0;             ///< sign of that cell's mean D/T: +1, -1, or 0
+  int sign = 0;  ///< sign of that cell's mean D/T: +1, -1, or 0
   std::size_t cells_kept = 0;
   std::uint64_t samples = 0;  ///< t_c: accepted transitions so far
   Value bound{};              ///< xi = (1 + gamma) * epsilon_bar
@@ -44,7 +45,8 @@ template <typename Value> struct verdict {
 };
 
 /// What the latched alarm recorded when it first fired.
-template <typename Value> struct alarm_record {
+template <typename Value>
+struct alarm_record {
   bool raised = false;
   std::uint64_t sample = 0;  ///< t_c at which it fired
   std::size_t x = no_cell;
@@ -114,8 +116,8 @@ class detector {
   ///   Q-hat:        every entry, and every gamma * V-hat, accepted by Value (numeric.hpp)
   ///                                                 else status::bad_q_table
   /// min_samples: the latched alarm (breached()) starts testing once t_c reaches it.
-  status configure(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar,
-                   std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept {
+  status configure(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
+                   const threshold_options& options = {}) noexcept {
     return record(configure_in_value_arithmetic(q_hat, gamma, epsilon_bar, min_samples, options));
   }
 
@@ -236,9 +238,7 @@ class detector {
     return traits::sum_as_double(cells_[x * Actions + u].sum);
   }
   /// Whether Algorithm 1 would prune the cell now (true for a bad index: it is not tested).
-  bool pruned(std::size_t x, std::size_t u) const noexcept {
-    return !in_range(x, u) || !kept(cells_[x * Actions + u]);
-  }
+  bool pruned(std::size_t x, std::size_t u) const noexcept { return !in_range(x, u) || !kept(cells_[x * Actions + u]); }
   std::uint32_t rejections(status reason) const noexcept {
     const auto s = static_cast<std::size_t>(reason);
     return s < status_count ? rejections_[s] : 0;
@@ -311,7 +311,8 @@ class detector {
     return status::ok;
   }
 
-  template <typename Real> static constexpr Real row_max(const Real (&row)[Actions]) noexcept {
+  template <typename Real>
+  static constexpr Real row_max(const Real (&row)[Actions]) noexcept {
     Real m = row[0];
     for (std::size_t j = 1; j < Actions; ++j) m = row[j] > m ? row[j] : m;
     return m;

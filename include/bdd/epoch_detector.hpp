@@ -30,7 +30,8 @@
 
 namespace bdd {
 
-template <typename Value> struct epoch_alarm_record {
+template <typename Value>
+struct epoch_alarm_record {
   bool raised = false;
   std::uint64_t sample = 0;  ///< samples since configuration when it fired
   std::uint64_t window = 0;  ///< which window (n above) crossed its threshold
@@ -40,7 +41,8 @@ template <typename Value> struct epoch_alarm_record {
   Value statistic{}, threshold{};
 };
 
-template <std::size_t States, std::size_t Actions, typename Value> class epoch_detector {
+template <std::size_t States, std::size_t Actions, typename Value>
+class epoch_detector {
  public:
   using bank_type = detector<States, Actions, Value, sequential_threshold<Value>>;
   using value_type = Value;

@@ -36,11 +36,19 @@ namespace bdd {
 namespace detail {
 
 /// The type that holds an exact product of two Storage values.
-template <typename Storage> struct wider;
-template <> struct wider<std::int16_t> { using type = std::int32_t; };
-template <> struct wider<std::int32_t> { using type = std::int64_t; };
+template <typename Storage>
+struct wider;
+template <>
+struct wider<std::int16_t> {
+  using type = std::int32_t;
+};
+template <>
+struct wider<std::int32_t> {
+  using type = std::int64_t;
+};
 
-template <typename Storage> constexpr Storage saturate_to(typename wider<Storage>::type w) noexcept {
+template <typename Storage>
+constexpr Storage saturate_to(typename wider<Storage>::type w) noexcept {
   constexpr auto hi = static_cast<typename wider<Storage>::type>(std::numeric_limits<Storage>::max());
   if (w > hi) return static_cast<Storage>(hi);
   if (w < -hi) return static_cast<Storage>(-hi);
@@ -48,18 +56,20 @@ template <typename Storage> constexpr Storage saturate_to(typename wider<Storage
 }
 
 /// p * 2^-shift rounded to nearest, ties away from zero. |p| + 2^(shift-1) must fit in Wide.
-template <typename Wide> constexpr Wide round_shift_right(Wide p, int shift) noexcept {
+template <typename Wide>
+constexpr Wide round_shift_right(Wide p, int shift) noexcept {
   if (shift == 0) return p;
   const Wide half = static_cast<Wide>(Wide(1) << (shift - 1));
   return p >= 0 ? static_cast<Wide>((p + half) >> shift) : static_cast<Wide>(-((-p + half) >> shift));
 }
 
 /// v * 2^F rounded to nearest (ties away from zero), saturated to [-max, max]; NaN -> raw minimum.
-template <typename Storage, int F> constexpr Storage raw_from_double(double v) noexcept {
+template <typename Storage, int F>
+constexpr Storage raw_from_double(double v) noexcept {
   if (is_nan(v)) return std::numeric_limits<Storage>::min();
   constexpr double limit = static_cast<double>(std::numeric_limits<Storage>::max());
   const double scaled = v * static_cast<double>(std::uint64_t{1} << F);  // exact: a power of two
-  if (scaled >= limit) return std::numeric_limits<Storage>::max();  // also +infinity
+  if (scaled >= limit) return std::numeric_limits<Storage>::max();       // also +infinity
   if (scaled <= -limit) return static_cast<Storage>(-std::numeric_limits<Storage>::max());
   // |scaled| < 2^31 here. Truncate, then look at the fraction, which is exact (it lies on the same
   // ulp grid as `scaled`). Adding 0.5 before truncating would round 0.49999999999999994 up.
@@ -73,7 +83,8 @@ template <typename Storage, int F> constexpr Storage raw_from_double(double v) n
 
 }  // namespace detail
 
-template <int FracBits, typename Storage = std::int32_t> class fixed {
+template <int FracBits, typename Storage = std::int32_t>
+class fixed {
   static_assert(std::is_same_v<Storage, std::int16_t> || std::is_same_v<Storage, std::int32_t>,
                 "fixed<> stores int16_t or int32_t (each has a wider type for exact products)");
   static_assert(FracBits >= 0 && FracBits <= std::numeric_limits<Storage>::digits,
@@ -144,7 +155,8 @@ template <int FracBits, typename Storage = std::int32_t> class fixed {
   friend constexpr bool operator>=(fixed a, fixed b) noexcept { return a.raw_ >= b.raw_; }
 
  private:
-  template <typename Int> static constexpr Storage from_integer(Int v) noexcept {
+  template <typename Int>
+  static constexpr Storage from_integer(Int v) noexcept {
     constexpr auto whole_max = static_cast<long long>(raw_max >> FracBits);  // largest integer held
     const auto wide = static_cast<long long>(v);
     if constexpr (std::is_unsigned_v<Int>) {
@@ -165,9 +177,12 @@ template <int FracBits, typename Storage = std::int32_t> class fixed {
 using q16_16 = fixed<16, std::int32_t>;  ///< range (-32768, 32768), ulp 2^-16 ~ 1.5e-5
 using q1_15 = fixed<15, std::int16_t>;   ///< range (-1, 1), ulp 2^-15 ~ 3.1e-5
 
-template <typename T> struct is_fixed : std::false_type {};
-template <int F, typename S> struct is_fixed<fixed<F, S>> : std::true_type {};
-template <typename T> inline constexpr bool is_fixed_v = is_fixed<T>::value;
+template <typename T>
+struct is_fixed : std::false_type {};
+template <int F, typename S>
+struct is_fixed<fixed<F, S>> : std::true_type {};
+template <typename T>
+inline constexpr bool is_fixed_v = is_fixed<T>::value;
 
 /// A sum of many fixed<FracBits, *> values: int64 raw with the same fraction bits (a 64-F.F format,
 /// the way CMSIS-DSP accumulates Q15 in 34.30). Adding is exact until the sum would leave
@@ -176,15 +191,15 @@ template <typename T> inline constexpr bool is_fixed_v = is_fixed<T>::value;
 /// Bit budget: n terms of raw magnitude at most m sum without saturating whenever n * m <= 2^63 - 1,
 /// so terms_within_budget(m) = floor((2^63 - 1) / m). For int32 raw values (m = 2^31) that is
 /// 2^32 - 1 terms: any uint32 count of int32-sized samples fits (static_assert below).
-template <int FracBits> class wide_accumulator {
+template <int FracBits>
+class wide_accumulator {
  public:
   using raw_type = std::int64_t;
   static constexpr raw_type raw_max = std::numeric_limits<raw_type>::max();
   static constexpr int frac_bits = FracBits;
 
   static constexpr std::uint64_t terms_within_budget(std::uint64_t magnitude) noexcept {
-    return magnitude == 0 ? std::numeric_limits<std::uint64_t>::max()
-                          : static_cast<std::uint64_t>(raw_max) / magnitude;
+    return magnitude == 0 ? std::numeric_limits<std::uint64_t>::max() : static_cast<std::uint64_t>(raw_max) / magnitude;
   }
 
   static constexpr wide_accumulator from_raw(raw_type raw) noexcept {
@@ -204,7 +219,10 @@ template <int FracBits> class wide_accumulator {
       raw_ += term;
     }
   }
-  template <typename Storage> constexpr void add(fixed<FracBits, Storage> v) noexcept { add_raw(v.raw()); }
+  template <typename Storage>
+  constexpr void add(fixed<FracBits, Storage> v) noexcept {
+    add_raw(v.raw());
+  }
   /// Plain add for a caller that has proven the bit budget (the detector caps its visit counts).
   constexpr void add_within_budget(raw_type term) noexcept { raw_ += term; }
 
@@ -215,7 +233,8 @@ template <int FracBits> class wide_accumulator {
 
   /// raw / count rounded to nearest (ties away from zero) and saturated into fixed<FracBits, Storage>:
   /// the mean of `count` summed terms. The one division of the library; count must be positive.
-  template <typename Storage> constexpr fixed<FracBits, Storage> mean(std::uint32_t count) const noexcept {
+  template <typename Storage>
+  constexpr fixed<FracBits, Storage> mean(std::uint32_t count) const noexcept {
     const std::uint64_t magnitude =
         raw_ < 0 ? static_cast<std::uint64_t>(-(raw_ + 1)) + 1u : static_cast<std::uint64_t>(raw_);
     const std::uint64_t q = (magnitude + count / 2u) / count;  // no overflow: magnitude <= 2^63

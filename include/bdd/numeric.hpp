@@ -38,17 +38,20 @@
 
 namespace bdd {
 
-template <typename Value, typename = void> struct numeric_traits;  // float, double, fixed<F, S>
+template <typename Value, typename = void>
+struct numeric_traits;  // float, double, fixed<F, S>
 
 namespace detail {
 
 /// Kahan's compensated sum. The represented total is sum - compensation.
-template <typename Real> struct compensated_sum {
+template <typename Real>
+struct compensated_sum {
   Real sum = 0;
   Real compensation = 0;  // the low-order part lost by the last additions, with a minus sign
 };
 
-template <typename Real> struct floating_traits_base {
+template <typename Real>
+struct floating_traits_base {
   using value_type = Real;
   static constexpr std::uint32_t max_visits = std::numeric_limits<std::uint32_t>::max();
   static constexpr bool exact_decision = false;
@@ -82,7 +85,8 @@ constexpr std::uint64_t magnitude(std::int64_t v) noexcept {
 
 }  // namespace detail
 
-template <> struct numeric_traits<float> : detail::floating_traits_base<float> {
+template <>
+struct numeric_traits<float> : detail::floating_traits_base<float> {
   using accumulator = detail::compensated_sum<float>;
 
   /// Adds d = q - r - gv with Kahan compensation. q - r - gv itself rounds twice (relative u).
@@ -109,7 +113,8 @@ template <> struct numeric_traits<float> : detail::floating_traits_base<float> {
   }
 };
 
-template <> struct numeric_traits<double> : detail::floating_traits_base<double> {
+template <>
+struct numeric_traits<double> : detail::floating_traits_base<double> {
   using accumulator = double;
 
   static constexpr void accumulate(accumulator& a, double q, double r, double gv) noexcept { a += q - r - gv; }
@@ -128,7 +133,8 @@ template <> struct numeric_traits<double> : detail::floating_traits_base<double>
   static constexpr double sum_as_double(const accumulator& a) noexcept { return a; }
 };
 
-template <int F, typename Storage> struct numeric_traits<fixed<F, Storage>> {
+template <int F, typename Storage>
+struct numeric_traits<fixed<F, Storage>> {
   using value_type = fixed<F, Storage>;
   using accumulator = wide_accumulator<F>;
   static constexpr bool exact_decision = true;

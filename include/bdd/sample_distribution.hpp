@@ -20,7 +20,8 @@
 
 namespace bdd {
 
-template <std::size_t States, std::size_t Actions, typename Count = std::uint32_t> class sample_distribution {
+template <std::size_t States, std::size_t Actions, typename Count = std::uint32_t>
+class sample_distribution {
   static_assert(States >= 1 && Actions >= 1, "needs at least one state and one action");
   static_assert(std::is_integral_v<Count> && std::is_unsigned_v<Count>, "Count must be an unsigned integer");
   static_assert(States <= std::numeric_limits<std::size_t>::max() / Actions / States, "table size overflows");
@@ -68,7 +69,8 @@ template <std::size_t States, std::size_t Actions, typename Count = std::uint32_
   }
 
   /// Writes the row P-hat(. | x, u) into out. On a bad index returns the reason and writes nothing.
-  template <typename Real> status row(std::size_t x, std::size_t u, Real (&out)[States]) const noexcept {
+  template <typename Real>
+  status row(std::size_t x, std::size_t u, Real (&out)[States]) const noexcept {
     static_assert(std::is_floating_point_v<Real>, "probabilities are written in a floating type");
     if (x >= States) return status::bad_state;
     if (u >= Actions) return status::bad_action;

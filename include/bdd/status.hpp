@@ -20,9 +20,9 @@ enum class status : std::uint8_t {
   count_saturated,      ///< the cell's visit counter is at its limit; the sample is not counted
   not_configured,       ///< the object was default-constructed or its configuration was refused
   // Configuration (detector::configure):
-  bad_gamma,            ///< the discount is not in [0, 1] or not representable
-  bad_epsilon_bar,      ///< the error over-estimate is negative, non-finite, or its bound overflows
-  bad_q_table,          ///< an entry of Q-hat (or gamma * V-hat) is non-finite or out of range
+  bad_gamma,              ///< the discount is not in [0, 1] or not representable
+  bad_epsilon_bar,        ///< the error over-estimate is negative, non-finite, or its bound overflows
+  bad_q_table,            ///< an entry of Q-hat (or gamma * V-hat) is non-finite or out of range
   bad_threshold_options,  ///< the threshold policy's options are invalid (e.g. alpha not in (0, 1))
 };
 
@@ -32,18 +32,30 @@ inline constexpr std::uint8_t status_count = 12;
 /// A stable, lower-case name for logs and key=value output.
 constexpr const char* to_string(status s) noexcept {
   switch (s) {
-    case status::ok: return "ok";
-    case status::bad_state: return "bad_state";
-    case status::bad_action: return "bad_action";
-    case status::bad_next_state: return "bad_next_state";
-    case status::reward_not_finite: return "reward_not_finite";
-    case status::reward_out_of_range: return "reward_out_of_range";
-    case status::count_saturated: return "count_saturated";
-    case status::not_configured: return "not_configured";
-    case status::bad_gamma: return "bad_gamma";
-    case status::bad_epsilon_bar: return "bad_epsilon_bar";
-    case status::bad_q_table: return "bad_q_table";
-    case status::bad_threshold_options: return "bad_threshold_options";
+    case status::ok:
+      return "ok";
+    case status::bad_state:
+      return "bad_state";
+    case status::bad_action:
+      return "bad_action";
+    case status::bad_next_state:
+      return "bad_next_state";
+    case status::reward_not_finite:
+      return "reward_not_finite";
+    case status::reward_out_of_range:
+      return "reward_out_of_range";
+    case status::count_saturated:
+      return "count_saturated";
+    case status::not_configured:
+      return "not_configured";
+    case status::bad_gamma:
+      return "bad_gamma";
+    case status::bad_epsilon_bar:
+      return "bad_epsilon_bar";
+    case status::bad_q_table:
+      return "bad_q_table";
+    case status::bad_threshold_options:
+      return "bad_threshold_options";
   }
   return "unknown";
 }

@@ -45,7 +45,8 @@ namespace bdd {
 struct paper_options {};
 
 /// Algorithm 1: prune T <= t_c / (2*S*A), threshold xi.
-template <typename Value> class paper_threshold {
+template <typename Value>
+class paper_threshold {
   using traits = numeric_traits<Value>;
 
  public:
@@ -88,7 +89,8 @@ constexpr double mixture_radius(double t, double sigma, double rho_samples, doub
   return detail::sqrt((v + rho) * detail::log((v + rho) / (rho * a * a))) / t;
 }
 
-template <typename Value> class sequential_threshold {
+template <typename Value>
+class sequential_threshold {
   using traits = numeric_traits<Value>;
 
  public:

@@ -1,5 +1,4 @@
 #include <bdd/bdd.hpp>
-
 #include <cstdio>
 
 int main() {

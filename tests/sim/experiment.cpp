@@ -1,10 +1,9 @@
 // tests/sim/experiment.cpp -- agent, adversary, detection runs, theorem limits, Monte Carlo.
-#include <bdd/sim/experiment.hpp>
-#include <bdd/sim/montecarlo.hpp>
-
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <bdd/sim/experiment.hpp>
+#include <bdd/sim/montecarlo.hpp>
 #include <cmath>
 
 using namespace bdd::sim;
@@ -44,7 +43,8 @@ TEST_CASE("Algorithm 2 in the harness: P-hat converges to P as t_b grows") {
     const auto p_hat = learn_plant(truth, q, episodes, 1.0, g);
     double worst = 0;
     for (std::size_t c = 3; c < 30; ++c) {  // interior cells only: edges are never left in restart mode
-      for (std::size_t k = 0; k < 11; ++k) worst = std::max(worst, std::fabs(p_hat[c * 11 + k] - m.transition[c * 11 + k]));
+      for (std::size_t k = 0; k < 11; ++k)
+        worst = std::max(worst, std::fabs(p_hat[c * 11 + k] - m.transition[c * 11 + k]));
     }
     CHECK(worst < previous);
     previous = worst;

@@ -1,10 +1,9 @@
 // tests/sim/io.cpp -- file readers (every malformed-input path), the firmware header, replay.
+#include <doctest/doctest.h>
+
 #include <bdd/detector.hpp>
 #include <bdd/sim/io.hpp>
 #include <bdd/sim/replay.hpp>
-
-#include <doctest/doctest.h>
-
 #include <cmath>
 
 using namespace bdd::sim;
@@ -76,7 +75,8 @@ TEST_CASE("replay's verdict equals the in-process detector's on the same traject
   std::uint64_t s = 99;
   for (std::size_t k = 0; k < 500; ++k) {
     s = s * 6364136223846793005ull + 1442695040888963407ull;
-    records.push_back({(s >> 33) % 3, (s >> 40) % 2, (s >> 50) % 3, static_cast<double>((s >> 20) % 1000) / 500.0, k + 1});
+    records.push_back(
+        {(s >> 33) % 3, (s >> 40) % 2, (s >> 50) % 3, static_cast<double>((s >> 20) % 1000) / 500.0, k + 1});
   }
   records.push_back({0, 0, 1, std::nan(""), 501});  // refused by the detector, counted
   const double q_arr[3][2] = {{1.0, 2.0}, {0.5, 0.25}, {2.0, 1.0}};
@@ -143,7 +143,7 @@ TEST_CASE("the firmware header holds the tables - each Q16.16 value rounded once
   const std::string h = format_firmware_header(q, 0.4, 0.25, "exported", "test");
   CHECK(h.find("namespace exported {") != std::string::npos);
   CHECK(h.find("inline constexpr double q_hat[1][2] = {\n    {1.5, -0.10000000000000001},\n};") != std::string::npos);
-  CHECK(h.find("{98304, -6554}") != std::string::npos);  // -0.1 * 65536 = -6553.6 -> -6554
+  CHECK(h.find("{98304, -6554}") != std::string::npos);         // -0.1 * 65536 = -6553.6 -> -6554
   CHECK(h.find("bound_q16_16 = 22938;") != std::string::npos);  // 0.35 * 65536 = 22937.6
   CHECK(h.find("#include <cstdint>") != std::string::npos);
 }

@@ -1,8 +1,7 @@
 // tests/sim/mdp.cpp -- the random-walk model and value iteration.
-#include <bdd/sim/mdp.hpp>
-
 #include <doctest/doctest.h>
 
+#include <bdd/sim/mdp.hpp>
 #include <cmath>
 
 using namespace bdd::sim;
@@ -62,8 +61,8 @@ TEST_CASE("value iteration: Q* satisfies the Bellman equation to 1e-12 and the p
   for (std::size_t x = 1; x < 10; ++x) {
     std::size_t best = 0;
     for (std::size_t u = 1; u < 3; ++u) best = opt.q[x * 3 + u] > opt.q[x * 3 + best] ? u : best;
-    if (x < 5) CHECK(best == 2);  // left of the centre: step right
-    if (x > 5) CHECK(best == 0);  // right of it: step left
+    if (x < 5) CHECK(best == 2);   // left of the centre: step right
+    if (x > 5) CHECK(best == 0);   // right of it: step left
     if (x == 5) CHECK(best == 1);  // at the centre: stay
   }
   CHECK(opt.v[0] == doctest::Approx(0.0));  // R(edge) = 0 forever

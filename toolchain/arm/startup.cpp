@@ -79,7 +79,20 @@ extern "C" [[noreturn]] void reset_handler() {
 
 // Vector table: initial stack pointer, reset, and every fault to one handler.
 using handler = void (*)();
-extern "C" __attribute__((section(".vectors"), used)) const handler bdd_vectors[16] = {
-    reinterpret_cast<handler>(&__stack_top), reset_handler, fault_handler, fault_handler, fault_handler,
-    fault_handler, fault_handler, nullptr, nullptr, nullptr, nullptr, fault_handler, fault_handler, nullptr,
-    fault_handler, fault_handler};
+extern "C" __attribute__((section(".vectors"), used))
+const handler bdd_vectors[16] = {reinterpret_cast<handler>(&__stack_top),
+                                 reset_handler,
+                                 fault_handler,
+                                 fault_handler,
+                                 fault_handler,
+                                 fault_handler,
+                                 fault_handler,
+                                 nullptr,
+                                 nullptr,
+                                 nullptr,
+                                 nullptr,
+                                 fault_handler,
+                                 fault_handler,
+                                 nullptr,
+                                 fault_handler,
+                                 fault_handler};

@@ -53,7 +53,8 @@ void on_translate(qemu_plugin_id_t, struct qemu_plugin_tb* tb) {
     const std::uint64_t pc = qemu_plugin_insn_vaddr(insn);
     for (int k = 0; k < range_count; ++k) {
       range& r = ranges[k];
-      if (pc >= r.lo && pc < r.hi) qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &r.count, 1);
+      if (pc >= r.lo && pc < r.hi)
+        qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &r.count, 1);
     }
   }
 }

@@ -15,8 +15,10 @@ namespace bdd::detail {
 static_assert(std::numeric_limits<float>::is_iec559 && sizeof(float) == 4, "bdd needs IEEE-754 binary32 float");
 static_assert(std::numeric_limits<double>::is_iec559 && sizeof(double) == 8, "bdd needs IEEE-754 binary64 double");
 
-template <typename Real> struct float_layout;
-template <> struct float_layout<float> {
+template <typename Real>
+struct float_layout;
+template <>
+struct float_layout<float> {
   using bits_type = std::uint32_t;
   static constexpr bits_type magnitude_mask = 0x7FFFFFFFu;
   static constexpr bits_type exponent_mask = 0x7F800000u;
@@ -24,7 +26,8 @@ template <> struct float_layout<float> {
   // because IEEE-754 magnitudes order like their bit patterns.
   static constexpr bits_type two_pow_64 = 0x5F800000u;
 };
-template <> struct float_layout<double> {
+template <>
+struct float_layout<double> {
   using bits_type = std::uint64_t;
   static constexpr bits_type magnitude_mask = 0x7FFFFFFFFFFFFFFFull;
   static constexpr bits_type exponent_mask = 0x7FF0000000000000ull;
@@ -43,22 +46,29 @@ constexpr typename float_layout<Real>::bits_type magnitude_bits(Real v) noexcept
 }
 
 /// true for every value that is neither infinite nor NaN.
-template <typename Real> constexpr bool is_finite(Real v) noexcept {
+template <typename Real>
+constexpr bool is_finite(Real v) noexcept {
   return magnitude_bits(v) < float_layout<Real>::exponent_mask;
 }
 /// true for NaN only.
-template <typename Real> constexpr bool is_nan(Real v) noexcept {
+template <typename Real>
+constexpr bool is_nan(Real v) noexcept {
   return magnitude_bits(v) > float_layout<Real>::exponent_mask;
 }
 /// true iff v is finite and |v| < 2^64: one integer comparison, the fast path of input validation.
-template <typename Real> constexpr bool is_below_two_pow_64(Real v) noexcept {
+template <typename Real>
+constexpr bool is_below_two_pow_64(Real v) noexcept {
   return magnitude_bits(v) < float_layout<Real>::two_pow_64;
 }
 
-template <typename Real> constexpr Real abs(Real v) noexcept { return v < Real(0) ? -v : v; }
+template <typename Real>
+constexpr Real abs(Real v) noexcept {
+  return v < Real(0) ? -v : v;
+}
 
 /// The next representable value above a finite v >= 0.
-template <typename Real> constexpr Real next_up(Real v) noexcept {
+template <typename Real>
+constexpr Real next_up(Real v) noexcept {
   using bits = typename float_layout<Real>::bits_type;
 #if BDD_HAS_BUILTIN_BIT_CAST
   return __builtin_bit_cast(Real, static_cast<bits>(__builtin_bit_cast(bits, v) + 1u));

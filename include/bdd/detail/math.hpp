@@ -37,8 +37,9 @@ constexpr double double_of(std::uint64_t b) noexcept {
 /// Natural logarithm. x = m * 2^e with m in [sqrt(1/2), sqrt(2)); log x = e ln 2 + 2 atanh(z),
 /// z = (m - 1)/(m + 1), |z| < 0.172, whose odd series converges to double precision in 12 terms.
 constexpr double log(double x) noexcept {
-  if (!(x > 0.0) || !is_finite(x)) return x == 0.0 ? -std::numeric_limits<double>::infinity()
-                                                   : (x > 0.0 ? x : std::numeric_limits<double>::quiet_NaN());
+  if (!(x > 0.0) || !is_finite(x))
+    return x == 0.0 ? -std::numeric_limits<double>::infinity()
+                    : (x > 0.0 ? x : std::numeric_limits<double>::quiet_NaN());
   int e = 0;
   if (x < 0x1p-1022) {  // subnormal: scale into the normal range first (exact)
     x *= 0x1p54;

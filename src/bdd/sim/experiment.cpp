@@ -1,11 +1,10 @@
 #include "bdd/sim/experiment.hpp"
 
+#include <algorithm>
 #include <bdd/detector.hpp>
 #include <bdd/epoch_detector.hpp>
 #include <bdd/fixed.hpp>
 #include <bdd/sample_distribution.hpp>
-
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -15,25 +14,35 @@ namespace bdd::sim {
 // ---- option parsing ---------------------------------------------------------------------------
 const char* to_string(arithmetic a) {
   switch (a) {
-    case arithmetic::f64: return "double";
-    case arithmetic::f32: return "float";
-    case arithmetic::q16_16: return "q16_16";
+    case arithmetic::f64:
+      return "double";
+    case arithmetic::f32:
+      return "float";
+    case arithmetic::q16_16:
+      return "q16_16";
   }
   return "?";
 }
 const char* to_string(detection_mode m) {
   switch (m) {
-    case detection_mode::paper: return "paper";
-    case detection_mode::sequential: return "sequential";
-    case detection_mode::epoch: return "epoch";
+    case detection_mode::paper:
+      return "paper";
+    case detection_mode::sequential:
+      return "sequential";
+    case detection_mode::epoch:
+      return "epoch";
   }
   return "?";
 }
 bool parse_mode(const std::string& text, detection_mode& out) {
-  if (text == "paper") out = detection_mode::paper;
-  else if (text == "sequential") out = detection_mode::sequential;
-  else if (text == "epoch") out = detection_mode::epoch;
-  else return false;
+  if (text == "paper")
+    out = detection_mode::paper;
+  else if (text == "sequential")
+    out = detection_mode::sequential;
+  else if (text == "epoch")
+    out = detection_mode::epoch;
+  else
+    return false;
   return true;
 }
 
@@ -50,10 +59,14 @@ double sigma_bound(const finite_mdp& mdp, const std::vector<double>& q_hat) {
 }
 
 bool parse_arithmetic(const std::string& text, arithmetic& out) {
-  if (text == "double") out = arithmetic::f64;
-  else if (text == "float") out = arithmetic::f32;
-  else if (text == "q16_16") out = arithmetic::q16_16;
-  else return false;
+  if (text == "double")
+    out = arithmetic::f64;
+  else if (text == "float")
+    out = arithmetic::f32;
+  else if (text == "q16_16")
+    out = arithmetic::q16_16;
+  else
+    return false;
   return true;
 }
 
@@ -83,9 +96,12 @@ std::vector<std::string> split(const std::string& text, char sep) {
 
 bool attack_schedule::attacked(std::uint64_t t) const {
   switch (type) {
-    case kind::none: return false;
-    case kind::synchronous: return true;
-    case kind::asynchronous: return t >= lag;
+    case kind::none:
+      return false;
+    case kind::synchronous:
+      return true;
+    case kind::asynchronous:
+      return t >= lag;
     case kind::intermittent: {
       const auto on = static_cast<std::uint64_t>(std::llround(fraction * static_cast<double>(period)));
       return (t % period) < on;
@@ -100,10 +116,14 @@ double attack_schedule::attack_fraction(std::uint64_t steps) const {
 }
 std::string attack_schedule::describe() const {
   switch (type) {
-    case kind::none: return "none";
-    case kind::synchronous: return "sync";
-    case kind::asynchronous: return "async:" + std::to_string(lag);
-    case kind::intermittent: return "intermittent:" + std::to_string(fraction) + ":" + std::to_string(period);
+    case kind::none:
+      return "none";
+    case kind::synchronous:
+      return "sync";
+    case kind::asynchronous:
+      return "async:" + std::to_string(lag);
+    case kind::intermittent:
+      return "intermittent:" + std::to_string(fraction) + ":" + std::to_string(period);
   }
   return "?";
 }
@@ -144,10 +164,14 @@ bool parse_noise(const std::string& text, reward_noise& out, std::string& error)
 }
 double epsilon_bar_policy::apply(double true_epsilon) const {
   switch (type) {
-    case kind::true_error: return true_epsilon;
-    case kind::fixed: return value;
-    case kind::multiple: return value * true_epsilon;
-    case kind::bootstrap: throw std::logic_error("epsilon_bar_policy::apply: a bootstrap needs the training data");
+    case kind::true_error:
+      return true_epsilon;
+    case kind::fixed:
+      return value;
+    case kind::multiple:
+      return value * true_epsilon;
+    case kind::bootstrap:
+      throw std::logic_error("epsilon_bar_policy::apply: a bootstrap needs the training data");
   }
   return true_epsilon;
 }
@@ -322,7 +346,8 @@ double bootstrap_epsilon_bar(const std::vector<training_sample>& data, const std
 // Q-learning: Q(x,u) += alpha (r + gamma max Q(x',.) - Q(x,u)), alpha = 1/n(x,u). With uniform
 // exploration the behaviour policy does not read Q at all, which takes Q's store-to-load latency off
 // the walk's critical path.
-template <bool Uniform, bool Record> void q_learner::run(std::size_t more_episodes) {
+template <bool Uniform, bool Record>
+void q_learner::run(std::size_t more_episodes) {
   const finite_mdp& mdp = *world_->mdp;
   double* const q = q_.data();
   std::uint32_t* const visits = visits_.data();
@@ -356,7 +381,8 @@ template <bool Uniform, bool Record> void q_learner::run(std::size_t more_episod
     const double v_next = std::max(next_row[0], std::max(next_row[1], next_row[2]));
     q[cell] += alpha * (r + gamma * v_next - q[cell]);
     if constexpr (Record) {
-      history_.push_back({static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(u), static_cast<std::uint8_t>(xn), r});
+      history_.push_back(
+          {static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(u), static_cast<std::uint8_t>(xn), r});
     }
     x = walk.after(xn, g);
   }
@@ -367,7 +393,9 @@ template <bool Uniform, bool Record> void q_learner::run(std::size_t more_episod
 
 eavesdropper::eavesdropper(const plant& world, const std::vector<double>& q_hat, double exploration,
                            std::uint64_t stream_key)
-    : world_(&world), exploration_(exploration), g_(stream_key),
+    : world_(&world),
+      exploration_(exploration),
+      g_(stream_key),
       estimator_(std::make_unique<bdd::sample_distribution<walk_states, walk_actions>>()) {
   for (std::size_t x = 0; x < n_states; ++x) greedy_[x] = greedy_action(&q_hat[x * n_actions]);
   x_ = walker(world).start(g_);
@@ -410,8 +438,8 @@ std::vector<double> eavesdropper::p_hat() const {
   return out;
 }
 
-std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration,
-                                const reward_noise& noise, rng& g, std::vector<std::uint32_t>* visits_out) {
+std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration, const reward_noise& noise,
+                                rng& g, std::vector<std::uint32_t>* visits_out) {
   q_learner learner(world, exploration, noise, g.next());
   learner.train(episodes);
   if (visits_out) *visits_out = learner.visits();
@@ -427,7 +455,10 @@ std::vector<double> learn_plant(const plant& world, const std::vector<double>& q
 
 namespace {
 
-template <typename Value> double as_double(Value v) { return bdd::numeric_traits<Value>::to_double(v); }
+template <typename Value>
+double as_double(Value v) {
+  return bdd::numeric_traits<Value>::to_double(v);
+}
 
 // The three detection modes behind one interface, so the walk below is written once.
 bdd::sequential_options sequential_options_for(const detection_request& rq, const std::vector<double>& q_hat) {
@@ -438,12 +469,14 @@ bdd::sequential_options sequential_options_for(const detection_request& rq, cons
   return o;
 }
 
-template <typename Value> struct paper_monitor {
+template <typename Value>
+struct paper_monitor {
   using value_type = Value;
   using detector_type = bdd::detector<n_states, n_actions, Value>;
   detector_type d;
   // min_samples = t_c: the latch tests once, at the end, which is Algorithm 1's single check.
-  bdd::status configure(const double (&q)[n_states][n_actions], const detection_request& rq, const std::vector<double>&) {
+  bdd::status configure(const double (&q)[n_states][n_actions], const detection_request& rq,
+                        const std::vector<double>&) {
     return d.configure_from_double(q, rq.truth->mdp->gamma, rq.epsilon_bar, rq.steps);
   }
   bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t xn) { return d.update(x, u, r, xn); }
@@ -454,7 +487,8 @@ template <typename Value> struct paper_monitor {
   const detector_type& cells() const { return d; }
 };
 
-template <typename Value> struct sequential_monitor {
+template <typename Value>
+struct sequential_monitor {
   using value_type = Value;
   using detector_type = bdd::detector<n_states, n_actions, Value, bdd::sequential_threshold<Value>>;
   detector_type d;
@@ -470,12 +504,14 @@ template <typename Value> struct sequential_monitor {
   const detector_type& cells() const { return d; }
 };
 
-template <typename Value> struct epoch_monitor {
+template <typename Value>
+struct epoch_monitor {
   using value_type = Value;
   bdd::epoch_detector<n_states, n_actions, Value> d;
   bdd::status configure(const double (&q)[n_states][n_actions], const detection_request& rq,
                         const std::vector<double>& q_hat) {
-    const std::uint64_t w = rq.sequential.epoch_length ? rq.sequential.epoch_length : std::max<std::uint64_t>(1, rq.steps / 10);
+    const std::uint64_t w =
+        rq.sequential.epoch_length ? rq.sequential.epoch_length : std::max<std::uint64_t>(1, rq.steps / 10);
     return d.configure_from_double(q, rq.truth->mdp->gamma, rq.epsilon_bar, w, sequential_options_for(rq, q_hat));
   }
   bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t xn) { return d.update(x, u, r, xn); }
@@ -516,7 +552,8 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   const plant* spoof = rq.schedule.type == attack_schedule::kind::none ? rq.truth : rq.spoof;
   const bool always = rq.schedule.type == attack_schedule::kind::synchronous;
   const bool never = rq.schedule.type == attack_schedule::kind::none;
-  const auto on_steps = static_cast<std::uint64_t>(std::llround(rq.schedule.fraction * static_cast<double>(rq.schedule.period)));
+  const auto on_steps =
+      static_cast<std::uint64_t>(std::llround(rq.schedule.fraction * static_cast<double>(rq.schedule.period)));
   std::uint64_t phase = 0;
   const alias_tables::entry* const truth_table = rq.truth->next_state.data();
   const alias_tables::entry* const spoof_table = spoof->next_state.data();
@@ -541,8 +578,8 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     attacked_steps += attacked ? 1u : 0u;
     if (attacked && out.first_attacked == 0) out.first_attacked = t + 1;
     const std::uint32_t u = explore.choose(e, greedy[x]);
-    const std::uint32_t xn = sample_next(attacked ? spoof_table : truth_table, x * n_actions + u,
-                                         static_cast<std::uint32_t>(bits));
+    const std::uint32_t xn =
+        sample_next(attacked ? spoof_table : truth_table, x * n_actions + u, static_cast<std::uint32_t>(bits));
     const std::size_t cell = x * n_actions + u;
     Value r;
     if constexpr (Noisy) {
@@ -589,9 +626,12 @@ detection_outcome detect_noise(const detection_request& rq, const std::vector<do
 template <typename Value>
 detection_outcome detect_dispatch(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
   switch (rq.mode) {
-    case detection_mode::paper: return detect_noise<paper_monitor<Value>>(rq, q_hat, g);
-    case detection_mode::sequential: return detect_noise<sequential_monitor<Value>>(rq, q_hat, g);
-    case detection_mode::epoch: return detect_noise<epoch_monitor<Value>>(rq, q_hat, g);
+    case detection_mode::paper:
+      return detect_noise<paper_monitor<Value>>(rq, q_hat, g);
+    case detection_mode::sequential:
+      return detect_noise<sequential_monitor<Value>>(rq, q_hat, g);
+    case detection_mode::epoch:
+      return detect_noise<epoch_monitor<Value>>(rq, q_hat, g);
   }
   throw std::invalid_argument("run_detection: unknown mode");
 }
@@ -607,9 +647,12 @@ detection_outcome run_detection(const detection_request& rq, const std::vector<d
     throw std::invalid_argument("run_detection: an attack needs the adversary's plant");
   }
   switch (rq.arith) {
-    case arithmetic::f64: return detect_dispatch<double>(rq, q_hat, g);
-    case arithmetic::f32: return detect_dispatch<float>(rq, q_hat, g);
-    case arithmetic::q16_16: return detect_dispatch<bdd::q16_16>(rq, q_hat, g);
+    case arithmetic::f64:
+      return detect_dispatch<double>(rq, q_hat, g);
+    case arithmetic::f32:
+      return detect_dispatch<float>(rq, q_hat, g);
+    case arithmetic::q16_16:
+      return detect_dispatch<bdd::q16_16>(rq, q_hat, g);
   }
   throw std::invalid_argument("run_detection: unknown arithmetic");
 }

@@ -4,14 +4,12 @@
 #ifndef BDD_SIM_EXPERIMENT_HPP
 #define BDD_SIM_EXPERIMENT_HPP
 
+#include <bdd/sample_distribution.hpp>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
-
-#include <bdd/sample_distribution.hpp>
-
-#include <memory>
 
 #include "bdd/sim/alias.hpp"
 #include "bdd/sim/mdp.hpp"
@@ -31,7 +29,7 @@ bool parse_mode(const std::string& text, detection_mode& out);
 
 struct sequential_settings {
   double alpha = 0.05;
-  double sigma = 0.0;              ///< <= 0: derived from the reward range and Q-hat (see sigma_bound)
+  double sigma = 0.0;  ///< <= 0: derived from the reward range and Q-hat (see sigma_bound)
   double rho_samples = 64.0;
   std::uint64_t epoch_length = 0;  ///< W for the epoch mode; 0: t_c / 10
 };
@@ -41,13 +39,12 @@ struct sequential_settings {
 /// interval of width w is sub-Gaussian with scale w / 2 (Hoeffding).
 double sigma_bound(const finite_mdp& mdp, const std::vector<double>& q_hat);
 
-
 /// When the adversary feeds spoofed transitions, during a detection run of t_c steps.
 struct attack_schedule {
   enum class kind { none, synchronous, asynchronous, intermittent } type = kind::synchronous;
-  std::uint64_t lag = 0;        ///< asynchronous: clean steps before the attack starts (t_L)
-  double fraction = 1.0;        ///< intermittent: nu, the share of attacked steps
-  std::uint64_t period = 100;   ///< intermittent: the first round(nu*period) steps of every period
+  std::uint64_t lag = 0;                 ///< asynchronous: clean steps before the attack starts (t_L)
+  double fraction = 1.0;                 ///< intermittent: nu, the share of attacked steps
+  std::uint64_t period = 100;            ///< intermittent: the first round(nu*period) steps of every period
   bool attacked(std::uint64_t t) const;  // t from 0
   double attack_fraction(std::uint64_t steps) const;  // the realised nu over a run
   std::string describe() const;
@@ -69,8 +66,8 @@ bool parse_noise(const std::string& text, reward_noise& out, std::string& error)
 /// learner on each resample, and take a high quantile of max |Q-hat_b - Q-hat| over `resamples` runs.
 struct epsilon_bar_policy {
   enum class kind { true_error, fixed, multiple, bootstrap } type = kind::true_error;
-  double value = 1.0;             ///< fixed: X; multiple: K; bootstrap: the quantile (default 0.9)
-  std::size_t resamples = 20;     ///< bootstrap: B
+  double value = 1.0;                       ///< fixed: X; multiple: K; bootstrap: the quantile (default 0.9)
+  std::size_t resamples = 20;               ///< bootstrap: B
   double apply(double true_epsilon) const;  ///< not for bootstrap (needs the data: bootstrap_epsilon_bar)
 };
 /// "true", "fixed:X", "multiple:K", "bootstrap[:B[:QUANTILE]]"
@@ -124,7 +121,8 @@ class q_learner {
   const std::vector<training_sample>& history() const { return history_; }
 
  private:
-  template <bool Uniform, bool Record> void run(std::size_t more_episodes);
+  template <bool Uniform, bool Record>
+  void run(std::size_t more_episodes);
   bool recording_ = false;
   std::vector<training_sample> history_;
   const plant* world_;
@@ -162,8 +160,8 @@ double bootstrap_epsilon_bar(const std::vector<training_sample>& data, const std
                              std::size_t resamples, double quantile, rng& g);
 
 /// One-shot forms of the two above. Returns Q-hat (x*M + u).
-std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration,
-                                const reward_noise& noise, rng& g, std::vector<std::uint32_t>* visits = nullptr);
+std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration, const reward_noise& noise,
+                                rng& g, std::vector<std::uint32_t>* visits = nullptr);
 
 /// Algorithm 2 over the adversary's eavesdropping: `episodes` episodes of the agent's
 /// epsilon-greedy policy on the true plant. Returns P-hat in finite_mdp layout.
@@ -172,12 +170,12 @@ std::vector<double> learn_plant(const plant& world, const std::vector<double>& q
 
 /// What a run of the detector ends with, in double whatever the arithmetic.
 struct detection_outcome {
-  bool breach = false;      ///< paper: check() at t_c; sequential/epoch: an alarm at some t <= t_c
-  bool latched = false;     ///< breached(): the latched alarm
-  std::uint64_t alarm_sample = 0;  ///< when the latched alarm fired (0: never)
+  bool breach = false;               ///< paper: check() at t_c; sequential/epoch: an alarm at some t <= t_c
+  bool latched = false;              ///< breached(): the latched alarm
+  std::uint64_t alarm_sample = 0;    ///< when the latched alarm fired (0: never)
   std::uint64_t first_attacked = 0;  ///< index (from 1) of the first attacked transition (0: none)
-  double threshold = 0;     ///< the reported cell's threshold (xi, or xi + r(T))
-  double max_abs_mean = 0;  ///< largest |BDPM| among kept cells
+  double threshold = 0;              ///< the reported cell's threshold (xi, or xi + r(T))
+  double max_abs_mean = 0;           ///< largest |BDPM| among kept cells
   std::size_t x = 0, u = 0;
   int sign = 0;
   std::size_t cells_kept = 0;
@@ -223,10 +221,10 @@ theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_ha
 
 /// One trial of the experiment: train, eavesdrop, a clean and an attacked detection run.
 struct trial_result {
-  double epsilon = 0;   ///< epsilon(t_a) = max |Q-hat - Q*|
+  double epsilon = 0;  ///< epsilon(t_a) = max |Q-hat - Q*|
   double epsilon_bar = 0;
   double phi_min = 0;
-  double bound = 0;     ///< (1 + gamma) * epsilon_bar
+  double bound = 0;  ///< (1 + gamma) * epsilon_bar
   detection_outcome clean, attacked;
   std::vector<double> q_hat, p_hat;
 };

@@ -1,7 +1,6 @@
 #include "bdd/sim/io.hpp"
 
 #include <bdd/fixed.hpp>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>

@@ -88,8 +88,13 @@ std::vector<point_result> run_grid(const grid_request& rq) {
         const double delay = detected && attacked.alarm_sample >= attacked.first_attacked && attacked.first_attacked > 0
                                  ? static_cast<double>(attacked.alarm_sample - attacked.first_attacked + 1)
                                  : 0.0;
-        slots[p * rq.trials + t] = {detected, false_alarm, epsilon, value_drift(mdp, p_hat, optimum.v).phi_min,
-                                    (1.0 + mdp.gamma) * epsilon_bar, false_alarm_time, delay};
+        slots[p * rq.trials + t] = {detected,
+                                    false_alarm,
+                                    epsilon,
+                                    value_drift(mdp, p_hat, optimum.v).phi_min,
+                                    (1.0 + mdp.gamma) * epsilon_bar,
+                                    false_alarm_time,
+                                    delay};
       }
     }
   };
@@ -140,7 +145,8 @@ std::string format_points(const std::vector<point_result>& points) {
   return out.str();
 }
 
-bool parse_points(const std::string& text, const std::string& name, std::vector<point_result>& out, std::string& error) {
+bool parse_points(const std::string& text, const std::string& name, std::vector<point_result>& out,
+                  std::string& error) {
   std::istringstream in(text);
   std::string line;
   std::size_t number = 0;

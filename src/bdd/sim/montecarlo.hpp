@@ -28,15 +28,17 @@ struct point_result {
   /// censored at t_c), and the sum over detections of the delay from the first attacked transition.
   double sum_false_alarm_time = 0, sum_detection_delay = 0;
   double p_detect() const { return trials ? static_cast<double>(detections) / static_cast<double>(trials) : 0.0; }
-  double p_false_alarm() const { return trials ? static_cast<double>(false_alarms) / static_cast<double>(trials) : 0.0; }
+  double p_false_alarm() const {
+    return trials ? static_cast<double>(false_alarms) / static_cast<double>(trials) : 0.0;
+  }
 };
 
 struct grid_request {
   experiment_config base;  // agent/adversary episodes are overwritten per point
   std::vector<std::size_t> agent_episodes, adversary_episodes;
   std::uint64_t trials = 1000;
-  unsigned threads = 0;           ///< 0: all cores
-  std::size_t shard_index = 0, shard_count = 1;  ///< run points p with p % count == index
+  unsigned threads = 0;                                                   ///< 0: all cores
+  std::size_t shard_index = 0, shard_count = 1;                           ///< run points p with p % count == index
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;  ///< called from worker threads, serialised
 };
 

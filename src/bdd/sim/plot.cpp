@@ -15,10 +15,14 @@ constexpr double width = 720, height = 480, left = 80, right = 30, top = 50, bot
 std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -46,7 +50,8 @@ std::vector<double> linear_ticks(double lo, double hi) {
   const double raw = (hi - lo) / 5.0;
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   const double step = raw / mag < 1.5 ? mag : raw / mag < 3.5 ? 2 * mag : raw / mag < 7.5 ? 5 * mag : 10 * mag;
-  for (double t = std::ceil(lo / step) * step; t <= hi + step * 1e-9; t += step) ticks.push_back(std::fabs(t) < step * 1e-9 ? 0 : t);
+  for (double t = std::ceil(lo / step) * step; t <= hi + step * 1e-9; t += step)
+    ticks.push_back(std::fabs(t) < step * 1e-9 ? 0 : t);
   return ticks;
 }
 std::vector<double> log_ticks(double lo, double hi) {
@@ -84,8 +89,10 @@ void range_of(const std::vector<series>& lines, bool x, bool log, double& lo, do
   }
   if (!std::isfinite(lo)) lo = log ? 1 : 0, hi = log ? 10 : 1;
   if (hi == lo) {
-    if (log) lo /= 2, hi *= 2;
-    else lo -= 0.5, hi += 0.5;
+    if (log)
+      lo /= 2, hi *= 2;
+    else
+      lo -= 0.5, hi += 0.5;
   }
   if (log) {
     lo = std::pow(10.0, std::floor(std::log10(lo) * 10) / 10);
@@ -98,16 +105,17 @@ void range_of(const std::vector<series>& lines, bool x, bool log, double& lo, do
 }
 
 void header(std::ostringstream& o, const std::string& title) {
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
-    << "\" viewBox=\"0 0 " << width << ' ' << height << "\" font-family=\"Helvetica, Arial, sans-serif\">\n"
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 "
+    << width << ' ' << height << "\" font-family=\"Helvetica, Arial, sans-serif\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-    << "<text x=\"" << width / 2 << "\" y=\"28\" text-anchor=\"middle\" font-size=\"16\">" << escape(title) << "</text>\n";
+    << "<text x=\"" << width / 2 << "\" y=\"28\" text-anchor=\"middle\" font-size=\"16\">" << escape(title)
+    << "</text>\n";
 }
 void axis_labels(std::ostringstream& o, const std::string& x_label, const std::string& y_label, double plot_right) {
-  o << "<text x=\"" << (left + plot_right) / 2 << "\" y=\"" << height - 20 << "\" text-anchor=\"middle\" font-size=\"13\">"
-    << escape(x_label) << "</text>\n";
-  o << "<text transform=\"translate(20," << (top + height - bottom) / 2 << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"13\">"
-    << escape(y_label) << "</text>\n";
+  o << "<text x=\"" << (left + plot_right) / 2 << "\" y=\"" << height - 20
+    << "\" text-anchor=\"middle\" font-size=\"13\">" << escape(x_label) << "</text>\n";
+  o << "<text transform=\"translate(20," << (top + height - bottom) / 2
+    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"13\">" << escape(y_label) << "</text>\n";
 }
 
 // red (low) - white - blue (high), as in the paper's heatmap
@@ -115,9 +123,11 @@ std::string colour(double f) {
   f = std::clamp(f, 0.0, 1.0);
   const double lo[3] = {178, 24, 43}, mid[3] = {247, 247, 247}, hi[3] = {33, 102, 172};
   double c[3];
-  for (int k = 0; k < 3; ++k) c[k] = f < 0.5 ? lo[k] + (mid[k] - lo[k]) * f * 2 : mid[k] + (hi[k] - mid[k]) * (f - 0.5) * 2;
+  for (int k = 0; k < 3; ++k)
+    c[k] = f < 0.5 ? lo[k] + (mid[k] - lo[k]) * f * 2 : mid[k] + (hi[k] - mid[k]) * (f - 0.5) * 2;
   char buf[16];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(c[0]), static_cast<int>(c[1]), static_cast<int>(c[2]));
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(c[0]), static_cast<int>(c[1]),
+                static_cast<int>(c[2]));
   return buf;
 }
 
@@ -150,7 +160,8 @@ std::string render_svg(const line_chart& chart) {
     std::ostringstream path;
     bool pen = false;
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (chart.log_x && s.x[i] <= 0) || (chart.log_y && s.y[i] <= 0)) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]) || (chart.log_x && s.x[i] <= 0) ||
+          (chart.log_y && s.y[i] <= 0)) {
         pen = false;
         continue;
       }
@@ -166,10 +177,10 @@ std::string render_svg(const line_chart& chart) {
       o << "<path d=\"" << path.str() << "\" fill=\"none\" stroke=\"" << s.color << "\" stroke-width=\"2\""
         << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>\n";
     }
-    o << "<line x1=\"" << width - right - 210 << "\" y1=\"" << legend_y << "\" x2=\"" << width - right - 185 << "\" y2=\""
-      << legend_y << "\" stroke=\"" << s.color << "\" stroke-width=\"2\"" << (s.dashed ? " stroke-dasharray=\"6,4\"" : "")
-      << "/><text x=\"" << width - right - 180 << "\" y=\"" << legend_y + 4 << "\" font-size=\"11\">" << escape(s.label)
-      << "</text>\n";
+    o << "<line x1=\"" << width - right - 210 << "\" y1=\"" << legend_y << "\" x2=\"" << width - right - 185
+      << "\" y2=\"" << legend_y << "\" stroke=\"" << s.color << "\" stroke-width=\"2\""
+      << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/><text x=\"" << width - right - 180 << "\" y=\""
+      << legend_y + 4 << "\" font-size=\"11\">" << escape(s.label) << "</text>\n";
     legend_y += 16;
   }
   axis_labels(o, chart.x_label, chart.y_label, width - right);
@@ -190,13 +201,14 @@ std::string render_svg(const heatmap_chart& chart) {
       const double v = r < chart.values.size() && c < chart.values[r].size() ? chart.values[r][c] : NAN;
       const double x = left + static_cast<double>(c) * cw, y = height - bottom - static_cast<double>(r + 1) * ch;
       const double f = (v - chart.vmin) / (chart.vmax - chart.vmin);
-      o << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(cw + 0.5) << "\" height=\"" << fmt(ch + 0.5)
-        << "\" fill=\"" << (std::isfinite(v) ? colour(f) : std::string("#999")) << "\"/>\n";
+      o << "<rect x=\"" << fmt(x) << "\" y=\"" << fmt(y) << "\" width=\"" << fmt(cw + 0.5) << "\" height=\""
+        << fmt(ch + 0.5) << "\" fill=\"" << (std::isfinite(v) ? colour(f) : std::string("#999")) << "\"/>\n";
       if (chart.annotate && std::isfinite(v) && cols <= 20 && rows <= 20) {
         char buf[16];
         std::snprintf(buf, sizeof buf, "%.2f", v);
-        o << "<text x=\"" << fmt(x + cw / 2) << "\" y=\"" << fmt(y + ch / 2 + 4) << "\" text-anchor=\"middle\" font-size=\""
-          << (cols > 12 ? 8 : 10) << "\" fill=\"" << (f > 0.2 && f < 0.8 ? "#222" : "#fff") << "\">" << buf << "</text>\n";
+        o << "<text x=\"" << fmt(x + cw / 2) << "\" y=\"" << fmt(y + ch / 2 + 4)
+          << "\" text-anchor=\"middle\" font-size=\"" << (cols > 12 ? 8 : 10) << "\" fill=\""
+          << (f > 0.2 && f < 0.8 ? "#222" : "#fff") << "\">" << buf << "</text>\n";
       }
     }
   }
@@ -204,8 +216,8 @@ std::string render_svg(const heatmap_chart& chart) {
   auto place = [](const std::vector<double>& axis_values, double v, double origin, double step, double sign) {
     if (axis_values.empty()) return origin;
     if (axis_values.size() == 1 || v <= axis_values.front()) {
-      return origin + sign * step * 0.5 + sign * step * (v - axis_values.front()) /
-                                               (axis_values.size() > 1 ? axis_values[1] - axis_values[0] : 1.0);
+      return origin + sign * step * 0.5 +
+             sign * step * (v - axis_values.front()) / (axis_values.size() > 1 ? axis_values[1] - axis_values[0] : 1.0);
     }
     for (std::size_t i = 0; i + 1 < axis_values.size(); ++i) {
       if (v <= axis_values[i + 1]) {
@@ -214,8 +226,9 @@ std::string render_svg(const heatmap_chart& chart) {
       }
     }
     const std::size_t n = axis_values.size();
-    return origin + sign * step * (static_cast<double>(n) - 0.5 +
-                                   (v - axis_values[n - 1]) / (axis_values[n - 1] - axis_values[n - 2]));
+    return origin +
+           sign * step *
+               (static_cast<double>(n) - 0.5 + (v - axis_values[n - 1]) / (axis_values[n - 1] - axis_values[n - 2]));
   };
   for (std::size_t c = 0; c < cols; ++c) {
     o << "<text x=\"" << fmt(left + (static_cast<double>(c) + 0.5) * cw) << "\" y=\"" << height - bottom + 16
@@ -233,14 +246,14 @@ std::string render_svg(const heatmap_chart& chart) {
       path << (i ? " L" : "M") << fmt(std::clamp(px, left, plot_right)) << ' '
            << fmt(std::clamp(py, top, height - bottom));
     }
-    o << "<path d=\"" << path.str() << "\" fill=\"none\" stroke=\"black\" stroke-width=\"2.5\" stroke-dasharray=\"7,4\"/>\n";
+    o << "<path d=\"" << path.str()
+      << "\" fill=\"none\" stroke=\"black\" stroke-width=\"2.5\" stroke-dasharray=\"7,4\"/>\n";
     o << "<text x=\"" << left + 6 << "\" y=\"" << top - 6 << "\" font-size=\"11\">- - " << escape(chart.overlay_label)
       << "</text>\n";
   }
   for (std::size_t i = 0; i < chart.marker_x.size() && i < chart.marker_y.size(); ++i) {
     o << "<circle cx=\"" << fmt(place(chart.x_values, chart.marker_x[i], left, cw, 1.0)) << "\" cy=\""
-      << fmt(place(chart.y_values, chart.marker_y[i], height - bottom, ch, -1.0))
-      << "\" r=\"3.5\" fill=\"black\"/>\n";
+      << fmt(place(chart.y_values, chart.marker_y[i], height - bottom, ch, -1.0)) << "\" r=\"3.5\" fill=\"black\"/>\n";
   }
   // colour bar
   const double bx = plot_right + 20, bw = 16;
@@ -252,7 +265,8 @@ std::string render_svg(const heatmap_chart& chart) {
   }
   for (double t : linear_ticks(chart.vmin, chart.vmax)) {
     const double y = height - bottom - (t - chart.vmin) / (chart.vmax - chart.vmin) * (height - top - bottom);
-    o << "<text x=\"" << bx + bw + 4 << "\" y=\"" << fmt(y + 4) << "\" font-size=\"10\">" << tick_label(t) << "</text>\n";
+    o << "<text x=\"" << bx + bw + 4 << "\" y=\"" << fmt(y + 4) << "\" font-size=\"10\">" << tick_label(t)
+      << "</text>\n";
   }
   o << "<text transform=\"translate(" << width - 8 << "," << (top + height - bottom) / 2
     << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"11\">" << escape(chart.colorbar_label) << "</text>\n";

@@ -16,7 +16,8 @@ std::string replay_supported_shapes() { return "States <= 16 with Actions <= 4, 
 bool replay(const q_table& q, const std::vector<transition_record>& records, double gamma, double epsilon_bar,
             arithmetic arith, std::uint64_t min_samples, replay_result& out, std::string& error,
             const replay_mode& mode) {
-  const shape_fn fn = mode.sequential ? find_sequential_shape(q.states, q.actions) : find_paper_shape(q.states, q.actions);
+  const shape_fn fn =
+      mode.sequential ? find_sequential_shape(q.states, q.actions) : find_paper_shape(q.states, q.actions);
   if (fn == nullptr) {
     error = "a " + std::to_string(q.states) + "x" + std::to_string(q.actions) +
             " Q-table is not a shape replay is built for (" + replay_supported_shapes() + ")";
@@ -51,7 +52,8 @@ std::string format_replay(const replay_result& r) {
   if (r.alarm) {
     o += "alarm_sample=" + std::to_string(r.alarm_sample) + "\nalarm_x=" + std::to_string(r.alarm_x) +
          "\nalarm_u=" + std::to_string(r.alarm_u) + "\nalarm_sign=" + std::to_string(r.alarm_sign) + "\n";
-    std::snprintf(buf, sizeof buf, "alarm_statistic=%.9g\nalarm_threshold=%.9g\n", r.alarm_statistic, r.alarm_threshold);
+    std::snprintf(buf, sizeof buf, "alarm_statistic=%.9g\nalarm_threshold=%.9g\n", r.alarm_statistic,
+                  r.alarm_threshold);
     o += buf;
   }
   return o;

@@ -28,7 +28,7 @@ struct replay_result {
   std::size_t alarm_x = 0, alarm_u = 0;
   int alarm_sign = 0;
   double alarm_statistic = 0, alarm_threshold = 0;  ///< |D/T| then, and the threshold it crossed
-  double threshold = 0;                              ///< the reported cell's threshold now
+  double threshold = 0;                             ///< the reported cell's threshold now
 };
 
 /// The test to replay with: Algorithm 1 (paper) or the anytime-valid sequential threshold.

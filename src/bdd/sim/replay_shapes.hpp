@@ -4,9 +4,8 @@
 #ifndef BDD_SIM_REPLAY_SHAPES_HPP
 #define BDD_SIM_REPLAY_SHAPES_HPP
 
-#include <bdd/detector.hpp>
-
 #include <array>
+#include <bdd/detector.hpp>
 #include <memory>
 #include <string>
 #include <utility>
@@ -77,9 +76,12 @@ inline constexpr std::size_t max_small_states = 16, max_small_actions = 4;
 template <std::size_t S, std::size_t A, template <class> class Threshold>
 bool run_shape(const replay_input& in, arithmetic arith, replay_result& out, std::string& error) {
   switch (arith) {
-    case arithmetic::f64: return run<S, A, double, Threshold<double>>(in, out, error);
-    case arithmetic::f32: return run<S, A, float, Threshold<float>>(in, out, error);
-    case arithmetic::q16_16: return run<S, A, bdd::q16_16, Threshold<bdd::q16_16>>(in, out, error);
+    case arithmetic::f64:
+      return run<S, A, double, Threshold<double>>(in, out, error);
+    case arithmetic::f32:
+      return run<S, A, float, Threshold<float>>(in, out, error);
+    case arithmetic::q16_16:
+      return run<S, A, bdd::q16_16, Threshold<bdd::q16_16>>(in, out, error);
   }
   return false;
 }
@@ -93,8 +95,10 @@ constexpr std::array<shape_fn, sizeof...(I)> small_table(std::index_sequence<I..
 shape_fn find_paper_shape(std::size_t states, std::size_t actions);
 shape_fn find_sequential_shape(std::size_t states, std::size_t actions);
 
-template <template <class> class Threshold> shape_fn find_shape(std::size_t states, std::size_t actions) {
-  static constexpr auto small = small_table<Threshold>(std::make_index_sequence<max_small_states * max_small_actions>{});
+template <template <class> class Threshold>
+shape_fn find_shape(std::size_t states, std::size_t actions) {
+  static constexpr auto small =
+      small_table<Threshold>(std::make_index_sequence<max_small_states * max_small_actions>{});
   if (states >= 1 && states <= max_small_states && actions >= 1 && actions <= max_small_actions) {
     return small[(states - 1) * max_small_actions + (actions - 1)];
   }
