@@ -31,17 +31,17 @@ TEST_CASE("epoch detector: banks restart in turn every W samples - each window a
   CHECK(d.windows_started() == 2);
   for (int t = 1; t <= 100; ++t) REQUIRE(d.update(0, 0, 0.0, 0) == status::ok);
   CHECK(d.windows_started() == 3);  // bank 1 restarted at W
-  CHECK(d.bank(0).samples() == 100);
-  CHECK(d.bank(1).samples() == 0);
+  CHECK(d.bank_samples(0) == 100);
+  CHECK(d.bank_samples(1) == 0);
   for (int t = 1; t <= 100; ++t) REQUIRE(d.update(0, 0, 0.0, 0) == status::ok);
   CHECK(d.windows_started() == 4);  // bank 0 at 2W
-  CHECK(d.bank(0).samples() == 0);
-  CHECK(d.bank(1).samples() == 100);
+  CHECK(d.bank_samples(0) == 0);
+  CHECK(d.bank_samples(1) == 100);
   CHECK(d.check().samples == 100);
   // later windows are tested at a smaller share of alpha: higher thresholds
-  const double early = d.bank(1).threshold_policy().radius_at_bucket(4);
+  const double early = d.bank_threshold(1).radius_at_bucket(4);
   for (int t = 1; t <= 2000; ++t) REQUIRE(d.update(0, 0, 0.0, 0) == status::ok);
-  CHECK(d.bank(1).threshold_policy().radius_at_bucket(4) > early);
+  CHECK(d.bank_threshold(1).radius_at_bucket(4) > early);
   CHECK(d.update(2, 0, 0.0, 0) == status::bad_state);
   CHECK(d.rejections(status::bad_state) == 1);
   CHECK(d.samples() == 2200);

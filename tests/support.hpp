@@ -15,8 +15,8 @@ struct detector_test_access {
   template <typename Detector>
   static void set_cell(Detector& d, std::size_t x, std::size_t u, typename Detector::accumulator_type sum,
                        std::uint32_t visits) {
-    auto& c = d.cells_[x * Detector::actions + u];
-    d.samples_ = d.samples_ - c.visits + visits;
+    auto& c = d.bank_.cells[x * Detector::actions + u];
+    d.bank_.samples = d.bank_.samples - c.visits + visits;
     c.sum = sum;
     c.visits = visits;
   }

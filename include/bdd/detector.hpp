@@ -58,7 +58,26 @@ struct alarm_record {
 
 namespace detail {
 struct detector_test_access;  // defined by the test suite only: starts counters near their limits
-}
+
+/// The state that changes with the samples -- per-cell sums and counts, t_c, the latch, and the
+/// threshold table (which the epoch detector rebuilds per window). A detector holds one bank next
+/// to its tables (Q-hat, gamma * V-hat, xi); the epoch detector runs a second bank on the same tables.
+template <std::size_t Cells, typename Value, typename Threshold>
+struct detector_bank {
+  struct cell_state {
+    typename numeric_traits<Value>::accumulator sum{};
+    std::uint32_t visits = 0;
+  };
+  std::uint64_t samples = 0;
+  std::uint64_t latch_from = ~std::uint64_t{0};
+  cell_state cells[Cells]{};
+  alarm_record<Value> alarm{};
+  Threshold threshold{};
+};
+}  // namespace detail
+
+template <std::size_t States, std::size_t Actions, typename Value>
+class epoch_detector;
 
 /// Threshold: paper_threshold<Value> (Algorithm 1, the default) or sequential_threshold<Value>
 /// (the anytime-valid test); see threshold.hpp.
@@ -137,49 +156,17 @@ class detector {
     if (BDD_UNLIKELY(x_next >= States)) return reject(status::bad_next_state);
     if (BDD_UNLIKELY(!traits::accepts(r))) return reject(traits::classify_rejected(r));
     const std::size_t i = x * Actions + u;
-    cell_state& c = cells_[i];
     // visit_limit_ is max_visits once configured and 0 before, so this one comparison refuses both a
     // full counter and an unconfigured detector.
-    if (BDD_UNLIKELY(c.visits >= visit_limit_)) {
+    if (BDD_UNLIKELY(bank_.cells[i].visits >= visit_limit_)) {
       return reject(visit_limit_ == 0 ? status::not_configured : status::count_saturated);
     }
-    traits::accumulate(c.sum, q_hat_[i], r, discounted_value_[x_next]);
-    ++c.visits;
-    ++samples_;
-    if (samples_ >= latch_from_) test_for_alarm(i);
+    accumulate(bank_, i, r, x_next);
     return status::ok;
   }
 
   /// Algorithm 1 at the current t_c.
-  verdict<Value> check() const noexcept {
-    verdict<Value> v;
-    v.samples = samples_;
-    v.bound = bound_;
-    std::size_t best = no_cell, best_breach = no_cell;
-    for (std::size_t i = 0; i < cells; ++i) {
-      const cell_state& c = cells_[i];
-      if (!kept(c)) continue;
-      ++v.cells_kept;
-      if (best == no_cell || larger_mean(i, best)) best = i;
-      if (threshold_.exceeds(c.sum, c.visits, bound_)) {
-        v.breach = true;
-        // With one threshold for every cell (paper mode) the largest mean is the largest breaching
-        // one whenever any cell breaches; only per-cell thresholds need the second argmax.
-        if constexpr (!Threshold::prunes) {
-          if (best_breach == no_cell || larger_mean(i, best_breach)) best_breach = i;
-        }
-      }
-    }
-    const std::size_t shown = best_breach != no_cell ? best_breach : best;
-    if (shown != no_cell) {
-      v.max_abs_mean = traits::abs(traits::mean(cells_[shown].sum, cells_[shown].visits));
-      v.sign = traits::sign(cells_[shown].sum);
-      v.x = shown / Actions;
-      v.u = shown % Actions;
-      v.threshold = threshold_.threshold(cells_[shown].visits, bound_);
-    }
-    return v;
-  }
+  verdict<Value> check() const noexcept { return check_bank(bank_); }
 
   /// The latched alarm: true once check() would have declared a breach at some t_c >= min_samples.
   ///
@@ -195,27 +182,20 @@ class detector {
   ///
   /// In sequential mode the argument is simpler still: no cell is ever pruned, and a cell's
   /// statistic and threshold (which depends on T only) are constant between its visits.
-  bool breached() const noexcept { return alarm_.raised; }
-  const alarm_record<Value>& alarm() const noexcept { return alarm_; }
-  const Threshold& threshold_policy() const noexcept { return threshold_; }
-
-  /// Rebuilds the threshold table for a share of the error budget (sequential mode; the epoch
-  /// detector spends alpha over its windows with it). A no-op in paper mode.
-  void rebuild_threshold(double alpha_share) noexcept { threshold_.begin_epoch(alpha_share); }
+  bool breached() const noexcept { return bank_.alarm.raised; }
+  const alarm_record<Value>& alarm() const noexcept { return bank_.alarm; }
+  const Threshold& threshold_policy() const noexcept { return bank_.threshold; }
 
   /// Clears D, T, t_c, the alarm and the refusal counts; keeps the configuration.
   void reset() noexcept {
-    for (std::size_t i = 0; i < cells; ++i) cells_[i] = cell_state{};
+    restart(bank_);
     for (std::size_t s = 0; s < status_count; ++s) rejections_[s] = 0;
-    samples_ = 0;
-    alarm_ = alarm_record<Value>{};
-    latch_from_ = visit_limit_ == 0 ? never : (min_samples_ > 1 ? min_samples_ : 1);
   }
 
   // ---- observers -------------------------------------------------------------------------------
   status configuration() const noexcept { return configured_status_; }
   bool configured() const noexcept { return visit_limit_ != 0; }
-  std::uint64_t samples() const noexcept { return samples_; }
+  std::uint64_t samples() const noexcept { return bank_.samples; }
   std::uint64_t min_samples() const noexcept { return min_samples_; }
   Value bound() const noexcept { return bound_; }
   /// Q-hat(x,u) as stored (rounded to Value); 0 for an index out of range.
@@ -225,20 +205,19 @@ class detector {
   /// gamma * V-hat(x) as stored; 0 for an index out of range.
   Value discounted_value(std::size_t x) const noexcept { return x < States ? discounted_value_[x] : traits::zero(); }
   count_type visits(std::size_t x, std::size_t u) const noexcept {
-    return in_range(x, u) ? cells_[x * Actions + u].visits : 0;
+    return in_range(x, u) ? bank_.cells[x * Actions + u].visits : 0;
   }
   /// D/T rounded to Value; NaN (the NaN marker for fixed) for an unvisited cell or a bad index.
-  Value mean(std::size_t x, std::size_t u) const noexcept {
-    if (!in_range(x, u) || cells_[x * Actions + u].visits == 0) return traits::nan();
-    return traits::mean(cells_[x * Actions + u].sum, cells_[x * Actions + u].visits);
-  }
+  Value mean(std::size_t x, std::size_t u) const noexcept { return mean_in(bank_, x, u); }
   /// D as a double (exact for fixed while |raw| < 2^53); NaN for a bad index.
   double sum_as_double(std::size_t x, std::size_t u) const noexcept {
     if (!in_range(x, u)) return std::numeric_limits<double>::quiet_NaN();
-    return traits::sum_as_double(cells_[x * Actions + u].sum);
+    return traits::sum_as_double(bank_.cells[x * Actions + u].sum);
   }
   /// Whether Algorithm 1 would prune the cell now (true for a bad index: it is not tested).
-  bool pruned(std::size_t x, std::size_t u) const noexcept { return !in_range(x, u) || !kept(cells_[x * Actions + u]); }
+  bool pruned(std::size_t x, std::size_t u) const noexcept {
+    return !in_range(x, u) || !kept(bank_, bank_.cells[x * Actions + u]);
+  }
   std::uint32_t rejections(status reason) const noexcept {
     const auto s = static_cast<std::size_t>(reason);
     return s < status_count ? rejections_[s] : 0;
@@ -251,12 +230,62 @@ class detector {
 
  private:
   friend struct detail::detector_test_access;
+  template <std::size_t, std::size_t, typename>
+  friend class epoch_detector;
 
-  struct cell_state {
-    accumulator_type sum{};
-    count_type visits = 0;
-  };
+  using bank_type = detail::detector_bank<cells, Value, Threshold>;
+  using cell_state = typename bank_type::cell_state;
   static constexpr std::uint64_t never = std::numeric_limits<std::uint64_t>::max();
+
+  // D[i] += d, T[i] += 1, t_c += 1, and the latch: the one copy of the per-sample work, for this
+  // detector's bank and the epoch detector's second one. Inputs are validated by the caller.
+  void accumulate(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
+    auto& c = b.cells[i];
+    traits::accumulate(c.sum, q_hat_[i], r, discounted_value_[x_next]);
+    ++c.visits;
+    ++b.samples;
+    if (b.samples >= b.latch_from) test_for_alarm(b, i);
+  }
+  // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
+  void restart(bank_type& b) const noexcept {
+    for (std::size_t i = 0; i < cells; ++i) b.cells[i] = cell_state{};
+    b.samples = 0;
+    b.alarm = alarm_record<Value>{};
+    b.latch_from = visit_limit_ == 0 ? never : (min_samples_ > 1 ? min_samples_ : 1);
+  }
+  Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept {
+    if (!in_range(x, u) || b.cells[x * Actions + u].visits == 0) return traits::nan();
+    return traits::mean(b.cells[x * Actions + u].sum, b.cells[x * Actions + u].visits);
+  }
+  verdict<Value> check_bank(const bank_type& b) const noexcept {
+    verdict<Value> v;
+    v.samples = b.samples;
+    v.bound = bound_;
+    std::size_t best = no_cell, best_breach = no_cell;
+    for (std::size_t i = 0; i < cells; ++i) {
+      const auto& c = b.cells[i];
+      if (!kept(b, c)) continue;
+      ++v.cells_kept;
+      if (best == no_cell || larger_mean(b, i, best)) best = i;
+      if (b.threshold.exceeds(c.sum, c.visits, bound_)) {
+        v.breach = true;
+        // With one threshold for every cell (paper mode) the largest mean is the largest breaching
+        // one whenever any cell breaches; only per-cell thresholds need the second argmax.
+        if constexpr (!Threshold::prunes) {
+          if (best_breach == no_cell || larger_mean(b, i, best_breach)) best_breach = i;
+        }
+      }
+    }
+    const std::size_t shown = best_breach != no_cell ? best_breach : best;
+    if (shown != no_cell) {
+      v.max_abs_mean = traits::abs(traits::mean(b.cells[shown].sum, b.cells[shown].visits));
+      v.sign = traits::sign(b.cells[shown].sum);
+      v.x = shown / Actions;
+      v.u = shown % Actions;
+      v.threshold = b.threshold.threshold(b.cells[shown].visits, bound_);
+    }
+    return v;
+  }
 
   // Records the outcome of a configure call: a refusal keeps an earlier configuration, and with it
   // configuration() == ok; on an unconfigured detector it tells why.
@@ -318,13 +347,15 @@ class detector {
     return m;
   }
   static constexpr bool in_range(std::size_t x, std::size_t u) noexcept { return x < States && u < Actions; }
-  bool kept(const cell_state& c) const noexcept { return Threshold::kept(c.visits, samples_, prune_factor); }
-  bool larger_mean(std::size_t a, std::size_t b) const noexcept {
-    return traits::abs_mean_greater(cells_[a].sum, cells_[a].visits, cells_[b].sum, cells_[b].visits);
+  static bool kept(const bank_type& b, const cell_state& c) noexcept {
+    return Threshold::kept(c.visits, b.samples, prune_factor);
+  }
+  static bool larger_mean(const bank_type& b, std::size_t i, std::size_t j) noexcept {
+    return traits::abs_mean_greater(b.cells[i].sum, b.cells[i].visits, b.cells[j].sum, b.cells[j].visits);
   }
 
   void finish_configuration(Value xi, std::uint64_t min_samples, const Threshold& threshold) noexcept {
-    threshold_ = threshold;
+    bank_.threshold = threshold;
     bound_ = xi;
     min_samples_ = min_samples;
     visit_limit_ = max_visits;
@@ -332,29 +363,29 @@ class detector {
   }
 
   // The O(1) half of the latch: only the cell just updated can have newly crossed the bound.
-  void test_for_alarm(std::size_t i) noexcept {
-    if (BDD_UNLIKELY(samples_ == latch_from_)) {
-      scan_for_alarm();  // first test after the warm-up: cells last visited before it count too
+  void test_for_alarm(bank_type& b, std::size_t i) noexcept {
+    if (BDD_UNLIKELY(b.samples == b.latch_from)) {
+      scan_for_alarm(b);  // first test after the warm-up: cells last visited before it count too
       return;
     }
-    const cell_state& c = cells_[i];
-    if (kept(c) && threshold_.exceeds(c.sum, c.visits, bound_)) raise_alarm(i);
+    const cell_state& c = b.cells[i];
+    if (kept(b, c) && b.threshold.exceeds(c.sum, c.visits, bound_)) raise_alarm(b, i);
   }
-  BDD_COLD void scan_for_alarm() noexcept {
-    const verdict<Value> v = check();
+  BDD_COLD void scan_for_alarm(bank_type& b) noexcept {
+    const verdict<Value> v = check_bank(b);
     if (!v.breach) return;
     // The breaching cell with the largest mean is the one check() reports.
-    raise_alarm(v.x * Actions + v.u);
+    raise_alarm(b, v.x * Actions + v.u);
   }
-  BDD_COLD void raise_alarm(std::size_t i) noexcept {
-    alarm_.raised = true;
-    alarm_.sample = samples_;
-    alarm_.x = i / Actions;
-    alarm_.u = i % Actions;
-    alarm_.sign = traits::sign(cells_[i].sum);
-    alarm_.statistic = traits::abs(traits::mean(cells_[i].sum, cells_[i].visits));
-    alarm_.threshold = threshold_.threshold(cells_[i].visits, bound_);
-    latch_from_ = never;
+  BDD_COLD void raise_alarm(bank_type& b, std::size_t i) noexcept {
+    b.alarm.raised = true;
+    b.alarm.sample = b.samples;
+    b.alarm.x = i / Actions;
+    b.alarm.u = i % Actions;
+    b.alarm.sign = traits::sign(b.cells[i].sum);
+    b.alarm.statistic = traits::abs(traits::mean(b.cells[i].sum, b.cells[i].visits));
+    b.alarm.threshold = b.threshold.threshold(b.cells[i].visits, bound_);
+    b.latch_from = never;
   }
   BDD_COLD status reject(status reason) noexcept {
     std::uint32_t& n = rejections_[static_cast<std::size_t>(reason)];
@@ -362,17 +393,13 @@ class detector {
     return reason;
   }
 
-  // Hot data first: what update() touches.
+  // Hot data first: on ARMv6-M a load reaches only 124 bytes past its base register without help.
   count_type visit_limit_ = 0;  // max_visits once configured, 0 before: one comparison refuses both
-  std::uint64_t samples_ = 0;
-  std::uint64_t latch_from_ = never;
-  cell_state cells_[cells]{};
+  bank_type bank_{};
   Value q_hat_[cells]{};
   Value discounted_value_[States]{};
   Value bound_{};
   std::uint64_t min_samples_ = 0;
-  alarm_record<Value> alarm_{};
-  Threshold threshold_{};
   std::uint32_t rejections_[status_count]{};
   status configured_status_ = status::not_configured;
 };

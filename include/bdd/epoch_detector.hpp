@@ -15,8 +15,9 @@
 // sqrt(log n)) over a long deployment; rebuilding a bank's table costs 32 log/sqrt evaluations in
 // double once per W samples.
 //
-// Cost: update() is two detector updates (O(1)); every W samples one bank is reset (O(S*A)).
-// Memory: two detectors plus a few counters.
+// Cost: update() validates once and accumulates into both banks (O(1)); every W samples one bank
+// is reset (O(S*A)). Memory: one detector (its tables, bank 0, the refusal counts) plus a second
+// bank on the same tables -- less than two detectors.
 #ifndef BDD_EPOCH_DETECTOR_HPP
 #define BDD_EPOCH_DETECTOR_HPP
 
@@ -44,23 +45,23 @@ struct epoch_alarm_record {
 template <std::size_t States, std::size_t Actions, typename Value>
 class epoch_detector {
  public:
-  using bank_type = detector<States, Actions, Value, sequential_threshold<Value>>;
+  using detector_type = detector<States, Actions, Value, sequential_threshold<Value>>;
   using value_type = Value;
   static constexpr std::size_t states = States, actions = Actions;
 
-  /// Configures both banks; epoch_length is W (>= 1). Validates everything first.
+  /// Configures both banks; epoch_length is W, 1 <= W <= max_visits / 2 (so that no bank's window of
+  /// 2W samples can fill a visit counter). Validates everything first.
   status configure_from_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
                                std::uint64_t epoch_length, const sequential_options& options) noexcept {
-    if (epoch_length == 0) return status::bad_threshold_options;
-    bank_type fresh;
+    if (epoch_length == 0 || epoch_length > detector_type::max_visits / 2) return status::bad_threshold_options;
+    detector_type fresh;
     if (const status s = fresh.configure_from_double(q_hat, gamma, epsilon_bar, 0, options); s != status::ok) return s;
-    banks_[0] = fresh;
-    banks_[1] = fresh;
+    primary_ = fresh;
+    secondary_ = primary_.bank_;
     epoch_length_ = epoch_length;
     samples_ = 0;
     windows_started_ = 0;
     alarm_ = {};
-    for (auto& n : rejections_) n = 0;
     start_window(0);
     start_window(1);
     next_bank_ = 1;
@@ -68,19 +69,17 @@ class epoch_detector {
     return status::ok;
   }
 
-  /// Feeds both banks. A refusal (bad input) is the first bank's status; it changes nothing.
+  /// Validates once (the primary detector's tests and refusal counts) and feeds both banks.
   status update(std::size_t x, std::size_t u, Value r, std::size_t x_next) noexcept {
-    const status s = banks_[0].update(x, u, r, x_next);
-    if (BDD_UNLIKELY(s != status::ok)) {
-      std::uint32_t& n = rejections_[static_cast<std::size_t>(s)];
-      if (n != 0xFFFFFFFFu) ++n;
-      return s;
-    }
-    banks_[1].update(x, u, r, x_next);  // same input, same validation: cannot be refused
+    const status s = primary_.update(x, u, r, x_next);
+    if (BDD_UNLIKELY(s != status::ok)) return s;
+    BDD_ASSUME(x < States && u < Actions && x_next < States);  // what update() just checked
+    // The same sample, already validated; the secondary's counters stay below the cap (W <= max / 2).
+    primary_.accumulate(secondary_, x * Actions + u, r, x_next);
     ++samples_;
     if (BDD_UNLIKELY(!alarm_.raised)) {
       for (unsigned b = 0; b < 2; ++b) {
-        if (banks_[b].breached()) raise(b);
+        if (bank(b).alarm.raised) raise(b);
       }
     }
     // bank 1 restarts first at W, then every 2W; bank 0 at 2W, 4W, ... (a countdown: no division)
@@ -95,28 +94,34 @@ class epoch_detector {
   bool breached() const noexcept { return alarm_.raised; }
   const epoch_alarm_record<Value>& alarm() const noexcept { return alarm_; }
   /// The verdict of the bank that has run longer (it covers between W and 2W samples once t >= W).
-  verdict<Value> check() const noexcept {
-    return banks_[0].samples() >= banks_[1].samples() ? banks_[0].check() : banks_[1].check();
+  verdict<Value> check() const noexcept { return primary_.check_bank(bank(older())); }
+  /// D/T and T of a cell in that bank.
+  Value mean(std::size_t x, std::size_t u) const noexcept { return primary_.mean_in(bank(older()), x, u); }
+  std::uint32_t visits(std::size_t x, std::size_t u) const noexcept {
+    return x < States && u < Actions ? bank(older()).cells[x * Actions + u].visits : 0;
   }
-  const bank_type& bank(unsigned b) const noexcept { return banks_[b & 1u]; }
+  std::uint64_t bank_samples(unsigned b) const noexcept { return bank(b).samples; }
+  const sequential_threshold<Value>& bank_threshold(unsigned b) const noexcept { return bank(b).threshold; }
   std::uint64_t samples() const noexcept { return samples_; }
   std::uint64_t epoch_length() const noexcept { return epoch_length_; }
   std::uint64_t windows_started() const noexcept { return windows_started_; }
-  std::uint32_t rejections(status reason) const noexcept {
-    const auto i = static_cast<std::size_t>(reason);
-    return i < status_count ? rejections_[i] : 0;
-  }
+  std::uint32_t rejections(status reason) const noexcept { return primary_.rejections(reason); }
 
  private:
+  using bank_type = typename detector_type::bank_type;
+  const bank_type& bank(unsigned b) const noexcept { return (b & 1u) == 0 ? primary_.bank_ : secondary_; }
+  bank_type& bank(unsigned b) noexcept { return (b & 1u) == 0 ? primary_.bank_ : secondary_; }
+  unsigned older() const noexcept { return primary_.bank_.samples >= secondary_.samples ? 0u : 1u; }
+
   void start_window(unsigned b) noexcept {
     ++windows_started_;
     window_of_[b] = windows_started_;
     const double n = static_cast<double>(windows_started_);
-    banks_[b].reset();
-    banks_[b].rebuild_threshold(1.0 / (n * (n + 1.0)));
+    primary_.restart(bank(b));
+    bank(b).threshold.begin_epoch(1.0 / (n * (n + 1.0)));
   }
   BDD_COLD void raise(unsigned b) noexcept {
-    const auto& a = banks_[b].alarm();
+    const auto& a = bank(b).alarm;
     alarm_.raised = true;
     alarm_.sample = samples_;
     alarm_.window = window_of_[b];
@@ -128,11 +133,11 @@ class epoch_detector {
     alarm_.threshold = a.threshold;
   }
 
-  bank_type banks_[2]{};
+  detector_type primary_{};  // the tables (Q-hat, gamma * V-hat, xi), bank 0 and the refusal counts
+  bank_type secondary_{};    // bank 1, on the primary's tables
   std::uint64_t window_of_[2]{};
   std::uint64_t epoch_length_ = 1, samples_ = 0, windows_started_ = 0, until_restart_ = 1;
   unsigned next_bank_ = 1;
-  std::uint32_t rejections_[status_count]{};
   epoch_alarm_record<Value> alarm_{};
 };
 

@@ -519,7 +519,7 @@ struct epoch_monitor {
   bool final_breach(const bdd::verdict<Value>&) const { return d.breached(); }
   bool breached() const { return d.breached(); }
   std::uint64_t alarm_sample() const { return d.alarm().sample; }
-  const auto& cells() const { return d.bank(0).samples() >= d.bank(1).samples() ? d.bank(0) : d.bank(1); }
+  const auto& cells() const { return d; }  // mean() and visits() of the bank that has run longer
 };
 
 template <typename Monitor, bool Noisy>
