@@ -45,6 +45,20 @@ void flush() {
   used = 0;
 }
 
+// "<kind><name>: breach=B cell=(x,u)", the part both arithmetics print.
+template <typename Verdict>
+void put_verdict(const char* kind, const char* name, const Verdict& v) {
+  put(kind);
+  put(name);
+  put(": breach=");
+  put_int(v.breach);
+  put(" cell=(");
+  put_int(static_cast<long long>(v.x));
+  put(",");
+  put_int(static_cast<long long>(v.u));
+  put(")");
+}
+
 float relative_error(float a, float b) {
   const float d = a > b ? a - b : b - a;
   const float m = b > 0 ? b : -b;
@@ -69,15 +83,8 @@ bool run_q16(const char* name, const bdd_firmware_data::transition (&tr)[bdd_fir
   const auto v = q16_detector.check();
   const bool ok = fed && v.breach == want.breach && v.x == want.x && v.u == want.u && v.sign == want.sign &&
                   v.max_abs_mean.raw() == want.max_abs_mean_raw && v.cells_kept == want.cells_kept;
-  put("q16_16 ");
-  put(name);
-  put(": breach=");
-  put_int(v.breach);
-  put(" cell=(");
-  put_int(static_cast<long long>(v.x));
-  put(",");
-  put_int(static_cast<long long>(v.u));
-  put(") max_abs_mean_raw=");
+  put_verdict("q16_16 ", name, v);
+  put(" max_abs_mean_raw=");
   put_int(v.max_abs_mean.raw());
   put(" host=");
   put_int(want.max_abs_mean_raw);
@@ -93,15 +100,8 @@ bool run_f32(const char* name, const bdd_firmware_data::transition (&tr)[bdd_fir
   const float err = relative_error(v.max_abs_mean, want.max_abs_mean);
   const bool ok = fed && v.breach == want.breach && v.x == want.x && v.u == want.u && v.sign == want.sign &&
                   v.cells_kept == want.cells_kept && err <= 1e-6f;
-  put("float  ");
-  put(name);
-  put(": breach=");
-  put_int(v.breach);
-  put(" cell=(");
-  put_int(static_cast<long long>(v.x));
-  put(",");
-  put_int(static_cast<long long>(v.u));
-  put(") max_abs_mean*1e6=");
+  put_verdict("float  ", name, v);
+  put(" max_abs_mean*1e6=");
   put_int(static_cast<long long>(v.max_abs_mean * 1e6f));
   put(v.max_abs_mean == want.max_abs_mean ? " (bit-identical to host)" : " (within 1e-6 of host)");
   put(ok ? " ok\n" : " MISMATCH\n");

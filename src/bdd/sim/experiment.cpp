@@ -102,16 +102,18 @@ bool attack_schedule::attacked(std::uint64_t t) const {
       return true;
     case kind::asynchronous:
       return t >= lag;
-    case kind::intermittent: {
-      const auto on = static_cast<std::uint64_t>(std::llround(fraction * static_cast<double>(period)));
-      return (t % period) < on;
-    }
+    case kind::intermittent:
+      return (t % period) < on_steps();
   }
   return false;
 }
+std::uint64_t attack_schedule::on_steps() const {
+  return static_cast<std::uint64_t>(std::llround(fraction * static_cast<double>(period)));
+}
 double attack_schedule::attack_fraction(std::uint64_t steps) const {
   std::uint64_t n = 0;
-  for (std::uint64_t t = 0; t < steps; ++t) n += attacked(t) ? 1u : 0u;
+  cursor walk(*this);
+  for (std::uint64_t t = 0; t < steps; ++t) n += walk.next() ? 1u : 0u;
   return steps == 0 ? 0.0 : static_cast<double>(n) / static_cast<double>(steps);
 }
 std::string attack_schedule::describe() const {
@@ -550,11 +552,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   detection_outcome out;
   const explorer explore(rq.exploration);
   const plant* spoof = rq.schedule.type == attack_schedule::kind::none ? rq.truth : rq.spoof;
-  const bool always = rq.schedule.type == attack_schedule::kind::synchronous;
-  const bool never = rq.schedule.type == attack_schedule::kind::none;
-  const auto on_steps =
-      static_cast<std::uint64_t>(std::llround(rq.schedule.fraction * static_cast<double>(rq.schedule.period)));
-  std::uint64_t phase = 0;
+  attack_schedule::cursor schedule(rq.schedule);
   const alias_tables::entry* const truth_table = rq.truth->next_state.data();
   const alias_tables::entry* const spoof_table = spoof->next_state.data();
   std::uint64_t attacked_steps = 0;
@@ -564,17 +562,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   for (std::uint64_t t = 0; t < rq.steps; ++t) {
     const std::uint64_t bits = g.next();
     const auto e = static_cast<std::uint32_t>(bits >> 40);
-    bool attacked;
-    if (always) {
-      attacked = true;
-    } else if (never) {
-      attacked = false;
-    } else if (rq.schedule.type == attack_schedule::kind::asynchronous) {
-      attacked = t >= rq.schedule.lag;
-    } else {
-      attacked = phase < on_steps;
-      if (++phase == rq.schedule.period) phase = 0;
-    }
+    const bool attacked = schedule.next();
     attacked_steps += attacked ? 1u : 0u;
     if (attacked && out.first_attacked == 0) out.first_attacked = t + 1;
     const std::uint32_t u = explore.choose(e, greedy[x]);

@@ -46,6 +46,35 @@ struct attack_schedule {
   double fraction = 1.0;                 ///< intermittent: nu, the share of attacked steps
   std::uint64_t period = 100;            ///< intermittent: the first round(nu*period) steps of every period
   bool attacked(std::uint64_t t) const;  // t from 0
+  std::uint64_t on_steps() const;        // intermittent: attacked steps at the start of every period
+  /// Walks the schedule one step at a time without a division: next() == attacked(t) for t = 0, 1, ...
+  class cursor {
+   public:
+    explicit cursor(const attack_schedule& s) : s_(&s), on_(s.on_steps()) {}
+    bool next() {
+      bool attacked = false;
+      switch (s_->type) {
+        case kind::none:
+          break;
+        case kind::synchronous:
+          attacked = true;
+          break;
+        case kind::asynchronous:
+          attacked = t_ >= s_->lag;
+          break;
+        case kind::intermittent:
+          attacked = phase_ < on_;
+          if (++phase_ == s_->period) phase_ = 0;
+          break;
+      }
+      ++t_;
+      return attacked;
+    }
+
+   private:
+    const attack_schedule* s_;
+    std::uint64_t on_, phase_ = 0, t_ = 0;
+  };
   double attack_fraction(std::uint64_t steps) const;  // the realised nu over a run
   std::string describe() const;
 };
