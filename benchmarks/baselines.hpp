@@ -2,8 +2,8 @@
 //
 // naive_detector: Algorithm 1 as most people would first write it -- doubles, V-hat recomputed as the
 // max over Q-hat's row on every update, the mean kept by a division on every update, and a check that
-// divides every cell. floor_loop: the physical limit of a per-cell accumulator -- the loads and the
-// read-modify-write of one sum and one counter per sample, nothing validated, nothing else.
+// divides every cell. floor_loop (floor_model.hpp): the physical limit of a per-cell accumulator -- the
+// loads and the read-modify-write of one sum and one counter per sample, nothing validated.
 #ifndef BDD_BENCHMARKS_BASELINES_HPP
 #define BDD_BENCHMARKS_BASELINES_HPP
 
@@ -11,6 +11,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <vector>
+
+#include "floor_model.hpp"
 
 namespace baseline {
 
@@ -40,18 +42,6 @@ struct naive_detector {
       }
     }
     return best > bound;
-  }
-};
-
-template <std::size_t S, std::size_t A>
-struct floor_loop {
-  std::int64_t sum[S * A] = {};
-  std::uint32_t count[S * A] = {};
-  std::int32_t q[S * A] = {}, gv[S] = {};
-  void update(std::size_t x, std::size_t u, std::int32_t r, std::size_t xn) {
-    const std::size_t i = x * A + u;
-    sum[i] += static_cast<std::int64_t>(q[i]) - r - gv[xn];
-    count[i] += 1;
   }
 };
 

@@ -1,12 +1,15 @@
 // benchmarks/count_driver.cpp -- runs detector::update (or check) a given number of times on a fixed
 // stream, for instruction counting under callgrind: the difference between two runs with different
 // counts is the exact cost of the extra calls, setup cancelled out.
-//   bdd_count_driver q16_16|float|double|q16_16_sequential|floor update|check N
+//   bdd_count_driver q16_16|float|double|q16_16_sequential|floor update|check N  (floor: update only)
 #include <bdd/detector.hpp>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+
+#include "floor_model.hpp"
 
 namespace {
 
@@ -49,20 +52,19 @@ int run(bool check, unsigned long n) {
   return 0;
 }
 
-// The same loop around the floor: one load of a stored sample, the RMW of a sum and a counter.
+// The same loop around the floor (floor_model.hpp), called the same way: the difference between
+// update() and floor_loop::update() is what the detector adds to the unavoidable work.
 int run_floor(unsigned long n) {
-  static long long sum[33];
-  static unsigned count[33];
-  static const int q[33] = {};
-  static const int gv[11] = {};
-  const int rewards[6] = {0, 65536, 131072, 196608, 262144, 327680};
+  using floor_type = baseline::floor_loop<11, 3>;
+  static floor_type f;
+  static void (floor_type::*volatile update_fn)(std::size_t, std::size_t, std::int32_t, std::size_t) =
+      &floor_type::update;
+  const std::int32_t rewards[6] = {0, 65536, 131072, 196608, 262144, 327680};
   for (unsigned long i = 0; i < n; ++i) {
     const sample& s = stream[i & 4095];
-    const unsigned c = s.x * 3u + s.u;
-    sum[c] += static_cast<long long>(q[c]) - rewards[s.r] - gv[s.xn];
-    count[c] += 1;
+    (f.*update_fn)(s.x, s.u, rewards[s.r], s.xn);
   }
-  std::printf("%lld %u\n", sum[0], count[0]);
+  std::printf("%lld %u\n", static_cast<long long>(f.sum[0]), f.count[0]);
   return 0;
 }
 

@@ -12,13 +12,14 @@
 namespace bdd::detail {
 // Test-only door into the detector: start counters and sums near their limits.
 struct detector_test_access {
+  // Starts cell (x, u) at deviation sum D (what sum_as_double reports) after `visits` visits.
   template <typename Detector>
   static void set_cell(Detector& d, std::size_t x, std::size_t u, typename Detector::accumulator_type sum,
                        std::uint32_t visits) {
-    auto& c = d.bank_.cells[x * Detector::actions + u];
-    d.bank_.samples = d.bank_.samples - c.visits + visits;
-    c.sum = sum;
-    c.visits = visits;
+    const std::size_t i = x * Detector::actions + u;
+    d.bank_.set_samples(d.bank_.samples() - d.bank_.visits[i] + visits, d.bank_.latch_from);
+    d.bank_.sums[i] = numeric_traits<typename Detector::value_type>::stored_from_deviation(sum, visits, d.q_hat_[i]);
+    d.bank_.visits[i] = visits;
   }
 };
 }  // namespace bdd::detail

@@ -42,6 +42,20 @@
 #define BDD_UNLIKELY(x) (x)
 #endif
 
+// How a fixed-point cell stores its deviation sum D (numeric.hpp): as the sum of the returns
+// R = sum(r + gamma*V-hat), D = T*Q-hat - R formed on reading (1, fewer instructions per sample), or
+// as D itself (0). Both are exact and give bit-identical results; only the cost moves. Forming D
+// needs a 32x32->64-bit multiply, which ARMv6-M (Cortex-M0/M0+/M1) lacks -- there it is a libgcc
+// call, and the latch, which forms D after every sample, gets slower than the sum it saves -- so
+// the default is 0 on ARMv6-M and 1 elsewhere.
+#ifndef BDD_FIXED_SUMS_RETURNS
+#if defined(__ARM_ARCH_6M__)
+#define BDD_FIXED_SUMS_RETURNS 0
+#else
+#define BDD_FIXED_SUMS_RETURNS 1
+#endif
+#endif
+
 // Kahan summation is destroyed by value-changing floating-point optimisation: under -ffast-math the
 // compiler may prove the compensation term is zero and delete it. Refuse to build rather than
 // silently lose the accuracy the float detector promises.

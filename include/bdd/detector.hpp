@@ -64,13 +64,29 @@ struct detector_test_access;  // defined by the test suite only: starts counters
 /// to its tables (Q-hat, gamma * V-hat, xi); the epoch detector runs a second bank on the same tables.
 template <std::size_t Cells, typename Value, typename Threshold>
 struct detector_bank {
-  struct cell_state {
-    typename numeric_traits<Value>::accumulator sum{};
-    std::uint32_t visits = 0;
-  };
-  std::uint64_t samples = 0;
-  std::uint64_t latch_from = ~std::uint64_t{0};
-  cell_state cells[Cells]{};
+  /// A t_c the latch can never reach: t_c <= Cells * max_visits < 2^63 (the detector asserts it).
+  static constexpr std::uint64_t never = std::uint64_t{1} << 63;
+
+  /// t_c, the accepted transitions so far.
+  constexpr std::uint64_t samples() const noexcept { return static_cast<std::uint64_t>(past_latch) + latch_from; }
+  /// One more sample; true once t_c >= latch_from (the latch tests then).
+  constexpr bool count_sample() noexcept { return ++past_latch >= 0; }
+  /// Sets t_c and the t_c from which the latch tests (at most never).
+  constexpr void set_samples(std::uint64_t t_c, std::uint64_t from) noexcept {
+    latch_from = from;
+    // t_c - from as a signed number: both are at most 2^63, so it lies in [-2^63, 2^63).
+    past_latch = t_c >= from ? static_cast<std::int64_t>(t_c - from) : -static_cast<std::int64_t>(from - t_c - 1) - 1;
+  }
+
+  // t_c is stored as t_c - latch_from, signed: the sample path then pays one 64-bit increment and a
+  // sign test for both t_c and the latch's "is it time to test" (on a Cortex-M4: 5 instructions
+  // instead of 10 for an increment and a separate 64-bit comparison).
+  std::int64_t past_latch = -static_cast<std::int64_t>(never - 1) - 1;
+  std::uint64_t latch_from = never;
+  // Sums and counts in two arrays, not an array of {sum, count}: no padding (12 bytes a cell, not 16,
+  // for fixed point) and on x86-64 both are addressed by the index itself, without a multiply.
+  typename numeric_traits<Value>::accumulator sums[Cells]{};
+  std::uint32_t visits[Cells]{};
   alarm_record<Value> alarm{};
   Threshold threshold{};
 };
@@ -105,6 +121,8 @@ class detector {
   static_assert(static_cast<std::uint64_t>(States) * Actions <=
                     std::numeric_limits<std::uint64_t>::max() / 2u / max_visits,
                 "prune_factor * max_visits (and t_c = sum of all visits) must fit in 64 bits");
+  static_assert(static_cast<std::uint64_t>(States) * Actions * max_visits < (std::uint64_t{1} << 63),
+                "t_c (the sum of all visits) stays below 2^63, where the latch's 'never' lies");
 
   /// Not configured: every update() is refused with status::not_configured until configure().
   constexpr detector() noexcept = default;
@@ -158,11 +176,10 @@ class detector {
     const std::size_t i = x * Actions + u;
     // visit_limit_ is max_visits once configured and 0 before, so this one comparison refuses both a
     // full counter and an unconfigured detector.
-    if (BDD_UNLIKELY(bank_.cells[i].visits >= visit_limit_)) {
+    if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) {
       return reject(visit_limit_ == 0 ? status::not_configured : status::count_saturated);
     }
-    accumulate(bank_, i, r, x_next);
-    return status::ok;
+    return accumulate(bank_, i, r, x_next);
   }
 
   /// Algorithm 1 at the current t_c.
@@ -195,7 +212,7 @@ class detector {
   // ---- observers -------------------------------------------------------------------------------
   status configuration() const noexcept { return configured_status_; }
   bool configured() const noexcept { return visit_limit_ != 0; }
-  std::uint64_t samples() const noexcept { return bank_.samples; }
+  std::uint64_t samples() const noexcept { return bank_.samples(); }
   std::uint64_t min_samples() const noexcept { return min_samples_; }
   Value bound() const noexcept { return bound_; }
   /// Q-hat(x,u) as stored (rounded to Value); 0 for an index out of range.
@@ -205,19 +222,17 @@ class detector {
   /// gamma * V-hat(x) as stored; 0 for an index out of range.
   Value discounted_value(std::size_t x) const noexcept { return x < States ? discounted_value_[x] : traits::zero(); }
   count_type visits(std::size_t x, std::size_t u) const noexcept {
-    return in_range(x, u) ? bank_.cells[x * Actions + u].visits : 0;
+    return in_range(x, u) ? bank_.visits[x * Actions + u] : 0;
   }
   /// D/T rounded to Value; NaN (the NaN marker for fixed) for an unvisited cell or a bad index.
   Value mean(std::size_t x, std::size_t u) const noexcept { return mean_in(bank_, x, u); }
   /// D as a double (exact for fixed while |raw| < 2^53); NaN for a bad index.
   double sum_as_double(std::size_t x, std::size_t u) const noexcept {
     if (!in_range(x, u)) return std::numeric_limits<double>::quiet_NaN();
-    return traits::sum_as_double(bank_.cells[x * Actions + u].sum);
+    return traits::sum_as_double(deviation(bank_, x * Actions + u));
   }
   /// Whether Algorithm 1 would prune the cell now (true for a bad index: it is not tested).
-  bool pruned(std::size_t x, std::size_t u) const noexcept {
-    return !in_range(x, u) || !kept(bank_, bank_.cells[x * Actions + u]);
-  }
+  bool pruned(std::size_t x, std::size_t u) const noexcept { return !in_range(x, u) || !kept(bank_, x * Actions + u); }
   std::uint32_t rejections(status reason) const noexcept {
     const auto s = static_cast<std::size_t>(reason);
     return s < status_count ? rejections_[s] : 0;
@@ -234,55 +249,72 @@ class detector {
   friend class epoch_detector;
 
   using bank_type = detail::detector_bank<cells, Value, Threshold>;
-  using cell_state = typename bank_type::cell_state;
-  static constexpr std::uint64_t never = std::numeric_limits<std::uint64_t>::max();
+  static constexpr std::uint64_t never = bank_type::never;
 
   // D[i] += d, T[i] += 1, t_c += 1, and the latch: the one copy of the per-sample work, for this
   // detector's bank and the epoch detector's second one. Inputs are validated by the caller.
-  void accumulate(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
-    auto& c = b.cells[i];
-    traits::accumulate(c.sum, q_hat_[i], r, discounted_value_[x_next]);
-    ++c.visits;
-    ++b.samples;
-    if (b.samples >= b.latch_from) test_for_alarm(b, i);
+  // Returns status::ok, from the end of every path: the cold alarm calls are then tail calls, and
+  // update() needs no stack frame for them (two instructions per sample on x86-64).
+  status accumulate(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
+    traits::accumulate(b.sums[i], q_hat_[i], r, discounted_value_[x_next]);
+    ++b.visits[i];
+    if (b.count_sample()) return test_for_alarm(b, i);
+    return status::ok;
   }
   // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
   void restart(bank_type& b) const noexcept {
-    for (std::size_t i = 0; i < cells; ++i) b.cells[i] = cell_state{};
-    b.samples = 0;
+    for (std::size_t i = 0; i < cells; ++i) {
+      b.sums[i] = accumulator_type{};
+      b.visits[i] = 0;
+    }
     b.alarm = alarm_record<Value>{};
-    b.latch_from = visit_limit_ == 0 ? never : (min_samples_ > 1 ? min_samples_ : 1);
+    const std::uint64_t from = min_samples_ > 1 ? min_samples_ : 1;
+    b.set_samples(0, visit_limit_ == 0 || from > never ? never : from);
   }
   Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept {
-    if (!in_range(x, u) || b.cells[x * Actions + u].visits == 0) return traits::nan();
-    return traits::mean(b.cells[x * Actions + u].sum, b.cells[x * Actions + u].visits);
+    if (!in_range(x, u) || b.visits[x * Actions + u] == 0) return traits::nan();
+    return traits::mean(deviation(b, x * Actions + u), b.visits[x * Actions + u]);
+  }
+  // D of cell i. Floating cells store D; fixed-point cells store the sum of the returns and D is
+  // formed here, exactly (numeric.hpp says why).
+  accumulator_type deviation(const bank_type& b, std::size_t i) const noexcept {
+    return traits::deviation(b.sums[i], b.visits[i], q_hat_[i]);
   }
   verdict<Value> check_bank(const bank_type& b) const noexcept {
     verdict<Value> v;
-    v.samples = b.samples;
+    v.samples = b.samples();
     v.bound = bound_;
     std::size_t best = no_cell, best_breach = no_cell;
+    accumulator_type best_sum{}, best_breach_sum{};  // their D (see leader)
     for (std::size_t i = 0; i < cells; ++i) {
-      const auto& c = b.cells[i];
-      if (!kept(b, c)) continue;
+      const count_type visits = b.visits[i];
+      if (!kept(b, i)) continue;
       ++v.cells_kept;
-      if (best == no_cell || larger_mean(b, i, best)) best = i;
-      if (b.threshold.exceeds(c.sum, c.visits, bound_)) {
+      const accumulator_type sum = deviation(b, i);
+      if (best == no_cell || larger_mean(b, sum, visits, best, best_sum)) {
+        best = i;
+        best_sum = sum;
+      }
+      if (b.threshold.exceeds(sum, visits, bound_)) {
         v.breach = true;
         // With one threshold for every cell (paper mode) the largest mean is the largest breaching
         // one whenever any cell breaches; only per-cell thresholds need the second argmax.
         if constexpr (!Threshold::prunes) {
-          if (best_breach == no_cell || larger_mean(b, i, best_breach)) best_breach = i;
+          if (best_breach == no_cell || larger_mean(b, sum, visits, best_breach, best_breach_sum)) {
+            best_breach = i;
+            best_breach_sum = sum;
+          }
         }
       }
     }
     const std::size_t shown = best_breach != no_cell ? best_breach : best;
     if (shown != no_cell) {
-      v.max_abs_mean = traits::abs(traits::mean(b.cells[shown].sum, b.cells[shown].visits));
-      v.sign = traits::sign(b.cells[shown].sum);
+      const accumulator_type sum = deviation(b, shown);
+      v.max_abs_mean = traits::abs(traits::mean(sum, b.visits[shown]));
+      v.sign = traits::sign(sum);
       v.x = shown / Actions;
       v.u = shown % Actions;
-      v.threshold = b.threshold.threshold(b.cells[shown].visits, bound_);
+      v.threshold = b.threshold.threshold(b.visits[shown], bound_);
     }
     return v;
   }
@@ -347,11 +379,19 @@ class detector {
     return m;
   }
   static constexpr bool in_range(std::size_t x, std::size_t u) noexcept { return x < States && u < Actions; }
-  static bool kept(const bank_type& b, const cell_state& c) noexcept {
-    return Threshold::kept(c.visits, b.samples, prune_factor);
+  static bool kept(const bank_type& b, std::size_t i) noexcept {
+    return Threshold::kept(b.visits[i], b.samples(), prune_factor);
   }
-  static bool larger_mean(const bank_type& b, std::size_t i, std::size_t j) noexcept {
-    return traits::abs_mean_greater(b.cells[i].sum, b.cells[i].visits, b.cells[j].sum, b.cells[j].visits);
+  // |sum / visits| > |D_j / T_j|, exactly for fixed point (cross products, no division). D_j is
+  // the cached copy where forming it again would cost a multiply (fixed point); floating cells hold
+  // D already, and re-reading it beats keeping the copy live (the copy's stores are then dead).
+  bool larger_mean(const bank_type& b, const accumulator_type& sum, count_type visits, std::size_t j,
+                   const accumulator_type& cached_d_j) const noexcept {
+    if constexpr (traits::stores_deviation) {
+      return traits::abs_mean_greater(sum, visits, b.sums[j], b.visits[j]);
+    } else {
+      return traits::abs_mean_greater(sum, visits, cached_d_j, b.visits[j]);
+    }
   }
 
   void finish_configuration(Value xi, std::uint64_t min_samples, const Threshold& threshold) noexcept {
@@ -363,29 +403,29 @@ class detector {
   }
 
   // The O(1) half of the latch: only the cell just updated can have newly crossed the bound.
-  void test_for_alarm(bank_type& b, std::size_t i) noexcept {
-    if (BDD_UNLIKELY(b.samples == b.latch_from)) {
-      scan_for_alarm(b);  // first test after the warm-up: cells last visited before it count too
-      return;
-    }
-    const cell_state& c = b.cells[i];
-    if (kept(b, c) && b.threshold.exceeds(c.sum, c.visits, bound_)) raise_alarm(b, i);
+  status test_for_alarm(bank_type& b, std::size_t i) noexcept {
+    // first test after the warm-up: cells last visited before it count too
+    if (BDD_UNLIKELY(b.past_latch == 0)) return scan_for_alarm(b);
+    if (kept(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_)) return raise_alarm(b, i);
+    return status::ok;
   }
-  BDD_COLD void scan_for_alarm(bank_type& b) noexcept {
+  BDD_COLD status scan_for_alarm(bank_type& b) noexcept {
     const verdict<Value> v = check_bank(b);
-    if (!v.breach) return;
+    if (!v.breach) return status::ok;
     // The breaching cell with the largest mean is the one check() reports.
-    raise_alarm(b, v.x * Actions + v.u);
+    return raise_alarm(b, v.x * Actions + v.u);
   }
-  BDD_COLD void raise_alarm(bank_type& b, std::size_t i) noexcept {
+  BDD_COLD status raise_alarm(bank_type& b, std::size_t i) noexcept {
     b.alarm.raised = true;
-    b.alarm.sample = b.samples;
+    b.alarm.sample = b.samples();
     b.alarm.x = i / Actions;
     b.alarm.u = i % Actions;
-    b.alarm.sign = traits::sign(b.cells[i].sum);
-    b.alarm.statistic = traits::abs(traits::mean(b.cells[i].sum, b.cells[i].visits));
-    b.alarm.threshold = b.threshold.threshold(b.cells[i].visits, bound_);
-    b.latch_from = never;
+    const accumulator_type sum = deviation(b, i);
+    b.alarm.sign = traits::sign(sum);
+    b.alarm.statistic = traits::abs(traits::mean(sum, b.visits[i]));
+    b.alarm.threshold = b.threshold.threshold(b.visits[i], bound_);
+    b.set_samples(b.samples(), never);
+    return status::ok;
   }
   BDD_COLD status reject(status reason) noexcept {
     std::uint32_t& n = rejections_[static_cast<std::size_t>(reason)];

@@ -75,7 +75,7 @@ class epoch_detector {
     if (BDD_UNLIKELY(s != status::ok)) return s;
     BDD_ASSUME(x < States && u < Actions && x_next < States);  // what update() just checked
     // The same sample, already validated; the secondary's counters stay below the cap (W <= max / 2).
-    primary_.accumulate(secondary_, x * Actions + u, r, x_next);
+    (void)primary_.accumulate(secondary_, x * Actions + u, r, x_next);  // ok: the sample was valid
     ++samples_;
     if (BDD_UNLIKELY(!alarm_.raised)) {
       for (unsigned b = 0; b < 2; ++b) {
@@ -98,9 +98,9 @@ class epoch_detector {
   /// D/T and T of a cell in that bank.
   Value mean(std::size_t x, std::size_t u) const noexcept { return primary_.mean_in(bank(older()), x, u); }
   std::uint32_t visits(std::size_t x, std::size_t u) const noexcept {
-    return x < States && u < Actions ? bank(older()).cells[x * Actions + u].visits : 0;
+    return x < States && u < Actions ? bank(older()).visits[x * Actions + u] : 0;
   }
-  std::uint64_t bank_samples(unsigned b) const noexcept { return bank(b).samples; }
+  std::uint64_t bank_samples(unsigned b) const noexcept { return bank(b).samples(); }
   const sequential_threshold<Value>& bank_threshold(unsigned b) const noexcept { return bank(b).threshold; }
   std::uint64_t samples() const noexcept { return samples_; }
   std::uint64_t epoch_length() const noexcept { return epoch_length_; }
@@ -111,7 +111,7 @@ class epoch_detector {
   using bank_type = typename detector_type::bank_type;
   const bank_type& bank(unsigned b) const noexcept { return (b & 1u) == 0 ? primary_.bank_ : secondary_; }
   bank_type& bank(unsigned b) noexcept { return (b & 1u) == 0 ? primary_.bank_ : secondary_; }
-  unsigned older() const noexcept { return primary_.bank_.samples >= secondary_.samples ? 0u : 1u; }
+  unsigned older() const noexcept { return primary_.bank_.samples() >= secondary_.samples() ? 0u : 1u; }
 
   void start_window(unsigned b) noexcept {
     ++windows_started_;

@@ -7,7 +7,8 @@
 //                 accepted input           per-cell accumulator        |sum| > bound*T decision
 //   float         finite, |v| < 2^64       Kahan-compensated float     float: bound*T rounds once
 //   double        finite, |v| < 2^64       plain double                double: bound*T rounds once
-//   fixed<F,S>    -max < raw < max         int64 raw, F fraction bits  exact (int64 products)
+//   fixed<F,S>    -max < raw < max         int64 raw of sum(r+gamma*V) exact (int64 products)
+//                                          (D = T*Q-hat - that, exact)
 //
 // Why these accumulators:
 // * float: a plain float running sum stops absorbing O(1) terms once it reaches ~2^24 of them;
@@ -20,7 +21,9 @@
 // * fixed: integer sums are exact. The inputs are bounded (|raw| < 2^31 each, so |d| < 3*2^31), and
 //   the visit counter is capped at max_visits = floor((2^63-1) / (3*(2^31-1))) for int32 storage,
 //   so the int64 sum provably cannot overflow and needs no saturation test per sample. A cell that
-//   reaches the cap refuses further samples with status::count_saturated.
+//   reaches the cap refuses further samples with status::count_saturated. The cell sums the
+//   returns r + gamma*V-hat(x') and forms D = T*Q-hat(x,u) - sum when it is read (see accumulate):
+//   the same exact D, in fewer instructions per sample.
 // * The |v| < 2^64 limit for float and double bounds every sum by 3 * 2^64 * 2^32 < 2^98, far inside
 //   float's range: nothing overflows to infinity, and the check is one integer comparison of the
 //   value's bit pattern (which also rejects NaN and infinities).
@@ -55,6 +58,7 @@ struct floating_traits_base {
   using value_type = Real;
   static constexpr std::uint32_t max_visits = std::numeric_limits<std::uint32_t>::max();
   static constexpr bool exact_decision = false;
+  static constexpr bool stores_deviation = true;  ///< a cell's accumulator is its D (see deviation)
 
   static constexpr bool accepts(Real v) noexcept { return is_below_two_pow_64(v); }
   static constexpr status classify_rejected(Real v) noexcept {
@@ -66,6 +70,16 @@ struct floating_traits_base {
   static constexpr Real nan() noexcept { return std::numeric_limits<Real>::quiet_NaN(); }
   static constexpr bool is_nan(Real v) noexcept { return detail::is_nan(v); }
   static constexpr Real abs(Real v) noexcept { return detail::abs(v); }
+  /// A floating cell stores its D itself (see accumulate), whatever its count and Q-hat.
+  template <typename Accumulator>
+  static constexpr Accumulator deviation(const Accumulator& stored, std::uint32_t /*count*/, Real /*q*/) noexcept {
+    return stored;
+  }
+  template <typename Accumulator>
+  static constexpr Accumulator stored_from_deviation(const Accumulator& d, std::uint32_t /*count*/,
+                                                     Real /*q*/) noexcept {
+    return d;
+  }
 };
 
 /// |a| * b > |c| * d for a, c < 2^63 in magnitude and b, d < 2^32, exactly: 64x32-bit products are
@@ -138,6 +152,8 @@ struct numeric_traits<fixed<F, Storage>> {
   using value_type = fixed<F, Storage>;
   using accumulator = wide_accumulator<F>;
   static constexpr bool exact_decision = true;
+  /// Whether a cell's accumulator is D itself, or the sum of the returns (BDD_FIXED_SUMS_RETURNS).
+  static constexpr bool stores_deviation = BDD_FIXED_SUMS_RETURNS == 0;
 
   /// Largest |d| = |q - r - gv| for accepted inputs (each |raw| <= max - 1) is below 3 * max.
   static constexpr std::uint64_t max_deviation_raw = 3u * static_cast<std::uint64_t>(value_type::raw_max);
@@ -149,6 +165,10 @@ struct numeric_traits<fixed<F, Storage>> {
                     static_cast<std::uint64_t>(accumulator::raw_max),
                 "bit budget: a cell at max_visits cannot overflow its int64 sum");
   static_assert(max_visits >= (std::uint32_t{1} << 30), "at least 2^30 visits per cell before saturation");
+  // With int32 storage max_visits < 2^31, so T * Q-hat is one signed 32x32 -> 64-bit multiply.
+  using count_product =
+      std::conditional_t<(max_visits <= static_cast<std::uint32_t>(std::numeric_limits<std::int32_t>::max())),
+                         std::int32_t, std::int64_t>;
 
   /// The open interval (-max, max): raw minimum is the NaN marker and +-max may be a saturated
   /// conversion of something larger, so neither is taken as a measurement.
@@ -169,8 +189,30 @@ struct numeric_traits<fixed<F, Storage>> {
   static constexpr bool is_nan(value_type v) noexcept { return v.is_nan(); }
   static constexpr value_type abs(value_type v) noexcept { return v.raw() < 0 ? -v : v; }
 
+  /// By default (BDD_FIXED_SUMS_RETURNS, config.hpp) a fixed-point cell stores the sum of the
+  /// observed returns, R = sum(r + gamma*V-hat(x')), not D itself. Every term of a cell has the same
+  /// Q-hat(x,u), so D = T*Q-hat(x,u) - R exactly in integers, and the sample path saves the load of
+  /// Q-hat and a 64-bit subtraction (on a Cortex-M4 two sign-extending add-with-carry pairs instead
+  /// of three 64-bit operations). D is formed where it is read: check(), the latch, the observers.
+  /// Floating types cannot do this: T*Q-hat - R would cancel catastrophically, so they sum d.
   static constexpr void accumulate(accumulator& a, value_type q, value_type r, value_type gv) noexcept {
-    a.add_within_budget(static_cast<std::int64_t>(q.raw()) - r.raw() - gv.raw());
+    if constexpr (stores_deviation) {
+      a.add_within_budget(static_cast<std::int64_t>(q.raw()) - r.raw() - gv.raw());
+    } else {
+      a.add_within_budget(r.raw());
+      a.add_within_budget(gv.raw());
+    }
+  }
+  /// D = T * Q-hat - R. No overflow: |R| <= 2*max*T and |T*Q-hat| <= max*T, and max_visits caps
+  /// 3*max*T below 2^63 (the same budget as summing d directly).
+  static constexpr accumulator deviation(const accumulator& stored, std::uint32_t count, value_type q) noexcept {
+    if constexpr (stores_deviation) return stored;
+    return accumulator::from_raw(static_cast<std::int64_t>(q.raw()) * static_cast<count_product>(count) - stored.raw());
+  }
+  /// The inverse, for tests that start a cell at a given D: R = T * Q-hat - D.
+  static constexpr accumulator stored_from_deviation(const accumulator& d, std::uint32_t count, value_type q) noexcept {
+    if constexpr (stores_deviation) return d;
+    return accumulator::from_raw(static_cast<std::int64_t>(q.raw()) * static_cast<count_product>(count) - d.raw());
   }
   /// |sum| > bound * count exactly: bound.raw() >= 0 (< 2^31) times count (< 2^32) fits int64.
   static constexpr bool exceeds(const accumulator& a, std::uint32_t count, value_type bound) noexcept {

@@ -1,0 +1,32 @@
+// benchmarks/floor_model.hpp -- the physical floor of a per-cell accumulator, freestanding so that the
+// host benchmarks and the Cortex-M benchmark measure the same code.
+//
+// floor_loop::update does what no detector can avoid per sample: form the cell index, load the
+// next state's discounted value, read-modify-write one 64-bit sum and one 32-bit counter. It sums
+// r + gamma*V-hat(x'), as the fixed-point detector does (D = T*Q-hat - that sum, formed on reading),
+// so the difference to detector::update is exactly what the detector adds: validating the four
+// inputs, the counter's saturation test, t_c and the latch's test.
+#ifndef BDD_BENCHMARKS_FLOOR_MODEL_HPP
+#define BDD_BENCHMARKS_FLOOR_MODEL_HPP
+
+#include <cstddef>
+#include <cstdint>
+
+namespace baseline {
+
+template <std::size_t S, std::size_t A>
+struct floor_loop {
+  std::int64_t sum[S * A] = {};
+  std::uint32_t count[S * A] = {};
+  std::int32_t gv[S] = {};
+  // The detector's signature (r as a Q16.16 raw value), so calling conventions match too.
+  void update(std::size_t x, std::size_t u, std::int32_t r, std::size_t xn) noexcept {
+    const std::size_t i = x * A + u;
+    sum[i] += static_cast<std::int64_t>(r) + gv[xn];
+    count[i] += 1;
+  }
+};
+
+}  // namespace baseline
+
+#endif
