@@ -22,7 +22,8 @@ struct floor_loop {
   // The detector's signature (r as a Q16.16 raw value), so calling conventions match too.
   void update(std::size_t x, std::size_t u, std::int32_t r, std::size_t xn) noexcept {
     const std::size_t i = x * A + u;
-    sum[i] += static_cast<std::int64_t>(r) + gv[xn];
+    sum[i] += r;  // two sign-extending adds, as the detector does: the cheapest form on Cortex-M
+    sum[i] += gv[xn];
     count[i] += 1;
   }
 };

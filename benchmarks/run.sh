@@ -20,7 +20,7 @@ sweep() {
 t1=$(sweep 1)
 t2=$(sweep 2)
 bash toolchain/size-report.sh >/dev/null
-python3 - "$tmp/bench.json" "$tmp/counts.md" "$t1" "$t2" > "$out" <<'PY'
+python3 - "$tmp/bench.json" "$tmp/counts.md" "$t1" "$t2" > "$tmp/performance.md" <<'PY'
 import json, sys, platform, subprocess
 rows = {r['name']: r for r in json.load(open(sys.argv[1]))['benchmarks']}
 def ns(name):
@@ -63,5 +63,6 @@ for t in ("cortex-m4f", "cortex-m0plus"):
     print(open(f"build/firmware-{t}/instruction-counts.md").read())
 print("Code bytes, stack, sizeof, flash and RAM: docs/firmware-size.md.")
 PY
+mv "$tmp/performance.md" "$out"  # the old report stays until the new one is complete
 rm -rf "$tmp"
 echo "wrote $out"

@@ -5,8 +5,19 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash toolchain/install-deps.sh cross
 out=docs/firmware-size.md
-cmake --preset default >/dev/null
-cmake --build --preset default --target bdd_qemu_icount >/dev/null
+# Quiet when it works; on failure, the step's own output and which step it was.
+quiet() {
+  local log
+  log=$(mktemp)
+  if ! "$@" >"$log" 2>&1; then
+    cat "$log" >&2
+    echo "size-report.sh: failed: $*" >&2
+    exit 1
+  fi
+  rm -f "$log"
+}
+quiet cmake --preset default
+quiet cmake --build --preset default --target bdd_qemu_icount
 plugin="$PWD/build/default/tests/libbdd_qemu_icount.so"
 {
   echo "# Firmware size and RAM"
@@ -17,9 +28,9 @@ plugin="$PWD/build/default/tests/libbdd_qemu_icount.so"
   echo "firmware example. Bounds that CI enforces: examples/firmware/size_bounds.cmake."
   for t in cortex-m4f cortex-m0plus; do
     dir=build/firmware-$t
-    cmake -S examples/firmware -B "$dir" -G Ninja --toolchain "$PWD/toolchain/arm-$t.cmake" -DBDD_QEMU_PLUGIN="$plugin" >/dev/null
-    cmake --build "$dir" >/dev/null
-    ctest --test-dir "$dir" --output-on-failure >/dev/null
+    quiet cmake -S examples/firmware -B "$dir" -G Ninja --toolchain "$PWD/toolchain/arm-$t.cmake" -DBDD_QEMU_PLUGIN="$plugin"
+    quiet cmake --build "$dir"
+    quiet ctest --test-dir "$dir" --output-on-failure
     echo
     echo "## $t (QEMU $(grep -o 'mps2-an386\|microbit' "$dir/size-report.md" | head -1))"
     echo
@@ -27,5 +38,6 @@ plugin="$PWD/build/default/tests/libbdd_qemu_icount.so"
     echo
     cat "$dir/instruction-counts.md"
   done
-} > "$out"
+} > "$out.tmp"  # the old report stays until the new one is complete
+mv "$out.tmp" "$out"
 echo "wrote $out"

@@ -47,8 +47,12 @@ add_test(NAME firmware_size_report
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
 
 # ---- exact instruction counts under QEMU (needs the host-built plugin: -DBDD_QEMU_PLUGIN=path) -------
-foreach(arith q16 f32 q16s)
-  foreach(variant u1 u2 c1 c2)
+foreach(arith q16 f32 q16s floor)
+  set(variants u1 u2 c1 c2)
+  if(arith STREQUAL "floor")
+    set(variants u1 u2)  # the floor has no check()
+  endif()
+  foreach(variant IN LISTS variants)
     set(rounds 1)
     set(checks 0)
     if(variant STREQUAL "u2")
@@ -62,10 +66,12 @@ foreach(arith q16 f32 q16s)
     add_executable(${t} bench.cpp ${BDD_ARM_STARTUP})
     set_target_properties(${t} PROPERTIES SUFFIX ".elf")
     target_link_libraries(${t} PRIVATE bdd::bdd)
+    target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../benchmarks)  # floor_model.hpp
     target_compile_options(${t} PRIVATE ${fw_options})
     target_compile_definitions(${t} PRIVATE BENCH_ROUNDS=${rounds} BENCH_CHECKS=${checks}
                                             BENCH_FLOAT=$<IF:$<STREQUAL:${arith},f32>,1,0>
-                                            BENCH_SEQUENTIAL=$<IF:$<STREQUAL:${arith},q16s>,1,0>)
+                                            BENCH_SEQUENTIAL=$<IF:$<STREQUAL:${arith},q16s>,1,0>
+                                            BENCH_FLOOR=$<IF:$<STREQUAL:${arith},floor>,1,0>)
     list(APPEND bench_targets ${t})
   endforeach()
 endforeach()

@@ -7,9 +7,13 @@
 // cancel out or are not counted.
 #include <bdd/detector.hpp>
 
+#include "floor_model.hpp"
 #include "q_hat.hpp"
 #include "trajectories.hpp"
 
+extern "C" void bdd_semihost_write(const char* text);
+
+#if !BENCH_FLOOR
 #if BENCH_FLOAT
 using value = float;
 value reward_of(unsigned r) { return static_cast<float>(r); }
@@ -25,8 +29,6 @@ constexpr unsigned long long warm_up = 0;
 using threshold_type = bdd::paper_threshold<value>;
 constexpr unsigned long long warm_up = ~0ull;  // the latch never tests: the accumulation path
 #endif
-
-extern "C" void bdd_semihost_write(const char* text);
 
 namespace {
 using detector_type = bdd::detector<11, 3, value, threshold_type>;
@@ -59,3 +61,25 @@ int main() {
   bdd_semihost_write(ok ? "bench done\n" : "bench FAILED\n");
   return ok ? 0 : 1;
 }
+#else
+// BENCH_FLOOR: the same loop around the floor (benchmarks/floor_model.hpp), called the same way, so
+// that update() minus this is what the detector adds to the work no detector avoids.
+namespace {
+using floor_type = baseline::floor_loop<11, 3>;
+floor_type f;
+void (floor_type::*volatile floor_fn)(std::size_t, std::size_t, std::int32_t, std::size_t) = &floor_type::update;
+}  // namespace
+
+int main() {
+  for (unsigned k = 0; k < BENCH_ROUNDS; ++k) {
+    const bdd_firmware_data::transition* const trajectories[2] = {bdd_firmware_data::clean, bdd_firmware_data::spoofed};
+    for (const auto* tr : trajectories) {
+      for (unsigned i = 0; i < bdd_firmware_data::steps; ++i) {
+        (f.*floor_fn)(tr[i].x, tr[i].u, static_cast<std::int32_t>(tr[i].reward) * 65536, tr[i].x_next);
+      }
+    }
+  }
+  bdd_semihost_write(f.count[0] != 0u || f.count[1] != 0u ? "bench done\n" : "bench FAILED\n");
+  return 0;
+}
+#endif
