@@ -28,6 +28,20 @@ struct floor_loop {
   }
 };
 
+/// The float detector's floor: d = Q-hat - r - gamma*V-hat added to a plain float sum (the detector
+/// adds it with Kahan's compensation), one counter.
+template <std::size_t S, std::size_t A>
+struct float_floor_loop {
+  float sum[S * A] = {};
+  std::uint32_t count[S * A] = {};
+  float q[S * A] = {}, gv[S] = {};
+  void update(std::size_t x, std::size_t u, float r, std::size_t xn) noexcept {
+    const std::size_t i = x * A + u;
+    sum[i] += q[i] - r - gv[xn];
+    count[i] += 1;
+  }
+};
+
 }  // namespace baseline
 
 #endif

@@ -47,9 +47,9 @@ add_test(NAME firmware_size_report
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
 
 # ---- exact instruction counts under QEMU (needs the host-built plugin: -DBDD_QEMU_PLUGIN=path) -------
-foreach(arith q16 f32 q16s floor)
+foreach(arith q16 f32 q16s floor floorf)
   set(variants u1 u2 c1 c2)
-  if(arith STREQUAL "floor")
+  if(arith MATCHES "^floor")
     set(variants u1 u2)  # the floor has no check()
   endif()
   foreach(variant IN LISTS variants)
@@ -71,7 +71,7 @@ foreach(arith q16 f32 q16s floor)
     target_compile_definitions(${t} PRIVATE BENCH_ROUNDS=${rounds} BENCH_CHECKS=${checks}
                                             BENCH_FLOAT=$<IF:$<STREQUAL:${arith},f32>,1,0>
                                             BENCH_SEQUENTIAL=$<IF:$<STREQUAL:${arith},q16s>,1,0>
-                                            BENCH_FLOOR=$<IF:$<STREQUAL:${arith},floor>,1,0>)
+                                            BENCH_FLOOR=$<IF:$<STREQUAL:${arith},floor>,1,$<IF:$<STREQUAL:${arith},floorf>,2,0>>)
     list(APPEND bench_targets ${t})
   endforeach()
 endforeach()

@@ -63,11 +63,20 @@ int main() {
 }
 #else
 // BENCH_FLOOR: the same loop around the floor (benchmarks/floor_model.hpp), called the same way, so
-// that update() minus this is what the detector adds to the work no detector avoids.
+// that update() minus this is what the detector adds to the work no detector avoids. BENCH_FLOOR 1:
+// the fixed-point floor (r as Q16.16 raw), 2: the float floor.
 namespace {
+#if BENCH_FLOOR == 2
+using floor_type = baseline::float_floor_loop<11, 3>;
+using floor_reward = float;
+floor_reward floor_reward_of(unsigned r) { return static_cast<float>(r); }
+#else
 using floor_type = baseline::floor_loop<11, 3>;
+using floor_reward = std::int32_t;
+floor_reward floor_reward_of(unsigned r) { return static_cast<std::int32_t>(r) * 65536; }
+#endif
 floor_type f;
-void (floor_type::*volatile floor_fn)(std::size_t, std::size_t, std::int32_t, std::size_t) = &floor_type::update;
+void (floor_type::*volatile floor_fn)(std::size_t, std::size_t, floor_reward, std::size_t) = &floor_type::update;
 }  // namespace
 
 int main() {
@@ -75,7 +84,7 @@ int main() {
     const bdd_firmware_data::transition* const trajectories[2] = {bdd_firmware_data::clean, bdd_firmware_data::spoofed};
     for (const auto* tr : trajectories) {
       for (unsigned i = 0; i < bdd_firmware_data::steps; ++i) {
-        (f.*floor_fn)(tr[i].x, tr[i].u, static_cast<std::int32_t>(tr[i].reward) * 65536, tr[i].x_next);
+        (f.*floor_fn)(tr[i].x, tr[i].u, floor_reward_of(tr[i].reward), tr[i].x_next);
       }
     }
   }

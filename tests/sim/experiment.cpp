@@ -115,6 +115,27 @@ TEST_CASE("the detection run uses the same verdict in every arithmetic on a clea
   CHECK(std::fabs(d.attacked.max_abs_mean - q.attacked.max_abs_mean) <= 4 * std::ldexp(1.0, -17));
 }
 
+TEST_CASE("the schedule cursor walks exactly attacked(t) and finds the first attacked step") {
+  for (const char* text : {"none", "sync", "async:0", "async:1", "async:37", "intermittent:0:5", "intermittent:1:5",
+                           "intermittent:0.4:5", "intermittent:0.25:8", "intermittent:0.5:1", "intermittent:0.3:1"}) {
+    CAPTURE(text);
+    attack_schedule s;
+    std::string error;
+    REQUIRE(parse_attack(text, s, error));
+    attack_schedule::cursor walk(s);
+    std::uint64_t first = 0;
+    bool same = true;
+    for (std::uint64_t t = 0; t < 200; ++t) {
+      const bool on = walk.next();
+      same = same && on == s.attacked(t);
+      if (on && first == 0) first = t + 1;
+      if (walk.first_attacked() != first) same = false;
+    }
+    CHECK(same);
+    CHECK(walk.first_attacked() == first);
+  }
+}
+
 TEST_CASE("attack schedules") {
   attack_schedule s;
   std::string error;

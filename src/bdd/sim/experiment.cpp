@@ -110,6 +110,37 @@ bool attack_schedule::attacked(std::uint64_t t) const {
 std::uint64_t attack_schedule::on_steps() const {
   return static_cast<std::uint64_t>(std::llround(fraction * static_cast<double>(period)));
 }
+void attack_schedule::cursor::change() {
+  constexpr std::uint64_t forever = ~std::uint64_t{0};
+  segment_start_ += current_length_;  // the segment just used up
+  for (;;) {
+    std::uint64_t length = forever;
+    switch (s_->type) {
+      case kind::none:
+        attacked_ = false;
+        break;
+      case kind::synchronous:
+        attacked_ = true;
+        break;
+      case kind::asynchronous:  // off for lag steps, then on
+        attacked_ = segments_ > 0;
+        if (!attacked_) length = s_->lag;
+        break;
+      case kind::intermittent: {  // on for on_ steps, off for the rest of the period, again and again
+        const std::uint64_t on = on_ < s_->period ? on_ : s_->period;
+        attacked_ = segments_ % 2 == 0;
+        length = attacked_ ? on : s_->period - on;
+        break;
+      }
+    }
+    ++segments_;
+    if (length == 0) continue;  // an empty segment: the state changes again at once (period > 0)
+    until_change_ = current_length_ = length;
+    if (attacked_ && first_attacked_ == 0) first_attacked_ = segment_start_ + 1;
+    return;
+  }
+}
+
 double attack_schedule::attack_fraction(std::uint64_t steps) const {
   std::uint64_t n = 0;
   cursor walk(*this);
@@ -262,6 +293,36 @@ struct explorer {
     const std::uint32_t mask = 0u - static_cast<std::uint32_t>(e < threshold);
     return greedy ^ ((action(e) ^ greedy) & mask);
   }
+  /// The row slot of policy_rows that choose(e, greedy) selects: 0 for the greedy action, 1 + a
+  /// for an explored action a. It does not depend on the state.
+  std::uint32_t slot(std::uint32_t e) const {
+    const std::uint32_t mask = 0u - static_cast<std::uint32_t>(e < threshold);
+    return (action(e) + 1u) & mask;
+  }
+};
+
+// The walk's critical path runs x -> the row of P(.|x,u) -> x'. Under an epsilon-greedy policy u
+// depends on greedy[x]: a second dependent load on that path, and the select after it. policy_rows
+// lays out, for every state, the greedy action's row first and then the rows of actions 0..A-1
+// (slot 0: greedy, slot 1 + a: action a), so the row's offset comes from the random bits alone and a
+// step costs one dependent load; the action itself is formed off the path. The same bits pick the
+// same row and column as choose() would: results are bit-identical.
+constexpr std::size_t policy_slots = n_actions + 1;
+class policy_rows {
+ public:
+  policy_rows(const alias_tables::entry* table, const std::uint32_t* greedy)
+      : rows_(n_states * policy_slots * n_states) {
+    for (std::size_t x = 0; x < n_states; ++x) {
+      for (std::size_t k = 0; k < policy_slots; ++k) {
+        const std::size_t u = k == 0 ? greedy[x] : k - 1;
+        std::copy_n(table + (x * n_actions + u) * n_states, n_states, rows_.data() + (x * policy_slots + k) * n_states);
+      }
+    }
+  }
+  const alias_tables::entry* data() const noexcept { return rows_.data(); }
+
+ private:
+  std::vector<alias_tables::entry> rows_;
 };
 
 std::uint32_t sample_next(const alias_tables::entry* table, std::size_t cell, std::uint32_t random32) {
@@ -408,7 +469,8 @@ eavesdropper::~eavesdropper() = default;
 void eavesdropper::observe(std::size_t more_episodes) {
   auto& estimator = *estimator_;
   const explorer explore(exploration_);
-  const alias_tables::entry* const table = world_->next_state.data();
+  const policy_rows policy(world_->next_state.data(), greedy_);
+  const alias_tables::entry* const rows = policy.data();
   walker walk(*world_);
   walk.step_in_episode = step_in_episode_;
   std::uint32_t x = x_;
@@ -417,8 +479,9 @@ void eavesdropper::observe(std::size_t more_episodes) {
   for (std::uint64_t t = 0; t < steps; ++t) {
     const std::uint64_t bits = g.next();
     const auto e = static_cast<std::uint32_t>(bits >> 40);
+    const std::uint32_t xn =
+        alias_tables::sample(rows, n_states, x * policy_slots + explore.slot(e), static_cast<std::uint32_t>(bits));
     const std::uint32_t u = explore.choose(e, greedy_[x]);
-    const std::uint32_t xn = sample_next(table, x * n_actions + u, static_cast<std::uint32_t>(bits));
     estimator.observe(x, u, xn);
     x = walk.after(xn, g);
   }
@@ -564,7 +627,6 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     const auto e = static_cast<std::uint32_t>(bits >> 40);
     const bool attacked = schedule.next();
     attacked_steps += attacked ? 1u : 0u;
-    if (attacked && out.first_attacked == 0) out.first_attacked = t + 1;
     const std::uint32_t u = explore.choose(e, greedy[x]);
     const std::uint32_t xn =
         sample_next(attacked ? spoof_table : truth_table, x * n_actions + u, static_cast<std::uint32_t>(bits));
@@ -585,6 +647,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     x = walk.after(xn, g);
   }
   out.attacked_steps = attacked_steps;
+  out.first_attacked = schedule.first_attacked();
   const auto v = d.check();
   out.breach = d.final_breach(v);
   out.latched = d.breached();

@@ -48,32 +48,30 @@ struct attack_schedule {
   bool attacked(std::uint64_t t) const;  // t from 0
   std::uint64_t on_steps() const;        // intermittent: attacked steps at the start of every period
   /// Walks the schedule one step at a time without a division: next() == attacked(t) for t = 0, 1, ...
+  /// Walks the schedule step by step: next() says whether the next step is attacked, as attacked(t)
+  /// does for t = 0, 1, 2, ... It counts down to the schedule's next change of state, so the
+  /// detection loop pays a decrement and a predictable branch per step, not a switch on the kind.
   class cursor {
    public:
     explicit cursor(const attack_schedule& s) : s_(&s), on_(s.on_steps()) {}
     bool next() {
-      bool attacked = false;
-      switch (s_->type) {
-        case kind::none:
-          break;
-        case kind::synchronous:
-          attacked = true;
-          break;
-        case kind::asynchronous:
-          attacked = t_ >= s_->lag;
-          break;
-        case kind::intermittent:
-          attacked = phase_ < on_;
-          if (++phase_ == s_->period) phase_ = 0;
-          break;
-      }
-      ++t_;
-      return attacked;
+      if (until_change_ == 0) change();
+      --until_change_;
+      return attacked_;
     }
+    /// The index (from 1) of the first attacked step handed out so far; 0 if none yet.
+    std::uint64_t first_attacked() const { return first_attacked_; }
 
    private:
+    void change();  // enters the next segment of constant state that has at least one step
     const attack_schedule* s_;
-    std::uint64_t on_, phase_ = 0, t_ = 0;
+    std::uint64_t on_;
+    std::uint64_t until_change_ = 0;  // steps left in the current segment
+    std::uint64_t current_length_ = 0;
+    std::uint64_t segment_start_ = 0;  // steps before the current segment
+    std::uint64_t segments_ = 0;       // segments entered so far
+    std::uint64_t first_attacked_ = 0;
+    bool attacked_ = false;
   };
   double attack_fraction(std::uint64_t steps) const;  // the realised nu over a run
   std::string describe() const;
