@@ -637,6 +637,10 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     } else {
       r = reward[cell * n_states + xn];
     }
+    // The walk's invariants (the walker starts inside, the alias tables have n_states columns, the
+    // explorer clamps its action): the detector's range tests on them then compile away here. It
+    // still tests r, and everything, for every other caller.
+    BDD_ASSUME(x < n_states && u < n_actions && xn < n_states);
     d.update(x, u, r, xn);  // a refusal (e.g. a Cauchy outlier beyond Q16.16) is counted, not fatal
     if (BDD_UNLIKELY(t + 1 == next_trace_at)) {
       out.trace_time.push_back(t + 1);
