@@ -1,7 +1,8 @@
 // benchmarks/count_driver.cpp -- runs detector::update (or check) a given number of times on a fixed
 // stream, for instruction counting under callgrind: the difference between two runs with different
 // counts is the exact cost of the extra calls, setup cancelled out.
-//   bdd_count_driver q16_16|float|double|q16_16_sequential|floor update|check N  (floor: update only)
+//   bdd_count_driver q16_16|float|double|q16_16_armed|q16_16_sequential|floor update|check N
+//   (floor: update only)
 #include <bdd/detector.hpp>
 #include <cstdint>
 #include <cstdio>
@@ -19,17 +20,18 @@ struct sample {
 sample stream[4096];
 
 template <typename Value, typename Threshold>
-int run(bool check, unsigned long n) {
+int run(bool check, unsigned long n, bool armed = false) {
   double q[11][3];
   for (int x = 0; x < 11; ++x) {
     for (int u = 0; u < 3; ++u) q[x][u] = 4.0 + 0.01 * ((x * 7 + u * 3) % 17);
   }
   using detector_type = bdd::detector<11, 3, Value, Threshold>;
   static detector_type d;
-  // Sequential: the latch is tested after every sample (min_samples 0) -- the path an always-on
-  // monitor runs; paper: min_samples = max, the plain accumulation path.
-  constexpr bool sequential = !Threshold::prunes;
-  d.configure_from_double(q, 0.4, 1e3, sequential ? 0 : std::numeric_limits<unsigned long long>::max());
+  // Sequential, or paper mode "armed": the latch is tested after every sample (min_samples 0) -- the
+  // path an always-on monitor runs, and Algorithm 1's after its warm-up; paper: min_samples = max,
+  // the plain accumulation path. epsilon_bar = 1000: no alarm ends the test path part way.
+  const bool latch_every_sample = !Threshold::prunes || armed;
+  d.configure_from_double(q, 0.4, 1e3, latch_every_sample ? 0 : std::numeric_limits<unsigned long long>::max());
   // Through volatile member pointers: update() and check() stay out of line, so callgrind can
   // attribute instructions to them alone (instruction_counts.cmake reads those per-function totals).
   static bdd::status (detector_type::*volatile update_fn)(std::size_t, std::size_t, Value, std::size_t) =
@@ -87,6 +89,7 @@ int main(int argc, char** argv) {
   if (std::strcmp(argv[1], "q16_16") == 0) return run<bdd::q16_16, bdd::paper_threshold<bdd::q16_16>>(check, n);
   if (std::strcmp(argv[1], "float") == 0) return run<float, bdd::paper_threshold<float>>(check, n);
   if (std::strcmp(argv[1], "double") == 0) return run<double, bdd::paper_threshold<double>>(check, n);
+  if (std::strcmp(argv[1], "q16_16_armed") == 0) return run<bdd::q16_16, bdd::paper_threshold<bdd::q16_16>>(check, n, true);
   if (std::strcmp(argv[1], "q16_16_sequential") == 0) {
     return run<bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>>(check, n);
   }

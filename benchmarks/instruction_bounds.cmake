@@ -8,3 +8,4 @@ set(q16_16_cell_max_x100 6100)               # 56.39 per check() cell
 set(float_cell_max_x100 4800)                # 44.42
 set(double_cell_max_x100 4750)               # 43.75
 set(q16_16_sequential_cell_max_x100 6450)    # 59.84
+set(q16_16_armed_update_max_x100 5400)      # 49.99 (paper mode after its warm-up: latch tested every sample)

@@ -25,10 +25,17 @@ value reward_of(unsigned r) { return bdd::q16_16(static_cast<int>(r)); }
 // the always-on monitor: sequential threshold, latch tested after every sample
 using threshold_type = bdd::sequential_threshold<value>;
 constexpr unsigned long long warm_up = 0;
+#elif BENCH_ARMED
+// Algorithm 1 after its warm-up: the latch tests the updated cell after every sample
+using threshold_type = bdd::paper_threshold<value>;
+constexpr unsigned long long warm_up = 0;
 #else
 using threshold_type = bdd::paper_threshold<value>;
 constexpr unsigned long long warm_up = ~0ull;  // the latch never tests: the accumulation path
 #endif
+// Where the latch tests every sample, a bound no sample reaches keeps it testing (an alarm would end
+// the test path part way through the run).
+constexpr double bench_epsilon_bar = BENCH_SEQUENTIAL || BENCH_ARMED ? 1000.0 : bdd_firmware_q::epsilon_bar;
 
 namespace {
 using detector_type = bdd::detector<11, 3, value, threshold_type>;
@@ -41,8 +48,8 @@ bdd::verdict<value> (detector_type::*volatile check_fn)() const = &detector_type
 
 int main() {
   typename threshold_type::options options{};
-  if (d.configure_from_double(bdd_firmware_q::q_hat, bdd_firmware_q::gamma, bdd_firmware_q::epsilon_bar, warm_up,
-                              options) != bdd::status::ok) {
+  if (d.configure_from_double(bdd_firmware_q::q_hat, bdd_firmware_q::gamma, bench_epsilon_bar, warm_up, options) !=
+      bdd::status::ok) {
     return 1;
   }
   unsigned bad = 0;

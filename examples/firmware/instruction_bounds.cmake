@@ -4,11 +4,13 @@ set(mps2-an386_q16_update_max_x100 4450)    # measured 42.00 (Cortex-M4F)
 set(mps2-an386_f32_update_max_x100 4800)    # 44.99
 set(mps2-an386_q16s_update_max_x100 7000)   # 65.82: sequential, latch tested every sample
 set(mps2-an386_q16_cell_max_x100 4250)      # 39.78 per check() cell (D = T*Q-hat - R formed per cell)
-set(mps2-an386_f32_cell_max_x100 2960)      # 27.90
+set(mps2-an386_f32_cell_max_x100 2960)      # 27.09
 set(mps2-an386_q16s_cell_max_x100 7300)     # 68.48
 set(microbit_q16_update_max_x100 9250)      # 87.00 (Cortex-M0: ARMv6-M code, as for an M0+)
 set(microbit_f32_update_max_x100 61000)     # 575.51: soft float, every float operation is a libgcc call
-set(microbit_q16s_update_max_x100 24000)    # 225.55: the latch's 32x32->64 multiplies are libgcc calls
+set(microbit_q16s_update_max_x100 24000)    # 223.60: the latch's 32x32->64 multiplies are libgcc calls
 set(microbit_q16_cell_max_x100 24800)       # 233.54
 set(microbit_f32_cell_max_x100 42800)       # 403.48
-set(microbit_q16s_cell_max_x100 49300)      # 464.90
+set(microbit_q16s_cell_max_x100 49300)      # 463.30
+set(mps2-an386_q16a_update_max_x100 7300)   # 68.71: paper mode after its warm-up, latch tested every sample
+set(microbit_q16a_update_max_x100 22600)      # 212.64

@@ -79,8 +79,9 @@ struct detector_bank {
   }
 
   // t_c is stored as t_c - latch_from, signed: the sample path then pays one 64-bit increment and a
-  // sign test for both t_c and the latch's "is it time to test" (on a Cortex-M4: 5 instructions
-  // instead of 10 for an increment and a separate 64-bit comparison).
+  // sign test for both t_c and the latch's "is it time to test", not an increment and a separate
+  // 64-bit comparison (GCC 12: 2 to 4 instructions instead of 6 on x86-64, 8 instead of 10 on a
+  // Cortex-M4, where ldrd/adds/adcs/strd/bpl would be 5).
   std::int64_t past_latch = -static_cast<std::int64_t>(never - 1) - 1;
   std::uint64_t latch_from = never;
   // Sums and counts in two arrays, not an array of {sum, count}: no padding (12 bytes a cell, not 16,
@@ -275,8 +276,8 @@ class detector {
     if (!in_range(x, u) || b.visits[x * Actions + u] == 0) return traits::nan();
     return traits::mean(deviation(b, x * Actions + u), b.visits[x * Actions + u]);
   }
-  // D of cell i. Floating cells store D; fixed-point cells store the sum of the returns and D is
-  // formed here, exactly (numeric.hpp says why).
+  // D of cell i. Floating cells store D; fixed-point cells store, by default, the sum of the returns
+  // and D is formed here, exactly (numeric.hpp and BDD_FIXED_SUMS_RETURNS in config.hpp say why).
   accumulator_type deviation(const bank_type& b, std::size_t i) const noexcept {
     return traits::deviation(b.sums[i], b.visits[i], q_hat_[i]);
   }
