@@ -89,7 +89,8 @@ int main(int argc, char** argv) {
   if (std::strcmp(argv[1], "q16_16") == 0) return run<bdd::q16_16, bdd::paper_threshold<bdd::q16_16>>(check, n);
   if (std::strcmp(argv[1], "float") == 0) return run<float, bdd::paper_threshold<float>>(check, n);
   if (std::strcmp(argv[1], "double") == 0) return run<double, bdd::paper_threshold<double>>(check, n);
-  if (std::strcmp(argv[1], "q16_16_armed") == 0) return run<bdd::q16_16, bdd::paper_threshold<bdd::q16_16>>(check, n, true);
+  if (std::strcmp(argv[1], "q16_16_armed") == 0)
+    return run<bdd::q16_16, bdd::paper_threshold<bdd::q16_16>>(check, n, true);
   if (std::strcmp(argv[1], "q16_16_sequential") == 0) {
     return run<bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>>(check, n);
   }
