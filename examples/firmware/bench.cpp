@@ -13,6 +13,18 @@
 
 extern "C" void bdd_semihost_write(const char* text);
 
+// Both benches (detector and floor) run this same stream: BENCH_ROUNDS passes over the two stored
+// trajectories, so their counts compare sample for sample.
+template <typename Step>
+void replay_trajectories(Step step) {
+  for (unsigned k = 0; k < BENCH_ROUNDS; ++k) {
+    const bdd_firmware_data::transition* const trajectories[2] = {bdd_firmware_data::clean, bdd_firmware_data::spoofed};
+    for (const auto* tr : trajectories) {
+      for (unsigned i = 0; i < bdd_firmware_data::steps; ++i) step(tr[i]);
+    }
+  }
+}
+
 #if !BENCH_FLOOR
 #if BENCH_FLOAT
 using value = float;
@@ -53,14 +65,9 @@ int main() {
     return 1;
   }
   unsigned bad = 0;
-  for (unsigned k = 0; k < BENCH_ROUNDS; ++k) {
-    const bdd_firmware_data::transition* const trajectories[2] = {bdd_firmware_data::clean, bdd_firmware_data::spoofed};
-    for (const auto* tr : trajectories) {
-      for (unsigned i = 0; i < bdd_firmware_data::steps; ++i) {
-        bad += (d.*update_fn)(tr[i].x, tr[i].u, reward_of(tr[i].reward), tr[i].x_next) != bdd::status::ok;
-      }
-    }
-  }
+  replay_trajectories([&bad](const bdd_firmware_data::transition& t) {
+    bad += (d.*update_fn)(t.x, t.u, reward_of(t.reward), t.x_next) != bdd::status::ok;
+  });
   unsigned kept = 0;
   constexpr unsigned checks = BENCH_CHECKS;
   for (unsigned k = 0; k != checks; ++k) kept += static_cast<unsigned>((d.*check_fn)().cells_kept);
@@ -87,14 +94,8 @@ void (floor_type::*volatile floor_fn)(std::size_t, std::size_t, floor_reward, st
 }  // namespace
 
 int main() {
-  for (unsigned k = 0; k < BENCH_ROUNDS; ++k) {
-    const bdd_firmware_data::transition* const trajectories[2] = {bdd_firmware_data::clean, bdd_firmware_data::spoofed};
-    for (const auto* tr : trajectories) {
-      for (unsigned i = 0; i < bdd_firmware_data::steps; ++i) {
-        (f.*floor_fn)(tr[i].x, tr[i].u, floor_reward_of(tr[i].reward), tr[i].x_next);
-      }
-    }
-  }
+  replay_trajectories(
+      [](const bdd_firmware_data::transition& t) { (f.*floor_fn)(t.x, t.u, floor_reward_of(t.reward), t.x_next); });
   bdd_semihost_write(f.count[0] != 0u || f.count[1] != 0u ? "bench done\n" : "bench FAILED\n");
   return 0;
 }

@@ -286,7 +286,7 @@ class detector {
     v.samples = b.samples();
     v.bound = bound_;
     std::size_t best = no_cell, best_breach = no_cell;
-    accumulator_type best_sum{}, best_breach_sum{};  // their D (see leader)
+    accumulator_type best_sum{}, best_breach_sum{};  // their D (see larger_mean)
     for (std::size_t i = 0; i < cells; ++i) {
       const count_type visits = b.visits[i];
       if (!kept(b, i)) continue;

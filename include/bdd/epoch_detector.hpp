@@ -77,7 +77,9 @@ class epoch_detector {
     // The same sample, already validated; the secondary's counters stay below the cap (W <= max / 2).
     (void)primary_.accumulate(secondary_, x * Actions + u, r, x_next);  // ok: the sample was valid
     ++samples_;
-    if (BDD_UNLIKELY(!alarm_.raised)) {
+    // Until the first alarm this runs every sample: one test of both banks' flags, and the loop only
+    // when one has just been raised.
+    if (!alarm_.raised && BDD_UNLIKELY(primary_.bank_.alarm.raised || secondary_.alarm.raised)) {
       for (unsigned b = 0; b < 2; ++b) {
         if (bank(b).alarm.raised) raise(b);
       }

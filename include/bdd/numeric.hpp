@@ -75,11 +75,6 @@ struct floating_traits_base {
   static constexpr Accumulator deviation(const Accumulator& stored, std::uint32_t /*count*/, Real /*q*/) noexcept {
     return stored;
   }
-  template <typename Accumulator>
-  static constexpr Accumulator stored_from_deviation(const Accumulator& d, std::uint32_t /*count*/,
-                                                     Real /*q*/) noexcept {
-    return d;
-  }
 };
 
 /// |a| * b > |c| * d for a, c < 2^63 in magnitude and b, d < 2^32, exactly: 64x32-bit products are
@@ -204,15 +199,11 @@ struct numeric_traits<fixed<F, Storage>> {
     }
   }
   /// D = T * Q-hat - R. No overflow: |R| <= 2*max*T and |T*Q-hat| <= max*T, and max_visits caps
-  /// 3*max*T below 2^63 (the same budget as summing d directly).
+  /// 3*max*T below 2^63 (the same budget as summing d directly). The map is its own inverse
+  /// (R = T * Q-hat - D), which is how a test starts a cell at a given D.
   static constexpr accumulator deviation(const accumulator& stored, std::uint32_t count, value_type q) noexcept {
     if constexpr (stores_deviation) return stored;
     return accumulator::from_raw(static_cast<std::int64_t>(q.raw()) * static_cast<count_product>(count) - stored.raw());
-  }
-  /// The inverse, for tests that start a cell at a given D: R = T * Q-hat - D.
-  static constexpr accumulator stored_from_deviation(const accumulator& d, std::uint32_t count, value_type q) noexcept {
-    if constexpr (stores_deviation) return d;
-    return accumulator::from_raw(static_cast<std::int64_t>(q.raw()) * static_cast<count_product>(count) - d.raw());
   }
   /// |sum| > bound * count exactly: bound.raw() >= 0 (< 2^31) times count (< 2^32) fits int64.
   static constexpr bool exceeds(const accumulator& a, std::uint32_t count, value_type bound) noexcept {
