@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bdd/sim/experiment.hpp>
 #include <bdd/sim/montecarlo.hpp>
+#include <bdd/sim/policy_walk.hpp>
 #include <cmath>
 
 using namespace bdd::sim;
@@ -18,6 +19,42 @@ TEST_CASE("alias tables sample the kernel") {
   for (std::size_t k = 0; k < 11; ++k) {
     const double want = m.p(5, 2, k), got = static_cast<double>(counts[k]) / n;
     CHECK(std::fabs(got - want) <= 5 * std::sqrt(want * (1 - want) / n) + 1e-12);  // 5 sigma
+  }
+}
+
+TEST_CASE("the policy walk takes the step that alias sampling and the explorer take") {
+  // The detection and eavesdropping loops walk policy_walk blocks; the results are only the
+  // paper's if every (state, random bits) gives the x' of the plain path: u = choose(e, greedy[x]),
+  // x' = the alias sample of row x*A + u. Checked on the true plant and on a learnt one, at the
+  // exploration rates the harness uses and at both ends.
+  const finite_mdp m = make_random_walk({});
+  const plant truth(m, {});
+  rng g(11);
+  eavesdropper spy(truth, std::vector<double>(33, 0.0), 0.3, 4);
+  spy.observe(1);
+  const plant learnt(m, {}, spy.p_hat());
+  const std::uint32_t greedy[11] = {2, 2, 2, 2, 2, 1, 0, 0, 0, 0, 1};
+  for (const plant* p : {&truth, &learnt}) {
+    const policy_walk walk(p->next_state.data(), greedy);
+    for (const double epsilon : {0.0, 0.2, 0.3, 1.0}) {
+      CAPTURE(epsilon);
+      const explorer explore(epsilon);
+      std::size_t mismatches = 0, explored = 0;
+      for (std::uint32_t x = 0; x < 11; ++x) {
+        for (int k = 0; k < 20000; ++k) {
+          const std::uint64_t bits = g.next();
+          const auto e = static_cast<std::uint32_t>(bits >> 40);
+          const std::uint32_t u = explore.choose(e, greedy[x]);
+          explored += e < explore.threshold ? 1u : 0u;
+          const std::uint32_t want = p->next_state.sample(x * 3 + u, static_cast<std::uint32_t>(bits));
+          const std::uint32_t next =
+              walk.next(policy_walk::block(x), explore.slot(e), static_cast<std::uint32_t>(bits));
+          if (next != policy_walk::block(want) || u >= 3) ++mismatches;
+        }
+      }
+      CHECK(mismatches == 0);
+      CHECK(static_cast<double>(explored) == doctest::Approx(epsilon * 220000).epsilon(0.02));
+    }
   }
 }
 

@@ -7,7 +7,11 @@
 #include <bdd/sample_distribution.hpp>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <stdexcept>
+
+#include "bdd/sim/policy_walk.hpp"
 
 namespace bdd::sim {
 
@@ -273,58 +277,6 @@ double draw_noise(const reward_noise& noise, rng& g) {
   return 0.0;
 }
 
-// Exploration from 24 random bits e: explore iff e < threshold; the action is then (e*mult) >> 32,
-// uniform over the actions to within 1/threshold.
-struct explorer {
-  std::uint32_t threshold = 0;
-  std::uint64_t mult = 0;
-  explicit explorer(double epsilon) {
-    const double t = std::clamp(epsilon, 0.0, 1.0) * 16777216.0;
-    threshold = static_cast<std::uint32_t>(std::llround(t));
-    if (threshold > 0) mult = (static_cast<std::uint64_t>(n_actions) << 32) / threshold;
-  }
-  bool explores(std::uint32_t e) const { return e < threshold; }
-  std::uint32_t action(std::uint32_t e) const {
-    return std::min(static_cast<std::uint32_t>((e * mult) >> 32), static_cast<std::uint32_t>(n_actions - 1));
-  }
-  /// explores(e) ? action(e) : greedy, without a branch (exploring is a coin flip the predictor
-  /// cannot learn, and a mispredict costs more than the whole step).
-  std::uint32_t choose(std::uint32_t e, std::uint32_t greedy) const {
-    const std::uint32_t mask = 0u - static_cast<std::uint32_t>(e < threshold);
-    return greedy ^ ((action(e) ^ greedy) & mask);
-  }
-  /// The row slot of policy_rows that choose(e, greedy) selects: 0 for the greedy action, 1 + a
-  /// for an explored action a. It does not depend on the state.
-  std::uint32_t slot(std::uint32_t e) const {
-    const std::uint32_t mask = 0u - static_cast<std::uint32_t>(e < threshold);
-    return (action(e) + 1u) & mask;
-  }
-};
-
-// The walk's critical path runs x -> the row of P(.|x,u) -> x'. Under an epsilon-greedy policy u
-// depends on greedy[x]: a second dependent load on that path, and the select after it. policy_rows
-// lays out, for every state, the greedy action's row first and then the rows of actions 0..A-1
-// (slot 0: greedy, slot 1 + a: action a), so the row's offset comes from the random bits alone and a
-// step costs one dependent load; the action itself is formed off the path. The same bits pick the
-// same row and column as choose() would: results are bit-identical.
-constexpr std::size_t policy_slots = n_actions + 1;
-class policy_rows {
- public:
-  policy_rows(const alias_tables::entry* table, const std::uint32_t* greedy)
-      : rows_(n_states * policy_slots * n_states) {
-    for (std::size_t x = 0; x < n_states; ++x) {
-      for (std::size_t k = 0; k < policy_slots; ++k) {
-        const std::size_t u = k == 0 ? greedy[x] : k - 1;
-        std::copy_n(table + (x * n_actions + u) * n_states, n_states, rows_.data() + (x * policy_slots + k) * n_states);
-      }
-    }
-  }
-  const alias_tables::entry* data() const noexcept { return rows_.data(); }
-
- private:
-  std::vector<alias_tables::entry> rows_;
-};
-
 std::uint32_t sample_next(const alias_tables::entry* table, std::size_t cell, std::uint32_t random32) {
   return alias_tables::sample(table, n_states, cell, random32);
 }
@@ -349,15 +301,24 @@ struct walker {
         interior_count(static_cast<std::uint32_t>(world.interior.size())),
         restart_mask(world.walk.edge == random_walk_options::at_edge::restart ? world.absorbing_mask : 0),
         episode_length(world.walk.episode_length) {}
-  std::uint32_t start(rng& g) const { return interior[g.below(interior_count)]; }
+  // Inlined even on the cold restart path: a call would take the generator's address and keep a
+  // loop's local copy of it in memory instead of registers.
+  [[gnu::always_inline]] std::uint32_t start(rng& g) const { return interior[g.below(interior_count)]; }
+  /// The state after a step that reached x_next: a fresh start when the episode ends or the walk
+  /// reached an edge where it restarts.
   std::uint32_t after(std::uint32_t x_next, rng& g) {
-    if (BDD_UNLIKELY(++step_in_episode == episode_length)) {
-      step_in_episode = 0;
-      return start(g);
-    }
-    if (BDD_UNLIKELY(((restart_mask >> x_next) & 1u) != 0)) return start(g);
+    if (BDD_UNLIKELY(episode_ends() || restarts_at(x_next))) return start(g);
     return x_next;
   }
+  /// Counts a step; true when it ends the episode.
+  bool episode_ends() {
+    if (++step_in_episode != episode_length) return false;
+    step_in_episode = 0;
+    return true;
+  }
+  bool restarts_at(std::uint32_t x) const { return ((restart_mask >> x) & 1u) != 0; }
+  /// How many steps from here on do not end the episode.
+  std::size_t steps_before_episode_end() const { return episode_length - 1 - step_in_episode; }
 };
 
 }  // namespace
@@ -430,7 +391,7 @@ void q_learner::run(std::size_t more_episodes) {
     const auto e = static_cast<std::uint32_t>(bits >> 40);
     std::uint32_t u;
     if constexpr (Uniform) {
-      u = explore.action(e);
+      u = explore.action(e);  // exploration 1: threshold 2^24 > e
     } else {
       u = explore.choose(e, greedy_action(&q[x * n_actions]));
     }
@@ -469,22 +430,22 @@ eavesdropper::~eavesdropper() = default;
 void eavesdropper::observe(std::size_t more_episodes) {
   auto& estimator = *estimator_;
   const explorer explore(exploration_);
-  const policy_rows policy(world_->next_state.data(), greedy_);
-  const alias_tables::entry* const rows = policy.data();
+  const policy_walk policy(world_->next_state.data(), greedy_);
   walker walk(*world_);
   walk.step_in_episode = step_in_episode_;
-  std::uint32_t x = x_;
+  std::uint32_t at = policy_walk::block(x_);
   rng g = g_;
   const std::uint64_t steps = static_cast<std::uint64_t>(more_episodes) * world_->walk.episode_length;
   for (std::uint64_t t = 0; t < steps; ++t) {
     const std::uint64_t bits = g.next();
     const auto e = static_cast<std::uint32_t>(bits >> 40);
-    const std::uint32_t xn =
-        alias_tables::sample(rows, n_states, x * policy_slots + explore.slot(e), static_cast<std::uint32_t>(bits));
-    const std::uint32_t u = explore.choose(e, greedy_[x]);
-    estimator.observe(x, u, xn);
-    x = walk.after(xn, g);
+    std::uint32_t next = policy.next(at, explore.slot(e), static_cast<std::uint32_t>(bits));
+    const std::uint32_t x = policy_walk::state(at), xn = policy_walk::state(next);
+    estimator.observe(x, explore.choose(e, greedy_[x]), xn);
+    if (BDD_UNLIKELY(walk.episode_ends() || walk.restarts_at(xn))) next = policy_walk::block(walk.start(g));
+    at = next;
   }
+  const std::uint32_t x = policy_walk::state(at);
   x_ = x;
   step_in_episode_ = walk.step_in_episode;
   g_ = g;
@@ -616,39 +577,71 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   const explorer explore(rq.exploration);
   const plant* spoof = rq.schedule.type == attack_schedule::kind::none ? rq.truth : rq.spoof;
   attack_schedule::cursor schedule(rq.schedule);
-  const alias_tables::entry* const truth_table = rq.truth->next_state.data();
-  const alias_tables::entry* const spoof_table = spoof->next_state.data();
+  const auto truth_walk_p = std::make_unique<policy_walk>(rq.truth->next_state.data(), greedy);
+  const policy_walk& truth_walk = *truth_walk_p;
+  std::unique_ptr<policy_walk> spoof_walk;
+  if (spoof != rq.truth) spoof_walk = std::make_unique<policy_walk>(spoof->next_state.data(), greedy);
+  const policy_walk& attacked_walk = spoof_walk ? *spoof_walk : truth_walk;
   std::uint64_t attacked_steps = 0;
   std::uint64_t next_trace_at = trace_at.empty() ? ~std::uint64_t{0} : trace_at[0];
   walker walk(*rq.truth);
-  std::uint32_t x = walk.start(g);
-  for (std::uint64_t t = 0; t < rq.steps; ++t) {
-    const std::uint64_t bits = g.next();
+  // One transition from the block of x on the given plant, fed to the detector; returns x''s block.
+  const auto transition = [&](std::uint32_t at, const policy_walk& plant, rng& gen) {
+    const std::uint64_t bits = gen.next();
     const auto e = static_cast<std::uint32_t>(bits >> 40);
-    const bool attacked = schedule.next();
-    attacked_steps += attacked ? 1u : 0u;
+    const std::uint32_t next = plant.next(at, explore.slot(e), static_cast<std::uint32_t>(bits));
+    const std::uint32_t x = policy_walk::state(at), xn = policy_walk::state(next);
     const std::uint32_t u = explore.choose(e, greedy[x]);
-    const std::uint32_t xn =
-        sample_next(attacked ? spoof_table : truth_table, x * n_actions + u, static_cast<std::uint32_t>(bits));
     const std::size_t cell = x * n_actions + u;
     Value r;
     if constexpr (Noisy) {
-      r = traits::from_double(mdp.reward[cell * n_states + xn] + draw_noise(rq.noise, g));
+      r = traits::from_double(mdp.reward[cell * n_states + xn] + draw_noise(rq.noise, gen));
     } else {
       r = reward[cell * n_states + xn];
     }
-    // The walk's invariants (the walker starts inside, the alias tables have n_states columns, the
+    // The walk's invariants (the walker starts inside, the blocks hold n_states columns, the
     // explorer clamps its action): the detector's range tests on them then compile away here. It
     // still tests r, and everything, for every other caller.
     BDD_ASSUME(x < n_states && u < n_actions && xn < n_states);
     d.update(x, u, r, xn);  // a refusal (e.g. a Cauchy outlier beyond Q16.16) is counted, not fatal
-    if (BDD_UNLIKELY(t + 1 == next_trace_at)) {
+    return next;
+  };
+  std::uint32_t at = policy_walk::block(walk.start(g));
+  std::uint64_t t = 0;
+  while (t < rq.steps) {
+    // The steps before the next event (the schedule changes state, a trace point is due after the
+    // step, the episode ends with it) run in a loop that tests none of these: one counter per step
+    // instead of four, and the generator in registers. The event's step takes the full path below.
+    const attack_schedule::cursor::run run = schedule.current();
+    const std::uint64_t quiet =
+        std::min({run.steps, rq.steps - t, next_trace_at - 1 - t, std::uint64_t{walk.steps_before_episode_end()}});
+    if (quiet > 0) {
+      const policy_walk& plant = run.attacked ? attacked_walk : truth_walk;
+      rng local = g;
+      for (std::uint64_t i = 0; i < quiet; ++i) {
+        std::uint32_t next = transition(at, plant, local);
+        if (BDD_UNLIKELY(walk.restarts_at(policy_walk::state(next)))) next = policy_walk::block(walk.start(local));
+        at = next;
+      }
+      g = local;
+      schedule.take(quiet);
+      attacked_steps += run.attacked ? quiet : 0;
+      walk.step_in_episode += quiet;
+      t += quiet;
+      continue;
+    }
+    const bool attacked = schedule.next();
+    attacked_steps += attacked ? 1u : 0u;
+    std::uint32_t next = transition(at, attacked ? attacked_walk : truth_walk, g);
+    if (t + 1 == next_trace_at) {
       out.trace_time.push_back(t + 1);
       out.trace_max.push_back(as_double(d.check().max_abs_mean));
       ++next_trace;
       next_trace_at = next_trace < trace_at.size() ? trace_at[next_trace] : ~std::uint64_t{0};
     }
-    x = walk.after(xn, g);
+    if (walk.episode_ends() || walk.restarts_at(policy_walk::state(next))) next = policy_walk::block(walk.start(g));
+    at = next;
+    ++t;
   }
   out.attacked_steps = attacked_steps;
   out.first_attacked = schedule.first_attacked();

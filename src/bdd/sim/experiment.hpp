@@ -55,10 +55,22 @@ struct attack_schedule {
    public:
     explicit cursor(const attack_schedule& s) : s_(&s), on_(s.on_steps()) {}
     bool next() {
-      if (until_change_ == 0) change();
-      --until_change_;
-      return attacked_;
+      const bool attacked = current().attacked;
+      take(1);
+      return attacked;
     }
+    /// The next step's state and how many steps from there on share it (at least 1; the last
+    /// segment never ends), so a loop can run them without asking per step.
+    struct run {
+      std::uint64_t steps;
+      bool attacked;
+    };
+    run current() {
+      if (until_change_ == 0) change();
+      return {until_change_, attacked_};
+    }
+    /// Hands out the next n steps, all of them in current() (n <= current().steps).
+    void take(std::uint64_t n) { until_change_ -= n; }
     /// The index (from 1) of the first attacked step handed out so far; 0 if none yet.
     std::uint64_t first_attacked() const { return first_attacked_; }
 
