@@ -264,8 +264,9 @@ const double* reciprocal_table() {
   return table.data();
 }
 
-// Draws from the noise distribution (only called when there is noise).
-double draw_noise(const reward_noise& noise, rng& g) {
+// Draws from the noise distribution (only called when there is noise). Inlined: a call would take
+// the generator's address, and every walk loop would then keep its state in memory.
+[[gnu::always_inline]] inline double draw_noise(const reward_noise& noise, rng& g) {
   if (noise.type == reward_noise::kind::gaussian) {
     // Box-Muller: one normal from two uniforms (the second one is discarded; noise is off the hot path).
     const double a = 1.0 - g.uniform(), b = g.uniform();
