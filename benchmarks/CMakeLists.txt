@@ -11,3 +11,8 @@ target_compile_features(bdd_benchmarks PRIVATE cxx_std_17)
 # Deterministic instruction counts (callgrind): a driver that runs update() N times on a known stream.
 add_executable(bdd_count_driver count_driver.cpp)
 target_link_libraries(bdd_count_driver PRIVATE bdd::bdd bdd_warnings)
+
+# The harness's walks, for the same kind of count per simulated step.
+add_executable(bdd_sim_count_driver sim_count_driver.cpp)
+target_link_libraries(bdd_sim_count_driver PRIVATE bdd::sim bdd_warnings)
+target_compile_features(bdd_sim_count_driver PRIVATE cxx_std_17)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "baselines.hpp"
+#include "sim_workloads.hpp"
 
 namespace {
 
@@ -145,38 +146,24 @@ void BM_observe(benchmark::State& state) {
 }
 
 // ---- the harness: ns per simulated step --------------------------------------------------------
+const workload::random_walk_harness& harness() {
+  static const workload::random_walk_harness h;
+  return h;
+}
 void BM_sim_training(benchmark::State& state) {
-  const auto mdp = bdd::sim::make_random_walk({});
-  const bdd::sim::plant truth(mdp, {});
-  for (auto _ : state) {
-    bdd::sim::q_learner learner(truth, 1.0, {}, 1);
-    learner.train(10);
-    benchmark::DoNotOptimize(learner.q().data());
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 10000);
+  for (auto _ : state) benchmark::DoNotOptimize(harness().training(1));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * workload::steps_per_unit));
 }
 void BM_sim_eavesdropping(benchmark::State& state) {
-  const auto mdp = bdd::sim::make_random_walk({});
-  const bdd::sim::plant truth(mdp, {});
-  const auto opt = bdd::sim::value_iteration(mdp);
-  for (auto _ : state) {
-    bdd::sim::eavesdropper spy(truth, opt.q, 0.3, 2);
-    spy.observe(10);
-    benchmark::DoNotOptimize(spy.episodes());
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 10000);
+  for (auto _ : state) benchmark::DoNotOptimize(harness().eavesdropping(2));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * workload::steps_per_unit));
 }
 template <bdd::sim::arithmetic Arith>
 void BM_sim_detection(benchmark::State& state) {
-  const auto mdp = bdd::sim::make_random_walk({});
-  const bdd::sim::plant truth(mdp, {});
-  const auto opt = bdd::sim::value_iteration(mdp);
-  bdd::sim::experiment_config c;
-  c.arith = Arith;
-  auto rq = bdd::sim::make_request(c, truth, 0.2);
+  const auto rq = harness().detection_request(Arith);
   bdd::sim::rng g(3);
-  for (auto _ : state) benchmark::DoNotOptimize(bdd::sim::run_detection(rq, opt.q, g).breach);
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * 10000);
+  for (auto _ : state) benchmark::DoNotOptimize(harness().detection(rq, g));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * workload::steps_per_unit));
 }
 
 }  // namespace

@@ -27,6 +27,8 @@ else
 fi
 cmake -DVALGRIND="$(command -v valgrind)" -DDRIVER="$b/benchmarks/bdd_count_driver" -DREPORT="$tmp/counts.md" \
       -P benchmarks/instruction_counts.cmake >/dev/null
+cmake -DVALGRIND="$(command -v valgrind)" -DDRIVER="$b/benchmarks/bdd_sim_count_driver" -DREPORT="$tmp/sim_counts.md" \
+      -P benchmarks/sim_instruction_counts.cmake >/dev/null
 sweep() {
   "$b/examples/bdd-sim" heatmap --agent-episodes 1..10 --adversary-episodes 1..10 --trials 1000 --threads "$1" \
     --out-dir "$tmp/sweep$1" 2>/dev/null | sed -n 's/.*: \([0-9.]*\) s$/\1/p'
@@ -35,7 +37,7 @@ fastest() { printf '%s\n' "$@" | sort -g | head -1; }
 t1=$(fastest "$(sweep 1)" "$(sweep 1)")
 t2=$(fastest "$(sweep 2)" "$(sweep 2)")
 bash toolchain/size-report.sh >/dev/null
-python3 - "$tmp" "$tmp/counts.md" "$t1" "$t2" > "$tmp/performance.md" <<'PY'
+python3 - "$tmp" "$tmp/counts.md" "$t1" "$t2" "$tmp/sim_counts.md" > "$tmp/performance.md" <<'PY'
 import json, sys, platform, subprocess
 import glob
 def fastest_rows(path):
@@ -85,6 +87,8 @@ print("| ns per simulated step (one core) | |\n|---|---|")
 for name, label in [("sim/training_step", "training (Q-learning, uniform exploration)"), ("sim/eavesdropping_step", "eavesdropping (Algorithm 2)"),
                     ("sim/detection_step/double", "detection, double detector"), ("sim/detection_step/q16_16", "detection, q16_16 detector")]:
     print(f"| {label} | {ns(name)/10000:.2f} |")
+print()
+print(open(sys.argv[5]).read())
 t1, t2 = float(sys.argv[3]), float(sys.argv[4])
 print(f"\nReference sweep (agent 1..10 x adversary 1..10 episodes, 1000 trials, t_c = 10,000; 3.1e9 steps if every point ran from scratch, "
       f"1.21e9 simulated with the exact prefix sharing): **{t1:.2f} s on 1 thread, {t2:.2f} s on 2 threads** ({t1/t2:.2f}x).\n")

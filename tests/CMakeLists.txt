@@ -116,6 +116,13 @@ if(TARGET bdd_count_driver AND BDD_VALGRIND)
                    -P ${PROJECT_SOURCE_DIR}/benchmarks/instruction_counts.cmake)
   set_tests_properties("counts: x86-64 instructions per update() and per check() cell" PROPERTIES LABELS counts)
 endif()
+if(TARGET bdd_sim_count_driver AND BDD_VALGRIND)
+  add_test(NAME "counts: x86-64 instructions per simulated step of the harness"
+           COMMAND ${CMAKE_COMMAND} -DVALGRIND=${BDD_VALGRIND} -DDRIVER=$<TARGET_FILE:bdd_sim_count_driver>
+                   -DBOUNDS=${PROJECT_SOURCE_DIR}/benchmarks/instruction_bounds.cmake
+                   -P ${PROJECT_SOURCE_DIR}/benchmarks/sim_instruction_counts.cmake)
+  set_tests_properties("counts: x86-64 instructions per simulated step of the harness" PROPERTIES LABELS counts)
+endif()
 
 # ---- formatting: the committed .clang-format holds for every hand-written source -------------------
 find_program(BDD_CLANG_FORMAT clang-format)
