@@ -109,20 +109,17 @@ endif()
 
 # ---- deterministic instruction counts of the hot path (callgrind) -----------------------------------
 find_program(BDD_VALGRIND valgrind)
-if(TARGET bdd_count_driver AND BDD_VALGRIND)
-  add_test(NAME "counts: x86-64 instructions per update() and per check() cell"
-           COMMAND ${CMAKE_COMMAND} -DVALGRIND=${BDD_VALGRIND} -DDRIVER=$<TARGET_FILE:bdd_count_driver>
-                   -DBOUNDS=${PROJECT_SOURCE_DIR}/benchmarks/instruction_bounds.cmake
-                   -P ${PROJECT_SOURCE_DIR}/benchmarks/instruction_counts.cmake)
-  set_tests_properties("counts: x86-64 instructions per update() and per check() cell" PROPERTIES LABELS counts)
-endif()
-if(TARGET bdd_sim_count_driver AND BDD_VALGRIND)
-  add_test(NAME "counts: x86-64 instructions per simulated step of the harness"
-           COMMAND ${CMAKE_COMMAND} -DVALGRIND=${BDD_VALGRIND} -DDRIVER=$<TARGET_FILE:bdd_sim_count_driver>
-                   -DBOUNDS=${PROJECT_SOURCE_DIR}/benchmarks/instruction_bounds.cmake
-                   -P ${PROJECT_SOURCE_DIR}/benchmarks/sim_instruction_counts.cmake)
-  set_tests_properties("counts: x86-64 instructions per simulated step of the harness" PROPERTIES LABELS counts)
-endif()
+function(bdd_count_test name driver script)
+  if(TARGET ${driver} AND BDD_VALGRIND)
+    add_test(NAME "counts: ${name}"
+             COMMAND ${CMAKE_COMMAND} -DVALGRIND=${BDD_VALGRIND} -DDRIVER=$<TARGET_FILE:${driver}>
+                     -DBOUNDS=${PROJECT_SOURCE_DIR}/benchmarks/instruction_bounds.cmake
+                     -P ${PROJECT_SOURCE_DIR}/benchmarks/${script})
+    set_tests_properties("counts: ${name}" PROPERTIES LABELS counts)
+  endif()
+endfunction()
+bdd_count_test("x86-64 instructions per update() and per check() cell" bdd_count_driver instruction_counts.cmake)
+bdd_count_test("x86-64 instructions per simulated step of the harness" bdd_sim_count_driver sim_instruction_counts.cmake)
 
 # ---- formatting: the committed .clang-format holds for every hand-written source -------------------
 find_program(BDD_CLANG_FORMAT clang-format)
