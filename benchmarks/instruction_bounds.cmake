@@ -1,9 +1,9 @@
 # Bounds for the x86-64 instruction counts per call (hundredths, GCC 12 -O3): measured values
 # (docs/performance.md) plus about 8%, so that a regression of the hot path fails CI.
-set(q16_16_update_max_x100 3150)             # measured 29.00 per update() call (the floor is 8)
-set(float_update_max_x100 4550)              # 42.00
-set(double_update_max_x100 3700)             # 34.00
-set(q16_16_sequential_update_max_x100 4750)  # 43.99 (latch tested every sample)
+set(q16_16_update_max_x100 2800)             # measured 26.00 per update() call (the floor is 8)
+set(float_update_max_x100 4000)              # 37.00
+set(double_update_max_x100 3150)             # 29.00
+set(q16_16_sequential_update_max_x100 4650)  # 42.99 (latch tested every sample)
 set(q16_16_cell_max_x100 6100)               # 56.39 per check() cell
 set(float_cell_max_x100 4800)                # 44.42
 set(double_cell_max_x100 4750)               # 43.75

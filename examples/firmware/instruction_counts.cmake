@@ -52,8 +52,9 @@ endfunction()
 # Instructions per update() of bench variant V (hundredths): bench_V_u2 runs 2 more rounds of 4000
 # updates than bench_V_u1, so their difference is 8000 calls' worth, start-up cancelled out.
 function(update_x100 out variant)
-  count_in(u1 ${BIN_DIR}/bench_${variant}_u1.elf update)
-  count_in(u2 ${BIN_DIR}/bench_${variant}_u2.elf update)
+  # update() and the latch's test, should the compiler keep that out of line
+  count_in(u1 ${BIN_DIR}/bench_${variant}_u1.elf "(update|test_for_alarm)")
+  count_in(u2 ${BIN_DIR}/bench_${variant}_u2.elf "(update|test_for_alarm)")
   math(EXPR x100 "(${u2} - ${u1}) * 100 / 8000")
   set(${out} ${x100} PARENT_SCOPE)
 endfunction()

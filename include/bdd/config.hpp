@@ -42,6 +42,16 @@
 #define BDD_UNLIKELY(x) (x)
 #endif
 
+// Makes the optimiser read x from memory again after this point; emits no instruction. x86-64 only:
+// there it lets GCC increment a counter in memory (add $1, mem) when a rare path reads it later,
+// instead of keeping the new value in a register (load, add, store). Targets without memory-operand
+// arithmetic gain nothing and would pay reloads, so it is a no-op there.
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define BDD_RELOAD(x) __asm__("" : "+m"(x))
+#else
+#define BDD_RELOAD(x) ((void)0)
+#endif
+
 // How a fixed-point cell stores its deviation sum D (numeric.hpp): as the sum of the returns
 // R = sum(r + gamma*V-hat), D = T*Q-hat - R formed on reading (1, fewer instructions per sample), or
 // as D itself (0). Both are exact and give bit-identical results; only the cost moves. Forming D

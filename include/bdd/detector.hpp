@@ -177,9 +177,7 @@ class detector {
     const std::size_t i = x * Actions + u;
     // visit_limit_ is max_visits once configured and 0 before, so this one comparison refuses both a
     // full counter and an unconfigured detector.
-    if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) {
-      return reject(visit_limit_ == 0 ? status::not_configured : status::count_saturated);
-    }
+    if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) return reject_full_cell();
     return accumulate(bank_, i, r, x_next);
   }
 
@@ -259,7 +257,13 @@ class detector {
   status accumulate(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
     traits::accumulate(b.sums[i], q_hat_[i], r, discounted_value_[x_next]);
     ++b.visits[i];
-    if (b.count_sample()) return test_for_alarm(b, i);
+    if (b.count_sample()) {
+      // Paper mode reads t_c again (pruning) only on the latch's path: x86-64 paper update() 28 -> 26
+      // instructions, 1 more once the latch is armed. The sequential test needs no t_c; there the
+      // reload cost 5 (GCC re-read the cell too).
+      if constexpr (Threshold::prunes) BDD_RELOAD(b.past_latch);
+      return test_for_alarm(b, i);
+    }
     return status::ok;
   }
   // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
@@ -427,6 +431,11 @@ class detector {
     b.alarm.threshold = b.threshold.threshold(b.visits[i], bound_);
     b.set_samples(b.samples(), never);
     return status::ok;
+  }
+  // Out of line, it reads visit_limit_ again itself: the sample path then needs the limit only for
+  // its comparison, which takes it straight from memory (x86-64: one instruction fewer).
+  BDD_COLD status reject_full_cell() noexcept {
+    return reject(visit_limit_ == 0 ? status::not_configured : status::count_saturated);
   }
   BDD_COLD status reject(status reason) noexcept {
     std::uint32_t& n = rejections_[static_cast<std::size_t>(reason)];
