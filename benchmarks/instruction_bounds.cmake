@@ -11,6 +11,6 @@ set(q16_16_sequential_cell_max_x100 6450)    # 59.84
 set(q16_16_armed_update_max_x100 5400)      # 49.99 (paper mode after its warm-up: latch tested every sample)
 # The harness (sim_instruction_counts.cmake), per simulated step.
 set(training_step_max_x100 7900)          # 73.25 (Q-learning, uniform exploration)
-set(eavesdropping_step_max_x100 8500)     # 78.62 (Algorithm 2)
-set(detection_double_step_max_x100 9000)  # 83.44 (walk + detector::update, double)
-set(detection_q16_16_step_max_x100 8700)  # 80.67
+set(eavesdropping_step_max_x100 7650)     # 70.61 (Algorithm 2)
+set(detection_double_step_max_x100 8600)  # 79.44 (walk + detector::update, double)
+set(detection_q16_16_step_max_x100 8450)  # 78.34

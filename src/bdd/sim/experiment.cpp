@@ -442,7 +442,9 @@ void eavesdropper::observe(std::size_t more_episodes) {
     const auto e = static_cast<std::uint32_t>(bits >> 40);
     std::uint32_t next = policy.next(at, explore.slot(e), static_cast<std::uint32_t>(bits));
     const std::uint32_t x = policy_walk::state(at), xn = policy_walk::state(next);
-    estimator.observe(x, explore.choose(e, greedy_[x]), xn);
+    const std::uint32_t u = explore.choose(e, greedy_[x]);
+    BDD_ASSUME(x < n_states && u < n_actions && xn < n_states);  // as in the detection loop
+    estimator.observe(x, u, xn);
     if (BDD_UNLIKELY(walk.episode_ends() || walk.restarts_at(xn))) next = policy_walk::block(walk.start(g));
     at = next;
   }
