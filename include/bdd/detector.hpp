@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "bdd/config.hpp"
 #include "bdd/detail/float_bits.hpp"
@@ -258,10 +259,13 @@ class detector {
     traits::accumulate(b.sums[i], q_hat_[i], r, discounted_value_[x_next]);
     ++b.visits[i];
     if (b.count_sample()) {
-      // Paper mode reads t_c again (pruning) only on the latch's path: x86-64 paper update() 28 -> 26
-      // instructions, 1 more once the latch is armed. The sequential test needs no t_c; there the
-      // reload cost 5 (GCC re-read the cell too).
-      if constexpr (Threshold::prunes) BDD_RELOAD(b.past_latch);
+      // Paper mode reads t_c again (pruning) only on the latch's path; reloading it there lets GCC
+      // increment it in memory: x86-64 float update() 41 -> 37 instructions, double 33 -> 29, and
+      // 2-6% faster inlined. Not for fixed point, whose sum is already an add to memory: there the
+      // second read-modify-write per sample measured slower on the x86-64 host (1.89-2.62 against
+      // 1.82-2.04 ns over 4 code layouts), though 2 instructions shorter. Nor in sequential mode,
+      // which needs no t_c there (the reload cost 5: GCC re-read the cell too).
+      if constexpr (Threshold::prunes && std::is_floating_point_v<Value>) BDD_RELOAD(b.past_latch);
       return test_for_alarm(b, i);
     }
     return status::ok;
