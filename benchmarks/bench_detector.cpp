@@ -14,67 +14,14 @@
 
 #include "baselines.hpp"
 #include "sim_workloads.hpp"
+#include "streams.hpp"
+#include "update_loops.hpp"
 
 namespace {
 
-constexpr std::size_t stream_length = 1 << 16;  // fits in L1/L2 with its cells: data in cache
-
-struct transition {
-  std::uint32_t x, u, xn;
-  double r;
-};
-
-template <std::size_t S, std::size_t A>
-const std::vector<transition>& random_stream() {
-  static const std::vector<transition> s = [] {
-    std::vector<transition> out(stream_length);
-    std::uint64_t z = 12345;
-    for (auto& t : out) {
-      z = bdd::sim::splitmix64(z);
-      t = {static_cast<std::uint32_t>((z >> 8) % S), static_cast<std::uint32_t>((z >> 24) % A),
-           static_cast<std::uint32_t>((z >> 40) % S), static_cast<double>((z >> 56) % 6)};
-    }
-    return out;
-  }();
-  return s;
-}
-// The read-modify-write dependency case: every sample hits the same cell.
-const std::vector<transition>& repeated_stream() {
-  static const std::vector<transition> s(stream_length, transition{5, 1, 5, 5.0});
-  return s;
-}
-
-template <std::size_t S, std::size_t A>
-void q_table(double (&q)[S][A]) {
-  for (std::size_t x = 0; x < S; ++x) {
-    for (std::size_t u = 0; u < A; ++u) q[x][u] = 4.0 + 0.01 * static_cast<double>((x * 7 + u * 3) % 17);
-  }
-}
-
-template <typename Value>
-std::vector<Value> rewards_of(const std::vector<transition>& s) {
-  std::vector<Value> r;
-  for (const auto& t : s) r.push_back(bdd::numeric_traits<Value>::from_double(t.r));
-  return r;
-}
-
-// min_samples = max: the latch is never tested, so this is update() alone.
-template <typename Value, std::size_t S, std::size_t A, bool Repeated, bool Latched>
-void BM_update(benchmark::State& state) {
-  static double q[S][A];
-  q_table(q);
-  auto d = std::make_unique<bdd::detector<S, A, Value>>();
-  d->configure_from_double(q, 0.4, 1e6, Latched ? 0 : std::numeric_limits<std::uint64_t>::max());
-  const auto& s = Repeated ? repeated_stream() : random_stream<S, A>();
-  const auto r = rewards_of<Value>(s);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(d->update(s[i].x, s[i].u, r[i], s[i].xn));
-    i = (i + 1) & (stream_length - 1);
-    if (i == 0 && d->samples() > 4000000000ull) d->reset();  // stay far from the counter caps
-  }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
-}
+using namespace streams;
+using loops::BM_floor;
+using loops::BM_update;
 
 template <typename Value, std::size_t S, std::size_t A>
 void BM_check(benchmark::State& state) {
@@ -114,22 +61,6 @@ void BM_naive_check(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(d->check());
   state.counters["ns_per_cell"] = benchmark::Counter(static_cast<double>(state.iterations() * S * A),
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-
-template <std::size_t S, std::size_t A>
-void BM_floor(benchmark::State& state) {
-  auto d = std::make_unique<baseline::floor_loop<S, A>>();
-  const auto& s = random_stream<S, A>();
-  std::vector<std::int32_t> r;
-  for (const auto& t : s) r.push_back(static_cast<std::int32_t>(t.r * 65536));
-  std::size_t i = 0;
-  for (auto _ : state) {
-    d->update(s[i].x, s[i].u, r[i], s[i].xn);
-    benchmark::ClobberMemory();
-    i = (i + 1) & (stream_length - 1);
-  }
-  benchmark::DoNotOptimize(d->sum[0]);
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
 template <std::size_t S, std::size_t A>

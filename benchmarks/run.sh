@@ -20,10 +20,26 @@ bench_on() {
   "${pin[@]}" "$b/benchmarks/bdd_benchmarks" --benchmark_min_time=0.2 --benchmark_repetitions=3 \
     --benchmark_format=json 2>/dev/null > "$2"
 }
+# The same update() and floor loops built at 8 code placements (bench_layout.cpp), round-robin so
+# that the machine's drift spreads over all of them; 3 rounds, the fastest of each is kept.
+layout_on() {
+  local pin=()
+  if [ -n "$1" ]; then pin=(taskset -c "$1"); fi
+  for round in 1 2 3; do
+    for exe in "$b"/benchmarks/bdd_layout_*; do
+      "${pin[@]}" "$exe" --benchmark_min_time=0.1 --benchmark_format=json 2>/dev/null \
+        > "$tmp/layout.${2}.${exe##*_}.$round.json"
+    done
+  done
+}
 if command -v taskset >/dev/null && [ "$(nproc)" -gt 1 ]; then
-  for cpu in $(seq 0 $(($(nproc) - 1))); do bench_on "$cpu" "$tmp/bench.$cpu.json"; done
+  for cpu in $(seq 0 $(($(nproc) - 1))); do
+    bench_on "$cpu" "$tmp/bench.$cpu.json"
+    layout_on "$cpu" "$cpu"
+  done
 else
   bench_on "" "$tmp/bench.0.json"
+  layout_on "" 0
 fi
 cmake -DVALGRIND="$(command -v valgrind)" -DDRIVER="$b/benchmarks/bdd_count_driver" -DREPORT="$tmp/counts.md" \
       -P benchmarks/instruction_counts.cmake >/dev/null
@@ -80,6 +96,27 @@ print()
 print(f"Ratios in this run: naive/bdd update (double) 11x3 {ns('naive_update/double/11x3/random')/ns('update/double/11x3/random'):.2f}x, "
       f"256x16 {ns('naive_update/double/256x16/random')/ns('update/double/256x16/random'):.2f}x; "
       f"bdd q16_16 update / floor: 11x3 {ns('update/q16_16/11x3/random')/ns('floor/int64/11x3/random'):.2f}, 256x16 {ns('update/q16_16/256x16/random')/ns('floor/int64/256x16/random'):.2f}.\n")
+print("## update() against the floor, over code placements\n")
+print("The same loops built 8 times, shifted by 0..112 bytes (bench_layout.cpp): only the addresses differ. ns on the")
+print(f"CPU above, fastest of 3 round-robin rounds.\n")
+import statistics
+shifts = sorted({int(p.rsplit('.', 3)[-3]) for p in glob.glob(f"{sys.argv[1]}/layout.{cpu_note}.*.json")})
+print("| shift (bytes) | floor | q16_16 | float | double | q16_16 / floor | float / floor | double / floor |\n|---|---|---|---|---|---|---|---|")
+ratios = {"q16_16": [], "float": [], "double": []}
+for sh in shifts:
+    best = {}
+    for path in glob.glob(f"{sys.argv[1]}/layout.{cpu_note}.{sh}.*.json"):
+        for r in json.load(open(path))['benchmarks']:
+            t = float(r['real_time'])
+            best[r['name']] = min(best.get(r['name'], t), t)
+    fl = best['floor/int64/11x3/random']
+    row = [best[f'update/{v}/11x3/random'] for v in ratios]
+    for v, t in zip(ratios, row):
+        ratios[v].append(t / fl)
+    print(f"| {sh} | {fl:.2f} | " + " | ".join(f"{t:.2f}" for t in row) + " | " + " | ".join(f"{t / fl:.2f}" for t in row) + " |")
+print()
+print("Ratio to the floor over the placements (min / median / max): " + "; ".join(
+    f"{v} {min(x):.2f} / {statistics.median(x):.2f} / {max(x):.2f}" for v, x in ratios.items()) + ".\n")
 print("## Host: instructions (callgrind, exact)\n")
 print(open(sys.argv[2]).read())
 print("## Harness\n")

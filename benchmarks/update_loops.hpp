@@ -1,0 +1,60 @@
+// benchmarks/update_loops.hpp -- the two timed loops the update()/floor ratio comes from: detector::
+// update and the floor (floor_model.hpp) over the same stream, each inlined into its benchmark loop
+// as a control loop would inline them. Shared by bench_detector.cpp and the code-placement sweep
+// (bench_layout.cpp), so both time exactly these loops.
+#ifndef BDD_BENCHMARKS_UPDATE_LOOPS_HPP
+#define BDD_BENCHMARKS_UPDATE_LOOPS_HPP
+
+#include <benchmark/benchmark.h>
+
+#include <bdd/detector.hpp>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "floor_model.hpp"
+#include "streams.hpp"
+
+namespace loops {
+
+using namespace streams;
+
+// min_samples = max: the latch is never tested, so this is update() alone.
+template <typename Value, std::size_t S, std::size_t A, bool Repeated, bool Latched>
+void BM_update(benchmark::State& state) {
+  static double q[S][A];
+  q_table(q);
+  auto d = std::make_unique<bdd::detector<S, A, Value>>();
+  d->configure_from_double(q, 0.4, 1e6, Latched ? 0 : std::numeric_limits<std::uint64_t>::max());
+  const auto& s = Repeated ? repeated_stream() : random_stream<S, A>();
+  const auto r = rewards_of<Value>(s);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(d->update(s[i].x, s[i].u, r[i], s[i].xn));
+    i = (i + 1) & (stream_length - 1);
+    if (i == 0 && d->samples() > 4000000000ull) d->reset();  // stay far from the counter caps
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
+template <std::size_t S, std::size_t A>
+void BM_floor(benchmark::State& state) {
+  auto d = std::make_unique<baseline::floor_loop<S, A>>();
+  const auto& s = random_stream<S, A>();
+  std::vector<std::int32_t> r;
+  for (const auto& t : s) r.push_back(static_cast<std::int32_t>(t.r * 65536));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    d->update(s[i].x, s[i].u, r[i], s[i].xn);
+    benchmark::ClobberMemory();
+    i = (i + 1) & (stream_length - 1);
+  }
+  benchmark::DoNotOptimize(d->sum[0]);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
+}  // namespace loops
+
+#endif  // BDD_BENCHMARKS_UPDATE_LOOPS_HPP
