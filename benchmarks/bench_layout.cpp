@@ -15,6 +15,7 @@ __asm__(".text\n.p2align 6\n.skip " BDD_LAYOUT_STR(BDD_LAYOUT_SHIFT) ", 0x90");
 #include "update_loops.hpp"
 
 BENCHMARK(loops::BM_floor<11, 3>)->Name("floor/int64/11x3/random");
+BENCHMARK(loops::BM_floor<11, 3, baseline::validated_floor_loop<11, 3>>)->Name("validated_floor/int64/11x3/random");
 BENCHMARK(loops::BM_update<bdd::q16_16, 11, 3, false, false>)->Name("update/q16_16/11x3/random");
 BENCHMARK(loops::BM_update<float, 11, 3, false, false>)->Name("update/float/11x3/random");
 BENCHMARK(loops::BM_update<double, 11, 3, false, false>)->Name("update/double/11x3/random");

@@ -12,6 +12,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "bdd/config.hpp"
+
 namespace baseline {
 
 template <std::size_t S, std::size_t A>
@@ -26,6 +28,35 @@ struct floor_loop {
     sum[i] += gv[xn];
     count[i] += 1;
   }
+};
+
+/// The least a validated Q16.16 update() must add to floor_loop (docs/instruction-budget.md): the
+/// three index tests and the reward's range test, the counter's cap (read from memory, as a
+/// configurable limit is), and t_c with the latch's "time to test?" as one signed counter. No alarm,
+/// no refusal counts: a refusal or the latch's turn only returns a code. It is not a detector; it
+/// measures how close to the floor any validated update can come.
+template <std::size_t S, std::size_t A>
+struct validated_floor_loop {
+  std::int64_t sum[S * A] = {};
+  std::uint32_t count[S * A] = {};
+  std::int32_t gv[S] = {};
+  std::uint32_t limit = 0xFFFFFFFFu;
+  std::int64_t past_latch = -(std::int64_t{1} << 62);
+  int update(std::size_t x, std::size_t u, std::int32_t r, std::size_t xn) noexcept {
+    // The codes come from out-of-line functions, as detector::update's do: no path pays for them.
+    if (BDD_UNLIKELY(x >= S)) return refused(1);
+    if (BDD_UNLIKELY(u >= A)) return refused(2);
+    if (BDD_UNLIKELY(xn >= S)) return refused(3);
+    if (BDD_UNLIKELY(static_cast<std::uint32_t>(r) + 0x7FFFFFFEu > 0xFFFFFFFCu)) return refused(4);  // |r| < max
+    const std::size_t i = x * A + u;
+    if (BDD_UNLIKELY(count[i] >= limit)) return refused(5);
+    sum[i] += r;
+    sum[i] += gv[xn];
+    count[i] += 1;
+    if (++past_latch >= 0) return refused(6);  // the latch's turn
+    return 0;
+  }
+  BDD_COLD static int refused(int code) noexcept { return code; }
 };
 
 /// The float detector's floor: d = Q-hat - r - gamma*V-hat added to a plain float sum (the detector

@@ -98,11 +98,15 @@ print(f"Ratios in this run: naive/bdd update (double) 11x3 {ns('naive_update/dou
       f"bdd q16_16 update / floor: 11x3 {ns('update/q16_16/11x3/random')/ns('floor/int64/11x3/random'):.2f}, 256x16 {ns('update/q16_16/256x16/random')/ns('floor/int64/256x16/random'):.2f}.\n")
 print("## update() against the floor, over code placements\n")
 print("The same loops built 8 times, shifted by 0..112 bytes (bench_layout.cpp): only the addresses differ. ns on the")
-print(f"CPU above, fastest of 3 round-robin rounds.\n")
+print("CPU above, fastest of 3 round-robin rounds. The validated floor (floor_model.hpp) is the floor plus what any")
+print("validated Q16.16 update must add: the four input tests, the counter's cap and t_c with the latch's sign test.\n")
 import statistics
 shifts = sorted({int(p.rsplit('.', 3)[-3]) for p in glob.glob(f"{sys.argv[1]}/layout.{cpu_note}.*.json")})
-print("| shift (bytes) | floor | q16_16 | float | double | q16_16 / floor | float / floor | double / floor |\n|---|---|---|---|---|---|---|---|")
-ratios = {"q16_16": [], "float": [], "double": []}
+print("| shift (bytes) | floor | validated floor | q16_16 | float | double | validated floor / floor | q16_16 / floor | float / floor | double / floor |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+ratios = {"validated floor": [], "q16_16": [], "float": [], "double": []}
+names = {"validated floor": "validated_floor/int64/11x3/random", "q16_16": "update/q16_16/11x3/random",
+         "float": "update/float/11x3/random", "double": "update/double/11x3/random"}
 for sh in shifts:
     best = {}
     for path in glob.glob(f"{sys.argv[1]}/layout.{cpu_note}.{sh}.*.json"):
@@ -110,7 +114,7 @@ for sh in shifts:
             t = float(r['real_time'])
             best[r['name']] = min(best.get(r['name'], t), t)
     fl = best['floor/int64/11x3/random']
-    row = [best[f'update/{v}/11x3/random'] for v in ratios]
+    row = [best[names[v]] for v in ratios]
     for v, t in zip(ratios, row):
         ratios[v].append(t / fl)
     print(f"| {sh} | {fl:.2f} | " + " | ".join(f"{t:.2f}" for t in row) + " | " + " | ".join(f"{t / fl:.2f}" for t in row) + " |")

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "floor_model.hpp"
@@ -20,6 +21,21 @@
 namespace loops {
 
 using namespace streams;
+
+// Once per pass over the stream, in every timed loop alike (the same not-taken branch; a taken
+// one per sample measured as part of update()'s cost before): keeps the counters far from their caps.
+template <typename Detector>
+void stay_far_from_caps(Detector& d) {
+  if (d.samples() > 4000000000ull) d.reset();
+}
+template <std::size_t S, std::size_t A>
+void stay_far_from_caps(baseline::floor_loop<S, A>& f) {
+  if (f.count[0] > 4000000000u) f = {};
+}
+template <std::size_t S, std::size_t A>
+void stay_far_from_caps(baseline::validated_floor_loop<S, A>& f) {
+  if (f.count[0] > 4000000000u) f = {};
+}
 
 // min_samples = max: the latch is never tested, so this is update() alone.
 template <typename Value, std::size_t S, std::size_t A, bool Repeated, bool Latched>
@@ -34,22 +50,28 @@ void BM_update(benchmark::State& state) {
   for (auto _ : state) {
     benchmark::DoNotOptimize(d->update(s[i].x, s[i].u, r[i], s[i].xn));
     i = (i + 1) & (stream_length - 1);
-    if (i == 0 && d->samples() > 4000000000ull) d->reset();  // stay far from the counter caps
+    if (BDD_UNLIKELY(i == 0)) stay_far_from_caps(*d);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
-template <std::size_t S, std::size_t A>
+// The floor, or the validated floor (floor_model.hpp), inlined like update().
+template <std::size_t S, std::size_t A, typename Floor = baseline::floor_loop<S, A>>
 void BM_floor(benchmark::State& state) {
-  auto d = std::make_unique<baseline::floor_loop<S, A>>();
+  auto d = std::make_unique<Floor>();
   const auto& s = random_stream<S, A>();
   std::vector<std::int32_t> r;
   for (const auto& t : s) r.push_back(static_cast<std::int32_t>(t.r * 65536));
   std::size_t i = 0;
   for (auto _ : state) {
-    d->update(s[i].x, s[i].u, r[i], s[i].xn);
-    benchmark::ClobberMemory();
+    if constexpr (std::is_void_v<decltype(d->update(0, 0, 0, 0))>) {
+      d->update(s[i].x, s[i].u, r[i], s[i].xn);
+      benchmark::ClobberMemory();
+    } else {
+      benchmark::DoNotOptimize(d->update(s[i].x, s[i].u, r[i], s[i].xn));  // as update()'s status
+    }
     i = (i + 1) & (stream_length - 1);
+    if (BDD_UNLIKELY(i == 0)) stay_far_from_caps(*d);
   }
   benchmark::DoNotOptimize(d->sum[0]);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
