@@ -8,7 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <optional>
 #include <stdexcept>
 
 #include "bdd/sim/policy_walk.hpp"
@@ -580,11 +579,11 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   const explorer explore(rq.exploration);
   const plant* spoof = rq.schedule.type == attack_schedule::kind::none ? rq.truth : rq.spoof;
   attack_schedule::cursor schedule(rq.schedule);
-  const auto truth_walk_p = std::make_unique<policy_walk>(rq.truth->next_state.data(), greedy);
-  const policy_walk& truth_walk = *truth_walk_p;
-  std::unique_ptr<policy_walk> spoof_walk;
-  if (spoof != rq.truth) spoof_walk = std::make_unique<policy_walk>(spoof->next_state.data(), greedy);
-  const policy_walk& attacked_walk = spoof_walk ? *spoof_walk : truth_walk;
+  // The walks of the true plant and of the adversary's (5.6 KB each, so on the heap rather than on
+  // a worker thread's stack); a clean run walks the true one throughout.
+  const auto truth_walk = std::make_unique<policy_walk>(rq.truth->next_state.data(), greedy);
+  const auto spoof_walk = spoof != rq.truth ? std::make_unique<policy_walk>(spoof->next_state.data(), greedy) : nullptr;
+  const policy_walk& attacked_walk = spoof_walk ? *spoof_walk : *truth_walk;
   std::uint64_t attacked_steps = 0;
   std::uint64_t next_trace_at = trace_at.empty() ? ~std::uint64_t{0} : trace_at[0];
   walker walk(*rq.truth);
@@ -619,7 +618,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     const std::uint64_t quiet =
         std::min({run.steps, rq.steps - t, next_trace_at - 1 - t, std::uint64_t{walk.steps_before_episode_end()}});
     if (quiet > 0) {
-      const policy_walk& plant = run.attacked ? attacked_walk : truth_walk;
+      const policy_walk& plant = run.attacked ? attacked_walk : *truth_walk;
       rng local = g;
       for (std::uint64_t i = 0; i < quiet; ++i) {
         std::uint32_t next = transition(at, plant, local);
@@ -635,7 +634,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     }
     const bool attacked = schedule.next();
     attacked_steps += attacked ? 1u : 0u;
-    std::uint32_t next = transition(at, attacked ? attacked_walk : truth_walk, g);
+    std::uint32_t next = transition(at, attacked ? attacked_walk : *truth_walk, g);
     if (t + 1 == next_trace_at) {
       out.trace_time.push_back(t + 1);
       out.trace_max.push_back(as_double(d.check().max_abs_mean));
