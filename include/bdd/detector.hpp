@@ -261,10 +261,10 @@ class detector {
     if (b.count_sample()) {
       // Paper mode reads t_c again (pruning) only on the latch's path; reloading it there lets GCC
       // increment it in memory: x86-64 float update() 41 -> 37 instructions, double 33 -> 29, and
-      // 2-6% faster inlined. Not for fixed point, whose sum is already an add to memory: there the
-      // second read-modify-write per sample measured slower on the x86-64 host (1.89-2.62 against
-      // 1.82-2.04 ns over 4 code layouts), though 2 instructions shorter. Nor in sequential mode,
-      // which needs no t_c there (the reload cost 5: GCC re-read the cell too).
+      // up to 6% faster inlined. Not for fixed point: there it measured slower on the x86-64 host
+      // (1.90 against 1.68 times the floor at the median of 8 code placements, bench_layout.cpp),
+      // though 2 instructions shorter. Nor in sequential mode, which needs no t_c there (the reload
+      // cost 5: GCC re-read the cell too).
       if constexpr (Threshold::prunes && std::is_floating_point_v<Value>) BDD_RELOAD(b.past_latch);
       return test_for_alarm(b, i);
     }
