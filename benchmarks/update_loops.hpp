@@ -24,16 +24,12 @@ using namespace streams;
 
 // Once per pass over the stream, in every timed loop alike (the same not-taken branch; a taken
 // one per sample measured as part of update()'s cost before): keeps the counters far from their caps.
-template <typename Detector>
-void stay_far_from_caps(Detector& d) {
+template <std::size_t S, std::size_t A, typename Value, typename Threshold>
+void stay_far_from_caps(bdd::detector<S, A, Value, Threshold>& d) {
   if (d.samples() > 4000000000ull) d.reset();
 }
-template <std::size_t S, std::size_t A>
-void stay_far_from_caps(baseline::floor_loop<S, A>& f) {
-  if (f.count[0] > 4000000000u) f = {};
-}
-template <std::size_t S, std::size_t A>
-void stay_far_from_caps(baseline::validated_floor_loop<S, A>& f) {
+template <typename Floor>  // the floors of floor_model.hpp
+void stay_far_from_caps(Floor& f) {
   if (f.count[0] > 4000000000u) f = {};
 }
 

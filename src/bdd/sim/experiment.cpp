@@ -288,6 +288,15 @@ std::uint32_t greedy_action(const double* q_row) {
 }
 
 // Moves the walk on after an observed transition into x_next (restart at an edge, episode ends).
+struct plain_states {
+  static std::uint32_t state(std::uint32_t x) { return x; }
+  static std::uint32_t of(std::uint32_t x) { return x; }
+};
+struct policy_walk_blocks {
+  static std::uint32_t state(std::uint32_t b) { return policy_walk::state(b); }
+  static std::uint32_t of(std::uint32_t x) { return policy_walk::block(x); }
+};
+
 struct walker {
   // Copies, not references: the loops store into tables of the same types, and the compiler would
   // otherwise reload these every step.
@@ -304,11 +313,13 @@ struct walker {
   // Inlined even on the cold restart path: a call would take the generator's address and keep a
   // loop's local copy of it in memory instead of registers.
   [[gnu::always_inline]] std::uint32_t start(rng& g) const { return interior[g.below(interior_count)]; }
-  /// The state after a step that reached x_next: a fresh start when the episode ends or the walk
-  /// reached an edge where it restarts.
-  std::uint32_t after(std::uint32_t x_next, rng& g) {
-    if (BDD_UNLIKELY(episode_ends() || restarts_at(x_next))) return start(g);
-    return x_next;
+  /// The position after a step that reached `next`: a fresh start when the episode ends or the
+  /// walk reached an edge where it restarts. Positions maps positions to states and back: plain
+  /// states, or policy_walk's blocks.
+  template <typename Positions = plain_states>
+  std::uint32_t after(std::uint32_t next, rng& g) {
+    if (BDD_UNLIKELY(episode_ends() || restarts_at(Positions::state(next)))) return Positions::of(start(g));
+    return next;
   }
   /// Counts a step; true when it ends the episode.
   bool episode_ends() {
@@ -439,16 +450,14 @@ void eavesdropper::observe(std::size_t more_episodes) {
   for (std::uint64_t t = 0; t < steps; ++t) {
     const std::uint64_t bits = g.next();
     const auto e = static_cast<std::uint32_t>(bits >> 40);
-    std::uint32_t next = policy.next(at, explore.slot(e), static_cast<std::uint32_t>(bits));
+    const std::uint32_t next = policy.next(at, explore.slot(e), static_cast<std::uint32_t>(bits));
     const std::uint32_t x = policy_walk::state(at), xn = policy_walk::state(next);
     const std::uint32_t u = explore.choose(e, greedy_[x]);
     BDD_ASSUME(x < n_states && u < n_actions && xn < n_states);  // as in the detection loop
     estimator.observe(x, u, xn);
-    if (BDD_UNLIKELY(walk.episode_ends() || walk.restarts_at(xn))) next = policy_walk::block(walk.start(g));
-    at = next;
+    at = walk.after<policy_walk_blocks>(next, g);
   }
-  const std::uint32_t x = policy_walk::state(at);
-  x_ = x;
+  x_ = policy_walk::state(at);
   step_in_episode_ = walk.step_in_episode;
   g_ = g;
   episodes_ += more_episodes;
@@ -602,7 +611,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
       r = reward[cell * n_states + xn];
     }
     // The walk's invariants (the walker starts inside, the blocks hold n_states columns, the
-    // explorer clamps its action): the detector's range tests on them then compile away here. It
+    // explorer's action is below A): the detector's range tests on them then compile away here. It
     // still tests r, and everything, for every other caller.
     BDD_ASSUME(x < n_states && u < n_actions && xn < n_states);
     d.update(x, u, r, xn);  // a refusal (e.g. a Cauchy outlier beyond Q16.16) is counted, not fatal
@@ -634,15 +643,14 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     }
     const bool attacked = schedule.next();
     attacked_steps += attacked ? 1u : 0u;
-    std::uint32_t next = transition(at, attacked ? attacked_walk : *truth_walk, g);
+    const std::uint32_t next = transition(at, attacked ? attacked_walk : *truth_walk, g);
     if (t + 1 == next_trace_at) {
       out.trace_time.push_back(t + 1);
       out.trace_max.push_back(as_double(d.check().max_abs_mean));
       ++next_trace;
       next_trace_at = next_trace < trace_at.size() ? trace_at[next_trace] : ~std::uint64_t{0};
     }
-    if (walk.episode_ends() || walk.restarts_at(policy_walk::state(next))) next = policy_walk::block(walk.start(g));
-    at = next;
+    at = walk.after<policy_walk_blocks>(next, g);
     ++t;
   }
   out.attacked_steps = attacked_steps;
