@@ -28,9 +28,16 @@ void BM_check(benchmark::State& state) {
   static double q[S][A];
   q_table(q);
   auto d = std::make_unique<bdd::detector<S, A, Value>>();
-  d->configure_from_double(q, 0.4, 0.3);
+  if (d->configure_from_double(q, 0.4, 0.3) != bdd::status::ok) {
+    state.SkipWithError("configure_from_double refused the benchmark's configuration");
+    return;
+  }
   const auto& s = random_stream<S, A>();
   for (const auto& t : s) d->update(t.x, t.u, bdd::numeric_traits<Value>::from_double(t.r), t.xn);
+  if (d->rejected() != 0) {
+    state.SkipWithError("update() refused samples: check() would see fewer than the stream's");
+    return;
+  }
   for (auto _ : state) benchmark::DoNotOptimize(d->check());
   state.counters["ns_per_cell"] = benchmark::Counter(static_cast<double>(state.iterations() * S * A),
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);

@@ -31,7 +31,11 @@ int run(bool check, unsigned long n, bool armed = false) {
   // path an always-on monitor runs, and Algorithm 1's after its warm-up; paper: min_samples = max,
   // the plain accumulation path. epsilon_bar = 1000: no alarm ends the test path part way.
   const bool latch_every_sample = !Threshold::prunes || armed;
-  d.configure_from_double(q, 0.4, 1e3, latch_every_sample ? 0 : std::numeric_limits<unsigned long long>::max());
+  if (d.configure_from_double(q, 0.4, 1e3, latch_every_sample ? 0 : std::numeric_limits<unsigned long long>::max()) !=
+      bdd::status::ok) {
+    std::fprintf(stderr, "configure_from_double refused the driver's configuration\n");
+    return 1;
+  }
   // Through volatile member pointers: update() and check() stay out of line, so callgrind can
   // attribute instructions to them alone (instruction_counts.cmake reads those per-function totals).
   static bdd::status (detector_type::*volatile update_fn)(std::size_t, std::size_t, Value, std::size_t) =
@@ -51,6 +55,11 @@ int run(bool check, unsigned long n, bool armed = false) {
     for (unsigned long i = 0; i < n; ++i) acc += (d.*check_fn)().cells_kept;
   }
   std::printf("%llu\n", acc);
+  // Every status must be ok (0): a refused sample would count the refusal path, not update()'s.
+  if (!check && acc != 0) {
+    std::fprintf(stderr, "update() refused samples\n");
+    return 1;
+  }
   return 0;
 }
 

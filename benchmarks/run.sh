@@ -56,9 +56,17 @@ bash toolchain/size-report.sh >/dev/null
 python3 - "$tmp" "$tmp/counts.md" "$t1" "$t2" "$tmp/sim_counts.md" > "$tmp/performance.md" <<'PY'
 import json, sys, platform, subprocess
 import glob
+def rows_of(path):
+    rows = json.load(open(path))['benchmarks']
+    # A benchmark that skipped with an error (say, a detector that refused its configuration and
+    # would have timed the refusal path) must not become a number in the report.
+    for r in rows:
+        if r.get('error_occurred'):
+            sys.exit(f"run.sh: {r['name']} in {path} failed: {r.get('error_message', '?')}")
+    return rows
 def fastest_rows(path):
     rows = {}
-    for r in json.load(open(path))['benchmarks']:
+    for r in rows_of(path):
         if r.get('run_type', 'iteration') != 'iteration':
             continue
         name = r.get('run_name', r['name'])
@@ -110,7 +118,7 @@ names = {"validated floor": "validated_floor/int64/11x3/random", "q16_16": "upda
 for sh in shifts:
     best = {}
     for path in glob.glob(f"{sys.argv[1]}/layout.{cpu_note}.{sh}.*.json"):
-        for r in json.load(open(path))['benchmarks']:
+        for r in rows_of(path):
             t = float(r['real_time'])
             best[r['name']] = min(best.get(r['name'], t), t)
     fl = best['floor/int64/11x3/random']

@@ -39,7 +39,14 @@ void BM_update(benchmark::State& state) {
   static double q[S][A];
   q_table(q);
   auto d = std::make_unique<bdd::detector<S, A, Value>>();
-  d->configure_from_double(q, 0.4, 1e6, Latched ? 0 : std::numeric_limits<std::uint64_t>::max());
+  // epsilon_bar = 1000: no alarm stops the latch's path part way, and the bound (1 + gamma) * 1000
+  // fits Q16.16. (Until session 4 this said 1e6, which Q16.16 cannot hold: the fixed-point detector
+  // stayed unconfigured and these loops timed the refusal path. Hence both checks here.)
+  if (d->configure_from_double(q, 0.4, 1e3, Latched ? 0 : std::numeric_limits<std::uint64_t>::max()) !=
+      bdd::status::ok) {
+    state.SkipWithError("configure_from_double refused the benchmark's configuration");
+    return;
+  }
   const auto& s = Repeated ? repeated_stream() : random_stream<S, A>();
   const auto r = rewards_of<Value>(s);
   std::size_t i = 0;
@@ -48,6 +55,7 @@ void BM_update(benchmark::State& state) {
     i = (i + 1) & (stream_length - 1);
     if (BDD_UNLIKELY(i == 0)) stay_far_from_caps(*d);
   }
+  if (d->rejected() != 0) state.SkipWithError("update() refused samples: this would time the refusal path");
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
