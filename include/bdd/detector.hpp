@@ -260,12 +260,11 @@ class detector {
     ++b.visits[i];
     if (b.count_sample()) {
       // Paper mode reads t_c again (pruning) only on the latch's path; reloading it there lets GCC
-      // increment it in memory: x86-64 float update() 41 -> 37 instructions, double 33 -> 29, and
-      // up to 6% faster inlined. Not for fixed point: there it measured slower on the x86-64 host
-      // (1.90 against 1.68 times the floor at the median of 8 code placements, bench_layout.cpp),
-      // though 2 instructions shorter. Nor in sequential mode, which needs no t_c there (the reload
+      // increment it in memory: x86-64 float update() 41 -> 37 instructions, double 33 -> 29, Q16.16
+      // 28 -> 26, and faster inlined (Q16.16: 1.77 -> 1.50 times the floor at the median of 8 code
+      // placements, bench_layout.cpp). Not in sequential mode, which needs no t_c there (the reload
       // cost 5: GCC re-read the cell too).
-      if constexpr (Threshold::prunes && std::is_floating_point_v<Value>) BDD_RELOAD(b.past_latch);
+      if constexpr (Threshold::prunes) BDD_RELOAD(b.past_latch);
       return test_for_alarm(b, i);
     }
     return status::ok;
