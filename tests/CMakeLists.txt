@@ -121,6 +121,17 @@ endfunction()
 bdd_count_test("x86-64 instructions per update() and per check() cell" bdd_count_driver instruction_counts.cmake)
 bdd_count_test("x86-64 instructions per simulated step of the harness" bdd_sim_count_driver sim_instruction_counts.cmake)
 
+# ---- the benchmarks time what they name (a run, not a timing) ----------------------------------------
+# Each update()/check() loop skips with an error when its detector refused the configuration or a
+# sample (it would time the refusal path, as the Q16.16 loops once did); this fails CI on that.
+foreach(bench IN ITEMS bdd_benchmarks bdd_layout_0)
+  if(TARGET ${bench})
+    set(name "bench: ${bench} runs every loop on a configured detector, no sample refused (untimed)")
+    add_test(NAME "${name}" COMMAND ${bench} --benchmark_min_time=0.0001 --benchmark_filter=^[^s])
+    set_tests_properties("${name}" PROPERTIES LABELS bench FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
+  endif()
+endforeach()
+
 # ---- formatting: the committed .clang-format holds for every hand-written source -------------------
 find_program(BDD_CLANG_FORMAT clang-format)
 if(BDD_CLANG_FORMAT)
