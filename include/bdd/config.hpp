@@ -46,10 +46,16 @@
 // there it lets GCC increment a counter in memory (add $1, mem) when a rare path reads it later,
 // instead of keeping the new value in a register (load, add, store). Targets without memory-operand
 // arithmetic gain nothing and would pay reloads, so it is a no-op there.
+// BDD_OPAQUE(x), for a variable in a register: from this point the optimiser no longer knows x's
+// value, so it cannot reuse what it computed from x before. Put on a rare path, it keeps the common
+// path from holding such values (addresses formed from an index, say) in registers for the rare one:
+// x86-64 addressing takes base + index * scale + offset in the load or store itself.
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
 #define BDD_RELOAD(x) __asm__("" : "+m"(x))
+#define BDD_OPAQUE(x) __asm__("" : "+r"(x))
 #else
 #define BDD_RELOAD(x) ((void)0)
+#define BDD_OPAQUE(x) ((void)0)
 #endif
 
 // How a fixed-point cell stores its deviation sum D (numeric.hpp): as the sum of the returns

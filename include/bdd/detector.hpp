@@ -263,8 +263,13 @@ class detector {
       // increment it in memory: x86-64 float update() 41 -> 37 instructions, double 33 -> 29, Q16.16
       // 28 -> 26, and faster inlined (Q16.16: 1.77 -> 1.50 times the floor at the median of 8 code
       // placements, bench_layout.cpp). Not in sequential mode, which needs no t_c there (the reload
-      // cost 5: GCC re-read the cell too).
-      if constexpr (Threshold::prunes) BDD_RELOAD(b.past_latch);
+      // cost 5: GCC re-read the cell too). And the latch's path forms the cell's addresses afresh
+      // from i, so that the sample path does not keep them in registers for it (x86-64: 2 address
+      // computations fewer per sample inlined, 1 out of line; Q16.16 1.58 -> 1.51 times the floor).
+      if constexpr (Threshold::prunes) {
+        BDD_RELOAD(b.past_latch);
+        BDD_OPAQUE(i);
+      }
       return test_for_alarm(b, i);
     }
     return status::ok;
