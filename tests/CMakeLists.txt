@@ -13,15 +13,18 @@ add_test(NAME "unit: test names are filterable"
          COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
 set_tests_properties("unit: test names are filterable" PROPERTIES LABELS unit)
 set_tests_properties("unit: every test case in one run" PROPERTIES LABELS unit)
-# The other fixed-point cell representation (BDD_FIXED_SUMS_RETURNS=0, the ARMv6-M default: cells
-# store D itself) must give the same results: the whole library suite again, built that way.
+# The ARMv6-M configuration must give the same results: fixed-point cells storing D itself
+# (BDD_FIXED_SUMS_RETURNS=0) and every sample testing its cell's cap (BDD_FOLD_CAP_INTO_T_C=0).
+# The whole library suite again, built that way.
 add_executable(bdd_tests_stored_deviation main.cpp fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp
                                           epoch_detector.cpp)
 target_link_libraries(bdd_tests_stored_deviation PRIVATE bdd::bdd doctest::doctest bdd_warnings)
 target_compile_definitions(bdd_tests_stored_deviation PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS
-                                                              BDD_FIXED_SUMS_RETURNS=0)
-add_test(NAME "unit: every test case with fixed-point cells storing D" COMMAND bdd_tests_stored_deviation)
-set_tests_properties("unit: every test case with fixed-point cells storing D" PROPERTIES LABELS unit)
+                                                              BDD_FIXED_SUMS_RETURNS=0 BDD_FOLD_CAP_INTO_T_C=0)
+add_test(NAME "unit: every test case in the ARMv6-M configuration (cells store D, no folded cap)"
+         COMMAND bdd_tests_stored_deviation)
+set_tests_properties("unit: every test case in the ARMv6-M configuration (cells store D, no folded cap)"
+                     PROPERTIES LABELS unit)
 
 # ---- the simulation library ------------------------------------------------------------------------
 if(TARGET bdd_sim)

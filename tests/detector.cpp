@@ -342,6 +342,29 @@ TEST_CASE_TEMPLATE("detector: a cell's counter stops at max_visits and says so",
   CHECK(d.samples() == static_cast<std::uint64_t>(D::max_visits) + 1);
 }
 
+// In paper mode's warm-up (the latch not armed) a sample below the cap skips its cell's cap test:
+// it cannot be full while t_c < max_visits. At and past the boundary the full path tests it.
+TEST_CASE_TEMPLATE("detector: in the warm-up the counter stops at max_visits too (tested from t_c = max_visits on)",
+                   Value, float, double, q16_16) {
+  using D = bdd::detector<2, 1, Value>;
+  const Value q[2][1] = {{v<Value>(1.0)}, {v<Value>(2.0)}};
+  D d(q, v<Value>(0.5), v<Value>(0.1), /*min_samples=*/std::numeric_limits<std::uint64_t>::max());
+  REQUIRE(d.configuration() == status::ok);
+  typename D::accumulator_type sum{};
+  access::set_cell(d, 0, 0, sum, D::max_visits - 2);      // t_c = max - 2 too
+  CHECK(d.update(0, 0, v<Value>(0.0), 1) == status::ok);  // t_c = max - 1: below the boundary
+  CHECK(d.visits(0, 0) == D::max_visits - 1);
+  CHECK(d.update(0, 0, v<Value>(0.0), 1) == status::ok);  // t_c = max: the boundary, the full path
+  CHECK(d.visits(0, 0) == D::max_visits);
+  const snapshot<D> full(d);
+  CHECK(d.update(0, 0, v<Value>(0.0), 1) == status::count_saturated);
+  CHECK(snapshot<D>(d) == full);  // t_c counted and taken back
+  CHECK(d.samples() == D::max_visits);
+  CHECK(d.update(1, 0, v<Value>(0.0), 1) == status::ok);  // other cells go on, each tested
+  CHECK(d.samples() == static_cast<std::uint64_t>(D::max_visits) + 1);
+  CHECK(!d.breached());  // the latch still waits for min_samples
+}
+
 TEST_CASE("detector<q16_16>: the int64 sum at the extreme of its bit budget neither overflows nor wraps") {
   using D = bdd::detector<2, 1, q16_16>;
   constexpr std::int32_t big = q16_16::raw_max - 1;  // the largest accepted magnitude

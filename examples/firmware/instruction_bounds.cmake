@@ -1,7 +1,7 @@
 # Bounds for the QEMU instruction counts (hundredths of an instruction): measured with Debian 12's
 # arm-none-eabi-gcc 12.2 -O2 (docs/performance.md) plus about 6%, so a hot-path regression fails CI.
-set(mps2-an386_q16_update_max_x100 4450)    # measured 42.00 (Cortex-M4F)
-set(mps2-an386_f32_update_max_x100 4800)    # 44.99
+set(mps2-an386_q16_update_max_x100 4050)    # measured 38.00 (Cortex-M4F)
+set(mps2-an386_f32_update_max_x100 4400)    # 41.00
 set(mps2-an386_q16s_update_max_x100 7000)   # 65.82: sequential, latch tested every sample
 set(mps2-an386_q16_cell_max_x100 4250)      # 39.78 per check() cell (D = T*Q-hat - R formed per cell)
 set(mps2-an386_f32_cell_max_x100 2960)      # 27.09
@@ -10,7 +10,7 @@ set(microbit_q16_update_max_x100 9250)      # 87.00 (Cortex-M0: ARMv6-M code, as
 set(microbit_f32_update_max_x100 61000)     # 575.51: soft float, every float operation is a libgcc call
 set(microbit_q16s_update_max_x100 24000)    # 223.60: the latch's 32x32->64 multiplies are libgcc calls
 set(microbit_q16_cell_max_x100 24800)       # 233.54
-set(microbit_f32_cell_max_x100 42800)       # 403.48
-set(microbit_q16s_cell_max_x100 49300)      # 463.30
-set(mps2-an386_q16a_update_max_x100 7300)   # 68.71: paper mode after its warm-up, latch tested every sample
-set(microbit_q16a_update_max_x100 22600)      # 212.64
+set(microbit_f32_cell_max_x100 42800)       # 398.03
+set(microbit_q16s_cell_max_x100 49300)      # 453.90
+set(mps2-an386_q16a_update_max_x100 7200)   # 67.85: paper mode after its warm-up, latch tested every sample
+set(microbit_q16a_update_max_x100 22800)      # 214.64

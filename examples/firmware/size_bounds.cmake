@@ -2,19 +2,19 @@
 # arm-none-eabi-gcc 12.2 at -O2 (docs/firmware-size.md), plus about 10%, so that a regression of the
 # hot path or the state fails CI. Raise a bound only with a reason in the commit.
 #                                             measured
-set(mps2-an386_q16_update_max 293)                  # 266
+set(mps2-an386_q16_update_max 367)                  # 334: the accumulation path and the full path
 set(mps2-an386_q16_check_max 634)                   # 576 (check_bank)
-set(mps2-an386_f32_update_max 319)                  # 290
+set(mps2-an386_f32_update_max 411)                  # 374
 set(mps2-an386_f32_check_max 497)                   # 452
-set(mps2-an386_q16_update_stack_max 32)             # 24
+set(mps2-an386_q16_update_stack_max 36)             # 32
 set(mps2-an386_q16_check_stack_max 106)             # 96
-set(mps2-an386_f32_update_stack_max 24)             # 16
+set(mps2-an386_f32_update_stack_max 24)             # 24
 set(mps2-an386_f32_check_stack_max 72)              # 64
 set(mps2-an386_q16_sizeof_max 720)                  # 720: the state is exact, no margin
 set(mps2-an386_f32_sizeof_max 720)                  # 720
 set(mps2-an386_q16_sequential_sizeof_max 896)       # 896
 set(mps2-an386_q16_epoch_sizeof_max 1640)           # 1640: 1.83x the sequential detector
-set(mps2-an386_flash_max 29100)                     # 26432
+set(mps2-an386_flash_max 29100)                     # 26720
 set(mps2-an386_ram_max 1765)                        # 1604
 
 set(microbit_q16_update_max 409)                    # 372
@@ -29,5 +29,5 @@ set(microbit_q16_sizeof_max 720)                    # 720
 set(microbit_f32_sizeof_max 720)                    # 720
 set(microbit_q16_sequential_sizeof_max 896)         # 896
 set(microbit_q16_epoch_sizeof_max 1640)             # 1640
-set(microbit_flash_max 38800)                       # 35268
+set(microbit_flash_max 38800)                       # 35348
 set(microbit_ram_max 1765)                          # 1604

@@ -58,6 +58,21 @@
 #define BDD_OPAQUE(x) ((void)0)
 #endif
 
+// Whether paper mode's update() skips a cell's cap test while t_c is below the cap (detector_bank):
+// while t_c < max_visits no cell can be full, so below min(latch_from, max_visits) one sign test of
+// t_c does the cap and the latch, and a sample is its sum, its count and t_c. Default 1, except on
+// ARMv6-M: there the second, full path that it needs from the trigger on costs more than it saves
+// once the latch is armed (Cortex-M0+, Q16.16: the accumulation path 87 -> 66 instructions, the
+// armed latch's 212.6 -> 229.7, update() 372 -> 500 code bytes). Both settings give the same
+// results; the library suite runs under each.
+#ifndef BDD_FOLD_CAP_INTO_T_C
+#if defined(__ARM_ARCH_6M__)
+#define BDD_FOLD_CAP_INTO_T_C 0
+#else
+#define BDD_FOLD_CAP_INTO_T_C 1
+#endif
+#endif
+
 // How a fixed-point cell stores its deviation sum D (numeric.hpp): as the sum of the returns
 // R = sum(r + gamma*V-hat), D = T*Q-hat - R formed on reading (1, fewer instructions per sample), or
 // as D itself (0). Both are exact and give bit-identical results; only the cost moves. Forming D

@@ -63,32 +63,68 @@ struct detector_test_access;  // defined by the test suite only: starts counters
 /// The state that changes with the samples -- per-cell sums and counts, t_c, the latch, and the
 /// threshold table (which the epoch detector rebuilds per window). A detector holds one bank next
 /// to its tables (Q-hat, gamma * V-hat, xi); the epoch detector runs a second bank on the same tables.
+// How far past the trigger the latch starts (detector_bank): stored where the trigger can come from
+// the cells' cap; otherwise always 0, the trigger being latch_from itself.
+template <bool CapFolded>
+struct latch_offset {
+  std::int64_t latch_after = std::int64_t{0x7FFFFFFFFFFFFFFF};  // never - 1: unconfigured
+};
+template <>
+struct latch_offset<false> {
+  static constexpr std::int64_t latch_after = 0;
+};
+
 template <std::size_t Cells, typename Value, typename Threshold>
-struct detector_bank {
+struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C != 0> {
   /// A t_c the latch can never reach: t_c <= Cells * max_visits < 2^63 (the detector asserts it).
   static constexpr std::uint64_t never = std::uint64_t{1} << 63;
+  /// Whether a sample below the trigger skips its cell's cap test (paper mode; see below and
+  /// BDD_FOLD_CAP_INTO_T_C in config.hpp).
+  static constexpr bool cap_folded = Threshold::prunes && BDD_FOLD_CAP_INTO_T_C != 0;
+  using latch_offset<cap_folded>::latch_after;
 
   /// t_c, the accepted transitions so far.
-  constexpr std::uint64_t samples() const noexcept { return static_cast<std::uint64_t>(past_latch) + latch_from; }
-  /// One more sample; true once t_c >= latch_from (the latch tests then).
-  constexpr bool count_sample() noexcept { return ++past_latch >= 0; }
-  /// Sets t_c and the t_c from which the latch tests (at most never).
-  constexpr void set_samples(std::uint64_t t_c, std::uint64_t from) noexcept {
-    latch_from = from;
-    // t_c - from as a signed number: both are at most 2^63, so it lies in [-2^63, 2^63).
-    past_latch = t_c >= from ? static_cast<std::int64_t>(t_c - from) : -static_cast<std::int64_t>(from - t_c - 1) - 1;
+  constexpr std::uint64_t samples() const noexcept { return static_cast<std::uint64_t>(past_trigger) + trigger; }
+  /// The t_c from which the latch tests after every sample (never: it does not).
+  constexpr std::uint64_t latch_from() const noexcept { return trigger + static_cast<std::uint64_t>(latch_after); }
+  /// Counts one more sample; true once t_c >= trigger.
+  constexpr bool count_sample() noexcept { return ++past_trigger >= 0; }
+  /// Takes back the count of a sample refused after it was counted.
+  constexpr void uncount_sample() noexcept { --past_trigger; }
+  /// Sets t_c, the t_c from which the latch tests (1 <= from <= never) and the cells' cap (0: not
+  /// configured).
+  constexpr void set_samples(std::uint64_t t_c, std::uint64_t from, std::uint32_t cap) noexcept {
+    if constexpr (cap_folded) {
+      // A cell holds at most t_c visits: while t_c (this sample counted) is below the cap, none is
+      // full. Unconfigured (cap 0), the first sample already takes the full path, which refuses it.
+      const std::uint32_t first_full = cap > 0 ? cap : 1;
+      trigger = from < first_full ? static_cast<std::uint32_t>(from) : first_full;
+      this->latch_after = static_cast<std::int64_t>(from - trigger);  // < 2^63: from <= 2^63, trigger >= 1
+    } else {
+      (void)cap;
+      trigger = from;
+    }
+    // t_c - trigger as a signed number: both are at most 2^63, so it lies in [-2^63, 2^63).
+    past_trigger =
+        t_c >= trigger ? static_cast<std::int64_t>(t_c - trigger) : -static_cast<std::int64_t>(trigger - t_c - 1) - 1;
   }
 
-  // t_c is stored as t_c - latch_from, signed: the sample path then pays one 64-bit increment and a
-  // sign test for both t_c and the latch's "is it time to test", not an increment and a separate
-  // 64-bit comparison (GCC 12: 2 to 4 instructions instead of 6 on x86-64, 8 instead of 10 on a
-  // Cortex-M4, where ldrd/adds/adcs/strd/bpl would be 5).
-  std::int64_t past_latch = -static_cast<std::int64_t>(never - 1) - 1;
-  std::uint64_t latch_from = never;
+  // t_c is stored as t_c - trigger, signed. In paper mode trigger = min(latch_from, cap): below it a
+  // sample needs neither the latch nor its cell's cap test (a cell holds at most t_c visits), so
+  // one 64-bit increment and its sign test do t_c, the cap and the latch's "time to test?" together
+  // (x86-64: add $1, mem; jns) and the count's increment is a plain one. From the trigger on -- the
+  // latch armed, or t_c at the cap (2^30 or more samples) -- a sample takes the full path: the cap,
+  // the sum, and the latch once t_c >= latch_from = trigger + latch_after. Sequential mode tests the
+  // latch from its first sample, with nothing to skip, and ARMv6-M does not fold the cap
+  // (BDD_FOLD_CAP_INTO_T_C): there trigger = latch_from, and every sample tests its cell's cap.
+  std::int64_t past_trigger = -1;
   // Sums and counts in two arrays, not an array of {sum, count}: no padding (12 bytes a cell, not 16,
   // for fixed point) and on x86-64 both are addressed by the index itself, without a multiply.
   typename numeric_traits<Value>::accumulator sums[Cells]{};
   std::uint32_t visits[Cells]{};
+  // After the counts (with an odd number of cells the 32-bit one fills their padding); at most the
+  // cap in paper mode. Unconfigured: 1, so that the first sample takes the full path.
+  std::conditional_t<cap_folded, std::uint32_t, std::uint64_t> trigger = 1;
   alarm_record<Value> alarm{};
   Threshold threshold{};
 };
@@ -176,10 +212,20 @@ class detector {
     if (BDD_UNLIKELY(x_next >= States)) return reject(status::bad_next_state);
     if (BDD_UNLIKELY(!traits::accepts(r))) return reject(traits::classify_rejected(r));
     const std::size_t i = x * Actions + u;
-    // visit_limit_ is max_visits once configured and 0 before, so this one comparison refuses both a
-    // full counter and an unconfigured detector.
-    if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) return reject_full_cell();
-    return accumulate(bank_, i, r, x_next);
+    if constexpr (bank_type::cap_folded) {
+      // Below the trigger (detector_bank) no cell can be full and the latch does not test: the sum,
+      // the visit and t_c are all this sample does.
+      if (BDD_UNLIKELY(bank_.count_sample())) return update_in_full(i, r, x_next);
+      add_to_cell(bank_, i, r, x_next);
+      return status::ok;
+    } else {
+      // Every sample tests its cell's cap (sequential mode tests the latch from its first sample on:
+      // no accumulation path to shorten; ARMv6-M, BDD_FOLD_CAP_INTO_T_C).
+      if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) return reject_full_cell();
+      add_to_cell(bank_, i, r, x_next);
+      if (bank_.count_sample()) return test_for_alarm(bank_, i);
+      return status::ok;
+    }
   }
 
   /// Algorithm 1 at the current t_c.
@@ -251,27 +297,33 @@ class detector {
   using bank_type = detail::detector_bank<cells, Value, Threshold>;
   static constexpr std::uint64_t never = bank_type::never;
 
-  // D[i] += d, T[i] += 1, t_c += 1, and the latch: the one copy of the per-sample work, for this
-  // detector's bank and the epoch detector's second one. Inputs are validated by the caller.
-  // Returns status::ok, from the end of every path: the cold alarm calls are then tail calls, and
-  // update() needs no stack frame for them (two instructions per sample on x86-64).
-  status accumulate(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
+  // D[i] += d, T[i] += 1: the one copy of the per-sample sum, for every path and both of the epoch
+  // detector's banks. Inputs are validated, and t_c counted, by the caller.
+  void add_to_cell(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
     traits::accumulate(b.sums[i], q_hat_[i], r, discounted_value_[x_next]);
     ++b.visits[i];
-    if (b.count_sample()) {
-      // Paper mode reads t_c again (pruning) only on the latch's path; reloading it there lets GCC
-      // increment it in memory: x86-64 float update() 41 -> 37 instructions, double 33 -> 29, Q16.16
-      // 28 -> 26, and faster inlined (Q16.16: 1.77 -> 1.50 times the floor at the median of 8 code
-      // placements, bench_layout.cpp). Not in sequential mode, which needs no t_c there (the reload
-      // cost 5: GCC re-read the cell too). And the latch's path forms the cell's addresses afresh
-      // from i, so that the sample path does not keep them in registers for it (x86-64: 2 address
-      // computations fewer per sample inlined, 1 out of line; Q16.16 1.58 -> 1.51 times the floor).
-      if constexpr (Threshold::prunes) {
-        BDD_RELOAD(b.past_latch);
-        BDD_OPAQUE(i);
-      }
-      return test_for_alarm(b, i);
+  }
+  // A sample counted at or past the trigger: its cell's cap, then the sum, then the latch. visit_limit_
+  // is max_visits once configured and 0 before, so the one comparison refuses both a full counter
+  // and an unconfigured detector (whose trigger is 1: every sample comes here).
+  status update_in_full(std::size_t i, Value r, std::size_t x_next) noexcept {
+    // This path reads t_c and the cell's count again and forms the cell's addresses afresh, so that
+    // the accumulation path neither keeps them in registers for it nor hoists the count's load out
+    // of it: there GCC then adds to t_c and the count in memory (x86-64; no-ops elsewhere).
+    BDD_RELOAD(bank_.past_trigger);
+    BDD_OPAQUE(i);
+    if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) {
+      bank_.uncount_sample();  // a refused sample changes nothing
+      return reject_full_cell();
     }
+    add_to_cell(bank_, i, r, x_next);
+    return test_for_alarm(bank_, i);
+  }
+  // The epoch detector's second bank: the sample was validated and counted by the first; its own
+  // counters stay below the cap (W <= max_visits / 2), so only its latch is left.
+  status accumulate_counted(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
+    add_to_cell(b, i, r, x_next);
+    if (BDD_UNLIKELY(b.count_sample())) return test_for_alarm(b, i);
     return status::ok;
   }
   // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
@@ -282,7 +334,7 @@ class detector {
     }
     b.alarm = alarm_record<Value>{};
     const std::uint64_t from = min_samples_ > 1 ? min_samples_ : 1;
-    b.set_samples(0, visit_limit_ == 0 || from > never ? never : from);
+    b.set_samples(0, visit_limit_ == 0 || from > never ? never : from, visit_limit_);
   }
   Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept {
     if (!in_range(x, u) || b.visits[x * Actions + u] == 0) return traits::nan();
@@ -415,10 +467,20 @@ class detector {
     reset();
   }
 
-  // The O(1) half of the latch: only the cell just updated can have newly crossed the bound.
+  // The O(1) half of the latch: only the cell just updated can have newly crossed the bound. Runs
+  // for every sample counted at or past the trigger; returns status::ok from the end of every path,
+  // so that the cold alarm calls are tail calls.
   status test_for_alarm(bank_type& b, std::size_t i) noexcept {
-    // first test after the warm-up: cells last visited before it count too
-    if (BDD_UNLIKELY(b.past_latch == 0)) return scan_for_alarm(b);
+    // Before latch_from (the sample took the full path for the cap's sake alone) the latch waits;
+    // at its first test, cells last visited before the warm-up ended count too. One comparison
+    // serves both, off the armed latch's path.
+    if constexpr (bank_type::cap_folded) {
+      if (BDD_UNLIKELY(b.past_trigger <= b.latch_after)) {
+        return b.past_trigger < b.latch_after ? status::ok : scan_for_alarm(b);
+      }
+    } else if (BDD_UNLIKELY(b.past_trigger == 0)) {  // trigger = latch_from: here t_c >= latch_from
+      return scan_for_alarm(b);
+    }
     if (kept(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_)) return raise_alarm(b, i);
     return status::ok;
   }
@@ -437,7 +499,7 @@ class detector {
     b.alarm.sign = traits::sign(sum);
     b.alarm.statistic = traits::abs(traits::mean(sum, b.visits[i]));
     b.alarm.threshold = b.threshold.threshold(b.visits[i], bound_);
-    b.set_samples(b.samples(), never);
+    b.set_samples(b.samples(), never, visit_limit_);
     return status::ok;
   }
   // Out of line, it reads visit_limit_ again itself: the sample path then needs the limit only for
