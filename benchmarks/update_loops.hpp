@@ -23,14 +23,16 @@ namespace loops {
 using namespace streams;
 
 // Once per pass over the stream, in every timed loop alike (the same not-taken branch; a taken
-// one per sample measured as part of update()'s cost before): keeps the counters far from their caps.
+// one per sample measured as part of update()'s cost before): keeps t_c below 2^29, under every
+// type's cap (>= 2^30), so that paper mode's update() stays on its accumulation path (from t_c =
+// max_visits on, a sample tests its cell's cap: detector_bank) and the validated floor on its own.
 template <std::size_t S, std::size_t A, typename Value, typename Threshold>
 void stay_far_from_caps(bdd::detector<S, A, Value, Threshold>& d) {
-  if (d.samples() > 4000000000ull) d.reset();
+  if (d.samples() > (std::uint64_t{1} << 29)) d.reset();
 }
-template <typename Floor>  // the floors of floor_model.hpp
+template <typename Floor>  // the floors of floor_model.hpp: one cell's count stands for t_c / cells
 void stay_far_from_caps(Floor& f) {
-  if (f.count[0] > 4000000000u) f = {};
+  if (f.count[0] > (std::uint32_t{1} << 23)) f = {};
 }
 
 // min_samples = max: the latch is never tested, so this is update() alone.
