@@ -60,9 +60,6 @@ struct alarm_record {
 namespace detail {
 struct detector_test_access;  // defined by the test suite only: starts counters near their limits
 
-/// The state that changes with the samples -- per-cell sums and counts, t_c, the latch, and the
-/// threshold table (which the epoch detector rebuilds per window). A detector holds one bank next
-/// to its tables (Q-hat, gamma * V-hat, xi); the epoch detector runs a second bank on the same tables.
 // How far past the trigger the latch starts (detector_bank): stored where the trigger can come from
 // the cells' cap; otherwise always 0, the trigger being latch_from itself.
 template <bool CapFolded>
@@ -74,6 +71,9 @@ struct latch_offset<false> {
   static constexpr std::int64_t latch_after = 0;
 };
 
+/// The state that changes with the samples -- per-cell sums and counts, t_c, the latch, and the
+/// threshold table (which the epoch detector rebuilds per window). A detector holds one bank next
+/// to its tables (Q-hat, gamma * V-hat, xi); the epoch detector runs a second bank on the same tables.
 template <std::size_t Cells, typename Value, typename Threshold>
 struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C != 0> {
   /// A t_c the latch can never reach: t_c <= Cells * max_visits < 2^63 (the detector asserts it).
@@ -117,14 +117,15 @@ struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C !
   // the sum, and the latch once t_c >= latch_from = trigger + latch_after. Sequential mode tests the
   // latch from its first sample, with nothing to skip, and ARMv6-M does not fold the cap
   // (BDD_FOLD_CAP_INTO_T_C): there trigger = latch_from, and every sample tests its cell's cap.
-  std::int64_t past_trigger = -1;
+  // Unconfigured: t_c = 0 and trigger = 1 (folded: the first sample takes the full path, which
+  // refuses it) or never (the cap test refuses it first).
+  std::int64_t past_trigger = cap_folded ? -1 : -static_cast<std::int64_t>(never - 1) - 1;
   // Sums and counts in two arrays, not an array of {sum, count}: no padding (12 bytes a cell, not 16,
   // for fixed point) and on x86-64 both are addressed by the index itself, without a multiply.
   typename numeric_traits<Value>::accumulator sums[Cells]{};
   std::uint32_t visits[Cells]{};
-  // After the counts (with an odd number of cells the 32-bit one fills their padding); at most the
-  // cap in paper mode. Unconfigured: 1, so that the first sample takes the full path.
-  std::conditional_t<cap_folded, std::uint32_t, std::uint64_t> trigger = 1;
+  // After the counts: with an odd number of cells the 32-bit one (at most the cap) fills their padding.
+  std::conditional_t<cap_folded, std::uint32_t, std::uint64_t> trigger = cap_folded ? 1 : never;
   alarm_record<Value> alarm{};
   Threshold threshold{};
 };
