@@ -11,7 +11,10 @@
 
 namespace streams {
 
-inline constexpr std::size_t stream_length = 1 << 16;  // fits in L1/L2 with its cells: data in cache
+// 2^16 transitions of 24 bytes: 1.5 MB, read in order (the prefetcher streams it); the cells they
+// index stay in cache. Streams of 2^10 and 2^12 (in L1 and L2) gave the same update()/floor ratios
+// over the 8 code placements on the development VM (1.87 / 1.83 / 1.88 at the median, one run).
+inline constexpr std::size_t stream_length = 1 << 16;
 
 struct transition {
   std::uint32_t x, u, xn;
