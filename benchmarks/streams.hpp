@@ -13,7 +13,8 @@ namespace streams {
 
 // 2^16 transitions of 24 bytes: 1.5 MB, read in order (the prefetcher streams it); the cells they
 // index stay in cache. Streams of 2^10 and 2^12 (in L1 and L2) gave the same update()/floor ratios
-// over the 8 code placements on the development VM (1.87 / 1.83 / 1.88 at the median, one run).
+// over the 8 code placements on the development VM (Q16.16: 1.30 / 1.30 / 1.28 at the median, one
+// interleaved run).
 inline constexpr std::size_t stream_length = 1 << 16;
 
 struct transition {
