@@ -1,9 +1,9 @@
 // benchmarks/bench_layout.cpp -- the update()/floor ratio over code placements. CMake builds this
 // file 8 times with BDD_LAYOUT_SHIFT = 0, 16, ..., 112 bytes of padding ahead of everything it
 // compiles: the timed loops (update_loops.hpp) are the same instructions in every build, only their
-// addresses differ. On the development VM identical update() loops ran 1.88 and 2.3 ns by placement
-// alone while the floor stayed put, so the ratio from one build is one draw; benchmarks/run.sh runs
-// all 8 and reports the spread.
+// addresses differ. On the development VM the same Q16.16 update() loop ran 1.13 to 1.36 times the
+// floor by placement alone (one interleaved run), so the ratio from one build is one draw;
+// benchmarks/run.sh runs all 8 and reports the spread.
 #ifndef BDD_LAYOUT_SHIFT
 #error "build with -DBDD_LAYOUT_SHIFT=<bytes> (benchmarks/CMakeLists.txt does)"
 #endif
