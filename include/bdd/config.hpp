@@ -46,6 +46,7 @@
 // there it lets GCC increment a counter in memory (add $1, mem) when a rare path reads it later,
 // instead of keeping the new value in a register (load, add, store). Targets without memory-operand
 // arithmetic gain nothing and would pay reloads, so it is a no-op there.
+//
 // BDD_OPAQUE(x), for a variable in a register: from this point the optimiser no longer knows x's
 // value, so it cannot reuse what it computed from x before. Put on a rare path, it keeps the common
 // path from holding such values (addresses formed from an index, say) in registers for the rare one:

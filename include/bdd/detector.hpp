@@ -64,7 +64,7 @@ struct detector_test_access;  // defined by the test suite only: starts counters
 // the cells' cap; otherwise always 0, the trigger being latch_from itself.
 template <bool CapFolded>
 struct latch_offset {
-  std::int64_t latch_after = std::int64_t{0x7FFFFFFFFFFFFFFF};  // never - 1: unconfigured
+  std::int64_t latch_after = std::numeric_limits<std::int64_t>::max();  // never - 1: unconfigured
 };
 template <>
 struct latch_offset<false> {
@@ -223,9 +223,7 @@ class detector {
       // Every sample tests its cell's cap (sequential mode tests the latch from its first sample on:
       // no accumulation path to shorten; ARMv6-M, BDD_FOLD_CAP_INTO_T_C).
       if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) return reject_full_cell();
-      add_to_cell(bank_, i, r, x_next);
-      if (bank_.count_sample()) return test_for_alarm(bank_, i);
-      return status::ok;
+      return add_and_count(bank_, i, r, x_next);
     }
   }
 
@@ -320,11 +318,11 @@ class detector {
     add_to_cell(bank_, i, r, x_next);
     return test_for_alarm(bank_, i);
   }
-  // The epoch detector's second bank: the sample was validated and counted by the first; its own
-  // counters stay below the cap (W <= max_visits / 2), so only its latch is left.
-  status accumulate_counted(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
+  // A sample whose cell's cap is tested (or, in the epoch detector's second bank, cannot be reached:
+  // W <= max_visits / 2): the sum, t_c, and the latch once t_c >= trigger = latch_from.
+  status add_and_count(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
     add_to_cell(b, i, r, x_next);
-    if (BDD_UNLIKELY(b.count_sample())) return test_for_alarm(b, i);
+    if (b.count_sample()) return test_for_alarm(b, i);
     return status::ok;
   }
   // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
