@@ -35,7 +35,7 @@ void stay_far_from_caps(Floor& f) {
   if (f.count[0] > (std::uint32_t{1} << 23)) f = {};
 }
 
-// min_samples = max: the latch is never tested, so this is update() alone.
+// min_samples = max_samples: the latch is not tested in the run, so this is update() alone.
 template <typename Value, std::size_t S, std::size_t A, bool Repeated, bool Latched>
 void BM_update(benchmark::State& state) {
   static double q[S][A];
@@ -44,8 +44,7 @@ void BM_update(benchmark::State& state) {
   // epsilon_bar = 1000: no alarm stops the latch's path part way, and the bound (1 + gamma) * 1000
   // fits Q16.16. (Until session 4 this said 1e6, which Q16.16 cannot hold: the fixed-point detector
   // stayed unconfigured and these loops timed the refusal path. Hence both checks here.)
-  if (d->configure_from_double(q, 0.4, 1e3, Latched ? 0 : std::numeric_limits<std::uint64_t>::max()) !=
-      bdd::status::ok) {
+  if (d->configure_from_double(q, 0.4, 1e3, Latched ? 0 : bdd::detector<S, A, Value>::max_samples) != bdd::status::ok) {
     state.SkipWithError("configure_from_double refused the benchmark's configuration");
     return;
   }

@@ -2,7 +2,9 @@ find_package(doctest REQUIRED)
 include(doctest)
 
 # ---- unit suites --------------------------------------------------------------------------------
-add_executable(bdd_tests main.cpp fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp epoch_detector.cpp)
+set(bdd_unit_sources main.cpp fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp epoch_detector.cpp
+                     fail_closed.cpp)
+add_executable(bdd_tests ${bdd_unit_sources})
 target_link_libraries(bdd_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
 target_compile_definitions(bdd_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
 doctest_discover_tests(bdd_tests TEST_PREFIX "unit: " PROPERTIES LABELS unit)
@@ -13,18 +15,24 @@ add_test(NAME "unit: test names are filterable"
          COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
 set_tests_properties("unit: test names are filterable" PROPERTIES LABELS unit)
 set_tests_properties("unit: every test case in one run" PROPERTIES LABELS unit)
-# The ARMv6-M configuration must give the same results: fixed-point cells storing D itself
-# (BDD_FIXED_SUMS_RETURNS=0) and every sample testing its cell's cap (BDD_FOLD_CAP_INTO_T_C=0).
-# The whole library suite again, built that way.
-add_executable(bdd_tests_stored_deviation main.cpp fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp
-                                          epoch_detector.cpp)
-target_link_libraries(bdd_tests_stored_deviation PRIVATE bdd::bdd doctest::doctest bdd_warnings)
-target_compile_definitions(bdd_tests_stored_deviation PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS
-                                                              BDD_FIXED_SUMS_RETURNS=0 BDD_FOLD_CAP_INTO_T_C=0)
-add_test(NAME "unit: every test case in the ARMv6-M configuration (cells store D, no folded cap)"
-         COMMAND bdd_tests_stored_deviation)
-set_tests_properties("unit: every test case in the ARMv6-M configuration (cells store D, no folded cap)"
-                     PROPERTIES LABELS unit)
+# Code that exists in one build configuration only must be tested there too: the whole library suite
+# again in every other combination of the two layout switches (config.hpp). All give the same
+# results; the ARMv6-M default is cells storing D itself and every sample testing its cell's cap.
+foreach(layout IN ITEMS 00 10 01)  # BDD_FIXED_SUMS_RETURNS, BDD_FOLD_CAP_INTO_T_C
+  string(SUBSTRING ${layout} 0 1 sums_returns)
+  string(SUBSTRING ${layout} 1 1 fold_cap)
+  set(suite bdd_tests_sums_returns${sums_returns}_fold_cap${fold_cap})
+  add_executable(${suite} ${bdd_unit_sources})
+  target_link_libraries(${suite} PRIVATE bdd::bdd doctest::doctest bdd_warnings)
+  target_compile_definitions(${suite} PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS
+                                              BDD_FIXED_SUMS_RETURNS=${sums_returns} BDD_FOLD_CAP_INTO_T_C=${fold_cap})
+  set(name "unit: every test case with BDD_FIXED_SUMS_RETURNS=${sums_returns} BDD_FOLD_CAP_INTO_T_C=${fold_cap}")
+  if(layout STREQUAL "00")
+    string(APPEND name " (the ARMv6-M configuration)")
+  endif()
+  add_test(NAME "${name}" COMMAND ${suite})
+  set_tests_properties("${name}" PROPERTIES LABELS unit)
+endforeach()
 
 # ---- the simulation library ------------------------------------------------------------------------
 if(TARGET bdd_sim)

@@ -348,7 +348,7 @@ TEST_CASE_TEMPLATE("detector: in the warm-up the counter stops at max_visits too
                    Value, float, double, q16_16) {
   using D = bdd::detector<2, 1, Value>;
   const Value q[2][1] = {{v<Value>(1.0)}, {v<Value>(2.0)}};
-  D d(q, v<Value>(0.5), v<Value>(0.1), /*min_samples=*/std::numeric_limits<std::uint64_t>::max());
+  D d(q, v<Value>(0.5), v<Value>(0.1), /*min_samples=*/D::max_samples);
   REQUIRE(d.configuration() == status::ok);
   typename D::accumulator_type sum{};
   access::set_cell(d, 0, 0, sum, D::max_visits - 2);      // t_c = max - 2 too
@@ -481,4 +481,73 @@ TEST_CASE("detector<float>: the compensated sum keeps the mean of 10^8 samples a
   CHECK(std::fabs(got - want) <= tolerance);
   CHECK(std::fabs(static_cast<double>(plain) / n - want) > 100 * tolerance);
   CHECK(std::fabs(d.sum_as_double(0, 0) - reference) <= tolerance * n);
+}
+
+TEST_CASE_TEMPLATE("detector: the alarm record is frozen at the first alarm - the latch disarmed after it", Value,
+                   float, double, q16_16) {
+  // Q-hat = 0, gamma = 0: d = -r; xi = 0.5. Cell (0,0) alarms first with mean 1; later cell (1,0)
+  // goes far beyond (mean 8), which a latch still armed would record instead.
+  using D = bdd::detector<2, 1, Value>;
+  const Value q[2][1] = {};
+  D d(q, Value(0), v<Value>(0.5), /*min_samples=*/4);
+  for (int k = 0; k < 2; ++k) REQUIRE(d.update(1, 0, v<Value>(0.0), 0) == status::ok);
+  REQUIRE(d.update(0, 0, v<Value>(-1.0), 0) == status::ok);  // t_c = 3: the warm-up
+  CHECK_FALSE(d.breached());
+  REQUIRE(d.update(0, 0, v<Value>(-1.0), 0) == status::ok);  // t_c = 4: 4 * 2 > 4, (0,0) kept
+  REQUIRE(d.breached());
+  const auto first = d.alarm();
+  CHECK(first.sample == 4);
+  CHECK(first.x == 0);
+  CHECK(first.u == 0);
+  CHECK(first.sign == 1);
+  CHECK(test::to_double(first.statistic) == 1.0);
+  CHECK(test::to_double(first.threshold) == 0.5);
+  for (int k = 0; k < 50; ++k) REQUIRE(d.update(1, 0, v<Value>(-8.0), 1) == status::ok);
+  CHECK(d.samples() == 54);  // t_c still counts after the latch is disarmed
+  CHECK(d.visits(1, 0) == 52);
+  CHECK(d.check().x == 1);       // check() sees the new situation ...
+  const auto after = d.alarm();  // ... the record does not
+  CHECK(after.sample == first.sample);
+  CHECK(after.x == first.x);
+  CHECK(after.u == first.u);
+  CHECK(after.sign == first.sign);
+  CHECK(after.statistic == first.statistic);
+  CHECK(after.threshold == first.threshold);
+  CHECK(d.breached());
+  // reset clears the alarm and re-arms the latch with the same warm-up
+  d.reset();
+  CHECK_FALSE(d.breached());
+  CHECK_FALSE(d.alarm().raised);
+  CHECK(d.alarm().x == bdd::no_cell);
+  for (int k = 0; k < 3; ++k) REQUIRE(d.update(0, 0, v<Value>(-1.0), 0) == status::ok);
+  CHECK_FALSE(d.breached());  // t_c = 3 < min_samples
+  REQUIRE(d.update(0, 0, v<Value>(-1.0), 0) == status::ok);
+  CHECK(d.breached());
+  CHECK(d.alarm().sample == 4);
+}
+
+TEST_CASE("detector: refusal counters stop at 2^32 - 1 - other reasons count on - reset clears them all") {
+  using D = bdd::detector<2, 2, double>;
+  const double q[2][2] = {};
+  auto d = D::from_double(q, 0.5, 0.1);
+  constexpr std::uint32_t top = std::numeric_limits<std::uint32_t>::max();
+  access::set_rejections(d, status::bad_action, top - 1);
+  CHECK(d.update(0, 2, 0.0, 0) == status::bad_action);
+  CHECK(d.rejections(status::bad_action) == top);
+  CHECK(d.update(0, 2, 0.0, 0) == status::bad_action);
+  CHECK(d.rejections(status::bad_action) == top);  // saturates, does not wrap to 0
+  CHECK(d.update(0, 0, NAN, 0) == status::reward_not_finite);
+  CHECK(d.rejections(status::reward_not_finite) == 1);
+  CHECK(d.rejections(status::bad_state) == 0);
+  CHECK(d.rejected() == std::uint64_t{top} + 1);  // summed in 64 bits
+  REQUIRE(d.update(1, 1, 0.5, 0) == status::ok);
+  d.reset();
+  for (std::uint8_t s = 0; s < bdd::status_count; ++s) CHECK(d.rejections(static_cast<status>(s)) == 0);
+  CHECK(d.rejected() == 0);
+  CHECK(d.samples() == 0);
+  CHECK(d.visits(1, 1) == 0);
+  CHECK(std::isnan(d.mean(1, 1)));
+  CHECK(d.configured());
+  CHECK(d.update(1, 1, 0.5, 0) == status::ok);  // still configured
+  CHECK(d.samples() == 1);
 }

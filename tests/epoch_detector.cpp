@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <bdd/epoch_detector.hpp>
+#include <cmath>
 
 #include "support.hpp"
 
@@ -99,4 +100,37 @@ TEST_CASE("epoch detector: no false alarm over many windows at |mean| = xi") {
   }
   // P(any false alarm) <= 0.1 per stream; 40 streams: <= 4 expected at most, allow 3 sigma (~5.7)
   CHECK(alarms <= 9);
+}
+
+TEST_CASE("epoch detector: window n is tested at exactly alpha / (n (n + 1)) of the budget") {
+  // Against the radius computed plainly with <cmath>, for each window as the banks take them in turn:
+  // bank 0 window 1, bank 1 window 2, then at every W one bank restarts with the next window.
+  constexpr double alpha = 0.05, sigma = 1.5, rho = 64.0;
+  constexpr std::uint64_t w = 10;
+  bdd::epoch_detector<2, 2, double> d;
+  bdd::sequential_options o;
+  o.alpha = alpha;
+  o.sigma = sigma;
+  o.rho_samples = rho;
+  REQUIRE(d.configure_from_double(zero_q, 0.0, 0.1, w, o) == status::ok);
+  const auto expected_radius = [&](double n, unsigned k) {
+    const double a = alpha / (n * (n + 1.0)) / 4.0, t = std::ldexp(1.0, static_cast<int>(k));
+    const double v = sigma * sigma * t, r = sigma * sigma * rho;
+    return std::sqrt((v + r) * std::log((v + r) / (r * a * a))) / t;
+  };
+  std::uint64_t window_of[2] = {1, 2};
+  for (std::uint64_t n = 3; n <= 12; ++n) {
+    for (unsigned b = 0; b < 2; ++b) {
+      for (unsigned k : {0u, 5u, 31u}) {
+        CAPTURE(b);
+        CAPTURE(k);
+        CAPTURE(window_of[b]);
+        const double want = expected_radius(static_cast<double>(window_of[b]), k);
+        CHECK(std::fabs(d.bank_threshold(b).radius_at_bucket(k) - want) <= 1e-12 * want);
+      }
+    }
+    for (std::uint64_t t = 0; t < w; ++t) REQUIRE(d.update(0, 0, 0.0, 0) == status::ok);
+    REQUIRE(d.windows_started() == n);
+    window_of[n % 2 == 1 ? 1 : 0] = n;  // window 3 on bank 1 (at W), window 4 on bank 0 (at 2W), ...
+  }
 }

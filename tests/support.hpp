@@ -22,6 +22,11 @@ struct detector_test_access {
     d.bank_.sums[i] = numeric_traits<typename Detector::value_type>::deviation(sum, visits, d.q_hat_[i]);
     d.bank_.visits[i] = visits;
   }
+  // Starts the count of refusals for one reason at n.
+  template <typename Detector>
+  static void set_rejections(Detector& d, status reason, std::uint32_t n) {
+    d.rejections_[static_cast<std::size_t>(reason)] = n;
+  }
 };
 }  // namespace bdd::detail
 

@@ -182,3 +182,41 @@ TEST_CASE_TEMPLATE("sequential mode: false alarms stay below alpha when |mean| =
   MESSAGE("detections at |mean| = xi + 0.15: " << detections << " of 200");
   CHECK(detections >= 190);
 }
+
+TEST_CASE_TEMPLATE("sequential mode: the warm-up's one scan finds a cell over its threshold since before min_samples",
+                   Value, float, double, q16_16) {
+  // Q-hat = 0, gamma = 0: d = -r. Cell (0,0) is driven far over its threshold in the first 20
+  // samples, then never visited again; only clean samples of cell (1,1) follow. The latch starts at
+  // min_samples = 100: the alarm must come exactly there, naming (0,0).
+  const Value q[2][2] = {};
+  bdd::sequential_options o;
+  o.sigma = 1.0;
+  bdd::detector<2, 2, Value, bdd::sequential_threshold<Value>> d(q, Value(0), test::from_double<Value>(0.1), 100, o);
+  REQUIRE(d.configuration() == status::ok);
+  for (int k = 0; k < 20; ++k) REQUIRE(d.update(0, 0, test::from_double<Value>(-5.0), 0) == status::ok);
+  REQUIRE(d.check().breach);  // over its threshold already ...
+  for (int k = 20; k < 99; ++k) REQUIRE(d.update(1, 1, Value(0), 0) == status::ok);
+  CHECK_FALSE(d.breached());  // ... but the latch waits for t_c = 100
+  REQUIRE(d.update(1, 1, Value(0), 0) == status::ok);
+  CHECK(d.breached());
+  CHECK(d.alarm().sample == 100);
+  CHECK(d.alarm().x == 0);
+  CHECK(d.alarm().u == 0);
+  CHECK(d.alarm().sign == 1);
+  CHECK(test::to_double(d.alarm().statistic) == 5.0);
+  CHECK(d.alarm().threshold == d.threshold_policy().threshold(20, Value{}));
+}
+
+TEST_CASE_TEMPLATE("paper mode: the warm-up's one scan finds a kept cell over xi since before min_samples", Value,
+                   float, double, q16_16) {
+  const Value q[2][2] = {};
+  bdd::detector<2, 2, Value> d(q, Value(0), test::from_double<Value>(0.1), 100);
+  for (int k = 0; k < 20; ++k) REQUIRE(d.update(0, 0, test::from_double<Value>(-1.0), 0) == status::ok);
+  for (int k = 20; k < 99; ++k) REQUIRE(d.update(1, 1, Value(0), 0) == status::ok);
+  CHECK_FALSE(d.breached());
+  REQUIRE(d.update(1, 1, Value(0), 0) == status::ok);  // t_c = 100: 8 * 20 > 100, (0,0) is kept
+  CHECK(d.breached());
+  CHECK(d.alarm().sample == 100);
+  CHECK(d.alarm().x == 0);
+  CHECK(d.alarm().u == 0);
+}

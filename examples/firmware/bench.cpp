@@ -43,7 +43,6 @@ using threshold_type = bdd::paper_threshold<value>;
 constexpr unsigned long long warm_up = 0;
 #else
 using threshold_type = bdd::paper_threshold<value>;
-constexpr unsigned long long warm_up = ~0ull;  // the latch never tests: the accumulation path
 #endif
 // Where the latch tests every sample, a bound no sample reaches keeps it testing (an alarm would end
 // the test path part way through the run).
@@ -51,6 +50,10 @@ constexpr double bench_epsilon_bar = BENCH_SEQUENTIAL || BENCH_ARMED ? 1000.0 : 
 
 namespace {
 using detector_type = bdd::detector<11, 3, value, threshold_type>;
+#if !BENCH_SEQUENTIAL && !BENCH_ARMED
+// the latch waits for the largest t_c the table can reach: the accumulation path alone
+constexpr unsigned long long warm_up = detector_type::max_samples;
+#endif
 detector_type d;
 // Called through volatile member pointers, update() and check() cannot be inlined into this loop:
 // what executes inside them is the library's code alone.

@@ -125,7 +125,15 @@ struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C !
   typename numeric_traits<Value>::accumulator sums[Cells]{};
   std::uint32_t visits[Cells]{};
   // After the counts: with an odd number of cells the 32-bit one (at most the cap) fills their padding.
-  std::conditional_t<cap_folded, std::uint32_t, std::uint64_t> trigger = cap_folded ? 1 : never;
+  using trigger_type = std::conditional_t<cap_folded, std::uint32_t, std::uint64_t>;
+  static constexpr trigger_type unconfigured_trigger() noexcept {
+    if constexpr (cap_folded) {
+      return 1;
+    } else {
+      return never;
+    }
+  }
+  trigger_type trigger = unconfigured_trigger();
   alarm_record<Value> alarm{};
   Threshold threshold{};
 };
@@ -162,6 +170,9 @@ class detector {
                 "prune_factor * max_visits (and t_c = sum of all visits) must fit in 64 bits");
   static_assert(static_cast<std::uint64_t>(States) * Actions * max_visits < (std::uint64_t{1} << 63),
                 "t_c (the sum of all visits) stays below 2^63, where the latch's 'never' lies");
+  /// The largest t_c a detector can reach: every cell at max_visits. A min_samples beyond it would
+  /// leave the latch unable to ever test, so configure refuses it (status::bad_min_samples).
+  static constexpr std::uint64_t max_samples = static_cast<std::uint64_t>(cells) * max_visits;
 
   /// Not configured: every update() is refused with status::not_configured until configure().
   constexpr detector() noexcept = default;
@@ -188,9 +199,12 @@ class detector {
   /// (Re)configures and resets. Validates everything before writing: a refused call returns the
   /// reason and changes nothing. The threshold options are checked too (bad_threshold_options).
   ///   gamma:        in [0, 1]                       else status::bad_gamma
-  ///   epsilon_bar:  >= 0, and xi accepted by Value  else status::bad_epsilon_bar
+  ///   epsilon_bar:  >= 0, and xi at most numeric_traits<Value>::largest_threshold() (half the
+  ///                 largest accepted reward: some sample can always exceed it)
+  ///                                                 else status::bad_epsilon_bar
   ///   Q-hat:        every entry, and every gamma * V-hat, accepted by Value (numeric.hpp)
   ///                                                 else status::bad_q_table
+  ///   min_samples:  at most max_samples              else status::bad_min_samples
   /// min_samples: the latched alarm (breached()) starts testing once t_c reaches it.
   status configure(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
                    const threshold_options& options = {}) noexcept {
@@ -393,9 +407,10 @@ class detector {
   status configure_in_value_arithmetic(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar,
                                        std::uint64_t min_samples, const threshold_options& options) noexcept {
     if (!traits::accepts(gamma) || gamma < traits::zero() || gamma > Value(1)) return status::bad_gamma;
+    if (min_samples > max_samples) return status::bad_min_samples;
     if (!traits::accepts(epsilon_bar) || epsilon_bar < traits::zero()) return status::bad_epsilon_bar;
     const Value xi = epsilon_bar + gamma * epsilon_bar;  // not (1 + gamma): 1 + gamma may not fit Value
-    if (!traits::accepts(xi)) return status::bad_epsilon_bar;
+    if (!usable_threshold(xi)) return status::bad_epsilon_bar;
     for (std::size_t k = 0; k < States; ++k) {
       for (std::size_t j = 0; j < Actions; ++j) {
         if (!traits::accepts(q_hat[k][j])) return status::bad_q_table;
@@ -415,9 +430,10 @@ class detector {
   status configure_in_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
                              std::uint64_t min_samples, const threshold_options& options) noexcept {
     if (!detail::is_finite(gamma) || gamma < 0.0 || gamma > 1.0) return status::bad_gamma;
+    if (min_samples > max_samples) return status::bad_min_samples;
     if (!detail::is_finite(epsilon_bar) || epsilon_bar < 0.0) return status::bad_epsilon_bar;
     const Value xi = traits::from_double((1.0 + gamma) * epsilon_bar);
-    if (!traits::accepts(xi)) return status::bad_epsilon_bar;
+    if (!usable_threshold(xi)) return status::bad_epsilon_bar;
     for (std::size_t k = 0; k < States; ++k) {
       for (std::size_t j = 0; j < Actions; ++j) {
         if (!detail::is_finite(q_hat[k][j]) || !traits::accepts(traits::from_double(q_hat[k][j]))) {
@@ -443,6 +459,9 @@ class detector {
     return m;
   }
   static constexpr bool in_range(std::size_t x, std::size_t u) noexcept { return x < States && u < Actions; }
+  static constexpr bool usable_threshold(Value xi) noexcept {
+    return traits::accepts(xi) && !(traits::largest_threshold() < xi);
+  }
   static bool kept(const bank_type& b, std::size_t i) noexcept {
     return Threshold::kept(b.visits[i], b.samples(), prune_factor);
   }

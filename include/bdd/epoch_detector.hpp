@@ -50,12 +50,17 @@ class epoch_detector {
   static constexpr std::size_t states = States, actions = Actions;
 
   /// Configures both banks; epoch_length is W, 1 <= W <= max_visits / 2 (so that no bank's window of
-  /// 2W samples can fill a visit counter). Validates everything first.
+  /// 2W samples can fill a visit counter). Validates everything first. Fails closed: thresholds grow
+  /// with the window number n, so the options are refused (bad_threshold_options) unless a cell can
+  /// alarm within 2W visits even in the last window a deployment can reach (n = 2^64).
   status configure_from_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
                                std::uint64_t epoch_length, const sequential_options& options) noexcept {
     if (epoch_length == 0 || epoch_length > detector_type::max_visits / 2) return status::bad_threshold_options;
     detector_type fresh;
     if (const status s = fresh.configure_from_double(q_hat, gamma, epsilon_bar, 0, options); s != status::ok) return s;
+    sequential_threshold<Value> last_window = fresh.threshold_policy();
+    last_window.begin_epoch(window_share(0x1p64));
+    if (!last_window.alarms_within(2 * epoch_length)) return status::bad_threshold_options;
     primary_ = fresh;
     secondary_ = primary_.bank_;
     epoch_length_ = epoch_length;
@@ -118,10 +123,11 @@ class epoch_detector {
   void start_window(unsigned b) noexcept {
     ++windows_started_;
     window_of_[b] = windows_started_;
-    const double n = static_cast<double>(windows_started_);
     primary_.restart(bank(b));
-    bank(b).threshold.begin_epoch(1.0 / (n * (n + 1.0)));
+    bank(b).threshold.begin_epoch(window_share(static_cast<double>(windows_started_)));
   }
+  /// Window n's share of alpha, 1 / (n (n + 1)): the shares sum to 1 over n = 1, 2, ...
+  static constexpr double window_share(double n) noexcept { return 1.0 / (n * (n + 1.0)); }
   BDD_COLD void raise(unsigned b) noexcept {
     const auto& a = bank(b).alarm;
     alarm_.raised = true;

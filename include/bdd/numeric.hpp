@@ -61,6 +61,11 @@ struct floating_traits_base {
   static constexpr bool stores_deviation = true;  ///< a cell's accumulator is its D (see deviation)
 
   static constexpr bool accepts(Real v) noexcept { return is_below_two_pow_64(v); }
+  /// The largest threshold (xi, or xi + r in sequential mode) a detector takes: half the largest
+  /// reward magnitude accepted, so that one sample at the edge of the accepted range, of the sign
+  /// opposite to Q-hat(x,u) - gamma*V-hat(x'), has |d| at least twice any threshold and a factor no
+  /// rounding can close. Larger ones are refused: a detector must be able to alarm (fail closed).
+  static constexpr Real largest_threshold() noexcept { return Real(0x1p63); }
   static constexpr status classify_rejected(Real v) noexcept {
     return is_finite(v) ? status::reward_out_of_range : status::reward_not_finite;
   }
@@ -176,6 +181,11 @@ struct numeric_traits<fixed<F, Storage>> {
   }
   static constexpr status classify_rejected(value_type v) noexcept {
     return v.is_nan() ? status::reward_not_finite : status::reward_out_of_range;
+  }
+  /// The largest threshold a detector takes (see floating_traits_base): half of max, so that a
+  /// sample at the edge of the accepted range exceeds any threshold; exact integers decide it.
+  static constexpr value_type largest_threshold() noexcept {
+    return value_type::from_raw(static_cast<Storage>(value_type::raw_max / 2));
   }
   static constexpr value_type from_double(double v) noexcept { return value_type(v); }
   static constexpr double to_double(value_type v) noexcept { return v.to_double(); }

@@ -23,11 +23,13 @@ enum class status : std::uint8_t {
   bad_gamma,              ///< the discount is not in [0, 1] or not representable
   bad_epsilon_bar,        ///< the error over-estimate is negative, non-finite, or its bound overflows
   bad_q_table,            ///< an entry of Q-hat (or gamma * V-hat) is non-finite or out of range
-  bad_threshold_options,  ///< the threshold policy's options are invalid (e.g. alpha not in (0, 1))
+  bad_threshold_options,  ///< the threshold policy's options are invalid (e.g. alpha not in (0, 1)),
+                          ///< or give thresholds with which no cell could ever alarm
+  bad_min_samples,        ///< the latch's warm-up is longer than any stream the table can count
 };
 
 /// Number of enumerators; rejection counters are indexed by status.
-inline constexpr std::uint8_t status_count = 12;
+inline constexpr std::uint8_t status_count = 13;
 
 /// A stable, lower-case name for logs and key=value output.
 constexpr const char* to_string(status s) noexcept {
@@ -56,6 +58,8 @@ constexpr const char* to_string(status s) noexcept {
       return "bad_q_table";
     case status::bad_threshold_options:
       return "bad_threshold_options";
+    case status::bad_min_samples:
+      return "bad_min_samples";
   }
   return "unknown";
 }

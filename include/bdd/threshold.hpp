@@ -26,7 +26,10 @@
 // T in [2^k, 2^(k+1)) is taken at its lower end, 2^k (conservative), and xi + r(2^k) is precomputed
 // for the 32 buckets, rounded up to Value. The bucket is the position of T's highest set bit; the
 // test is the detector's usual division-free |D| > threshold * T. Pruning is unnecessary: a rarely
-// visited cell has a large radius. Buckets whose threshold Value cannot represent never alarm.
+// visited cell has a large radius. Buckets whose threshold Value cannot represent, or which exceeds
+// numeric_traits<Value>::largest_threshold() (half the reward range), never alarm; a
+// configuration in which no bucket that a cell can reach has a threshold is refused
+// (status::bad_threshold_options), so that an accepted one can always alarm.
 #ifndef BDD_THRESHOLD_HPP
 #define BDD_THRESHOLD_HPP
 
@@ -82,11 +85,22 @@ constexpr unsigned highest_bit(std::uint32_t v) noexcept {
 #endif
 }
 
-/// The normal-mixture radius for the mean after T samples: sqrt((s^2 T + rho) log((s^2 T + rho)/(rho a^2))) / T
-/// with rho = s^2 * rho_samples. Double precision, no <cmath>.
-constexpr double mixture_radius(double t, double sigma, double rho_samples, double a) noexcept {
-  const double v = sigma * sigma * t, rho = sigma * sigma * rho_samples;
-  return detail::sqrt((v + rho) * detail::log((v + rho) / (rho * a * a))) / t;
+/// The normal-mixture radius for the mean after T samples,
+///     r(T) = sqrt((s^2 T + rho) log((s^2 T + rho) / (rho a^2))) / T,   rho = s^2 * rho_samples,
+/// in double, no <cmath>, in a form in which no intermediate can overflow or underflow for any
+/// s, rho_samples > 0 and log_a = log a < 0 (a in (0, 1)). s^2 cancels inside the log:
+///     r(T) = s * sqrt(T + rho_samples) * sqrt(L) / T,   L = log(1 + T / rho_samples) - 2 log a,
+/// and both terms of L are >= 0, so they add without cancellation. The result is infinite only when
+/// the radius itself exceeds the double range (s near 1e300), and rounds to a tiny number or 0 only
+/// when it is below 2^-1000; the caller treats both (sequential_threshold::begin_epoch).
+constexpr double mixture_radius(double t, double sigma, double rho_samples, double log_a) noexcept {
+  const double ratio = t / rho_samples;
+  // log(1 + T/rho) directly while T/rho is finite (then 1 + T/rho rounds by at most half an ulp of a
+  // number >= 1: an absolute error below 2^-53 in the log); past that rho < 2^-990 and
+  // log T - log rho is a sum of two non-negative terms.
+  const double growth = detail::is_finite(ratio) ? detail::log(1.0 + ratio) : detail::log(t) - detail::log(rho_samples);
+  const double level = growth - 2.0 * log_a;
+  return sigma * (detail::sqrt(t + rho_samples) * detail::sqrt(level) / t);
 }
 
 template <typename Value>
@@ -99,31 +113,48 @@ class sequential_threshold {
   static constexpr unsigned buckets = 32;
 
   /// Validates the options and builds the table for level alpha. Changes nothing when refused.
+  /// Fails closed: refused unless some bucket that a cell can reach (T <= max_visits) has a
+  /// threshold, so that an accepted configuration can always alarm. (A radius too large for double
+  /// is infinite; its bucket, like any whose threshold Value cannot hold, is disabled.)
   status configure(double xi, std::size_t cells, const options& o) noexcept {
     if (!(o.alpha > 0.0 && o.alpha < 1.0) || !(o.sigma > 0.0) || !detail::is_finite(o.sigma) ||
-        !(o.rho_samples > 0.0) || !detail::is_finite(o.rho_samples) || cells == 0) {
+        !(o.rho_samples > 0.0) || !detail::is_finite(o.rho_samples) || cells == 0 || !(xi >= 0.0) ||
+        !detail::is_finite(xi)) {
       return status::bad_threshold_options;
     }
-    xi_ = xi;
-    options_ = o;
-    cells_ = cells;
-    begin_epoch(1.0);
+    sequential_threshold trial;
+    trial.xi_ = xi;
+    trial.options_ = o;
+    trial.cells_ = cells;
+    trial.begin_epoch(1.0);
+    if (!trial.alarms_within(traits::max_visits)) return status::bad_threshold_options;
+    *this = trial;
     return status::ok;
   }
 
   /// Rebuilds the table for the share alpha_share * alpha of the error budget (the epoch detector
-  /// spends alpha over its epochs this way).
+  /// spends alpha over its epochs this way), 0 < alpha_share <= 1.
   void begin_epoch(double alpha_share) noexcept {
     alpha_share_ = alpha_share;
     first_testable_ = buckets;
     for (unsigned k = buckets; k-- > 0;) {
-      // The factor covers the few ulps by which detail::log/sqrt may fall short of the true radius.
-      const double limit = xi_ + radius_at_bucket(k) * (1.0 + 0x1p-40);
+      const double r = conservative(radius_at_bucket(k));
+      double limit = xi_ + r;
+      if (detail::is_finite(limit) && limit - xi_ < r) limit = detail::next_up(limit);  // xi + r rounded down
       const Value v = round_up(limit);
-      if (!traits::accepts(v)) break;  // r grows toward small T: every lower bucket fails too
+      // r grows toward small T: every lower bucket fails too
+      if (!traits::accepts(v) || traits::largest_threshold() < v) break;
       thresholds_[k] = v;
       first_testable_ = k;
     }
+  }
+
+  /// Whether a cell of at most `visits` visits can alarm under this table: the bucket of some
+  /// T <= visits has a threshold.
+  bool alarms_within(std::uint64_t visits) const noexcept {
+    const std::uint32_t reachable =
+        visits < traits::max_visits ? static_cast<std::uint32_t>(visits) : traits::max_visits;
+    return reachable > 0 && first_testable_ <= highest_bit(reachable);
   }
 
   static constexpr bool kept(std::uint32_t visits, std::uint64_t /*samples*/, std::uint64_t /*prune*/) noexcept {
@@ -139,14 +170,24 @@ class sequential_threshold {
     return k >= first_testable_ ? thresholds_[k] : traits::nan();
   }
   /// r(2^k) in double at the current share of alpha (computed, not stored: it costs RAM per bank).
+  /// a = alpha * share / cells enters as its log, a sum of three logs, so that no product of small
+  /// numbers can underflow.
   double radius_at_bucket(unsigned k) const noexcept {
     if (k >= buckets) return 0.0;
-    const double a = options_.alpha * alpha_share_ / static_cast<double>(cells_);
-    return mixture_radius(static_cast<double>(std::uint64_t{1} << k), options_.sigma, options_.rho_samples, a);
+    const double log_a =
+        detail::log(options_.alpha) + detail::log(alpha_share_) - detail::log(static_cast<double>(cells_));
+    return mixture_radius(static_cast<double>(std::uint64_t{1} << k), options_.sigma, options_.rho_samples, log_a);
   }
   unsigned first_testable_bucket() const noexcept { return first_testable_; }
 
  private:
+  // An upper bound on the true radius: the factor covers the few ulps by which detail::log and sqrt
+  // may fall short of it; a radius that rounded into the subnormal range or to 0 (sigma below about
+  // 1e-300) is replaced by 2^-1000, above it.
+  static constexpr double conservative(double radius) noexcept {
+    const double padded = radius * (1.0 + 0x1p-40);
+    return padded > 0x1p-1000 ? padded : 0x1p-1000;
+  }
   // The smallest Value >= x (conservative: a threshold never rounds below the boundary).
   static Value round_up(double x) noexcept {
     Value v = traits::from_double(x);
