@@ -59,6 +59,12 @@ if(NOT last_out MATCHES "alarm=1\n" OR NOT last_out MATCHES "alarm_threshold=")
   message(FATAL_ERROR "sequential replay printed: ${last_out}")
 endif()
 expect(2 "--mode 'fast'" single --mode fast)
+# a vanishing sigma once made every threshold NaN (no alarm possible, exit 0): now the radius is ~0
+# and the threshold is the bound itself, finite
+expect(0 "" single --episode-length 10 --detect-steps 100 --mode sequential --sigma 1e-300 --out-dir tiny-sigma)
+if(last_out MATCHES "nan" OR NOT last_out MATCHES "no_attack: breach=[01] max_abs_mean=[0-9.]+ threshold=[0-9]")
+  message(FATAL_ERROR "sequential single with sigma 1e-300 printed: ${last_out}")
+endif()
 expect(0 "wrote" delay --trials 3 --lags 0,2000 --horizon 3000 --fractions 50,100 --sigma 1.5 --out-dir delay)
 foreach(f delay_lag.csv delay_lag.svg delay_fraction.csv delay_fraction.svg)
   if(NOT EXISTS ${WORK}/delay/${f})
