@@ -134,3 +134,27 @@ TEST_CASE("epoch detector: window n is tested at exactly alpha / (n (n + 1)) of 
     window_of[n % 2 == 1 ? 1 : 0] = n;  // window 3 on bank 1 (at W), window 4 on bank 0 (at 2W), ...
   }
 }
+
+TEST_CASE("epoch detector: the alarm record is frozen at the first alarm of either bank") {
+  bdd::epoch_detector<2, 2, double> d;
+  bdd::sequential_options o;
+  o.sigma = 1.0;
+  REQUIRE(d.configure_from_double(zero_q, 0.0, 0.1, 50, o) == status::ok);
+  std::uint64_t t = 0;
+  while (!d.breached() && t < 1000) {
+    REQUIRE(d.update(0, 0, -3.0, 0) == status::ok);
+    ++t;
+  }
+  REQUIRE(d.breached());
+  const auto first = d.alarm();
+  CHECK(first.sample == t);
+  CHECK(first.x == 0);
+  CHECK(first.u == 0);
+  // both banks go on alarming on a far larger deviation elsewhere; the record keeps the first
+  for (int k = 0; k < 300; ++k) REQUIRE(d.update(1, 1, 50.0, 0) == status::ok);
+  CHECK(d.alarm().sample == first.sample);
+  CHECK(d.alarm().window == first.window);
+  CHECK(d.alarm().bank == first.bank);
+  CHECK(d.alarm().x == 0);
+  CHECK(d.alarm().statistic == first.statistic);
+}

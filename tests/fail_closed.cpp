@@ -214,6 +214,20 @@ TEST_CASE("fail closed: the sequential options that once silenced the detector n
     CHECK(d.alarm().threshold > 0.1);  // xi + r rounded up, never below the boundary
     CHECK(d.alarm().threshold <= std::nextafter(0.1, 1.0));
   }
+  SUBCASE("sigma in the subnormal range with xi = 0: the threshold stays above 0, never below the boundary") {
+    o.sigma = 1e-320;
+    D d = D::from_double(q, 0.0, 0.0, 0, o);
+    REQUIRE(d.configuration() == status::ok);
+    CHECK(d.threshold_policy().threshold(1, 0.0) > 0.0);
+    CHECK(d.threshold_policy().threshold(1, 0.0) < 1e-300);
+  }
+  SUBCASE("Q16.16: the top reachable bucket (2^30: max_visits < 2^31) may be the only testable one") {
+    using F = bdd::detector<2, 1, q16_16, bdd::sequential_threshold<q16_16>>;
+    o.sigma = 9.36e7;  // r(2^30) ~ 14,000 fits under 16,384; r(2^29) ~ 19,600 does not
+    F top = F::from_double(q, 0.0, 0.1, 0, o);
+    REQUIRE(top.configuration() == status::ok);
+    CHECK(top.threshold_policy().first_testable_bucket() == 30);
+  }
   SUBCASE("alpha / cells near the smallest double: the log of the level is finite") {
     o.alpha = 1e-320;
     D d = D::from_double(q, 0.0, 0.1, 0, o);

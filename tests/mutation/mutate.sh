@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Mutation testing of the library headers: applies each mutant of mutants.txt (one plausible bug a
+# line) to a copy of the tree, one at a time, rebuilds the unit suites in all four layout
+# configurations and reports which mutants no suite noticed. The habit: run it after changing a
+# header; a survivor is a missing test, or an equivalent mutant to explain in mutants.txt.
+#   bash tests/mutation/mutate.sh [REGEX]    only the mutants whose line matches REGEX
+# Takes ~30 s a mutant on 2 cores. Exit status: 0 if every mutant was caught, 1 otherwise.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+list="$root/tests/mutation/mutants.txt"
+filter="${1:-}"
+work="${BDD_MUTATE_DIR:-$root/build/mutate}"
+bash "$root/toolchain/install-deps.sh"
+
+# A private copy of the tree (tracked and new files), so the working tree is never touched.
+rm -rf "$work/src"
+mkdir -p "$work/src"
+(cd "$root" && git ls-files -co --exclude-standard -z | xargs -0 cp --parents -t "$work/src")
+cmake -S "$work/src" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBDD_BUILD_TESTS=ON \
+  -DBDD_BUILD_EXAMPLES=OFF -DBDD_BUILD_BENCHMARKS=OFF >/dev/null
+suites=(bdd_tests bdd_tests_sums_returns0_fold_cap0 bdd_tests_sums_returns1_fold_cap0 bdd_tests_sums_returns0_fold_cap1)
+jobs=$(nproc 2>/dev/null || echo 2)
+
+build_and_test() {  # 0: every suite passed; 1: some suite failed; 2: the build failed
+  cmake --build "$work/build" -j "$jobs" --target "${suites[@]}" >"$work/build.log" 2>&1 || return 2
+  for s in "${suites[@]}"; do
+    timeout 300 "$work/build/tests/$s" >"$work/test.log" 2>&1 || return 1
+  done
+  return 0
+}
+
+echo "mutate: the unmutated tree must pass" >&2
+if ! build_and_test; then
+  echo "mutate: the unmutated suites fail; see $work/build.log and $work/test.log" >&2
+  exit 2
+fi
+
+caught=0 survived=0 stillborn=0 n=0
+survivors=()
+while IFS= read -r line; do
+  [[ -z "$line" || "$line" == \#* ]] && continue
+  [[ -n "$filter" && ! "$line" =~ $filter ]] && continue
+  n=$((n + 1))
+  header=${line%% | *}
+  file="$work/src/include/bdd/$header"
+  cp "$root/include/bdd/$header" "$file"
+  # Replace the one occurrence of the text with the replacement (both literal).
+  count=$(MUTANT="$line" perl -e '
+    my @f = split / \| /, $ENV{MUTANT}, 4;
+    my ($path, $from, $to) = ($ARGV[0], $f[1], $f[2]);
+    local $/; open my $in, "<", $path or die; my $text = <$in>; close $in;
+    my $n = () = $text =~ /\Q$from\E/g;
+    if ($n == 1) { $text =~ s/\Q$from\E/$to/; open my $out, ">", $path or die; print $out $text; close $out; }
+    print $n;' "$file")
+  if [[ "$count" != 1 ]]; then
+    echo "mutate: line '$line': the text occurs $count times in $header (must be once)" >&2
+    cp "$root/include/bdd/$header" "$file"
+    exit 2
+  fi
+  what=${line##* | }
+  set +e
+  build_and_test
+  outcome=$?
+  set -e
+  case $outcome in
+    1) caught=$((caught + 1)); printf 'caught     %-22s %s\n' "$header" "$what" ;;
+    0) survived=$((survived + 1)); survivors+=("$header: $what"); printf 'SURVIVED   %-22s %s\n' "$header" "$what" ;;
+    2) stillborn=$((stillborn + 1)); printf 'no build   %-22s %s\n' "$header" "$what" ;;
+  esac
+  cp "$root/include/bdd/$header" "$file"
+done <"$list"
+
+valid=$((caught + survived))
+echo "mutation score: $caught of $valid mutants caught ($stillborn did not build, of $n applied)"
+for s in "${survivors[@]+"${survivors[@]}"}"; do echo "  survived: $s"; done
+((survived == 0))
