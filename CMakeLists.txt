@@ -17,10 +17,11 @@ option(BDD_BUILD_BENCHMARKS "Build the bdd benchmarks (needs Google Benchmark)" 
 option(BDD_INSTALL "Generate the install and export rules" ${PROJECT_IS_TOP_LEVEL})
 
 # Warnings as errors on the project's own targets only, never on consumers of bdd::bdd.
+option(BDD_WARNINGS_AS_ERRORS "Turn warnings into errors on the project's own targets" ON)
 add_library(bdd_warnings INTERFACE)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(bdd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion
-                                                -Wshadow -Werror)
+  target_compile_options(bdd_warnings INTERFACE -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow
+                                                $<$<BOOL:${BDD_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 
 # ---- host-only code -----------------------------------------------------------------------------

@@ -34,6 +34,12 @@ foreach(layout IN ITEMS 00 10 01)  # BDD_FIXED_SUMS_RETURNS, BDD_FOLD_CAP_INTO_T
   set_tests_properties("${name}" PROPERTIES LABELS unit)
 endforeach()
 
+# ---- libFuzzer targets (clang; the asan-clang preset turns them on) ---------------------------------
+option(BDD_BUILD_FUZZERS "Build the libFuzzer targets and run each briefly in CTest (needs clang)" OFF)
+if(BDD_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
 # ---- the simulation library ------------------------------------------------------------------------
 if(TARGET bdd_sim)
   add_executable(bdd_sim_tests main.cpp sim/mdp.cpp sim/experiment.cpp sim/io.cpp)

@@ -4,7 +4,7 @@
 # configurations and reports which mutants no suite noticed. The habit: run it after changing a
 # header; a survivor is a missing test, or an equivalent mutant to explain in mutants.txt.
 #   bash tests/mutation/mutate.sh [REGEX]    only the mutants whose line matches REGEX
-# Takes ~30 s a mutant on 2 cores. Exit status: 0 if every mutant was caught, 1 otherwise.
+# Takes 10-40 s a mutant on 2 cores (a warning does not stop a mutant from building). Exit status: 0 if every mutant was caught, 1 otherwise.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 list="$root/tests/mutation/mutants.txt"
@@ -17,13 +17,14 @@ rm -rf "$work/src"
 mkdir -p "$work/src"
 (cd "$root" && git ls-files -co --exclude-standard -z | xargs -0 cp --parents -t "$work/src")
 cmake -S "$work/src" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBDD_BUILD_TESTS=ON \
-  -DBDD_BUILD_EXAMPLES=OFF -DBDD_BUILD_BENCHMARKS=OFF >/dev/null
+  -DBDD_BUILD_EXAMPLES=OFF -DBDD_BUILD_BENCHMARKS=OFF -DBDD_WARNINGS_AS_ERRORS=OFF >/dev/null
 suites=(bdd_tests bdd_tests_sums_returns0_fold_cap0 bdd_tests_sums_returns1_fold_cap0 bdd_tests_sums_returns0_fold_cap1)
 jobs=$(nproc 2>/dev/null || echo 2)
 
-build_and_test() {  # 0: every suite passed; 1: some suite failed; 2: the build failed
-  cmake --build "$work/build" -j "$jobs" --target "${suites[@]}" >"$work/build.log" 2>&1 || return 2
+build_and_test() {  # 0: every suite passed; 1: some suite failed; 2: a build failed
+  # Suite by suite, stopping at the first that fails: most mutants need only the first build.
   for s in "${suites[@]}"; do
+    cmake --build "$work/build" -j "$jobs" --target "$s" >"$work/build.log" 2>&1 || return 2
     timeout 300 "$work/build/tests/$s" >"$work/test.log" 2>&1 || return 1
   done
   return 0

@@ -34,6 +34,11 @@ TEST_CASE("Q-table reader: every malformed input names the file - the line and t
   CHECK_FALSE(parse_q_table("1,nan\n", "q.csv", q, error));
   CHECK(error == "q.csv:1: column 2: Q-hat entries must be finite");
   CHECK_FALSE(parse_q_table("1,2x\n", "q.csv", q, error));
+  // found by the fuzzer: a line of a vertical tab (or form feed) alone was a row of no columns
+  CHECK_FALSE(parse_q_table("\v\n", "q.csv", q, error));
+  CHECK(error == "q.csv: empty file (no Q-table rows)");
+  REQUIRE(parse_q_table("\f1 2\v\n\v\n3\v4\n", "q.csv", q, error));
+  CHECK(q.values == std::vector<double>{1, 2, 3, 4});
   CHECK_FALSE(read_q_table("/nonexistent/q.csv", q, error));
   CHECK(error == "/nonexistent/q.csv: cannot open for reading");
 }

@@ -11,12 +11,16 @@
 namespace bdd::sim {
 namespace {
 
+// What separates words: the blanks of isspace(), so that a line the word split finds empty counts as
+// blank everywhere (a lone vertical tab once made a row of no columns: a 1x0 Q-table).
+constexpr const char* blanks = " \t\r\v\f";
+
 // A line with a comma is split on commas (each field trimmed; an empty field stays, to be refused);
 // a line without one is split on blanks.
 std::vector<std::string> fields_of(const std::string& line) {
   std::vector<std::string> out;
   auto trim = [](const std::string& f) {
-    const auto a = f.find_first_not_of(" \t"), b = f.find_last_not_of(" \t");
+    const auto a = f.find_first_not_of(blanks), b = f.find_last_not_of(blanks);
     return a == std::string::npos ? std::string() : f.substr(a, b - a + 1);
   };
   if (line.find(',') != std::string::npos) {
@@ -50,7 +54,7 @@ bool parse_index(const std::string& s, std::size_t& v) {
 }
 std::string where(const std::string& name, std::size_t line) { return name + ":" + std::to_string(line) + ": "; }
 bool skip(const std::string& line) {
-  const auto first = line.find_first_not_of(" \t\r");
+  const auto first = line.find_first_not_of(blanks);
   return first == std::string::npos || line[first] == '#';
 }
 

@@ -1,0 +1,91 @@
+// tests/fuzz/fuzz_readers.cpp -- libFuzzer target: every reader of bdd::sim (Q-tables,
+// trajectories, shard files). Asserted: a reader never crashes or throws; a refusal says why,
+// starting with the file's name; what it accepts satisfies the format's invariants (finite Q-hat in
+// a full rectangle, indices inside the table, no more detections or false alarms than trials) and
+// survives a round trip through its writer unchanged.
+#include <bdd/sim/io.hpp>
+#include <bdd/sim/montecarlo.hpp>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "fuzz_input.hpp"
+
+namespace {
+
+const std::string name = "fuzz.csv";
+
+bool same_number(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+void q_tables(const std::string& text) {
+  bdd::sim::q_table q;
+  std::string error;
+  if (!bdd::sim::parse_q_table(text, name, q, error)) {
+    FUZZ_CHECK(error.rfind(name, 0) == 0);
+    return;
+  }
+  FUZZ_CHECK(q.states > 0 && q.actions > 0 && q.values.size() == q.states * q.actions);
+  for (double v : q.values) FUZZ_CHECK(std::isfinite(v));
+  bdd::sim::q_table again;
+  FUZZ_CHECK(bdd::sim::parse_q_table(bdd::sim::format_q_table(q), name, again, error));
+  FUZZ_CHECK(again.states == q.states && again.actions == q.actions && again.values == q.values);
+}
+
+void trajectories(const std::string& text, std::size_t states, std::size_t actions) {
+  std::vector<bdd::sim::transition_record> records;
+  std::string error;
+  if (!bdd::sim::parse_trajectory(text, name, states, actions, records, error)) {
+    FUZZ_CHECK(error.rfind(name, 0) == 0);
+    return;
+  }
+  for (const auto& t : records) FUZZ_CHECK(t.x < states && t.u < actions && t.x_next < states);
+  std::vector<bdd::sim::transition_record> again;
+  FUZZ_CHECK(bdd::sim::parse_trajectory(bdd::sim::format_trajectory(records), name, states, actions, again, error));
+  FUZZ_CHECK(again.size() == records.size());
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    FUZZ_CHECK(again[k].x == records[k].x && again[k].u == records[k].u && again[k].x_next == records[k].x_next);
+    FUZZ_CHECK(same_number(again[k].r, records[k].r));
+  }
+}
+
+void shards(const std::string& text) {
+  std::vector<bdd::sim::point_result> points;
+  std::string error;
+  if (!bdd::sim::parse_points(text, name, points, error)) {
+    FUZZ_CHECK(error.rfind(name, 0) == 0);
+    return;
+  }
+  for (const auto& p : points) {
+    FUZZ_CHECK(p.detections <= p.trials && p.false_alarms <= p.trials);
+    FUZZ_CHECK(std::isfinite(p.sum_epsilon) && std::isfinite(p.sum_bound) && std::isfinite(p.sum_detection_delay));
+  }
+  std::vector<bdd::sim::point_result> again;
+  FUZZ_CHECK(bdd::sim::parse_points(bdd::sim::format_points(points), name, again, error));
+  FUZZ_CHECK(again.size() == points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    FUZZ_CHECK(again[k].agent_episodes == points[k].agent_episodes && again[k].trials == points[k].trials &&
+               again[k].detections == points[k].detections && again[k].false_alarms == points[k].false_alarms);
+    FUZZ_CHECK(again[k].sum_epsilon == points[k].sum_epsilon && again[k].sum_bound == points[k].sum_bound);
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 2) return 0;
+  const std::string text(reinterpret_cast<const char*>(data) + 2, size - 2);
+  switch (data[0] % 3) {
+    case 0:
+      q_tables(text);
+      break;
+    case 1:
+      trajectories(text, 1u + data[1] % 16, 1u + (data[1] >> 4));
+      break;
+    default:
+      // the shard header starts the text, so that the fuzzer reaches the rows
+      shards(data[1] % 2 ? std::string(bdd::sim::shard_header) + "\n" + text : text);
+  }
+  return 0;
+}
