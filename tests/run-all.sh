@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# The whole test suite: installs what is missing, builds, and runs every test in the release build
-# and again under the address and undefined-behaviour sanitizers.
+# The whole test suite: installs what is missing, builds, and runs every test in the release build,
+# again under the address and undefined-behaviour sanitizers (GCC), and under clang's with the
+# libFuzzer targets, each run for a short fixed time.
 #   bash tests/run-all.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash toolchain/install-deps.sh cross
 
 jobs=$(nproc 2>/dev/null || echo 2)
-for preset in default asan; do
+for preset in default asan asan-clang; do
   echo "== $preset: configure, build, test" >&2
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" -j "$jobs"

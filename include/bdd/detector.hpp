@@ -202,7 +202,7 @@ class detector {
   ///   epsilon_bar:  >= 0, and xi at most numeric_traits<Value>::largest_threshold() (half the
   ///                 largest accepted reward: some sample can always exceed it)
   ///                                                 else status::bad_epsilon_bar
-  ///   Q-hat:        every entry, and every gamma * V-hat, accepted by Value (numeric.hpp)
+  ///   Q-hat:        every entry accepted by Value (numeric.hpp; then so is every gamma * V-hat)
   ///                                                 else status::bad_q_table
   ///   min_samples:  at most max_samples              else status::bad_min_samples
   /// min_samples: the latched alarm (breached()) starts testing once t_c reaches it.
@@ -411,11 +411,12 @@ class detector {
     if (!traits::accepts(epsilon_bar) || epsilon_bar < traits::zero()) return status::bad_epsilon_bar;
     const Value xi = epsilon_bar + gamma * epsilon_bar;  // not (1 + gamma): 1 + gamma may not fit Value
     if (!usable_threshold(xi)) return status::bad_epsilon_bar;
+    // gamma * V-hat needs no test of its own: gamma is in [0, 1], so |gamma * V-hat(k)| <= |V-hat(k)|
+    // (rounding is monotone), and V-hat(k) is an entry.
     for (std::size_t k = 0; k < States; ++k) {
       for (std::size_t j = 0; j < Actions; ++j) {
         if (!traits::accepts(q_hat[k][j])) return status::bad_q_table;
       }
-      if (!traits::accepts(gamma * row_max(q_hat[k]))) return status::bad_q_table;
     }
     Threshold threshold{};
     if (const status s = threshold.configure(traits::to_double(xi), cells, options); s != status::ok) return s;
@@ -434,13 +435,12 @@ class detector {
     if (!detail::is_finite(epsilon_bar) || epsilon_bar < 0.0) return status::bad_epsilon_bar;
     const Value xi = traits::from_double((1.0 + gamma) * epsilon_bar);
     if (!usable_threshold(xi)) return status::bad_epsilon_bar;
-    for (std::size_t k = 0; k < States; ++k) {
+    for (std::size_t k = 0; k < States; ++k) {  // gamma * V-hat: as above
       for (std::size_t j = 0; j < Actions; ++j) {
         if (!detail::is_finite(q_hat[k][j]) || !traits::accepts(traits::from_double(q_hat[k][j]))) {
           return status::bad_q_table;
         }
       }
-      if (!traits::accepts(traits::from_double(gamma * row_max(q_hat[k])))) return status::bad_q_table;
     }
     Threshold threshold{};
     if (const status s = threshold.configure(traits::to_double(xi), cells, options); s != status::ok) return s;

@@ -16,6 +16,9 @@ bash "$root/toolchain/install-deps.sh"
 rm -rf "$work/src"
 mkdir -p "$work/src"
 (cd "$root" && git ls-files -co --exclude-standard -z | xargs -0 cp --parents -t "$work/src")
+# The headers as they were at the start: mutants apply to these, even if the tree changes meanwhile.
+rm -rf "$work/pristine"
+cp -r "$work/src/include/bdd" "$work/pristine"
 cmake -S "$work/src" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBDD_BUILD_TESTS=ON \
   -DBDD_BUILD_EXAMPLES=OFF -DBDD_BUILD_BENCHMARKS=OFF -DBDD_WARNINGS_AS_ERRORS=OFF >/dev/null
 suites=(bdd_tests bdd_tests_sums_returns0_fold_cap0 bdd_tests_sums_returns1_fold_cap0 bdd_tests_sums_returns0_fold_cap1)
@@ -44,7 +47,7 @@ while IFS= read -r line; do
   n=$((n + 1))
   header=${line%% | *}
   file="$work/src/include/bdd/$header"
-  cp "$root/include/bdd/$header" "$file"
+  cp "$work/pristine/$header" "$file"
   # Replace the one occurrence of the text with the replacement (both literal).
   count=$(MUTANT="$line" perl -e '
     my @f = split / \| /, $ENV{MUTANT}, 4;
@@ -55,7 +58,7 @@ while IFS= read -r line; do
     print $n;' "$file")
   if [[ "$count" != 1 ]]; then
     echo "mutate: line '$line': the text occurs $count times in $header (must be once)" >&2
-    cp "$root/include/bdd/$header" "$file"
+    cp "$work/pristine/$header" "$file"
     exit 2
   fi
   what=${line##* | }
@@ -68,7 +71,7 @@ while IFS= read -r line; do
     0) survived=$((survived + 1)); survivors+=("$header: $what"); printf 'SURVIVED   %-22s %s\n' "$header" "$what" ;;
     2) stillborn=$((stillborn + 1)); printf 'no build   %-22s %s\n' "$header" "$what" ;;
   esac
-  cp "$root/include/bdd/$header" "$file"
+  cp "$work/pristine/$header" "$file"
 done <"$list"
 
 valid=$((caught + survived))
