@@ -82,6 +82,12 @@ add_test(NAME "freestanding: no hosted header is included"
          COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/include -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 set_tests_properties("freestanding: no hosted header is included" PROPERTIES LABELS freestanding)
 
+# ---- warnings: every public template instantiated, g++ and clang++, host and both Cortex-M targets --
+add_test(NAME "warnings: every public template compiles warning-free with g++ and clang++, host and Cortex-M"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_warnings.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties("warnings: every public template compiles warning-free with g++ and clang++, host and Cortex-M"
+                     PROPERTIES LABELS freestanding)
+
 # ---- no heap, no exceptions: the symbols of a freestanding instantiation ---------------------------
 add_library(bdd_freestanding_object OBJECT freestanding_instantiation.cpp)
 target_link_libraries(bdd_freestanding_object PRIVATE bdd::bdd bdd_warnings)

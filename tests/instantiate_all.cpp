@@ -1,0 +1,22 @@
+// Every public template, at several shapes and in every Value type, instantiated in one translation
+// unit: tests/check_warnings.sh compiles it with the project's warning set as errors, with g++ and
+// clang++, for the host and for the Cortex-M4F and Cortex-M0+ targets. (The header-alone syntax checks
+// instantiate nothing, so a warning inside a template body would pass them.)
+#include <bdd/bdd.hpp>
+#define BDD_SHAPES(V, T) \
+  template class bdd::detector<1, 1, V, T>; \
+  template class bdd::detector<11, 3, V, T>; \
+  template class bdd::detector<32, 4, V, T>; \
+  template class bdd::detector<256, 16, V, T>;
+BDD_SHAPES(float, bdd::paper_threshold<float>)
+BDD_SHAPES(double, bdd::paper_threshold<double>)
+BDD_SHAPES(bdd::q16_16, bdd::paper_threshold<bdd::q16_16>)
+BDD_SHAPES(float, bdd::sequential_threshold<float>)
+BDD_SHAPES(double, bdd::sequential_threshold<double>)
+BDD_SHAPES(bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>)
+template class bdd::epoch_detector<11, 3, float>;
+template class bdd::epoch_detector<11, 3, double>;
+template class bdd::epoch_detector<11, 3, bdd::q16_16>;
+template class bdd::sample_distribution<11, 3>;
+template class bdd::fixed<16, std::int32_t>;
+template class bdd::fixed<15, std::int16_t>;
