@@ -121,6 +121,18 @@ foreach(target cortex-m4f cortex-m0plus)
   set_tests_properties("firmware: ${target}" PROPERTIES LABELS firmware TIMEOUT 600)
 endforeach()
 
+# The toolchain files serve a project of its own: its own startup and linker script, bdd::bdd linked.
+find_program(BDD_ARM_READELF_FOR_TESTS arm-none-eabi-readelf)
+foreach(target cortex-m4f cortex-m0plus)
+  add_test(NAME "consumer: a firmware project of its own with toolchain/arm-${target}.cmake"
+           COMMAND ${CMAKE_COMMAND} -DTOOLCHAIN=${PROJECT_SOURCE_DIR}/toolchain/arm-${target}.cmake
+                   -DBDD_SOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cross-consumer-${target}
+                   -DGENERATOR=${CMAKE_GENERATOR} -DREADELF=${BDD_ARM_READELF_FOR_TESTS}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/cross/run.cmake)
+  set_tests_properties("consumer: a firmware project of its own with toolchain/arm-${target}.cmake" PROPERTIES
+                       LABELS firmware)
+endforeach()
+
 # ---- the firmware's committed data headers are what the host generator writes today ---------------
 if(TARGET make_firmware_data AND TARGET bdd-sim)
   add_test(NAME "firmware: committed data matches the generator"

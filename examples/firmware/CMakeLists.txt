@@ -7,12 +7,36 @@ if(NOT CMAKE_CROSSCOMPILING)
   message(FATAL_ERROR "configure the firmware with a toolchain file from toolchain/")
 endif()
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../.. bdd)  # bdd::bdd, nothing else (a subproject)
-set(BDD_FIRMWARE_TARGET "${BDD_ARM_QEMU_MACHINE}" CACHE STRING "name of the target in reports")
 
-set(fw_options -O2 -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror)
-add_executable(bdd_firmware main.cpp ${BDD_ARM_STARTUP})
-set_target_properties(bdd_firmware PROPERTIES SUFFIX ".elf")
-target_link_libraries(bdd_firmware PRIVATE bdd::bdd)
+# The emulated board of each core: QEMU's machine, its linker script and the startup code, all in
+# toolchain/arm/. The toolchain files know only the core; the board is this example's choice.
+set(board_dir ${CMAKE_CURRENT_SOURCE_DIR}/../../toolchain/arm)
+if(BDD_ARM_CORE STREQUAL "cortex-m4f")
+  set(BDD_ARM_QEMU_MACHINE mps2-an386)
+elseif(BDD_ARM_CORE STREQUAL "cortex-m0plus")
+  set(BDD_ARM_QEMU_MACHINE microbit)
+else()
+  message(FATAL_ERROR "the firmware example runs on the cores of toolchain/arm-cortex-m4f.cmake and "
+                      "toolchain/arm-cortex-m0plus.cmake (BDD_ARM_CORE is '${BDD_ARM_CORE}')")
+endif()
+set(BDD_FIRMWARE_TARGET "${BDD_ARM_QEMU_MACHINE}" CACHE STRING "name of the target in reports")
+# ctest runs the firmware in QEMU; semihosting carries its output and its exit status.
+set(CMAKE_CROSSCOMPILING_EMULATOR qemu-system-arm -M ${BDD_ARM_QEMU_MACHINE} -nographic -monitor none -serial none
+    -semihosting-config enable=on,target=native -kernel)
+# No C library at all: the strictest proof that the library is freestanding. libgcc stays for the
+# compiler's own helpers (64-bit multiply and divide on ARMv6-M, soft float).
+set(board_link_options -nostdlib -nostartfiles -L${board_dir} -T${board_dir}/${BDD_ARM_QEMU_MACHINE}.ld)
+set(BDD_ARM_STARTUP ${board_dir}/startup.cpp)
+function(bdd_board_executable name)
+  add_executable(${name} ${ARGN} ${BDD_ARM_STARTUP})
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf")
+  target_link_options(${name} PRIVATE ${board_link_options})
+  target_link_libraries(${name} PRIVATE bdd::bdd gcc)
+endfunction()
+
+set(fw_options -O2 -ffreestanding -fno-exceptions -fno-rtti -fno-threadsafe-statics -Wall -Wextra -Wpedantic -Wconversion
+               -Wshadow -Werror)
+bdd_board_executable(bdd_firmware main.cpp)
 target_compile_options(bdd_firmware PRIVATE ${fw_options})
 target_compile_features(bdd_firmware PRIVATE cxx_std_17)
 
@@ -63,9 +87,7 @@ foreach(arith q16 f32 q16s q16a floor floorf)
       set(checks 100)
     endif()
     set(t bench_${arith}_${variant})
-    add_executable(${t} bench.cpp ${BDD_ARM_STARTUP})
-    set_target_properties(${t} PROPERTIES SUFFIX ".elf")
-    target_link_libraries(${t} PRIVATE bdd::bdd)
+    bdd_board_executable(${t} bench.cpp)
     target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../benchmarks)  # floor_model.hpp
     target_compile_options(${t} PRIVATE ${fw_options})
     target_compile_definitions(${t} PRIVATE BENCH_ROUNDS=${rounds} BENCH_CHECKS=${checks}
