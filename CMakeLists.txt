@@ -24,6 +24,28 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
                                                 $<$<BOOL:${BDD_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 
+# ---- cross-compiling: the library and the firmware example, nothing of the host's ---------------
+if(CMAKE_CROSSCOMPILING AND PROJECT_IS_TOP_LEVEL)
+  message(STATUS "bdd: cross-compiling for ${CMAKE_SYSTEM_PROCESSOR}: building the library and the firmware "
+                 "example (ctest runs it under QEMU); bdd-sim, the host tests and the benchmarks are skipped")
+  set(BDD_BUILD_TESTS OFF)
+  set(BDD_BUILD_EXAMPLES OFF)
+  set(BDD_BUILD_BENCHMARKS OFF)
+  if(DEFINED BDD_ARM_CORE)
+    enable_testing()
+    add_subdirectory(examples/firmware)
+  endif()
+endif()
+# The test suite needs doctest; without it the tests are off, with a message (not a failed configure).
+if(BDD_BUILD_TESTS)
+  find_package(doctest QUIET)
+  if(NOT doctest_FOUND)
+    message(WARNING "bdd: doctest not found (Debian: doctest-dev; toolchain/install-deps.sh installs it): "
+                    "the tests are off")
+    set(BDD_BUILD_TESTS OFF)
+  endif()
+endif()
+
 # ---- host-only code -----------------------------------------------------------------------------
 if(BDD_BUILD_EXAMPLES OR BDD_BUILD_TESTS OR BDD_BUILD_BENCHMARKS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/CMakeLists.txt)

@@ -1,4 +1,4 @@
-find_package(doctest REQUIRED)
+find_package(doctest REQUIRED)  # the root turns the tests off, with a message, where it is missing
 include(doctest)
 
 # ---- unit suites --------------------------------------------------------------------------------
@@ -131,6 +131,14 @@ foreach(target cortex-m4f cortex-m0plus)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/cross/run.cmake)
   set_tests_properties("consumer: a firmware project of its own with toolchain/arm-${target}.cmake" PROPERTIES
                        LABELS firmware)
+endforeach()
+
+# The root configures without doctest (tests off, with a message) and cross-builds with a toolchain file.
+foreach(mode no-doctest cross)
+  add_test(NAME "consumer: the repository root, ${mode}"
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/root-${mode}
+                   -DGENERATOR=${CMAKE_GENERATOR} -DMODE=${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/root_configurations.cmake)
+  set_tests_properties("consumer: the repository root, ${mode}" PROPERTIES LABELS consumer TIMEOUT 600)
 endforeach()
 
 # ---- the firmware's committed data headers are what the host generator writes today ---------------

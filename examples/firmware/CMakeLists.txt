@@ -6,7 +6,9 @@ project(bdd_firmware LANGUAGES CXX)
 if(NOT CMAKE_CROSSCOMPILING)
   message(FATAL_ERROR "configure the firmware with a toolchain file from toolchain/")
 endif()
-add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../.. bdd)  # bdd::bdd, nothing else (a subproject)
+if(NOT TARGET bdd::bdd)  # built on its own; from the repository's root bdd::bdd exists already
+  add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../.. bdd)  # bdd::bdd, nothing else (a subproject)
+endif()
 
 # The emulated board of each core: QEMU's machine, its linker script and the startup code, all in
 # toolchain/arm/. The toolchain files know only the core; the board is this example's choice.
