@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)  # PROJECT_IS_TOP_LEVEL
 project(bdd VERSION 0.1.0 DESCRIPTION "Bellman Deviation Detection: MITM attack detection for RL controllers"
         LANGUAGES CXX)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Google Benchmark programs (Debian's libbenchmark-dev); built only when the library is found.
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)

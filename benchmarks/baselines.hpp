@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // benchmarks/baselines.hpp -- what bdd::detector is measured against.
 //
 // naive_detector: Algorithm 1 as most people would first write it -- doubles, V-hat recomputed as the

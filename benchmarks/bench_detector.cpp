@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // benchmarks/bench_detector.cpp -- per-sample cost of bdd::detector::update and check, the latched
 // path, sample_distribution::observe, against the naive baseline and the floor; and the harness's
 // cost per simulated step. Run: build/default/benchmarks/bdd_benchmarks

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // benchmarks/bench_layout.cpp -- the update()/floor ratio over code placements. CMake builds this
 // file 8 times with BDD_LAYOUT_SHIFT = 0, 16, ..., 112 bytes of padding ahead of everything it
 // compiles: the timed loops (update_loops.hpp) are the same instructions in every build, only their

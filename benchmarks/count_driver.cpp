@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // benchmarks/count_driver.cpp -- runs detector::update (or check) a given number of times on a fixed
 // stream, for instruction counting under callgrind: the difference between two runs with different
 // counts is the exact cost of the extra calls, setup cancelled out.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // benchmarks/floor_model.hpp -- the physical floor of a per-cell accumulator, freestanding so that the
 // host benchmarks and the Cortex-M benchmark measure the same code.
 //

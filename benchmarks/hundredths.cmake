@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # bdd_hundredths(out x100): formats a count kept in hundredths (integer CMake arithmetic) as "a.bc".
 # Shared by the host (callgrind) and the firmware (QEMU) instruction-count scripts.
 function(bdd_hundredths out x100)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # cmake -DVALGRIND=<valgrind> -DDRIVER=<bdd_count_driver> [-DBOUNDS=file] [-DREPORT=file] -P instruction_counts.cmake
 # Exact x86-64 instruction counts per detector::update() call and per check() cell, from callgrind's

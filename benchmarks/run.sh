@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Builds and runs every benchmark and writes docs/performance.md: host ns/sample (Google Benchmark),
 # exact x86-64 instruction counts (callgrind), the firmware size table, and the harness's cost
 # (ns per simulated step, the reference sweep on 1 and 2 threads).   bash benchmarks/run.sh

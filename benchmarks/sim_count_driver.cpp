@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // benchmarks/sim_count_driver.cpp -- runs N units of one of the harness's walks (sim_workloads.hpp,
 // 10,000 simulated steps each), for instruction counting under callgrind: the difference between
 // two runs with different N is the exact cost of the extra steps, setup cancelled out.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # cmake -DVALGRIND=<valgrind> -DDRIVER=<bdd_sim_count_driver> [-DBOUNDS=file] [-DREPORT=file] -P sim_instruction_counts.cmake
 # Exact x86-64 instructions per simulated step of the harness's walks: callgrind's program totals

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // benchmarks/sim_workloads.hpp -- the harness's three walks as units of work: 10 episodes of 1000
 // steps of Q-learning (uniform exploration), of Algorithm 2's eavesdropping, and one detection run
 // of t_c = 10,000 steps, on the paper's random walk. The Google Benchmark rows time them and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // benchmarks/streams.hpp -- the sample streams and the Q-hat table the host benchmarks feed the
 // detector and the floor with, shared so that every program measures the same data.
 #ifndef BDD_BENCHMARKS_STREAMS_HPP

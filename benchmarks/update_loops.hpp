@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // benchmarks/update_loops.hpp -- the two timed loops the update()/floor ratio comes from: detector::
 // update and the floor (floor_model.hpp) over the same stream, each inlined into its benchmark loop
 // as a control loop would inline them. Shared by bench_detector.cpp and the code-placement sweep

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # bdd-sim: the experiment harness's command line.
 add_executable(bdd-sim bdd-sim/main.cpp bdd-sim/args.cpp)
 target_link_libraries(bdd-sim PRIVATE bdd::sim bdd_warnings)

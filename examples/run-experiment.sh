@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The main job: installs what is missing, builds, runs the paper's random-walk experiment and writes
 # the figures (SVG + CSV) into results/ (or the folder given as the first argument).
 #   bash examples/run-experiment.sh [OUT_DIR]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # bdd::sim -- the host-only simulation library of the experiment harness.
 add_library(bdd_sim STATIC
   bdd/sim/alias.cpp bdd/sim/experiment.cpp bdd/sim/io.cpp bdd/sim/mdp.cpp bdd/sim/montecarlo.cpp

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 find_package(doctest REQUIRED)  # the root turns the tests off, with a message, where it is missing
 include(doctest)
 
@@ -174,6 +175,11 @@ foreach(bench IN ITEMS bdd_benchmarks bdd_layout_0)
     set_tests_properties("${name}" PROPERTIES LABELS bench FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
   endif()
 endforeach()
+
+# ---- license: LICENSE is MIT and every hand-written source file says so -----------------------------
+add_test(NAME "lint: every source file carries SPDX-License-Identifier: MIT"
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_license.cmake)
+set_tests_properties("lint: every source file carries SPDX-License-Identifier: MIT" PROPERTIES LABELS lint)
 
 # ---- formatting: the committed .clang-format holds for every hand-written source -------------------
 find_program(BDD_CLANG_FORMAT clang-format)

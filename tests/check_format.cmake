@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # cmake -DCLANG_FORMAT=<clang-format> -DROOT=<source> -P check_format.cmake: every hand-written C++
 # source is formatted as .clang-format says (the generated firmware data headers are left as written).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # cmake -DDIR=<include dir> -P check_includes.cmake: no header under include/bdd includes a hosted header.
 file(GLOB_RECURSE headers ${DIR}/bdd/*.hpp)

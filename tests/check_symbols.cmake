@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # cmake -DNM=<nm> -DOBJECTS=<a;b> -P check_symbols.cmake
 # Fails if the objects reference the heap, exceptions, RTTI or unwinding.

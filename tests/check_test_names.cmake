@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # cmake -DDIR=<tests dir> -P check_test_names.cmake: no doctest case name holds ',' or ';'. CTest runs
 # each case by name through doctest's --test-case filter, which splits on ',' (and CMake lists split

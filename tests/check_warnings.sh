@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # tests/check_warnings.sh SOURCE_DIR: compiles tests/instantiate_all.cpp with -Wall -Wextra -Wpedantic
 # -Wconversion -Wsign-conversion -Wshadow -Werror by g++ and clang++ for the host, by
 # arm-none-eabi-g++ and by clang++ --target=... (on the arm-none-eabi headers) for the Cortex-M4F and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/detector.cpp -- bdd::detector: Algorithm 1 worked by hand, the pruning boundary and the
 // threshold exactly, agreement with a plain double reference, the latched-alarm equivalence,
 // bad input, counter and accumulator limits, and float accuracy over 10^8 samples.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/epoch_detector.cpp -- the two-bank epoch detector: window schedule, bounded delay for a late
 // attack where the cumulative detector is diluted, false alarms across many windows, bad input.
 #include <doctest/doctest.h>

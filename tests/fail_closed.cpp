@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/fail_closed.cpp -- a configuration the detector accepts can always alarm. For random
 // configurations over the whole range of every parameter (and at their edges), in every mode and
 // Value type: either configure refuses, or a stream whose deviation exceeds every threshold raises

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # cmake -DTOOLCHAIN=<file> -DSOURCE=<bdd source> -DWORK=<dir> -DGENERATOR=<gen> -P firmware.cmake
 # Cross-builds the firmware example and runs its CTest suite (QEMU run, freestanding symbols, cross

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # The committed firmware headers equal what make_firmware_data writes, and its q_hat.hpp equals what
 # `bdd-sim train` exports with the same settings.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/fixed.cpp -- bdd::fixed and bdd::wide_accumulator: exact cases, compile-time proofs,
 // sweeps against double / long double references, and the raw boundaries.
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Compiled with -ffreestanding -fno-exceptions -fno-rtti; its object's symbol table is checked
 // (tests/check_symbols.cmake) for any reference to the heap, exceptions or RTTI.
 #include <bdd/bdd.hpp>

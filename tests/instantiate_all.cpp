@@ -1,10 +1,11 @@
+// SPDX-License-Identifier: MIT
 // Every public template, at several shapes and in every Value type, instantiated in one translation
 // unit: tests/check_warnings.sh compiles it with the project's warning set as errors, with g++ and
 // clang++, for the host and for the Cortex-M4F and Cortex-M0+ targets. (The header-alone syntax checks
 // instantiate nothing, so a warning inside a template body would pass them.)
 #include <bdd/bdd.hpp>
-#define BDD_SHAPES(V, T) \
-  template class bdd::detector<1, 1, V, T>; \
+#define BDD_SHAPES(V, T)                     \
+  template class bdd::detector<1, 1, V, T>;  \
   template class bdd::detector<11, 3, V, T>; \
   template class bdd::detector<32, 4, V, T>; \
   template class bdd::detector<256, 16, V, T>;

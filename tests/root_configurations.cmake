@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # cmake -DSOURCE=<bdd> -DWORK=<dir> -DGENERATOR=<gen> -DMODE=no-doctest|cross -P root_configurations.cmake
 # no-doctest: configuring the root without doctest turns the tests off with a message, it does not fail.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The whole test suite: installs what is missing, builds, and runs every test in the release build,
 # again under the address and undefined-behaviour sanitizers (GCC), and under clang's with the
 # libFuzzer targets, each run for a short fixed time.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/sample_distribution.cpp -- Algorithm 2: counts, normalisation, the uniform prior, bad input
 // and saturating counts.
 #include <doctest/doctest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/support.hpp -- what several suites share: a seeded generator and a plain reference of
 // Algorithm 1 in double precision, written as directly from the paper as possible.
 #ifndef BDD_TESTS_SUPPORT_HPP

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/threshold.cpp -- the sequential (anytime-valid) threshold: the freestanding log and sqrt,
 // the radius table against a <cmath> computation, monotonicity, the O(1) latch against a full check
 // after every sample, and Monte Carlo false-alarm and detection rates with fixed seeds.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Cortex-M4F, hard float (fpv4-sp-d16). Usable by any project; the firmware example runs it on
 # QEMU's mps2-an386 board.
 set(BDD_ARM_CORE cortex-m4f)

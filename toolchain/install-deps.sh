@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs, from Debian's packages, what the build needs and the machine lacks. Idempotent: a package
 # already installed is skipped, and apt-get runs only when something is missing.
 #   toolchain/install-deps.sh            host build, tests and benchmarks

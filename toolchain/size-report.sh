@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Builds the firmware for Cortex-M4F and Cortex-M0+, runs its tests under QEMU, and writes the size
 # and RAM table to docs/firmware-size.md.   bash toolchain/size-report.sh
 set -euo pipefail

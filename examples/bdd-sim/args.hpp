@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // examples/bdd-sim/args.hpp -- a small, strict command-line parser: --flag VALUE pairs, each flag
 // known to the subcommand, every value checked; a problem is reported by flag name (exit status 2).
 #ifndef BDD_SIM_ARGS_HPP

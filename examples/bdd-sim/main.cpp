@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd-sim: the paper's random-walk MITM experiment end to end, and the tools that take a trained
 // Q-hat onto firmware. `bdd-sim SUBCOMMAND --help` describes each subcommand.
 #include <unistd.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The bare-metal firmware example, built with a toolchain file from toolchain/:
 #   cmake -S examples/firmware -B build/fw-m4 --toolchain toolchain/arm-cortex-m4f.cmake
 #   cmake --build build/fw-m4 && ctest --test-dir build/fw-m4

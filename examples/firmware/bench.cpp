@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Firmware benchmark for exact instruction counts under QEMU (toolchain/qemu/icount_plugin.cpp).
 // Built in variants: BENCH_FLOAT (0: q16_16, 1: float), BENCH_ROUNDS update rounds over the two
 // stored trajectories (4000 updates each), BENCH_CHECKS calls of check(). The counting script runs two

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # The linked firmware references no heap, exception, unwinding, abort or assert symbol, and carries
 # no unwind tables.

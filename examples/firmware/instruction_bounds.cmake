@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Bounds for the QEMU instruction counts (hundredths of an instruction): measured with Debian 12's
 # arm-none-eabi-gcc 12.2 -O2 (docs/performance.md) plus about 6%, so a hot-path regression fails CI.
 set(mps2-an386_q16_update_max_x100 4050)    # measured 38.00 (Cortex-M4F)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # Exact instructions per detector::update() and per check() cell on the emulated core, from the QEMU
 # counting plugin over bench variants (see bench.cpp). Writes REPORT and enforces BOUNDS.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Bare-metal firmware example: the detector in a "control loop" on a Cortex-M, checked against the
 // host. Built with -ffreestanding -fno-exceptions -fno-rtti -nostdlib: no C library at all.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Host program: writes the firmware example's data headers.
 //   make_firmware_data OUT_DIR
 // q_hat.hpp is exactly what `bdd-sim train --agent-episodes 10 --seed 7 --namespace bdd_firmware_q`

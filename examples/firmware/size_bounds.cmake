@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Upper bounds for the firmware size report (size_report.cmake): what was measured with Debian 12's
 # arm-none-eabi-gcc 12.2 at -O2 (docs/firmware-size.md), plus about 10%, so that a regression of the
 # hot path or the state fails CI. Raise a bound only with a reason in the commit.

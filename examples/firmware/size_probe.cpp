@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Out-of-line instantiations for the size report: nm -S gives the code bytes of update() and check(),
 // -fstack-usage their stack, and the size of the two probe objects is sizeof(detector).
 #include <bdd/detector.hpp>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # Measures code bytes and stack of detector::update/check for q16_16 and float, sizeof(detector),
 # and the firmware's flash and RAM; writes a Markdown table and fails if a bound in BOUNDS is exceeded.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/bdd.hpp -- the whole embeddable library.
 #ifndef BDD_BDD_HPP
 #define BDD_BDD_HPP

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/config.hpp -- version, compiler feature detection and the user configuration macros.
 //
 // Every feature macro here is always defined, to 0 or 1, so code tests `#if BDD_X` and never a

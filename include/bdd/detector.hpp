@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/detector.hpp -- Algorithm 1 of the paper: the streaming Bellman Deviation Detector.
 //
 // For every observed transition (x, u, r, x') the detector adds the Bellman deviation

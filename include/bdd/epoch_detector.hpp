@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/epoch_detector.hpp -- bounded detection delay for late and intermittent attacks.
 //
 // With cumulative means, an attack that starts after a long clean period is diluted by everything

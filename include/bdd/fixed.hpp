@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/fixed.hpp -- Q-format fixed point: bdd::fixed<FracBits, Storage> and its wide accumulator.
 //
 // A fixed<F, S> holds the integer `raw` and stands for the number raw * 2^-F.

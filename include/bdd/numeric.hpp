@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/numeric.hpp -- what the detector needs of an arithmetic type: bdd::numeric_traits<Value>.
 //
 // The detector is written once against these traits; each specialisation decides, and documents,

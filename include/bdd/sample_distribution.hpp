@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/sample_distribution.hpp -- Algorithm 2 of the paper: the sample distribution estimator.
 //
 // The adversary's system identification (and anyone's empirical transition model): it counts

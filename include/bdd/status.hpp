@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/status.hpp -- what an operation of the library reports.
 //
 // Every call that can refuse its input returns a bdd::status; a refused call changes no table or

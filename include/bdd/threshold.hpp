@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/threshold.hpp -- when a cell's Bellman deviation mean counts as a breach: the detector's
 // threshold policies.
 //

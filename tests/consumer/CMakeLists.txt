@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 project(bdd_consumer LANGUAGES CXX)
 if(MODE STREQUAL "find_package")

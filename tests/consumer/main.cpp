@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <bdd/bdd.hpp>
 #include <cstdio>
 

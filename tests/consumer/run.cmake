@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # Builds and runs tests/consumer against bdd in one of three ways (MODE):
 #   find_package     install the configured build tree to a prefix, then find_package(bdd)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # libFuzzer targets (clang only): each asserts the contract of what it drives, not only the absence of
 # crashes. CTest runs each for a short fixed time from its committed seed corpus (corpus/NAME/), under
 # the sanitizers the build was configured with (the asan-clang preset: address, undefined and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/fuzz/fuzz_detector.cpp -- libFuzzer target: bdd::detector in every Value type, both
 // threshold policies and three shapes, driven by configure / update / check / reset from the input.
 // Asserted, not only survived:
@@ -175,8 +176,8 @@ class harness {
       } else {
         const long double u_round = std::numeric_limits<Value>::epsilon() / 2;
         const long double n = std::is_same_v<Value, float> ? 6 : visits_[i] + 4;  // Kahan float; plain double
-        const long double tolerance = n * u_round * magnitude_[i] +
-                                      8.0L * visits_[i] * std::numeric_limits<Value>::denorm_min();  // subnormals
+        const long double tolerance =
+            n * u_round * magnitude_[i] + 8.0L * visits_[i] * std::numeric_limits<Value>::denorm_min();  // subnormals
         FUZZ_CHECK(std::fabs(static_cast<long double>(d_.sum_as_double(x, u)) - approx_[i]) <= tolerance);
       }
     }

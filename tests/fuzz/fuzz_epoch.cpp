@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/fuzz/fuzz_epoch.cpp -- libFuzzer target: bdd::epoch_detector in every Value type. Asserted:
 // a refused configuration or sample changes nothing but the refusal count; the window schedule
 // (bank 1 restarts at W, then one bank every W samples: 2 + floor(t / W) windows started); each
@@ -39,20 +40,19 @@ void run(fuzz::input& in) {
   bdd::epoch_alarm_record<Value> first{};
   while (!in.empty()) {
     const std::size_t x = in.index(3), u = in.index(2), x_next = in.index(3);
-    const Value r = in.byte() % 8 == 0 ? Value(in.real()) : Value(static_cast<double>(static_cast<std::int8_t>(in.byte())));
+    const Value r =
+        in.byte() % 8 == 0 ? Value(in.real()) : Value(static_cast<double>(static_cast<std::int8_t>(in.byte())));
     const bool valid = x < 3 && u < 2 && x_next < 3 && bdd::numeric_traits<Value>::accepts(r);
-    const std::uint32_t refused_before = d.rejections(status::bad_state) + d.rejections(status::bad_action) +
-                                         d.rejections(status::bad_next_state) +
-                                         d.rejections(status::reward_not_finite) +
-                                         d.rejections(status::reward_out_of_range);
+    const std::uint32_t refused_before =
+        d.rejections(status::bad_state) + d.rejections(status::bad_action) + d.rejections(status::bad_next_state) +
+        d.rejections(status::reward_not_finite) + d.rejections(status::reward_out_of_range);
     const status got = d.update(x, u, r, x_next);
     FUZZ_CHECK((got == status::ok) == valid);
     if (!valid) {
       FUZZ_CHECK(d.samples() == t);
-      const std::uint32_t refused_after = d.rejections(status::bad_state) + d.rejections(status::bad_action) +
-                                          d.rejections(status::bad_next_state) +
-                                          d.rejections(status::reward_not_finite) +
-                                          d.rejections(status::reward_out_of_range);
+      const std::uint32_t refused_after =
+          d.rejections(status::bad_state) + d.rejections(status::bad_action) + d.rejections(status::bad_next_state) +
+          d.rejections(status::reward_not_finite) + d.rejections(status::reward_out_of_range);
       FUZZ_CHECK(refused_after == refused_before + 1);
       continue;
     }

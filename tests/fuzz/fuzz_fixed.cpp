@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/fuzz/fuzz_fixed.cpp -- libFuzzer target: bdd::fixed (Q16.16 and Q1.15) and
 // bdd::wide_accumulator against references written plainly in long double and 128-bit integers:
 // conversion from double (round to nearest, ties away from zero, saturate, NaN -> the marker),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/fuzz/fuzz_input.hpp -- reads a libFuzzer input as a stream of typed values; past the end
 // every read returns zero, so any byte string is a valid input.
 #ifndef BDD_TESTS_FUZZ_INPUT_HPP
@@ -10,12 +11,12 @@
 #include <cstring>
 
 // A broken contract: print what and where, then abort so that libFuzzer records the input.
-#define FUZZ_CHECK(cond)                                                                 \
-  do {                                                                                   \
-    if (!(cond)) {                                                                       \
+#define FUZZ_CHECK(cond)                                                               \
+  do {                                                                                 \
+    if (!(cond)) {                                                                     \
       std::fprintf(stderr, "%s:%d: contract broken: %s\n", __FILE__, __LINE__, #cond); \
-      std::abort();                                                                      \
-    }                                                                                    \
+      std::abort();                                                                    \
+    }                                                                                  \
   } while (0)
 
 namespace fuzz {

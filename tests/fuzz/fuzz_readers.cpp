@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/fuzz/fuzz_readers.cpp -- libFuzzer target: every reader of bdd::sim (Q-tables,
 // trajectories, shard files). Asserted: a reader never crashes or throws; a refusal says why,
 // starting with the file's name; what it accepts satisfies the format's invariants (finite Q-hat in

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Runs every libFuzzer target for longer than CTest does, from its committed seed corpus, and prints
 # each one's executions. New interesting inputs collect in build/fuzz-corpus/NAME (not committed);
 # a crash is written to build/fuzz-crashes/ and fails the script.

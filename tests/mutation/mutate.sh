@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Mutation testing of the library headers: applies each mutant of mutants.txt (one plausible bug a
 # line) to a copy of the tree, one at a time, rebuilds the unit suites in all four layout
 # configurations and reports which mutants no suite noticed. The habit: run it after changing a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # cmake -DSIM=<bdd-sim> -DWORK=<dir> -P cli.cmake: the command line end to end, exit statuses included.
 file(REMOVE_RECURSE ${WORK})

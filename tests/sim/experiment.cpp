@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/sim/experiment.cpp -- agent, adversary, detection runs, theorem limits, Monte Carlo.
 #include <doctest/doctest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/sim/io.cpp -- file readers (every malformed-input path), the firmware header, replay.
 #include <doctest/doctest.h>
 

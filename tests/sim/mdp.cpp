@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // tests/sim/mdp.cpp -- the random-walk model and value iteration.
 #include <doctest/doctest.h>
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Sections shared by the boards: vectors first, code and constants in flash, .data copied to RAM
    by the startup code, .bss zeroed, the stack at the top of RAM. */
 ENTRY(reset_handler)

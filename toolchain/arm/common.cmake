@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Shared part of the bare-metal Arm toolchain files (included by arm-cortex-*.cmake): the compilers,
 # the binary tools and the core's flags, nothing about a board. A project brings its own startup code
 # and linker script (the firmware example takes the emulated boards' from toolchain/arm/), and its

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* QEMU microbit (nRF51, Cortex-M0): 256 KiB flash at 0, 16 KiB RAM at 0x20000000. */
 MEMORY
 {

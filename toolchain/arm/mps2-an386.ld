@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* QEMU mps2-an386 (Cortex-M4): 4 MiB code memory at 0, 4 MiB SRAM at 0x20000000. */
 MEMORY
 {

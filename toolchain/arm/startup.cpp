@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Minimal bare-metal startup for the emulated Cortex-M boards: a vector table, a reset handler that
 // copies .data, zeroes .bss, enables the FPU where there is one, runs static constructors and main(),
 // and semihosting to print and to exit with main's status.

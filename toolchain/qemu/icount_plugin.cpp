@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A QEMU TCG plugin that counts the guest instructions executed inside given address ranges.
 //   qemu-system-arm ... -plugin libbdd_qemu_icount.so,arg=range=0x100:0x180,arg=range=...
 // At exit it prints one line per range: "icount range=0x100:0x180 insns=N". Counts are exact and

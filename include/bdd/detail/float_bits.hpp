@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/detail/float_bits.hpp -- IEEE-754 classification without <cmath>.
 //
 // Classification reads the bit pattern rather than comparing values, so it stays right under

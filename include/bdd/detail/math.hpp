@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/detail/math.hpp -- the few elementary functions bdd needs, without <cmath>: natural log and
 // square root in double, constexpr. They run once, at configuration (the sequential threshold's
 // radius table), never per sample.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "bdd/sim/alias.hpp"
 
 #include <cmath>

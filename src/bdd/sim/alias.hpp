@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/sim/alias.hpp -- Walker's alias method: O(1) sampling from a finite distribution.
 //
 // One 32-bit random number picks both the column and the coin: c = u32 * n, column = c >> 32 and

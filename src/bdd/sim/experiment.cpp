@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "bdd/sim/experiment.hpp"
 
 #include <algorithm>

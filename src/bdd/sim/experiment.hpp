@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/sim/experiment.hpp -- the paper's MITM experiment: a Q-learning agent, an adversary that
 // learns P-hat by Algorithm 2, attacks (synchronous, asynchronous, intermittent), and the very
 // bdd::detector that firmware runs, fed every observed transition.

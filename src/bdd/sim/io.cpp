@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "bdd/sim/io.hpp"
 
 #include <bdd/fixed.hpp>

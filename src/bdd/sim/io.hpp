@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/sim/io.hpp -- the harness's file formats: Q-tables, trajectories, the firmware header.
 //
 // Readers never throw and never crash on malformed input: they return false with a message that

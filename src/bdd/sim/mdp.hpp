@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/sim/mdp.hpp -- finite MDPs, value iteration, and the paper's random-walk MDP.
 #ifndef BDD_SIM_MDP_HPP
 #define BDD_SIM_MDP_HPP

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "bdd/sim/montecarlo.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/sim/montecarlo.hpp -- the Monte Carlo grid of agent x adversary learning times.
 #ifndef BDD_SIM_MONTECARLO_HPP
 #define BDD_SIM_MONTECARLO_HPP

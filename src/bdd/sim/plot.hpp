@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/sim/plot.hpp -- SVG figures written by the harness itself: line charts (linear or log axes)
 // and heatmaps with a colour bar. No plotting dependency.
 #ifndef BDD_SIM_PLOT_HPP

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/sim/policy_walk.hpp -- the epsilon-greedy policy's random walk on a plant: the explorer that
 // turns random bits into an action, and the alias rows laid out so that a step is one dependent load.
 #ifndef BDD_SIM_POLICY_WALK_HPP

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/sim/replay.hpp -- the detector over a logged trajectory, for a Q-table read from a file.
 //
 // The detector's tables are sized at compile time, so replay instantiates it for a fixed set of

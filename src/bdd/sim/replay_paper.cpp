@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "bdd/sim/replay_shapes.hpp"
 
 namespace bdd::sim::replay_detail {

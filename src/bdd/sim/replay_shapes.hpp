@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/sim/replay_shapes.hpp -- internal to replay: the detector run for one shape, arithmetic and mode.
 // Split over replay_paper.cpp and replay_sequential.cpp so that the ~400 instantiations compile in
 // parallel.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // bdd/sim/rng.hpp -- the harness's random numbers: xoshiro256** streams keyed by (seed, indices).
 //
 // Every trial gets its own stream, derived from the run's seed and the trial's coordinates (grid

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # A firmware project of its own (its own startup and linker script, no board of bdd's) built with
 # bdd's toolchain file: the image must be this project's, not an empty one.
 cmake_minimum_required(VERSION 3.21)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // A consumer's firmware: its own reset handler and vector table, bdd's detector in the loop.
 #include <bdd/detector.hpp>
 #include <cstddef>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)
 # cmake -DTOOLCHAIN=<file> -DBDD_SOURCE=<dir> -DWORK=<dir> -DGENERATOR=<gen> -DREADELF=<readelf> -P run.cmake
 file(REMOVE_RECURSE ${WORK})
