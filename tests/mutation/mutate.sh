@@ -20,6 +20,7 @@ mkdir -p "$work/src"
 # The headers as they were at the start: mutants apply to these, even if the tree changes meanwhile.
 rm -rf "$work/pristine"
 cp -r "$work/src/include/bdd" "$work/pristine"
+list="$work/src/tests/mutation/mutants.txt"  # the list as it was at the start too
 cmake -S "$work/src" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBDD_BUILD_TESTS=ON \
   -DBDD_BUILD_EXAMPLES=OFF -DBDD_BUILD_BENCHMARKS=OFF -DBDD_WARNINGS_AS_ERRORS=OFF >/dev/null
 suites=(bdd_tests bdd_tests_sums_returns0_fold_cap0 bdd_tests_sums_returns1_fold_cap0 bdd_tests_sums_returns0_fold_cap1)
