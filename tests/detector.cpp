@@ -552,3 +552,51 @@ TEST_CASE("detector: refusal counters stop at 2^32 - 1 - other reasons count on 
   CHECK(d.update(1, 1, 0.5, 0) == status::ok);  // still configured
   CHECK(d.samples() == 1);
 }
+
+TEST_CASE("detector<q16_16>: configure_from_raw on the exported tables gives the detector configure_from_double gives") {
+  // The tables as bdd-sim train exports them: Q-hat, gamma * V-hat and xi each rounded once from double.
+  const double q[3][2] = {{4.0, 5.25}, {6.1, 7.5}, {5.0, 4.5}};
+  const double gamma = 0.4, epsilon_bar = 0.2;
+  std::int32_t q_raw[3][2], gv_raw[3];
+  for (std::size_t x = 0; x < 3; ++x) {
+    for (std::size_t u = 0; u < 2; ++u) q_raw[x][u] = q16_16(q[x][u]).raw();
+    gv_raw[x] = q16_16(gamma * std::max(q[x][0], q[x][1])).raw();
+  }
+  const std::int32_t bound_raw = q16_16((1.0 + gamma) * epsilon_bar).raw();
+  using D = bdd::detector<3, 2, q16_16>;
+  D from_double = D::from_double(q, gamma, epsilon_bar, 7);
+  D from_raw;
+  REQUIRE(from_raw.configure_from_raw(q_raw, gv_raw, bound_raw, 7) == status::ok);
+  CHECK(from_raw.bound() == from_double.bound());
+  for (std::size_t x = 0; x < 3; ++x) {
+    CHECK(from_raw.discounted_value(x) == from_double.discounted_value(x));
+    for (std::size_t u = 0; u < 2; ++u) CHECK(from_raw.q_hat(x, u) == from_double.q_hat(x, u));
+  }
+  test::rng g(5);
+  for (int k = 0; k < 500; ++k) {
+    const std::size_t x = g.below(3), u = g.below(2), xn = g.below(3);
+    const q16_16 r(g.uniform(0.0, 8.0));
+    REQUIRE(from_raw.update(x, u, r, xn) == from_double.update(x, u, r, xn));
+    REQUIRE(from_raw.breached() == from_double.breached());
+  }
+  CHECK(from_raw.check().max_abs_mean == from_double.check().max_abs_mean);
+  // validated like the others, and a refusal changes nothing
+  const auto samples = from_raw.samples();
+  std::int32_t bad_q[3][2] = {{0, 0}, {0, q16_16::raw_nan}, {0, 0}};
+  CHECK(from_raw.configure_from_raw(bad_q, gv_raw, bound_raw) == status::bad_q_table);
+  const std::int32_t bad_gv[3] = {0, q16_16::raw_max, 0};
+  CHECK(from_raw.configure_from_raw(q_raw, bad_gv, bound_raw) == status::bad_q_table);
+  CHECK(from_raw.configure_from_raw(q_raw, gv_raw, -1) == status::bad_epsilon_bar);
+  CHECK(from_raw.configure_from_raw(q_raw, gv_raw, q16_16::raw_max / 2 + 1) == status::bad_epsilon_bar);
+  CHECK(from_raw.configure_from_raw(q_raw, gv_raw, bound_raw, D::max_samples + 1) == status::bad_min_samples);
+  CHECK(from_raw.samples() == samples);
+  CHECK(from_raw.configuration() == status::ok);
+  // the Value-table form, for any Value type
+  const double tq[1][1] = {{1.0}};
+  auto reference = bdd::detector<1, 1, float>::from_double(tq, 0.5, 0.1);
+  const float vq[1][1] = {{1.0f}}, vgv[1] = {0.5f};
+  bdd::detector<1, 1, float> tables;
+  REQUIRE(tables.configure_from_tables(vq, vgv, reference.bound()) == status::ok);
+  CHECK(tables.discounted_value(0) == reference.discounted_value(0));
+  CHECK(tables.bound() == reference.bound());
+}

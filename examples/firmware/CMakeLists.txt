@@ -43,6 +43,13 @@ bdd_board_executable(bdd_firmware main.cpp)
 target_compile_options(bdd_firmware PRIVATE ${fw_options})
 target_compile_features(bdd_firmware PRIVATE cxx_std_17)
 
+# A minimal monitor configured from raw tables, and from double: the size report compares them.
+foreach(mode raw double)
+  bdd_board_executable(bdd_config_${mode} config_probe.cpp)
+  target_compile_options(bdd_config_${mode} PRIVATE ${fw_options})
+  target_compile_definitions(bdd_config_${mode} PRIVATE BDD_CONFIG_RAW=$<STREQUAL:${mode},raw>)
+endforeach()
+
 add_library(bdd_size_probe OBJECT size_probe.cpp)
 target_link_libraries(bdd_size_probe PRIVATE bdd::bdd)
 target_compile_options(bdd_size_probe PRIVATE ${fw_options} -fstack-usage)
@@ -71,6 +78,7 @@ add_test(NAME firmware_size_report
                  "-DPROBE=$<TARGET_OBJECTS:bdd_size_probe>" -DSTACK_DIR=${CMAKE_CURRENT_BINARY_DIR}
                  -DTARGET_NAME=${BDD_FIRMWARE_TARGET} -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/size-report.md
                  -DBOUNDS=${CMAKE_CURRENT_SOURCE_DIR}/size_bounds.cmake
+                 -DCONFIG_RAW_ELF=$<TARGET_FILE:bdd_config_raw> -DCONFIG_DOUBLE_ELF=$<TARGET_FILE:bdd_config_double>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
 
 # ---- exact instruction counts under QEMU (needs the host-built plugin: -DBDD_QEMU_PLUGIN=path) -------

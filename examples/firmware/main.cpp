@@ -66,12 +66,20 @@ float relative_error(float a, float b) {
   return m > 0 ? d / m : d;
 }
 
+// Q16.16 is configured from the exported raw tables (no double arithmetic), float from the double
+// ones; the host's verdicts come from configure_from_double, so the Q16.16 run also proves that both
+// configurations give the same detector.
+bdd::status configure(bdd::detector<11, 3, bdd::q16_16>& d) {
+  return d.configure_from_raw(bdd_firmware_q::q_hat_q16_16, bdd_firmware_q::discounted_value_q16_16,
+                              bdd_firmware_q::bound_q16_16);
+}
+bdd::status configure(bdd::detector<11, 3, float>& d) {
+  return d.configure_from_double(bdd_firmware_q::q_hat, bdd_firmware_q::gamma, bdd_firmware_q::epsilon_bar);
+}
+
 template <typename Detector, typename Reward>
 bool replay(Detector& d, const bdd_firmware_data::transition (&tr)[bdd_firmware_data::steps], Reward to_reward) {
-  if (d.configure_from_double(bdd_firmware_q::q_hat, bdd_firmware_q::gamma, bdd_firmware_q::epsilon_bar) !=
-      bdd::status::ok) {
-    return false;
-  }
+  if (configure(d) != bdd::status::ok) return false;
   for (const auto& t : tr) {
     if (d.update(t.x, t.u, to_reward(t.reward), t.x_next) != bdd::status::ok) return false;
   }

@@ -218,6 +218,30 @@ class detector {
     return record(configure_in_double(q_hat, gamma, epsilon_bar, min_samples, options));
   }
 
+  /// Configures from tables already rounded to Value -- Q-hat, gamma * V-hat(x) for every state and
+  /// the bound xi = (1 + gamma) * epsilon_bar -- as `bdd-sim train` exports them, so that firmware
+  /// needs no double arithmetic: none at all in paper mode (the sequential threshold still computes
+  /// its radius table in double, once). From the exported tables it gives the very detector that
+  /// configure_from_double() gives from the same Q-hat, gamma and epsilon_bar. Validated as the
+  /// others: every entry accepted by Value (bad_q_table), xi at most largest_threshold()
+  /// (bad_epsilon_bar), min_samples at most max_samples (bad_min_samples); a refusal changes nothing.
+  status configure_from_tables(const Value (&q_hat)[States][Actions], const Value (&discounted_value)[States],
+                               Value bound, std::uint64_t min_samples = 0,
+                               const threshold_options& options = {}) noexcept {
+    return record(configure_in_tables([&](std::size_t k, std::size_t j) { return q_hat[k][j]; },
+                                      [&](std::size_t k) { return discounted_value[k]; }, bound, min_samples, options));
+  }
+  /// The same from the raw values of a fixed-point Value (the exported header's q_hat_q16_16,
+  /// discounted_value_q16_16 and bound_q16_16 for bdd::q16_16), read in place: no copy on the stack.
+  template <typename Raw, typename V = Value, typename = std::enable_if_t<is_fixed_v<V>>>
+  status configure_from_raw(const Raw (&q_hat)[States][Actions], const Raw (&discounted_value)[States], Raw bound,
+                            std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept {
+    static_assert(std::is_same_v<Raw, typename V::storage_type>, "raw values of the detector's own fixed type");
+    return record(configure_in_tables([&](std::size_t k, std::size_t j) { return V::from_raw(q_hat[k][j]); },
+                                      [&](std::size_t k) { return V::from_raw(discounted_value[k]); },
+                                      V::from_raw(bound), min_samples, options));
+  }
+
   /// Accumulates one transition. Tests, in this order: x, u, x_next, r (finite and in range), the
   /// cell's visit counter (an unconfigured detector refuses an otherwise valid sample there, with
   /// status::not_configured). A refused sample changes no table, counter or alarm; only the count of
@@ -453,6 +477,29 @@ class detector {
     return status::ok;
   }
 
+  template <typename Entry, typename Discounted>
+  status configure_in_tables(Entry q_hat, Discounted discounted_value, Value xi, std::uint64_t min_samples,
+                             const threshold_options& options) noexcept {
+    if (min_samples > max_samples) return status::bad_min_samples;
+    if (!usable_threshold(xi)) return status::bad_epsilon_bar;
+    for (std::size_t k = 0; k < States; ++k) {
+      for (std::size_t j = 0; j < Actions; ++j) {
+        if (!traits::accepts(q_hat(k, j))) return status::bad_q_table;
+      }
+      if (!traits::accepts(discounted_value(k))) return status::bad_q_table;
+    }
+    Threshold threshold{};
+    // Paper mode takes no xi in double: no double arithmetic on this path at all.
+    const double xi_in_double = Threshold::prunes ? 0.0 : traits::to_double(xi);
+    if (const status s = threshold.configure(xi_in_double, cells, options); s != status::ok) return s;
+    for (std::size_t k = 0; k < States; ++k) {
+      for (std::size_t j = 0; j < Actions; ++j) q_hat_[k * Actions + j] = q_hat(k, j);
+      discounted_value_[k] = discounted_value(k);
+    }
+    finish_configuration(xi, min_samples, threshold);
+    return status::ok;
+  }
+
   template <typename Real>
   static constexpr Real row_max(const Real (&row)[Actions]) noexcept {
     Real m = row[0];
@@ -461,7 +508,7 @@ class detector {
   }
   static constexpr bool in_range(std::size_t x, std::size_t u) noexcept { return x < States && u < Actions; }
   static constexpr bool usable_threshold(Value xi) noexcept {
-    return traits::accepts(xi) && !(traits::largest_threshold() < xi);
+    return traits::accepts(xi) && !(xi < traits::zero()) && !(traits::largest_threshold() < xi);
   }
   static bool kept(const bank_type& b, std::size_t i) noexcept {
     return Threshold::kept(b.visits[i], b.samples(), prune_factor);

@@ -151,5 +151,7 @@ TEST_CASE("the firmware header holds the tables - each Q16.16 value rounded once
   CHECK(h.find("inline constexpr double q_hat[1][2] = {\n    {1.5, -0.10000000000000001},\n};") != std::string::npos);
   CHECK(h.find("{98304, -6554}") != std::string::npos);         // -0.1 * 65536 = -6553.6 -> -6554
   CHECK(h.find("bound_q16_16 = 22938;") != std::string::npos);  // 0.35 * 65536 = 22937.6
+  // gamma * V-hat = 0.4 * 1.5 = 0.6: 39321.6 -> 39322, rounded once from double
+  CHECK(h.find("discounted_value_q16_16[1] = {39322};") != std::string::npos);
   CHECK(h.find("#include <cstdint>") != std::string::npos);
 }
