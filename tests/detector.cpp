@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <bdd/detector.hpp>
+#include <bdd/epoch_detector.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -15,6 +16,11 @@
 using bdd::q16_16;
 using bdd::status;
 using access = bdd::detail::detector_test_access;
+
+// Plain objects: a consistent check() from another context copies one under a critical section (README).
+static_assert(std::is_trivially_copyable_v<bdd::detector<11, 3, q16_16>>);
+static_assert(std::is_trivially_copyable_v<bdd::detector<11, 3, float, bdd::sequential_threshold<float>>>);
+static_assert(std::is_trivially_copyable_v<bdd::epoch_detector<11, 3, double>>);
 
 namespace {
 
@@ -553,7 +559,8 @@ TEST_CASE("detector: refusal counters stop at 2^32 - 1 - other reasons count on 
   CHECK(d.samples() == 1);
 }
 
-TEST_CASE("detector<q16_16>: configure_from_raw on the exported tables gives the detector configure_from_double gives") {
+TEST_CASE(
+    "detector<q16_16>: configure_from_raw on the exported tables gives the detector configure_from_double gives") {
   // The tables as bdd-sim train exports them: Q-hat, gamma * V-hat and xi each rounded once from double.
   const double q[3][2] = {{4.0, 5.25}, {6.1, 7.5}, {5.0, 4.5}};
   const double gamma = 0.4, epsilon_bar = 0.2;

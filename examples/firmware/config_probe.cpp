@@ -12,13 +12,14 @@ bdd::detector<11, 3, bdd::q16_16> monitor;
 
 int main() {
 #if BDD_CONFIG_RAW
-  const bdd::status s = monitor.configure_from_raw(bdd_firmware_q::q_hat_q16_16, bdd_firmware_q::discounted_value_q16_16,
-                                                   bdd_firmware_q::bound_q16_16);
+  const bdd::status s = monitor.configure_from_raw(
+      bdd_firmware_q::q_hat_q16_16, bdd_firmware_q::discounted_value_q16_16, bdd_firmware_q::bound_q16_16);
 #else
   const bdd::status s =
       monitor.configure_from_double(bdd_firmware_q::q_hat, bdd_firmware_q::gamma, bdd_firmware_q::epsilon_bar);
 #endif
   if (s != bdd::status::ok) return 1;
-  for (unsigned k = 0; k < 100; ++k) (void)monitor.update(k % 11, k % 3, bdd::q16_16(static_cast<int>(k % 5)), (k + 1) % 11);
+  for (unsigned k = 0; k < 100; ++k)
+    (void)monitor.update(k % 11, k % 3, bdd::q16_16(static_cast<int>(k % 5)), (k + 1) % 11);
   return monitor.check().breach ? 2 : 0;
 }

@@ -86,10 +86,22 @@ bool replay(Detector& d, const bdd_firmware_data::transition (&tr)[bdd_firmware_
   return true;
 }
 
+// Another context (a lower-priority task, a debugger hook) takes a consistent verdict this way: it
+// masks the interrupt that calls update() -- here all of them -- only while it copies the detector (a
+// plain, trivially copyable object), and runs check() on the copy with interrupts enabled, so the
+// masked time is one copy of sizeof(detector) bytes, not a check().
+template <typename Detector>
+bdd::verdict<typename Detector::value_type> consistent_check(const Detector& d) {
+  __asm volatile("cpsid i" ::: "memory");
+  const Detector copy = d;
+  __asm volatile("cpsie i" ::: "memory");
+  return copy.check();
+}
+
 bool run_q16(const char* name, const bdd_firmware_data::transition (&tr)[bdd_firmware_data::steps],
              const bdd_firmware_data::expected_q16& want) {
   const bool fed = replay(q16_detector, tr, [](unsigned r) { return bdd::q16_16(static_cast<int>(r)); });
-  const auto v = q16_detector.check();
+  const auto v = consistent_check(q16_detector);
   const bool ok = fed && v.breach == want.breach && v.x == want.x && v.u == want.u && v.sign == want.sign &&
                   v.max_abs_mean.raw() == want.max_abs_mean_raw && v.cells_kept == want.cells_kept;
   put_verdict("q16_16 ", name, v);
