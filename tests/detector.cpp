@@ -7,6 +7,7 @@
 #include <bdd/detector.hpp>
 #include <bdd/epoch_detector.hpp>
 #include <cmath>
+#include <new>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -525,7 +526,7 @@ TEST_CASE_TEMPLATE("detector: the alarm record is frozen at the first alarm - th
   d.reset();
   CHECK_FALSE(d.breached());
   CHECK_FALSE(d.alarm().raised);
-  CHECK(d.alarm().x == bdd::no_cell);
+  CHECK(d.alarm().sample == 0);
   for (int k = 0; k < 3; ++k) REQUIRE(d.update(0, 0, v<Value>(-1.0), 0) == status::ok);
   CHECK_FALSE(d.breached());  // t_c = 3 < min_samples
   REQUIRE(d.update(0, 0, v<Value>(-1.0), 0) == status::ok);
@@ -606,4 +607,40 @@ TEST_CASE(
   REQUIRE(tables.configure_from_tables(vq, vgv, reference.bound()) == status::ok);
   CHECK(tables.discounted_value(0) == reference.discounted_value(0));
   CHECK(tables.bound() == reference.bound());
+}
+
+namespace {
+// Constructs T by default into zeroed storage and reports whether every byte is still zero: a
+// detector in static storage then needs no initial image (.bss, not .data: no flash for its state).
+template <typename T>
+bool default_is_all_zero_bytes() {
+  alignas(T) static unsigned char storage[sizeof(T)];
+  for (auto& b : storage) b = 0;
+  new (storage) T();
+  for (unsigned char b : storage) {
+    if (b != 0) return false;
+  }
+  return true;
+}
+}  // namespace
+
+TEST_CASE("detector: an unconfigured detector of every kind is all zero bytes (static storage in .bss)") {
+  CHECK(default_is_all_zero_bytes<bdd::detector<11, 3, q16_16>>());
+  CHECK(default_is_all_zero_bytes<bdd::detector<11, 3, float>>());
+  CHECK(default_is_all_zero_bytes<bdd::detector<256, 16, double>>());
+  CHECK(default_is_all_zero_bytes<bdd::detector<11, 3, q16_16, bdd::sequential_threshold<q16_16>>>());
+  CHECK(default_is_all_zero_bytes<bdd::detector<11, 3, float, bdd::sequential_threshold<float>>>());
+  CHECK(default_is_all_zero_bytes<bdd::epoch_detector<11, 3, q16_16>>());
+  CHECK(default_is_all_zero_bytes<bdd::epoch_detector<4, 2, double>>());
+  // and it behaves as unconfigured
+  bdd::detector<2, 2, q16_16, bdd::sequential_threshold<q16_16>> d;
+  CHECK(d.configuration() == status::not_configured);
+  CHECK(d.update(0, 0, q16_16(1), 0) == status::not_configured);
+  CHECK(d.samples() == 0);
+  CHECK(d.threshold_policy().first_testable_bucket() == 32);
+  CHECK(d.threshold_policy().threshold(1, q16_16{}).is_nan());
+  CHECK_FALSE(d.breached());
+  bdd::epoch_detector<2, 2, double> e;
+  CHECK(e.update(0, 0, 0.0, 0) == status::not_configured);
+  CHECK(e.samples() == 0);
 }

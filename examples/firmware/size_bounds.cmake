@@ -32,6 +32,6 @@ set(microbit_q16_sequential_sizeof_max 896)         # 896
 set(microbit_q16_epoch_sizeof_max 1640)             # 1640
 set(microbit_flash_max 38800)                       # 35348
 set(microbit_ram_max 1765)                          # 1604
-# A minimal q16_16 monitor configured from raw tables (config_probe.cpp; from double: 6016 / 10616)
-set(mps2-an386_config_raw_flash_max 4050)           # 3680
-set(microbit_config_raw_flash_max 4410)             # 4008
+# A minimal q16_16 monitor configured from raw tables (config_probe.cpp; from double: 5288 / 9896)
+set(mps2-an386_config_raw_flash_max 3250)           # 2952
+set(microbit_config_raw_flash_max 3610)             # 3280

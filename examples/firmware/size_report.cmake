@@ -30,8 +30,12 @@ endfunction()
 
 function(object_size out name)
   foreach(l IN LISTS probe_lines)
-    if(l MATCHES "^[0-9a-f]+ ([0-9a-f]+) [BbDd] ${name}$")
+    if(l MATCHES "^[0-9a-f]+ ([0-9a-f]+) ([BbDd]) ${name}$")
       math(EXPR bytes "0x${CMAKE_MATCH_1}")
+      # An unconfigured detector is all zero bytes: in static storage it must need no initial image.
+      if(CMAKE_MATCH_2 MATCHES "[Dd]")
+        message(FATAL_ERROR "${name} is in .data (a detector with a non-zero initial image costs its size in flash)")
+      endif()
       set(${out} ${bytes} PARENT_SCOPE)
       return()
     endif()

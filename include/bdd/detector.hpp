@@ -46,13 +46,14 @@ struct verdict {
   Value threshold{};          ///< the reported cell's threshold: xi (paper mode) or xi + r(T)
 };
 
-/// What the latched alarm recorded when it first fired.
+/// What the latched alarm recorded when it first fired. All zero until it is raised (so that a
+/// detector in static storage is all zero bytes, in .bss): read the fields only when `raised`.
 template <typename Value>
 struct alarm_record {
   bool raised = false;
   std::uint64_t sample = 0;  ///< t_c at which it fired
-  std::size_t x = no_cell;
-  std::size_t u = no_cell;
+  std::size_t x = 0;         ///< the cell that crossed
+  std::size_t u = 0;
   int sign = 0;
   Value statistic{};  ///< |D/T| of the cell then, rounded
   Value threshold{};  ///< the threshold it crossed: xi, or xi + r(T) in sequential mode
@@ -65,7 +66,7 @@ struct detector_test_access;  // defined by the test suite only: starts counters
 // the cells' cap; otherwise always 0, the trigger being latch_from itself.
 template <bool CapFolded>
 struct latch_offset {
-  std::int64_t latch_after = std::numeric_limits<std::int64_t>::max();  // never - 1: unconfigured
+  std::int64_t latch_after = 0;
 };
 template <>
 struct latch_offset<false> {
@@ -118,23 +119,16 @@ struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C !
   // the sum, and the latch once t_c >= latch_from = trigger + latch_after. Sequential mode tests the
   // latch from its first sample, with nothing to skip, and ARMv6-M does not fold the cap
   // (BDD_FOLD_CAP_INTO_T_C): there trigger = latch_from, and every sample tests its cell's cap.
-  // Unconfigured: t_c = 0 and trigger = 1 (folded: the first sample takes the full path, which
-  // refuses it) or never (the cap test refuses it first).
-  std::int64_t past_trigger = cap_folded ? -1 : -static_cast<std::int64_t>(never - 1) - 1;
+  // Unconfigured, every member is zero (a static detector lands in .bss): t_c = 0 and the trigger 0,
+  // so that folded, the first sample takes the full path, whose cap test refuses it (the visit limit
+  // is 0); unfolded, the cap test refuses it first.
+  std::int64_t past_trigger = 0;
   // Sums and counts in two arrays, not an array of {sum, count}: no padding (12 bytes a cell, not 16,
   // for fixed point) and on x86-64 both are addressed by the index itself, without a multiply.
   typename numeric_traits<Value>::accumulator sums[Cells]{};
   std::uint32_t visits[Cells]{};
   // After the counts: with an odd number of cells the 32-bit one (at most the cap) fills their padding.
-  using trigger_type = std::conditional_t<cap_folded, std::uint32_t, std::uint64_t>;
-  static constexpr trigger_type unconfigured_trigger() noexcept {
-    if constexpr (cap_folded) {
-      return 1;
-    } else {
-      return never;
-    }
-  }
-  trigger_type trigger = unconfigured_trigger();
+  std::conditional_t<cap_folded, std::uint32_t, std::uint64_t> trigger = 0;
   alarm_record<Value> alarm{};
   Threshold threshold{};
 };
@@ -294,7 +288,9 @@ class detector {
   }
 
   // ---- observers -------------------------------------------------------------------------------
-  status configuration() const noexcept { return configured_status_; }
+  status configuration() const noexcept {
+    return configured() ? status::ok : (refusal_ == status::ok ? status::not_configured : refusal_);
+  }
   bool configured() const noexcept { return visit_limit_ != 0; }
   std::uint64_t samples() const noexcept { return bank_.samples(); }
   std::uint64_t min_samples() const noexcept { return min_samples_; }
@@ -423,9 +419,9 @@ class detector {
   }
 
   // Records the outcome of a configure call: a refusal keeps an earlier configuration, and with it
-  // configuration() == ok; on an unconfigured detector it tells why.
+  // configuration() == ok; on an unconfigured detector configuration() tells why.
   status record(status s) noexcept {
-    if (s == status::ok || !configured()) configured_status_ = s;
+    if (s == status::ok || !configured()) refusal_ = s;
     return s;
   }
 
@@ -587,7 +583,7 @@ class detector {
   Value bound_{};
   std::uint64_t min_samples_ = 0;
   std::uint32_t rejections_[status_count]{};
-  status configured_status_ = status::not_configured;
+  status refusal_ = status::ok;  // why the last configure of an unconfigured detector was refused
 };
 
 }  // namespace bdd

@@ -38,7 +38,7 @@ struct epoch_alarm_record {
   std::uint64_t sample = 0;  ///< samples since configuration when it fired
   std::uint64_t window = 0;  ///< which window (n above) crossed its threshold
   unsigned bank = 0;
-  std::size_t x = no_cell, u = no_cell;
+  std::size_t x = 0, u = 0;  ///< read only when raised (all fields are zero until then)
   int sign = 0;
   Value statistic{}, threshold{};
 };
@@ -145,8 +145,10 @@ class epoch_detector {
   detector_type primary_{};  // the tables (Q-hat, gamma * V-hat, xi), bank 0 and the refusal counts
   bank_type secondary_{};    // bank 1, on the primary's tables
   std::uint64_t window_of_[2]{};
-  std::uint64_t epoch_length_ = 1, samples_ = 0, windows_started_ = 0, until_restart_ = 1;
-  unsigned next_bank_ = 1;
+  // All zero until configured (a static epoch detector lands in .bss); update() refuses every
+  // sample before that, so the countdown is never taken.
+  std::uint64_t epoch_length_ = 0, samples_ = 0, windows_started_ = 0, until_restart_ = 0;
+  unsigned next_bank_ = 0;
   epoch_alarm_record<Value> alarm_{};
 };
 

@@ -168,7 +168,7 @@ class sequential_threshold {
   /// xi + r at this visit count as used (the bucket's, rounded up); Value's NaN if it never alarms.
   Value threshold(std::uint32_t visits, Value /*bound*/) const noexcept {
     const unsigned k = visits == 0 ? 0 : highest_bit(visits);
-    return k >= first_testable_ ? thresholds_[k] : traits::nan();
+    return configured() && k >= first_testable_ ? thresholds_[k] : traits::nan();
   }
   /// r(2^k) in double at the current share of alpha (computed, not stored: it costs RAM per bank).
   /// a = alpha * share / cells enters as its log, a sum of three logs, so that no product of small
@@ -179,7 +179,8 @@ class sequential_threshold {
         detail::log(options_.alpha) + detail::log(alpha_share_) - detail::log(static_cast<double>(cells_));
     return mixture_radius(static_cast<double>(std::uint64_t{1} << k), options_.sigma, options_.rho_samples, log_a);
   }
-  unsigned first_testable_bucket() const noexcept { return first_testable_; }
+  /// The smallest bucket with a threshold (buckets: none, as before configuration).
+  unsigned first_testable_bucket() const noexcept { return configured() ? first_testable_ : buckets; }
 
  private:
   // An upper bound on the true radius: the factor covers the few ulps by which detail::log and sqrt
@@ -203,11 +204,15 @@ class sequential_threshold {
     return v;
   }
 
+  bool configured() const noexcept { return cells_ != 0; }
+
+  // Every member starts at zero, so that a detector in static storage lands in .bss: unconfigured
+  // (cells_ == 0), the table is never consulted (a detector accepts no sample before configure).
   Value thresholds_[buckets]{};
-  unsigned first_testable_ = buckets;
-  double xi_ = 0.0, alpha_share_ = 1.0;
-  options options_{};
-  std::size_t cells_ = 1;
+  unsigned first_testable_ = 0;
+  double xi_ = 0.0, alpha_share_ = 0.0;
+  options options_{0.0, 0.0, 0.0};
+  std::size_t cells_ = 0;
 };
 
 }  // namespace bdd
