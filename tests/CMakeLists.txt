@@ -41,6 +41,25 @@ if(BDD_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
+# ---- the C interface: a C99 program (warnings as errors) against the C++ API -------------------------
+enable_language(C)
+add_library(bdd_c_example OBJECT ${PROJECT_SOURCE_DIR}/examples/c/example.c)
+target_link_libraries(bdd_c_example PRIVATE bdd::bdd)
+set_target_properties(bdd_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(bdd_c_example PRIVATE -Wall -Wextra -Wpedantic -Werror)
+add_executable(bdd_c_api_tests main.cpp c_api/c_api.cpp ${PROJECT_SOURCE_DIR}/examples/c/monitors.cpp
+                               $<TARGET_OBJECTS:bdd_c_example>)
+target_include_directories(bdd_c_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/c)
+target_link_libraries(bdd_c_api_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
+target_compile_definitions(bdd_c_api_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
+add_test(NAME "unit: the C interface (C99 example against the C++ API)" COMMAND bdd_c_api_tests)
+set_tests_properties("unit: the C interface (C99 example against the C++ API)" PROPERTIES LABELS unit)
+# bdd.h alone, as strict C99 and freestanding
+add_test(NAME "freestanding: bdd/bdd.h as C99"
+         COMMAND ${CMAKE_C_COMPILER} -std=c99 -ffreestanding -fsyntax-only -Wall -Wextra -Wpedantic -Werror
+                 -I${PROJECT_SOURCE_DIR}/include -x c ${PROJECT_SOURCE_DIR}/include/bdd/bdd.h)
+set_tests_properties("freestanding: bdd/bdd.h as C99" PROPERTIES LABELS freestanding)
+
 # ---- the simulation library ------------------------------------------------------------------------
 if(TARGET bdd_sim)
   add_executable(bdd_sim_tests main.cpp sim/mdp.cpp sim/experiment.cpp sim/io.cpp)

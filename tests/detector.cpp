@@ -7,9 +7,9 @@
 #include <bdd/detector.hpp>
 #include <bdd/epoch_detector.hpp>
 #include <cmath>
-#include <new>
 #include <cstdint>
 #include <limits>
+#include <new>
 #include <vector>
 
 #include "support.hpp"

@@ -3,7 +3,7 @@
 #   cmake -S examples/firmware -B build/fw-m4 --toolchain toolchain/arm-cortex-m4f.cmake
 #   cmake --build build/fw-m4 && ctest --test-dir build/fw-m4
 cmake_minimum_required(VERSION 3.21)
-project(bdd_firmware LANGUAGES CXX)
+project(bdd_firmware LANGUAGES CXX C)
 if(NOT CMAKE_CROSSCOMPILING)
   message(FATAL_ERROR "configure the firmware with a toolchain file from toolchain/")
 endif()
@@ -42,6 +42,15 @@ set(fw_options -O2 -ffreestanding -fno-exceptions -fno-rtti -fno-threadsafe-stat
 bdd_board_executable(bdd_firmware main.cpp)
 target_compile_options(bdd_firmware PRIVATE ${fw_options})
 target_compile_features(bdd_firmware PRIVATE cxx_std_17)
+
+# The C interface on the device: examples/c's C99 program (the README example through bdd.h).
+bdd_board_executable(bdd_c_example ${CMAKE_CURRENT_SOURCE_DIR}/../c/c_main.c ${CMAKE_CURRENT_SOURCE_DIR}/../c/example.c
+                     ${CMAKE_CURRENT_SOURCE_DIR}/../c/monitors.cpp)
+target_compile_options(bdd_c_example PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${fw_options}>
+                                             $<$<COMPILE_LANGUAGE:C>:-O2 -ffreestanding -Wall -Wextra -Wpedantic -Werror>)
+set_target_properties(bdd_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+add_test(NAME firmware_c_interface COMMAND bdd_c_example)
+set_tests_properties(firmware_c_interface PROPERTIES TIMEOUT 120)
 
 # A minimal monitor configured from raw tables, and from double: the size report compares them.
 foreach(mode raw double)

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+// tests/c_api/c_api.cpp -- the C interface: the C example (example.c, built as C99 with warnings as
+// errors) reaches the verdicts the C++ API reaches on the same input.
+#include <doctest/doctest.h>
+
+#include <bdd/detector.hpp>
+
+extern "C" {
+#include "monitors.h"
+}
+
+TEST_CASE("C API: the README example in C reaches the C++ API's verdicts") {
+  // the C++ API on the same input, against the values example.c checks
+  const double q[3][2] = {{4.0, 5.0}, {6.0, 7.5}, {5.0, 4.5}};
+  auto d = bdd::detector<3, 2, bdd::q16_16>::from_double(q, 0.4, 0.2, 30);
+  for (int k = 0; k < 300 && !d.breached(); ++k) {
+    REQUIRE(d.update(static_cast<std::size_t>(k % 3), 1, bdd::q16_16(3), static_cast<std::size_t>((k + 1) % 3)) ==
+            bdd::status::ok);
+  }
+  REQUIRE(d.breached());
+  CHECK(d.alarm().sample == README_ALARM_SAMPLE);
+  CHECK(d.alarm().x == README_CELL_X);
+  CHECK(d.alarm().u == README_CELL_U);
+  // and the C program, which checks itself and returns the number of the first failed check
+  CHECK(run_readme_example() == 0);
+  // the C detector's verdict equals the C++ one field by field
+  readme_monitor m = {};
+  REQUIRE(readme_monitor_configure(&m, &q[0][0], 0.4, 0.2, 30, nullptr) == BDD_OK);
+  for (int k = 0; k < 300; ++k) {
+    REQUIRE(readme_monitor_update(&m, static_cast<std::size_t>(k % 3), 1, 3 * 65536,
+                                  static_cast<std::size_t>((k + 1) % 3)) == BDD_OK);
+  }
+  auto e = bdd::detector<3, 2, bdd::q16_16>::from_double(q, 0.4, 0.2, 30);
+  for (int k = 0; k < 300; ++k) {
+    REQUIRE(e.update(static_cast<std::size_t>(k % 3), 1, bdd::q16_16(3), static_cast<std::size_t>((k + 1) % 3)) ==
+            bdd::status::ok);
+  }
+  const bdd_verdict c = readme_monitor_check(&m);
+  const auto cpp = e.check();
+  CHECK(c.breach == cpp.breach);
+  CHECK(c.x == cpp.x);
+  CHECK(c.u == cpp.u);
+  CHECK(c.sign == cpp.sign);
+  CHECK(c.cells_kept == cpp.cells_kept);
+  CHECK(c.samples == cpp.samples);
+  CHECK(c.max_abs_mean == cpp.max_abs_mean.to_double());
+  CHECK(c.bound == cpp.bound.to_double());
+  CHECK(readme_monitor_samples(&m) == e.samples());
+}
