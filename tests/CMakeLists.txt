@@ -132,9 +132,14 @@ endforeach()
 add_library(bdd_qemu_icount MODULE ${PROJECT_SOURCE_DIR}/toolchain/qemu/icount_plugin.cpp)
 set_target_properties(bdd_qemu_icount PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
 target_compile_features(bdd_qemu_icount PRIVATE cxx_std_17)
-foreach(target cortex-m4f cortex-m0plus)
+foreach(target arm-cortex-m4f arm-cortex-m0plus riscv-rv32imac)
+  if(target MATCHES "^riscv")
+    set(tools "riscv64-unknown-elf-g++;qemu-system-riscv32")
+  else()
+    set(tools "arm-none-eabi-g++;qemu-system-arm")
+  endif()
   add_test(NAME "firmware: ${target}"
-           COMMAND ${CMAKE_COMMAND} -DTOOLCHAIN=${PROJECT_SOURCE_DIR}/toolchain/arm-${target}.cmake
+           COMMAND ${CMAKE_COMMAND} -DTOOLCHAIN=${PROJECT_SOURCE_DIR}/toolchain/${target}.cmake "-DTOOLS=${tools}"
                    -DPLUGIN=$<TARGET_FILE:bdd_qemu_icount>
                    -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware-${target}
                    -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware.cmake)

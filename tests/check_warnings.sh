@@ -32,4 +32,10 @@ run clang++ "${warn[@]}" "${free[@]}" --target=thumbv7em-none-eabihf -mcpu=corte
   $(arm_headers "${m4[@]}") "$tu"
 # shellcheck disable=SC2046
 run clang++ "${warn[@]}" "${free[@]}" --target=thumbv6m-none-eabi -mcpu=cortex-m0plus $(arm_headers "${m0[@]}") "$tu"
-echo "every public template compiles warning-free: g++ and clang++, host, Cortex-M4F and Cortex-M0+"
+# RV32IMAC: Debian ships no libstdc++ for riscv64-unknown-elf; as toolchain/riscv-rv32imac.cmake does,
+# the four C++ headers bdd needs come from the arm-none-eabi copy
+version=$(arm-none-eabi-g++ -dumpversion)
+cxx=/usr/lib/arm-none-eabi/include/c++/$version
+run riscv64-unknown-elf-g++ "${warn[@]}" "${free[@]}" -march=rv32imac -mabi=ilp32 -isystem "$cxx" \
+  -isystem "$cxx/arm-none-eabi/thumb/v6-m/nofp" "$tu"
+echo "every public template compiles warning-free: g++ and clang++ (host, Cortex-M4F, Cortex-M0+), RV32IMAC g++"

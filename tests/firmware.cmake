@@ -3,7 +3,7 @@ cmake_minimum_required(VERSION 3.21)
 # cmake -DTOOLCHAIN=<file> -DSOURCE=<bdd source> -DWORK=<dir> -DGENERATOR=<gen> -P firmware.cmake
 # Cross-builds the firmware example and runs its CTest suite (QEMU run, freestanding symbols, cross
 # header checks, size bounds).
-foreach(tool arm-none-eabi-g++ qemu-system-arm)
+foreach(tool IN LISTS TOOLS)
   find_program(found_${tool} ${tool})
   if(NOT found_${tool})
     message(FATAL_ERROR "${tool} is not installed: run toolchain/install-deps.sh cross (tests/run-all.sh does)")

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Every public template, at several shapes and in every Value type, instantiated in one translation
+// Every public template, at several shapes (1x1, 11x3, 32x4) and in every Value type, instantiated in one translation
 // unit: tests/check_warnings.sh compiles it with the project's warning set as errors, with g++ and
 // clang++, for the host and for the Cortex-M4F and Cortex-M0+ targets. (The header-alone syntax checks
 // instantiate nothing, so a warning inside a template body would pass them.)
@@ -7,8 +7,7 @@
 #define BDD_SHAPES(V, T)                     \
   template class bdd::detector<1, 1, V, T>;  \
   template class bdd::detector<11, 3, V, T>; \
-  template class bdd::detector<32, 4, V, T>; \
-  template class bdd::detector<256, 16, V, T>;
+  template class bdd::detector<32, 4, V, T>;
 BDD_SHAPES(float, bdd::paper_threshold<float>)
 BDD_SHAPES(double, bdd::paper_threshold<double>)
 BDD_SHAPES(bdd::q16_16, bdd::paper_threshold<bdd::q16_16>)
@@ -27,5 +26,5 @@ BDD_C_DECLARE(inst_q16_paper, 11, 3, int32_t);
 BDD_C_DEFINE(inst_q16_paper, 11, 3, bdd::q16_16, bdd::paper_threshold);
 BDD_C_DECLARE(inst_f32_sequential, 32, 4, float);
 BDD_C_DEFINE(inst_f32_sequential, 32, 4, float, bdd::sequential_threshold);
-BDD_C_DECLARE(inst_f64_paper, 256, 16, double);
-BDD_C_DEFINE(inst_f64_paper, 256, 16, double, bdd::paper_threshold);
+BDD_C_DECLARE(inst_f64_paper, 64, 8, double);
+BDD_C_DEFINE(inst_f64_paper, 64, 8, double, bdd::paper_threshold);

@@ -3,14 +3,14 @@
 # Installs, from Debian's packages, what the build needs and the machine lacks. Idempotent: a package
 # already installed is skipped, and apt-get runs only when something is missing.
 #   toolchain/install-deps.sh            host build, tests and benchmarks
-#   toolchain/install-deps.sh cross      also the Cortex-M cross compiler and QEMU, and clang with its
+#   toolchain/install-deps.sh cross      also the Cortex-M and RISC-V cross compilers and QEMU, clang with its
 #                                        sanitizer runtimes and libFuzzer (the asan-clang preset)
 set -euo pipefail
 
 packages=(cmake ninja-build g++ doctest-dev libbenchmark-dev valgrind clang-format)
 if [[ "${1:-}" == "cross" ]]; then
   packages+=(gcc-arm-none-eabi libnewlib-dev libstdc++-arm-none-eabi-dev qemu-system-arm clang libclang-rt-14-dev
-             libfuzzer-14-dev)
+             libfuzzer-14-dev gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf qemu-system-misc)
 fi
 
 missing=()

@@ -27,13 +27,14 @@ plugin="$PWD/build/default/tests/libbdd_qemu_icount.so"
   echo "\`-ffunction-sections\`, no C library (\`-nostdlib\`). Code bytes from \`nm -S\` on out-of-line instantiations"
   echo "(examples/firmware/size_probe.cpp), stack from \`-fstack-usage\`, flash and RAM from \`size -A\` of the"
   echo "firmware example. Bounds that CI enforces: examples/firmware/size_bounds.cmake."
-  for t in cortex-m4f cortex-m0plus; do
+  echo "RV32IMAC: $(riscv64-unknown-elf-g++ --version | head -1), -O2."
+  for t in arm-cortex-m4f arm-cortex-m0plus riscv-rv32imac; do
     dir=build/firmware-$t
-    quiet cmake -S examples/firmware -B "$dir" -G Ninja --toolchain "$PWD/toolchain/arm-$t.cmake" -DBDD_QEMU_PLUGIN="$plugin"
+    quiet cmake -S examples/firmware -B "$dir" -G Ninja --toolchain "$PWD/toolchain/$t.cmake" -DBDD_QEMU_PLUGIN="$plugin"
     quiet cmake --build "$dir"
     quiet ctest --test-dir "$dir" --output-on-failure
     echo
-    echo "## $t (QEMU $(grep -o 'mps2-an386\|microbit' "$dir/size-report.md" | head -1))"
+    echo "## ${t#*-} (QEMU $(grep -o 'mps2-an386\|microbit\|virt' "$dir/size-report.md" | head -1))"
     echo
     cat "$dir/size-report.md"
     echo

@@ -12,26 +12,36 @@ if(NOT TARGET bdd::bdd)  # built on its own; from the repository's root bdd::bdd
 endif()
 
 # The emulated board of each core: QEMU's machine, its linker script and the startup code, all in
-# toolchain/arm/. The toolchain files know only the core; the board is this example's choice.
-set(board_dir ${CMAKE_CURRENT_SOURCE_DIR}/../../toolchain/arm)
-if(BDD_ARM_CORE STREQUAL "cortex-m4f")
-  set(BDD_ARM_QEMU_MACHINE mps2-an386)
-elseif(BDD_ARM_CORE STREQUAL "cortex-m0plus")
-  set(BDD_ARM_QEMU_MACHINE microbit)
+# toolchain/arm/ and toolchain/riscv/. The toolchain files know only the core; the board is this
+# example's choice.
+if(BDD_CORE STREQUAL "cortex-m4f" OR BDD_CORE STREQUAL "cortex-m0plus")
+  set(board_dir ${CMAKE_CURRENT_SOURCE_DIR}/../../toolchain/arm)
+  if(BDD_CORE STREQUAL "cortex-m4f")
+    set(BDD_QEMU_MACHINE mps2-an386)
+  else()
+    set(BDD_QEMU_MACHINE microbit)
+  endif()
+  set(qemu qemu-system-arm -M ${BDD_QEMU_MACHINE})
+  set(board_script ${board_dir}/${BDD_QEMU_MACHINE}.ld)
+elseif(BDD_CORE STREQUAL "rv32imac")
+  set(board_dir ${CMAKE_CURRENT_SOURCE_DIR}/../../toolchain/riscv)
+  set(BDD_QEMU_MACHINE virt)
+  set(qemu qemu-system-riscv32 -M virt -bios none)
+  set(board_script ${board_dir}/virt.ld)
 else()
-  message(FATAL_ERROR "the firmware example runs on the cores of toolchain/arm-cortex-m4f.cmake and "
-                      "toolchain/arm-cortex-m0plus.cmake (BDD_ARM_CORE is '${BDD_ARM_CORE}')")
+  message(FATAL_ERROR "the firmware example runs on the cores of toolchain/arm-cortex-m4f.cmake, "
+                      "toolchain/arm-cortex-m0plus.cmake and toolchain/riscv-rv32imac.cmake (BDD_CORE is '${BDD_CORE}')")
 endif()
-set(BDD_FIRMWARE_TARGET "${BDD_ARM_QEMU_MACHINE}" CACHE STRING "name of the target in reports")
+set(BDD_FIRMWARE_TARGET "${BDD_QEMU_MACHINE}" CACHE STRING "name of the target in reports")
 # ctest runs the firmware in QEMU; semihosting carries its output and its exit status.
-set(CMAKE_CROSSCOMPILING_EMULATOR qemu-system-arm -M ${BDD_ARM_QEMU_MACHINE} -nographic -monitor none -serial none
+set(CMAKE_CROSSCOMPILING_EMULATOR ${qemu} -nographic -monitor none -serial none
     -semihosting-config enable=on,target=native -kernel)
 # No C library at all: the strictest proof that the library is freestanding. libgcc stays for the
 # compiler's own helpers (64-bit multiply and divide on ARMv6-M, soft float).
-set(board_link_options -nostdlib -nostartfiles -L${board_dir} -T${board_dir}/${BDD_ARM_QEMU_MACHINE}.ld)
-set(BDD_ARM_STARTUP ${board_dir}/startup.cpp)
+set(board_link_options -nostdlib -nostartfiles -L${board_dir} -T${board_script})
+set(BDD_BOARD_STARTUP ${board_dir}/startup.cpp)
 function(bdd_board_executable name)
-  add_executable(${name} ${ARGN} ${BDD_ARM_STARTUP})
+  add_executable(${name} ${ARGN} ${BDD_BOARD_STARTUP})
   set_target_properties(${name} PROPERTIES SUFFIX ".elf")
   target_link_options(${name} PRIVATE ${board_link_options})
   target_link_libraries(${name} PRIVATE bdd::bdd gcc)
@@ -69,13 +79,13 @@ add_test(NAME firmware_matches_host COMMAND bdd_firmware)
 set_tests_properties(firmware_matches_host PROPERTIES TIMEOUT 120)
 
 add_test(NAME firmware_freestanding_symbols
-         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DREADELF=${BDD_ARM_READELF} -DELF=$<TARGET_FILE:bdd_firmware>
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DREADELF=${BDD_READELF} -DELF=$<TARGET_FILE:bdd_firmware>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_firmware.cmake)
 
 file(GLOB_RECURSE bdd_headers ${CMAKE_CURRENT_SOURCE_DIR}/../../include/bdd/*.hpp)
 foreach(h IN LISTS bdd_headers)
   get_filename_component(name ${h} NAME)
-  separate_arguments(cpu_flags UNIX_COMMAND "${BDD_ARM_CPU_FLAGS}")
+  separate_arguments(cpu_flags UNIX_COMMAND "${BDD_CPU_FLAGS} ${BDD_RISCV_CXX_HEADERS}")
   add_test(NAME "cross_header_${name}"
            COMMAND ${CMAKE_CXX_COMPILER} ${cpu_flags} -std=c++17 -ffreestanding -fno-exceptions -fno-rtti -fsyntax-only
                    -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror
@@ -83,7 +93,7 @@ foreach(h IN LISTS bdd_headers)
 endforeach()
 
 add_test(NAME firmware_size_report
-         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${BDD_ARM_SIZE} -DELF=$<TARGET_FILE:bdd_firmware>
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DSIZE=${BDD_SIZE} -DELF=$<TARGET_FILE:bdd_firmware>
                  "-DPROBE=$<TARGET_OBJECTS:bdd_size_probe>" -DSTACK_DIR=${CMAKE_CURRENT_BINARY_DIR}
                  -DTARGET_NAME=${BDD_FIRMWARE_TARGET} -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/size-report.md
                  -DBOUNDS=${CMAKE_CURRENT_SOURCE_DIR}/size_bounds.cmake

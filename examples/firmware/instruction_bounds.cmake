@@ -15,3 +15,11 @@ set(microbit_f32_cell_max_x100 42800)       # 398.03
 set(microbit_q16s_cell_max_x100 49300)      # 453.90
 set(mps2-an386_q16a_update_max_x100 7200)   # 67.85: paper mode after its warm-up, latch tested every sample
 set(microbit_q16a_update_max_x100 22800)      # 214.64
+# RV32IMAC on QEMU virt (riscv64-unknown-elf-gcc 12.2 -O2, no FPU: float is soft float)
+set(virt_q16_update_max_x100 5200)          # 49.00
+set(virt_f32_update_max_x100 59400)         # 560.36
+set(virt_q16s_update_max_x100 11750)        # 110.67
+set(virt_q16_cell_max_x100 4850)            # 45.54
+set(virt_f32_cell_max_x100 34900)           # 328.96
+set(virt_q16s_cell_max_x100 8250)           # 77.78
+set(virt_q16a_update_max_x100 9400)         # 88.56

@@ -92,9 +92,15 @@ bool replay(Detector& d, const bdd_firmware_data::transition (&tr)[bdd_firmware_
 // masked time is one copy of sizeof(detector) bytes, not a check().
 template <typename Detector>
 bdd::verdict<typename Detector::value_type> consistent_check(const Detector& d) {
+#if defined(__riscv)
+  __asm volatile(".option push\n\t.option arch, +zicsr\n\tcsrci mstatus, 8\n\t.option pop" ::: "memory");  // MIE off
+  const Detector copy = d;
+  __asm volatile(".option push\n\t.option arch, +zicsr\n\tcsrsi mstatus, 8\n\t.option pop" ::: "memory");
+#else
   __asm volatile("cpsid i" ::: "memory");
   const Detector copy = d;
   __asm volatile("cpsie i" ::: "memory");
+#endif
   return copy.check();
 }
 

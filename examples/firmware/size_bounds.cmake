@@ -35,3 +35,19 @@ set(microbit_ram_max 1765)                          # 1604
 # A minimal q16_16 monitor configured from raw tables (config_probe.cpp; from double: 5288 / 9896)
 set(mps2-an386_config_raw_flash_max 3250)           # 2952
 set(microbit_config_raw_flash_max 3610)             # 3280
+# RV32IMAC on QEMU virt
+set(virt_q16_update_max 506)                        # 460
+set(virt_q16_check_max 753)                         # 684
+set(virt_f32_update_max 753)                        # 684
+set(virt_f32_check_max 759)                         # 690
+set(virt_q16_update_stack_max 8)                    # 0
+set(virt_q16_check_stack_max 88)                    # 80
+set(virt_f32_update_stack_max 53)                   # 48
+set(virt_f32_check_stack_max 106)                   # 96
+set(virt_q16_sizeof_max 720)                        # 720
+set(virt_f32_sizeof_max 720)                        # 720
+set(virt_q16_sequential_sizeof_max 896)             # 896
+set(virt_q16_epoch_sizeof_max 1640)                 # 1640
+set(virt_flash_max 32100)                           # 29164
+set(virt_ram_max 1765)                              # 1608
+set(virt_config_raw_flash_max 3980)                 # 3616 (from double: 7968)

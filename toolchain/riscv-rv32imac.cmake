@@ -1,0 +1,43 @@
+# SPDX-License-Identifier: MIT
+# RV32IMAC (ilp32, no FPU), bare metal, with Debian's riscv64-unknown-elf-gcc. Usable by any project:
+# the compilers, the binary tools and the core's flags, nothing about a board (the firmware example
+# runs it on QEMU's virt machine with toolchain/riscv/).
+#
+# Debian 12 ships no libstdc++ for riscv64-unknown-elf, only the C compiler's own freestanding
+# <stddef.h> and <stdint.h> (and picolibc). bdd needs just four C++ headers -- <cstddef>, <cstdint>,
+# <limits>, <type_traits> -- which are target-independent templates over those, so this file takes
+# them from the arm-none-eabi copy of libstdc++ (libstdc++-arm-none-eabi-dev; its ARMv6-M
+# c++config.h: 32-bit, no FPU). A toolchain with its own RISC-V libstdc++ sets BDD_RISCV_CXX_HEADERS
+# empty (or to its own).
+set(CMAKE_SYSTEM_NAME Generic)
+set(CMAKE_SYSTEM_PROCESSOR riscv32)
+set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
+set(CMAKE_C_COMPILER riscv64-unknown-elf-gcc)
+set(CMAKE_CXX_COMPILER riscv64-unknown-elf-g++)
+set(CMAKE_ASM_COMPILER riscv64-unknown-elf-gcc)
+find_program(CMAKE_NM riscv64-unknown-elf-nm)
+find_program(CMAKE_OBJDUMP riscv64-unknown-elf-objdump)
+find_program(BDD_SIZE riscv64-unknown-elf-size)
+find_program(BDD_READELF riscv64-unknown-elf-readelf)
+set(BDD_CORE rv32imac)
+set(BDD_CPU_FLAGS "-march=rv32imac -mabi=ilp32")
+
+if(NOT DEFINED BDD_RISCV_CXX_HEADERS)
+  file(GLOB arm_cxx_versions LIST_DIRECTORIES true /usr/lib/arm-none-eabi/include/c++/*)
+  list(SORT arm_cxx_versions)
+  list(POP_BACK arm_cxx_versions arm_cxx)
+  if(arm_cxx AND EXISTS ${arm_cxx}/arm-none-eabi/thumb/v6-m/nofp/bits/c++config.h)
+    set(BDD_RISCV_CXX_HEADERS "-isystem ${arm_cxx} -isystem ${arm_cxx}/arm-none-eabi/thumb/v6-m/nofp")
+  else()
+    set(BDD_RISCV_CXX_HEADERS "")
+  endif()
+endif()
+
+set(CMAKE_C_FLAGS_INIT "${BDD_CPU_FLAGS} -ffunction-sections -fdata-sections")
+set(CMAKE_CXX_FLAGS_INIT "${BDD_CPU_FLAGS} ${BDD_RISCV_CXX_HEADERS} -ffunction-sections -fdata-sections")
+set(CMAKE_ASM_FLAGS_INIT "${BDD_CPU_FLAGS}")
+set(CMAKE_EXE_LINKER_FLAGS_INIT "${BDD_CPU_FLAGS} -Wl,--gc-sections")
+
+set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
+set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)
