@@ -26,10 +26,14 @@ cmake -S "$work/src" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBDD_
 suites=(bdd_tests bdd_tests_sums_returns0_fold_cap0 bdd_tests_sums_returns1_fold_cap0 bdd_tests_sums_returns0_fold_cap1)
 jobs=$(nproc 2>/dev/null || echo 2)
 
-build_and_test() {  # 0: every suite passed; 1: some suite failed; 2: a build failed
+build_and_test() {  # 0: every suite passed; 1: some suite (or a compile-time test) failed; 2: no build
   # Suite by suite, stopping at the first that fails: most mutants need only the first build.
   for s in "${suites[@]}"; do
-    cmake --build "$work/build" -j "$jobs" --target "$s" >"$work/build.log" 2>&1 || return 2
+    if ! cmake --build "$work/build" -j "$jobs" --target "$s" >"$work/build.log" 2>&1; then
+      # a static_assert of the suites (tests/fixed.cpp, threshold.cpp, ...) is a test that failed
+      grep -q "static assertion failed\|static_assert" "$work/build.log" && return 1
+      return 2
+    fi
     timeout 300 "$work/build/tests/$s" >"$work/test.log" 2>&1 || return 1
   done
   return 0
