@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // tests/fuzz/fuzz_detector.cpp -- libFuzzer target: bdd::detector in every Value type, both
-// threshold policies and three shapes, driven by configure / update / check / reset from the input.
+// threshold policies and three shapes, driven by configure (from double, or for fixed point from raw
+// tables) / update / check / reset from the input.
 // Asserted, not only survived:
 //  * a refused configuration leaves the detector unconfigured (or as it was) and refusing samples;
 //  * update() returns the status an independent reading of its contract predicts, and a refused
@@ -72,7 +73,23 @@ class harness {
       if (in.byte() % 2) options.sigma = in.real();
       if (in.byte() % 2) options.rho_samples = in.real();
     }
-    const status s = d_.configure_from_double(q, gamma, epsilon_bar, min_samples, options);
+    status s;
+    if constexpr (bdd::is_fixed_v<Value>) {
+      if (in.byte() % 4 == 0) {  // the exported raw tables, any bit patterns
+        using raw = typename Value::storage_type;
+        raw q_raw[S][A], discounted_raw[S];
+        for (auto& row : q_raw) {
+          for (raw& e : row) e = static_cast<raw>(in.bits(sizeof(raw)));
+        }
+        for (raw& e : discounted_raw) e = static_cast<raw>(in.bits(sizeof(raw)));
+        const auto bound_raw = static_cast<raw>(in.bits(sizeof(raw)));
+        s = d_.configure_from_raw(q_raw, discounted_raw, bound_raw, min_samples, options);
+      } else {
+        s = d_.configure_from_double(q, gamma, epsilon_bar, min_samples, options);
+      }
+    } else {
+      s = d_.configure_from_double(q, gamma, epsilon_bar, min_samples, options);
+    }
     FUZZ_CHECK(d_.configuration() == s);
     FUZZ_CHECK(d_.configured() == (s == status::ok));
     if (s != status::ok) {
