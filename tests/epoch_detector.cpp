@@ -159,3 +159,16 @@ TEST_CASE("epoch detector: the alarm record is frozen at the first alarm of eith
   CHECK(d.alarm().x == 0);
   CHECK(d.alarm().statistic == first.statistic);
 }
+
+TEST_CASE("epoch detector: W is at most max_visits / 2, so that no window of 2W samples can fill a counter") {
+  using E = bdd::epoch_detector<2, 2, double>;
+  constexpr std::uint64_t largest = E::detector_type::max_visits / 2;
+  bdd::sequential_options o;
+  o.sigma = 1.0;
+  E d;
+  CHECK(d.configure_from_double(zero_q, 0.0, 0.1, largest, o) == status::ok);
+  CHECK(d.epoch_length() == largest);
+  CHECK(d.configure_from_double(zero_q, 0.0, 0.1, largest + 1, o) == status::bad_threshold_options);
+  CHECK(d.epoch_length() == largest);  // the refusal changed nothing
+  CHECK(d.configure_from_double(zero_q, 0.0, 0.1, 0, o) == status::bad_threshold_options);
+}
