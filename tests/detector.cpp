@@ -146,6 +146,16 @@ TEST_CASE_TEMPLATE("detector: the threshold is strict: |mean| == xi is no breach
   CHECK(above.check().breach);
   CHECK(above.breached());
 
+  // The same below zero: |mean| of a negative mean (d = -xi and one ulp beyond)
+  bdd::detector<1, 1, Value> negative_at(q, v<Value>(0.0), v<Value>(0.25));
+  REQUIRE(negative_at.update(0, 0, v<Value>(0.25), 0) == status::ok);  // d = -0.25
+  CHECK_FALSE(negative_at.check().breach);
+  bdd::detector<1, 1, Value> negative_above(q, v<Value>(0.0), v<Value>(0.25));
+  REQUIRE(negative_above.update(0, 0, next_up(v<Value>(0.25)), 0) == status::ok);
+  CHECK(negative_above.check().breach);
+  CHECK(negative_above.breached());
+  CHECK(negative_above.check().sign == -1);
+
   // The same with a mean over many samples: 1000 * xi summed is exactly at the bound.
   bdd::detector<1, 1, Value> many(q, v<Value>(0.0), v<Value>(0.25));
   for (int k = 0; k < 1000; ++k) REQUIRE(many.update(0, 0, v<Value>(-0.25), 0) == status::ok);

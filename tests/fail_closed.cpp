@@ -221,6 +221,12 @@ TEST_CASE("fail closed: the sequential options that once silenced the detector n
     REQUIRE(d.configuration() == status::ok);
     CHECK(d.threshold_policy().threshold(1, 0.0) > 0.0);
     CHECK(d.threshold_policy().threshold(1, 0.0) < 1e-300);
+    // the smallest sigma: at T = 2^31 the radius itself rounds to 0 in double, yet the threshold
+    // stays above 0 (2^-1000 stands for it), never below the true boundary
+    o.sigma = std::numeric_limits<double>::denorm_min();
+    REQUIRE(d.configure_from_double(q, 0.0, 0.0, 0, o) == status::ok);
+    CHECK(bdd::mixture_radius(0x1p31, o.sigma, o.rho_samples, std::log(o.alpha / 2)) == 0.0);
+    CHECK(d.threshold_policy().threshold(0x80000000u, 0.0) > 0.0);
   }
   SUBCASE("Q16.16: the top reachable bucket (2^30: max_visits < 2^31) may be the only testable one") {
     using F = bdd::detector<2, 1, q16_16, bdd::sequential_threshold<q16_16>>;
