@@ -418,10 +418,11 @@ class detector {
     return v;
   }
 
-  // Records the outcome of a configure call: a refusal keeps an earlier configuration, and with it
-  // configuration() == ok; on an unconfigured detector configuration() tells why.
+  // Records the outcome of a configure call. A refusal keeps an earlier configuration, and with it
+  // configuration() == ok (which then does not read refusal_); on an unconfigured detector
+  // configuration() tells why.
   status record(status s) noexcept {
-    if (s == status::ok || !configured()) refusal_ = s;
+    refusal_ = s;
     return s;
   }
 
