@@ -160,7 +160,7 @@ TEST_CASE("epoch detector: the alarm record is frozen at the first alarm of eith
   CHECK(d.alarm().statistic == first.statistic);
 }
 
-TEST_CASE("epoch detector: W is at most max_visits / 2, so that no window of 2W samples can fill a counter") {
+TEST_CASE("epoch detector: W is at most max_visits / 2 - so that no window of 2W samples can fill a counter") {
   using E = bdd::epoch_detector<2, 2, double>;
   constexpr std::uint64_t largest = E::detector_type::max_visits / 2;
   bdd::sequential_options o;
