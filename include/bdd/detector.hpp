@@ -432,22 +432,8 @@ class detector {
     if (min_samples > max_samples) return status::bad_min_samples;
     if (!traits::accepts(epsilon_bar) || epsilon_bar < traits::zero()) return status::bad_epsilon_bar;
     const Value xi = epsilon_bar + gamma * epsilon_bar;  // not (1 + gamma): 1 + gamma may not fit Value
-    if (!usable_threshold(xi)) return status::bad_epsilon_bar;
-    // gamma * V-hat needs no test of its own: gamma is in [0, 1], so |gamma * V-hat(k)| <= |V-hat(k)|
-    // (rounding is monotone), and V-hat(k) is an entry.
-    for (std::size_t k = 0; k < States; ++k) {
-      for (std::size_t j = 0; j < Actions; ++j) {
-        if (!traits::accepts(q_hat[k][j])) return status::bad_q_table;
-      }
-    }
-    Threshold threshold{};
-    if (const status s = threshold.configure(traits::to_double(xi), cells, options); s != status::ok) return s;
-    for (std::size_t k = 0; k < States; ++k) {
-      for (std::size_t j = 0; j < Actions; ++j) q_hat_[k * Actions + j] = q_hat[k][j];
-      discounted_value_[k] = gamma * row_max(q_hat[k]);
-    }
-    finish_configuration(xi, min_samples, threshold);
-    return status::ok;
+    return configure_in_tables([&](std::size_t k, std::size_t j) { return q_hat[k][j]; },
+                               [&](std::size_t k) { return gamma * row_max(q_hat[k]); }, xi, min_samples, options);
   }
 
   status configure_in_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
@@ -455,25 +441,15 @@ class detector {
     if (!detail::is_finite(gamma) || gamma < 0.0 || gamma > 1.0) return status::bad_gamma;
     if (min_samples > max_samples) return status::bad_min_samples;
     if (!detail::is_finite(epsilon_bar) || epsilon_bar < 0.0) return status::bad_epsilon_bar;
-    const Value xi = traits::from_double((1.0 + gamma) * epsilon_bar);
-    if (!usable_threshold(xi)) return status::bad_epsilon_bar;
-    for (std::size_t k = 0; k < States; ++k) {  // gamma * V-hat: as above
-      for (std::size_t j = 0; j < Actions; ++j) {
-        if (!detail::is_finite(q_hat[k][j]) || !traits::accepts(traits::from_double(q_hat[k][j]))) {
-          return status::bad_q_table;
-        }
-      }
-    }
-    Threshold threshold{};
-    if (const status s = threshold.configure(traits::to_double(xi), cells, options); s != status::ok) return s;
-    for (std::size_t k = 0; k < States; ++k) {
-      for (std::size_t j = 0; j < Actions; ++j) q_hat_[k * Actions + j] = traits::from_double(q_hat[k][j]);
-      discounted_value_[k] = traits::from_double(gamma * row_max(q_hat[k]));
-    }
-    finish_configuration(xi, min_samples, threshold);
-    return status::ok;
+    // A non-finite entry converts to a value Value does not accept, so the tables' test refuses it.
+    return configure_in_tables([&](std::size_t k, std::size_t j) { return traits::from_double(q_hat[k][j]); },
+                               [&](std::size_t k) { return traits::from_double(gamma * row_max(q_hat[k])); },
+                               traits::from_double((1.0 + gamma) * epsilon_bar), min_samples, options);
   }
 
+  // The one place that validates the tables and writes them, for every configure path. gamma * V-hat
+  // computed from the entries needs no test of its own (gamma in [0, 1]: |gamma * V-hat(k)| <=
+  // |V-hat(k)|, rounding is monotone, and V-hat(k) is an entry); given as a table, it is tested.
   template <typename Entry, typename Discounted>
   status configure_in_tables(Entry q_hat, Discounted discounted_value, Value xi, std::uint64_t min_samples,
                              const threshold_options& options) noexcept {
