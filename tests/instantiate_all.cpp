@@ -4,10 +4,17 @@
 // clang++, for the host and for the Cortex-M4F and Cortex-M0+ targets. (The header-alone syntax checks
 // instantiate nothing, so a warning inside a template body would pass them.)
 #include <bdd/bdd.hpp>
-#define BDD_SHAPES(V, T)                     \
-  template class bdd::detector<1, 1, V, T>;  \
-  template class bdd::detector<11, 3, V, T>; \
-  template class bdd::detector<32, 4, V, T>;
+#define BDD_COMMA_JOIN(...) __VA_ARGS__
+#define BDD_SNAPSHOT_OF(M)                                                                               \
+  template bdd::snapshot_status bdd::save_snapshot<M>(const M&, std::uint8_t*, std::size_t) noexcept;    \
+  template bdd::snapshot_status bdd::restore_snapshot<M>(M&, const std::uint8_t*, std::size_t) noexcept; \
+  template std::uint32_t bdd::snapshot_fingerprint<M>(const M&) noexcept;
+#define BDD_SHAPES(V, T)                                     \
+  template class bdd::detector<1, 1, V, T>;                  \
+  template class bdd::detector<11, 3, V, T>;                 \
+  template class bdd::detector<32, 4, V, T>;                 \
+  BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::detector<1, 1, V, T>)) \
+  BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::detector<11, 3, V, T>))
 BDD_SHAPES(float, bdd::paper_threshold<float>)
 BDD_SHAPES(double, bdd::paper_threshold<double>)
 BDD_SHAPES(bdd::q16_16, bdd::paper_threshold<bdd::q16_16>)
@@ -17,6 +24,8 @@ BDD_SHAPES(bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>)
 template class bdd::epoch_detector<11, 3, float>;
 template class bdd::epoch_detector<11, 3, double>;
 template class bdd::epoch_detector<11, 3, bdd::q16_16>;
+BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::epoch_detector<11, 3, float>))
+BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::epoch_detector<11, 3, bdd::q16_16>))
 template class bdd::sample_distribution<11, 3>;
 template class bdd::fixed<16, std::int32_t>;
 template class bdd::fixed<15, std::int16_t>;

@@ -9,6 +9,7 @@
 #include "bdd/fixed.hpp"
 #include "bdd/numeric.hpp"
 #include "bdd/sample_distribution.hpp"
+#include "bdd/snapshot.hpp"
 #include "bdd/status.hpp"
 #include "bdd/threshold.hpp"
 

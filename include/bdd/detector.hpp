@@ -61,6 +61,7 @@ struct alarm_record {
 
 namespace detail {
 struct detector_test_access;  // defined by the test suite only: starts counters near their limits
+struct snapshot_access;       // snapshot.hpp: saves and restores the state below
 
 // How far past the trigger the latch starts (detector_bank): stored where the trigger can come from
 // the cells' cap; otherwise always 0, the trigger being latch_from itself.
@@ -325,6 +326,7 @@ class detector {
 
  private:
   friend struct detail::detector_test_access;
+  friend struct detail::snapshot_access;
   template <std::size_t, std::size_t, typename>
   friend class epoch_detector;
 
@@ -367,8 +369,13 @@ class detector {
       b.visits[i] = 0;
     }
     b.alarm = alarm_record<Value>{};
+    resume(b, 0);
+  }
+  // Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot): the
+  // latch tests from max(min_samples, 1) on, unless it has fired or the detector is unconfigured.
+  void resume(bank_type& b, std::uint64_t t_c) const noexcept {
     const std::uint64_t from = min_samples_ > 1 ? min_samples_ : 1;
-    b.set_samples(0, visit_limit_ == 0 || from > never ? never : from, visit_limit_);
+    b.set_samples(t_c, visit_limit_ == 0 || b.alarm.raised || from > never ? never : from, visit_limit_);
   }
   Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept {
     if (!in_range(x, u) || b.visits[x * Actions + u] == 0) return traits::nan();

@@ -116,6 +116,7 @@ class epoch_detector {
   std::uint32_t rejections(status reason) const noexcept { return primary_.rejections(reason); }
 
  private:
+  friend struct detail::snapshot_access;
   using bank_type = typename detector_type::bank_type;
   const bank_type& bank(unsigned b) const noexcept { return (b & 1u) == 0 ? primary_.bank_ : secondary_; }
   bank_type& bank(unsigned b) noexcept { return (b & 1u) == 0 ? primary_.bank_ : secondary_; }

@@ -179,6 +179,8 @@ class sequential_threshold {
         detail::log(options_.alpha) + detail::log(alpha_share_) - detail::log(static_cast<double>(cells_));
     return mixture_radius(static_cast<double>(std::uint64_t{1} << k), options_.sigma, options_.rho_samples, log_a);
   }
+  /// The options it was configured with (all zero before).
+  const options& configured_options() const noexcept { return options_; }
   /// The smallest bucket with a threshold (buckets: none, as before configuration).
   unsigned first_testable_bucket() const noexcept { return configured() ? first_testable_ : buckets; }
 

@@ -83,6 +83,28 @@ constexpr Real next_up(Real v) noexcept {
 #endif
 }
 
+/// The bit pattern of v, and the value of a bit pattern (snapshots store floating values this way).
+template <typename Real>
+constexpr typename float_layout<Real>::bits_type bits_of(Real v) noexcept {
+#if BDD_HAS_BUILTIN_BIT_CAST
+  return __builtin_bit_cast(typename float_layout<Real>::bits_type, v);
+#else
+  typename float_layout<Real>::bits_type b{};
+  __builtin_memcpy(&b, &v, sizeof b);
+  return b;
+#endif
+}
+template <typename Real>
+constexpr Real from_bits(typename float_layout<Real>::bits_type b) noexcept {
+#if BDD_HAS_BUILTIN_BIT_CAST
+  return __builtin_bit_cast(Real, b);
+#else
+  Real r{};
+  __builtin_memcpy(&r, &b, sizeof r);
+  return r;
+#endif
+}
+
 }  // namespace bdd::detail
 
 #endif  // BDD_DETAIL_FLOAT_BITS_HPP
