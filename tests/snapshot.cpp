@@ -38,11 +38,11 @@ void put_u64(bytes& b, std::size_t at, std::uint64_t v) {
   for (unsigned k = 0; k < 8; ++k) b[at + k] = static_cast<std::uint8_t>(v >> (8 * k));
 }
 
-// The CRC-32 of a snapshot without its one layout-dependent byte (the writer's layout, offset 11)
-// and without its own checksum: the same number in every build configuration.
-std::uint32_t layout_free_crc(bytes b) {
-  b[11] = 0;
-  return bdd::detail::crc32(b.data(), b.size() - 4);
+// A snapshot's own CRC-32 (its last four bytes), which stands for all its bytes.
+std::uint32_t stored_crc(const bytes& b) {
+  std::uint32_t crc = 0;
+  for (unsigned k = 0; k < 4; ++k) crc |= static_cast<std::uint32_t>(b[b.size() - 4 + k]) << (8 * k);
+  return crc;
 }
 
 const double q3x2[3][2] = {{1.0, 2.0}, {0.5, 1.5}, {2.5, 0.25}};
@@ -180,7 +180,6 @@ TEST_CASE("snapshot: the header says what was saved") {
   CHECK(h.value_type == 3);
   CHECK(h.value_bytes == 4);
   CHECK(h.frac_bits == 16);
-  CHECK(h.layout == ((BDD_FOLD_CAP_INTO_T_C ? 1 : 0) | (BDD_FIXED_SUMS_RETURNS ? 2 : 0)));
   CHECK(h.states == 3);
   CHECK(h.actions == 2);
   CHECK(h.length == b.size());
@@ -420,6 +419,9 @@ TEST_CASE("snapshot: a checksummed state that no stream can produce is refused")
   b[30] = 1;  // reserved
   CHECK(refused(b) == snapshot_status::bad_contents);
   b = good;
+  b[11] = 1;  // reserved
+  CHECK(refused(b) == snapshot_status::bad_contents);
+  b = good;
   b[28] = 12;  // another number of counters
   CHECK(refused(b) == snapshot_status::bad_contents);
 }
@@ -479,8 +481,8 @@ TEST_CASE("snapshot: an epoch bank must stand where its window puts it") {
 }
 
 TEST_CASE("snapshot: the bytes do not depend on the layout switches") {
-  // The same stream gives the same bytes (but for the writer's layout byte) in every build
-  // configuration: the suite runs in all four, and the emulated firmware checks the same numbers.
+  // The same stream gives the same bytes in every build configuration: the suite runs in all four,
+  // and the emulated firmware checks its own snapshots against the host's the same way.
   stream source{test::rng(2024), 100};
   paper<bdd::q16_16>::monitor fixed_paper;
   paper<bdd::q16_16>::configure(fixed_paper);
@@ -495,7 +497,7 @@ TEST_CASE("snapshot: the bytes do not depend on the layout switches") {
     (void)feed<decltype(double_epoch), double>(double_epoch, s);
   }
   CHECK(fixed_paper.breached());
-  CHECK(layout_free_crc(snapshot_of(fixed_paper)) == 1060942097u);
-  CHECK(layout_free_crc(snapshot_of(float_sequential)) == 3689330652u);
-  CHECK(layout_free_crc(snapshot_of(double_epoch)) == 139547430u);
+  CHECK(stored_crc(snapshot_of(fixed_paper)) == 1060942097u);
+  CHECK(stored_crc(snapshot_of(float_sequential)) == 3689330652u);
+  CHECK(stored_crc(snapshot_of(double_epoch)) == 139547430u);
 }

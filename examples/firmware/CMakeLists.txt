@@ -62,11 +62,13 @@ set_target_properties(bdd_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED
 add_test(NAME firmware_c_interface COMMAND bdd_c_example)
 set_tests_properties(firmware_c_interface PROPERTIES TIMEOUT 120)
 
-# A minimal monitor configured from raw tables, and from double: the size report compares them.
-foreach(mode raw double)
+# A minimal monitor configured from raw tables, and from double, and from raw tables with snapshots
+# saved and restored: the size report compares them.
+foreach(mode raw double snapshot)
   bdd_board_executable(bdd_config_${mode} config_probe.cpp)
   target_compile_options(bdd_config_${mode} PRIVATE ${fw_options})
-  target_compile_definitions(bdd_config_${mode} PRIVATE BDD_CONFIG_RAW=$<STREQUAL:${mode},raw>)
+  target_compile_definitions(bdd_config_${mode} PRIVATE BDD_CONFIG_RAW=$<NOT:$<STREQUAL:${mode},double>>
+                                                        BDD_CONFIG_SNAPSHOT=$<STREQUAL:${mode},snapshot>)
 endforeach()
 
 add_library(bdd_size_probe OBJECT size_probe.cpp)
@@ -98,6 +100,7 @@ add_test(NAME firmware_size_report
                  -DTARGET_NAME=${BDD_FIRMWARE_TARGET} -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/size-report.md
                  -DBOUNDS=${CMAKE_CURRENT_SOURCE_DIR}/size_bounds.cmake
                  -DCONFIG_RAW_ELF=$<TARGET_FILE:bdd_config_raw> -DCONFIG_DOUBLE_ELF=$<TARGET_FILE:bdd_config_double>
+                 -DCONFIG_SNAPSHOT_ELF=$<TARGET_FILE:bdd_config_snapshot>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
 
 # ---- exact instruction counts under QEMU (needs the host-built plugin: -DBDD_QEMU_PLUGIN=path) -------

@@ -10,6 +10,7 @@
 #include <bdd/sim/io.hpp>
 #include <bdd/sim/mdp.hpp>
 #include <bdd/sim/plot.hpp>
+#include <bdd/snapshot.hpp>
 #include <cstdio>
 #include <sstream>
 #include <string>
@@ -44,6 +45,21 @@ bdd::verdict<Value> verdict_of(const double (&q)[11][3], double gamma, double ep
     if (d.update(t.x, t.u, bdd::numeric_traits<Value>::from_double(t.r), t.x_next) != bdd::status::ok) std::abort();
   }
   return d.check();
+}
+
+// The CRC-32 that ends the snapshot of the Q16.16 detector after the whole trajectory: it stands for
+// the snapshot's bytes, which the firmware's own snapshot must equal.
+std::uint32_t snapshot_crc_of(const double (&q)[11][3], double gamma, double eps,
+                              const std::vector<transition_record>& tr) {
+  auto d = bdd::detector<11, 3, bdd::q16_16>::from_double(q, gamma, eps);
+  for (const auto& t : tr) {
+    if (d.update(t.x, t.u, bdd::q16_16(t.r), t.x_next) != bdd::status::ok) std::abort();
+  }
+  std::uint8_t bytes[bdd::snapshot_size<decltype(d)>];
+  if (bdd::save_snapshot(d, bytes, sizeof bytes) != bdd::snapshot_status::ok) std::abort();
+  std::uint32_t crc = 0;
+  for (unsigned k = 0; k < 4; ++k) crc |= static_cast<std::uint32_t>(bytes[sizeof bytes - 4 + k]) << (8 * k);
+  return crc;
 }
 
 }  // namespace
@@ -103,7 +119,8 @@ int main(int argc, char** argv) {
     o << "};\n";
   }
   o << "\nstruct expected_q16 {\n  bool breach;\n  unsigned x, u;\n  int sign;\n  std::int32_t max_abs_mean_raw;\n  "
-       "unsigned cells_kept;\n};\n"
+       "unsigned cells_kept;\n  std::uint32_t snapshot_crc;  // the CRC-32 ending the detector's snapshot "
+       "afterwards\n};\n"
        "struct expected_f32 {\n  bool breach;\n  unsigned x, u;\n  int sign;\n  float max_abs_mean;\n  unsigned "
        "cells_kept;\n};\n";
   for (const auto* tr : {&clean, &spoofed}) {
@@ -113,7 +130,8 @@ int main(int argc, char** argv) {
     char fbuf[48];
     std::snprintf(fbuf, sizeof fbuf, "%.9gf", static_cast<double>(vf.max_abs_mean));
     o << "inline constexpr expected_q16 " << name << "_q16 = {" << (vq.breach ? "true" : "false") << ", " << vq.x
-      << ", " << vq.u << ", " << vq.sign << ", " << vq.max_abs_mean.raw() << ", " << vq.cells_kept << "};\n";
+      << ", " << vq.u << ", " << vq.sign << ", " << vq.max_abs_mean.raw() << ", " << vq.cells_kept << ", "
+      << snapshot_crc_of(qd, mdp.gamma, epsilon, *tr) << "u};\n";
     o << "inline constexpr expected_f32 " << name << "_f32 = {" << (vf.breach ? "true" : "false") << ", " << vf.x
       << ", " << vf.u << ", " << vf.sign << ", " << fbuf << ", " << vf.cells_kept << "};\n";
     std::printf("%s: q16 breach=%d cell=(%zu,%zu) raw=%d; float breach=%d |mean|=%s\n", name, vq.breach, vq.x, vq.u,

@@ -15,7 +15,7 @@ set(mps2-an386_q16_sizeof_max 720)                  # 720: the state is exact, n
 set(mps2-an386_f32_sizeof_max 720)                  # 720
 set(mps2-an386_q16_sequential_sizeof_max 896)       # 896
 set(mps2-an386_q16_epoch_sizeof_max 1640)           # 1640: 1.83x the sequential detector
-set(mps2-an386_flash_max 29100)                     # 26720
+set(mps2-an386_flash_max 30400)                     # 27644: with the snapshot across a reset
 set(mps2-an386_ram_max 1765)                        # 1604
 
 set(microbit_q16_update_max 409)                    # 372
@@ -30,7 +30,7 @@ set(microbit_q16_sizeof_max 720)                    # 720
 set(microbit_f32_sizeof_max 720)                    # 720
 set(microbit_q16_sequential_sizeof_max 896)         # 896
 set(microbit_q16_epoch_sizeof_max 1640)             # 1640
-set(microbit_flash_max 38800)                       # 35348
+set(microbit_flash_max 38800)                       # 34480: with the snapshot across a reset
 set(microbit_ram_max 1765)                          # 1604
 # A minimal q16_16 monitor configured from raw tables (config_probe.cpp; from double: 5288 / 9896)
 set(mps2-an386_config_raw_flash_max 3250)           # 2952
@@ -48,6 +48,10 @@ set(virt_q16_sizeof_max 720)                        # 720
 set(virt_f32_sizeof_max 720)                        # 720
 set(virt_q16_sequential_sizeof_max 896)             # 896
 set(virt_q16_epoch_sizeof_max 1640)                 # 1640
-set(virt_flash_max 32100)                           # 29164
+set(virt_flash_max 36400)                           # 33136: with the snapshot across a reset
 set(virt_ram_max 1765)                              # 1608
 set(virt_config_raw_flash_max 3980)                 # 3616 (from double: 7968)
+# save_snapshot + restore_snapshot for detector<11, 3, q16_16>: flash they add to the minimal monitor
+set(mps2-an386_snapshot_flash_max 2300)             # 2088
+set(microbit_snapshot_flash_max 2480)               # 2256
+set(virt_snapshot_flash_max 2540)                   # 2312

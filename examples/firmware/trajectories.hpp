@@ -522,6 +522,7 @@ struct expected_q16 {
   int sign;
   std::int32_t max_abs_mean_raw;
   unsigned cells_kept;
+  std::uint32_t snapshot_crc;  // the CRC-32 ending the detector's snapshot afterwards
 };
 struct expected_f32 {
   bool breach;
@@ -530,9 +531,9 @@ struct expected_f32 {
   float max_abs_mean;
   unsigned cells_kept;
 };
-inline constexpr expected_q16 clean_q16 = {false, 2, 2, 1, 16636, 12};
+inline constexpr expected_q16 clean_q16 = {false, 2, 2, 1, 16636, 12, 1192538708u};
 inline constexpr expected_f32 clean_f32 = {false, 2, 2, 1, 0.253841072f, 12};
-inline constexpr expected_q16 spoofed_q16 = {true, 4, 0, -1, 30247, 11};
+inline constexpr expected_q16 spoofed_q16 = {true, 4, 0, -1, 30247, 11, 230900232u};
 inline constexpr expected_f32 spoofed_f32 = {true, 4, 0, -1, 0.461543322f, 11};
 
 }  // namespace bdd_firmware_data

@@ -22,8 +22,7 @@
 //        8      1  value type: 1 float, 2 double, 3 fixed point
 //        9      1  bytes per value (4, 8, or sizeof the fixed type's storage)
 //       10      1  fraction bits (fixed point; 0 otherwise)
-//       11      1  the writer's layout, for information: bit 0 BDD_FOLD_CAP_INTO_T_C, bit 1
-//                  BDD_FIXED_SUMS_RETURNS (the body does not depend on it, see below)
+//       11      1  zero
 //       12      4  States
 //       16      4  Actions
 //       20      4  total length in bytes, this header and the checksum included
@@ -42,10 +41,10 @@
 // cell's deviation sum itself, whatever the build stores: fixed point int64 raw (8), double (8),
 // float its compensated sum and compensation (4 + 4). Everything else (where the latch tests from,
 // the window numbers and countdown of an epoch detector, a bank's threshold table) follows from
-// these and the configuration, and restore derives it. So the body is the same bytes whatever
-// BDD_FOLD_CAP_INTO_T_C and BDD_FIXED_SUMS_RETURNS are, and whichever target wrote it: a snapshot
-// taken on a Cortex-M0+ restores on a Cortex-M4F or the host (the test suite checks the bytes in
-// every layout and on the emulated targets).
+// these and the configuration, and restore derives it. So a snapshot is the same bytes whatever
+// BDD_FOLD_CAP_INTO_T_C and BDD_FIXED_SUMS_RETURNS are, and whichever target wrote it: one taken on
+// a Cortex-M0+ restores on a Cortex-M4F or the host (the test suite checks the bytes in every
+// layout, and the emulated firmware checks its own against the host's).
 //
 // Restore validates everything before it writes anything: a refused snapshot leaves the monitor as
 // it was. Beyond the checksum it refuses a state no stream can produce (snapshot_status::
@@ -136,7 +135,6 @@ struct snapshot_header {
   std::uint8_t value_type = 0;   ///< 1 float, 2 double, 3 fixed point
   std::uint8_t value_bytes = 0;  ///< bytes per value
   std::uint8_t frac_bits = 0;    ///< fixed point's fraction bits
-  std::uint8_t layout = 0;       ///< bit 0 BDD_FOLD_CAP_INTO_T_C, bit 1 BDD_FIXED_SUMS_RETURNS of the writer
   std::uint32_t states = 0, actions = 0, length = 0, fingerprint = 0;
   std::uint8_t counters = 0;  ///< refusal counters in the body
 };
@@ -173,15 +171,16 @@ constexpr std::uint32_t crc32(const std::uint8_t* data, std::size_t size) noexce
 inline constexpr std::uint8_t crc32_check_input[9] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
 static_assert(crc32(crc32_check_input, 9) == 0xCBF43926u, "CRC-32/ISO-HDLC check value");
 
-// Writes little-endian integers to a buffer (none: only the CRC, for the fingerprint).
+// Writes little-endian integers to a buffer (none: only the CRC, for the fingerprint). Out of line
+// (BDD_COLD): snapshots are rare, and inlined at every field the CRC costs kilobytes of flash.
 struct snapshot_writer {
   std::uint8_t* out = nullptr;
   std::uint32_t crc = 0xFFFFFFFFu;
-  void byte(std::uint8_t b) noexcept {
+  BDD_COLD void byte(std::uint8_t b) noexcept {
     crc = crc32_update(crc, b);
     if (out != nullptr) *out++ = b;
   }
-  void uint(std::uint64_t v, unsigned bytes) noexcept {
+  BDD_COLD void uint(std::uint64_t v, unsigned bytes) noexcept {
     for (unsigned k = 0; k < bytes; ++k) byte(static_cast<std::uint8_t>(v >> (8 * k)));
   }
   void u8(std::uint8_t v) noexcept { byte(v); }
@@ -192,7 +191,7 @@ struct snapshot_writer {
 // Reads little-endian integers; the caller has checked the length.
 struct snapshot_reader {
   const std::uint8_t* in = nullptr;
-  std::uint64_t uint(unsigned bytes) noexcept {
+  BDD_COLD std::uint64_t uint(unsigned bytes) noexcept {
     std::uint64_t v = 0;
     for (unsigned k = 0; k < bytes; ++k) v |= static_cast<std::uint64_t>(in[k]) << (8 * k);
     in += bytes;
@@ -274,9 +273,6 @@ struct snapshot_codec<fixed<F, Storage>> {
 template <typename Threshold>
 constexpr std::uint8_t snapshot_mode = Threshold::prunes ? 0 : 1;
 
-inline constexpr std::uint8_t snapshot_layout =
-    (BDD_FOLD_CAP_INTO_T_C != 0 ? 1u : 0u) | (BDD_FIXED_SUMS_RETURNS != 0 ? 2u : 0u);
-
 // Bytes of the parts of a body.
 template <std::size_t Cells, typename Value>
 inline constexpr std::size_t snapshot_bank_bytes =
@@ -333,7 +329,7 @@ inline snapshot_status read_snapshot_header(const std::uint8_t* data, std::size_
   h.value_type = r.u8();
   h.value_bytes = r.u8();
   h.frac_bits = r.u8();
-  h.layout = r.u8();
+  r.skip(1);
   h.states = r.u32();
   h.actions = r.u32();
   h.length = r.u32();
@@ -395,7 +391,7 @@ struct snapshot_access {
     w.u8(codec::value_type);
     w.u8(codec::value_bytes);
     w.u8(codec::frac_bits);
-    w.u8(snapshot_layout);
+    w.u8(0);
     w.u32(static_cast<std::uint32_t>(Monitor::states));
     w.u32(static_cast<std::uint32_t>(Monitor::actions));
     w.u32(static_cast<std::uint32_t>(snapshot_size<Monitor>));
@@ -522,8 +518,8 @@ struct snapshot_access {
     if (h.mode != mode_of<Monitor>()) return snapshot_status::other_mode;
     if (h.fingerprint != fingerprint) return snapshot_status::other_configuration;
     // A frame of this version, kind, shape and type has exactly this size and this many counters.
-    if (h.length != snapshot_size<Monitor> || h.counters != status_count || data[29] != 0 || data[30] != 0 ||
-        data[31] != 0) {
+    if (h.length != snapshot_size<Monitor> || h.counters != status_count || data[11] != 0 || data[29] != 0 ||
+        data[30] != 0 || data[31] != 0) {
       return snapshot_status::bad_contents;
     }
     return snapshot_status::ok;

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* Sections shared by the boards: vectors first, code and constants in flash, .data copied to RAM
-   by the startup code, .bss zeroed, the stack at the top of RAM. */
+   by the startup code, .bss zeroed, the stack below a retained region at the top of RAM. */
 ENTRY(reset_handler)
 SECTIONS
 {
@@ -34,6 +34,9 @@ SECTIONS
     . = ALIGN(4);
     __bss_end = .;
   } > RAM
-  __stack_top = ORIGIN(RAM) + LENGTH(RAM);
+  /* The top 1 KiB of RAM is outside every section: neither QEMU's loader nor the startup writes it,
+     so it keeps its contents across a reset (the firmware example keeps a snapshot there). */
+  bdd_retained = ORIGIN(RAM) + LENGTH(RAM) - 1024;
+  __stack_top = bdd_retained;
   /DISCARD/ : { *(.ARM.exidx*) *(.ARM.extab*) *(.eh_frame*) *(.comment) }
 }

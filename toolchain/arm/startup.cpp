@@ -14,6 +14,7 @@ int main();
 [[noreturn]] void fault_handler();
 void bdd_semihost_write(const char* text);
 [[noreturn]] void bdd_semihost_exit(int status);
+[[noreturn]] void bdd_board_reset();
 
 // The compiler may turn loops or aggregate copies into these calls under -nostdlib: provide them.
 void* memcpy(void* dst, const void* src, std::size_t n) {
@@ -57,6 +58,18 @@ extern "C" [[noreturn]] void bdd_semihost_exit(int status) {
   semihost(0x20, block);
   for (;;) {
   }
+}
+
+// A system reset through the SCB's AIRCR (VECTKEY | SYSRESETREQ): the core restarts at the reset
+// vector, RAM keeps its contents. Exits with 4 if the reset does not come.
+extern "C" [[noreturn]] void bdd_board_reset() {
+  asm volatile("dsb" ::: "memory");
+  *reinterpret_cast<volatile std::uint32_t*>(0xE000ED0Cu) = 0x05FA0004u;
+  asm volatile("dsb" ::: "memory");
+  for (volatile int wait = 0; wait < 1000000; ++wait) {
+  }
+  bdd_semihost_write("the system reset did not happen\n");
+  bdd_semihost_exit(4);
 }
 
 extern "C" [[noreturn]] void fault_handler() {

@@ -39,6 +39,9 @@ SECTIONS
     . = ALIGN(4);
     __bss_end = .;
   } > RAM
-  __stack_top = ORIGIN(RAM) + LENGTH(RAM);
+  /* The top 1 KiB of RAM is outside every section: neither QEMU's loader nor the startup writes it,
+     so it keeps its contents across a reset (the firmware example keeps a snapshot there). */
+  bdd_retained = ORIGIN(RAM) + LENGTH(RAM) - 1024;
+  __stack_top = bdd_retained;
   /DISCARD/ : { *(.eh_frame*) *(.comment) }
 }
