@@ -2,7 +2,8 @@
 # bdd::sim -- the host-only simulation library of the experiment harness.
 add_library(bdd_sim STATIC
   bdd/sim/alias.cpp bdd/sim/experiment.cpp bdd/sim/io.cpp bdd/sim/mdp.cpp bdd/sim/montecarlo.cpp
-  bdd/sim/plot.cpp bdd/sim/replay.cpp bdd/sim/replay_paper.cpp bdd/sim/replay_sequential.cpp)
+  bdd/sim/plot.cpp bdd/sim/replay.cpp bdd/sim/replay_paper.cpp bdd/sim/replay_sequential.cpp
+  bdd/sim/snapshot_file.cpp)
 add_library(bdd::sim ALIAS bdd_sim)
 target_include_directories(bdd_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bdd_sim PUBLIC bdd::bdd PRIVATE bdd_warnings)

@@ -62,7 +62,7 @@ set_tests_properties("freestanding: bdd/bdd.h as C99" PROPERTIES LABELS freestan
 
 # ---- the simulation library ------------------------------------------------------------------------
 if(TARGET bdd_sim)
-  add_executable(bdd_sim_tests main.cpp sim/mdp.cpp sim/experiment.cpp sim/io.cpp)
+  add_executable(bdd_sim_tests main.cpp sim/mdp.cpp sim/experiment.cpp sim/io.cpp sim/snapshot_file.cpp)
   target_link_libraries(bdd_sim_tests PRIVATE bdd::sim doctest::doctest bdd_warnings)
   doctest_discover_tests(bdd_sim_tests TEST_PREFIX "sim: " PROPERTIES LABELS sim)
   add_test(NAME "sim: every test case in one run" COMMAND bdd_sim_tests)

@@ -10,6 +10,7 @@
 #include <bdd/sim/montecarlo.hpp>
 #include <bdd/sim/plot.hpp>
 #include <bdd/sim/replay.hpp>
+#include <bdd/sim/snapshot_file.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "args.hpp"
+#include "commands.hpp"
 
 namespace {
 
@@ -35,6 +37,7 @@ constexpr const char* top_usage =
     "  epsilon   a bootstrap epsilon_bar from the training data alone: coverage and detection against the oracle\n"
     "  replay    run the detector over a logged trajectory\n"
     "  train     train a Q-hat and export it as CSV and as a C++ header for firmware\n"
+    "  snapshot  decode a detector's snapshot (bdd/snapshot.hpp), e.g. one a device saved\n"
     "Each takes --help. Exit status: 0 success (replay: no breach), 1 breach (replay), 2 bad input.\n";
 
 constexpr const char* experiment_options =
@@ -750,7 +753,9 @@ int cmd_epsilon(int argc, char** argv) {
 // ---- replay -------------------------------------------------------------------------------------
 int cmd_replay(int argc, char** argv) {
   cli::args a(argc, argv, 2,
-              {"q", "trajectory", "gamma", "epsilon-bar", "arith", "min-samples", "mode", "alpha", "sigma"}, {});
+              {"q", "trajectory", "gamma", "epsilon-bar", "arith", "min-samples", "mode", "alpha", "sigma", "resume",
+               "snapshot-out"},
+              {});
   if (a.help()) {
     std::printf(
         "usage: bdd-sim replay --q FILE --trajectory FILE --gamma X --epsilon-bar X [--arith double|float|q16_16]\n"
@@ -761,6 +766,10 @@ int cmd_replay(int argc, char** argv) {
         "  --min-samples N    warm-up of the latched alarm (default 0)\n"
         "  --mode paper|sequential  Algorithm 1 (default) or the anytime-valid threshold; sequential needs\n"
         "                     --sigma X (the TD error's sub-Gaussian scale) and takes --alpha X (default 0.05)\n"
+        "  --resume FILE      restore this snapshot (bdd/snapshot.hpp, e.g. saved by a device) first and continue\n"
+        "                     its stream; it must have been taken under the same Q-hat, gamma, epsilon_bar,\n"
+        "                     --min-samples, --arith and --mode\n"
+        "  --snapshot-out FILE  write the detector's snapshot after the trajectory\n"
         "The latched alarm's diagnostics are printed: alarm_sample, alarm_x, alarm_u, alarm_sign, alarm_statistic\n"
         "(|D/T| then) and alarm_threshold (the threshold it crossed).\n"
         "Exit status: 0 no breach, 1 breach, 2 bad input. Lines the detector refuses (a non-finite reward, one\n"
@@ -794,8 +803,18 @@ int cmd_replay(int argc, char** argv) {
   if (mode.sequential && !a.has("sigma")) throw usage_error{"--mode sequential needs --sigma"};
   mode.alpha = a.real("alpha", 0.05, 1e-12, 0.999999);
   mode.sigma = a.real("sigma", 1.0, 1e-12, 1e12);
+  if (a.has("resume") && !read_binary_file(a.text("resume", ""), max_snapshot_file_bytes, mode.resume_from, error)) {
+    throw usage_error{"--resume " + error};
+  }
+  if (a.has("resume") && mode.resume_from.empty())
+    throw usage_error{"--resume " + a.text("resume", "") + ": empty file"};
   replay_result r;
-  if (!replay(q, records, gamma, eps, arith, a.count("min-samples", 0), r, error, mode)) throw usage_error{error};
+  if (!replay(q, records, gamma, eps, arith, a.count("min-samples", 0), r, error, mode)) {
+    throw usage_error{(a.has("resume") ? a.text("resume", "") + ": " : std::string()) + error};
+  }
+  if (a.has("snapshot-out")) {
+    write_or_throw(a.text("snapshot-out", ""), std::string(r.snapshot.begin(), r.snapshot.end()));
+  }
   std::fputs(format_replay(r).c_str(), stdout);
   return r.breach ? 1 : 0;
 }
@@ -859,6 +878,7 @@ int main(int argc, char** argv) {
     if (sub == "epsilon") return cmd_epsilon(argc, argv);
     if (sub == "replay") return cmd_replay(argc, argv);
     if (sub == "train") return cmd_train(argc, argv);
+    if (sub == "snapshot") return cli::cmd_snapshot(argc, argv);
     std::fprintf(stderr, "bdd-sim: unknown subcommand '%s'\n%s", sub.c_str(), top_usage);
     return 2;
   } catch (const usage_error& e) {

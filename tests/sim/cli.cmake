@@ -53,6 +53,51 @@ if(NOT last_out MATCHES "breach=1\n" OR NOT last_out MATCHES "rejected_reward_no
   message(FATAL_ERROR "replay printed: ${last_out}")
 endif()
 
+# snapshots: the first half of a trajectory, saved; the second half, resumed from it, ends where the
+# whole trajectory does (the same verdict and the same snapshot bytes)
+set(rows "5,1,5,5\n5,1,4,4\n4,2,5,5\n5,1,5,5\n5,0,4,4\n4,2,3,3\n3,2,5,5\n5,1,-9,5\n5,1,-9,5\n5,1,nan,5\n")
+file(WRITE ${WORK}/whole.csv "${rows}5,1,-9,5\n5,2,6,6\n")
+file(WRITE ${WORK}/first.csv "${rows}")
+file(WRITE ${WORK}/second.csv "5,1,-9,5\n5,2,6,6\n")
+set(replay_args --q out/q_hat.csv --gamma 0.4 --epsilon-bar 0.5 --arith q16_16 --min-samples 3)
+expect(1 "" replay ${replay_args} --trajectory whole.csv --snapshot-out whole.snap)
+set(whole_out "${last_out}")
+expect(1 "" replay ${replay_args} --trajectory first.csv --snapshot-out first.snap)
+expect(1 "" replay ${replay_args} --trajectory second.csv --resume first.snap --snapshot-out resumed.snap)
+if(NOT last_out STREQUAL whole_out)
+  message(FATAL_ERROR "replay resumed from a snapshot printed\n${last_out}\nthe whole trajectory\n${whole_out}")
+endif()
+file(SHA256 ${WORK}/whole.snap whole_hash)
+file(SHA256 ${WORK}/resumed.snap resumed_hash)
+if(NOT whole_hash STREQUAL resumed_hash)
+  message(FATAL_ERROR "the resumed replay's snapshot differs from the whole trajectory's")
+endif()
+expect(0 "" snapshot first.snap)
+foreach(line "kind=detector" "mode=paper" "value=fixed" "frac_bits=16" "states=11" "actions=3" "samples=9"
+             "alarm=1" "cell=5,1 visits=5 sum=" "rejected_reward_not_finite=1")
+  if(NOT last_out MATCHES "${line}")
+    message(FATAL_ERROR "bdd-sim snapshot first.snap: no '${line}' in\n${last_out}")
+  endif()
+endforeach()
+expect(2 "first.snap: the detector refused the snapshot: other_configuration" replay --q out/q_hat.csv --gamma 0.4
+       --epsilon-bar 0.6 --arith q16_16 --min-samples 3 --trajectory second.csv --resume first.snap)
+expect(2 "refused the snapshot: other_value_type" replay --q out/q_hat.csv --gamma 0.4 --epsilon-bar 0.5
+       --min-samples 3 --trajectory second.csv --resume first.snap)
+expect(2 "refused the snapshot: other_mode" replay --q out/q_hat.csv --gamma 0.4 --epsilon-bar 0.5 --arith q16_16
+       --mode sequential --sigma 1 --trajectory second.csv --resume first.snap)
+# damaged files (coreutils' head and dd write the bytes)
+execute_process(COMMAND sh -c "head -c 100 first.snap > cut.snap && cp first.snap flipped.snap &&
+                printf 'Z' | dd of=flipped.snap bs=1 seek=120 conv=notrunc 2>/dev/null" WORKING_DIRECTORY ${WORK})
+expect(2 "cut.snap: not a snapshot this version can read \\(truncated\\)" snapshot cut.snap)
+expect(2 "flipped.snap: not a snapshot this version can read \\(bad_checksum\\)" snapshot flipped.snap)
+expect(2 "flipped.snap: the detector refused the snapshot: bad_checksum" replay ${replay_args} --trajectory second.csv
+       --resume flipped.snap)
+expect(2 "not a regular file" snapshot out)
+expect(2 "missing.snap: cannot open for reading" snapshot missing.snap)
+expect(2 "q_hat.csv: not a snapshot this version can read \\(not_a_snapshot\\)" snapshot out/q_hat.csv)
+expect(2 "expected one snapshot FILE" snapshot)
+expect(2 "--resume empty.csv: empty file" replay ${replay_args} --trajectory second.csv --resume empty.csv)
+
 expect(2 "--mode sequential needs --sigma" replay --q out/q_hat.csv --trajectory clean.csv --gamma 0.4 --epsilon-bar 0.2 --mode sequential)
 expect(2 "--mode 'epoch': replay takes paper or sequential" replay --q out/q_hat.csv --trajectory clean.csv --gamma 0.4 --epsilon-bar 0.2 --mode epoch)
 expect(1 "" replay --q out/q_hat.csv --trajectory spoofed.csv --gamma 0.4 --epsilon-bar 0.1 --mode sequential --sigma 0.01)

@@ -30,20 +30,24 @@ struct replay_result {
   int alarm_sign = 0;
   double alarm_statistic = 0, alarm_threshold = 0;  ///< |D/T| then, and the threshold it crossed
   double threshold = 0;                             ///< the reported cell's threshold now
+  std::vector<std::uint8_t> snapshot;               ///< the detector's snapshot after the records
 };
 
 /// The test to replay with: Algorithm 1 (paper) or the anytime-valid sequential threshold.
 struct replay_mode {
   bool sequential = false;
   double alpha = 0.05, sigma = 1.0, rho_samples = 64.0;
+  /// A snapshot (bdd/snapshot.hpp) to restore before the records, e.g. one a device saved: the
+  /// replay continues its stream. Empty: start afresh.
+  std::vector<std::uint8_t> resume_from;
 };
 
 bool replay_shape_supported(std::size_t states, std::size_t actions);
 std::string replay_supported_shapes();
 
 /// Runs bdd::detector<S, A, arith> configured from_double(q, gamma, epsilon_bar, min_samples) over
-/// the records. Returns false (with a message) only if the shape is unsupported or the detector
-/// refuses its configuration.
+/// the records (after restoring mode.resume_from, if given). Returns false (with a message) only if
+/// the shape is unsupported, the detector refuses its configuration or the snapshot.
 bool replay(const q_table& q, const std::vector<transition_record>& records, double gamma, double epsilon_bar,
             arithmetic arith, std::uint64_t min_samples, replay_result& out, std::string& error,
             const replay_mode& mode = {});

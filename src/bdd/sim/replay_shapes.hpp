@@ -7,6 +7,7 @@
 
 #include <array>
 #include <bdd/detector.hpp>
+#include <bdd/snapshot.hpp>
 #include <memory>
 #include <string>
 #include <utility>
@@ -46,7 +47,19 @@ bool run(const replay_input& in, replay_result& out, std::string& error) {
     error = std::string("the detector refused its configuration: ") + bdd::to_string(s);
     return false;
   }
+  if (!in.mode.resume_from.empty()) {
+    const auto& b = in.mode.resume_from;
+    if (const auto s = bdd::restore_snapshot(*d, b.data(), b.size()); s != bdd::snapshot_status::ok) {
+      error = std::string("the detector refused the snapshot: ") + bdd::to_string(s) +
+              (s == bdd::snapshot_status::other_configuration
+                   ? " (it was taken under another Q-hat, gamma, epsilon_bar, min_samples or options)"
+                   : "");
+      return false;
+    }
+  }
   for (const auto& t : *in.records) d->update(t.x, t.u, traits::from_double(t.r), t.x_next);
+  out.snapshot.resize(bdd::snapshot_size<detector_type>);
+  (void)bdd::save_snapshot(*d, out.snapshot.data(), out.snapshot.size());  // ok: configured, sized
   const auto v = d->check();
   out.breach = v.breach;
   out.max_abs_mean = traits::to_double(v.max_abs_mean);
