@@ -5,7 +5,9 @@
 #include "monitors.h"
 
 static readme_monitor monitor;          /* zero bytes: unconfigured, in .bss */
+static readme_monitor resumed;
 static sequential_monitor sequential;
+static uint8_t saved[BDD_C_SNAPSHOT_BYTES(3, 2)]; /* e.g. RAM that survives a reset */
 
 static const double q_hat[3][2] = {{4.0, 5.0}, {6.0, 7.5}, {5.0, 4.5}};
 
@@ -31,6 +33,18 @@ int run_readme_example(void) {
   if (readme_monitor_update(&monitor, 3, 0, 0, 0) != BDD_BAD_STATE) return 8;
   if (readme_monitor_update(&monitor, 0, 0, INT32_MIN, 0) != BDD_REWARD_NOT_FINITE) return 9; /* the NaN marker */
   if (readme_monitor_rejections(&monitor, BDD_BAD_STATE) != 1 || readme_monitor_samples(&monitor) != 30) return 10;
+  /* a snapshot carries the evidence, the alarm and the counts to a freshly configured detector */
+  if (readme_monitor_snapshot_size() > sizeof saved) return 19;
+  if (readme_monitor_save(&monitor, saved, sizeof saved) != BDD_SNAPSHOT_OK) return 20;
+  if (readme_monitor_restore(&resumed, saved, sizeof saved) != BDD_SNAPSHOT_NOT_CONFIGURED) return 21;
+  if (readme_monitor_configure(&resumed, &q_hat[0][0], 0.4, 0.2, 30, NULL) != BDD_OK) return 22;
+  if (readme_monitor_restore(&resumed, saved, sizeof saved) != BDD_SNAPSHOT_OK) return 23;
+  if (!readme_monitor_breached(&resumed) || readme_monitor_samples(&resumed) != README_ALARM_SAMPLE ||
+      readme_monitor_rejections(&resumed, BDD_BAD_STATE) != 1) {
+    return 24;
+  }
+  saved[40] ^= 1u; /* one bit of the evidence */
+  if (readme_monitor_restore(&resumed, saved, sizeof saved) != BDD_SNAPSHOT_BAD_CHECKSUM) return 25;
   readme_monitor_reset(&monitor);
   if (readme_monitor_breached(&monitor) || readme_monitor_samples(&monitor) != 0) return 11;
   /* sequential mode, float rewards: a deviation of 4 on every sample alarms at once */

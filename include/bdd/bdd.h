@@ -35,6 +35,11 @@
  *   void       NAME_reset(NAME*);
  *   uint64_t   NAME_samples(const NAME*);
  *   uint32_t   NAME_rejections(const NAME*, bdd_status reason);
+ *   size_t     NAME_snapshot_size(void);      bytes of a snapshot (at most BDD_C_SNAPSHOT_BYTES)
+ *   bdd_snapshot_status NAME_save(const NAME*, uint8_t* buffer, size_t capacity);
+ *   bdd_snapshot_status NAME_restore(NAME*, const uint8_t* data, size_t size);
+ *              the detector's whole state to bytes and back (bdd/snapshot.hpp: the format, what a
+ *              restore checks; configure first, as at every boot); a refusal changes nothing
  * Semantics, validation and numeric contract are the C++ detector's (README); the statuses are
  * bdd::status's, value for value. Concurrency as in C++: no call on one object is reentrant. */
 #ifndef BDD_BDD_H
@@ -63,6 +68,23 @@ typedef enum bdd_status {
   BDD_BAD_THRESHOLD_OPTIONS,
   BDD_BAD_MIN_SAMPLES
 } bdd_status;
+
+/* bdd::snapshot_status, value for value. */
+typedef enum bdd_snapshot_status {
+  BDD_SNAPSHOT_OK = 0,
+  BDD_SNAPSHOT_BUFFER_TOO_SMALL,
+  BDD_SNAPSHOT_NOT_CONFIGURED,
+  BDD_SNAPSHOT_NOT_A_SNAPSHOT,
+  BDD_SNAPSHOT_OTHER_VERSION,
+  BDD_SNAPSHOT_TRUNCATED,
+  BDD_SNAPSHOT_BAD_CHECKSUM,
+  BDD_SNAPSHOT_OTHER_KIND,
+  BDD_SNAPSHOT_OTHER_SHAPE,
+  BDD_SNAPSHOT_OTHER_VALUE_TYPE,
+  BDD_SNAPSHOT_OTHER_MODE,
+  BDD_SNAPSHOT_OTHER_CONFIGURATION,
+  BDD_SNAPSHOT_BAD_CONTENTS
+} bdd_snapshot_status;
 
 typedef struct bdd_sequential_options {
   double alpha;       /* bound on P(any false alarm, ever), over all cells */
@@ -99,6 +121,10 @@ typedef struct bdd_alarm {
  * bound (the C++ side checks at compile time that its object fits). */
 #define BDD_C_BYTES(States, Actions) (24u * (size_t)(States) * (size_t)(Actions) + 8u * (size_t)(States) + 640u)
 
+/* Bytes of a detector's snapshot, an upper bound in any arithmetic and mode (NAME_snapshot_size()
+ * is exact): a header, 12 bytes a cell, t_c, the alarm and the refusal counts. */
+#define BDD_C_SNAPSHOT_BYTES(States, Actions) (12u * (size_t)(States) * (size_t)(Actions) + 136u)
+
 /* Declares the detector type NAME and its functions (see above). REWARD: int32_t (Q16.16 raw),
  * float or double, as the definition's arithmetic. */
 #define BDD_C_DECLARE(NAME, States, Actions, REWARD)                                                              \
@@ -118,7 +144,10 @@ typedef struct bdd_alarm {
   BDD_C_LINKAGE bdd_verdict NAME##_check(const NAME* d);                                                                       \
   BDD_C_LINKAGE void NAME##_reset(NAME* d);                                                                                    \
   BDD_C_LINKAGE uint64_t NAME##_samples(const NAME* d);                                                                        \
-  BDD_C_LINKAGE uint32_t NAME##_rejections(const NAME* d, bdd_status reason)
+  BDD_C_LINKAGE uint32_t NAME##_rejections(const NAME* d, bdd_status reason);                                                 \
+  BDD_C_LINKAGE size_t NAME##_snapshot_size(void);                                                                             \
+  BDD_C_LINKAGE bdd_snapshot_status NAME##_save(const NAME* d, uint8_t* buffer, size_t capacity);                              \
+  BDD_C_LINKAGE bdd_snapshot_status NAME##_restore(NAME* d, const uint8_t* data, size_t size)
 
 #ifdef __cplusplus
 }

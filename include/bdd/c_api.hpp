@@ -18,6 +18,7 @@
 
 #include "bdd/bdd.h"
 #include "bdd/detector.hpp"
+#include "bdd/snapshot.hpp"
 
 namespace bdd::detail {
 struct placement_tag {};
@@ -144,6 +145,12 @@ static_assert(static_cast<int>(BDD_BAD_MIN_SAMPLES) == static_cast<int>(bdd::sta
                   static_cast<int>(BDD_BAD_THRESHOLD_OPTIONS) == static_cast<int>(bdd::status::bad_threshold_options) &&
                   BDD_BAD_MIN_SAMPLES + 1 == bdd::status_count,
               "bdd.h's bdd_status must match bdd::status");
+static_assert(static_cast<int>(BDD_SNAPSHOT_BAD_CONTENTS) == static_cast<int>(bdd::snapshot_status::bad_contents) &&
+                  static_cast<int>(BDD_SNAPSHOT_OTHER_CONFIGURATION) ==
+                      static_cast<int>(bdd::snapshot_status::other_configuration) &&
+                  static_cast<int>(BDD_SNAPSHOT_BUFFER_TOO_SMALL) ==
+                      static_cast<int>(bdd::snapshot_status::buffer_too_small),
+              "bdd.h's bdd_snapshot_status must match bdd::snapshot_status");
 
 #define BDD_C_DEFINE(NAME, States, Actions, Value, ThresholdTemplate)                                                 \
   namespace {                                                                                                         \
@@ -177,6 +184,17 @@ static_assert(static_cast<int>(BDD_BAD_MIN_SAMPLES) == static_cast<int>(bdd::sta
   extern "C" uint32_t NAME##_rejections(const NAME* d, bdd_status reason) {                                           \
     return ::bdd::detail::c_object<NAME##_detector>(d).rejections(static_cast<::bdd::status>(reason));                \
   }                                                                                                                   \
+  extern "C" size_t NAME##_snapshot_size(void) { return ::bdd::snapshot_size<NAME##_detector>; }                      \
+  extern "C" bdd_snapshot_status NAME##_save(const NAME* d, uint8_t* buffer, size_t capacity) {                       \
+    return static_cast<bdd_snapshot_status>(                                                                          \
+        ::bdd::save_snapshot(::bdd::detail::c_object<NAME##_detector>(d), buffer, capacity));                         \
+  }                                                                                                                   \
+  extern "C" bdd_snapshot_status NAME##_restore(NAME* d, const uint8_t* data, size_t size) {                          \
+    return static_cast<bdd_snapshot_status>(                                                                          \
+        ::bdd::restore_snapshot(::bdd::detail::c_object<NAME##_detector>(d), data, size));                            \
+  }                                                                                                                   \
+  static_assert(::bdd::snapshot_size<NAME##_detector> <= BDD_C_SNAPSHOT_BYTES(States, Actions),                       \
+                "BDD_C_SNAPSHOT_BYTES is too small for this detector");                                               \
   static_assert(sizeof(NAME##_detector) <= sizeof(NAME), "BDD_C_BYTES is too small for this detector")
 
 #endif  // BDD_C_API_HPP

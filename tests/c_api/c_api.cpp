@@ -4,6 +4,8 @@
 #include <doctest/doctest.h>
 
 #include <bdd/detector.hpp>
+#include <bdd/snapshot.hpp>
+#include <vector>
 
 extern "C" {
 #include "monitors.h"
@@ -46,4 +48,11 @@ TEST_CASE("C API: the README example in C reaches the C++ API's verdicts") {
   CHECK(c.max_abs_mean == cpp.max_abs_mean.to_double());
   CHECK(c.bound == cpp.bound.to_double());
   CHECK(readme_monitor_samples(&m) == e.samples());
+  // and its snapshot is the C++ detector's, byte for byte
+  REQUIRE(readme_monitor_snapshot_size() == bdd::snapshot_size<decltype(e)>);
+  std::vector<std::uint8_t> from_c(readme_monitor_snapshot_size()), from_cpp(bdd::snapshot_size<decltype(e)>);
+  REQUIRE(readme_monitor_save(&m, from_c.data(), from_c.size()) == BDD_SNAPSHOT_OK);
+  REQUIRE(bdd::save_snapshot(e, from_cpp.data(), from_cpp.size()) == bdd::snapshot_status::ok);
+  CHECK(from_c == from_cpp);
+  CHECK(readme_monitor_save(&m, from_c.data(), from_c.size() - 1) == BDD_SNAPSHOT_BUFFER_TOO_SMALL);
 }
