@@ -148,13 +148,18 @@ endforeach()
 
 # The toolchain files serve a project of its own: its own startup and linker script, bdd::bdd linked.
 find_program(BDD_ARM_READELF_FOR_TESTS arm-none-eabi-readelf)
-foreach(target cortex-m4f cortex-m0plus)
-  add_test(NAME "consumer: a firmware project of its own with toolchain/arm-${target}.cmake"
-           COMMAND ${CMAKE_COMMAND} -DTOOLCHAIN=${PROJECT_SOURCE_DIR}/toolchain/arm-${target}.cmake
+find_program(BDD_RISCV_READELF_FOR_TESTS riscv64-unknown-elf-readelf)
+foreach(target arm-cortex-m4f arm-cortex-m0plus riscv-rv32imac)
+  set(readelf ${BDD_ARM_READELF_FOR_TESTS})
+  if(target MATCHES "^riscv")
+    set(readelf ${BDD_RISCV_READELF_FOR_TESTS})
+  endif()
+  add_test(NAME "consumer: a firmware project of its own with toolchain/${target}.cmake"
+           COMMAND ${CMAKE_COMMAND} -DTOOLCHAIN=${PROJECT_SOURCE_DIR}/toolchain/${target}.cmake
                    -DBDD_SOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cross-consumer-${target}
-                   -DGENERATOR=${CMAKE_GENERATOR} -DREADELF=${BDD_ARM_READELF_FOR_TESTS}
+                   -DGENERATOR=${CMAKE_GENERATOR} -DREADELF=${readelf}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/cross/run.cmake)
-  set_tests_properties("consumer: a firmware project of its own with toolchain/arm-${target}.cmake" PROPERTIES
+  set_tests_properties("consumer: a firmware project of its own with toolchain/${target}.cmake" PROPERTIES
                        LABELS firmware)
 endforeach()
 

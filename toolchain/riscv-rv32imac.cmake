@@ -33,8 +33,22 @@ if(NOT DEFINED BDD_RISCV_CXX_HEADERS)
   endif()
 endif()
 
-set(CMAKE_C_FLAGS_INIT "${BDD_CPU_FLAGS} -ffunction-sections -fdata-sections")
-set(CMAKE_CXX_FLAGS_INIT "${BDD_CPU_FLAGS} ${BDD_RISCV_CXX_HEADERS} -ffunction-sections -fdata-sections")
+# The C library's headers for code that is not -ffreestanding (<stdint.h> needs them): Debian's
+# picolibc-riscv64-unknown-elf, through its specs file, which also links picolibc unless the project
+# links with -nostdlib.
+if(NOT DEFINED BDD_RISCV_C_LIBRARY_FLAGS)
+  execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=picolibc.specs OUTPUT_VARIABLE specs
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(IS_ABSOLUTE "${specs}" AND EXISTS "${specs}")
+    set(BDD_RISCV_C_LIBRARY_FLAGS "--specs=picolibc.specs")
+  else()
+    set(BDD_RISCV_C_LIBRARY_FLAGS "")
+  endif()
+endif()
+
+set(CMAKE_C_FLAGS_INIT "${BDD_CPU_FLAGS} ${BDD_RISCV_C_LIBRARY_FLAGS} -ffunction-sections -fdata-sections")
+set(CMAKE_CXX_FLAGS_INIT
+    "${BDD_CPU_FLAGS} ${BDD_RISCV_C_LIBRARY_FLAGS} ${BDD_RISCV_CXX_HEADERS} -ffunction-sections -fdata-sections")
 set(CMAKE_ASM_FLAGS_INIT "${BDD_CPU_FLAGS}")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "${BDD_CPU_FLAGS} -Wl,--gc-sections")
 
