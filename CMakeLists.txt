@@ -1,8 +1,13 @@
 # SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)  # PROJECT_IS_TOP_LEVEL
-project(bdd VERSION 0.1.0 DESCRIPTION "Bellman Deviation Detection: MITM attack detection for RL controllers"
+project(bdd VERSION 0.2.0 DESCRIPTION "Bellman Deviation Detection: MITM attack detection for RL controllers"
         LANGUAGES CXX)
 include(GNUInstallDirs)
+# One version: the header's macros must say what the project says.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/bdd/config.hpp bdd_header_version REGEX "^#define BDD_VERSION_STRING ")
+if(NOT bdd_header_version MATCHES "\"${PROJECT_VERSION}\"")
+  message(FATAL_ERROR "include/bdd/config.hpp says ${bdd_header_version}, CMakeLists.txt ${PROJECT_VERSION}")
+endif()
 
 # ---- the library: header-only, freestanding -------------------------------------------------------
 add_library(bdd INTERFACE)
@@ -76,7 +81,7 @@ if(BDD_INSTALL)
                                 INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/bdd)
   # Header-only and architecture-independent: any 32- or 64-bit consumer may use it.
   write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/bddConfigVersion.cmake
-                                   COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+                                   COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)  # 0.x: a minor may break
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bddConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/bddConfigVersion.cmake
           DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/bdd)
 endif()

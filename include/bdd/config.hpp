@@ -8,9 +8,9 @@
 #define BDD_CONFIG_HPP
 
 #define BDD_VERSION_MAJOR 0
-#define BDD_VERSION_MINOR 1
+#define BDD_VERSION_MINOR 2
 #define BDD_VERSION_PATCH 0
-#define BDD_VERSION_STRING "0.1.0"
+#define BDD_VERSION_STRING "0.2.0"
 
 #if __cplusplus < 201703L && !(defined(_MSVC_LANG) && _MSVC_LANG >= 201703L)
 #error "bdd needs C++17 or later"
