@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Builds the firmware for Cortex-M4F and Cortex-M0+, runs its tests under QEMU, and writes the size
-# and RAM table to docs/firmware-size.md.   bash toolchain/size-report.sh
+# Builds the firmware for Cortex-M4F, Cortex-M0+ and RV32IMAC, runs its tests under QEMU, and writes the
+# size, RAM, instruction-count and per-call worst-case tables to docs/firmware-size.md.   bash toolchain/size-report.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash toolchain/install-deps.sh cross
@@ -39,6 +39,8 @@ plugin="$PWD/build/default/tests/libbdd_qemu_icount.so"
     cat "$dir/size-report.md"
     echo
     cat "$dir/instruction-counts.md"
+    echo
+    cat "$dir/worst-case.md"
   done
 } > "$out.tmp"  # the old report stays until the new one is complete
 mv "$out.tmp" "$out"

@@ -131,7 +131,32 @@ foreach(arith q16 f32 q16s q16a floor floorf)
     list(APPEND bench_targets ${t})
   endforeach()
 endforeach()
+# The cost of every single update() call (worst_case.cpp): each mode at each table size the board's
+# RAM holds.
+set(worst_shapes 11x3 32x4)
+if(NOT BDD_QEMU_MACHINE STREQUAL "microbit")  # 16 KiB of RAM: no 256 x 16 table
+  list(APPEND worst_shapes 256x16)
+endif()
+foreach(mode 0 1 2)
+  foreach(shape IN LISTS worst_shapes)
+    string(REPLACE "x" ";" dims ${shape})
+    list(GET dims 0 s)
+    list(GET dims 1 a)
+    set(t worst_${mode}_${shape})
+    bdd_board_executable(${t} worst_case.cpp)
+    target_compile_options(${t} PRIVATE ${fw_options})
+    target_compile_definitions(${t} PRIVATE WORST_MODE=${mode} WORST_STATES=${s} WORST_ACTIONS=${a})
+  endforeach()
+endforeach()
+
 if(BDD_QEMU_PLUGIN)
+  add_test(NAME firmware_worst_case_per_call
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DQEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                   -DPLUGIN=${BDD_QEMU_PLUGIN} -DBIN_DIR=${CMAKE_CURRENT_BINARY_DIR} -DTARGET_NAME=${BDD_FIRMWARE_TARGET}
+                   "-DSHAPES=${worst_shapes}" -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/worst-case.md
+                   -DBOUNDS=${CMAKE_CURRENT_SOURCE_DIR}/worst_case_bounds.cmake
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/worst_case.cmake)
+  set_tests_properties(firmware_worst_case_per_call PROPERTIES TIMEOUT 900)
   add_test(NAME firmware_instruction_counts
            COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DQEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"
                    -DPLUGIN=${BDD_QEMU_PLUGIN} -DBIN_DIR=${CMAKE_CURRENT_BINARY_DIR} -DTARGET_NAME=${BDD_FIRMWARE_TARGET}

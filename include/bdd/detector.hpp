@@ -518,19 +518,25 @@ class detector {
   // so that the cold alarm calls are tail calls.
   status test_for_alarm(bank_type& b, std::size_t i) noexcept {
     // Before latch_from (the sample took the full path for the cap's sake alone) the latch waits;
-    // at its first test, cells last visited before the warm-up ended count too. One comparison
+    // at its first test, cells last visited before the warm-up ended count too, so it scans them
+    // all -- unless latch_from is 1 (no warm-up; a bank of the epoch detector just restarted): then
+    // the one sample so far is this cell's, and testing it is the scan (first_test). One comparison
     // serves both, off the armed latch's path.
     if constexpr (bank_type::cap_folded) {
       if (BDD_UNLIKELY(b.past_trigger <= b.latch_after)) {
-        return b.past_trigger < b.latch_after ? status::ok : scan_for_alarm(b);
+        return b.past_trigger < b.latch_after ? status::ok : first_test(b, i);
       }
     } else if (BDD_UNLIKELY(b.past_trigger == 0)) {  // trigger = latch_from: here t_c >= latch_from
-      return scan_for_alarm(b);
+      return first_test(b, i);
     }
+    return test_cell(b, i);
+  }
+  status test_cell(bank_type& b, std::size_t i) noexcept {
     if (kept(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_)) return raise_alarm(b, i);
     return status::ok;
   }
-  BDD_COLD status scan_for_alarm(bank_type& b) noexcept {
+  BDD_COLD status first_test(bank_type& b, std::size_t i) noexcept {
+    if (b.samples() == 1) return test_cell(b, i);
     const verdict<Value> v = check_bank(b);
     if (!v.breach) return status::ok;
     // The breaching cell with the largest mean is the one check() reports.

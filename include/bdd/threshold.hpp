@@ -138,8 +138,9 @@ class sequential_threshold {
   void begin_epoch(double alpha_share) noexcept {
     alpha_share_ = alpha_share;
     first_testable_ = buckets;
+    const double log_a = log_level();  // once per table: three logs, not three per bucket
     for (unsigned k = buckets; k-- > 0;) {
-      const double r = conservative(radius_at_bucket(k));
+      const double r = conservative(radius_at(k, log_a));
       double limit = xi_ + r;
       if (detail::is_finite(limit) && limit - xi_ < r) limit = detail::next_up(limit);  // xi + r rounded down
       const Value v = round_up(limit);
@@ -173,18 +174,20 @@ class sequential_threshold {
   /// r(2^k) in double at the current share of alpha (computed, not stored: it costs RAM per bank).
   /// a = alpha * share / cells enters as its log, a sum of three logs, so that no product of small
   /// numbers can underflow.
-  double radius_at_bucket(unsigned k) const noexcept {
-    if (k >= buckets) return 0.0;
-    const double log_a =
-        detail::log(options_.alpha) + detail::log(alpha_share_) - detail::log(static_cast<double>(cells_));
-    return mixture_radius(static_cast<double>(std::uint64_t{1} << k), options_.sigma, options_.rho_samples, log_a);
-  }
+  double radius_at_bucket(unsigned k) const noexcept { return k < buckets ? radius_at(k, log_level()) : 0.0; }
   /// The options it was configured with (all zero before).
   const options& configured_options() const noexcept { return options_; }
   /// The smallest bucket with a threshold (buckets: none, as before configuration).
   unsigned first_testable_bucket() const noexcept { return configured() ? first_testable_ : buckets; }
 
  private:
+  // log a, the per-cell level's log.
+  double log_level() const noexcept {
+    return detail::log(options_.alpha) + detail::log(alpha_share_) - detail::log(static_cast<double>(cells_));
+  }
+  double radius_at(unsigned k, double log_a) const noexcept {
+    return mixture_radius(static_cast<double>(std::uint64_t{1} << k), options_.sigma, options_.rho_samples, log_a);
+  }
   // An upper bound on the true radius: the factor covers the few ulps by which detail::log and sqrt
   // may fall short of it; a radius that rounded into the subnormal range or to 0 (sigma below about
   // 1e-300) is replaced by 2^-1000, above it.
