@@ -221,3 +221,26 @@ TEST_CASE_TEMPLATE("paper mode: the warm-up's one scan finds a kept cell over xi
   CHECK(d.alarm().x == 0);
   CHECK(d.alarm().u == 0);
 }
+
+TEST_CASE("threshold: the ARMv6-M helpers equal the plain operations") {
+  // highest_bit_without_clz and product_of_halves are what ARMv6-M runs instead of CLZ and a
+  // 32x32->64-bit multiply; here they are checked against those on every power of two, its
+  // neighbours and a random sweep.
+  test::rng g(77);
+  for (unsigned k = 0; k < 32; ++k) {
+    const std::uint32_t p = std::uint32_t{1} << k;
+    CHECK(bdd::highest_bit_without_clz(p) == k);
+    CHECK(bdd::highest_bit_without_clz(p | (p - 1)) == k);
+    if (k > 0) CHECK(bdd::highest_bit_without_clz(p + 1) == (k == 31 ? 31u : k));
+  }
+  for (int n = 0; n < 100000; ++n) {
+    const auto a = static_cast<std::uint32_t>(g.next()), b = static_cast<std::uint32_t>(g.next() >> (g.next() % 32));
+    if (a != 0) REQUIRE(bdd::highest_bit_without_clz(a) == 31u - static_cast<unsigned>(__builtin_clz(a)));
+    REQUIRE(bdd::detail::product_of_halves(a, b) == static_cast<std::uint64_t>(a) * b);
+  }
+  for (const std::uint32_t a : {0u, 1u, 0xFFFFu, 0x10000u, 0xFFFFFFFFu, 0x80000000u}) {
+    for (const std::uint32_t b : {0u, 1u, 0xFFFFu, 0x10000u, 0xFFFFFFFFu, 0x80000000u}) {
+      CHECK(bdd::detail::product_of_halves(a, b) == static_cast<std::uint64_t>(a) * b);
+    }
+  }
+}

@@ -18,7 +18,7 @@ set(mps2-an386_q16_epoch_sizeof_max 1640)           # 1640: 1.83x the sequential
 set(mps2-an386_flash_max 30400)                     # 27644: with the snapshot across a reset
 set(mps2-an386_ram_max 1765)                        # 1604
 
-set(microbit_q16_update_max 409)                    # 372
+set(microbit_q16_update_max 502)                    # 456: the latch's 16x16-bit products inline (no libgcc)
 set(microbit_q16_check_max 717)                     # 652
 set(microbit_f32_update_max 444)                    # 404
 set(microbit_f32_check_max 629)                     # 572

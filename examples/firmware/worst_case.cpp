@@ -24,7 +24,7 @@ using value = bdd::q16_16;
 #if WORST_MODE == 2
 using monitor_type = bdd::epoch_detector<states, actions, value>;
 #elif WORST_MODE == 1
-using monitor_type = bdd::detector<states, actions, value, bdd::sequential_threshold<value>>;
+using monitor_type = bdd::detector<states, actions, value, bdd::sequential_threshold<value> >;
 #else
 using monitor_type = bdd::detector<states, actions, value>;
 #endif

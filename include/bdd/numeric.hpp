@@ -94,6 +94,30 @@ constexpr bool product_greater(std::uint64_t a, std::uint32_t b, std::uint64_t c
   return (a_low & 0xFFFFFFFFu) > (c_low & 0xFFFFFFFFu);
 }
 
+/// a * b, exactly, from four 16x16-bit products (each fits 32 bits).
+constexpr std::uint64_t product_of_halves(std::uint32_t a, std::uint32_t b) noexcept {
+  const std::uint32_t a_low = a & 0xFFFFu, a_high = a >> 16, b_low = b & 0xFFFFu, b_high = b >> 16;
+  const std::uint32_t low_low = a_low * b_low, low_high = a_low * b_high, high_low = a_high * b_low;
+  const std::uint32_t middle = (low_low >> 16) + (low_high & 0xFFFFu) + (high_low & 0xFFFFu);  // < 3 * 2^16
+  const std::uint32_t low = (low_low & 0xFFFFu) | (middle << 16);
+  const std::uint32_t high = a_high * b_high + (low_high >> 16) + (high_low >> 16) + (middle >> 16);
+  return (static_cast<std::uint64_t>(high) << 32) | low;
+}
+static_assert(product_of_halves(0xFFFFFFFFu, 0xFFFFFFFFu) == 0xFFFFFFFE00000001ull &&
+                  product_of_halves(0x12345u, 0x6789Au) == 0x12345ull * 0x6789Aull,
+              "product_of_halves is the exact product");
+
+/// a * b, exactly. ARMv6-M (Cortex-M0/M0+) has no 32x32->64-bit multiply: there the compiler would
+/// call libgcc's 64x64 __aeabi_lmul, and the four 16x16 products cost fewer instructions and no call
+/// (the armed latch's update() on the M0+ forms two such products per sample).
+constexpr std::uint64_t wide_product(std::uint32_t a, std::uint32_t b) noexcept {
+#if defined(__ARM_ARCH_6M__)
+  return product_of_halves(a, b);
+#else
+  return static_cast<std::uint64_t>(a) * b;
+#endif
+}
+
 constexpr std::uint64_t magnitude(std::int64_t v) noexcept {
   return v < 0 ? static_cast<std::uint64_t>(-(v + 1)) + 1u : static_cast<std::uint64_t>(v);
 }
@@ -218,7 +242,11 @@ struct numeric_traits<fixed<F, Storage>> {
   }
   /// |sum| > bound * count exactly: bound.raw() >= 0 (< 2^31) times count (< 2^32) fits int64.
   static constexpr bool exceeds(const accumulator& a, std::uint32_t count, value_type bound) noexcept {
-    return detail::magnitude(a.raw()) > static_cast<std::uint64_t>(bound.raw()) * count;
+    if constexpr (sizeof(Storage) <= 4) {
+      return detail::magnitude(a.raw()) > detail::wide_product(static_cast<std::uint32_t>(bound.raw()), count);
+    } else {
+      return detail::magnitude(a.raw()) > static_cast<std::uint64_t>(bound.raw()) * count;
+    }
   }
   static constexpr bool abs_mean_greater(const accumulator& a, std::uint32_t na, const accumulator& b,
                                          std::uint32_t nb) noexcept {

@@ -61,6 +61,9 @@ class paper_threshold {
   constexpr void begin_epoch(double /*alpha_share*/) noexcept {}
   /// Kept iff prune_factor * T > t_c (an exact integer comparison).
   static constexpr bool kept(std::uint32_t visits, std::uint64_t samples, std::uint64_t prune_factor) noexcept {
+    if (prune_factor <= 0xFFFFFFFFu) {
+      return detail::wide_product(static_cast<std::uint32_t>(prune_factor), visits) > samples;
+    }
     return prune_factor * visits > samples;
   }
   constexpr bool exceeds(const typename traits::accumulator& sum, std::uint32_t visits, Value bound) const noexcept {
@@ -75,14 +78,31 @@ struct sequential_options {
   double rho_samples = 64.0;  ///< the mixture's tuning: the boundary is tightest near T = rho_samples
 };
 
+namespace detail {
+// The position of each 2^k - 1 under the De Bruijn multiply of highest_bit_without_clz.
+inline constexpr unsigned char de_bruijn_positions[32] = {0, 9,  1,  10, 13, 21, 2,  29, 11, 14, 16, 18, 22, 25, 3, 30,
+                                                          8, 12, 20, 28, 15, 17, 24, 7,  19, 27, 23, 6,  26, 5,  4, 31};
+}  // namespace detail
+
+/// Position of the highest set bit of v > 0 (floor(log2 v)) without a CLZ instruction: smear the
+/// highest bit into every lower one (2^(k+1) - 1), then a De Bruijn multiply and a table lookup.
+constexpr unsigned highest_bit_without_clz(std::uint32_t v) noexcept {
+  v |= v >> 1;
+  v |= v >> 2;
+  v |= v >> 4;
+  v |= v >> 8;
+  v |= v >> 16;
+  return detail::de_bruijn_positions[static_cast<std::uint32_t>(v * 0x07C4ACDDu) >> 27];
+}
+
 /// Position of the highest set bit of v > 0 (floor(log2 v)).
 constexpr unsigned highest_bit(std::uint32_t v) noexcept {
-#if defined(__GNUC__) || defined(__clang__)
+#if defined(__ARM_ARCH_6M__)
+  return highest_bit_without_clz(v);  // no CLZ instruction: GCC would call libgcc's __clzsi2
+#elif defined(__GNUC__) || defined(__clang__)
   return 31u - static_cast<unsigned>(__builtin_clz(v));
 #else
-  unsigned k = 0;
-  while (v >>= 1) ++k;
-  return k;
+  return highest_bit_without_clz(v);
 #endif
 }
 
