@@ -119,7 +119,8 @@ void on_translate(qemu_plugin_id_t, struct qemu_plugin_tb* tb) {
         counted = true;
       }
     }
-    if (counted && have_entry) qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &in_call, 1);
+    if (counted && have_entry)
+      qemu_plugin_register_vcpu_insn_exec_inline(insn, QEMU_PLUGIN_INLINE_ADD_U64, &in_call, 1);
   }
 }
 
@@ -127,9 +128,9 @@ void on_exit(qemu_plugin_id_t, void*) {
   if (have_entry) {
     if (call_open) close_call();
     char line[160];
-    std::snprintf(line, sizeof line, "icount calls=%llu total=%llu max=%llu%s\n", static_cast<unsigned long long>(calls),
-                  static_cast<unsigned long long>(total), static_cast<unsigned long long>(longest),
-                  distribution_full ? " distribution=incomplete" : "");
+    std::snprintf(line, sizeof line, "icount calls=%llu total=%llu max=%llu%s\n",
+                  static_cast<unsigned long long>(calls), static_cast<unsigned long long>(total),
+                  static_cast<unsigned long long>(longest), distribution_full ? " distribution=incomplete" : "");
     qemu_plugin_outs(line);
     // the distinct counts in increasing order (a selection each time: few distinct counts)
     std::uint64_t after = 0;
