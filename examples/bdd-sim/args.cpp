@@ -8,6 +8,42 @@
 
 namespace cli {
 
+bool parse_decimal(const std::string& text, std::uint64_t& out) {
+  if (text.empty() || text.size() > 20) return false;
+  std::uint64_t v = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return false;
+    const auto digit = static_cast<std::uint64_t>(c - '0');
+    if (v > (UINT64_MAX - digit) / 10) return false;  // would not fit 64 bits
+    v = v * 10 + digit;
+  }
+  out = v;
+  return true;
+}
+
+std::string shown(const std::string& text) {
+  constexpr std::size_t limit = 60;
+  std::string out;
+  for (std::size_t k = 0; k < text.size() && out.size() < limit; ++k) {
+    const auto c = static_cast<unsigned char>(text[k]);
+    if (c < 0x20 || c == 0x7F) {
+      static const char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 0xF];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (out.size() >= limit && text.size() > limit)
+    out = out.substr(0, limit) + "... (" + std::to_string(text.size()) + " bytes)";
+  return out;
+}
+
+void args::no_positional() const {
+  if (!positional_.empty()) throw usage_error{"unexpected argument '" + shown(positional_.front()) + "' (see --help)"};
+}
+
 args::args(int argc, char** argv, int first, const std::vector<std::string>& flags,
            const std::vector<std::string>& switches) {
   for (int i = first; i < argc; ++i) {
@@ -53,12 +89,12 @@ std::uint64_t args::count(const std::string& flag, std::uint64_t fallback, std::
   const auto it = values_.find(flag);
   if (it == values_.end()) return fallback;
   const std::string& s = it->second;
-  if (s.empty() || s.size() > 19 || s.find_first_not_of("0123456789") != std::string::npos) {
-    throw usage_error{"--" + flag + " '" + s + "': expected a non-negative integer"};
+  std::uint64_t v = 0;
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
+    throw usage_error{"--" + flag + " '" + shown(s) + "': expected a non-negative integer"};
   }
-  const std::uint64_t v = std::strtoull(s.c_str(), nullptr, 10);
-  if (v < min || v > max) {
-    throw usage_error{"--" + flag + " " + s + ": must be between " + std::to_string(min) + " and " +
+  if (!parse_decimal(s, v) || v < min || v > max) {
+    throw usage_error{"--" + flag + " " + shown(s) + ": must be between " + std::to_string(min) + " and " +
                       std::to_string(max)};
   }
   return v;
@@ -72,10 +108,10 @@ double args::real(const std::string& flag, double fallback, double min, double m
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) {
-    throw usage_error{"--" + flag + " '" + s + "': expected a number"};
+    throw usage_error{"--" + flag + " '" + shown(s) + "': expected a number"};
   }
   if (v < min || v > max) {
-    throw usage_error{"--" + flag + " " + s + ": must be between " + std::to_string(min) + " and " +
+    throw usage_error{"--" + flag + " " + shown(s) + ": must be between " + std::to_string(min) + " and " +
                       std::to_string(max)};
   }
   return v;
@@ -86,7 +122,7 @@ std::vector<std::size_t> args::list(const std::string& flag, const std::vector<s
   if (it == values_.end()) return fallback;
   const std::string& s = it->second;
   const auto bad = [&] {
-    return usage_error{"--" + flag + " '" + s + "': expected a list like 1,2,5 or a range 1..10 or 10..100:10"};
+    return usage_error{"--" + flag + " '" + shown(s) + "': expected a list like 1,2,5 or a range 1..10 or 10..100:10"};
   };
   auto number = [&](const std::string& t) -> std::size_t {
     if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos) throw bad();
@@ -102,6 +138,9 @@ std::vector<std::size_t> args::list(const std::string& flag, const std::vector<s
     }
     const std::size_t lo = number(s.substr(0, dots)), hi = number(rest);
     if (lo > hi || step == 0) throw bad();
+    if ((hi - lo) / step >= max_list_values) {
+      throw usage_error{"--" + flag + " '" + shown(s) + "': more than " + std::to_string(max_list_values) + " values"};
+    }
     for (std::size_t v = lo; v <= hi; v += step) out.push_back(v);
   } else {
     std::size_t start = 0;
@@ -109,13 +148,24 @@ std::vector<std::size_t> args::list(const std::string& flag, const std::vector<s
       const auto comma = s.find(',', start);
       out.push_back(number(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
       if (comma == std::string::npos) break;
+      if (out.size() == max_list_values) {
+        throw usage_error{"--" + flag + " '" + shown(s) + "': more than " + std::to_string(max_list_values) +
+                          " values"};
+      }
       start = comma + 1;
     }
   }
   if (!std::is_sorted(out.begin(), out.end()) || std::adjacent_find(out.begin(), out.end()) != out.end()) {
-    throw usage_error{"--" + flag + " '" + s + "': values must be increasing"};
+    throw usage_error{"--" + flag + " '" + shown(s) + "': values must be increasing"};
   }
   return out;
+}
+
+std::size_t args::one_of_list(const std::string& flag, std::size_t fallback) const {
+  const std::vector<std::size_t> v = list(flag, {fallback});
+  if (v.size() != 1)
+    throw usage_error{"--" + flag + " '" + shown(text(flag, "")) + "': this subcommand takes one value"};
+  return v.front();
 }
 
 }  // namespace cli

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bdd/numeric.hpp>
 #include <bdd/sim/experiment.hpp>
 #include <bdd/sim/io.hpp>
 #include <bdd/sim/mdp.hpp>
@@ -122,6 +123,7 @@ std::string num(double v, const char* f = "%.6g") {
 // ---- single -------------------------------------------------------------------------------------
 int cmd_single(int argc, char** argv) {
   cli::args a(argc, argv, 2, experiment_flags, {});
+  a.no_positional();
   if (a.help()) {
     std::printf(
         "usage: bdd-sim single [options]\nOne instance of the experiment with and without attack "
@@ -295,6 +297,7 @@ int cmd_heatmap(int argc, char** argv) {
   auto flags = experiment_flags;
   for (const char* f : {"trials", "threads", "shard", "shard-out"}) flags.push_back(f);
   cli::args a(argc, argv, 2, flags, {});
+  a.no_positional();
   if (a.help()) {
     std::printf(
         "usage: bdd-sim heatmap [options]\nThe Monte Carlo grid (the paper's Fig. 3): for every agent x adversary\n"
@@ -320,28 +323,35 @@ int cmd_heatmap(int argc, char** argv) {
   if (a.has("shard")) {
     const std::string s = a.text("shard", "");
     const auto slash = s.find('/');
-    try {
-      if (slash == std::string::npos) throw 0;
-      rq.shard_index = std::stoul(s.substr(0, slash));
-      rq.shard_count = std::stoul(s.substr(slash + 1));
-      if (rq.shard_count == 0 || rq.shard_index >= rq.shard_count) throw 0;
-    } catch (...) {
-      throw usage_error{"--shard '" + s + "': expected I/N with 0 <= I < N"};
+    std::uint64_t index = 0, count = 0;
+    // plain decimal digits on both sides of one slash: no sign, blank, prefix or second slash
+    if (slash == std::string::npos || !cli::parse_decimal(s.substr(0, slash), index) ||
+        !cli::parse_decimal(s.substr(slash + 1), count) || count == 0 || index >= count || count > 1000000) {
+      throw usage_error{"--shard '" + cli::shown(s) + "': expected I/N with 0 <= I < N <= 1000000"};
     }
+    rq.shard_index = static_cast<std::size_t>(index);
+    rq.shard_count = static_cast<std::size_t>(count);
     sharded = true;
   }
   const bool tty = isatty(2);
   const auto start = std::chrono::steady_clock::now();
+  // At most one redraw per percent on a terminal, one line per tenth elsewhere; nothing for an empty
+  // shard (no points: nothing to count, and 0/0 would be no percentage).
+  std::uint64_t last_shown = UINT64_MAX;
   rq.progress = [&](std::uint64_t done, std::uint64_t total) {
+    if (total == 0 || done > total) return;
+    const std::uint64_t step = tty ? done * 100 / total : done * 10 / total;
+    if (step == last_shown) return;
+    last_shown = step;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double eta = done ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
-    const int pct = static_cast<int>(100.0 * static_cast<double>(done) / static_cast<double>(total));
+    const auto pct = static_cast<int>(done * 100 / total);  // 0..100
     if (tty) {
       const int bar = pct / 4;
       std::fprintf(stderr, "\r[%.*s%*s] %3d%%  %.1fs elapsed  ETA %.1fs ", bar, "=========================", 25 - bar,
                    "", pct, elapsed, eta);
       if (done == total) std::fprintf(stderr, "\n");
-    } else if (done == total || (done * 10 / total) != ((done - std::min<std::uint64_t>(done, 25)) * 10 / total)) {
+    } else {
       std::fprintf(stderr, "progress: %llu/%llu trials, %.1fs elapsed, ETA %.1fs\n",
                    static_cast<unsigned long long>(done), static_cast<unsigned long long>(total), elapsed, eta);
     }
@@ -418,6 +428,7 @@ int cmd_theory(int argc, char** argv) {
   auto flags = experiment_flags;
   for (const char* f : {"trials", "detect-list", "adversary-list"}) flags.push_back(f);
   cli::args a(argc, argv, 2, flags, {});
+  a.no_positional();
   if (a.help()) {
     std::printf(
         "usage: bdd-sim theory [options]\nLong detection runs: per cell the empirical BDPM against the limits of\n"
@@ -432,10 +443,13 @@ int cmd_theory(int argc, char** argv) {
     return 0;
   }
   experiment_config c = read_config(a);
-  c.agent_episodes = a.list("agent-episodes", {20}).front();
-  c.adversary_episodes = a.list("adversary-episodes", {2}).front();
+  c.agent_episodes = a.one_of_list("agent-episodes", 20);
+  c.adversary_episodes = a.one_of_list("adversary-episodes", 2);
   const auto tc_list = a.list("detect-list", {1000, 10000, 100000, 1000000});
   const auto tb_list = a.list("adversary-list", {1, 2, 5, 10, 20, 50, 100});
+  // the slopes are fitted in log-log: a zero has no logarithm
+  if (tc_list.front() == 0) throw usage_error{"--detect-list: every t_c must be at least 1"};
+  if (tb_list.front() == 0) throw usage_error{"--adversary-list: every t_b must be at least 1"};
   const std::uint64_t trials = a.count("trials", 8, 1, 100000);
   const finite_mdp mdp = make_random_walk(c.walk);
   const optimal_values opt = value_iteration(mdp);
@@ -554,6 +568,7 @@ int cmd_delay(int argc, char** argv) {
   auto flags = experiment_flags;
   for (const char* f : {"trials", "lags", "horizon", "fractions"}) flags.push_back(f);
   cli::args a(argc, argv, 2, flags, {});
+  a.no_positional();
   if (a.help()) {
     std::printf(
         "usage: bdd-sim delay [options]\nLate and intermittent attacks. For each attack lag t_L (async:t_L, run for\n"
@@ -570,8 +585,8 @@ int cmd_delay(int argc, char** argv) {
     return 0;
   }
   experiment_config c = read_config(a);
-  c.agent_episodes = a.list("agent-episodes", {20}).front();
-  c.adversary_episodes = a.list("adversary-episodes", {2}).front();
+  c.agent_episodes = a.one_of_list("agent-episodes", 20);
+  c.adversary_episodes = a.one_of_list("adversary-episodes", 2);
   const std::uint64_t trials = a.count("trials", 50, 1, 1000000);
   const auto lags = a.list("lags", {0, 5000, 20000, 50000, 100000});
   const std::uint64_t horizon = a.count("horizon", 20000, 1, 100000000);
@@ -678,6 +693,7 @@ int cmd_epsilon(int argc, char** argv) {
   auto flags = experiment_flags;
   flags.push_back("trials");
   cli::args a(argc, argv, 2, flags, {});
+  a.no_positional();
   if (a.help()) {
     std::printf(
         "usage: bdd-sim epsilon [options]\nepsilon_bar without Q*: for each agent episode count, the bootstrap\n"
@@ -699,7 +715,7 @@ int cmd_epsilon(int argc, char** argv) {
   if (c.epsilon_bar.type != epsilon_bar_policy::kind::bootstrap)
     throw usage_error{"epsilon compares a bootstrap --epsilon-bar"};
   const auto agents = a.list("agent-episodes", {5, 10, 20, 30});
-  const std::size_t b = a.list("adversary-episodes", {2}).front();
+  const std::size_t b = a.one_of_list("adversary-episodes", 2);
   const std::uint64_t trials = a.count("trials", 100, 1, 1000000);
   const finite_mdp mdp = make_random_walk(c.walk);
   const optimal_values opt = value_iteration(mdp);
@@ -756,6 +772,7 @@ int cmd_replay(int argc, char** argv) {
               {"q", "trajectory", "gamma", "epsilon-bar", "arith", "min-samples", "mode", "alpha", "sigma", "resume",
                "snapshot-out"},
               {});
+  a.no_positional();
   if (a.help()) {
     std::printf(
         "usage: bdd-sim replay --q FILE --trajectory FILE --gamma X --epsilon-bar X [--arith double|float|q16_16]\n"
@@ -820,10 +837,55 @@ int cmd_replay(int argc, char** argv) {
 }
 
 // ---- train --------------------------------------------------------------------------------------
+bool is_cpp_keyword(const std::string& s) {
+  static const char* const keywords[] = {
+      "alignas",     "alignof",   "and",        "and_eq",    "asm",      "auto",         "bitand",
+      "bitor",       "bool",      "break",      "case",      "catch",    "char",         "char8_t",
+      "char16_t",    "char32_t",  "class",      "compl",     "concept",  "const",        "consteval",
+      "constexpr",   "constinit", "const_cast", "continue",  "co_await", "co_return",    "co_yield",
+      "decltype",    "default",   "delete",     "do",        "double",   "dynamic_cast", "else",
+      "enum",        "explicit",  "export",     "extern",    "false",    "float",        "for",
+      "friend",      "goto",      "if",         "inline",    "int",      "long",         "mutable",
+      "namespace",   "new",       "noexcept",   "not",       "not_eq",   "nullptr",      "operator",
+      "or",          "or_eq",     "private",    "protected", "public",   "register",     "reinterpret_cast",
+      "requires",    "return",    "short",      "signed",    "sizeof",   "static",       "static_assert",
+      "static_cast", "struct",    "switch",     "template",  "this",     "thread_local", "throw",
+      "true",        "try",       "typedef",    "typeid",    "typename", "union",        "unsigned",
+      "using",       "virtual",   "void",       "volatile",  "wchar_t",  "while",        "xor",
+      "xor_eq",      "std",       "bdd"};
+  for (const char* k : keywords) {
+    if (s == k) return true;
+  }
+  return false;
+}
+
+// What bdd::detector's configure_from_double and configure_from_raw refuse, for the exported tables.
+bool exportable_configuration(const q_table& q, double gamma, double epsilon_bar, std::string& refusal) {
+  if (!std::isfinite(epsilon_bar) || epsilon_bar < 0) {
+    refusal = "epsilon_bar = " + num(epsilon_bar) + " is not a finite non-negative number";
+    return false;
+  }
+  using traits = bdd::numeric_traits<bdd::q16_16>;
+  const double bound = (1 + gamma) * epsilon_bar;
+  if (!traits::accepts(traits::from_double(bound)) || traits::largest_threshold() < traits::from_double(bound)) {
+    refusal = "the bound (1 + gamma) * epsilon_bar = " + num(bound) + " is above what a Q16.16 detector takes (" +
+              num(traits::to_double(traits::largest_threshold())) + ")";
+    return false;
+  }
+  for (const double v : q.values) {
+    if (!std::isfinite(v) || !traits::accepts(traits::from_double(v))) {
+      refusal = "a Q-hat entry " + num(v) + " does not fit Q16.16 (|v| < 32768)";
+      return false;
+    }
+  }
+  return true;
+}
+
 int cmd_train(int argc, char** argv) {
   auto flags = experiment_flags;
   flags.push_back("namespace");
   cli::args a(argc, argv, 2, flags, {});
+  a.no_positional();
   if (a.help()) {
     std::printf(
         "usage: bdd-sim train [--agent-episodes N] [--seed N] [--namespace NAME] [--out-dir DIR] [options]\n"
@@ -835,11 +897,15 @@ int cmd_train(int argc, char** argv) {
     return 0;
   }
   experiment_config c = read_config(a);
-  c.agent_episodes = a.list("agent-episodes", {5}).front();
+  c.agent_episodes = a.one_of_list("agent-episodes", 5);
   const std::string ns = a.text("namespace", "bdd_export");
   if (ns.empty() || !(std::isalpha(static_cast<unsigned char>(ns[0])) || ns[0] == '_') ||
       ns.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos) {
-    throw usage_error{"--namespace '" + ns + "': expected a C++ identifier"};
+    throw usage_error{"--namespace '" + cli::shown(ns) + "': expected a C++ identifier"};
+  }
+  if (is_cpp_keyword(ns) || ns.find("__") != std::string::npos ||
+      (ns[0] == '_' && std::isupper(static_cast<unsigned char>(ns[1])))) {
+    throw usage_error{"--namespace '" + ns + "': a C++ keyword or a name reserved to the implementation"};
   }
   const finite_mdp mdp = make_random_walk(c.walk);
   const optimal_values opt = value_iteration(mdp);
@@ -851,6 +917,15 @@ int cmd_train(int argc, char** argv) {
   q_table q{mdp.states, mdp.actions, learner.q()};
   const double epsilon = q_error(q.values, opt);
   const double eps_bar = epsilon_bar_for(c, learner, epsilon, 0);
+  // The header must configure a detector: refuse what bdd::detector would (in double, and in the
+  // Q16.16 tables it carries) rather than export a file that does not work.
+  {
+    std::string refusal;
+    if (!exportable_configuration(q, mdp.gamma, eps_bar, refusal)) {
+      throw usage_error{"the trained configuration cannot be exported (--epsilon-bar " + a.text("epsilon-bar", "true") +
+                        "): " + refusal};
+    }
+  }
   write_or_throw(out_path(a, "q_hat.csv"), format_q_table(q));
   const std::string provenance = "agent_episodes=" + std::to_string(c.agent_episodes) +
                                  " seed=" + std::to_string(c.seed) + " " + describe(c.walk) +
@@ -879,10 +954,21 @@ int main(int argc, char** argv) {
     if (sub == "replay") return cmd_replay(argc, argv);
     if (sub == "train") return cmd_train(argc, argv);
     if (sub == "snapshot") return cli::cmd_snapshot(argc, argv);
-    std::fprintf(stderr, "bdd-sim: unknown subcommand '%s'\n%s", sub.c_str(), top_usage);
+    std::fprintf(stderr, "bdd-sim: unknown subcommand '%s'\n%s", cli::shown(sub).c_str(), top_usage);
     return 2;
   } catch (const usage_error& e) {
-    std::fprintf(stderr, "bdd-sim %s: %s\n", sub.c_str(), e.message.c_str());
+    // Whatever the message quotes from the command line or a file, the terminal gets no control byte
+    // and no megabytes: escaped, and cut at 1000 characters.
+    std::string message;
+    for (const char c : e.message) {
+      if (message.size() >= 1000) {
+        message += "...";
+        break;
+      }
+      message +=
+          (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) ? cli::shown(std::string(1, c)) : std::string(1, c);
+    }
+    std::fprintf(stderr, "bdd-sim %s: %s\n", cli::shown(sub).c_str(), message.c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bdd-sim %s: %s\n", sub.c_str(), e.what());

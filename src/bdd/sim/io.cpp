@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -62,15 +63,46 @@ bool skip(const std::string& line) {
 
 }  // namespace
 
-bool read_text_file(const std::string& path, std::string& out, std::string& error) {
+bool read_regular_file(const std::string& path, std::size_t limit, std::string& out, std::string& error) {
+  // Only a regular file, and not more than `limit` bytes of it: a device (/dev/zero), a FIFO or
+  // a directory would be read forever or misreported.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    error = path + ": cannot open for reading";
+    return false;
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    error = path + (std::filesystem::is_directory(status) ? ": a directory, not a file" : ": not a regular file");
+    return false;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     error = path + ": cannot open for reading";
     return false;
   }
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  out = buf.str();
+  out.clear();
+  char chunk[65536];
+  while (in) {
+    in.read(chunk, sizeof chunk);
+    const auto got = static_cast<std::size_t>(in.gcount());
+    if (out.size() + got > limit) {
+      error = path + ": larger than " + std::to_string(limit) + " bytes, the most this input may be";
+      return false;
+    }
+    out.append(chunk, got);
+  }
+  if (in.bad()) {
+    error = path + ": read failed";
+    return false;
+  }
+  return true;
+}
+
+bool read_text_file(const std::string& path, std::string& out, std::string& error) {
+  if (!read_regular_file(path, max_text_file_bytes, out, error)) return false;
+  // A UTF-8 byte order mark, as some editors write, is not part of the first field.
+  if (out.compare(0, 3, "\xEF\xBB\xBF") == 0) out.erase(0, 3);
   return true;
 }
 

@@ -37,6 +37,13 @@ bool parse_trajectory(const std::string& text, const std::string& name, std::siz
                       std::vector<transition_record>& out, std::string& error);
 std::string format_trajectory(const std::vector<transition_record>& records);
 
+/// A whole regular file of at most `limit` bytes, as it is. False with a message naming the file
+/// otherwise (a directory, a device or FIFO, too large, unreadable).
+bool read_regular_file(const std::string& path, std::size_t limit, std::string& out, std::string& error);
+/// The largest input file read (Q-tables, trajectories, shard files): 1 GiB.
+inline constexpr std::size_t max_text_file_bytes = std::size_t{1} << 30;
+/// A whole regular file of at most max_text_file_bytes; a leading UTF-8 byte order mark is dropped.
+/// False with a message naming the file otherwise (a directory, a device, too large, unreadable).
 bool read_text_file(const std::string& path, std::string& out, std::string& error);
 
 /// A C++17 header holding constexpr tables for firmware: Q-hat in double and as Q16.16 raw values,

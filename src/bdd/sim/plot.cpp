@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "bdd/sim/plot.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -277,14 +282,39 @@ std::string render_svg(const heatmap_chart& chart) {
 }
 
 bool write_text_file(const std::string& path, const std::string& text, std::string& error) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) {
-    error = path + ": cannot open for writing";
+  // The whole text goes to a new file next to the target (O_EXCL | O_NOFOLLOW: never through a link
+  // someone placed there), which then replaces the target in one rename: a full disk or a crash
+  // leaves the old file or the new one, never a file cut mid-row, and a symbolic link at `path` is
+  // replaced, not followed.
+  const std::string temporary = path + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    error = path + ": cannot open for writing (" + std::strerror(errno) + ")";
     return false;
   }
-  out << text;
-  if (!out.flush()) {
-    error = path + ": write failed";
+  const char* p = text.data();
+  std::size_t left = text.size();
+  bool ok = true;
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ok = false;
+      break;
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  const int saved_errno = errno;
+  ok = ::close(fd) == 0 && ok;
+  if (!ok) {
+    ::unlink(temporary.c_str());
+    error = path + ": write failed (" + std::strerror(saved_errno) + ")";
+    return false;
+  }
+  if (::rename(temporary.c_str(), path.c_str()) != 0) {
+    error = path + ": cannot replace (" + std::strerror(errno) + ")";
+    ::unlink(temporary.c_str());
     return false;
   }
   return true;

@@ -5,42 +5,15 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
+
+#include "bdd/sim/io.hpp"
 
 namespace bdd::sim {
 
 bool read_binary_file(const std::string& path, std::size_t limit, std::vector<std::uint8_t>& out, std::string& error) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) {
-    error = path + ": cannot open for reading";
-    return false;
-  }
-  if (!std::filesystem::is_regular_file(status)) {
-    error = path + ": not a regular file";
-    return false;
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open for reading";
-    return false;
-  }
-  out.clear();
-  char chunk[65536];
-  while (in) {
-    in.read(chunk, sizeof chunk);
-    const auto got = static_cast<std::size_t>(in.gcount());
-    if (out.size() + got > limit) {
-      error = path + ": larger than " + std::to_string(limit) + " bytes, more than any snapshot";
-      return false;
-    }
-    out.insert(out.end(), chunk, chunk + got);
-  }
-  if (in.bad()) {
-    error = path + ": read failed";
-    return false;
-  }
+  std::string bytes;
+  if (!read_regular_file(path, limit, bytes, error)) return false;
+  out.assign(bytes.begin(), bytes.end());
   return true;
 }
 
