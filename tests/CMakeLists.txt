@@ -73,6 +73,17 @@ if(TARGET bdd-sim)
            COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:bdd-sim> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli.cmake)
   set_tests_properties("cli: bdd-sim end to end" PROPERTIES LABELS sim)
+  find_program(BDD_GNU_PARALLEL parallel)
+  if(BDD_GNU_PARALLEL)
+    add_test(NAME "cli: a grid in 4 shards under GNU parallel merges to the unsharded files"
+             COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:bdd-sim>
+                     -DSCRIPT=${PROJECT_SOURCE_DIR}/examples/cluster/sharded-heatmap.sh
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/parallel-shards -P ${CMAKE_CURRENT_SOURCE_DIR}/sim/parallel_shards.cmake)
+    set_tests_properties("cli: a grid in 4 shards under GNU parallel merges to the unsharded files" PROPERTIES
+                         LABELS sim)
+  else()
+    message(WARNING "GNU parallel not found (toolchain/install-deps.sh installs it): the sharding test is off")
+  endif()
 endif()
 
 # ---- the usage snippet in README.md is compiled and run --------------------------------------------
