@@ -40,6 +40,14 @@ std::string shown(const std::string& text) {
   return out;
 }
 
+std::string args::canonical(const std::vector<std::string>& except) const {
+  std::string out;
+  for (const auto& [name, value] : values_) {  // a std::map: sorted by name
+    if (std::find(except.begin(), except.end(), name) == except.end()) out += name + "=" + value + "\n";
+  }
+  return out;
+}
+
 void args::no_positional() const {
   if (!positional_.empty()) throw usage_error{"unexpected argument '" + shown(positional_.front()) + "' (see --help)"};
 }

@@ -35,6 +35,9 @@ class args {
   const std::vector<std::string>& positional() const { return positional_; }
   /// Refuses positional arguments (a subcommand that takes none).
   void no_positional() const;
+  /// Every flag given and its value, sorted by name, but those in `except`: "name=value\n..." (what
+  /// a run's shards must agree on).
+  std::string canonical(const std::vector<std::string>& except) const;
 
   std::string text(const std::string& flag, const std::string& fallback) const;
   std::uint64_t count(const std::string& flag, std::uint64_t fallback, std::uint64_t min = 0,

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bdd/config.hpp>
 #include <bdd/numeric.hpp>
 #include <bdd/sim/experiment.hpp>
 #include <bdd/sim/io.hpp>
@@ -364,7 +365,14 @@ int cmd_heatmap(int argc, char** argv) {
   if (sharded) {
     const std::string file = a.text("shard-out", out_path(a, "shard-" + std::to_string(rq.shard_index) + "-of-" +
                                                                  std::to_string(rq.shard_count) + ".csv"));
-    write_or_throw(file, format_points(points));
+    // the run: this version and every option but where the output goes and how many threads run it
+    const std::string options = std::string("bdd-sim " BDD_VERSION_STRING " heatmap\n") +
+                                a.canonical({"shard", "shard-out", "threads", "out-dir"});
+    std::uint64_t hash = 0xcbf29ce484222325ull;  // FNV-1a
+    for (const char c : options) hash = (hash ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
+    char run[17];
+    std::snprintf(run, sizeof run, "%016llx", static_cast<unsigned long long>(hash));
+    write_or_throw(file, format_shard(points, {rq.shard_index, rq.shard_count, run}));
     return 0;
   }
   std::string subtitle = std::string(to_string(rq.base.mode)) + " mode, " + std::to_string(rq.trials) +
@@ -383,13 +391,17 @@ int cmd_merge(int argc, char** argv) {
     return a.help() ? 0 : 2;
   }
   std::vector<std::vector<point_result>> shards;
+  std::vector<shard_identity> ids;
   for (const auto& file : a.positional()) {
     std::string text, error;
     std::vector<point_result> pts;
-    if (!read_text_file(file, text, error) || !parse_points(text, file, pts, error)) throw usage_error{error};
+    shard_identity id;
+    if (!read_text_file(file, text, error) || !parse_shard(text, file, pts, id, error)) throw usage_error{error};
     shards.push_back(pts);
+    ids.push_back(id);
   }
-  const auto merged = merge_points(shards);
+  std::vector<point_result> merged;
+  if (std::string error; !merge_shards(shards, ids, a.positional(), merged, error)) throw usage_error{error};
   std::vector<std::size_t> agent, adversary;
   for (const auto& p : merged) {
     agent.push_back(p.agent_episodes);

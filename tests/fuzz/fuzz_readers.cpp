@@ -70,6 +70,16 @@ void shards(const std::string& text) {
                again[k].detections == points[k].detections && again[k].false_alarms == points[k].false_alarms);
     FUZZ_CHECK(again[k].sum_epsilon == points[k].sum_epsilon && again[k].sum_bound == points[k].sum_bound);
   }
+  // the same rows as a shard file: its footer read back, and a file cut anywhere refused
+  const bdd::sim::shard_identity id{points.size() % 3, 3, "0123abcd"};
+  const std::string file = bdd::sim::format_shard(points, id);
+  bdd::sim::shard_identity read;
+  FUZZ_CHECK(bdd::sim::parse_shard(file, name, again, read, error));
+  FUZZ_CHECK(again.size() == points.size() && read.index == id.index && read.count == 3 && read.run == id.run);
+  const std::size_t cut = text.size() % file.size();
+  FUZZ_CHECK(!bdd::sim::parse_shard(file.substr(0, cut), name, again, read, error));
+  // and the fuzzed text itself, as a shard file: a refusal names the file
+  if (!bdd::sim::parse_shard(text, name, again, read, error)) FUZZ_CHECK(error.rfind(name, 0) == 0);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -198,6 +200,10 @@ bool parse_points(const std::string& text, const std::string& name, std::vector<
       error = name + ":" + std::to_string(number) + ": a column is not a number";
       return false;
     }
+    if (p.trials == 0) {
+      error = name + ":" + std::to_string(number) + ": a point of no trials";
+      return false;
+    }
     if (p.detections > p.trials || p.false_alarms > p.trials) {
       error = name + ":" + std::to_string(number) + ": more detections or false alarms than trials";
       return false;
@@ -231,6 +237,88 @@ std::vector<point_result> merge_points(const std::vector<std::vector<point_resul
   std::vector<point_result> out;
   for (auto& kv : merged) out.push_back(kv.second);
   return out;
+}
+
+std::string format_shard(const std::vector<point_result>& points, const shard_identity& id) {
+  return format_points(points) + "# bdd-sim shard " + std::to_string(id.index) + "/" + std::to_string(id.count) +
+         " rows=" + std::to_string(points.size()) + " run=" + id.run + "\n";
+}
+
+bool parse_shard(const std::string& text, const std::string& name, std::vector<point_result>& points,
+                 shard_identity& id, std::string& error) {
+  // the footer is the last line, and ends the file
+  const std::string marker = "# bdd-sim shard ";
+  const std::size_t at = text.rfind("\n" + marker);
+  if (at == std::string::npos || text.back() != '\n') {
+    error = name + ": no footer line '" + marker + "I/N rows=R run=RUN' at the end: cut short, or not a shard file";
+    return false;
+  }
+  const std::string footer = text.substr(at + 1 + marker.size(), text.size() - at - 2 - marker.size());
+  unsigned long long index = 0, count = 0, rows = 0;
+  char run[64] = {0};
+  int used = 0;
+  if (std::sscanf(footer.c_str(), "%llu/%llu rows=%llu run=%63[0-9a-f]%n", &index, &count, &rows, run, &used) != 4 ||
+      static_cast<std::size_t>(used) != footer.size() || count == 0 || index >= count) {
+    error = name + ": a malformed footer '" + footer.substr(0, 80) + "'";
+    return false;
+  }
+  if (!parse_points(text.substr(0, at + 1), name, points, error)) return false;
+  if (points.size() != rows) {
+    error = name + ": " + std::to_string(points.size()) + " rows, but the footer says " + std::to_string(rows) +
+            " (a damaged file)";
+    return false;
+  }
+  id.index = static_cast<std::size_t>(index);
+  id.count = static_cast<std::size_t>(count);
+  id.run = run;
+  return true;
+}
+
+bool merge_shards(const std::vector<std::vector<point_result>>& shards, const std::vector<shard_identity>& ids,
+                  const std::vector<std::string>& names, std::vector<point_result>& out, std::string& error) {
+  if (shards.empty() || shards.size() != ids.size() || ids.size() != names.size()) {
+    error = "no shard files";
+    return false;
+  }
+  const std::size_t count = ids[0].count;
+  std::vector<std::size_t> seen(count, SIZE_MAX);
+  std::map<std::pair<std::size_t, std::size_t>, std::size_t> owner;  // point -> the file it came from
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (ids[k].run != ids[0].run || ids[k].count != count) {
+      error = names[k] + " and " + names[0] + " are shards of different runs (their options or shard counts differ)";
+      return false;
+    }
+    if (seen[ids[k].index] != SIZE_MAX) {
+      error = names[k] + " and " + names[seen[ids[k].index]] + " are the same shard " + std::to_string(ids[k].index) +
+              "/" + std::to_string(count);
+      return false;
+    }
+    seen[ids[k].index] = k;
+    for (const auto& p : shards[k]) {
+      const auto [it, fresh] = owner.emplace(std::make_pair(p.agent_episodes, p.adversary_episodes), k);
+      if (!fresh) {
+        error = "point (" + std::to_string(p.agent_episodes) + ", " + std::to_string(p.adversary_episodes) +
+                ") is in " + names[it->second] + " and in " + names[k];
+        return false;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    if (seen[i] == SIZE_MAX) {
+      error = "shard " + std::to_string(i) + "/" + std::to_string(count) + " is missing";
+      return false;
+    }
+  }
+  out = merge_points(shards);
+  for (const auto& p : out) {
+    if (!std::isfinite(p.sum_epsilon) || !std::isfinite(p.sum_phi_min) || !std::isfinite(p.sum_bound) ||
+        !std::isfinite(p.sum_false_alarm_time) || !std::isfinite(p.sum_detection_delay)) {
+      error = "point (" + std::to_string(p.agent_episodes) + ", " + std::to_string(p.adversary_episodes) +
+              "): its sums overflow";
+      return false;
+    }
+  }
+  return true;
 }
 
 boundary_fit fit_boundary(const std::vector<point_result>& points, const std::vector<std::size_t>& agent_axis,

@@ -54,6 +54,22 @@ std::string format_points(const std::vector<point_result>& points);
 bool parse_points(const std::string& text, const std::string& name, std::vector<point_result>& out, std::string& error);
 std::vector<point_result> merge_points(const std::vector<std::vector<point_result>>& shards);
 
+/// Which shard of which run a shard file holds. `run` identifies the run's options (a hash of them):
+/// only shards of one run may be merged.
+struct shard_identity {
+  std::size_t index = 0, count = 1;
+  std::string run;
+};
+/// A shard file: the rows (format_points) and a last line "# bdd-sim shard I/N rows=R run=RUN", which
+/// makes a truncated file, a shard given twice and a mix of runs detectable.
+std::string format_shard(const std::vector<point_result>& points, const shard_identity& id);
+bool parse_shard(const std::string& text, const std::string& name, std::vector<point_result>& points,
+                 shard_identity& id, std::string& error);
+/// Adds one run's complete set of shards: the same run and count in every file, every index once, no
+/// point twice, and sums that stay finite. False with a message naming the files otherwise.
+bool merge_shards(const std::vector<std::vector<point_result>>& shards, const std::vector<shard_identity>& ids,
+                  const std::vector<std::string>& names, std::vector<point_result>& out, std::string& error);
+
 /// Where P(detect) crosses 0.5 along the agent axis, per adversary row, and the line
 /// t_a = slope * t_b + intercept fitted through those crossings by least squares.
 struct boundary_fit {

@@ -292,18 +292,18 @@ bool write_text_file(const std::string& path, const std::string& text, std::stri
     error = path + ": cannot open for writing (" + std::strerror(errno) + ")";
     return false;
   }
-  const char* p = text.data();
-  std::size_t left = text.size();
+  const char* next = text.data();
+  std::size_t unwritten = text.size();
   bool ok = true;
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
+  while (unwritten > 0) {
+    const ssize_t n = ::write(fd, next, unwritten);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       ok = false;
       break;
     }
-    p += n;
-    left -= static_cast<std::size_t>(n);
+    next += n;
+    unwritten -= static_cast<std::size_t>(n);
   }
   const int saved_errno = errno;
   ok = ::close(fd) == 0 && ok;
