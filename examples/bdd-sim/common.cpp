@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: MIT
+#include "common.hpp"
+
+#include <bdd/sim/plot.hpp>
+#include <cstdio>
+#include <filesystem>
+
+namespace cli {
+
+using namespace bdd::sim;
+
+std::optional<args> experiment_command(int argc, char** argv, std::initializer_list<const char*> extra,
+                                       const char* help) {
+  std::vector<std::string> flags = experiment_flags;
+  flags.insert(flags.end(), extra.begin(), extra.end());
+  args a(argc, argv, 2, flags, {});
+  a.no_positional();
+  if (a.help()) {
+    std::printf(help, experiment_options);
+    return std::nullopt;
+  }
+  return a;
+}
+
+const char* const experiment_options =
+    "  --seed N                  base seed (default 1): a seed gives bit-identical results on any thread count\n"
+    "  --detect-steps N          t_c, transitions per detection run (default 10000)\n"
+    "  --arith double|float|q16_16   the detector's arithmetic (default double)\n"
+    "  --attack SPEC             none | sync | async:LAG | intermittent:NU[:PERIOD] (default sync)\n"
+    "  --reward-noise SPEC       none | gaussian:SIGMA | cauchy:SCALE (default none)\n"
+    "  --epsilon-bar SPEC        true (epsilon(t_a) = max|Q-hat - Q*|) | fixed:X | multiple:K |\n"
+    "                            bootstrap[:B[:QUANTILE]] (from the training data alone) (default true)\n"
+    "  --train-explore X         epsilon-greedy epsilon while the agent learns (default 1: uniform)\n"
+    "  --detect-explore X        epsilon while the adversary eavesdrops and while detecting (default 0.3)\n"
+    "  --reward next|current     r(x,u,x') = R(x') (default) or R(x)\n"
+    "  --edge restart|stay       at an absorbing edge: restart at a random interior state (default) or stay\n"
+    "  --episode-length N        steps per episode (default 1000)\n"
+    "  --gamma X                 discount (default 0.4)\n"
+    "  --mode paper|sequential|epoch  Algorithm 1 checked once at t_c (default), the anytime-valid test\n"
+    "                            checked after every sample, or two staggered sequential banks of 2W samples\n"
+    "  --alpha X                 sequential/epoch: bound on P(any false alarm) (default 0.05)\n"
+    "  --sigma X                 sequential/epoch: sub-Gaussian scale of the TD error (default: derived\n"
+    "                            from the reward range and Q-hat, (r_max - r_min + gamma (V_max - V_min)) / 2)\n"
+    "  --epoch-length N          epoch: W (default t_c / 10)\n"
+    "  --out-dir DIR             where files go (default: the current folder)\n";
+
+const std::vector<std::string> experiment_flags = {
+    "seed",           "detect-steps",  "arith",          "attack",         "reward-noise",
+    "epsilon-bar",    "train-explore", "detect-explore", "reward",         "edge",
+    "episode-length", "gamma",         "out-dir",        "agent-episodes", "adversary-episodes",
+    "mode",           "alpha",         "sigma",          "epoch-length"};
+
+experiment_config read_config(const args& a) {
+  experiment_config c;
+  c.seed = a.count("seed", 1);
+  c.detect_steps = a.count("detect-steps", 10000, 1, 4000000000ull);
+  if (!parse_arithmetic(a.text("arith", "double"), c.arith)) {
+    throw usage_error{"--arith '" + a.text("arith", "") + "': expected double, float or q16_16"};
+  }
+  std::string error;
+  if (!parse_attack(a.text("attack", "sync"), c.attack, error)) throw usage_error{error};
+  if (!parse_noise(a.text("reward-noise", "none"), c.noise, error)) throw usage_error{error};
+  if (!parse_epsilon_bar(a.text("epsilon-bar", "true"), c.epsilon_bar, error)) throw usage_error{error};
+  c.training_exploration = a.real("train-explore", 1.0, 0.0, 1.0);
+  c.detection_exploration = a.real("detect-explore", 0.3, 0.0, 1.0);
+  const std::string reward = a.text("reward", "next");
+  if (reward != "next" && reward != "current") throw usage_error{"--reward '" + reward + "': expected next or current"};
+  c.walk.reward =
+      reward == "next" ? random_walk_options::reward_of::next_state : random_walk_options::reward_of::current_state;
+  const std::string edge = a.text("edge", "restart");
+  if (edge != "restart" && edge != "stay") throw usage_error{"--edge '" + edge + "': expected restart or stay"};
+  c.walk.edge = edge == "restart" ? random_walk_options::at_edge::restart : random_walk_options::at_edge::stay;
+  c.walk.episode_length = a.count("episode-length", 1000, 1, 100000000);
+  c.walk.gamma = a.real("gamma", 0.4, 0.0, 0.999);
+  if (!parse_mode(a.text("mode", "paper"), c.mode)) {
+    throw usage_error{"--mode '" + a.text("mode", "") + "': expected paper, sequential or epoch"};
+  }
+  c.sequential.alpha = a.real("alpha", 0.05, 1e-12, 0.999999);
+  c.sequential.sigma = a.real("sigma", 0.0, 0.0, 1e6);
+  c.sequential.epoch_length = a.count("epoch-length", 0, 0, 4000000000ull);
+  return c;
+}
+
+std::string out_path(const args& a, const std::string& file) {
+  const std::string dir = a.text("out-dir", ".");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw usage_error{"--out-dir '" + dir + "': " + ec.message()};
+  return (std::filesystem::path(dir) / file).string();
+}
+
+void write_or_throw(const std::string& path, const std::string& text) {
+  std::string error;
+  if (!write_text_file(path, text, error)) throw usage_error{error};
+  std::fprintf(stderr, "wrote %s\n", path.c_str());
+}
+
+std::string num(double v, const char* f) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace cli

@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+// examples/bdd-sim/common.hpp -- what the subcommands share: the experiment options (declared,
+// documented in --help and parsed in one place), where outputs go, number formatting.
+#ifndef BDD_SIM_COMMON_HPP
+#define BDD_SIM_COMMON_HPP
+
+#include <bdd/sim/experiment.hpp>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+
+namespace cli {
+
+/// --help text of the options every simulating subcommand takes, and their names.
+extern const char* const experiment_options;
+extern const std::vector<std::string> experiment_flags;
+/// Parses a simulating subcommand's arguments: the experiment options and `extra` flags, no
+/// positional ones. On --help prints `help`, a printf format whose one %s takes experiment_options,
+/// and returns nothing.
+std::optional<args> experiment_command(int argc, char** argv, std::initializer_list<const char*> extra,
+                                       const char* help);
+/// The experiment configuration from those options (a usage_error names the flag on a bad value).
+bdd::sim::experiment_config read_config(const args& a);
+/// DIR/file under --out-dir (created if missing).
+std::string out_path(const args& a, const std::string& file);
+/// Writes a file (atomically, see write_text_file) and says so on stderr; a failure is a usage_error.
+void write_or_throw(const std::string& path, const std::string& text);
+/// A number in printf format f.
+std::string num(double v, const char* f = "%.6g");
+
+}  // namespace cli
+
+#endif

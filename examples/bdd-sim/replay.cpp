@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// bdd-sim replay: the detector over a logged trajectory.
+#include <unistd.h>
+
+#include <algorithm>
+#include <bdd/config.hpp>
+#include <bdd/numeric.hpp>
+#include <bdd/sim/experiment.hpp>
+#include <bdd/sim/io.hpp>
+#include <bdd/sim/mdp.hpp>
+#include <bdd/sim/montecarlo.hpp>
+#include <bdd/sim/plot.hpp>
+#include <bdd/sim/replay.hpp>
+#include <bdd/sim/snapshot_file.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+
+namespace cli {
+
+using namespace bdd::sim;
+
+int cmd_replay(int argc, char** argv) {
+  cli::args a(argc, argv, 2,
+              {"q", "trajectory", "gamma", "epsilon-bar", "arith", "min-samples", "mode", "alpha", "sigma", "resume",
+               "snapshot-out"},
+              {});
+  a.no_positional();
+  if (a.help()) {
+    std::printf(
+        "usage: bdd-sim replay --q FILE --trajectory FILE --gamma X --epsilon-bar X [--arith double|float|q16_16]\n"
+        "                      [--min-samples N]\n"
+        "Runs bdd::detector over a logged trajectory and prints the verdict as key=value lines.\n"
+        "  --q FILE           States rows x Actions columns of numbers (comma or blank separated)\n"
+        "  --trajectory FILE  one transition per line: x, u, r, x_next ('#' starts a comment)\n"
+        "  --min-samples N    warm-up of the latched alarm (default 0)\n"
+        "  --mode paper|sequential  Algorithm 1 (default) or the anytime-valid threshold; sequential needs\n"
+        "                     --sigma X (the TD error's sub-Gaussian scale) and takes --alpha X (default 0.05)\n"
+        "  --resume FILE      restore this snapshot (bdd/snapshot.hpp, e.g. saved by a device) first and continue\n"
+        "                     its stream; it must have been taken under the same Q-hat, gamma, epsilon_bar,\n"
+        "                     --min-samples, --arith and --mode\n"
+        "  --snapshot-out FILE  write the detector's snapshot after the trajectory\n"
+        "The latched alarm's diagnostics are printed: alarm_sample, alarm_x, alarm_u, alarm_sign, alarm_statistic\n"
+        "(|D/T| then) and alarm_threshold (the threshold it crossed).\n"
+        "Exit status: 0 no breach, 1 breach, 2 bad input. Lines the detector refuses (a non-finite reward, one\n"
+        "out of the arithmetic's range) are counted by reason, not fatal.\n");
+    return 0;
+  }
+  for (const char* required : {"q", "trajectory", "gamma", "epsilon-bar"}) {
+    if (!a.has(required)) throw usage_error{std::string("replay needs --") + required};
+  }
+  arithmetic arith;
+  if (!parse_arithmetic(a.text("arith", "double"), arith)) {
+    throw usage_error{"--arith '" + a.text("arith", "") + "': expected double, float or q16_16"};
+  }
+  const double gamma = a.real("gamma", 0, 0.0, 1.0);
+  const double eps = a.real("epsilon-bar", 0, 0.0, 1e300);
+  q_table q;
+  std::vector<transition_record> records;
+  std::string error;
+  if (!read_q_table(a.text("q", ""), q, error)) throw usage_error{error};
+  if (!replay_shape_supported(q.states, q.actions)) {
+    throw usage_error{a.text("q", "") + ": a " + std::to_string(q.states) + "x" + std::to_string(q.actions) +
+                      " table is not a shape replay is built for (" + replay_supported_shapes() + ")"};
+  }
+  if (!read_trajectory(a.text("trajectory", ""), q.states, q.actions, records, error)) throw usage_error{error};
+  replay_mode mode;
+  const std::string mode_text = a.text("mode", "paper");
+  if (mode_text != "paper" && mode_text != "sequential") {
+    throw usage_error{"--mode '" + mode_text + "': replay takes paper or sequential"};
+  }
+  mode.sequential = mode_text == "sequential";
+  if (mode.sequential && !a.has("sigma")) throw usage_error{"--mode sequential needs --sigma"};
+  mode.alpha = a.real("alpha", 0.05, 1e-12, 0.999999);
+  mode.sigma = a.real("sigma", 1.0, 1e-12, 1e12);
+  if (a.has("resume") && !read_binary_file(a.text("resume", ""), max_snapshot_file_bytes, mode.resume_from, error)) {
+    throw usage_error{"--resume " + error};
+  }
+  if (a.has("resume") && mode.resume_from.empty())
+    throw usage_error{"--resume " + a.text("resume", "") + ": empty file"};
+  replay_result r;
+  if (!replay(q, records, gamma, eps, arith, a.count("min-samples", 0), r, error, mode)) {
+    throw usage_error{(a.has("resume") ? a.text("resume", "") + ": " : std::string()) + error};
+  }
+  if (a.has("snapshot-out")) {
+    write_or_throw(a.text("snapshot-out", ""), std::string(r.snapshot.begin(), r.snapshot.end()));
+  }
+  std::fputs(format_replay(r).c_str(), stdout);
+  return r.breach ? 1 : 0;
+}
+
+}  // namespace cli

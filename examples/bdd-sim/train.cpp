@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: MIT
+// bdd-sim train: a trained Q-hat exported for firmware.
+#include <unistd.h>
+
+#include <algorithm>
+#include <bdd/config.hpp>
+#include <bdd/numeric.hpp>
+#include <bdd/sim/experiment.hpp>
+#include <bdd/sim/io.hpp>
+#include <bdd/sim/mdp.hpp>
+#include <bdd/sim/montecarlo.hpp>
+#include <bdd/sim/plot.hpp>
+#include <bdd/sim/replay.hpp>
+#include <bdd/sim/snapshot_file.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+
+namespace cli {
+
+using namespace bdd::sim;
+
+namespace {
+
+// The C++ keywords (and std, bdd: a namespace of those names would collide), as one list of words.
+bool is_cpp_keyword(const std::string& s) {
+  static const std::string keywords =
+      " alignas alignof and and_eq asm auto bitand bitor bool break case catch char char8_t char16_t char32_t"
+      " class compl concept const consteval constexpr constinit const_cast continue co_await co_return co_yield"
+      " decltype default delete do double dynamic_cast else enum explicit export extern false float for friend"
+      " goto if inline int long mutable namespace new noexcept not not_eq nullptr operator or or_eq private"
+      " protected public register reinterpret_cast requires return short signed sizeof static static_assert"
+      " static_cast struct switch template this thread_local throw true try typedef typeid typename union"
+      " unsigned using virtual void volatile wchar_t while xor xor_eq std bdd ";
+  return keywords.find(" " + s + " ") != std::string::npos;
+}
+
+// What bdd::detector's configure_from_double and configure_from_raw refuse, for the exported tables.
+bool exportable_configuration(const q_table& q, double gamma, double epsilon_bar, std::string& refusal) {
+  if (!std::isfinite(epsilon_bar) || epsilon_bar < 0) {
+    refusal = "epsilon_bar = " + num(epsilon_bar) + " is not a finite non-negative number";
+    return false;
+  }
+  using traits = bdd::numeric_traits<bdd::q16_16>;
+  const double bound = (1 + gamma) * epsilon_bar;
+  if (!traits::accepts(traits::from_double(bound)) || traits::largest_threshold() < traits::from_double(bound)) {
+    refusal = "the bound (1 + gamma) * epsilon_bar = " + num(bound) + " is above what a Q16.16 detector takes (" +
+              num(traits::to_double(traits::largest_threshold())) + ")";
+    return false;
+  }
+  for (const double v : q.values) {
+    if (!std::isfinite(v) || !traits::accepts(traits::from_double(v))) {
+      refusal = "a Q-hat entry " + num(v) + " does not fit Q16.16 (|v| < 32768)";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+int cmd_train(int argc, char** argv) {
+  const auto parsed = experiment_command(
+      argc, argv, {"namespace"},
+      "usage: bdd-sim train [--agent-episodes N] [--seed N] [--namespace NAME] [--out-dir DIR] [options]\n"
+      "Trains a Q-hat and writes q_hat.csv and q_hat.hpp (constexpr double and Q16.16 raw tables, gamma,\n"
+      "epsilon_bar and the bound, for firmware). epsilon_bar follows --epsilon-bar (default: the true error;\n"
+      "--epsilon-bar bootstrap estimates it from the training data alone, as a deployment must).\n"
+      "  --agent-episodes N   (default 5)   --namespace NAME  C++ namespace of the header (default bdd_export)\n%s");
+  if (!parsed) return 0;  // --help
+  const args& a = *parsed;
+  experiment_config c = read_config(a);
+  c.agent_episodes = a.one_of_list("agent-episodes", 5);
+  const std::string ns = a.text("namespace", "bdd_export");
+  if (ns.empty() || !(std::isalpha(static_cast<unsigned char>(ns[0])) || ns[0] == '_') ||
+      ns.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos) {
+    throw usage_error{"--namespace '" + cli::shown(ns) + "': expected a C++ identifier"};
+  }
+  if (is_cpp_keyword(ns) || ns.find("__") != std::string::npos ||
+      (ns[0] == '_' && std::isupper(static_cast<unsigned char>(ns[1])))) {
+    throw usage_error{"--namespace '" + ns + "': a C++ keyword or a name reserved to the implementation"};
+  }
+  const finite_mdp mdp = make_random_walk(c.walk);
+  const optimal_values opt = value_iteration(mdp);
+  const plant truth(mdp, c.walk);
+  // The same agent as trial 0 of the experiment with this seed.
+  q_learner learner(truth, c.training_exploration, c.noise, agent_stream(c.seed, 0));
+  learner.record_history(c.epsilon_bar.type == epsilon_bar_policy::kind::bootstrap);
+  learner.train(c.agent_episodes);
+  q_table q{mdp.states, mdp.actions, learner.q()};
+  const double epsilon = q_error(q.values, opt);
+  const double eps_bar = epsilon_bar_for(c, learner, epsilon, 0);
+  // The header must configure a detector: refuse what bdd::detector would (in double, and in the
+  // Q16.16 tables it carries) rather than export a file that does not work.
+  {
+    std::string refusal;
+    if (!exportable_configuration(q, mdp.gamma, eps_bar, refusal)) {
+      throw usage_error{"the trained configuration cannot be exported (--epsilon-bar " + a.text("epsilon-bar", "true") +
+                        "): " + refusal};
+    }
+  }
+  write_or_throw(out_path(a, "q_hat.csv"), format_q_table(q));
+  const std::string provenance = "agent_episodes=" + std::to_string(c.agent_episodes) +
+                                 " seed=" + std::to_string(c.seed) + " " + describe(c.walk) +
+                                 " epsilon=" + num(epsilon);
+  write_or_throw(out_path(a, "q_hat.hpp"), format_firmware_header(q, mdp.gamma, eps_bar, ns, provenance));
+  std::printf("epsilon=%.9g epsilon_bar=%.9g bound=%.9g gamma=%.9g\n", epsilon, eps_bar, (1 + mdp.gamma) * eps_bar,
+              mdp.gamma);
+  return 0;
+}
+
+}  // namespace cli
