@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # bdd::sim -- the host-only simulation library of the experiment harness.
 add_library(bdd_sim STATIC
-  bdd/sim/alias.cpp bdd/sim/experiment.cpp bdd/sim/io.cpp bdd/sim/mdp.cpp bdd/sim/montecarlo.cpp
+  bdd/sim/adversary.cpp bdd/sim/agent.cpp bdd/sim/alias.cpp bdd/sim/attack.cpp bdd/sim/detection.cpp
+  bdd/sim/epsilon_bar.cpp bdd/sim/experiment.cpp bdd/sim/io.cpp bdd/sim/mdp.cpp bdd/sim/montecarlo.cpp bdd/sim/options.cpp
   bdd/sim/plot.cpp bdd/sim/replay.cpp bdd/sim/replay_paper.cpp bdd/sim/replay_sequential.cpp
   bdd/sim/snapshot_file.cpp)
 add_library(bdd::sim ALIAS bdd_sim)

@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+// bdd/sim/options.cpp -- the harness's option values: arithmetic, detection mode, reward noise, the sequential scale.
+#include <algorithm>
+#include <bdd/detector.hpp>
+#include <bdd/epoch_detector.hpp>
+#include <bdd/fixed.hpp>
+#include <bdd/sample_distribution.hpp>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "bdd/sim/experiment.hpp"
+#include "bdd/sim/text_fields.hpp"
+
+namespace bdd::sim {
+
+// ---- option parsing ---------------------------------------------------------------------------
+const char* to_string(arithmetic a) {
+  switch (a) {
+    case arithmetic::f64:
+      return "double";
+    case arithmetic::f32:
+      return "float";
+    case arithmetic::q16_16:
+      return "q16_16";
+  }
+  return "?";
+}
+const char* to_string(detection_mode m) {
+  switch (m) {
+    case detection_mode::paper:
+      return "paper";
+    case detection_mode::sequential:
+      return "sequential";
+    case detection_mode::epoch:
+      return "epoch";
+  }
+  return "?";
+}
+bool parse_mode(const std::string& text, detection_mode& out) {
+  if (text == "paper")
+    out = detection_mode::paper;
+  else if (text == "sequential")
+    out = detection_mode::sequential;
+  else if (text == "epoch")
+    out = detection_mode::epoch;
+  else
+    return false;
+  return true;
+}
+
+double sigma_bound(const finite_mdp& mdp, const std::vector<double>& q_hat) {
+  const auto [r_lo, r_hi] = std::minmax_element(mdp.reward.begin(), mdp.reward.end());
+  double v_lo = 1e300, v_hi = -1e300;
+  for (std::size_t x = 0; x < mdp.states; ++x) {
+    double v = q_hat[x * mdp.actions];
+    for (std::size_t u = 1; u < mdp.actions; ++u) v = std::max(v, q_hat[x * mdp.actions + u]);
+    v_lo = std::min(v_lo, v);
+    v_hi = std::max(v_hi, v);
+  }
+  return 0.5 * ((*r_hi - *r_lo) + mdp.gamma * (v_hi - v_lo));
+}
+
+bool parse_arithmetic(const std::string& text, arithmetic& out) {
+  if (text == "double")
+    out = arithmetic::f64;
+  else if (text == "float")
+    out = arithmetic::f32;
+  else if (text == "q16_16")
+    out = arithmetic::q16_16;
+  else
+    return false;
+  return true;
+}
+
+bool parse_noise(const std::string& text, reward_noise& out, std::string& error) {
+  const auto parts = text_fields::split(text, ':');
+  reward_noise n;
+  if (parts[0] == "none" && parts.size() == 1) {
+    n.type = reward_noise::kind::none;
+  } else if ((parts[0] == "gaussian" || parts[0] == "cauchy") && parts.size() == 2 &&
+             text_fields::parse_number(parts[1], n.scale) && n.scale >= 0.0) {
+    n.type = parts[0] == "gaussian" ? reward_noise::kind::gaussian : reward_noise::kind::cauchy;
+  } else {
+    error = "--reward-noise '" + text + "': expected none, gaussian:SIGMA or cauchy:SCALE with a scale >= 0";
+    return false;
+  }
+  out = n;
+  return true;
+}
+
+}  // namespace bdd::sim
