@@ -654,3 +654,31 @@ TEST_CASE("detector: an unconfigured detector of every kind is all zero bytes (s
   CHECK(e.update(0, 0, 0.0, 0) == status::not_configured);
   CHECK(e.samples() == 0);
 }
+
+TEST_CASE_TEMPLATE("detector: a warm-up of two samples still scans the cell visited before it", Value, float, double,
+                   q16_16) {
+  // Q-hat = 0, gamma = 0: d = -r; xi = 0.5. t_c = 1: cell (0,0) gets d = 4 (over the bound); t_c = 2
+  // = min_samples: the sample goes to cell (1,0) and is clean. At t_c = 2 check() keeps (0,0)
+  // (2 * 2 * 1 visit > 2) and breaches, so the latch must fire there, although the updated cell is
+  // clean: the first test is a scan unless the warm-up is a single sample.
+  const Value q[2][1] = {};
+  for (int mode = 0; mode < 2; ++mode) {
+    const Value gamma(0), eps = v<Value>(0.5);
+    bdd::detector<2, 1, Value> paper(q, gamma, eps, /*min_samples=*/2);
+    bdd::detector<2, 1, Value, bdd::sequential_threshold<Value>> sequential;
+    bdd::sequential_options o;
+    o.sigma = 0.01;
+    REQUIRE(sequential.configure(q, gamma, eps, 2, o) == status::ok);
+    auto run = [](auto& d) {
+      REQUIRE(d.update(0, 0, v<Value>(-4.0), 0) == status::ok);
+      CHECK_FALSE(d.breached());  // t_c = 1 < min_samples
+      REQUIRE(d.update(1, 0, v<Value>(0.0), 0) == status::ok);
+      CHECK(d.check().breach);
+      CHECK(d.breached());
+      CHECK(d.alarm().sample == 2);
+      CHECK(d.alarm().x == 0);
+    };
+    if (mode == 0) run(paper);
+    if (mode == 1) run(sequential);
+  }
+}

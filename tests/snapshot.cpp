@@ -444,6 +444,19 @@ TEST_CASE("snapshot: a count above the cap is refused") {
   }
   CHECK(fresh.visits(0, 0) == q16_detector::max_visits);
   CHECK(fresh.update(0, 0, bdd::q16_16(0.5), 0) == status::count_saturated);  // restored at the cap
+  // |D| at most what T samples can sum to: T * max_deviation_raw (then every later sum stays exact)
+  constexpr std::uint64_t most = bdd::numeric_traits<bdd::q16_16>::max_deviation_raw;
+  for (const std::uint64_t sum : {most, most + 1}) {
+    for (const bool negative : {false, true}) {
+      bytes b = good;
+      put_u64(b, 32, 1);
+      put_u32(b, cell, 1);
+      put_u64(b, cell + 4, negative ? 0 - sum : sum);
+      reseal(b);
+      CHECK(bdd::restore_snapshot(fresh, b.data(), b.size()) ==
+            (sum == most ? snapshot_status::ok : snapshot_status::bad_contents));
+    }
+  }
 }
 
 TEST_CASE("snapshot: an epoch bank must stand where its window puts it") {
@@ -466,11 +479,14 @@ TEST_CASE("snapshot: an epoch bank must stand where its window puts it") {
   // a bank: 8 + 26 + 1 cell * 12 = 46 bytes; samples since configuration at 32 + 2 * 46 + 52 = 176
   bdd::epoch_detector<1, 1, bdd::q16_16> fresh;
   REQUIRE(fresh.configure_from_double(q, 0.0, 0.1, 4, o) == status::ok);
+  REQUIRE(fresh.update(0, 0, bdd::q16_16(0.25), 0) == status::ok);  // some state of its own
+  const bytes before = snapshot_of(fresh);
   bytes b = good;
   put_u64(b, 176, 11);
   reseal(b);
+  // refused only after both banks were read: nothing of them may have been written
   CHECK(bdd::restore_snapshot(fresh, b.data(), b.size()) == snapshot_status::bad_contents);
-  CHECK(fresh.samples() == 0);
+  CHECK(snapshot_of(fresh) == before);
   // both banks one sample further, the epoch's count too: the banks no longer fit the windows
   b = good;
   put_u64(b, 32, 3);
@@ -478,6 +494,30 @@ TEST_CASE("snapshot: an epoch bank must stand where its window puts it") {
   put_u64(b, 32 + 34 + 4, static_cast<std::uint64_t>(-3 * (std::int64_t{1} << 15)));
   reseal(b);
   CHECK(bdd::restore_snapshot(fresh, b.data(), b.size()) == snapshot_status::bad_contents);
+}
+
+TEST_CASE("snapshot: a bank's alarm needs the epoch detector's own record") {
+  // An epoch detector copies a bank's alarm into its own record in the update that raises it: a
+  // snapshot with a raised bank and a clear epoch record is no stream's.
+  const double q[1][1] = {{0.0}};
+  bdd::epoch_detector<1, 1, double> e, fresh;
+  bdd::sequential_options o;
+  o.sigma = 0.01;
+  REQUIRE(e.configure_from_double(q, 0.0, 0.1, 50, o) == status::ok);
+  REQUIRE(fresh.configure_from_double(q, 0.0, 0.1, 50, o) == status::ok);
+  for (int k = 0; k < 5; ++k) REQUIRE(e.update(0, 0, -3.0, 0) == status::ok);
+  REQUIRE(e.breached());
+  const bytes good = snapshot_of(e);
+  REQUIRE(bdd::restore_snapshot(fresh, good.data(), good.size()) == snapshot_status::ok);
+  // the epoch's record follows 32 + 2 banks (8 + 34 + 12) + 52 counters + 8 samples
+  const std::size_t record = 32 + 2 * (8 + 34 + 12) + 52 + 8;
+  bytes b = good;
+  for (std::size_t k = record; k < b.size() - 4; ++k) b[k] = 0;
+  reseal(b);
+  bdd::epoch_detector<1, 1, double> other;
+  REQUIRE(other.configure_from_double(q, 0.0, 0.1, 50, o) == status::ok);
+  CHECK(bdd::restore_snapshot(other, b.data(), b.size()) == snapshot_status::bad_contents);
+  CHECK_FALSE(other.breached());
 }
 
 TEST_CASE("snapshot: the bytes do not depend on the layout switches") {
