@@ -20,9 +20,9 @@ set(mps2-an386_ram_max 1765)                        # 1604
 
 set(microbit_q16_update_max 502)                    # 456: the latch's 16x16-bit products inline (no libgcc)
 set(microbit_q16_check_max 717)                     # 652
-set(microbit_f32_update_max 444)                    # 404
+set(microbit_f32_update_max 490)                    # 444: the pruning product from 16x16 ones (no libgcc)
 set(microbit_f32_check_max 629)                     # 572
-set(microbit_q16_update_stack_max 48)               # 40
+set(microbit_q16_update_stack_max 56)               # 48: the 16x16 partial products in registers
 set(microbit_q16_check_stack_max 141)               # 128
 set(microbit_f32_update_stack_max 56)               # 48
 set(microbit_f32_check_stack_max 106)               # 96
