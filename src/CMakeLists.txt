@@ -2,15 +2,18 @@
 # bdd::sim -- the host-only simulation library of the experiment harness.
 add_library(bdd_sim STATIC
   bdd/sim/adversary.cpp bdd/sim/agent.cpp bdd/sim/alias.cpp bdd/sim/attack.cpp bdd/sim/detection.cpp
-  bdd/sim/epsilon_bar.cpp bdd/sim/experiment.cpp bdd/sim/io.cpp bdd/sim/mdp.cpp bdd/sim/montecarlo.cpp bdd/sim/options.cpp
-  bdd/sim/plot.cpp bdd/sim/replay.cpp bdd/sim/replay_paper.cpp bdd/sim/replay_sequential.cpp
+  bdd/sim/epsilon_bar.cpp bdd/sim/experiment.cpp bdd/sim/io.cpp bdd/sim/mdp.cpp bdd/sim/mdp_file.cpp
+  bdd/sim/montecarlo.cpp bdd/sim/options.cpp bdd/sim/plot.cpp bdd/sim/replay.cpp bdd/sim/shaped_monitor.cpp
+  bdd/sim/shaped_monitor_paper.cpp bdd/sim/shaped_monitor_sequential.cpp bdd/sim/shaped_monitor_epoch.cpp
   bdd/sim/snapshot_file.cpp)
 add_library(bdd::sim ALIAS bdd_sim)
 target_include_directories(bdd_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bdd_sim PUBLIC bdd::bdd PRIVATE bdd_warnings)
 target_compile_features(bdd_sim PUBLIC cxx_std_17)
-# replay instantiates the detector for ~400 shape x arithmetic x mode combinations; none is hot, so
-# optimise it lightly to keep the build short.
-set_source_files_properties(bdd/sim/replay_paper.cpp bdd/sim/replay_sequential.cpp PROPERTIES COMPILE_OPTIONS "-O1")
+# The shaped monitors instantiate the detectors for ~80 shapes x 3 arithmetics x 3 kinds. They run
+# replay and the simulation of MDPs other than the random walk (whose 11x3 detector is inlined into
+# its loop): -O1 keeps the build short.
+set_source_files_properties(bdd/sim/shaped_monitor_paper.cpp bdd/sim/shaped_monitor_sequential.cpp
+  bdd/sim/shaped_monitor_epoch.cpp PROPERTIES COMPILE_OPTIONS "-O1")
 find_package(Threads REQUIRED)
 target_link_libraries(bdd_sim PUBLIC Threads::Threads)

@@ -54,7 +54,7 @@ int cmd_delay(int argc, char** argv) {
     if (f == 0 || f > 100) throw usage_error{"--fractions: percentages between 1 and 100"};
   }
   if (c.sequential.epoch_length == 0) c.sequential.epoch_length = std::max<std::uint64_t>(1, horizon / 2);
-  const finite_mdp mdp = make_random_walk(c.walk);
+  const finite_mdp mdp = make_mdp(c);
   const optimal_values opt = value_iteration(mdp);
   const plant truth(mdp, c.walk);
   struct tally {

@@ -51,7 +51,7 @@ int cmd_epsilon(int argc, char** argv) {
   const auto agents = a.list("agent-episodes", {5, 10, 20, 30});
   const std::size_t b = a.one_of_list("adversary-episodes", 2);
   const std::uint64_t trials = a.count("trials", 100, 1, 1000000);
-  const finite_mdp mdp = make_random_walk(c.walk);
+  const finite_mdp mdp = make_mdp(c);
   const optimal_values opt = value_iteration(mdp);
   const plant truth(mdp, c.walk);
   std::ostringstream csv;

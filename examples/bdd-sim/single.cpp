@@ -41,7 +41,7 @@ int cmd_single(int argc, char** argv) {
   experiment_config c = read_config(a);
   c.agent_episodes = a.one_of_list("agent-episodes", 5);
   c.adversary_episodes = a.one_of_list("adversary-episodes", 1);
-  const finite_mdp mdp = make_random_walk(c.walk);
+  const finite_mdp mdp = make_mdp(c);
   const optimal_values opt = value_iteration(mdp);
   trial_options o;
   o.trace_points = 160;

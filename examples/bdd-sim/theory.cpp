@@ -89,7 +89,7 @@ int cmd_theory(int argc, char** argv) {
   if (tc_list.front() == 0) throw usage_error{"--detect-list: every t_c must be at least 1"};
   if (tb_list.front() == 0) throw usage_error{"--adversary-list: every t_b must be at least 1"};
   const std::uint64_t trials = a.count("trials", 8, 1, 100000);
-  const finite_mdp mdp = make_random_walk(c.walk);
+  const finite_mdp mdp = make_mdp(c);
   const optimal_values opt = value_iteration(mdp);
   const plant truth(mdp, c.walk);
 

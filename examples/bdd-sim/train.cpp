@@ -88,7 +88,7 @@ int cmd_train(int argc, char** argv) {
       (ns[0] == '_' && std::isupper(static_cast<unsigned char>(ns[1])))) {
     throw usage_error{"--namespace '" + ns + "': a C++ keyword or a name reserved to the implementation"};
   }
-  const finite_mdp mdp = make_random_walk(c.walk);
+  const finite_mdp mdp = make_mdp(c);
   const optimal_values opt = value_iteration(mdp);
   const plant truth(mdp, c.walk);
   // The same agent as trial 0 of the experiment with this seed.

@@ -35,11 +35,11 @@ TEST_CASE("the policy walk takes the step that alias sampling and the explorer t
   spy.observe(1);
   const plant learnt(m, {}, spy.p_hat());
   const std::uint32_t greedy[11] = {2, 2, 2, 2, 2, 1, 0, 0, 0, 0, 1};
-  for (const plant* p : {&truth, &learnt}) {
-    const policy_walk walk(p->next_state.data(), greedy);
+  // The random walk's compile-time layout and the runtime one that other MDPs use.
+  const auto check_walk = [&](const plant* p, const auto& walk) {
     for (const double epsilon : {0.0, 0.2, 0.3, 1.0}) {
       CAPTURE(epsilon);
-      const explorer explore(epsilon);
+      const explorer explore(epsilon, 3);
       std::size_t mismatches = 0, explored = 0;
       for (std::uint32_t x = 0; x < 11; ++x) {
         for (int k = 0; k < 20000; ++k) {
@@ -48,14 +48,17 @@ TEST_CASE("the policy walk takes the step that alias sampling and the explorer t
           const std::uint32_t u = explore.choose(e, greedy[x]);
           explored += e < explore.threshold ? 1u : 0u;
           const std::uint32_t want = p->next_state.sample(x * 3 + u, static_cast<std::uint32_t>(bits));
-          const std::uint32_t next =
-              walk.next(policy_walk::block(x), explore.slot(e), static_cast<std::uint32_t>(bits));
-          if (next != policy_walk::block(want) || u >= 3) ++mismatches;
+          const std::uint32_t next = walk.next(walk.block(x), explore.slot(e), static_cast<std::uint32_t>(bits));
+          if (next != walk.block(want) || u >= 3) ++mismatches;
         }
       }
       CHECK(mismatches == 0);
       CHECK(static_cast<double>(explored) == doctest::Approx(epsilon * 220000).epsilon(0.02));
     }
+  };
+  for (const plant* p : {&truth, &learnt}) {
+    check_walk(p, policy_walk<walk_shape>(p->next_state.data(), greedy));
+    check_walk(p, policy_walk<runtime_shape>(p->next_state.data(), greedy, runtime_shape(11, 3)));
   }
 }
 
@@ -375,8 +378,8 @@ TEST_CASE("bootstrap epsilon_bar: from the training data alone - reproducible - 
       for (std::size_t c = 0; c < 33; ++c) CHECK(q[c] == doctest::Approx(learner.q()[c]).epsilon(1e-12));
     }
     rng g1(99), g2(99);
-    const double a = bootstrap_epsilon_bar(learner.history(), learner.q(), 0.4, 20, 0.9, g1);
-    const double b = bootstrap_epsilon_bar(learner.history(), learner.q(), 0.4, 20, 0.9, g2);
+    const double a = bootstrap_epsilon_bar(learner.history(), learner.q(), 3, 0.4, 20, 0.9, g1);
+    const double b = bootstrap_epsilon_bar(learner.history(), learner.q(), 3, 0.4, 20, 0.9, g2);
     CHECK(a == b);
     const double eps = q_error(learner.q(), opt);
     CHECK(a > 0.2 * eps);

@@ -20,48 +20,79 @@ using namespace walk_detail;
 
 eavesdropper::eavesdropper(const plant& world, const std::vector<double>& q_hat, double exploration,
                            std::uint64_t stream_key)
-    : world_(&world),
-      exploration_(exploration),
-      g_(stream_key),
-      estimator_(std::make_unique<bdd::sample_distribution<walk_states, walk_actions>>()) {
-  for (std::size_t x = 0; x < n_states; ++x) greedy_[x] = greedy_action(&q_hat[x * n_actions]);
+    : world_(&world), exploration_(exploration), g_(stream_key) {
+  const finite_mdp& m = *world.mdp;
+  if (has_walk_shape(m)) {
+    estimator_ = std::make_unique<bdd::sample_distribution<walk_states, walk_actions>>();
+  } else {
+    visits_.assign(m.states * m.actions, 0);
+    counts_.assign(m.states * m.actions * m.states, 0);
+  }
+  const runtime_shape shape(m.states, m.actions);
+  for (std::size_t x = 0; x < m.states; ++x) greedy_.push_back(greedy_action(&q_hat[x * m.actions], shape));
   x_ = walker(world).start(g_);
 }
 eavesdropper::~eavesdropper() = default;
 
-// Algorithm 2 over the agent's epsilon-greedy policy on the true plant.
 void eavesdropper::observe(std::size_t more_episodes) {
-  auto& estimator = *estimator_;
-  const explorer explore(exploration_);
-  const policy_walk policy(world_->next_state.data(), greedy_);
+  if (estimator_) {
+    observe_in(walk_shape{}, more_episodes);
+  } else {
+    observe_in(runtime_shape(world_->mdp->states, world_->mdp->actions), more_episodes);
+  }
+  episodes_ += more_episodes;
+}
+
+// Algorithm 2 over the agent's epsilon-greedy policy on the true plant.
+template <typename Shape>
+void eavesdropper::observe_in(const Shape& shape, std::size_t more_episodes) {
+  const explorer explore(exploration_, shape.actions);
+  const auto policy = std::make_unique<const policy_walk<Shape>>(world_->next_state.data(), greedy_.data(), shape);
+  const policy_walk_blocks<Shape> blocks{*policy};
   walker walk(*world_);
   walk.step_in_episode = step_in_episode_;
-  std::uint32_t at = policy_walk::block(x_);
+  std::uint32_t at = policy->block(x_);
   rng g = g_;
   const std::uint64_t steps = static_cast<std::uint64_t>(more_episodes) * world_->walk.episode_length;
   for (std::uint64_t t = 0; t < steps; ++t) {
     const std::uint64_t bits = g.next();
     const auto e = static_cast<std::uint32_t>(bits >> 40);
-    const std::uint32_t next = policy.next(at, explore.slot(e), static_cast<std::uint32_t>(bits));
-    const std::uint32_t x = policy_walk::state(at), xn = policy_walk::state(next);
+    const std::uint32_t next = policy->next(at, explore.slot(e), static_cast<std::uint32_t>(bits));
+    const std::uint32_t x = policy->state(at), xn = policy->state(next);
     const std::uint32_t u = explore.choose(e, greedy_[x]);
-    BDD_ASSUME(x < n_states && u < n_actions && xn < n_states);  // as in the detection loop
-    estimator.observe(x, u, xn);
-    at = walk.after<policy_walk_blocks>(next, g);
+    BDD_ASSUME(x < shape.states && u < shape.actions && xn < shape.states);  // as in the detection loop
+    if constexpr (Shape::fixed) {
+      estimator_->observe(x, u, xn);
+    } else {
+      const std::size_t pair = x * shape.actions + u;
+      ++visits_[pair];  // 2^32 visits of one pair would take days; the random walk's estimator counts them
+      ++counts_[pair * shape.states + xn];
+    }
+    at = walk.after(next, g, blocks);
   }
-  x_ = policy_walk::state(at);
+  x_ = policy->state(at);
   step_in_episode_ = walk.step_in_episode;
   g_ = g;
-  episodes_ += more_episodes;
 }
 
 std::vector<double> eavesdropper::p_hat() const {
-  std::vector<double> out(n_cells * n_states);
-  for (std::size_t x = 0; x < n_states; ++x) {
-    for (std::size_t u = 0; u < n_actions; ++u) {
-      double row[n_states];
-      estimator_->row(x, u, row);
-      std::copy(row, row + n_states, &out[(x * n_actions + u) * n_states]);
+  const std::size_t n = world_->mdp->states, m = world_->mdp->actions;
+  std::vector<double> out(n * m * n);
+  for (std::size_t x = 0; x < n; ++x) {
+    for (std::size_t u = 0; u < m; ++u) {
+      double* row = &out[(x * m + u) * n];
+      if (estimator_) {
+        double walk_row[walk_states];
+        estimator_->row(x, u, walk_row);
+        std::copy(walk_row, walk_row + walk_states, row);
+        continue;
+      }
+      // As sample_distribution::row: the empirical distribution, uniform for a pair never seen.
+      const std::uint32_t visits = visits_[x * m + u];
+      for (std::size_t k = 0; k < n; ++k) {
+        row[k] = visits == 0 ? 1.0 / static_cast<double>(n)
+                             : static_cast<double>(counts_[(x * m + u) * n + k]) / static_cast<double>(visits);
+      }
     }
   }
   return out;

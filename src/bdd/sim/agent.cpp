@@ -19,23 +19,40 @@ namespace bdd::sim {
 using namespace walk_detail;
 
 q_learner::q_learner(const plant& world, double exploration, const reward_noise& noise, std::uint64_t stream_key)
-    : world_(&world), exploration_(exploration), noise_(noise), g_(stream_key), q_(n_cells, 0.0), visits_(n_cells, 0) {
+    : world_(&world),
+      exploration_(exploration),
+      noise_(noise),
+      g_(stream_key),
+      q_(world.mdp->states * world.mdp->actions, 0.0),
+      visits_(world.mdp->states * world.mdp->actions, 0) {
   x_ = walker(world).start(g_);
 }
 
 void q_learner::train(std::size_t more_episodes) {
   if (recording_) history_.reserve(history_.size() + more_episodes * world_->walk.episode_length);
-  if (exploration_ >= 1.0) {
-    recording_ ? run<true, true>(more_episodes) : run<true, false>(more_episodes);
+  const auto with_shape = [&](const auto& shape) {
+    using shape_type = std::decay_t<decltype(shape)>;
+    if (exploration_ >= 1.0) {
+      recording_ ? run<shape_type, true, true>(shape, more_episodes)
+                 : run<shape_type, true, false>(shape, more_episodes);
+    } else {
+      recording_ ? run<shape_type, false, true>(shape, more_episodes)
+                 : run<shape_type, false, false>(shape, more_episodes);
+    }
+  };
+  if (has_walk_shape(*world_->mdp)) {
+    with_shape(walk_shape{});
   } else {
-    recording_ ? run<false, true>(more_episodes) : run<false, false>(more_episodes);
+    with_shape(runtime_shape(world_->mdp->states, world_->mdp->actions));
   }
   episodes_ += more_episodes;
 }
 
-double bootstrap_epsilon_bar(const std::vector<training_sample>& data, const std::vector<double>& q_hat, double gamma,
-                             std::size_t resamples, double quantile, rng& g) {
-  if (data.empty()) return 0.0;
+namespace {
+template <typename Shape>
+double bootstrap_in_shape(const Shape& shape, const std::vector<training_sample>& data,
+                          const std::vector<double>& q_hat, double gamma, std::size_t resamples, double quantile,
+                          rng& g) {
   const double* const inverse = reciprocal_table();
   const auto n = static_cast<std::uint32_t>(std::min<std::size_t>(data.size(), 0xFFFFFFFFu));
   std::vector<double> maxima;
@@ -46,11 +63,10 @@ double bootstrap_epsilon_bar(const std::vector<training_sample>& data, const std
     std::fill(visits.begin(), visits.end(), 0u);
     for (std::uint32_t k = 0; k < n; ++k) {
       const training_sample& t = data[g.below(n)];
-      const std::size_t cell = t.x * n_actions + t.u;
+      const std::size_t cell = t.x * shape.actions + t.u;
       const std::uint32_t m = ++visits[cell];
       const double alpha = m < (1u << 16) ? inverse[m] : 1.0 / static_cast<double>(m);
-      const double* next_row = &q[t.x_next * n_actions];
-      const double v_next = std::max(next_row[0], std::max(next_row[1], next_row[2]));
+      const double v_next = row_max(&q[t.x_next * shape.actions], shape);
       q[cell] += alpha * (t.r + gamma * v_next - q[cell]);
     }
     double worst = 0.0;
@@ -61,19 +77,29 @@ double bootstrap_epsilon_bar(const std::vector<training_sample>& data, const std
   const auto rank = static_cast<std::size_t>(std::ceil(quantile * static_cast<double>(maxima.size())));
   return maxima[std::min(maxima.size(), std::max<std::size_t>(rank, 1)) - 1];
 }
+}  // namespace
+
+double bootstrap_epsilon_bar(const std::vector<training_sample>& data, const std::vector<double>& q_hat,
+                             std::size_t actions, double gamma, std::size_t resamples, double quantile, rng& g) {
+  if (data.empty() || actions == 0) return 0.0;
+  if (actions == walk_actions && q_hat.size() == walk_states * walk_actions) {
+    return bootstrap_in_shape(walk_shape{}, data, q_hat, gamma, resamples, quantile, g);
+  }
+  return bootstrap_in_shape(runtime_shape(q_hat.size() / actions, actions), data, q_hat, gamma, resamples, quantile, g);
+}
 
 // Q-learning: Q(x,u) += alpha (r + gamma max Q(x',.) - Q(x,u)), alpha = 1/n(x,u). With uniform
 // exploration the behaviour policy does not read Q at all, which takes Q's store-to-load latency off
 // the walk's critical path.
-template <bool Uniform, bool Record>
-void q_learner::run(std::size_t more_episodes) {
+template <typename Shape, bool Uniform, bool Record>
+void q_learner::run(const Shape& shape, std::size_t more_episodes) {
   const finite_mdp& mdp = *world_->mdp;
   double* const q = q_.data();
   std::uint32_t* const visits = visits_.data();
   const double* const inverse = reciprocal_table();
   const double gamma = mdp.gamma;
   const double* const rewards = mdp.reward.data();
-  const explorer explore(exploration_);
+  const explorer explore(exploration_, shape.actions);
   const bool noisy = noise_.type != reward_noise::kind::none;
   const alias_tables::entry* const table = world_->next_state.data();
   walker walk(*world_);
@@ -88,16 +114,15 @@ void q_learner::run(std::size_t more_episodes) {
     if constexpr (Uniform) {
       u = explore.action(e);  // exploration 1: threshold 2^24 > e
     } else {
-      u = explore.choose(e, greedy_action(&q[x * n_actions]));
+      u = explore.choose(e, greedy_action(&q[x * shape.actions], shape));
     }
-    const std::size_t cell = x * n_actions + u;
-    const std::uint32_t xn = sample_next(table, cell, static_cast<std::uint32_t>(bits));
-    double r = rewards[cell * n_states + xn];
+    const std::size_t cell = x * shape.actions + u;
+    const std::uint32_t xn = alias_tables::sample(table, shape.states, cell, static_cast<std::uint32_t>(bits));
+    double r = rewards[cell * shape.states + xn];
     if (noisy) r += draw_noise(noise_, g);
     const std::uint32_t n = ++visits[cell];
     const double alpha = n < (1u << 16) ? inverse[n] : 1.0 / static_cast<double>(n);
-    const double* next_row = &q[xn * n_actions];
-    const double v_next = std::max(next_row[0], std::max(next_row[1], next_row[2]));
+    const double v_next = row_max(&q[xn * shape.actions], shape);
     q[cell] += alpha * (r + gamma * v_next - q[cell]);
     if constexpr (Record) {
       history_.push_back(

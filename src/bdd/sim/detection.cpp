@@ -12,6 +12,7 @@
 
 #include "bdd/sim/experiment.hpp"
 #include "bdd/sim/policy_walk.hpp"
+#include "bdd/sim/shaped_monitor.hpp"
 #include "bdd/sim/walk.hpp"
 
 namespace bdd::sim {
@@ -34,72 +35,95 @@ bdd::sequential_options sequential_options_for(const detection_request& rq, cons
   return o;
 }
 
-template <typename Value>
-struct paper_monitor {
-  using value_type = Value;
-  using detector_type = bdd::detector<n_states, n_actions, Value>;
-  detector_type d;
-  // min_samples = t_c: the latch tests once, at the end, which is Algorithm 1's single check.
-  bdd::status configure(const double (&q)[n_states][n_actions], const detection_request& rq,
-                        const std::vector<double>&) {
-    return d.configure_from_double(q, rq.truth->mdp->gamma, rq.epsilon_bar, rq.steps);
+std::uint64_t epoch_window(const detection_request& rq) {
+  return rq.sequential.epoch_length ? rq.sequential.epoch_length : std::max<std::uint64_t>(1, rq.steps / 10);
+}
+
+template <typename Detector>
+constexpr bool is_epoch_detector = false;
+template <std::size_t S, std::size_t A, typename V>
+constexpr bool is_epoch_detector<bdd::epoch_detector<S, A, V>> = true;
+
+// The random walk's detectors, inlined into the walk's loop: paper (Algorithm 1), sequential and
+// epoch behind one interface, so that the walk below is written once.
+template <typename Detector>
+struct walk_monitor {
+  using value_type = typename Detector::value_type;
+  using shape_type = walk_shape;
+  static constexpr bool checks_once = [] {
+    if constexpr (is_epoch_detector<Detector>) {
+      return false;
+    } else {
+      return Detector::threshold_type::prunes;
+    }
+  }();
+  Detector d;
+  explicit walk_monitor(const finite_mdp&) {}
+  shape_type shape() const { return {}; }
+  bdd::status configure(const std::vector<double>& q_hat, const detection_request& rq) {
+    double q[walk_states][walk_actions];
+    for (std::size_t i = 0; i < walk_states * walk_actions; ++i) q[i / walk_actions][i % walk_actions] = q_hat[i];
+    const double gamma = rq.truth->mdp->gamma;
+    if constexpr (is_epoch_detector<Detector>) {
+      return d.configure_from_double(q, gamma, rq.epsilon_bar, epoch_window(rq), sequential_options_for(rq, q_hat));
+    } else if constexpr (Detector::threshold_type::prunes) {
+      // min_samples = t_c: the latch tests once, at the end, which is Algorithm 1's single check.
+      return d.configure_from_double(q, gamma, rq.epsilon_bar, rq.steps);
+    } else {
+      return d.configure_from_double(q, gamma, rq.epsilon_bar, 0, sequential_options_for(rq, q_hat));
+    }
   }
-  bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t xn) { return d.update(x, u, r, xn); }
-  bdd::verdict<Value> check() const { return d.check(); }
-  bool final_breach(const bdd::verdict<Value>& v) const { return v.breach; }
+  bdd::status update(std::size_t x, std::size_t u, value_type r, std::size_t xn) { return d.update(x, u, r, xn); }
+  bdd::verdict<value_type> check() const { return d.check(); }
   bool breached() const { return d.breached(); }
   std::uint64_t alarm_sample() const { return d.alarm().sample; }
-  const detector_type& cells() const { return d; }
+  value_type mean(std::size_t x, std::size_t u) const { return d.mean(x, u); }  // epoch: the older bank
+  std::uint32_t visits(std::size_t x, std::size_t u) const { return d.visits(x, u); }
 };
 
-template <typename Value>
-struct sequential_monitor {
+// Any other MDP: the same detectors, of the MDP's shape, through shaped_monitor.
+template <typename Value, monitor_kind Kind>
+struct shaped_walk_monitor {
   using value_type = Value;
-  using detector_type = bdd::detector<n_states, n_actions, Value, bdd::sequential_threshold<Value>>;
-  detector_type d;
-  bdd::status configure(const double (&q)[n_states][n_actions], const detection_request& rq,
-                        const std::vector<double>& q_hat) {
-    return d.configure_from_double(q, rq.truth->mdp->gamma, rq.epsilon_bar, 0, sequential_options_for(rq, q_hat));
+  using shape_type = runtime_shape;
+  static constexpr bool checks_once = Kind == monitor_kind::paper;
+  runtime_shape s;
+  std::unique_ptr<shaped_monitor<Value>> d;
+  explicit shaped_walk_monitor(const finite_mdp& m)
+      : s(m.states, m.actions), d(make_shaped_monitor<Value>(Kind, m.states, m.actions)) {
+    if (!d) {
+      throw std::invalid_argument("the detector is not built for a " + std::to_string(m.states) + "x" +
+                                  std::to_string(m.actions) + " table (" + supported_shapes() + ")");
+    }
   }
-  bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t xn) { return d.update(x, u, r, xn); }
-  bdd::verdict<Value> check() const { return d.check(); }
-  bool final_breach(const bdd::verdict<Value>&) const { return d.breached(); }
-  bool breached() const { return d.breached(); }
-  std::uint64_t alarm_sample() const { return d.alarm().sample; }
-  const detector_type& cells() const { return d; }
-};
-
-template <typename Value>
-struct epoch_monitor {
-  using value_type = Value;
-  bdd::epoch_detector<n_states, n_actions, Value> d;
-  bdd::status configure(const double (&q)[n_states][n_actions], const detection_request& rq,
-                        const std::vector<double>& q_hat) {
-    const std::uint64_t w =
-        rq.sequential.epoch_length ? rq.sequential.epoch_length : std::max<std::uint64_t>(1, rq.steps / 10);
-    return d.configure_from_double(q, rq.truth->mdp->gamma, rq.epsilon_bar, w, sequential_options_for(rq, q_hat));
+  shape_type shape() const { return s; }
+  bdd::status configure(const std::vector<double>& q_hat, const detection_request& rq) {
+    const std::uint64_t samples = Kind == monitor_kind::paper   ? rq.steps
+                                  : Kind == monitor_kind::epoch ? epoch_window(rq)
+                                                                : 0;
+    return d->configure(q_hat.data(), rq.truth->mdp->gamma, rq.epsilon_bar, samples, sequential_options_for(rq, q_hat));
   }
-  bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t xn) { return d.update(x, u, r, xn); }
-  bdd::verdict<Value> check() const { return d.check(); }
-  bool final_breach(const bdd::verdict<Value>&) const { return d.breached(); }
-  bool breached() const { return d.breached(); }
-  std::uint64_t alarm_sample() const { return d.alarm().sample; }
-  const auto& cells() const { return d; }  // mean() and visits() of the bank that has run longer
+  bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t xn) { return d->update(x, u, r, xn); }
+  bdd::verdict<Value> check() const { return d->check(); }
+  bool breached() const { return d->breached(); }
+  std::uint64_t alarm_sample() const { return d->alarm().sample; }
+  Value mean(std::size_t x, std::size_t u) const { return d->mean(x, u); }
+  std::uint32_t visits(std::size_t x, std::size_t u) const { return d->visits(x, u); }
 };
 
 template <typename Monitor, bool Noisy>
 detection_outcome detect(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
   using Value = typename Monitor::value_type;
   using traits = bdd::numeric_traits<Value>;
+  using Shape = typename Monitor::shape_type;
   const finite_mdp& mdp = *rq.truth->mdp;
-  double q[n_states][n_actions];
-  for (std::size_t i = 0; i < n_cells; ++i) q[i / n_actions][i % n_actions] = q_hat[i];
-  Monitor d;
-  if (const bdd::status s = d.configure(q, rq, q_hat); s != bdd::status::ok) {
+  Monitor d(mdp);
+  const Shape shape = d.shape();
+  if (const bdd::status s = d.configure(q_hat, rq); s != bdd::status::ok) {
     throw std::runtime_error(std::string("detector configuration refused: ") + bdd::to_string(s));
   }
-  std::uint32_t greedy[n_states];
-  for (std::size_t x = 0; x < n_states; ++x) greedy[x] = greedy_action(&q_hat[x * n_actions]);
+  std::vector<std::uint32_t> greedy(shape.states);
+  for (std::size_t x = 0; x < shape.states; ++x) greedy[x] = greedy_action(&q_hat[x * shape.actions], shape);
   std::vector<Value> reward(mdp.reward.size());
   for (std::size_t i = 0; i < reward.size(); ++i) reward[i] = traits::from_double(mdp.reward[i]);
 
@@ -113,39 +137,42 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   std::size_t next_trace = 0;
 
   detection_outcome out;
-  const explorer explore(rq.exploration);
+  const explorer explore(rq.exploration, shape.actions);
   const plant* spoof = rq.schedule.type == attack_schedule::kind::none ? rq.truth : rq.spoof;
   attack_schedule::cursor schedule(rq.schedule);
-  // The walks of the true plant and of the adversary's (5.6 KB each, so on the heap rather than on
-  // a worker thread's stack); a clean run walks the true one throughout.
-  const auto truth_walk = std::make_unique<policy_walk>(rq.truth->next_state.data(), greedy);
-  const auto spoof_walk = spoof != rq.truth ? std::make_unique<policy_walk>(spoof->next_state.data(), greedy) : nullptr;
-  const policy_walk& attacked_walk = spoof_walk ? *spoof_walk : *truth_walk;
+  // The walks of the true plant and of the adversary's (5.6 KB each for the random walk, so on the
+  // heap rather than on a worker thread's stack); a clean run walks the true one throughout.
+  using walk_type = policy_walk<Shape>;
+  const auto truth_walk = std::make_unique<walk_type>(rq.truth->next_state.data(), greedy.data(), shape);
+  const auto spoof_walk =
+      spoof != rq.truth ? std::make_unique<walk_type>(spoof->next_state.data(), greedy.data(), shape) : nullptr;
+  const walk_type& attacked_walk = spoof_walk ? *spoof_walk : *truth_walk;
+  const policy_walk_blocks<Shape> blocks{*truth_walk};  // the same layout for both plants
   std::uint64_t attacked_steps = 0;
   std::uint64_t next_trace_at = trace_at.empty() ? ~std::uint64_t{0} : trace_at[0];
   walker walk(*rq.truth);
   // One transition from the block of x on the given plant, fed to the detector; returns x''s block.
-  const auto transition = [&](std::uint32_t at, const policy_walk& plant, rng& gen) {
+  const auto transition = [&](std::uint32_t at, const walk_type& plant, rng& gen) {
     const std::uint64_t bits = gen.next();
     const auto e = static_cast<std::uint32_t>(bits >> 40);
     const std::uint32_t next = plant.next(at, explore.slot(e), static_cast<std::uint32_t>(bits));
-    const std::uint32_t x = policy_walk::state(at), xn = policy_walk::state(next);
+    const std::uint32_t x = blocks.state(at), xn = blocks.state(next);
     const std::uint32_t u = explore.choose(e, greedy[x]);
-    const std::size_t cell = x * n_actions + u;
+    const std::size_t cell = x * shape.actions + u;
     Value r;
     if constexpr (Noisy) {
-      r = traits::from_double(mdp.reward[cell * n_states + xn] + draw_noise(rq.noise, gen));
+      r = traits::from_double(mdp.reward[cell * shape.states + xn] + draw_noise(rq.noise, gen));
     } else {
-      r = reward[cell * n_states + xn];
+      r = reward[cell * shape.states + xn];
     }
-    // The walk's invariants (the walker starts inside, the blocks hold n_states columns, the
+    // The walk's invariants (the walker starts inside, the blocks hold the plant's columns, the
     // explorer's action is below A): the detector's range tests on them then compile away here. It
     // still tests r, and everything, for every other caller.
-    BDD_ASSUME(x < n_states && u < n_actions && xn < n_states);
+    BDD_ASSUME(x < shape.states && u < shape.actions && xn < shape.states);
     d.update(x, u, r, xn);  // a refusal (e.g. a Cauchy outlier beyond Q16.16) is counted, not fatal
     return next;
   };
-  std::uint32_t at = policy_walk::block(walk.start(g));
+  std::uint32_t at = blocks.of(walk.start(g));
   std::uint64_t t = 0;
   while (t < rq.steps) {
     // The steps before the next event (the schedule changes state, a trace point is due after the
@@ -155,11 +182,11 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     const std::uint64_t quiet =
         std::min({run.steps, rq.steps - t, next_trace_at - 1 - t, std::uint64_t{walk.steps_before_episode_end()}});
     if (quiet > 0) {
-      const policy_walk& plant = run.attacked ? attacked_walk : *truth_walk;
+      const walk_type& plant = run.attacked ? attacked_walk : *truth_walk;
       rng local = g;
       for (std::uint64_t i = 0; i < quiet; ++i) {
         std::uint32_t next = transition(at, plant, local);
-        if (BDD_UNLIKELY(walk.restarts_at(policy_walk::state(next)))) next = policy_walk::block(walk.start(local));
+        if (BDD_UNLIKELY(walk.restarts_at(blocks.state(next)))) next = blocks.of(walk.start(local));
         at = next;
       }
       g = local;
@@ -178,13 +205,14 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
       ++next_trace;
       next_trace_at = next_trace < trace_at.size() ? trace_at[next_trace] : ~std::uint64_t{0};
     }
-    at = walk.after<policy_walk_blocks>(next, g);
+    at = walk.after(next, g, blocks);
     ++t;
   }
   out.attacked_steps = attacked_steps;
   out.first_attacked = schedule.first_attacked();
   const auto v = d.check();
-  out.breach = d.final_breach(v);
+  // paper: Algorithm 1's check at t_c; sequential and epoch: an alarm at any t <= t_c.
+  out.breach = Monitor::checks_once ? v.breach : d.breached();
   out.latched = d.breached();
   out.alarm_sample = d.breached() ? d.alarm_sample() : 0;
   out.threshold = as_double(v.threshold);
@@ -195,11 +223,11 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   out.cells_kept = v.cells_kept;
   out.samples = v.samples;
   out.bound = as_double(v.bound);
-  out.means.resize(n_cells);
-  out.visits.resize(n_cells);
-  for (std::size_t i = 0; i < n_cells; ++i) {
-    out.means[i] = as_double(d.cells().mean(i / n_actions, i % n_actions));
-    out.visits[i] = d.cells().visits(i / n_actions, i % n_actions);
+  out.means.resize(shape.cells);
+  out.visits.resize(shape.cells);
+  for (std::size_t i = 0; i < shape.cells; ++i) {
+    out.means[i] = as_double(d.mean(i / shape.actions, i % shape.actions));
+    out.visits[i] = d.visits(i / shape.actions, i % shape.actions);
   }
   return out;
 }
@@ -211,13 +239,19 @@ detection_outcome detect_noise(const detection_request& rq, const std::vector<do
 }
 template <typename Value>
 detection_outcome detect_dispatch(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
+  constexpr std::size_t S = walk_states, A = walk_actions;
+  const bool walk = has_walk_shape(*rq.truth->mdp);
   switch (rq.mode) {
     case detection_mode::paper:
-      return detect_noise<paper_monitor<Value>>(rq, q_hat, g);
+      return walk ? detect_noise<walk_monitor<bdd::detector<S, A, Value>>>(rq, q_hat, g)
+                  : detect_noise<shaped_walk_monitor<Value, monitor_kind::paper>>(rq, q_hat, g);
     case detection_mode::sequential:
-      return detect_noise<sequential_monitor<Value>>(rq, q_hat, g);
+      return walk ? detect_noise<walk_monitor<bdd::detector<S, A, Value, bdd::sequential_threshold<Value>>>>(rq, q_hat,
+                                                                                                             g)
+                  : detect_noise<shaped_walk_monitor<Value, monitor_kind::sequential>>(rq, q_hat, g);
     case detection_mode::epoch:
-      return detect_noise<epoch_monitor<Value>>(rq, q_hat, g);
+      return walk ? detect_noise<walk_monitor<bdd::epoch_detector<S, A, Value>>>(rq, q_hat, g)
+                  : detect_noise<shaped_walk_monitor<Value, monitor_kind::epoch>>(rq, q_hat, g);
   }
   throw std::invalid_argument("run_detection: unknown mode");
 }
@@ -225,9 +259,8 @@ detection_outcome detect_dispatch(const detection_request& rq, const std::vector
 }  // namespace
 
 detection_outcome run_detection(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
-  if (rq.truth == nullptr || q_hat.size() != n_cells || rq.truth->mdp->states != n_states ||
-      rq.truth->mdp->actions != n_actions) {
-    throw std::invalid_argument("run_detection: the harness runs the 11x3 random walk");
+  if (rq.truth == nullptr || q_hat.size() != rq.truth->mdp->states * rq.truth->mdp->actions) {
+    throw std::invalid_argument("run_detection: Q-hat does not have the plant's shape");
   }
   if (rq.schedule.type != attack_schedule::kind::none && rq.spoof == nullptr) {
     throw std::invalid_argument("run_detection: an attack needs the adversary's plant");

@@ -59,8 +59,8 @@ double epsilon_bar_for(const experiment_config& config, const q_learner& learner
                        std::uint64_t trial) {
   if (config.epsilon_bar.type != epsilon_bar_policy::kind::bootstrap) return config.epsilon_bar.apply(true_epsilon);
   rng g(derive_seed(config.seed, 0xB0075u, learner.episodes(), trial));
-  return bootstrap_epsilon_bar(learner.history(), learner.q(), config.walk.gamma, config.epsilon_bar.resamples,
-                               config.epsilon_bar.value, g);
+  return bootstrap_epsilon_bar(learner.history(), learner.q(), learner.world().mdp->actions, learner.world().mdp->gamma,
+                               config.epsilon_bar.resamples, config.epsilon_bar.value, g);
 }
 
 }  // namespace bdd::sim

@@ -18,6 +18,10 @@
 namespace bdd::sim {
 
 // ---- the plant ----------------------------------------------------------------------------------
+finite_mdp make_mdp(const experiment_config& config) {
+  return config.model ? *config.model : make_random_walk(config.walk);
+}
+
 plant::plant(const finite_mdp& m, const random_walk_options& w) : plant(m, w, m.transition) {}
 plant::plant(const finite_mdp& m, const random_walk_options& w, const std::vector<double>& transition)
     : mdp(&m), next_state(transition.data(), m.states * m.actions, m.states), walk(w) {

@@ -120,6 +120,9 @@ struct training_sample {
 };
 
 struct experiment_config {
+  /// The plant: the paper's random walk built from `walk` (default), or an MDP read from a file
+  /// (then walk.gamma is the file's gamma, walk.reward is not used; edge and episode length apply).
+  std::shared_ptr<const finite_mdp> model;
   random_walk_options walk{};
   double training_exploration = 1.0;   ///< epsilon of the epsilon-greedy policy while learning Q-hat
   double detection_exploration = 0.3;  ///< epsilon while the adversary eavesdrops and while detecting
@@ -134,6 +137,9 @@ struct experiment_config {
   sequential_settings sequential{};
   std::uint64_t seed = 1;
 };
+
+/// The MDP a configuration runs: its model, or the random walk.
+finite_mdp make_mdp(const experiment_config& config);
 
 /// The plant the simulation steps: alias tables for P, rewards, edges, interior states.
 struct plant {
@@ -154,6 +160,7 @@ class q_learner {
   q_learner(const plant& world, double exploration, const reward_noise& noise, std::uint64_t stream_key);
   void train(std::size_t more_episodes);
   std::size_t episodes() const { return episodes_; }
+  const plant& world() const { return *world_; }
   const std::vector<double>& q() const { return q_; }
   const std::vector<std::uint32_t>& visits() const { return visits_; }
   /// Keep every training transition from now on (for bootstrap_epsilon_bar).
@@ -161,8 +168,8 @@ class q_learner {
   const std::vector<training_sample>& history() const { return history_; }
 
  private:
-  template <bool Uniform, bool Record>
-  void run(std::size_t more_episodes);
+  template <typename Shape, bool Uniform, bool Record>
+  void run(const Shape& shape, std::size_t more_episodes);
   bool recording_ = false;
   std::vector<training_sample> history_;
   const plant* world_;
@@ -188,16 +195,21 @@ class eavesdropper {
   const plant* world_;
   double exploration_;
   rng g_;
+  template <typename Shape>
+  void observe_in(const Shape& shape, std::size_t more_episodes);
+  // Algorithm 2's counts: bdd::sample_distribution for the random walk; for another MDP the same
+  // counts in vectors (visits per (x,u), then per (x,u,x')).
   std::unique_ptr<bdd::sample_distribution<walk_states, walk_actions>> estimator_;
-  std::uint32_t greedy_[walk_states] = {};
+  std::vector<std::uint32_t> visits_, counts_;
+  std::vector<std::uint32_t> greedy_;
   std::uint32_t x_ = 0;
   std::size_t step_in_episode_ = 0, episodes_ = 0;
 };
 
 /// The bootstrap epsilon_bar: the `quantile` of max_cells |Q-hat_b - Q-hat| over `resamples` Q-learning
 /// runs (alpha = 1/n) on resamples of `data` drawn with replacement, in the resampled order.
-double bootstrap_epsilon_bar(const std::vector<training_sample>& data, const std::vector<double>& q_hat, double gamma,
-                             std::size_t resamples, double quantile, rng& g);
+double bootstrap_epsilon_bar(const std::vector<training_sample>& data, const std::vector<double>& q_hat,
+                             std::size_t actions, double gamma, std::size_t resamples, double quantile, rng& g);
 
 /// One-shot forms of the two above. Returns Q-hat (x*M + u).
 std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration, const reward_noise& noise,

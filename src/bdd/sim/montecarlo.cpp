@@ -26,7 +26,7 @@ interval wilson(std::uint64_t k, std::uint64_t n, double z) {
 }
 
 std::vector<point_result> run_grid(const grid_request& rq) {
-  const finite_mdp mdp = make_random_walk(rq.base.walk);
+  const finite_mdp mdp = make_mdp(rq.base);
   const optimal_values optimum = value_iteration(mdp);
   std::vector<std::size_t> agent_axis = rq.agent_episodes, adversary_axis = rq.adversary_episodes;
   for (auto* axis : {&agent_axis, &adversary_axis}) {

@@ -5,24 +5,59 @@
 #define BDD_SIM_POLICY_WALK_HPP
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
+#include <vector>
 
 #include "bdd/sim/alias.hpp"
 #include "bdd/sim/mdp.hpp"
 
 namespace bdd::sim {
 
+/// A plant's table shape where the simulation's loops read it. fixed_shape<S, A>: compile-time
+/// constants, so that the random walk's loops are unrolled and its tables sized as before;
+/// runtime_shape: an MDP read from a file. Both are read as shape.states and shape.actions.
+template <std::size_t S, std::size_t A>
+struct fixed_shape {
+  static constexpr bool fixed = true;
+  static constexpr std::size_t states = S, actions = A, cells = S * A;
+};
+struct runtime_shape {
+  static constexpr bool fixed = false;
+  std::size_t states, actions, cells;
+  runtime_shape(std::size_t s, std::size_t a) : states(s), actions(a), cells(s * a) {}
+};
+using walk_shape = fixed_shape<walk_states, walk_actions>;
+/// Whether an MDP runs in walk_shape (the random walk's shape, whatever its numbers).
+inline bool has_walk_shape(const finite_mdp& m) { return m.states == walk_states && m.actions == walk_actions; }
+
+/// The greedy action of a row of Q (the first of equal maxima).
+template <typename Shape>
+std::uint32_t greedy_action(const double* q_row, const Shape& shape) {
+  std::uint32_t best = 0;
+  for (std::uint32_t j = 1; j < shape.actions; ++j) best = q_row[j] > q_row[best] ? j : best;
+  return best;
+}
+/// max_u Q(x, u), folded from the right: max(q0, max(q1, q2)) for three actions.
+template <typename Shape>
+double row_max(const double* q_row, const Shape& shape) {
+  double v = q_row[shape.actions - 1];
+  for (std::size_t j = shape.actions - 1; j-- > 0;) v = std::max(q_row[j], v);
+  return v;
+}
+
 // Exploration from 24 random bits e: explore iff e < threshold; the action is then (e*mult) >> 32,
 // uniform over the actions to within 1/threshold.
 struct explorer {
   std::uint32_t threshold = 0;
   std::uint64_t mult = 0;
-  explicit explorer(double epsilon) {
+  explorer(double epsilon, std::size_t actions) {
     const double t = std::clamp(epsilon, 0.0, 1.0) * 16777216.0;
     threshold = static_cast<std::uint32_t>(std::llround(t));
-    if (threshold > 0) mult = (static_cast<std::uint64_t>(walk_actions) << 32) / threshold;
+    if (threshold > 0) mult = (static_cast<std::uint64_t>(actions) << 32) / threshold;
   }
   /// The explored action, for e < threshold only (every caller masks or knows it): there
   /// e * mult <= (threshold - 1) * (A * 2^32 / threshold) < A * 2^32, so the action is below A with
@@ -52,31 +87,54 @@ struct explorer {
 // so a step is one load at block + offset and a select. x itself, u and x' are formed off the path.
 // The same bits pick the same row, column and coin as alias_tables::sample on the plant's rows with
 // explorer::choose: results are bit-identical.
+//
+// A block is 2^shift entries with shift = ceil(log2((A + 1) * S)): 6 for the random walk. For a fixed
+// shape the shift and the table are compile-time (the table a member array); for a runtime shape
+// they are members (the table a vector).
+namespace policy_walk_detail {
+constexpr std::uint32_t ceil_log2(std::size_t n) {
+  std::uint32_t k = 0;
+  while ((std::size_t{1} << k) < n) ++k;
+  return k;
+}
+template <typename Shape, bool Fixed = Shape::fixed>
+struct layout {
+  static constexpr std::uint32_t shift = ceil_log2((Shape::actions + 1) * Shape::states);
+  std::array<alias_tables::entry, (Shape::states << shift)> entries{};
+  explicit layout(const Shape&) {}
+};
+template <typename Shape>
+struct layout<Shape, false> {
+  std::uint32_t shift;
+  std::vector<alias_tables::entry> entries;
+  explicit layout(const Shape& s)
+      : shift(ceil_log2((s.actions + 1) * s.states)), entries(s.states << ceil_log2((s.actions + 1) * s.states)) {}
+};
+}  // namespace policy_walk_detail
+
+template <typename Shape>
 class policy_walk {
  public:
-  static constexpr std::size_t n_states = walk_states, n_actions = walk_actions;
-  static constexpr std::size_t slots = n_actions + 1;
-  static constexpr std::uint32_t block_shift = 6;  // 64 >= slots * n_states entries: a block is a shift
-  static_assert(slots * n_states <= (std::size_t{1} << block_shift), "a state's rows must fit in its block");
-
-  policy_walk(const alias_tables::entry* plant_rows, const std::uint32_t* greedy) {
-    for (std::size_t x = 0; x < n_states; ++x) {
+  policy_walk(const alias_tables::entry* plant_rows, const std::uint32_t* greedy, const Shape& shape = {})
+      : shape_(shape), layout_(shape) {
+    const std::size_t n = shape_.states, slots = shape_.actions + 1;
+    for (std::size_t x = 0; x < n; ++x) {
       for (std::size_t k = 0; k < slots; ++k) {
         const std::size_t u = k == 0 ? greedy[x] : k - 1;
-        for (std::size_t c = 0; c < n_states; ++c) {
-          const alias_tables::entry e = plant_rows[(x * n_actions + u) * n_states + c];
-          entries_[block(static_cast<std::uint32_t>(x)) + k * n_states + c] = {e.threshold, block(e.alias)};
+        for (std::size_t c = 0; c < n; ++c) {
+          const alias_tables::entry e = plant_rows[(x * shape_.actions + u) * n + c];
+          layout_.entries[block(static_cast<std::uint32_t>(x)) + k * n + c] = {e.threshold, block(e.alias)};
         }
       }
     }
   }
-  static constexpr std::uint32_t block(std::uint32_t x) noexcept { return x << block_shift; }
-  static constexpr std::uint32_t state(std::uint32_t block) noexcept { return block >> block_shift; }
+  std::uint32_t block(std::uint32_t x) const noexcept { return x << layout_.shift; }
+  std::uint32_t state(std::uint32_t block) const noexcept { return block >> layout_.shift; }
   /// The block of x' from x's block; slot from explorer::slot, random32 as alias_tables::sample takes it.
   std::uint32_t next(std::uint32_t x_block, std::uint32_t slot, std::uint32_t random32) const noexcept {
-    const std::uint64_t c = static_cast<std::uint64_t>(random32) * n_states;
+    const std::uint64_t c = static_cast<std::uint64_t>(random32) * shape_.states;
     const auto column = static_cast<std::uint32_t>(c >> 32);
-    const alias_tables::entry* const row = entries_ + slot * n_states + column;  // off the path
+    const alias_tables::entry* const row = layout_.entries.data() + slot * shape_.states + column;  // off the path
     const alias_tables::entry e = row[x_block];
     // The coin is a fair guess for a branch predictor on most rows: a select, not a branch (GCC
     // turns a ternary into a branch here, and a mispredict costs more than the step).
@@ -85,7 +143,8 @@ class policy_walk {
   }
 
  private:
-  alias_tables::entry entries_[n_states << block_shift] = {};
+  Shape shape_;
+  policy_walk_detail::layout<Shape> layout_;
 };
 
 }  // namespace bdd::sim

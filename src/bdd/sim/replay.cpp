@@ -3,29 +3,85 @@
 
 #include <cstdio>
 
-#include "bdd/sim/replay_shapes.hpp"
+#include "bdd/sim/shaped_monitor.hpp"
 
 namespace bdd::sim {
+namespace {
 
-using namespace replay_detail;
-
-bool replay_shape_supported(std::size_t states, std::size_t actions) {
-  return find_paper_shape(states, actions) != nullptr;
+template <typename Value>
+bool run(const q_table& q, const std::vector<transition_record>& records, double gamma, double epsilon_bar,
+         std::uint64_t min_samples, const replay_mode& mode, replay_result& out, std::string& error) {
+  using traits = bdd::numeric_traits<Value>;
+  const auto d =
+      make_shaped_monitor<Value>(mode.sequential ? monitor_kind::sequential : monitor_kind::paper, q.states, q.actions);
+  bdd::sequential_options options;
+  options.alpha = mode.alpha;
+  options.sigma = mode.sigma;
+  options.rho_samples = mode.rho_samples;
+  if (const auto s = d->configure(q.values.data(), gamma, epsilon_bar, min_samples, options); s != bdd::status::ok) {
+    error = std::string("the detector refused its configuration: ") + bdd::to_string(s);
+    return false;
+  }
+  if (!mode.resume_from.empty()) {
+    const auto& b = mode.resume_from;
+    if (const auto s = d->restore(b.data(), b.size()); s != bdd::snapshot_status::ok) {
+      error = std::string("the detector refused the snapshot: ") + bdd::to_string(s) +
+              (s == bdd::snapshot_status::other_configuration
+                   ? " (it was taken under another Q-hat, gamma, epsilon_bar, min_samples or options)"
+                   : "");
+      return false;
+    }
+  }
+  for (const auto& t : records) d->update(t.x, t.u, traits::from_double(t.r), t.x_next);
+  out.snapshot = d->save();
+  const auto v = d->check();
+  out.breach = v.breach;
+  out.max_abs_mean = traits::to_double(v.max_abs_mean);
+  out.x = v.x;
+  out.u = v.u;
+  out.sign = v.sign;
+  out.cells_kept = v.cells_kept;
+  out.samples = v.samples;
+  out.bound = traits::to_double(v.bound);
+  out.threshold = traits::to_double(v.threshold);
+  for (std::uint8_t s = 1; s < bdd::status_count; ++s) {
+    const auto n = d->rejections(static_cast<bdd::status>(s));
+    if (n != 0) out.rejected.emplace_back(bdd::to_string(static_cast<bdd::status>(s)), n);
+  }
+  const auto alarm = d->alarm();
+  out.alarm = alarm.raised;
+  out.alarm_sample = alarm.sample;
+  out.alarm_x = alarm.x;
+  out.alarm_u = alarm.u;
+  out.alarm_sign = alarm.sign;
+  out.alarm_statistic = traits::to_double(alarm.statistic);
+  out.alarm_threshold = traits::to_double(alarm.threshold);
+  return true;
 }
-std::string replay_supported_shapes() { return "States <= 16 with Actions <= 4, 64x8, 256x16"; }
+
+}  // namespace
+
+bool replay_shape_supported(std::size_t states, std::size_t actions) { return shape_supported(states, actions); }
+std::string replay_supported_shapes() { return supported_shapes(); }
 
 bool replay(const q_table& q, const std::vector<transition_record>& records, double gamma, double epsilon_bar,
             arithmetic arith, std::uint64_t min_samples, replay_result& out, std::string& error,
             const replay_mode& mode) {
-  const shape_fn fn =
-      mode.sequential ? find_sequential_shape(q.states, q.actions) : find_paper_shape(q.states, q.actions);
-  if (fn == nullptr) {
+  if (!shape_supported(q.states, q.actions)) {
     error = "a " + std::to_string(q.states) + "x" + std::to_string(q.actions) +
-            " Q-table is not a shape replay is built for (" + replay_supported_shapes() + ")";
+            " Q-table is not a shape replay is built for (" + supported_shapes() + ")";
     return false;
   }
   out = replay_result{};
-  return fn({&q, &records, gamma, epsilon_bar, min_samples, mode}, arith, out, error);
+  switch (arith) {
+    case arithmetic::f64:
+      return run<double>(q, records, gamma, epsilon_bar, min_samples, mode, out, error);
+    case arithmetic::f32:
+      return run<float>(q, records, gamma, epsilon_bar, min_samples, mode, out, error);
+    case arithmetic::q16_16:
+      return run<bdd::q16_16>(q, records, gamma, epsilon_bar, min_samples, mode, out, error);
+  }
+  return false;
 }
 
 std::string format_replay(const replay_result& r) {

@@ -15,8 +15,6 @@
 
 namespace bdd::sim::walk_detail {
 
-constexpr std::size_t n_states = walk_states, n_actions = walk_actions, n_cells = n_states * n_actions;
-
 // alpha = 1/n without a division in the loop for the first 2^16 visits of a cell.
 inline const double* reciprocal_table() {
   static const std::vector<double> table = [] {
@@ -42,25 +40,19 @@ inline const double* reciprocal_table() {
   return 0.0;
 }
 
-inline std::uint32_t sample_next(const alias_tables::entry* table, std::size_t cell, std::uint32_t random32) {
-  return alias_tables::sample(table, n_states, cell, random32);
-}
-
-inline std::uint32_t greedy_action(const double* q_row) {
-  std::uint32_t best = 0;
-  for (std::uint32_t j = 1; j < n_actions; ++j) best = q_row[j] > q_row[best] ? j : best;
-  return best;
-}
-
-// Moves the walk on after an observed transition into x_next (restart at an edge, episode ends).
+// How a loop's position maps to a state and back: the state itself, or policy_walk's block.
 struct plain_states {
   static std::uint32_t state(std::uint32_t x) { return x; }
   static std::uint32_t of(std::uint32_t x) { return x; }
 };
+template <typename Shape>
 struct policy_walk_blocks {
-  static std::uint32_t state(std::uint32_t b) { return policy_walk::state(b); }
-  static std::uint32_t of(std::uint32_t x) { return policy_walk::block(x); }
+  const policy_walk<Shape>& walk;
+  std::uint32_t state(std::uint32_t b) const { return walk.state(b); }
+  std::uint32_t of(std::uint32_t x) const { return walk.block(x); }
 };
+
+// Moves the walk on after an observed transition into x_next (restart at an edge, episode ends).
 
 struct walker {
   // Copies, not references: the loops store into tables of the same types, and the compiler would
@@ -82,8 +74,8 @@ struct walker {
   /// walk reached an edge where it restarts. Positions maps positions to states and back: plain
   /// states, or policy_walk's blocks.
   template <typename Positions = plain_states>
-  std::uint32_t after(std::uint32_t next, rng& g) {
-    if (BDD_UNLIKELY(episode_ends() || restarts_at(Positions::state(next)))) return Positions::of(start(g));
+  std::uint32_t after(std::uint32_t next, rng& g, const Positions& positions = {}) {
+    if (BDD_UNLIKELY(episode_ends() || restarts_at(positions.state(next)))) return positions.of(start(g));
     return next;
   }
   /// Counts a step; true when it ends the episode.

@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: MIT
+#include "bdd/sim/mdp_file.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+#include "bdd/sim/io.hpp"
+#include "bdd/sim/text_fields.hpp"
+
+namespace bdd::sim {
+namespace {
+
+constexpr const char* blanks = " \t\r\v\f";
+constexpr const char* format_tag = "# bdd MDP v1";
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(blanks), b = s.find_last_not_of(blanks);
+  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+}
+// What is echoed of a bad field: printable ASCII, at most 40 characters.
+std::string shown(const std::string& s) {
+  std::string out;
+  for (const char c : s.substr(0, 40)) out += (c >= 0x20 && c < 0x7F) ? c : '?';
+  return "'" + out + (s.size() > 40 ? "...'" : "'");
+}
+bool parse_index(const std::string& s, std::size_t limit, std::size_t& out) {
+  std::uint64_t v = 0;
+  if (!text_fields::parse_count(s, v) || v >= limit) return false;
+  out = static_cast<std::size_t>(v);
+  return true;
+}
+
+struct mdp_parser {
+  mdp_parser(const std::string& file, std::string& message) : name(file), error(message) {}
+  const std::string& name;
+  std::string& error;
+  std::size_t line = 0;
+  finite_mdp m;
+  bool have_gamma = false, have_absorbing = false, have_rows = false;
+  std::vector<bool> row_given;  // per (x,u,x'): a duplicate row is refused
+
+  bool fail(const std::string& problem) {
+    error = name + ":" + std::to_string(line) + ": " + problem;
+    return false;
+  }
+  bool key(const std::vector<std::string>& words) {
+    const std::string& k = words[0];
+    if (have_rows) return fail("'" + k + "' after the first transition row: keys come first");
+    if (k == "states" || k == "actions") {
+      std::size_t& target = k == "states" ? m.states : m.actions;
+      const std::size_t limit = k == "states" ? max_mdp_states : max_mdp_actions;
+      std::uint64_t v = 0;
+      if (target != 0) return fail("'" + k + "' given twice");
+      if (words.size() != 2 || !text_fields::parse_count(words[1], v) || v == 0 || v > limit) {
+        return fail("'" + k + "' needs one integer from 1 to " + std::to_string(limit));
+      }
+      target = static_cast<std::size_t>(v);
+      return true;
+    }
+    if (k == "gamma") {
+      if (have_gamma) return fail("'gamma' given twice");
+      if (words.size() != 2 || !text_fields::parse_number(words[1], m.gamma) || !(m.gamma >= 0 && m.gamma < 1)) {
+        return fail("'gamma' needs one number in [0, 1)");
+      }
+      have_gamma = true;
+      return true;
+    }
+    if (k == "absorbing") {
+      if (have_absorbing) return fail("'absorbing' given twice");
+      if (m.states == 0) return fail("'absorbing' before 'states'");
+      have_absorbing = true;
+      m.absorbing.assign(m.states, false);
+      for (std::size_t i = 1; i < words.size(); ++i) {
+        std::size_t x = 0;
+        if (!parse_index(words[i], m.states, x)) {
+          return fail("absorbing state " + shown(words[i]) + " is not a state index below " + std::to_string(m.states));
+        }
+        if (m.absorbing[x]) return fail("absorbing state " + words[i] + " listed twice");
+        m.absorbing[x] = true;
+      }
+      return true;
+    }
+    return fail("unknown key " + shown(k) + " (expected states, actions, gamma, absorbing or a row x,u,x_next,p,r)");
+  }
+  bool start_rows() {
+    if (m.states == 0 || m.actions == 0 || !have_gamma) {
+      return fail("a transition row before 'states', 'actions' and 'gamma' are all given");
+    }
+    have_rows = true;
+    const std::size_t n = m.states * m.actions * m.states;
+    m.transition.assign(n, 0.0);
+    m.reward.assign(n, 0.0);
+    row_given.assign(n, false);
+    if (m.absorbing.empty()) m.absorbing.assign(m.states, false);
+    return true;
+  }
+  bool row(const std::string& text) {
+    if (!have_rows && !start_rows()) return false;
+    const std::vector<std::string> raw = text_fields::split(text, ',');
+    if (raw.size() != 5)
+      return fail("a row has 5 fields x,u,x_next,probability,reward; this one has " + std::to_string(raw.size()));
+    std::vector<std::string> f;
+    for (const auto& r : raw) f.push_back(trim(r));
+    std::size_t x = 0, u = 0, xn = 0;
+    if (!parse_index(f[0], m.states, x))
+      return fail("x " + shown(f[0]) + " is not a state index below " + std::to_string(m.states));
+    if (!parse_index(f[1], m.actions, u))
+      return fail("u " + shown(f[1]) + " is not an action index below " + std::to_string(m.actions));
+    if (!parse_index(f[2], m.states, xn))
+      return fail("x_next " + shown(f[2]) + " is not a state index below " + std::to_string(m.states));
+    double p = 0, r = 0;
+    if (!text_fields::parse_number(f[3], p) || p < 0 || p > 1) {
+      return fail("probability " + shown(f[3]) + " is not a finite number in [0, 1]");
+    }
+    if (!text_fields::parse_number(f[4], r) || std::fabs(r) > max_mdp_reward) {
+      return fail("reward " + shown(f[4]) + " is not a finite number of magnitude at most 1e6");
+    }
+    const std::size_t i = (x * m.actions + u) * m.states + xn;
+    if (row_given[i]) return fail("a second row for " + f[0] + "," + f[1] + "," + f[2]);
+    if (m.absorbing[x] && p != 0 && !(xn == x && p == 1)) {
+      return fail("state " + f[0] + " is absorbing: its rows are the self-loop with probability 1 or probability 0");
+    }
+    row_given[i] = true;
+    m.transition[i] = p;
+    m.reward[i] = r;
+    return true;
+  }
+  bool finish() {
+    line = 0;
+    if (!have_rows) return fail("no transition rows (needs states, actions, gamma and rows x,u,x_next,p,r)");
+    std::size_t interior = 0;
+    for (std::size_t x = 0; x < m.states; ++x) {
+      if (!m.absorbing[x]) ++interior;
+      for (std::size_t u = 0; u < m.actions; ++u) {
+        double* p = &m.transition[(x * m.actions + u) * m.states];
+        if (m.absorbing[x]) {
+          p[x] = 1.0;  // every action stays
+          continue;
+        }
+        double sum = 0;
+        for (std::size_t k = 0; k < m.states; ++k) sum += p[k];
+        if (sum == 0)
+          return fail("no rows with probability for the pair x=" + std::to_string(x) + " u=" + std::to_string(u));
+        if (std::fabs(sum - 1.0) > 1e-9) {
+          char buf[64];
+          std::snprintf(buf, sizeof buf, "%.17g", sum);
+          return fail("the probabilities of x=" + std::to_string(x) + " u=" + std::to_string(u) + " sum to " + buf +
+                      ", not 1 within 1e-9");
+        }
+      }
+    }
+    if (interior == 0) return fail("every state is absorbing: an episode has nowhere to start");
+    return true;
+  }
+};
+
+}  // namespace
+
+bool parse_mdp(const std::string& text, const std::string& name, finite_mdp& out, std::string& error) {
+  mdp_parser p(name, error);
+  std::istringstream in(text);
+  std::string raw;
+  while (std::getline(in, raw)) {
+    ++p.line;
+    if (!raw.empty() && raw.back() == '\r') raw.pop_back();
+    if (p.line == 1) {
+      if (trim(raw) != format_tag) return p.fail("not a bdd MDP file: the first line must be '# bdd MDP v1'");
+      continue;
+    }
+    if (raw.find('\0') != std::string::npos) return p.fail("a NUL byte: not a text file");
+    const std::string line = trim(raw.substr(0, raw.find('#')));
+    if (line.empty()) continue;
+    if (line.find(',') != std::string::npos) {
+      if (!p.row(line)) return false;
+      continue;
+    }
+    std::istringstream words_of(line);
+    std::vector<std::string> words;
+    for (std::string w; words_of >> w;) words.push_back(w);
+    if (!p.key(words)) return false;
+  }
+  if (p.line == 0) return p.fail("empty file");
+  if (!p.finish()) return false;
+  out = std::move(p.m);
+  return true;
+}
+
+bool read_mdp_file(const std::string& path, finite_mdp& out, std::string& error) {
+  std::string text;
+  return read_text_file(path, text, error) && parse_mdp(text, path, out, error);
+}
+
+std::string format_mdp(const finite_mdp& m, const std::string& comment) {
+  std::string s = std::string(format_tag) + "\n";
+  if (!comment.empty()) {
+    std::istringstream lines(comment);
+    for (std::string l; std::getline(lines, l);) s += "# " + l + "\n";
+  }
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "states %zu\nactions %zu\ngamma %.17g\n", m.states, m.actions, m.gamma);
+  s += buf;
+  std::string absorbing;
+  for (std::size_t x = 0; x < m.states; ++x) {
+    if (m.absorbing[x]) absorbing += " " + std::to_string(x);
+  }
+  if (!absorbing.empty()) s += "absorbing" + absorbing + "\n";
+  s += "# x,u,x_next,probability,reward\n";
+  for (std::size_t x = 0; x < m.states; ++x) {
+    for (std::size_t u = 0; u < m.actions; ++u) {
+      for (std::size_t k = 0; k < m.states; ++k) {
+        const double p = m.p(x, u, k), r = m.r(x, u, k);
+        if (p == 0 && r == 0 && !std::signbit(r)) continue;  // -0 is written, to read back as itself
+        std::snprintf(buf, sizeof buf, "%zu,%zu,%zu,%.17g,%.17g\n", x, u, k, p, r);
+        s += buf;
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace bdd::sim

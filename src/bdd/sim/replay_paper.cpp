@@ -1,8 +1,0 @@
-// SPDX-License-Identifier: MIT
-#include "bdd/sim/replay_shapes.hpp"
-
-namespace bdd::sim::replay_detail {
-shape_fn find_paper_shape(std::size_t states, std::size_t actions) {
-  return find_shape<bdd::paper_threshold>(states, actions);
-}
-}  // namespace bdd::sim::replay_detail

@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+// bdd/sim/shaped_monitor.hpp -- the library's detectors for a table shape known only at run time.
+//
+// bdd::detector and bdd::epoch_detector are sized at compile time, as firmware needs. A Q-table read
+// from a file (replay) or an MDP read from a file (the simulation) has its shape at run time, so the
+// harness instantiates the detectors for a bounded set of shapes, once, behind this interface: a
+// monitor made here IS bdd::detector<S, A, Value, Threshold> (or the epoch detector) for the exact
+// shape, reached through one virtual call per method. The set (supported_shapes()):
+//   every States x Actions with States <= 16 and Actions <= 4;
+//   States x 4 for States in {20, 24, 25, 30, 32, 36, 40, 48, 49, 64} (gridworlds 5x5 to 8x8);
+//   64 x 8 and 256 x 16.
+// Built in three translation units (paper, sequential, epoch) so that they compile in parallel.
+#ifndef BDD_SIM_SHAPED_MONITOR_HPP
+#define BDD_SIM_SHAPED_MONITOR_HPP
+
+#include <bdd/detector.hpp>
+#include <bdd/snapshot.hpp>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace bdd::sim {
+
+/// Which detector: Algorithm 1 with the latch (paper), the anytime-valid test (sequential), or two
+/// staggered sequential banks (epoch).
+enum class monitor_kind { paper, sequential, epoch };
+
+template <typename Value>
+class shaped_monitor {
+ public:
+  virtual ~shaped_monitor() = default;
+  virtual std::size_t states() const = 0;
+  virtual std::size_t actions() const = 0;
+  /// configure_from_double with q_hat row-major (x * actions + u). `samples` is min_samples (paper,
+  /// sequential) or the window W (epoch); `options` are read by sequential and epoch only.
+  virtual bdd::status configure(const double* q_hat, double gamma, double epsilon_bar, std::uint64_t samples,
+                                const bdd::sequential_options& options) = 0;
+  virtual bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t x_next) = 0;
+  virtual bdd::verdict<Value> check() const = 0;
+  virtual bool breached() const = 0;
+  /// The latched alarm (the epoch detector's, without its window and bank).
+  virtual bdd::alarm_record<Value> alarm() const = 0;
+  virtual Value mean(std::size_t x, std::size_t u) const = 0;
+  virtual std::uint32_t visits(std::size_t x, std::size_t u) const = 0;
+  virtual std::uint32_t rejections(bdd::status reason) const = 0;
+  virtual std::vector<std::uint8_t> save() const = 0;
+  virtual bdd::snapshot_status restore(const std::uint8_t* data, std::size_t size) = 0;
+};
+
+/// A fresh, unconfigured monitor of that shape, or nullptr when the shape is not in the set.
+template <typename Value>
+std::unique_ptr<shaped_monitor<Value>> make_shaped_monitor(monitor_kind kind, std::size_t states, std::size_t actions);
+bool shape_supported(std::size_t states, std::size_t actions);
+/// The set, in words, for messages and --help.
+std::string supported_shapes();
+
+}  // namespace bdd::sim
+
+#endif  // BDD_SIM_SHAPED_MONITOR_HPP
