@@ -62,8 +62,10 @@ set_tests_properties("freestanding: bdd/bdd.h as C99" PROPERTIES LABELS freestan
 
 # ---- the simulation library ------------------------------------------------------------------------
 if(TARGET bdd_sim)
-  add_executable(bdd_sim_tests main.cpp sim/mdp.cpp sim/experiment.cpp sim/io.cpp sim/snapshot_file.cpp)
+  add_executable(bdd_sim_tests main.cpp sim/mdp.cpp sim/mdp_file.cpp sim/experiment.cpp sim/io.cpp
+                               sim/snapshot_file.cpp)
   target_link_libraries(bdd_sim_tests PRIVATE bdd::sim doctest::doctest bdd_warnings)
+  target_compile_definitions(bdd_sim_tests PRIVATE BDD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   doctest_discover_tests(bdd_sim_tests TEST_PREFIX "sim: " PROPERTIES LABELS sim)
   add_test(NAME "sim: every test case in one run" COMMAND bdd_sim_tests)
   set_tests_properties("sim: every test case in one run" PROPERTIES LABELS sim)
@@ -71,7 +73,7 @@ endif()
 if(TARGET bdd-sim)
   add_test(NAME "cli: bdd-sim end to end"
            COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:bdd-sim> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli.cmake)
+                   -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli.cmake)
   set_tests_properties("cli: bdd-sim end to end" PROPERTIES LABELS sim)
   find_program(BDD_GNU_PARALLEL parallel)
   if(BDD_GNU_PARALLEL)

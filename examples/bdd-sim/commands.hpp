@@ -14,6 +14,7 @@ int cmd_replay(int argc, char** argv);
 int cmd_train(int argc, char** argv);
 /// bdd-sim snapshot FILE: decodes a detector's snapshot (examples/bdd-sim/snapshot.cpp).
 int cmd_snapshot(int argc, char** argv);
+int cmd_mdp(int argc, char** argv);
 }  // namespace cli
 
 #endif

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "common.hpp"
 
+#include <bdd/sim/mdp_file.hpp>
 #include <bdd/sim/plot.hpp>
+#include <bdd/sim/policy_walk.hpp>
+#include <bdd/sim/shaped_monitor.hpp>
 #include <cstdio>
 #include <filesystem>
 
@@ -32,10 +35,12 @@ const char* const experiment_options =
     "                            bootstrap[:B[:QUANTILE]] (from the training data alone) (default true)\n"
     "  --train-explore X         epsilon-greedy epsilon while the agent learns (default 1: uniform)\n"
     "  --detect-explore X        epsilon while the adversary eavesdrops and while detecting (default 0.3)\n"
-    "  --reward next|current     r(x,u,x') = R(x') (default) or R(x)\n"
-    "  --edge restart|stay       at an absorbing edge: restart at a random interior state (default) or stay\n"
+    "  --mdp FILE                the plant: an MDP file ('# bdd MDP v1', docs/harness.md) instead of the\n"
+    "                            paper's random walk; it gives gamma and the rewards (no --gamma, --reward)\n"
+    "  --reward next|current     random walk: r(x,u,x') = R(x') (default) or R(x)\n"
+    "  --edge restart|stay       at an absorbing state: restart at a random non-absorbing state (default) or stay\n"
     "  --episode-length N        steps per episode (default 1000)\n"
-    "  --gamma X                 discount (default 0.4)\n"
+    "  --gamma X                 random walk: discount (default 0.4)\n"
     "  --mode paper|sequential|epoch  Algorithm 1 checked once at t_c (default), the anytime-valid test\n"
     "                            checked after every sample, or two staggered sequential banks of 2W samples\n"
     "  --alpha X                 sequential/epoch: bound on P(any false alarm) (default 0.05)\n"
@@ -48,7 +53,32 @@ const std::vector<std::string> experiment_flags = {
     "seed",           "detect-steps",  "arith",          "attack",         "reward-noise",
     "epsilon-bar",    "train-explore", "detect-explore", "reward",         "edge",
     "episode-length", "gamma",         "out-dir",        "agent-episodes", "adversary-episodes",
-    "mode",           "alpha",         "sigma",          "epoch-length"};
+    "mode",           "alpha",         "sigma",          "epoch-length",   "mdp"};
+
+namespace {
+// --mdp FILE: the model replaces the random walk; what only the random walk reads is refused.
+void read_model(const args& a, experiment_config& c) {
+  for (const char* walk_only : {"reward", "gamma"}) {
+    if (a.has(walk_only)) {
+      throw usage_error{std::string("--") + walk_only +
+                        " applies to the random walk only: the MDP file (--mdp) gives " +
+                        (std::string(walk_only) == "gamma" ? "gamma" : "the rewards r(x,u,x')")};
+    }
+  }
+  const std::string path = a.text("mdp", "");
+  auto model = std::make_shared<finite_mdp>();
+  std::string error;
+  if (!read_mdp_file(path, *model, error)) throw usage_error{"--mdp: " + error};
+  if (!has_walk_shape(*model) && !shape_supported(model->states, model->actions)) {
+    throw usage_error{"--mdp " + shown(path) + ": a " + std::to_string(model->states) + "x" +
+                      std::to_string(model->actions) + " MDP is not a shape the detector is built for (" +
+                      supported_shapes() + ")"};
+  }
+  c.walk.gamma = model->gamma;
+  c.model = std::move(model);
+  c.model_name = path;
+}
+}  // namespace
 
 experiment_config read_config(const args& a) {
   experiment_config c;
@@ -78,6 +108,7 @@ experiment_config read_config(const args& a) {
   c.sequential.alpha = a.real("alpha", 0.05, 1e-12, 0.999999);
   c.sequential.sigma = a.real("sigma", 0.0, 0.0, 1e6);
   c.sequential.epoch_length = a.count("epoch-length", 0, 0, 4000000000ull);
+  if (a.has("mdp")) read_model(a, c);
   return c;
 }
 

@@ -8,6 +8,7 @@
 #include <bdd/sim/experiment.hpp>
 #include <bdd/sim/io.hpp>
 #include <bdd/sim/mdp.hpp>
+#include <bdd/sim/mdp_file.hpp>
 #include <bdd/sim/montecarlo.hpp>
 #include <bdd/sim/plot.hpp>
 #include <bdd/sim/replay.hpp>
@@ -180,7 +181,8 @@ int cmd_heatmap(int argc, char** argv) {
                                                                  std::to_string(rq.shard_count) + ".csv"));
     // the run: this version and every option but where the output goes and how many threads run it
     const std::string options = std::string("bdd-sim " BDD_VERSION_STRING " heatmap\n") +
-                                a.canonical({"shard", "shard-out", "threads", "out-dir"});
+                                a.canonical({"shard", "shard-out", "threads", "out-dir"}) +
+                                (rq.base.model ? "mdp content:\n" + format_mdp(*rq.base.model, "") : "");
     std::uint64_t hash = 0xcbf29ce484222325ull;  // FNV-1a
     for (const char c : options) hash = (hash ^ static_cast<unsigned char>(c)) * 0x100000001b3ull;
     char run[17];

@@ -21,6 +21,8 @@ constexpr const char* top_usage =
     "  replay    run the detector over a logged trajectory\n"
     "  train     train a Q-hat and export it as CSV and as a C++ header for firmware\n"
     "  snapshot  decode a detector's snapshot (bdd/snapshot.hpp), e.g. one a device saved\n"
+    "  mdp       check an MDP file (the --mdp FILE every simulating subcommand takes), or write the random walk as "
+    "one\n"
     "Each takes --help. Exit status: 0 success (replay: no breach), 1 breach (replay), 2 bad input.\n";
 
 }  // namespace
@@ -41,6 +43,7 @@ int main(int argc, char** argv) {
     if (sub == "replay") return cli::cmd_replay(argc, argv);
     if (sub == "train") return cli::cmd_train(argc, argv);
     if (sub == "snapshot") return cli::cmd_snapshot(argc, argv);
+    if (sub == "mdp") return cli::cmd_mdp(argc, argv);
     std::fprintf(stderr, "bdd-sim: unknown subcommand '%s'\n%s", cli::shown(sub).c_str(), top_usage);
     return 2;
   } catch (const cli::usage_error& e) {

@@ -48,7 +48,7 @@ int cmd_single(int argc, char** argv) {
   o.keep_tables = true;
   const trial_result r = run_trial(c, mdp, opt, 0, o);
   const double nu = c.attack.attack_fraction(c.detect_steps);
-  std::printf("model: %s\n", describe(c.walk).c_str());
+  std::printf("model: %s\n", describe_plant(c).c_str());
   std::printf("agent_episodes=%zu adversary_episodes=%zu detect_steps=%llu arith=%s attack=%s\n", c.agent_episodes,
               c.adversary_episodes, static_cast<unsigned long long>(c.detect_steps), to_string(c.arith),
               c.attack.describe().c_str());

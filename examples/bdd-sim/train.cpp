@@ -109,7 +109,7 @@ int cmd_train(int argc, char** argv) {
   }
   write_or_throw(out_path(a, "q_hat.csv"), format_q_table(q));
   const std::string provenance = "agent_episodes=" + std::to_string(c.agent_episodes) +
-                                 " seed=" + std::to_string(c.seed) + " " + describe(c.walk) +
+                                 " seed=" + std::to_string(c.seed) + " " + describe_plant(c) +
                                  " epsilon=" + num(epsilon);
   write_or_throw(out_path(a, "q_hat.hpp"), format_firmware_header(q, mdp.gamma, eps_bar, ns, provenance));
   std::printf("epsilon=%.9g epsilon_bar=%.9g bound=%.9g gamma=%.9g\n", epsilon, eps_bar, (1 + mdp.gamma) * eps_bar,

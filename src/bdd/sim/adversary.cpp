@@ -22,7 +22,7 @@ eavesdropper::eavesdropper(const plant& world, const std::vector<double>& q_hat,
                            std::uint64_t stream_key)
     : world_(&world), exploration_(exploration), g_(stream_key) {
   const finite_mdp& m = *world.mdp;
-  if (has_walk_shape(m)) {
+  if (world.fixed_shape_loops) {
     estimator_ = std::make_unique<bdd::sample_distribution<walk_states, walk_actions>>();
   } else {
     visits_.assign(m.states * m.actions, 0);

@@ -40,7 +40,7 @@ void q_learner::train(std::size_t more_episodes) {
                  : run<shape_type, false, false>(shape, more_episodes);
     }
   };
-  if (has_walk_shape(*world_->mdp)) {
+  if (world_->fixed_shape_loops) {
     with_shape(walk_shape{});
   } else {
     with_shape(runtime_shape(world_->mdp->states, world_->mdp->actions));

@@ -240,7 +240,7 @@ detection_outcome detect_noise(const detection_request& rq, const std::vector<do
 template <typename Value>
 detection_outcome detect_dispatch(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
   constexpr std::size_t S = walk_states, A = walk_actions;
-  const bool walk = has_walk_shape(*rq.truth->mdp);
+  const bool walk = rq.truth->fixed_shape_loops;
   switch (rq.mode) {
     case detection_mode::paper:
       return walk ? detect_noise<walk_monitor<bdd::detector<S, A, Value>>>(rq, q_hat, g)

@@ -21,10 +21,19 @@ namespace bdd::sim {
 finite_mdp make_mdp(const experiment_config& config) {
   return config.model ? *config.model : make_random_walk(config.walk);
 }
+std::string describe_plant(const experiment_config& c) {
+  if (!c.model) return describe(c.walk);
+  return "mdp=" + c.model_name + " (" + std::to_string(c.model->states) + "x" + std::to_string(c.model->actions) +
+         ") edge=" + (c.walk.edge == random_walk_options::at_edge::restart ? "restart" : "stay") +
+         " episode=" + std::to_string(c.walk.episode_length) + " gamma=" + std::to_string(c.model->gamma);
+}
 
 plant::plant(const finite_mdp& m, const random_walk_options& w) : plant(m, w, m.transition) {}
 plant::plant(const finite_mdp& m, const random_walk_options& w, const std::vector<double>& transition)
-    : mdp(&m), next_state(transition.data(), m.states * m.actions, m.states), walk(w) {
+    : mdp(&m),
+      next_state(transition.data(), m.states * m.actions, m.states),
+      walk(w),
+      fixed_shape_loops(has_walk_shape(m)) {
   if (m.states > 64) throw std::invalid_argument("plant: at most 64 states");
   for (std::size_t x = 0; x < m.states; ++x) {
     if (!m.absorbing[x]) interior.push_back(static_cast<std::uint32_t>(x));
@@ -105,6 +114,7 @@ trial_setup prepare_trial(const experiment_config& config, const plant& truth, c
   spy.observe(config.adversary_episodes);
   std::vector<double> p_hat = spy.p_hat();
   plant spoof(*truth.mdp, config.walk, p_hat);
+  spoof.fixed_shape_loops = truth.fixed_shape_loops;
   return {std::move(learner), epsilon, epsilon_bar, std::move(p_hat), std::move(spoof)};
 }
 

@@ -123,6 +123,7 @@ struct experiment_config {
   /// The plant: the paper's random walk built from `walk` (default), or an MDP read from a file
   /// (then walk.gamma is the file's gamma, walk.reward is not used; edge and episode length apply).
   std::shared_ptr<const finite_mdp> model;
+  std::string model_name;  ///< where the model came from (for descriptions)
   random_walk_options walk{};
   double training_exploration = 1.0;   ///< epsilon of the epsilon-greedy policy while learning Q-hat
   double detection_exploration = 0.3;  ///< epsilon while the adversary eavesdrops and while detecting
@@ -140,6 +141,8 @@ struct experiment_config {
 
 /// The MDP a configuration runs: its model, or the random walk.
 finite_mdp make_mdp(const experiment_config& config);
+/// The plant in words: the random walk's readings, or the model file, its shape and gamma.
+std::string describe_plant(const experiment_config& config);
 
 /// The plant the simulation steps: alias tables for P, rewards, edges, interior states.
 struct plant {
@@ -148,6 +151,9 @@ struct plant {
   std::vector<std::uint32_t> interior;
   std::uint64_t absorbing_mask = 0;  // bit x set: state x is absorbing
   random_walk_options walk;
+  /// Whether the loops over this plant take the random walk's compile-time shape (it has that shape)
+  /// or the runtime one. Tests clear it to check that both give the same bits.
+  bool fixed_shape_loops = false;
   plant(const finite_mdp& m, const random_walk_options& w);
   plant(const finite_mdp& m, const random_walk_options& w, const std::vector<double>& transition);
 };

@@ -39,10 +39,11 @@ struct mdp_parser {
   std::size_t line = 0;
   finite_mdp m;
   bool have_gamma = false, have_absorbing = false, have_rows = false;
-  std::vector<bool> row_given;  // per (x,u,x'): a duplicate row is refused
+  std::vector<bool> row_given;              // per (x,u,x'): a duplicate row is refused
+  std::vector<std::size_t> first_row_line;  // per (x,u): where its rows start, for a sum's message
 
   bool fail(const std::string& problem) {
-    error = name + ":" + std::to_string(line) + ": " + problem;
+    error = name + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + problem;
     return false;
   }
   bool key(const std::vector<std::string>& words) {
@@ -93,6 +94,7 @@ struct mdp_parser {
     m.transition.assign(n, 0.0);
     m.reward.assign(n, 0.0);
     row_given.assign(n, false);
+    first_row_line.assign(m.states * m.actions, 0);
     if (m.absorbing.empty()) m.absorbing.assign(m.states, false);
     return true;
   }
@@ -123,6 +125,7 @@ struct mdp_parser {
       return fail("state " + f[0] + " is absorbing: its rows are the self-loop with probability 1 or probability 0");
     }
     row_given[i] = true;
+    if (first_row_line[x * m.actions + u] == 0) first_row_line[x * m.actions + u] = line;
     m.transition[i] = p;
     m.reward[i] = r;
     return true;
@@ -145,7 +148,8 @@ struct mdp_parser {
           return fail("no rows with probability for the pair x=" + std::to_string(x) + " u=" + std::to_string(u));
         if (std::fabs(sum - 1.0) > 1e-9) {
           char buf[64];
-          std::snprintf(buf, sizeof buf, "%.17g", sum);
+          std::snprintf(buf, sizeof buf, "%.12g", sum);
+          line = first_row_line[x * m.actions + u];
           return fail("the probabilities of x=" + std::to_string(x) + " u=" + std::to_string(u) + " sum to " + buf +
                       ", not 1 within 1e-9");
         }

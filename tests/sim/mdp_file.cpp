@@ -1,0 +1,316 @@
+// SPDX-License-Identifier: MIT
+// tests/sim/mdp_file.cpp -- MDP files, the shaped monitors, and the simulation on an MDP of any shape.
+#include <doctest/doctest.h>
+
+#include <bdd/fixed.hpp>
+#include <bdd/sim/experiment.hpp>
+#include <bdd/sim/io.hpp>
+#include <bdd/sim/mdp_file.hpp>
+#include <bdd/sim/montecarlo.hpp>
+#include <bdd/sim/rng.hpp>
+#include <bdd/sim/shaped_monitor.hpp>
+#include <cstring>
+#include <string>
+#include <vector>
+
+using namespace bdd::sim;
+
+namespace {
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+bool same_mdp(const finite_mdp& a, const finite_mdp& b) {
+  return a.states == b.states && a.actions == b.actions && a.absorbing == b.absorbing &&
+         std::memcmp(&a.gamma, &b.gamma, sizeof a.gamma) == 0 && same_bits(a.transition, b.transition) &&
+         same_bits(a.reward, b.reward);
+}
+
+// The example, completed: 6 states, 2 actions, state 5 absorbing.
+const char* const small_mdp =
+    "# bdd MDP v1\n"
+    "states 6\n"
+    "actions 2\n"
+    "gamma 0.6\n"
+    "absorbing 5          # every action stays\n"
+    "# x,u,x_next,probability,reward\n"
+    "0,0,0,0.9,0.0\n0,0,1,0.1,0.5\n0,1,1,1,0.5\n"
+    "1,0,0,0.5,0\n1,0,2,0.5,1\n1,1,2,0.8,1\n1,1,3,0.2,1.5\n"
+    "2,0,1,0.7,0.5\n2,0,3,0.3,1.5\n2,1,3,0.9,1.5\n2,1,4,0.1,2\n"
+    "3,0,2,0.6,1\n3,0,4,0.4,2\n3,1,4,0.75,2\n3,1,5,0.25,-1\n"
+    "4,0,3,1,1.5\n4,1,5,0.5,-1\n4,1,0,0.5,0\n";
+
+std::string parse_error(const std::string& text) {
+  finite_mdp m;
+  m.states = 99;
+  std::string error;
+  if (parse_mdp(text, "m.mdp", m, error)) return "accepted";
+  CHECK(m.states == 99);  // a refusal leaves the output as it was
+  return error;
+}
+
+}  // namespace
+
+TEST_CASE("MDP files: the random walk round-trips bit for bit - in both reward readings and any gamma") {
+  for (const auto reward :
+       {random_walk_options::reward_of::next_state, random_walk_options::reward_of::current_state}) {
+    for (const double gamma : {0.4, 0.9, 0.1 + 0.2}) {
+      random_walk_options o;
+      o.reward = reward;
+      o.gamma = gamma;
+      const finite_mdp walk = make_random_walk(o);
+      finite_mdp back;
+      std::string error;
+      REQUIRE_MESSAGE(parse_mdp(format_mdp(walk, "a comment\non two lines"), "walk", back, error), error);
+      CHECK(same_mdp(walk, back));
+    }
+  }
+}
+
+TEST_CASE("MDP files: the shipped random walk is the built-in one - and the shipped gridworld reads") {
+  finite_mdp shipped;
+  std::string error;
+  REQUIRE_MESSAGE(read_mdp_file(BDD_SOURCE_DIR "/examples/mdp/random-walk.mdp", shipped, error), error);
+  CHECK(same_mdp(shipped, make_random_walk({})));
+  finite_mdp grid;
+  REQUIRE_MESSAGE(read_mdp_file(BDD_SOURCE_DIR "/examples/mdp/gridworld-5x5.mdp", grid, error), error);
+  CHECK(grid.states == 25);
+  CHECK(grid.actions == 4);
+  CHECK(grid.absorbing[12]);
+  CHECK(grid.absorbing[24]);
+  CHECK(shape_supported(25, 4));
+}
+
+TEST_CASE("MDP files: the example parses - absorbing rows stay - a transition without a row has reward 0") {
+  finite_mdp m;
+  std::string error;
+  REQUIRE_MESSAGE(parse_mdp(small_mdp, "small", m, error), error);
+  CHECK(m.states == 6);
+  CHECK(m.actions == 2);
+  CHECK(m.gamma == 0.6);
+  CHECK(m.absorbing == std::vector<bool>{false, false, false, false, false, true});
+  CHECK(m.p(0, 0, 1) == 0.1);
+  CHECK(m.r(3, 1, 5) == -1.0);  // rewards may be negative
+  CHECK(m.p(5, 0, 5) == 1.0);
+  CHECK(m.p(5, 1, 5) == 1.0);
+  CHECK(m.r(0, 0, 4) == 0.0);
+  // CRLF line ends, blanks around fields, a comment after a row
+  std::string crlf;
+  for (const char c : std::string(small_mdp)) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  finite_mdp same;
+  REQUIRE_MESSAGE(parse_mdp(crlf, "crlf", same, error), error);
+  CHECK(same_mdp(m, same));
+  const std::string spaced = std::string(small_mdp) + "5, 0 ,5, 1, 0  # the absorbing self-loop may be given\n";
+  REQUIRE_MESSAGE(parse_mdp(spaced, "spaced", same, error), error);
+  CHECK(same_mdp(m, same));
+}
+
+TEST_CASE("MDP files: every malformed file is refused with its line and the problem") {
+  const std::string head = "# bdd MDP v1\nstates 2\nactions 1\ngamma 0.5\n";
+  const std::string good_rows = "0,0,1,1,0\n1,0,0,1,0\n";
+  REQUIRE(parse_error(head + good_rows) == "accepted");
+  struct bad_case {
+    std::string text, message;
+  };
+  const bad_case cases[] = {
+      {"", "m.mdp: empty file"},
+      {"states 2\n", "m.mdp:1: not a bdd MDP file: the first line must be '# bdd MDP v1'"},
+      {"# bdd MDP v2\nstates 2\n", "m.mdp:1: not a bdd MDP file"},
+      {head + "colour blue\n" + good_rows, "m.mdp:5: unknown key 'colour'"},
+      {head + "states 3\n" + good_rows, "m.mdp:5: 'states' given twice"},
+      {"# bdd MDP v1\nstates 0\n", "m.mdp:2: 'states' needs one integer from 1 to 64"},
+      {"# bdd MDP v1\nstates 65\n", "m.mdp:2: 'states' needs one integer from 1 to 64"},
+      {"# bdd MDP v1\nstates -2\n", "m.mdp:2: 'states' needs one integer"},
+      {"# bdd MDP v1\nstates 2 3\n", "m.mdp:2: 'states' needs one integer"},
+      {"# bdd MDP v1\nactions 17\n", "m.mdp:2: 'actions' needs one integer from 1 to 16"},
+      {"# bdd MDP v1\nstates 2\nactions 1\ngamma 1\n", "m.mdp:4: 'gamma' needs one number in [0, 1)"},
+      {"# bdd MDP v1\nstates 2\nactions 1\ngamma nan\n", "m.mdp:4: 'gamma' needs one number in [0, 1)"},
+      {"# bdd MDP v1\nstates 2\nactions 1\ngamma -0.1\n", "m.mdp:4: 'gamma' needs one number"},
+      {"# bdd MDP v1\nabsorbing 1\n", "m.mdp:2: 'absorbing' before 'states'"},
+      {head + "absorbing 2\n", "m.mdp:5: absorbing state '2' is not a state index below 2"},
+      {head + "absorbing 1 1\n", "m.mdp:5: absorbing state 1 listed twice"},
+      {head + "absorbing 0 1\n" + "0,0,0,1,0\n", "m.mdp: every state is absorbing"},
+      {"# bdd MDP v1\nstates 2\nactions 1\n0,0,1,1,0\n",
+       "m.mdp:4: a transition row before 'states', 'actions' and 'gamma'"},
+      {head + good_rows + "gamma 0.2\n", "m.mdp:7: 'gamma' after the first transition row"},
+      {head + "0,0,1,1\n", "m.mdp:5: a row has 5 fields x,u,x_next,probability,reward; this one has 4"},
+      {head + "0,0,1,1,0,0\n", "this one has 6"},
+      {head + "2,0,1,1,0\n", "m.mdp:5: x '2' is not a state index below 2"},
+      {head + "0,1,1,1,0\n", "m.mdp:5: u '1' is not an action index below 1"},
+      {head + "0,0,-1,1,0\n", "m.mdp:5: x_next '-1' is not a state index"},
+      {head + "0,0,0x1,1,0\n", "m.mdp:5: x_next '0x1' is not a state index"},
+      {head + "0,0,1,-0.5,0\n", "m.mdp:5: probability '-0.5' is not a finite number in [0, 1]"},
+      {head + "0,0,1,1.5,0\n", "m.mdp:5: probability '1.5'"},
+      {head + "0,0,1,nan,0\n", "m.mdp:5: probability 'nan'"},
+      {head + "0,0,1,1,inf\n", "m.mdp:5: reward 'inf' is not a finite number of magnitude at most 1e6"},
+      {head + "0,0,1,1,2e6\n", "m.mdp:5: reward '2e6'"},
+      {head + "0,0,1,1,five\n", "m.mdp:5: reward 'five'"},
+      {head + "0,0,1,0.5,0\n0,0,1,0.5,0\n", "m.mdp:6: a second row for 0,0,1"},
+      {head + "0,0,1,1,0\n", "m.mdp: no rows with probability for the pair x=1 u=0"},
+      {head + "0,0,1,0.6,0\n0,0,0,0.3,0\n1,0,0,1,0\n",
+       "m.mdp:5: the probabilities of x=0 u=0 sum to 0.9, not 1 within 1e-9"},
+      {head + "0,0,1,0.5,0\n0,0,0,0.5000001,0\n1,0,0,1,0\n", "sum to 1.0000001"},
+      {head + "absorbing 1\n0,0,1,1,0\n1,0,0,1,0\n", "m.mdp:7: state 1 is absorbing: its rows are the self-loop"},
+      {head + "0,0,1,1,0\n1,0,0,1,0\x01\n", "m.mdp:6: reward '0?' is not a finite number"},
+      {head + std::string("0,0,1,1,0\n1,0,0,1,\0\n", 21), "m.mdp:6: a NUL byte"},
+      {head + "\n# nothing but comments\n", "m.mdp: no transition rows"},
+  };
+  for (const auto& c : cases) {
+    CAPTURE(c.text);
+    const std::string error = parse_error(c.text);
+    CHECK_MESSAGE(error.find(c.message) != std::string::npos, error);
+  }
+  // 1e-9 is the tolerance on a row's sum
+  CHECK(parse_error(head + "0,0,1,0.5,0\n0,0,0,0.5000000005,0\n1,0,0,1,0\n") == "accepted");
+}
+
+TEST_CASE("shaped monitors: the exact bdd::detector of the shape - the set is bounded") {
+  CHECK(shape_supported(1, 1));
+  CHECK(shape_supported(16, 4));
+  CHECK(shape_supported(25, 4));
+  CHECK(shape_supported(64, 8));
+  CHECK_FALSE(shape_supported(17, 4));
+  CHECK_FALSE(shape_supported(16, 5));
+  CHECK_FALSE(shape_supported(25, 3));
+  CHECK(make_shaped_monitor<double>(monitor_kind::paper, 17, 4) == nullptr);
+  // The same stream through a shaped 25x4 monitor and through the detector itself: same verdicts,
+  // same alarm and the same snapshot bytes, in each kind and arithmetic.
+  constexpr std::size_t S = 25, A = 4;
+  rng g(5);
+  std::vector<double> q(S * A);
+  double table[S][A];
+  for (std::size_t i = 0; i < q.size(); ++i) table[i / A][i % A] = q[i] = 3.0 * g.uniform();
+  bdd::sequential_options options;
+  options.sigma = 2.0;
+  const auto stream = [&](auto& d) {
+    rng s(9);
+    for (int t = 0; t < 5000; ++t) {
+      const auto x = s.below(S), u = s.below(A), xn = s.below(S);
+      using V = typename std::decay_t<decltype(d)>::value_type;
+      d.update(x, u, bdd::numeric_traits<V>::from_double(2.0 * s.uniform() + (t > 2500 ? 1.5 : 0.0)), xn);
+    }
+  };
+  struct wrapped {  // a shaped monitor with the detector's update() signature, for `stream`
+    using value_type = bdd::q16_16;
+    shaped_monitor<bdd::q16_16>& m;
+    void update(std::size_t x, std::size_t u, bdd::q16_16 r, std::size_t xn) { m.update(x, u, r, xn); }
+  };
+  {
+    bdd::detector<S, A, bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>> direct;
+    REQUIRE(direct.configure_from_double(table, 0.6, 0.1, 0, options) == bdd::status::ok);
+    const auto shaped = make_shaped_monitor<bdd::q16_16>(monitor_kind::sequential, S, A);
+    REQUIRE(shaped != nullptr);
+    REQUIRE(shaped->configure(q.data(), 0.6, 0.1, 0, options) == bdd::status::ok);
+    wrapped w{*shaped};
+    stream(direct);
+    stream(w);
+    CHECK(direct.breached());
+    CHECK(shaped->breached() == direct.breached());
+    CHECK(shaped->alarm().sample == direct.alarm().sample);
+    CHECK(shaped->check().max_abs_mean == direct.check().max_abs_mean);
+    std::vector<std::uint8_t> bytes(bdd::snapshot_size<decltype(direct)>);
+    REQUIRE(bdd::save_snapshot(direct, bytes.data(), bytes.size()) == bdd::snapshot_status::ok);
+    CHECK(shaped->save() == bytes);
+    CHECK(shaped->mean(3, 2) == direct.mean(3, 2));
+    CHECK(shaped->visits(3, 2) == direct.visits(3, 2));
+  }
+  {
+    bdd::epoch_detector<S, A, bdd::q16_16> direct;
+    REQUIRE(direct.configure_from_double(table, 0.6, 0.1, 1000, options) == bdd::status::ok);
+    const auto shaped = make_shaped_monitor<bdd::q16_16>(monitor_kind::epoch, S, A);
+    REQUIRE(shaped->configure(q.data(), 0.6, 0.1, 1000, options) == bdd::status::ok);
+    wrapped w{*shaped};
+    stream(direct);
+    stream(w);
+    CHECK(shaped->breached() == direct.breached());
+    CHECK(shaped->alarm().sample == direct.alarm().sample);
+    std::vector<std::uint8_t> bytes(bdd::snapshot_size<decltype(direct)>);
+    REQUIRE(bdd::save_snapshot(direct, bytes.data(), bytes.size()) == bdd::snapshot_status::ok);
+    CHECK(shaped->save() == bytes);
+  }
+}
+
+TEST_CASE("the runtime-shape loops give the random walk's compile-time loops' bits") {
+  // The random walk through both: the agent's Q-hat, the adversary's P-hat, and every detection
+  // outcome in every mode and arithmetic, clean and attacked.
+  const finite_mdp m = make_random_walk({});
+  plant fixed(m, {}), runtime(m, {});
+  REQUIRE(fixed.fixed_shape_loops);
+  runtime.fixed_shape_loops = false;
+  for (const bool uniform : {true, false}) {
+    q_learner a(fixed, uniform ? 1.0 : 0.3, {}, 17), b(runtime, uniform ? 1.0 : 0.3, {}, 17);
+    a.train(3);
+    b.train(3);
+    CHECK(same_bits(a.q(), b.q()));
+    CHECK(a.visits() == b.visits());
+  }
+  q_learner agent(fixed, 1.0, {}, 3);
+  agent.train(4);
+  eavesdropper spy_a(fixed, agent.q(), 0.3, 8), spy_b(runtime, agent.q(), 0.3, 8);
+  spy_a.observe(1);
+  spy_b.observe(1);
+  REQUIRE(same_bits(spy_a.p_hat(), spy_b.p_hat()));
+  const std::vector<double> p_hat = spy_a.p_hat();
+  plant spoof_fixed(m, {}, p_hat), spoof_runtime(m, {}, p_hat);
+  spoof_runtime.fixed_shape_loops = false;
+  for (const auto mode : {detection_mode::paper, detection_mode::sequential, detection_mode::epoch}) {
+    for (const auto arith : {arithmetic::f64, arithmetic::f32, arithmetic::q16_16}) {
+      for (const bool attacked : {false, true}) {
+        CAPTURE(to_string(mode));
+        CAPTURE(to_string(arith));
+        CAPTURE(attacked);
+        experiment_config c;
+        c.mode = mode;
+        c.arith = arith;
+        c.detect_steps = 3000;
+        detection_request ra = make_request(c, fixed, 0.3), rb = make_request(c, runtime, 0.3);
+        if (attacked) {
+          ra.spoof = &spoof_fixed;
+          rb.spoof = &spoof_runtime;
+          ra.schedule = rb.schedule = c.attack;
+        }
+        rng ga(21), gb(21);
+        const detection_outcome oa = run_detection(ra, agent.q(), ga), ob = run_detection(rb, agent.q(), gb);
+        CHECK(oa.breach == ob.breach);
+        CHECK(oa.alarm_sample == ob.alarm_sample);
+        CHECK(oa.max_abs_mean == ob.max_abs_mean);
+        CHECK(oa.x == ob.x);
+        CHECK(oa.cells_kept == ob.cells_kept);
+        CHECK(same_bits(oa.means, ob.means));
+        CHECK(oa.visits == ob.visits);
+        CHECK(ga.next() == gb.next());
+      }
+    }
+  }
+}
+
+TEST_CASE("an MDP of another shape runs end to end - a grid is reproducible on 1 and 2 threads") {
+  auto model = std::make_shared<finite_mdp>();
+  std::string error;
+  REQUIRE_MESSAGE(parse_mdp(small_mdp, "small", *model, error), error);
+  grid_request rq;
+  rq.base.model = model;
+  rq.base.walk.gamma = model->gamma;
+  rq.base.detect_steps = 4000;
+  rq.agent_episodes = {2, 8};
+  rq.adversary_episodes = {1, 4};
+  rq.trials = 12;
+  rq.threads = 1;
+  const auto one = run_grid(rq);
+  rq.threads = 2;
+  const auto two = run_grid(rq);
+  REQUIRE(one.size() == 4);
+  CHECK(format_points(one) == format_points(two));
+  std::uint64_t detections = 0;
+  for (const auto& p : one) detections += p.detections;
+  CHECK(detections > 0);  // the attack is seen somewhere on the grid
+  // one trial in detail: tables of the MDP's shape
+  experiment_config c = rq.base;
+  c.agent_episodes = 8;
+  const optimal_values opt = value_iteration(*model);
+  const trial_result t = run_trial(c, *model, opt, 0, {0, true});
+  CHECK(t.q_hat.size() == 12);
+  CHECK(t.p_hat.size() == 72);
+  CHECK(t.attacked.means.size() == 12);
+  CHECK(t.attacked.samples == 4000);
+}
