@@ -193,6 +193,7 @@ int cmd_heatmap(int argc, char** argv) {
   std::string subtitle = std::string(to_string(rq.base.mode)) + " mode, " + std::to_string(rq.trials) +
                          " trials, t_c = " + std::to_string(rq.base.detect_steps);
   if (rq.base.mode != detection_mode::paper) subtitle += ", alpha = " + num(rq.base.sequential.alpha, "%g");
+  if (rq.base.model) subtitle = std::filesystem::path(rq.base.model_name).filename().string() + ", " + subtitle;
   draw_heatmaps(a, points, rq.agent_episodes, rq.adversary_episodes, "(" + subtitle + ")");
   return 0;
 }
