@@ -25,6 +25,12 @@ std::optional<args> experiment_command(int argc, char** argv, std::initializer_l
   return a;
 }
 
+void refuse_flags(const args& a, const char* subcommand, std::initializer_list<const char*> flags, const char* why) {
+  for (const char* flag : flags) {
+    if (a.has(flag)) throw usage_error{std::string("--") + flag + " does not apply to " + subcommand + ": " + why};
+  }
+}
+
 const char* const experiment_options =
     "  --seed N                  base seed (default 1): a seed gives bit-identical results on any thread count\n"
     "  --detect-steps N          t_c, transitions per detection run (default 10000)\n"

@@ -22,6 +22,9 @@ extern const std::vector<std::string> experiment_flags;
 /// and returns nothing.
 std::optional<args> experiment_command(int argc, char** argv, std::initializer_list<const char*> extra,
                                        const char* help);
+/// Refuses experiment flags this subcommand reads no value of (it sets them itself, or never uses
+/// them), saying why: a flag accepted and ignored would be a silent lie about the run.
+void refuse_flags(const args& a, const char* subcommand, std::initializer_list<const char*> flags, const char* why);
 /// The experiment configuration from those options (a usage_error names the flag on a bad value).
 bdd::sim::experiment_config read_config(const args& a);
 /// DIR/file under --out-dir (created if missing).

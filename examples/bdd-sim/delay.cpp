@@ -43,6 +43,8 @@ int cmd_delay(int argc, char** argv) {
       "  (--epoch-length defaults to horizon / 2 here)\n%s");
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
+  refuse_flags(a, "delay", {"attack", "mode", "detect-steps"},
+               "it sets the attack (async:LAG, intermittent:NU), the modes and the run lengths (--lags, --horizon)");
   experiment_config c = read_config(a);
   c.agent_episodes = a.one_of_list("agent-episodes", 20);
   c.adversary_episodes = a.one_of_list("adversary-episodes", 2);

@@ -80,6 +80,8 @@ int cmd_theory(int argc, char** argv) {
       "  --trials N                runs averaged per point (default 8)\n%s");
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
+  refuse_flags(a, "theory", {"detect-steps", "attack", "epsilon-bar", "mode", "alpha", "sigma", "epoch-length"},
+               "it runs Algorithm 1's statistics at each t_c of --detect-list, clean and under a synchronous attack");
   experiment_config c = read_config(a);
   c.agent_episodes = a.one_of_list("agent-episodes", 20);
   c.adversary_episodes = a.one_of_list("adversary-episodes", 2);

@@ -77,6 +77,10 @@ int cmd_train(int argc, char** argv) {
       "  --agent-episodes N   (default 5)   --namespace NAME  C++ namespace of the header (default bdd_export)\n%s");
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
+  refuse_flags(a, "train",
+               {"detect-steps", "attack", "arith", "mode", "alpha", "sigma", "epoch-length", "adversary-episodes",
+                "detect-explore"},
+               "it trains the agent and exports Q-hat; nothing is detected");
   experiment_config c = read_config(a);
   c.agent_episodes = a.one_of_list("agent-episodes", 5);
   const std::string ns = a.text("namespace", "bdd_export");

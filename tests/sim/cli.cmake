@@ -304,5 +304,11 @@ expect(2 "--reward applies to the random walk only" single --mdp ${mdps}/gridwor
 expect(2 "/dev/zero: not a regular file" heatmap --mdp /dev/zero)
 expect(2 "--mdp: missing.mdp: cannot open for reading" delay --mdp missing.mdp)
 expect(2 "expected one MDP FILE" mdp)
+# flags a subcommand does not read are refused, not ignored
+expect(2 "--attack does not apply to train: it trains the agent" train --attack none)
+expect(2 "--mode does not apply to train" train --mode sequential)
+expect(2 "--detect-steps does not apply to theory" theory --detect-steps 100)
+expect(2 "--epsilon-bar does not apply to theory" theory --epsilon-bar fixed:1)
+expect(2 "--attack does not apply to delay" delay --attack none)
 expect(2 "--gamma goes with --random-walk" mdp ${mdps}/gridworld-5x5.mdp --gamma 0.5)
 message(STATUS "bdd-sim command line: all cases passed")
