@@ -126,11 +126,25 @@ std::string out_path(const args& a, const std::string& file) {
   return (std::filesystem::path(dir) / file).string();
 }
 
+namespace {
+output_batch& run_outputs() {
+  static output_batch batch;
+  return batch;
+}
+}  // namespace
+
 void write_or_throw(const std::string& path, const std::string& text) {
   std::string error;
-  if (!write_text_file(path, text, error)) throw usage_error{error};
-  std::fprintf(stderr, "wrote %s\n", path.c_str());
+  if (!run_outputs().add(path, text, error)) throw usage_error{error};
 }
+
+bool commit_outputs(std::string& error) {
+  const bool ok = run_outputs().commit(error);
+  for (const auto& path : run_outputs().committed()) std::fprintf(stderr, "wrote %s\n", path.c_str());
+  return ok;
+}
+
+void discard_outputs() { run_outputs().discard(); }
 
 std::string num(double v, const char* f) {
   char buf[64];

@@ -29,8 +29,13 @@ void refuse_flags(const args& a, const char* subcommand, std::initializer_list<c
 bdd::sim::experiment_config read_config(const args& a);
 /// DIR/file under --out-dir (created if missing).
 std::string out_path(const args& a, const std::string& file);
-/// Writes a file (atomically, see write_text_file) and says so on stderr; a failure is a usage_error.
+/// Adds a file to the run's outputs (bdd::sim::output_batch); a failure is a usage_error. The files
+/// reach their places together when the subcommand succeeds (commit_outputs), or none of them does.
 void write_or_throw(const std::string& path, const std::string& text);
+/// Moves the run's outputs into place and says so on stderr; false with a message if one cannot be.
+bool commit_outputs(std::string& error);
+/// Removes the run's outputs not yet committed (after an error).
+void discard_outputs();
 /// A number in printf format f.
 std::string num(double v, const char* f = "%.6g");
 

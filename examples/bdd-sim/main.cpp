@@ -8,6 +8,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "common.hpp"
 
 namespace {
 constexpr const char* top_usage =
@@ -25,6 +26,21 @@ constexpr const char* top_usage =
     "one\n"
     "Each takes --help. Exit status: 0 success (replay: no breach), 1 breach (replay), 2 bad input.\n";
 
+int run(const std::string& sub, int argc, char** argv) {
+  if (sub == "single") return cli::cmd_single(argc, argv);
+  if (sub == "heatmap") return cli::cmd_heatmap(argc, argv);
+  if (sub == "merge") return cli::cmd_merge(argc, argv);
+  if (sub == "theory") return cli::cmd_theory(argc, argv);
+  if (sub == "delay") return cli::cmd_delay(argc, argv);
+  if (sub == "epsilon") return cli::cmd_epsilon(argc, argv);
+  if (sub == "replay") return cli::cmd_replay(argc, argv);
+  if (sub == "train") return cli::cmd_train(argc, argv);
+  if (sub == "snapshot") return cli::cmd_snapshot(argc, argv);
+  if (sub == "mdp") return cli::cmd_mdp(argc, argv);
+  std::fprintf(stderr, "bdd-sim: unknown subcommand '%s'\n%s", cli::shown(sub).c_str(), top_usage);
+  return 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,19 +50,14 @@ int main(int argc, char** argv) {
   }
   const std::string sub = argv[1];
   try {
-    if (sub == "single") return cli::cmd_single(argc, argv);
-    if (sub == "heatmap") return cli::cmd_heatmap(argc, argv);
-    if (sub == "merge") return cli::cmd_merge(argc, argv);
-    if (sub == "theory") return cli::cmd_theory(argc, argv);
-    if (sub == "delay") return cli::cmd_delay(argc, argv);
-    if (sub == "epsilon") return cli::cmd_epsilon(argc, argv);
-    if (sub == "replay") return cli::cmd_replay(argc, argv);
-    if (sub == "train") return cli::cmd_train(argc, argv);
-    if (sub == "snapshot") return cli::cmd_snapshot(argc, argv);
-    if (sub == "mdp") return cli::cmd_mdp(argc, argv);
-    std::fprintf(stderr, "bdd-sim: unknown subcommand '%s'\n%s", cli::shown(sub).c_str(), top_usage);
-    return 2;
+    const int status = run(sub, argc, argv);
+    // The run's files reach their places together, or none does (a later file failing, or an
+    // error after the first was written, leaves every old file as it was).
+    std::string error;
+    if (!cli::commit_outputs(error)) throw cli::usage_error{error};
+    return status;
   } catch (const cli::usage_error& e) {
+    cli::discard_outputs();
     // Whatever the message quotes from the command line or a file, the terminal gets no control byte
     // and no megabytes: escaped, and cut at 1000 characters.
     std::string message;
@@ -61,6 +72,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bdd-sim %s: %s\n", cli::shown(sub).c_str(), message.c_str());
     return 2;
   } catch (const std::exception& e) {
+    cli::discard_outputs();
     std::fprintf(stderr, "bdd-sim %s: %s\n", sub.c_str(), e.what());
     return 2;
   }

@@ -304,6 +304,15 @@ expect(2 "--reward applies to the random walk only" single --mdp ${mdps}/gridwor
 expect(2 "/dev/zero: not a regular file" heatmap --mdp /dev/zero)
 expect(2 "--mdp: missing.mdp: cannot open for reading" delay --mdp missing.mdp)
 expect(2 "expected one MDP FILE" mdp)
+# a run's files land together or not at all: a later file that cannot be replaced leaves the earlier ones old
+file(MAKE_DIRECTORY ${WORK}/batch/heatmap_false_alarm.svg)
+file(WRITE ${WORK}/batch/heatmap.csv "old\n")
+expect(2 "heatmap_false_alarm.svg: cannot replace \\(a directory is in the way\\)" heatmap ${grid_args} --out-dir batch)
+file(READ ${WORK}/batch/heatmap.csv batch_csv)
+file(GLOB batch_left ${WORK}/batch/*.tmp-* ${WORK}/batch/boundary.csv ${WORK}/batch/heatmap_detect.svg)
+if(NOT batch_csv STREQUAL "old\n" OR batch_left)
+  message(FATAL_ERROR "a failed heatmap changed its outputs: heatmap.csv '${batch_csv}', left: ${batch_left}")
+endif()
 # flags a subcommand does not read are refused, not ignored
 expect(2 "--attack does not apply to train: it trains the agent" train --attack none)
 expect(2 "--mode does not apply to train" train --mode sequential)

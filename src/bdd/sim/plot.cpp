@@ -2,6 +2,7 @@
 #include "bdd/sim/plot.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -281,12 +282,15 @@ std::string render_svg(const heatmap_chart& chart) {
   return o.str();
 }
 
-bool write_text_file(const std::string& path, const std::string& text, std::string& error) {
-  // The whole text goes to a new file next to the target (O_EXCL | O_NOFOLLOW: never through a link
-  // someone placed there), which then replaces the target in one rename: a full disk or a crash
-  // leaves the old file or the new one, never a file cut mid-row, and a symbolic link at `path` is
-  // replaced, not followed.
-  const std::string temporary = path + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
+namespace {
+
+// The whole text goes to a new file next to the target (O_EXCL | O_NOFOLLOW: never through a link
+// someone placed there), which then replaces the target in one rename: a full disk or a crash
+// leaves the old file or the new one, never a file cut mid-row, and a symbolic link at `path` is
+// replaced, not followed.
+bool write_temporary(const std::string& path, const std::string& text, std::string& temporary, std::string& error) {
+  static unsigned sequence = 0;  // distinct temporaries for one path added twice
+  temporary = path + ".tmp-" + std::to_string(static_cast<long>(::getpid())) + "-" + std::to_string(sequence++);
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0) {
     error = path + ": cannot open for writing (" + std::strerror(errno) + ")";
@@ -312,12 +316,57 @@ bool write_text_file(const std::string& path, const std::string& text, std::stri
     error = path + ": write failed (" + std::strerror(saved_errno) + ")";
     return false;
   }
-  if (::rename(temporary.c_str(), path.c_str()) != 0) {
-    error = path + ": cannot replace (" + std::strerror(errno) + ")";
-    ::unlink(temporary.c_str());
+  return true;
+}
+
+// What rename() cannot replace with a file: a directory (or an unreadable parent).
+bool replaceable(const std::string& path, std::string& error) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) return true;  // absent: created
+  if (S_ISDIR(st.st_mode)) {
+    error = path + ": cannot replace (a directory is in the way)";
     return false;
   }
   return true;
+}
+
+}  // namespace
+
+bool write_text_file(const std::string& path, const std::string& text, std::string& error) {
+  output_batch one;
+  return one.add(path, text, error) && one.commit(error);
+}
+
+bool output_batch::add(const std::string& path, const std::string& text, std::string& error) {
+  std::string temporary;
+  if (!write_temporary(path, text, temporary, error)) return false;
+  pending_.push_back({path, temporary});
+  return true;
+}
+
+bool output_batch::commit(std::string& error) {
+  for (const auto& p : pending_) {
+    if (!replaceable(p.path, error)) {
+      discard();
+      return false;
+    }
+  }
+  for (std::size_t i = 0; i < pending_.size(); ++i) {
+    if (::rename(pending_[i].temporary.c_str(), pending_[i].path.c_str()) != 0) {
+      error = pending_[i].path + ": cannot replace (" + std::strerror(errno) + ")";
+      pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(i));
+      discard();
+      return false;
+    }
+    committed_.push_back(pending_[i].path);
+  }
+  pending_.clear();
+  return true;
+}
+
+void output_batch::discard() {
+  for (const auto& p : pending_) ::unlink(p.temporary.c_str());
+  pending_.clear();
 }
 
 }  // namespace bdd::sim
