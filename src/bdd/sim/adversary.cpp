@@ -46,8 +46,15 @@ void eavesdropper::observe(std::size_t more_episodes) {
 // Algorithm 2 over the agent's epsilon-greedy policy on the true plant.
 template <typename Shape>
 void eavesdropper::observe_in(const Shape& shape, std::size_t more_episodes) {
+  // Locals, not members: the counts' stores would otherwise have the loop reload the members.
+  per_state<Shape, std::uint32_t> greedy(shape);
+  std::copy(greedy_.begin(), greedy_.end(), greedy.data());
+  auto* const estimator = estimator_.get();
+  std::uint32_t* const visits = visits_.data();
+  std::uint32_t* const counts = counts_.data();
   const explorer explore(exploration_, shape.actions);
-  const auto policy = std::make_unique<const policy_walk<Shape>>(world_->next_state.data(), greedy_.data(), shape);
+  const policy_walk<Shape> walk_of_policy(world_->next_state.data(), greedy.data(), shape);
+  const policy_walk<Shape>* const policy = &walk_of_policy;
   const policy_walk_blocks<Shape> blocks{*policy};
   walker walk(*world_);
   walk.step_in_episode = step_in_episode_;
@@ -59,14 +66,14 @@ void eavesdropper::observe_in(const Shape& shape, std::size_t more_episodes) {
     const auto e = static_cast<std::uint32_t>(bits >> 40);
     const std::uint32_t next = policy->next(at, explore.slot(e), static_cast<std::uint32_t>(bits));
     const std::uint32_t x = policy->state(at), xn = policy->state(next);
-    const std::uint32_t u = explore.choose(e, greedy_[x]);
+    const std::uint32_t u = explore.choose(e, greedy[x]);
     BDD_ASSUME(x < shape.states && u < shape.actions && xn < shape.states);  // as in the detection loop
     if constexpr (Shape::fixed) {
-      estimator_->observe(x, u, xn);
+      estimator->observe(x, u, xn);
     } else {
       const std::size_t pair = x * shape.actions + u;
-      ++visits_[pair];  // 2^32 visits of one pair would take days; the random walk's estimator counts them
-      ++counts_[pair * shape.states + xn];
+      ++visits[pair];  // 2^32 visits of one pair would take days; the random walk's estimator counts them
+      ++counts[pair * shape.states + xn];
     }
     at = walk.after(next, g, blocks);
   }

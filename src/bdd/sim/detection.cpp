@@ -122,7 +122,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   if (const bdd::status s = d.configure(q_hat, rq); s != bdd::status::ok) {
     throw std::runtime_error(std::string("detector configuration refused: ") + bdd::to_string(s));
   }
-  std::vector<std::uint32_t> greedy(shape.states);
+  per_state<Shape, std::uint32_t> greedy(shape);
   for (std::size_t x = 0; x < shape.states; ++x) greedy[x] = greedy_action(&q_hat[x * shape.actions], shape);
   std::vector<Value> reward(mdp.reward.size());
   for (std::size_t i = 0; i < reward.size(); ++i) reward[i] = traits::from_double(mdp.reward[i]);

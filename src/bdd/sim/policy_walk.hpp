@@ -34,6 +34,23 @@ using walk_shape = fixed_shape<walk_states, walk_actions>;
 /// Whether an MDP runs in walk_shape (the random walk's shape, whatever its numbers).
 inline bool has_walk_shape(const finite_mdp& m) { return m.states == walk_states && m.actions == walk_actions; }
 
+/// A table of one T per state: a local array for a fixed shape (the loops then know it aliases
+/// nothing they store to), a vector for a runtime one.
+template <typename Shape, typename T, bool Fixed = Shape::fixed>
+struct per_state {
+  std::vector<T> values;
+  explicit per_state(const Shape& s) : values(s.states) {}
+  T* data() { return values.data(); }
+  T& operator[](std::size_t x) { return values[x]; }
+};
+template <typename Shape, typename T>
+struct per_state<Shape, T, true> {
+  std::array<T, Shape::states> values{};
+  explicit per_state(const Shape&) {}
+  T* data() { return values.data(); }
+  T& operator[](std::size_t x) { return values[x]; }
+};
+
 /// The greedy action of a row of Q (the first of equal maxima).
 template <typename Shape>
 std::uint32_t greedy_action(const double* q_row, const Shape& shape) {
