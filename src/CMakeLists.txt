@@ -13,7 +13,14 @@ target_compile_features(bdd_sim PUBLIC cxx_std_17)
 # The shaped monitors instantiate the detectors for ~80 shapes x 3 arithmetics x 3 kinds. They run
 # replay and the simulation of MDPs other than the random walk (whose 11x3 detector is inlined into
 # its loop): -O1 keeps the build short.
+# Under the sanitizers (instrumentation and -g make these ~240 s of one core each at -O1) they build
+# at -O0 with line tables only, about half of that; what runs through them there is small.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(bdd_shaped_monitor_options "-O0;-g1")
+else()
+  set(bdd_shaped_monitor_options "-O1")
+endif()
 set_source_files_properties(bdd/sim/shaped_monitor_paper.cpp bdd/sim/shaped_monitor_sequential.cpp
-  bdd/sim/shaped_monitor_epoch.cpp PROPERTIES COMPILE_OPTIONS "-O1")
+  bdd/sim/shaped_monitor_epoch.cpp PROPERTIES COMPILE_OPTIONS "${bdd_shaped_monitor_options}")
 find_package(Threads REQUIRED)
 target_link_libraries(bdd_sim PUBLIC Threads::Threads)
