@@ -97,7 +97,8 @@ for t in ("cortex-m4f", "cortex-m0plus"):
     print(f"**{t}**\n")
     print(open(f"build/firmware-arm-{t}/worst-case.md").read())
 armed, floor = ns("latched_update/q16_16/11x3/random"), ns("floor/int64/11x3/random")
-print(f"Host (x86-64): the armed Q16.16 update() {armed:.2f} ns, the floor {floor:.2f} ns: {armed / floor:.2f}x the floor (goal: 1.5x).\n")
+print(f"Host (x86-64): the armed Q16.16 update() {armed:.2f} ns, the floor {floor:.2f} ns: {armed / floor:.2f}x the floor (goal: 1.5x);")
+print("over 8 code placements, the \"q16_16 armed / floor\" column below.\n")
 print("## Host: ns per sample (data in cache)\n")
 print("| | q16_16 | float | double |\n|---|---|---|---|")
 for label, key in [("update(), random stream, 11x3", "update/{}/11x3/random"), ("update(), same cell every sample (RMW dependency)", "update/{}/11x3/repeated"),
@@ -116,16 +117,18 @@ print(f"Ratios in this run: naive/bdd update (double) 11x3 {ns('naive_update/dou
       f"256x16 {ns('naive_update/double/256x16/random')/ns('update/double/256x16/random'):.2f}x; "
       f"bdd q16_16 update / floor: 11x3 {ns('update/q16_16/11x3/random')/ns('floor/int64/11x3/random'):.2f}, 256x16 {ns('update/q16_16/256x16/random')/ns('floor/int64/256x16/random'):.2f}.\n")
 print("## update() against the floor, over code placements\n")
-print("The same loops built 8 times, shifted by 0..112 bytes (bench_layout.cpp): only the addresses differ. ns on the")
+print("The same loops built 8 times, shifted by 0..112 bytes (bench_layout.cpp): only the addresses differ (\"armed\": the")
+print("latch tested after every sample, as in a deployed monitor after its warm-up). ns on the")
 print("CPU above, fastest of 3 round-robin rounds. The validated floor (floor_model.hpp) is the floor plus what any")
 print("validated Q16.16 update must add: the four input tests, the counter's cap and t_c with the latch's sign test.\n")
 import statistics
 shifts = sorted({int(p.rsplit('.', 3)[-3]) for p in glob.glob(f"{sys.argv[1]}/layout.{cpu_note}.*.json")})
-print("| shift (bytes) | floor | validated floor | q16_16 | float | double | validated floor / floor | q16_16 / floor | float / floor | double / floor |")
-print("|---|---|---|---|---|---|---|---|---|---|")
-ratios = {"validated floor": [], "q16_16": [], "float": [], "double": []}
+print("| shift (bytes) | floor | validated floor | q16_16 | float | double | q16_16 armed | validated floor / floor | q16_16 / floor | float / floor | double / floor | q16_16 armed / floor |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+ratios = {"validated floor": [], "q16_16": [], "float": [], "double": [], "q16_16 armed": []}
 names = {"validated floor": "validated_floor/int64/11x3/random", "q16_16": "update/q16_16/11x3/random",
-         "float": "update/float/11x3/random", "double": "update/double/11x3/random"}
+         "float": "update/float/11x3/random", "double": "update/double/11x3/random",
+         "q16_16 armed": "latched_update/q16_16/11x3/random"}
 for sh in shifts:
     best = {}
     for path in glob.glob(f"{sys.argv[1]}/layout.{cpu_note}.{sh}.*.json"):
