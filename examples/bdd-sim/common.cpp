@@ -80,7 +80,6 @@ void read_model(const args& a, experiment_config& c) {
                       std::to_string(model->actions) + " MDP is not a shape the detector is built for (" +
                       supported_shapes() + ")"};
   }
-  c.walk.gamma = model->gamma;
   c.model = std::move(model);
   c.model_name = path;
 }

@@ -290,7 +290,6 @@ TEST_CASE("an MDP of another shape runs end to end - a grid is reproducible on 1
   REQUIRE_MESSAGE(parse_mdp(small_mdp, "small", *model, error), error);
   grid_request rq;
   rq.base.model = model;
-  rq.base.walk.gamma = model->gamma;
   rq.base.detect_steps = 4000;
   rq.agent_episodes = {2, 8};
   rq.adversary_episodes = {1, 4};

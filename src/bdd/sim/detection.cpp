@@ -39,11 +39,6 @@ std::uint64_t epoch_window(const detection_request& rq) {
   return rq.sequential.epoch_length ? rq.sequential.epoch_length : std::max<std::uint64_t>(1, rq.steps / 10);
 }
 
-template <typename Detector>
-constexpr bool is_epoch_detector = false;
-template <std::size_t S, std::size_t A, typename V>
-constexpr bool is_epoch_detector<bdd::epoch_detector<S, A, V>> = true;
-
 // The random walk's detectors, inlined into the walk's loop: paper (Algorithm 1), sequential and
 // epoch behind one interface, so that the walk below is written once.
 template <typename Detector>

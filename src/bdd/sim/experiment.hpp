@@ -121,7 +121,7 @@ struct training_sample {
 
 struct experiment_config {
   /// The plant: the paper's random walk built from `walk` (default), or an MDP read from a file
-  /// (then walk.gamma is the file's gamma, walk.reward is not used; edge and episode length apply).
+  /// (then walk.gamma and walk.reward are not used: the file gives them; edge and episode length apply).
   std::shared_ptr<const finite_mdp> model;
   std::string model_name;  ///< where the model came from (for descriptions)
   random_walk_options walk{};

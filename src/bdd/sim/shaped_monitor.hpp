@@ -14,6 +14,7 @@
 #define BDD_SIM_SHAPED_MONITOR_HPP
 
 #include <bdd/detector.hpp>
+#include <bdd/epoch_detector.hpp>
 #include <bdd/snapshot.hpp>
 #include <cstddef>
 #include <cstdint>
@@ -26,6 +27,12 @@ namespace bdd::sim {
 /// Which detector: Algorithm 1 with the latch (paper), the anytime-valid test (sequential), or two
 /// staggered sequential banks (epoch).
 enum class monitor_kind { paper, sequential, epoch };
+
+/// Whether a detector type is an epoch_detector (configured with a window, not min_samples).
+template <typename Detector>
+constexpr bool is_epoch_detector = false;
+template <std::size_t S, std::size_t A, typename V>
+constexpr bool is_epoch_detector<bdd::epoch_detector<S, A, V>> = true;
 
 template <typename Value>
 class shaped_monitor {

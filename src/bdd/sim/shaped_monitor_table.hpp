@@ -13,11 +13,6 @@
 
 namespace bdd::sim::shaped_detail {
 
-template <typename Detector>
-constexpr bool is_epoch = false;
-template <std::size_t S, std::size_t A, typename V>
-constexpr bool is_epoch<bdd::epoch_detector<S, A, V>> = true;
-
 template <std::size_t S, std::size_t A, typename Value, typename Detector>
 class monitor_of_shape final : public shaped_monitor<Value> {
  public:
@@ -29,7 +24,7 @@ class monitor_of_shape final : public shaped_monitor<Value> {
     const auto q = std::make_unique<double[][A]>(S);
     for (std::size_t i = 0; i < S * A; ++i) q[i / A][i % A] = q_hat[i];
     const double(&table)[S][A] = *reinterpret_cast<const double(*)[S][A]>(q.get());
-    if constexpr (is_epoch<Detector>) {
+    if constexpr (is_epoch_detector<Detector>) {
       return d_.configure_from_double(table, gamma, epsilon_bar, samples, options);
     } else if constexpr (Detector::threshold_type::prunes) {
       return d_.configure_from_double(table, gamma, epsilon_bar, samples);
