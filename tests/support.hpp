@@ -18,10 +18,11 @@ struct detector_test_access {
   static void set_cell(Detector& d, std::size_t x, std::size_t u, typename Detector::accumulator_type sum,
                        std::uint32_t visits) {
     const std::size_t i = x * Detector::actions + u;
-    d.bank_.set_samples(d.bank_.samples() - d.bank_.visits[i] + visits, d.bank_.latch_from(), d.visit_limit_);
+    const std::uint64_t t_c = d.bank_.samples() - d.bank_.visits[i] + visits;
     // deviation() is its own inverse: applied to D it gives what the cell stores (numeric.hpp)
     d.bank_.sums[i] = numeric_traits<typename Detector::value_type>::deviation(sum, visits, d.q_hat_[i]);
     d.bank_.visits[i] = visits;
+    d.resume(d.bank_, t_c);  // as a restored snapshot would continue
   }
   // Starts the count of refusals for one reason at n.
   template <typename Detector>

@@ -64,7 +64,7 @@ struct detector_test_access;  // defined by the test suite only: starts counters
 struct snapshot_access;       // snapshot.hpp: saves and restores the state below
 
 // How far past the trigger the latch starts (detector_bank): stored where the trigger can come from
-// the cells' cap; otherwise always 0, the trigger being latch_from itself.
+// the cells' cap; otherwise always 0, the trigger moving to each sample that needs the slow path.
 template <bool CapFolded>
 struct latch_offset {
   std::int64_t latch_after = 0;
@@ -88,38 +88,45 @@ struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C !
 
   /// t_c, the accepted transitions so far.
   constexpr std::uint64_t samples() const noexcept { return static_cast<std::uint64_t>(past_trigger) + trigger; }
-  /// The t_c from which the latch tests after every sample (never: it does not).
-  constexpr std::uint64_t latch_from() const noexcept { return trigger + static_cast<std::uint64_t>(latch_after); }
   /// Counts one more sample; true once t_c >= trigger.
   constexpr bool count_sample() noexcept { return ++past_trigger >= 0; }
   /// Takes back the count of a sample refused after it was counted.
   constexpr void uncount_sample() noexcept { --past_trigger; }
-  /// Sets t_c, the t_c from which the latch tests (1 <= from <= never) and the cells' cap (0: not
-  /// configured).
-  constexpr void set_samples(std::uint64_t t_c, std::uint64_t from, std::uint32_t cap) noexcept {
+  /// Whether a sample counted past the trigger goes to the warm-up's end (t_c <= latch_from, or an
+  /// alarm's record still being completed) rather than to the armed latch's test.
+  constexpr bool before_armed() const noexcept { return past_trigger <= latch_after; }
+  /// Sets t_c, the t_c from which samples leave the accumulation path for the warm-up's end
+  /// (1 <= scan_from <= latch_from), the t_c at which the latch first tests (latch_from <= never:
+  /// never, it does not) and the cells' cap (0: not configured).
+  constexpr void set_samples(std::uint64_t t_c, std::uint64_t scan_from, std::uint64_t latch_from,
+                             std::uint32_t cap) noexcept {
     if constexpr (cap_folded) {
       // A cell holds at most t_c visits: while t_c (this sample counted) is below the cap, none is
       // full. Unconfigured (cap 0), the first sample already takes the full path, which refuses it.
       const std::uint32_t first_full = cap > 0 ? cap : 1;
-      trigger = from < first_full ? static_cast<std::uint32_t>(from) : first_full;
-      this->latch_after = static_cast<std::int64_t>(from - trigger);  // < 2^63: from <= 2^63, trigger >= 1
+      trigger = scan_from < first_full ? static_cast<std::uint32_t>(scan_from) : first_full;
+      this->latch_after = static_cast<std::int64_t>(latch_from - trigger);  // < 2^63: trigger >= 1
     } else {
+      // The trigger is the next t_c that needs more than the armed test (before_armed: t_c ==
+      // trigger): the next sample while the warm-up's end lasts, else latch_from itself.
       (void)cap;
-      trigger = from;
+      const std::uint64_t next = t_c + 1 > scan_from ? t_c + 1 : scan_from;
+      trigger = t_c < latch_from ? next : latch_from;
     }
     // t_c - trigger as a signed number: both are at most 2^63, so it lies in [-2^63, 2^63).
     past_trigger =
         t_c >= trigger ? static_cast<std::int64_t>(t_c - trigger) : -static_cast<std::int64_t>(trigger - t_c - 1) - 1;
   }
 
-  // t_c is stored as t_c - trigger, signed. In paper mode trigger = min(latch_from, cap): below it a
+  // t_c is stored as t_c - trigger, signed. In paper mode trigger = min(scan_from, cap): below it a
   // sample needs neither the latch nor its cell's cap test (a cell holds at most t_c visits), so
   // one 64-bit increment and its sign test do t_c, the cap and the latch's "time to test?" together
   // (x86-64: add $1, mem; jns) and the count's increment is a plain one. From the trigger on -- the
-  // latch armed, or t_c at the cap (2^30 or more samples) -- a sample takes the full path: the cap,
-  // the sum, and the latch once t_c >= latch_from = trigger + latch_after. Sequential mode tests the
-  // latch from its first sample, with nothing to skip, and ARMv6-M does not fold the cap
-  // (BDD_FOLD_CAP_INTO_T_C): there trigger = latch_from, and every sample tests its cell's cap.
+  // warm-up's last cells samples, the latch armed, or t_c at the cap (2^30 or more samples) -- a
+  // sample takes the full path: the cap, then up to latch_from = trigger + latch_after the warm-up's
+  // end (detector::end_warm_up), after it the sum and the latch's test. Sequential mode tests
+  // the latch from its first sample, with nothing to skip, and ARMv6-M does not fold the cap
+  // (BDD_FOLD_CAP_INTO_T_C): there trigger = scan_from, and every sample tests its cell's cap.
   // Unconfigured, every member is zero (a static detector lands in .bss): t_c = 0 and the trigger 0,
   // so that folded, the first sample takes the full path, whose cap test refuses it (the visit limit
   // is 0); unfolded, the cap test refuses it first.
@@ -257,7 +264,10 @@ class detector {
       // Every sample tests its cell's cap (sequential mode tests the latch from its first sample on:
       // no accumulation path to shorten; ARMv6-M, BDD_FOLD_CAP_INTO_T_C).
       if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) return reject_full_cell();
-      return add_and_count(bank_, i, r, x_next);
+      const accumulator_type before = bank_.sums[i];
+      add_to_cell(bank_, i, r, x_next);
+      if (bank_.count_sample()) return test_after_update(i, before);
+      return status::ok;
     }
   }
 
@@ -271,15 +281,29 @@ class detector {
   /// from kept to pruned between visits but never from pruned to kept. Hence if check() at time t
   /// finds cell k kept with |mean| > xi, then at k's last visit t_k <= t it had the same mean and was
   /// kept too (2SA*T_k > t >= t_k), and the test after that update fired. The one exception is a
-  /// last visit before the warm-up ended (t_k < min_samples <= t): that is why the first update at
-  /// t_c == min_samples runs a full check() once. Conversely the latch fires only on a cell that is
-  /// kept and over the bound at that very t_c, i.e. exactly when check() would say breach.
-  /// tests/detector.cpp checks this equivalence on random streams.
+  /// last visit before the warm-up ended (t_k < min_samples <= t), which the test at t_c =
+  /// min_samples must cover: it decides for every cell, not only the updated one.
+  ///
+  /// That decision is spread over the warm-up's last cells samples, so that no call scans the table:
+  /// each of them evaluates "kept at t_c = min_samples and over its threshold" for the cell it
+  /// updates and for one more cell (a cursor), and keeps a bit per cell and their count. A cell's
+  /// bit is then its verdict at min_samples as of its last evaluation, and at t_c = min_samples every
+  /// cell has been evaluated since its last visit: by the cursor (which passes every cell within
+  /// those samples), or at that visit, or -- a warm-up shorter than the table -- never visited at
+  /// all (T = 0, pruned). So the count is non-zero exactly when check() would say breach, and the
+  /// latch fires at that sample. The record it reports is check()'s cell (the breaching cell of the
+  /// largest |mean|, the lowest index among equals): its bits name every breaching cell, which the
+  /// following samples compare one cell a sample, each cell before it is next updated; alarm()
+  /// completes the comparison itself if asked sooner. Conversely the latch fires only on a cell that
+  /// is kept and over the bound at that very t_c, i.e. exactly when check() would say breach.
+  /// tests/detector.cpp checks this equivalence, and the record, on random streams.
   ///
   /// In sequential mode the argument is simpler still: no cell is ever pruned, and a cell's
   /// statistic and threshold (which depends on T only) are constant between its visits.
   bool breached() const noexcept { return bank_.alarm.raised; }
-  const alarm_record<Value>& alarm() const noexcept { return bank_.alarm; }
+  /// What the latch recorded. O(1), except in the first cells samples after an alarm raised by the
+  /// warm-up's end, while its record is being completed: then O(cells) (one pass over the bits).
+  alarm_record<Value> alarm() const noexcept { return recorded_alarm(bank_); }
   const Threshold& threshold_policy() const noexcept { return bank_.threshold; }
 
   /// Clears D, T, t_c, the alarm and the refusal counts; keeps the configuration.
@@ -333,15 +357,31 @@ class detector {
   using bank_type = detail::detector_bank<cells, Value, Threshold>;
   static constexpr std::uint64_t never = bank_type::never;
 
+  // A cell, its D and its T: the alarm's record is described from these.
+  struct candidate {
+    std::size_t cell = 0;
+    accumulator_type deviation{};
+    count_type visits = 0;  // 0: no cell (a breaching cell has been visited)
+  };
+  // The warm-up's end: a bit per cell (breaching at latch_from as last evaluated), how many are set,
+  // the cursor, and the record being completed. All zero when idle (a static detector is in .bss).
+  struct warm_up_end {
+    std::uint32_t bits[(cells + 31) / 32]{};
+    std::size_t breaching = 0;
+    std::size_t cursor = 0;
+    bool completing = false;
+    candidate leader{};
+  };
+
   // D[i] += d, T[i] += 1: the one copy of the per-sample sum, for every path and both of the epoch
   // detector's banks. Inputs are validated, and t_c counted, by the caller.
   void add_to_cell(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
     traits::accumulate(b.sums[i], q_hat_[i], r, discounted_value_[x_next]);
     ++b.visits[i];
   }
-  // A sample counted at or past the trigger: its cell's cap, then the sum, then the latch. visit_limit_
-  // is max_visits once configured and 0 before, so the one comparison refuses both a full counter
-  // and an unconfigured detector (whose trigger is 1: every sample comes here).
+  // A sample counted at or past the trigger (paper mode, the cap folded): its cell's cap, then the
+  // rest. visit_limit_ is max_visits once configured and 0 before, so the one comparison refuses
+  // both a full counter and an unconfigured detector (whose trigger is 1: every sample comes here).
   status update_in_full(std::size_t i, Value r, std::size_t x_next) noexcept {
     // This path reads t_c and the cell's count again and forms the cell's addresses afresh, so that
     // the accumulation path neither keeps them in registers for it nor hoists the count's load out
@@ -352,18 +392,25 @@ class detector {
       bank_.uncount_sample();  // a refused sample changes nothing
       return reject_full_cell();
     }
+    const accumulator_type before = bank_.sums[i];
     add_to_cell(bank_, i, r, x_next);
-    return test_for_alarm(bank_, i);
+    return test_after_update(i, before);
   }
-  // A sample whose cell's cap is tested (or, in the epoch detector's second bank, cannot be reached:
-  // W <= max_visits / 2): the sum, t_c, and the latch once t_c >= trigger = latch_from.
-  status add_and_count(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
+  // A sample counted at or past the trigger, its cell updated (`before`: the cell's sum before it):
+  // the warm-up's end up to t_c = latch_from, after it the armed latch's test of the updated cell.
+  status test_after_update(std::size_t i, accumulator_type before) noexcept {
+    if (BDD_UNLIKELY(bank_.before_armed())) return end_warm_up(i, before);
+    return test_cell(bank_, i);
+  }
+  // The epoch detector's second bank: a sample already validated, whose cell cannot be full there
+  // (W <= max_visits / 2). Its latch tests from the first sample (no warm-up), so testing the
+  // updated cell is the whole test.
+  void add_and_count(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
     add_to_cell(b, i, r, x_next);
-    if (b.count_sample()) return test_for_alarm(b, i);
-    return status::ok;
+    if (b.count_sample()) (void)test_cell(b, i);
   }
   // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
-  void restart(bank_type& b) const noexcept {
+  void restart(bank_type& b) noexcept {
     for (std::size_t i = 0; i < cells; ++i) {
       b.sums[i] = accumulator_type{};
       b.visits[i] = 0;
@@ -371,11 +418,22 @@ class detector {
     b.alarm = alarm_record<Value>{};
     resume(b, 0);
   }
+  // The t_c of the latch's first test: max(min_samples, 1).
+  std::uint64_t first_test_at() const noexcept { return min_samples_ > 1 ? min_samples_ : 1; }
+  // The first t_c of the warm-up's end: the last `cells` samples up to first_test_at() (from the
+  // first sample if the warm-up is shorter).
+  static constexpr std::uint64_t scan_from(std::uint64_t at) noexcept { return at > cells ? at - cells + 1 : 1; }
   // Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot): the
-  // latch tests from max(min_samples, 1) on, unless it has fired or the detector is unconfigured.
-  void resume(bank_type& b, std::uint64_t t_c) const noexcept {
-    const std::uint64_t from = min_samples_ > 1 ? min_samples_ : 1;
-    b.set_samples(t_c, visit_limit_ == 0 || b.alarm.raised || from > never ? never : from, visit_limit_);
+  // latch tests from max(min_samples, 1) on, unless it has fired or the detector is unconfigured;
+  // for the detector's own bank, the warm-up's end is rebuilt from the cells.
+  void resume(bank_type& b, std::uint64_t t_c) noexcept {
+    const std::uint64_t at = first_test_at();
+    if (visit_limit_ == 0 || b.alarm.raised || at > never) {
+      b.set_samples(t_c, never, never, visit_limit_);
+    } else {
+      b.set_samples(t_c, scan_from(at), at, visit_limit_);
+    }
+    if (&b == &bank_) rebuild_warm_up_end(t_c);
   }
   Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept {
     if (!in_range(x, u) || b.visits[x * Actions + u] == 0) return traits::nan();
@@ -513,46 +571,118 @@ class detector {
     reset();
   }
 
-  // The O(1) half of the latch: only the cell just updated can have newly crossed the bound. Runs
-  // for every sample counted at or past the trigger; returns status::ok from the end of every path,
-  // so that the cold alarm calls are tail calls.
-  status test_for_alarm(bank_type& b, std::size_t i) noexcept {
-    // Before latch_from (the sample took the full path for the cap's sake alone) the latch waits;
-    // at its first test, cells last visited before the warm-up ended count too, so it scans them
-    // all -- unless latch_from is 1 (no warm-up; a bank of the epoch detector just restarted): then
-    // the one sample so far is this cell's, and testing it is the scan (first_test). One comparison
-    // serves both, off the armed latch's path.
-    if constexpr (bank_type::cap_folded) {
-      if (BDD_UNLIKELY(b.past_trigger <= b.latch_after)) {
-        return b.past_trigger < b.latch_after ? status::ok : first_test(b, i);
-      }
-    } else if (BDD_UNLIKELY(b.past_trigger == 0)) {  // trigger = latch_from: here t_c >= latch_from
-      return first_test(b, i);
-    }
-    return test_cell(b, i);
-  }
+  // The O(1) latch: only the cell just updated can have newly crossed the bound. Returns
+  // status::ok from the end of every path, so that the cold alarm call is a tail call.
   status test_cell(bank_type& b, std::size_t i) noexcept {
     if (kept(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_)) return raise_alarm(b, i);
     return status::ok;
   }
-  BDD_COLD status first_test(bank_type& b, std::size_t i) noexcept {
-    if (b.samples() == 1) return test_cell(b, i);
-    const verdict<Value> v = check_bank(b);
-    if (!v.breach) return status::ok;
-    // The breaching cell with the largest mean is the one check() reports.
-    return raise_alarm(b, v.x * Actions + v.u);
-  }
   BDD_COLD status raise_alarm(bank_type& b, std::size_t i) noexcept {
     b.alarm.raised = true;
     b.alarm.sample = b.samples();
-    b.alarm.x = i / Actions;
-    b.alarm.u = i % Actions;
-    const accumulator_type sum = deviation(b, i);
-    b.alarm.sign = traits::sign(sum);
-    b.alarm.statistic = traits::abs(traits::mean(sum, b.visits[i]));
-    b.alarm.threshold = b.threshold.threshold(b.visits[i], bound_);
-    b.set_samples(b.samples(), never, visit_limit_);
+    describe(b.alarm, b, {i, deviation(b, i), b.visits[i]});
+    b.set_samples(b.samples(), never, never, visit_limit_);
     return status::ok;
+  }
+  // The record's fields that name the cell: from its D and T when it crossed.
+  void describe(alarm_record<Value>& a, const bank_type& b, const candidate& c) const noexcept {
+    a.x = c.cell / Actions;
+    a.u = c.cell % Actions;
+    a.sign = traits::sign(c.deviation);
+    a.statistic = traits::abs(traits::mean(c.deviation, c.visits));
+    a.threshold = b.threshold.threshold(c.visits, bound_);
+  }
+
+  // ---- the warm-up's end (breached() explains it) --------------------------------------------
+  // A sample counted from scan_from to latch_from, or one while an alarm raised at latch_from has
+  // its record completed; its cell i is updated, `before` is its sum before. Per call: at most two
+  // cell evaluations (this cell's and the cursor's), or two comparisons with the record's leader;
+  // no loop.
+  BDD_COLD status end_warm_up(std::size_t i, accumulator_type before) noexcept {
+    if (end_.completing) {
+      if (flagged(i)) {  // its D and T at latch_from are those before this update
+        const count_type n = bank_.visits[i] - 1;
+        nominate(end_.leader, {i, traits::deviation(before, n, q_hat_[i]), n});
+        set_flag(i, false);
+      }
+      if (end_.cursor < cells) {
+        if (flagged(end_.cursor)) nominate_and_clear(end_.cursor);
+        ++end_.cursor;
+      }
+      if (end_.breaching == 0) {  // every breaching cell compared: the record is complete
+        describe(bank_.alarm, bank_, end_.leader);
+        end_.completing = false;
+        bank_.set_samples(bank_.samples(), never, never, visit_limit_);
+      } else {
+        bank_.set_samples(bank_.samples(), bank_.samples() + 1, never, visit_limit_);
+      }
+      return status::ok;
+    }
+    const std::uint64_t t_c = bank_.samples(), at = first_test_at();
+    // No warm-up (or a bank of the epoch detector just restarted): the one sample so far is this
+    // cell's, and testing it is the whole test.
+    if (at == 1) return test_cell(bank_, i);
+    if (t_c < scan_from(at)) return status::ok;  // here only for the cap's sake (t_c >= 2^30)
+    evaluate(i);
+    if (end_.cursor < cells) evaluate(end_.cursor++);
+    if (t_c < at || end_.breaching == 0) {  // clean at latch_from: armed from the next sample on
+      bank_.set_samples(t_c, scan_from(at), at, visit_limit_);
+      return status::ok;
+    }
+    bank_.alarm.raised = true;
+    bank_.alarm.sample = t_c;
+    end_.completing = true;
+    end_.cursor = 0;
+    end_.leader = candidate{};
+    bank_.set_samples(t_c, t_c + 1, never, visit_limit_);  // every sample comes here until complete
+    return status::ok;
+  }
+  bool flagged(std::size_t i) const noexcept { return ((end_.bits[i / 32] >> (i % 32)) & 1u) != 0; }
+  void set_flag(std::size_t i, bool breaching) noexcept {
+    if (breaching == flagged(i)) return;
+    end_.bits[i / 32] ^= std::uint32_t{1} << (i % 32);
+    if (breaching) {
+      ++end_.breaching;
+    } else {
+      --end_.breaching;
+    }
+  }
+  // Cell i's verdict at t_c = latch_from, from its D and T now.
+  void evaluate(std::size_t i) noexcept {
+    const count_type n = bank_.visits[i];
+    set_flag(i, Threshold::kept(n, first_test_at(), prune_factor) &&
+                    bank_.threshold.exceeds(deviation(bank_, i), n, bound_));
+  }
+  // check()'s order: the larger |D/T| wins, and among equal means the lower index.
+  static void nominate(candidate& leader, const candidate& c) noexcept {
+    if (leader.visits == 0 || traits::abs_mean_greater(c.deviation, c.visits, leader.deviation, leader.visits) ||
+        (c.cell < leader.cell && !traits::abs_mean_greater(leader.deviation, leader.visits, c.deviation, c.visits))) {
+      leader = c;
+    }
+  }
+  candidate cell_now(std::size_t i) const noexcept { return {i, deviation(bank_, i), bank_.visits[i]}; }
+  void nominate_and_clear(std::size_t i) noexcept {
+    nominate(end_.leader, cell_now(i));
+    set_flag(i, false);
+  }
+  // The bank's record; for the detector's own bank while it is being completed, completed here.
+  alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept {
+    if (&b != &bank_ || !end_.completing) return b.alarm;
+    candidate leader = end_.leader;
+    for (std::size_t i = 0; i < cells; ++i) {
+      if (flagged(i)) nominate(leader, cell_now(i));
+    }
+    alarm_record<Value> a = b.alarm;
+    describe(a, b, leader);
+    return a;
+  }
+  // From the cells alone (a restart, a restored snapshot): every bit as the cursor would have left it.
+  void rebuild_warm_up_end(std::uint64_t t_c) noexcept {
+    end_ = warm_up_end{};
+    const std::uint64_t at = first_test_at();
+    if (visit_limit_ == 0 || bank_.alarm.raised || t_c < scan_from(at) || t_c >= at) return;
+    for (std::size_t i = 0; i < cells; ++i) evaluate(i);
+    end_.cursor = cells;
   }
   // Out of line, it reads visit_limit_ again itself: the sample path then needs the limit only for
   // its comparison, which takes it straight from memory (x86-64: one instruction fewer).
@@ -574,6 +704,7 @@ class detector {
   std::uint64_t min_samples_ = 0;
   std::uint32_t rejections_[status_count]{};
   status refusal_ = status::ok;  // why the last configure of an unconfigured detector was refused
+  warm_up_end end_{};
 };
 
 }  // namespace bdd

@@ -81,7 +81,7 @@ class epoch_detector {
     if (BDD_UNLIKELY(s != status::ok)) return s;
     BDD_ASSUME(x < States && u < Actions && x_next < States);  // what update() just checked
     // The same sample, already validated; the secondary's counters stay below the cap (W <= max / 2).
-    (void)primary_.add_and_count(secondary_, x * Actions + u, r, x_next);  // ok: the sample was valid
+    primary_.add_and_count(secondary_, x * Actions + u, r, x_next);
     ++samples_;
     // Until the first alarm this runs every sample: one test of both banks' flags, and the loop only
     // when one has just been raised.

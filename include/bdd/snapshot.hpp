@@ -412,13 +412,14 @@ struct snapshot_access {
   static void put_bank(snapshot_writer& w, const detector<S, A, V, T>& d, const Bank& b) noexcept {
     using codec = snapshot_codec<V>;
     w.u64(b.samples());
-    w.u8(b.alarm.raised ? 1 : 0);
-    w.u64(b.alarm.sample);
-    w.u32(static_cast<std::uint32_t>(b.alarm.x));
-    w.u32(static_cast<std::uint32_t>(b.alarm.u));
-    w.u8(static_cast<std::uint8_t>(b.alarm.sign));
-    codec::put(w, b.alarm.statistic);
-    codec::put(w, b.alarm.threshold);
+    const alarm_record<V> alarm = d.recorded_alarm(b);  // complete, even while the detector completes it
+    w.u8(alarm.raised ? 1 : 0);
+    w.u64(alarm.sample);
+    w.u32(static_cast<std::uint32_t>(alarm.x));
+    w.u32(static_cast<std::uint32_t>(alarm.u));
+    w.u8(static_cast<std::uint8_t>(alarm.sign));
+    codec::put(w, alarm.statistic);
+    codec::put(w, alarm.threshold);
     for (std::size_t i = 0; i < S * A; ++i) {
       w.u32(b.visits[i]);
       codec::put_sum(w, d.deviation(b, i));
@@ -439,7 +440,7 @@ struct snapshot_access {
   // second pass, after every check of the first has passed). The latch starts at max(min_samples,
   // 1) unless the record says it fired.
   template <std::size_t S, std::size_t A, typename V, typename T, typename Bank>
-  static bank_reading get_bank(snapshot_reader& r, const detector<S, A, V, T>& d, Bank* into) noexcept {
+  static bank_reading get_bank(snapshot_reader& r, detector<S, A, V, T>& d, Bank* into) noexcept {
     using codec = snapshot_codec<V>;
     using traits = numeric_traits<V>;
     const std::uint64_t t_c = r.u64();
