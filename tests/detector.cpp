@@ -266,7 +266,7 @@ TEST_CASE_TEMPLATE("detector: agrees with a plain double reference on random str
 
 TEST_CASE_TEMPLATE("detector: the latched alarm equals check() after every sample - latched", Value, float, double,
                    q16_16) {
-  int raised = 0, quiet = 0;
+  int raised = 0, quiet = 0, at_warm_up_end = 0;
   for (std::uint64_t seed = 100; seed < 160; ++seed) {
     stream_maker s(seed);
     const std::uint64_t warm_up[] = {0, 1, 7, 60, 400};
@@ -275,6 +275,7 @@ TEST_CASE_TEMPLATE("detector: the latched alarm equals check() after every sampl
     const double eps = 0.4 + 0.2 * static_cast<double>(seed % 7);
     auto d = bdd::detector<stream_maker::n, stream_maker::m, Value>::from_double(s.q, 0.4, eps, min_samples);
     bool expected = false;
+    bdd::alarm_record<Value> first_record{};
     for (std::uint64_t t = 1; t <= 1500; ++t) {
       const auto tr = s.next();
       REQUIRE(d.update(tr.x, tr.u, v<Value>(tr.r), tr.xn) == status::ok);
@@ -283,16 +284,66 @@ TEST_CASE_TEMPLATE("detector: the latched alarm equals check() after every sampl
       expected = expected || (t >= min_samples && now.breach);
       REQUIRE(d.breached() == expected);
       if (first) {
-        CHECK(d.alarm().sample == t);
-        CHECK(d.alarm().x == now.x);
-        CHECK(d.alarm().u == now.u);
-        CHECK(d.alarm().sign == now.sign);
+        first_record = d.alarm();  // completed on demand if the warm-up's end is still comparing
+        CHECK(first_record.sample == t);
+        CHECK(first_record.x == now.x);
+        CHECK(first_record.u == now.u);
+        CHECK(first_record.sign == now.sign);
+        CHECK(test::to_double(first_record.statistic) == test::to_double(now.max_abs_mean));
+        CHECK(test::to_double(first_record.threshold) == test::to_double(now.threshold));
+        at_warm_up_end += t == min_samples && min_samples > 1 ? 1 : 0;
+      }
+      if (expected) {  // the record, completed over the following samples, stays what it was
+        const auto a = d.alarm();
+        REQUIRE(a.sample == first_record.sample);
+        REQUIRE(a.x == first_record.x);
+        REQUIRE(a.u == first_record.u);
+        REQUIRE(test::to_double(a.statistic) == test::to_double(first_record.statistic));
       }
     }
     (expected ? raised : quiet) += 1;
   }
   CHECK(raised >= 10);  // both outcomes occur, so the property was exercised
   CHECK(quiet >= 5);
+  CHECK(at_warm_up_end >= 5);  // the warm-up's end raised some of them, beyond the table's size too
+}
+
+TEST_CASE_TEMPLATE("detector: the warm-up's end names check()'s cell - equal means go to the lower index", Value,
+                   float, double, q16_16) {
+  // Q-hat = 0, gamma = 0: d = -r; xi = 0.5. Three cells, min_samples = 12 > 3 cells: the cursor
+  // evaluates cells before t_c = 12. Cells 2 and 1 reach mean 2 (cell 2 first), cell 0 stays at 0.
+  const Value q[3][1] = {};
+  bdd::detector<3, 1, Value> d(q, Value(0), v<Value>(0.5), 12);
+  const std::size_t order[12] = {2, 0, 2, 0, 1, 0, 1, 0, 2, 1, 0, 0};
+  for (std::size_t k = 0; k < 12; ++k) {
+    const double r = order[k] == 0 ? 0.0 : -2.0;
+    REQUIRE(d.update(order[k], 0, v<Value>(r), 0) == status::ok);
+    CHECK(d.breached() == (k == 11));
+  }
+  const auto now = d.check();
+  REQUIRE(now.breach);
+  CHECK(now.x == 1);
+  for (int more = 0; more < 6; ++more) {  // completing, then complete: cells 2 and 1 updated on the way
+    const auto a = d.alarm();
+    CHECK(a.sample == 12);
+    CHECK(a.x == 1);
+    CHECK(test::to_double(a.statistic) == 2.0);
+    REQUIRE(d.update(static_cast<std::size_t>(2 - more % 2), 0, v<Value>(-9.0), 0) == status::ok);
+  }
+  CHECK(d.alarm().x == 1);
+}
+
+TEST_CASE_TEMPLATE("detector: a clean warm-up's end arms the latch - a later crossing is the updated cell's", Value,
+                   float, double, q16_16) {
+  // As above, all clean at t_c = 12; then cell 1 crosses at t_c = 14 and is recorded there.
+  const Value q[3][1] = {};
+  bdd::detector<3, 1, Value> d(q, Value(0), v<Value>(0.5), 12);
+  for (std::size_t k = 0; k < 12; ++k) REQUIRE(d.update(k % 3, 0, v<Value>(0.0), 0) == status::ok);
+  CHECK_FALSE(d.breached());
+  REQUIRE(d.update(1, 0, v<Value>(-8.0), 0) == status::ok);  // mean 8/5 over 5 visits, kept: 30 > 13
+  CHECK(d.breached());
+  CHECK(d.alarm().sample == 13);
+  CHECK(d.alarm().x == 1);
 }
 
 TEST_CASE_TEMPLATE("detector: every refused sample leaves the state as it was", Value, float, double, q16_16) {

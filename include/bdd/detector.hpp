@@ -359,17 +359,18 @@ class detector {
 
   // A cell, its D and its T: the alarm's record is described from these.
   struct candidate {
-    std::size_t cell = 0;
     accumulator_type deviation{};
+    std::uint32_t cell = 0;
     count_type visits = 0;  // 0: no cell (a breaching cell has been visited)
   };
+  static_assert(cells <= 0xFFFFFFFFu, "a cell index fits 32 bits");
   // The warm-up's end: a bit per cell (breaching at latch_from as last evaluated), how many are set,
-  // the cursor, and the record being completed. All zero when idle (a static detector is in .bss).
+  // the cursor, and the record being completed -- while the alarm is raised and some bit is still
+  // set. All zero when idle (a static detector lands in .bss).
   struct warm_up_end {
     std::uint32_t bits[(cells + 31) / 32]{};
-    std::size_t breaching = 0;
-    std::size_t cursor = 0;
-    bool completing = false;
+    std::uint32_t breaching = 0;
+    std::uint32_t cursor = 0;
     candidate leader{};
   };
 
@@ -392,9 +393,16 @@ class detector {
       bank_.uncount_sample();  // a refused sample changes nothing
       return reject_full_cell();
     }
+    // Decided before the sum, which the cold path does itself: the armed path is the sum and its
+    // test alone (x86-64: 2 instructions fewer than deciding after it).
+    if (BDD_UNLIKELY(bank_.before_armed())) return add_and_end_warm_up(i, r, x_next);
+    add_to_cell(bank_, i, r, x_next);
+    return test_cell(bank_, i);
+  }
+  BDD_COLD status add_and_end_warm_up(std::size_t i, Value r, std::size_t x_next) noexcept {
     const accumulator_type before = bank_.sums[i];
     add_to_cell(bank_, i, r, x_next);
-    return test_after_update(i, before);
+    return end_warm_up(i, before);
   }
   // A sample counted at or past the trigger, its cell updated (`before`: the cell's sum before it):
   // the warm-up's end up to t_c = latch_from, after it the armed latch's test of the updated cell.
@@ -580,7 +588,7 @@ class detector {
   BDD_COLD status raise_alarm(bank_type& b, std::size_t i) noexcept {
     b.alarm.raised = true;
     b.alarm.sample = b.samples();
-    describe(b.alarm, b, {i, deviation(b, i), b.visits[i]});
+    describe(b.alarm, b, {deviation(b, i), static_cast<std::uint32_t>(i), b.visits[i]});
     b.set_samples(b.samples(), never, never, visit_limit_);
     return status::ok;
   }
@@ -599,10 +607,10 @@ class detector {
   // cell evaluations (this cell's and the cursor's), or two comparisons with the record's leader;
   // no loop.
   BDD_COLD status end_warm_up(std::size_t i, accumulator_type before) noexcept {
-    if (end_.completing) {
+    if (completing()) {
       if (flagged(i)) {  // its D and T at latch_from are those before this update
         const count_type n = bank_.visits[i] - 1;
-        nominate(end_.leader, {i, traits::deviation(before, n, q_hat_[i]), n});
+        nominate(end_.leader, {traits::deviation(before, n, q_hat_[i]), static_cast<std::uint32_t>(i), n});
         set_flag(i, false);
       }
       if (end_.cursor < cells) {
@@ -611,7 +619,6 @@ class detector {
       }
       if (end_.breaching == 0) {  // every breaching cell compared: the record is complete
         describe(bank_.alarm, bank_, end_.leader);
-        end_.completing = false;
         bank_.set_samples(bank_.samples(), never, never, visit_limit_);
       } else {
         bank_.set_samples(bank_.samples(), bank_.samples() + 1, never, visit_limit_);
@@ -631,12 +638,13 @@ class detector {
     }
     bank_.alarm.raised = true;
     bank_.alarm.sample = t_c;
-    end_.completing = true;
     end_.cursor = 0;
     end_.leader = candidate{};
     bank_.set_samples(t_c, t_c + 1, never, visit_limit_);  // every sample comes here until complete
     return status::ok;
   }
+  // Whether the alarm raised at latch_from still has breaching cells to compare for its record.
+  bool completing() const noexcept { return end_.breaching != 0 && bank_.alarm.raised; }
   bool flagged(std::size_t i) const noexcept { return ((end_.bits[i / 32] >> (i % 32)) & 1u) != 0; }
   void set_flag(std::size_t i, bool breaching) noexcept {
     if (breaching == flagged(i)) return;
@@ -660,14 +668,16 @@ class detector {
       leader = c;
     }
   }
-  candidate cell_now(std::size_t i) const noexcept { return {i, deviation(bank_, i), bank_.visits[i]}; }
+  candidate cell_now(std::size_t i) const noexcept {
+    return {deviation(bank_, i), static_cast<std::uint32_t>(i), bank_.visits[i]};
+  }
   void nominate_and_clear(std::size_t i) noexcept {
     nominate(end_.leader, cell_now(i));
     set_flag(i, false);
   }
   // The bank's record; for the detector's own bank while it is being completed, completed here.
   alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept {
-    if (&b != &bank_ || !end_.completing) return b.alarm;
+    if (&b != &bank_ || !completing()) return b.alarm;
     candidate leader = end_.leader;
     for (std::size_t i = 0; i < cells; ++i) {
       if (flagged(i)) nominate(leader, cell_now(i));
@@ -682,7 +692,7 @@ class detector {
     const std::uint64_t at = first_test_at();
     if (visit_limit_ == 0 || bank_.alarm.raised || t_c < scan_from(at) || t_c >= at) return;
     for (std::size_t i = 0; i < cells; ++i) evaluate(i);
-    end_.cursor = cells;
+    end_.cursor = static_cast<std::uint32_t>(cells);
   }
   // Out of line, it reads visit_limit_ again itself: the sample path then needs the limit only for
   // its comparison, which takes it straight from memory (x86-64: one instruction fewer).
