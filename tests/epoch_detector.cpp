@@ -5,6 +5,7 @@
 
 #include <bdd/epoch_detector.hpp>
 #include <cmath>
+#include <cstring>
 
 #include "support.hpp"
 
@@ -171,4 +172,63 @@ TEST_CASE("epoch detector: W is at most max_visits / 2 - so that no window of 2W
   CHECK(d.configure_from_double(zero_q, 0.0, 0.1, largest + 1, o) == status::bad_threshold_options);
   CHECK(d.epoch_length() == largest);  // the refusal changed nothing
   CHECK(d.configure_from_double(zero_q, 0.0, 0.1, 0, o) == status::bad_threshold_options);
+}
+
+namespace {
+template <typename Value>
+bool same_threshold(Value a, Value b) {
+  if constexpr (bdd::is_fixed_v<Value>) {
+    return a.raw() == b.raw();
+  } else {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+  }
+}
+}  // namespace
+
+TEST_CASE_TEMPLATE("epoch detector: a restart swaps in a bank prepared step by step - clear cells and its window's table",
+                   Value, float, double, bdd::q16_16) {
+  // After every restart the new window's bank must hold what a restart done at once would give: no
+  // visits from before (checked against counts kept here) and the table of its window n, bit for
+  // bit. W from 1 (everything in one sample) to beyond table_steps::max_steps (one step a sample).
+  using traits = bdd::numeric_traits<Value>;
+  constexpr std::size_t states = 3, actions = 2, cells = states * actions;
+  const double q[states][actions] = {{0.5, 1.0}, {0.0, 2.0}, {1.5, 0.25}};
+  bdd::sequential_options o;
+  o.alpha = 0.01;
+  o.sigma = 0.7;
+  bdd::sequential_threshold<Value> reference;
+  REQUIRE(reference.configure(traits::to_double(traits::from_double(0.3)), cells, o) == status::ok);
+  using table = typename bdd::sequential_threshold<Value>::table_steps;
+  for (const std::uint64_t w : {std::uint64_t{1}, std::uint64_t{2}, std::uint64_t{7}, std::uint64_t{50},
+                                std::uint64_t{table::max_steps + 3}}) {
+    CAPTURE(w);
+    bdd::epoch_detector<states, actions, Value> e;
+    REQUIRE(e.configure_from_double(q, 0.0, 0.3, w, o) == status::ok);
+    test::rng g(w);
+    std::uint32_t counts[2][cells] = {};
+    std::uint64_t window_of[2] = {1, 2};
+    int restarts = 0;
+    for (std::uint64_t t = 0; t < 4 * w + 3; ++t) {
+      const std::size_t x = g.below(states), u = g.below(actions);
+      REQUIRE(e.update(x, u, traits::from_double(g.uniform(-1.0, 1.0)), g.below(states)) == status::ok);
+      for (unsigned b = 0; b < 2; ++b) counts[b][x * actions + u] += 1;
+      const unsigned restarted = e.bank_samples(0) == 0 ? 0u : (e.bank_samples(1) == 0 ? 1u : 2u);
+      if (restarted < 2) {
+        ++restarts;
+        for (std::uint32_t& c : counts[restarted]) c = 0;
+        window_of[restarted] = e.windows_started();
+        reference.begin_epoch(1.0 / (static_cast<double>(window_of[restarted]) *
+                                     (static_cast<double>(window_of[restarted]) + 1.0)));
+        const auto& now = e.bank_threshold(restarted);
+        REQUIRE(now.first_testable_bucket() == reference.first_testable_bucket());
+        for (unsigned k = 0; k < 32; ++k) {
+          const std::uint32_t visits = std::uint32_t{1} << k;
+          REQUIRE(same_threshold(now.threshold(visits, Value{}), reference.threshold(visits, Value{})));
+        }
+      }
+      const unsigned older = e.bank_samples(0) >= e.bank_samples(1) ? 0u : 1u;
+      for (std::size_t i = 0; i < cells; ++i) REQUIRE(e.visits(i / actions, i % actions) == counts[older][i]);
+    }
+    CHECK(restarts == static_cast<int>((4 * w + 3) / w));  // one every W samples
+  }
 }

@@ -244,3 +244,38 @@ TEST_CASE("threshold: the ARMv6-M helpers equal the plain operations") {
     }
   }
 }
+
+TEST_CASE_TEMPLATE("sequential threshold: the table in steps - never more than max_steps - each step a bounded piece",
+                   Value, float, double, q16_16) {
+  // begin_epoch() is table_steps run to the end; here the steps are counted. The options reach both
+  // branches of the growth term (T / rho finite, and not: rho = 1e-300) and tables that stop early.
+  using job = typename bdd::sequential_threshold<Value>::table_steps;
+  unsigned most = 0;
+  for (const double rho : {64.0, 1e-300}) {
+    for (const double sigma : {1e-3, 1.0, 30.0}) {
+      bdd::sequential_options o;
+      o.rho_samples = rho;
+      o.sigma = sigma;
+      bdd::sequential_threshold<Value> t;
+      if (t.configure(0.25, 33, o) != status::ok) continue;
+      for (const double share : {1.0, 1e-9}) {
+        bdd::sequential_threshold<Value> stepped = t;
+        job j;
+        j.start(stepped, share);
+        unsigned steps = 0;
+        while (!j.done()) {
+          j.step(stepped);
+          ++steps;
+        }
+        CHECK(steps <= job::max_steps);
+        most = steps > most ? steps : most;
+        t.begin_epoch(share);
+        CHECK(stepped.first_testable_bucket() == t.first_testable_bucket());
+        for (unsigned k = t.first_testable_bucket(); k < 32; ++k) {
+          CHECK(test::to_double(stepped.threshold(1u << k, Value{})) == test::to_double(t.threshold(1u << k, Value{})));
+        }
+      }
+    }
+  }
+  CHECK(most > job::max_steps / 2);  // a full table takes most of the bound: it is not loose
+}

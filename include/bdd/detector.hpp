@@ -424,6 +424,7 @@ class detector {
       b.visits[i] = 0;
     }
     b.alarm = alarm_record<Value>{};
+    if (&b == &bank_) end_ = warm_up_end{};
     resume(b, 0);
   }
   // The t_c of the latch's first test: max(min_samples, 1).
@@ -441,7 +442,7 @@ class detector {
     } else {
       b.set_samples(t_c, scan_from(at), at, visit_limit_);
     }
-    if (&b == &bank_) rebuild_warm_up_end(t_c);
+    if (&b == &bank_ && at > 1) rebuild_warm_up_end(t_c);  // (at 1 there is no warm-up to end)
   }
   Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept {
     if (!in_range(x, u) || b.visits[x * Actions + u] == 0) return traits::nan();
@@ -690,7 +691,7 @@ class detector {
   void rebuild_warm_up_end(std::uint64_t t_c) noexcept {
     end_ = warm_up_end{};
     const std::uint64_t at = first_test_at();
-    if (visit_limit_ == 0 || bank_.alarm.raised || t_c < scan_from(at) || t_c >= at) return;
+    if (bank_.alarm.raised || t_c < scan_from(at) || t_c >= at) return;
     for (std::size_t i = 0; i < cells; ++i) evaluate(i);
     end_.cursor = static_cast<std::uint32_t>(cells);
   }

@@ -13,12 +13,14 @@
 // False alarms: the n-th window (counting the restarts of both banks in order, n = 1, 2, ...) is
 // tested at level alpha / (n (n + 1)); these sum to alpha, so P(any false alarm, ever) <= alpha under
 // the sequential mode's assumptions (threshold.hpp). Thresholds therefore grow slowly (like
-// sqrt(log n)) over a long deployment; rebuilding a bank's table costs 32 log/sqrt evaluations in
-// double once per W samples.
+// sqrt(log n)) over a long deployment.
 //
-// Cost: update() validates once and accumulates into both banks (O(1)); every W samples one bank
-// is reset (O(S*A)). Memory: one detector (its tables, bank 0, the refusal counts) plus a second
-// bank on the same tables -- less than two detectors.
+// Cost: every update() is O(1), the restarts included. It validates once and accumulates into both
+// banks; a third bank is prepared meanwhile for the next window -- ceil(S*A / W) of its cells
+// cleared and ceil(max_steps / W) steps of its threshold table (32 log/sqrt evaluations in double,
+// threshold.hpp's table_steps: a series term or a Newton iteration a step) per sample -- so that a
+// restart only swaps it in. Memory: one detector (its tables, a bank, the refusal counts) plus two
+// banks on the same tables and the table's job.
 #ifndef BDD_EPOCH_DETECTOR_HPP
 #define BDD_EPOCH_DETECTOR_HPP
 
@@ -63,33 +65,48 @@ class epoch_detector {
     last_window.begin_epoch(window_share(0x1p64));
     if (!last_window.alarms_within(2 * epoch_length)) return status::bad_threshold_options;
     primary_ = fresh;
-    secondary_ = primary_.bank_;
+    spare_[0] = primary_.bank_;
+    spare_[1] = primary_.bank_;
+    for (unsigned b = 0; b < 3; ++b) slot_[b] = static_cast<unsigned char>(b);
     epoch_length_ = epoch_length;
     samples_ = 0;
     windows_started_ = 0;
     alarm_ = {};
-    start_window(0);
-    start_window(1);
+    // What a sample does for the next window: all of it within the W samples before it opens.
+    clear_per_sample_ = (cells + epoch_length - 1) / epoch_length;
+    steps_per_sample_ = (table_job::max_steps + epoch_length - 1) / epoch_length;
+    for (unsigned b = 0; b < 2; ++b) {
+      ++windows_started_;
+      window_of_[b] = windows_started_;
+      bank(b).threshold.begin_epoch(window_share(static_cast<double>(windows_started_)));
+    }
+    prepare_spare_from_scratch();
     next_bank_ = 1;
     until_restart_ = epoch_length;
     return status::ok;
   }
 
-  /// Validates once (the primary detector's tests and refusal counts) and feeds both banks.
+  /// Validates once (the primary detector's tests, in its order, and its refusal counts), feeds both
+  /// banks and prepares the next window's bank a step further.
   status update(std::size_t x, std::size_t u, Value r, std::size_t x_next) noexcept {
-    const status s = primary_.update(x, u, r, x_next);
-    if (BDD_UNLIKELY(s != status::ok)) return s;
-    BDD_ASSUME(x < States && u < Actions && x_next < States);  // what update() just checked
-    // The same sample, already validated; the secondary's counters stay below the cap (W <= max / 2).
-    primary_.add_and_count(secondary_, x * Actions + u, r, x_next);
+    if (BDD_UNLIKELY(x >= States)) return primary_.reject(status::bad_state);
+    if (BDD_UNLIKELY(u >= Actions)) return primary_.reject(status::bad_action);
+    if (BDD_UNLIKELY(x_next >= States)) return primary_.reject(status::bad_next_state);
+    if (BDD_UNLIKELY(!traits::accepts(r))) return primary_.reject(traits::classify_rejected(r));
+    if (BDD_UNLIKELY(epoch_length_ == 0)) return primary_.reject(status::not_configured);
+    // A bank holds at most 2W <= max_visits samples (W <= max_visits / 2): no counter can be full.
+    const std::size_t i = x * Actions + u;
+    primary_.add_and_count(bank(0), i, r, x_next);
+    primary_.add_and_count(bank(1), i, r, x_next);
     ++samples_;
     // Until the first alarm this runs every sample: one test of both banks' flags, and the loop only
     // when one has just been raised.
-    if (!alarm_.raised && BDD_UNLIKELY(primary_.bank_.alarm.raised || secondary_.alarm.raised)) {
+    if (!alarm_.raised && BDD_UNLIKELY(bank(0).alarm.raised || bank(1).alarm.raised)) {
       for (unsigned b = 0; b < 2; ++b) {
         if (bank(b).alarm.raised) raise(b);
       }
     }
+    prepare_spare();
     // bank 1 restarts first at W, then every 2W; bank 0 at 2W, 4W, ... (a countdown: no division)
     if (BDD_UNLIKELY(--until_restart_ == 0)) {
       start_window(next_bank_);
@@ -117,16 +134,48 @@ class epoch_detector {
 
  private:
   friend struct detail::snapshot_access;
+  using traits = numeric_traits<Value>;
   using bank_type = typename detector_type::bank_type;
-  const bank_type& bank(unsigned b) const noexcept { return (b & 1u) == 0 ? primary_.bank_ : secondary_; }
-  bank_type& bank(unsigned b) noexcept { return (b & 1u) == 0 ? primary_.bank_ : secondary_; }
-  unsigned older() const noexcept { return primary_.bank_.samples() >= secondary_.samples() ? 0u : 1u; }
+  using table_job = typename sequential_threshold<Value>::table_steps;
+  static constexpr std::size_t cells = States * Actions;
 
+  // Bank b: 0 and 1 are the two windows' banks, 2 the next window's, being prepared. Three banks in
+  // fixed places (the primary detector's and two more); slot_ says which serves which role.
+  const bank_type& physical(unsigned p) const noexcept { return p == 0 ? primary_.bank_ : spare_[p - 1]; }
+  bank_type& physical(unsigned p) noexcept { return p == 0 ? primary_.bank_ : spare_[p - 1]; }
+  const bank_type& bank(unsigned b) const noexcept { return physical(slot_[b]); }
+  bank_type& bank(unsigned b) noexcept { return physical(slot_[b]); }
+  unsigned older() const noexcept { return bank(0).samples() >= bank(1).samples() ? 0u : 1u; }
+
+  // Bank b's window ends: the prepared bank, its cells clear and its table built, takes its place.
   void start_window(unsigned b) noexcept {
+    const unsigned char retired = slot_[b];
+    slot_[b] = slot_[2];
+    slot_[2] = retired;
     ++windows_started_;
     window_of_[b] = windows_started_;
-    primary_.restart(bank(b));
-    bank(b).threshold.begin_epoch(window_share(static_cast<double>(windows_started_)));
+    bank(b).alarm = alarm_record<Value>{};
+    primary_.resume(bank(b), 0);
+    start_preparing();
+  }
+  // The retired bank becomes the next window's: clearing from its first cell, its table from the start.
+  void start_preparing() noexcept {
+    cleared_ = 0;
+    job_.start(bank(2).threshold, window_share(static_cast<double>(windows_started_ + 1)));
+  }
+  // One sample's share of the preparation (O(1): fixed counts of cells and steps).
+  void prepare_spare() noexcept {
+    bank_type& next = bank(2);
+    for (std::size_t k = 0; k < clear_per_sample_ && cleared_ < cells; ++k, ++cleared_) {
+      next.sums[cleared_] = typename detector_type::accumulator_type{};
+      next.visits[cleared_] = 0;
+    }
+    for (std::uint64_t k = 0; k < steps_per_sample_ && !job_.done(); ++k) job_.step(next.threshold);
+  }
+  // The whole preparation at once (configuration, a restored snapshot).
+  void prepare_spare_from_scratch() noexcept {
+    start_preparing();
+    while (cleared_ < cells || !job_.done()) prepare_spare();
   }
   /// Window n's share of alpha, 1 / (n (n + 1)): the shares sum to 1 over n = 1, 2, ...
   static constexpr double window_share(double n) noexcept { return 1.0 / (n * (n + 1.0)); }
@@ -143,14 +192,18 @@ class epoch_detector {
     alarm_.threshold = a.threshold;
   }
 
-  detector_type primary_{};  // the tables (Q-hat, gamma * V-hat, xi), bank 0 and the refusal counts
-  bank_type secondary_{};    // bank 1, on the primary's tables
+  detector_type primary_{};  // the tables (Q-hat, gamma * V-hat, xi), a bank and the refusal counts
+  bank_type spare_[2]{};     // two more banks on the primary's tables
   std::uint64_t window_of_[2]{};
   // All zero until configured (a static epoch detector lands in .bss); update() refuses every
   // sample before that, so the countdown is never taken.
   std::uint64_t epoch_length_ = 0, samples_ = 0, windows_started_ = 0, until_restart_ = 0;
+  std::uint64_t clear_per_sample_ = 0, steps_per_sample_ = 0;
+  std::size_t cleared_ = 0;  // the next window's bank's cells below this are clear
+  unsigned char slot_[3]{};
   unsigned next_bank_ = 0;
   epoch_alarm_record<Value> alarm_{};
+  table_job job_{};
 };
 
 }  // namespace bdd

@@ -563,8 +563,8 @@ struct snapshot_access {
     using codec = snapshot_codec<V>;
     snapshot_writer w{buffer};
     put_header<monitor>(w, fingerprint(e));
-    put_bank(w, e.primary_, e.primary_.bank_);
-    put_bank(w, e.primary_, e.secondary_);
+    put_bank(w, e.primary_, e.bank(0));
+    put_bank(w, e.primary_, e.bank(1));
     put_counters(w, e.primary_);
     w.u64(e.samples_);
     const epoch_alarm_record<V>& a = e.alarm_;
@@ -612,8 +612,8 @@ struct snapshot_access {
     for (int pass = 0; pass < 2; ++pass) {  // check everything, then write
       const bool commit = pass == 1;
       snapshot_reader r{data + snapshot_header_size};
-      const bank_reading banks[2] = {get_bank(r, e.primary_, commit ? &e.primary_.bank_ : nullptr),
-                                     get_bank(r, e.primary_, commit ? &e.secondary_ : nullptr)};
+      const bank_reading banks[2] = {get_bank(r, e.primary_, commit ? &e.bank(0) : nullptr),
+                                     get_bank(r, e.primary_, commit ? &e.bank(1) : nullptr)};
       bool fine = banks[0].fine && banks[1].fine;
       fine = get_counters(r, commit ? &e.primary_ : nullptr) && fine;
       const std::uint64_t samples = r.u64();
@@ -653,6 +653,7 @@ struct snapshot_access {
           e.window_of_[b] = p.window_of[b];
           e.bank(b).threshold.begin_epoch(e.window_share(static_cast<double>(p.window_of[b])));
         }
+        e.prepare_spare_from_scratch();
       }
     }
     return snapshot_status::ok;

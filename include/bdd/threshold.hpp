@@ -154,22 +154,132 @@ class sequential_threshold {
   }
 
   /// Rebuilds the table for the share alpha_share * alpha of the error budget (the epoch detector
-  /// spends alpha over its epochs this way), 0 < alpha_share <= 1.
+  /// spends alpha over its epochs this way), 0 < alpha_share <= 1: table_steps run to the end.
   void begin_epoch(double alpha_share) noexcept {
-    alpha_share_ = alpha_share;
-    first_testable_ = buckets;
-    const double log_a = log_level();  // once per table: three logs, not three per bucket
-    for (unsigned k = buckets; k-- > 0;) {
-      const double r = conservative(radius_at(k, log_a));
-      double limit = xi_ + r;
-      if (detail::is_finite(limit) && limit - xi_ < r) limit = detail::next_up(limit);  // xi + r rounded down
-      const Value v = round_up(limit);
-      // r grows toward small T: every lower bucket fails too
-      if (!traits::accepts(v) || traits::largest_threshold() < v) break;
-      thresholds_[k] = v;
-      first_testable_ = k;
-    }
+    table_steps job;
+    job.start(*this, alpha_share);
+    while (!job.done()) job.step(*this);
   }
+
+  /// begin_epoch() one step at a time, for a table not in use meanwhile (the epoch detector builds
+  /// its next window's over the samples of the current one): start(), then step() until done().
+  /// A step is one term of a log series, one iteration of a square root, or the few operations that
+  /// join them (at most 6 double operations), so a step's cost is bounded and small; begin_epoch()
+  /// runs the same steps, so the table is the same bit for bit. Per bucket k, from 31 down:
+  ///     r(2^k) = sigma * (sqrt(2^k + rho) * sqrt(L) / 2^k),  L = log(1 + 2^k / rho) - 2 log a
+  /// (mixture_radius), with log a = log alpha + log share - log cells once per table.
+  class table_steps {
+    static constexpr unsigned log_calls = detail::log_steps::steps + 1;    // the steps, then its result
+    static constexpr unsigned sqrt_calls = detail::sqrt_steps::steps + 1;
+
+   public:
+    /// step() calls from start() to done(), at most: three logs, then per bucket at most two logs,
+    /// two square roots and the store.
+    static constexpr unsigned max_steps = 3 * log_calls + buckets * (2 * log_calls + 2 * sqrt_calls + 1);
+
+    void start(sequential_threshold& t, double alpha_share) noexcept {
+      t.alpha_share_ = alpha_share;
+      t.first_testable_ = buckets;
+      log_ = detail::log_steps(t.options_.alpha);
+      phase_ = phase::log_alpha;
+    }
+    bool done() const noexcept { return phase_ == phase::done; }
+    void step(sequential_threshold& t) noexcept {
+      if (running_log() && !log_.done()) return log_.step();
+      if (running_sqrt() && !sqrt_.done()) return sqrt_.step();
+      switch (phase_) {
+        case phase::log_alpha:
+          log_sum_ = log_.result();
+          log_ = detail::log_steps(t.alpha_share_);
+          phase_ = phase::log_share;
+          return;
+        case phase::log_share:
+          log_sum_ += log_.result();
+          log_ = detail::log_steps(static_cast<double>(t.cells_));
+          phase_ = phase::log_cells;
+          return;
+        case phase::log_cells:
+          log_a_ = log_sum_ - log_.result();
+          bucket_ = buckets;
+          return next_bucket(t);
+        case phase::growth:
+          growth_ = log_.result();
+          return roots(t);
+        case phase::log_count:
+          growth_ = log_.result();
+          log_ = detail::log_steps(t.options_.rho_samples);
+          phase_ = phase::log_rho;
+          return;
+        case phase::log_rho:
+          growth_ -= log_.result();
+          return roots(t);
+        case phase::root_of_count:
+          root_of_count_ = sqrt_.result();
+          sqrt_ = detail::sqrt_steps(growth_ - 2.0 * log_a_);
+          phase_ = phase::root_of_level;
+          return;
+        case phase::root_of_level:
+          radius_ = t.options_.sigma * (root_of_count_ * sqrt_.result() / count_);
+          phase_ = phase::store;
+          return;
+        case phase::store:
+          // r grows toward small T: once a bucket has no threshold, no lower one has
+          if (!t.store(bucket_, radius_)) {
+            phase_ = phase::done;
+            return;
+          }
+          return next_bucket(t);
+        case phase::done:
+          return;
+      }
+    }
+
+   private:
+    enum class phase : unsigned char {
+      done,  // 0: a job in static storage is idle
+      log_alpha,
+      log_share,
+      log_cells,
+      growth,
+      log_count,
+      log_rho,
+      root_of_count,
+      root_of_level,
+      store
+    };
+    bool running_log() const noexcept {
+      return phase_ == phase::log_alpha || phase_ == phase::log_share || phase_ == phase::log_cells ||
+             phase_ == phase::growth || phase_ == phase::log_count || phase_ == phase::log_rho;
+    }
+    bool running_sqrt() const noexcept { return phase_ == phase::root_of_count || phase_ == phase::root_of_level; }
+    void next_bucket(const sequential_threshold& t) noexcept {
+      if (bucket_ == 0) {
+        phase_ = phase::done;
+        return;
+      }
+      --bucket_;
+      count_ = static_cast<double>(std::uint64_t{1} << bucket_);
+      const double ratio = count_ / t.options_.rho_samples;
+      // as mixture_radius: log(1 + T/rho) while T/rho is finite, else log T - log rho
+      if (detail::is_finite(ratio)) {
+        log_ = detail::log_steps(1.0 + ratio);
+        phase_ = phase::growth;
+      } else {
+        log_ = detail::log_steps(count_);
+        phase_ = phase::log_count;
+      }
+    }
+    void roots(const sequential_threshold& t) noexcept {
+      sqrt_ = detail::sqrt_steps(count_ + t.options_.rho_samples);
+      phase_ = phase::root_of_count;
+    }
+
+    detail::log_steps log_{};
+    detail::sqrt_steps sqrt_{};
+    double log_sum_ = 0.0, log_a_ = 0.0, count_ = 0.0, growth_ = 0.0, root_of_count_ = 0.0, radius_ = 0.0;
+    unsigned bucket_ = 0;
+    phase phase_ = phase::done;
+  };
 
   /// Whether a cell of at most `visits` visits can alarm under this table: the bucket of some
   /// T <= visits has a threshold.
@@ -230,6 +340,18 @@ class sequential_threshold {
   }
 
   bool configured() const noexcept { return cells_ != 0; }
+  // Bucket k's threshold from its radius: xi + r rounded up to Value; false (and nothing stored)
+  // if Value cannot hold it or it exceeds largest_threshold().
+  bool store(unsigned k, double radius) noexcept {
+    const double r = conservative(radius);
+    double limit = xi_ + r;
+    if (detail::is_finite(limit) && limit - xi_ < r) limit = detail::next_up(limit);  // xi + r rounded down
+    const Value v = round_up(limit);
+    if (!traits::accepts(v) || traits::largest_threshold() < v) return false;
+    thresholds_[k] = v;
+    first_testable_ = k;
+    return true;
+  }
 
   // Every member starts at zero, so that a detector in static storage lands in .bss: unconfigured
   // (cells_ == 0), the table is never consulted (a detector accepts no sample before configure).

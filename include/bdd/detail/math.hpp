@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // bdd/detail/math.hpp -- the few elementary functions bdd needs, without <cmath>: natural log and
-// square root in double, constexpr. They run once, at configuration (the sequential threshold's
-// radius table), never per sample.
+// square root in double, constexpr. They build the sequential threshold's radius table: once at
+// configuration, and in the epoch detector one step per sample for its next window's table.
 //
 // Accuracy (tests/threshold.cpp checks it against <cmath>): log within 4 ulp for normal
 // positive arguments, sqrt within 1 ulp. Both return NaN for arguments outside their domain.
@@ -35,48 +35,104 @@ constexpr double double_of(std::uint64_t b) noexcept {
 #endif
 }
 
-/// Natural logarithm. x = m * 2^e with m in [sqrt(1/2), sqrt(2)); log x = e ln 2 + 2 atanh(z),
-/// z = (m - 1)/(m + 1), |z| < 0.172, whose odd series converges to double precision in 12 terms.
+/// Natural logarithm, one term of its series at a time: construct, step() until done(), result().
+/// x = m * 2^e with m in [sqrt(1/2), sqrt(2)); log x = e ln 2 + 2 atanh(z), z = (m - 1)/(m + 1),
+/// |z| < 0.172, whose odd series converges to double precision in 21 terms. log() runs these very
+/// steps, so a computation spread over many calls (the epoch detector's next table) gives its bits.
+class log_steps {
+ public:
+  static constexpr int steps = 21;  ///< step() calls from construction to done(), at most
+  constexpr log_steps() noexcept = default;  // all zero (an object in .bss); not a computation
+  constexpr explicit log_steps(double x) noexcept : k_(1) {
+    if (!(x > 0.0) || !is_finite(x)) {
+      special_ = x == 0.0 ? -std::numeric_limits<double>::infinity()
+                          : (x > 0.0 ? x : std::numeric_limits<double>::quiet_NaN());
+      special_case_ = true;
+      k_ = last_k + 2;
+      return;
+    }
+    if (x < 0x1p-1022) {  // subnormal: scale into the normal range first (exact)
+      x *= 0x1p54;
+      e_ -= 54;
+    }
+    const std::uint64_t b = bits_of(x);
+    e_ += static_cast<int>((b >> 52) & 0x7FF) - 1023;
+    double m = double_of((b & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull);  // [1, 2)
+    if (m > 1.4142135623730951) {
+      m *= 0.5;  // exact
+      e_ += 1;
+    }
+    const double z = (m - 1.0) / (m + 1.0);
+    z2_ = z * z;
+    term_ = z;
+  }
+  constexpr bool done() const noexcept { return k_ > last_k; }
+  constexpr void step() noexcept {
+    sum_ += term_ / k_;
+    term_ *= z2_;
+    k_ += 2;
+  }
+  constexpr double result() const noexcept {
+    if (special_case_) return special_;
+    constexpr double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
+    return static_cast<double>(e_) * ln2_hi + (2.0 * sum_ + static_cast<double>(e_) * ln2_lo);
+  }
+
+ private:
+  static constexpr int last_k = 2 * steps - 1;
+  double z2_ = 0.0, term_ = 0.0, sum_ = 0.0;
+  double special_ = 0.0;  // the result for x <= 0, infinity or NaN
+  int e_ = 0, k_ = 0;
+  bool special_case_ = false;
+};
+
+/// Square root by Newton's iteration from an exponent-halved first guess, then two correction steps
+/// toward the correctly rounded result; one iteration a step, as log_steps.
+class sqrt_steps {
+ public:
+  static constexpr int steps = 10;  ///< step() calls from construction to done(), at most
+  constexpr sqrt_steps() noexcept = default;  // all zero (an object in .bss); not a computation
+  constexpr explicit sqrt_steps(double x) noexcept : x_(x) {
+    if (x < 0.0 || is_nan(x)) {
+      y_ = std::numeric_limits<double>::quiet_NaN();
+      k_ = steps;
+    } else if (x == 0.0 || !is_finite(x)) {
+      y_ = x;
+      k_ = steps;
+    } else {
+      y_ = double_of(((bits_of(x) >> 1) + (0x3FF0000000000000ull >> 1)));  // ~sqrt(x) within a factor 1.5
+    }
+  }
+  constexpr bool done() const noexcept { return k_ >= steps; }
+  constexpr void step() noexcept {
+    if (k_ < newton_steps) {
+      y_ = 0.5 * (y_ + x_ / y_);
+    } else {  // Newton converges from above; step down one ulp while that is still at least as close
+      const double below = double_of(bits_of(y_) - 1);
+      if (detail::abs(below * below - x_) <= detail::abs(y_ * y_ - x_)) y_ = below;
+    }
+    ++k_;
+  }
+  constexpr double result() const noexcept { return y_; }
+
+ private:
+  static constexpr int newton_steps = 8;
+  double x_ = 0.0, y_ = 0.0;
+  int k_ = 0;
+};
+
+/// Natural logarithm (log_steps run to the end).
 constexpr double log(double x) noexcept {
-  if (!(x > 0.0) || !is_finite(x))
-    return x == 0.0 ? -std::numeric_limits<double>::infinity()
-                    : (x > 0.0 ? x : std::numeric_limits<double>::quiet_NaN());
-  int e = 0;
-  if (x < 0x1p-1022) {  // subnormal: scale into the normal range first (exact)
-    x *= 0x1p54;
-    e -= 54;
-  }
-  const std::uint64_t b = bits_of(x);
-  e += static_cast<int>((b >> 52) & 0x7FF) - 1023;
-  double m = double_of((b & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull);  // [1, 2)
-  if (m > 1.4142135623730951) {
-    m *= 0.5;  // exact
-    e += 1;
-  }
-  const double z = (m - 1.0) / (m + 1.0), z2 = z * z;
-  double term = z, sum = 0.0;
-  for (int k = 1; k <= 41; k += 2) {
-    sum += term / k;
-    term *= z2;
-  }
-  constexpr double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10;
-  return static_cast<double>(e) * ln2_hi + (2.0 * sum + static_cast<double>(e) * ln2_lo);
+  log_steps s(x);
+  while (!s.done()) s.step();
+  return s.result();
 }
 
-/// Square root by Newton's iteration from an exponent-halved first guess; then one correction step
-/// toward the correctly rounded result.
+/// Square root (sqrt_steps run to the end).
 constexpr double sqrt(double x) noexcept {
-  if (x < 0.0 || is_nan(x)) return std::numeric_limits<double>::quiet_NaN();
-  if (x == 0.0 || !is_finite(x)) return x;
-  const std::uint64_t b = bits_of(x);
-  double y = double_of(((b >> 1) + (0x3FF0000000000000ull >> 1)));  // ~sqrt(x) within a factor 1.5
-  for (int k = 0; k < 8; ++k) y = 0.5 * (y + x / y);
-  // Newton converges from above; step down one ulp while that is still at least as close.
-  for (int k = 0; k < 2; ++k) {
-    const double below = double_of(bits_of(y) - 1);
-    if (detail::abs(below * below - x) <= detail::abs(y * y - x)) y = below;
-  }
-  return y;
+  sqrt_steps s(x);
+  while (!s.done()) s.step();
+  return s.result();
 }
 
 }  // namespace bdd::detail
