@@ -164,52 +164,65 @@ class sequential_threshold {
   /// begin_epoch() one step at a time, for a table not in use meanwhile (the epoch detector builds
   /// its next window's over the samples of the current one): start(), then step() until done().
   /// A step is one term of a log series, one iteration of a square root, or the few operations that
-  /// join them (at most 6 double operations), so a step's cost is bounded and small; begin_epoch()
-  /// runs the same steps, so the table is the same bit for bit. Per bucket k, from 31 down:
+  /// join them -- at most one double division and a handful of other double operations -- so its
+  /// cost is bounded and small; begin_epoch() runs the same steps, so the table is the same bit for
+  /// bit. Per bucket k, from 31 down:
   ///     r(2^k) = sigma * (sqrt(2^k + rho) * sqrt(L) / 2^k),  L = log(1 + 2^k / rho) - 2 log a
   /// (mixture_radius), with log a = log alpha + log share - log cells once per table.
   class table_steps {
-    static constexpr unsigned log_calls = detail::log_steps::steps + 1;    // the steps, then its result
+    // A log takes a step to start (its argument's reduction holds a division), its terms, and one to
+    // take its result; a square root its iterations and one more.
+    static constexpr unsigned log_calls = detail::log_steps::steps + 2;
     static constexpr unsigned sqrt_calls = detail::sqrt_steps::steps + 1;
 
    public:
-    /// step() calls from start() to done(), at most: three logs, then per bucket at most two logs,
-    /// two square roots and the store.
-    static constexpr unsigned max_steps = 3 * log_calls + buckets * (2 * log_calls + 2 * sqrt_calls + 1);
+    /// step() calls from start() to done(), at most: three logs, then per bucket one step to begin
+    /// it, at most two logs, two square roots, and the store.
+    static constexpr unsigned max_steps = 3 * log_calls + buckets * (2 + 2 * log_calls + 2 * sqrt_calls);
 
     void start(sequential_threshold& t, double alpha_share) noexcept {
       t.alpha_share_ = alpha_share;
       t.first_testable_ = buckets;
-      log_ = detail::log_steps(t.options_.alpha);
-      phase_ = phase::log_alpha;
+      begin_log(t.options_.alpha, phase::log_alpha);
     }
     bool done() const noexcept { return phase_ == phase::done; }
     void step(sequential_threshold& t) noexcept {
       if (running_log() && !log_.done()) return log_.step();
       if (running_sqrt() && !sqrt_.done()) return sqrt_.step();
       switch (phase_) {
+        case phase::log_start:
+          log_ = detail::log_steps(argument_);
+          phase_ = then_;
+          return;
         case phase::log_alpha:
           log_sum_ = log_.result();
-          log_ = detail::log_steps(t.alpha_share_);
-          phase_ = phase::log_share;
-          return;
+          return begin_log(t.alpha_share_, phase::log_share);
         case phase::log_share:
           log_sum_ += log_.result();
-          log_ = detail::log_steps(static_cast<double>(t.cells_));
-          phase_ = phase::log_cells;
-          return;
+          return begin_log(static_cast<double>(t.cells_), phase::log_cells);
         case phase::log_cells:
           log_a_ = log_sum_ - log_.result();
           bucket_ = buckets;
-          return next_bucket(t);
+          phase_ = phase::bucket;
+          return;
+        case phase::bucket: {
+          if (bucket_ == 0) {
+            phase_ = phase::done;
+            return;
+          }
+          --bucket_;
+          count_ = static_cast<double>(std::uint64_t{1} << bucket_);
+          const double ratio = count_ / t.options_.rho_samples;
+          // as mixture_radius: log(1 + T/rho) while T/rho is finite, else log T - log rho
+          if (detail::is_finite(ratio)) return begin_log(1.0 + ratio, phase::growth);
+          return begin_log(count_, phase::log_count);
+        }
         case phase::growth:
           growth_ = log_.result();
           return roots(t);
         case phase::log_count:
           growth_ = log_.result();
-          log_ = detail::log_steps(t.options_.rho_samples);
-          phase_ = phase::log_rho;
-          return;
+          return begin_log(t.options_.rho_samples, phase::log_rho);
         case phase::log_rho:
           growth_ -= log_.result();
           return roots(t);
@@ -224,11 +237,8 @@ class sequential_threshold {
           return;
         case phase::store:
           // r grows toward small T: once a bucket has no threshold, no lower one has
-          if (!t.store(bucket_, radius_)) {
-            phase_ = phase::done;
-            return;
-          }
-          return next_bucket(t);
+          phase_ = t.store(bucket_, radius_) ? phase::bucket : phase::done;
+          return;
         case phase::done:
           return;
       }
@@ -237,9 +247,11 @@ class sequential_threshold {
    private:
     enum class phase : unsigned char {
       done,  // 0: a job in static storage is idle
+      log_start,
       log_alpha,
       log_share,
       log_cells,
+      bucket,
       growth,
       log_count,
       log_rho,
@@ -252,22 +264,11 @@ class sequential_threshold {
              phase_ == phase::growth || phase_ == phase::log_count || phase_ == phase::log_rho;
     }
     bool running_sqrt() const noexcept { return phase_ == phase::root_of_count || phase_ == phase::root_of_level; }
-    void next_bucket(const sequential_threshold& t) noexcept {
-      if (bucket_ == 0) {
-        phase_ = phase::done;
-        return;
-      }
-      --bucket_;
-      count_ = static_cast<double>(std::uint64_t{1} << bucket_);
-      const double ratio = count_ / t.options_.rho_samples;
-      // as mixture_radius: log(1 + T/rho) while T/rho is finite, else log T - log rho
-      if (detail::is_finite(ratio)) {
-        log_ = detail::log_steps(1.0 + ratio);
-        phase_ = phase::growth;
-      } else {
-        log_ = detail::log_steps(count_);
-        phase_ = phase::log_count;
-      }
+    // The next step starts log(x); once it is done, phase `then` takes its result.
+    void begin_log(double x, phase then) noexcept {
+      argument_ = x;
+      then_ = then;
+      phase_ = phase::log_start;
     }
     void roots(const sequential_threshold& t) noexcept {
       sqrt_ = detail::sqrt_steps(count_ + t.options_.rho_samples);
@@ -276,9 +277,10 @@ class sequential_threshold {
 
     detail::log_steps log_{};
     detail::sqrt_steps sqrt_{};
-    double log_sum_ = 0.0, log_a_ = 0.0, count_ = 0.0, growth_ = 0.0, root_of_count_ = 0.0, radius_ = 0.0;
+    double argument_ = 0.0, log_sum_ = 0.0, log_a_ = 0.0, count_ = 0.0, growth_ = 0.0, root_of_count_ = 0.0;
+    double radius_ = 0.0;
     unsigned bucket_ = 0;
-    phase phase_ = phase::done;
+    phase phase_ = phase::done, then_ = phase::done;
   };
 
   /// Whether a cell of at most `visits` visits can alarm under this table: the bucket of some
