@@ -264,9 +264,12 @@ class detector {
       // Every sample tests its cell's cap (sequential mode tests the latch from its first sample on:
       // no accumulation path to shorten; ARMv6-M, BDD_FOLD_CAP_INTO_T_C).
       if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) return reject_full_cell();
-      const accumulator_type before = bank_.sums[i];
+      if (bank_.count_sample()) {
+        if (BDD_UNLIKELY(bank_.before_armed())) return add_and_end_warm_up(i, r, x_next);
+        add_to_cell(bank_, i, r, x_next);
+        return test_cell(bank_, i);
+      }
       add_to_cell(bank_, i, r, x_next);
-      if (bank_.count_sample()) return test_after_update(i, before);
       return status::ok;
     }
   }
@@ -403,12 +406,6 @@ class detector {
     const accumulator_type before = bank_.sums[i];
     add_to_cell(bank_, i, r, x_next);
     return end_warm_up(i, before);
-  }
-  // A sample counted at or past the trigger, its cell updated (`before`: the cell's sum before it):
-  // the warm-up's end up to t_c = latch_from, after it the armed latch's test of the updated cell.
-  status test_after_update(std::size_t i, accumulator_type before) noexcept {
-    if (BDD_UNLIKELY(bank_.before_armed())) return end_warm_up(i, before);
-    return test_cell(bank_, i);
   }
   // The epoch detector's second bank: a sample already validated, whose cell cannot be full there
   // (W <= max_visits / 2). Its latch tests from the first sample (no warm-up), so testing the
