@@ -11,30 +11,30 @@ set(mps2-an386_q16_update_stack_max 36)             # 32
 set(mps2-an386_q16_check_stack_max 106)             # 96
 set(mps2-an386_f32_update_stack_max 24)             # 24
 set(mps2-an386_f32_check_stack_max 72)              # 64
-set(mps2-an386_q16_sizeof_max 720)                  # 720: the state is exact, no margin
-set(mps2-an386_f32_sizeof_max 720)                  # 720
-set(mps2-an386_q16_sequential_sizeof_max 896)       # 896
-set(mps2-an386_q16_epoch_sizeof_max 1640)           # 1640: 1.83x the sequential detector
-set(mps2-an386_flash_max 30400)                     # 27644: with the snapshot across a reset
+set(mps2-an386_q16_sizeof_max 752)                  # 752: the state is exact, no margin (32 B of it the warm-up's end)
+set(mps2-an386_f32_sizeof_max 752)                  # 752
+set(mps2-an386_q16_sequential_sizeof_max 928)       # 928
+set(mps2-an386_q16_epoch_sizeof_max 2472)           # 2472: three banks (the next window's prepared meanwhile) and the table's job
+set(mps2-an386_flash_max 34100)                     # 30972: with the snapshot across a reset
 set(mps2-an386_ram_max 1765)                        # 1604
 
-set(microbit_q16_update_max 502)                    # 456: the latch's 16x16-bit products inline (no libgcc)
+set(microbit_q16_update_max 572)                    # 520: the latch's 16x16-bit products inline (no libgcc)
 set(microbit_q16_check_max 717)                     # 652
-set(microbit_f32_update_max 490)                    # 444: the pruning product from 16x16 ones (no libgcc)
+set(microbit_f32_update_max 561)                    # 510: the pruning product from 16x16 ones (no libgcc)
 set(microbit_f32_check_max 629)                     # 572
 set(microbit_q16_update_stack_max 56)               # 48: the 16x16 partial products in registers
 set(microbit_q16_check_stack_max 141)               # 128
 set(microbit_f32_update_stack_max 56)               # 48
 set(microbit_f32_check_stack_max 106)               # 96
-set(microbit_q16_sizeof_max 720)                    # 720
-set(microbit_f32_sizeof_max 720)                    # 720
-set(microbit_q16_sequential_sizeof_max 896)         # 896
-set(microbit_q16_epoch_sizeof_max 1640)             # 1640
-set(microbit_flash_max 38800)                       # 34480: with the snapshot across a reset
+set(microbit_q16_sizeof_max 752)                    # 752
+set(microbit_f32_sizeof_max 752)                    # 752
+set(microbit_q16_sequential_sizeof_max 928)         # 928
+set(microbit_q16_epoch_sizeof_max 2472)             # 2472
+set(microbit_flash_max 43200)                       # 39312: with the snapshot across a reset
 set(microbit_ram_max 1765)                          # 1604
 # A minimal q16_16 monitor configured from raw tables (config_probe.cpp; from double: 5288 / 9896)
-set(mps2-an386_config_raw_flash_max 3250)           # 2952
-set(microbit_config_raw_flash_max 3610)             # 3280
+set(mps2-an386_config_raw_flash_max 4640)           # 4216: the warm-up's end (per-cell bits, record completion) is linked in
+set(microbit_config_raw_flash_max 5900)             # 5360
 # RV32IMAC on QEMU virt
 set(virt_q16_update_max 506)                        # 460
 set(virt_q16_check_max 753)                         # 684
@@ -44,14 +44,14 @@ set(virt_q16_update_stack_max 8)                    # 0
 set(virt_q16_check_stack_max 88)                    # 80
 set(virt_f32_update_stack_max 53)                   # 48
 set(virt_f32_check_stack_max 106)                   # 96
-set(virt_q16_sizeof_max 720)                        # 720
-set(virt_f32_sizeof_max 720)                        # 720
-set(virt_q16_sequential_sizeof_max 896)             # 896
-set(virt_q16_epoch_sizeof_max 1640)                 # 1640
-set(virt_flash_max 36400)                           # 33136: with the snapshot across a reset
+set(virt_q16_sizeof_max 752)                        # 752
+set(virt_f32_sizeof_max 752)                        # 752
+set(virt_q16_sequential_sizeof_max 928)             # 928
+set(virt_q16_epoch_sizeof_max 2472)                 # 2472
+set(virt_flash_max 41300)                           # 37552: with the snapshot across a reset
 set(virt_ram_max 1765)                              # 1608
-set(virt_config_raw_flash_max 3980)                 # 3616 (from double: 7968)
+set(virt_config_raw_flash_max 5900)                 # 5360 (from double: 9960)
 # save_snapshot + restore_snapshot for detector<11, 3, q16_16>: flash they add to the minimal monitor
-set(mps2-an386_snapshot_flash_max 2300)             # 2088
-set(microbit_snapshot_flash_max 2480)               # 2256
-set(virt_snapshot_flash_max 2540)                   # 2312
+set(mps2-an386_snapshot_flash_max 3130)             # 2848: restore rebuilds the warm-up's end, save completes the record
+set(microbit_snapshot_flash_max 3160)               # 2872
+set(virt_snapshot_flash_max 3490)                   # 3168

@@ -2,7 +2,7 @@
 cmake_minimum_required(VERSION 3.21)
 # The cost of every single update() call, from the QEMU counting plugin's per-call mode over the
 # worst-case benches (worst_case.cpp): mean, the largest call and their ratio per mode and shape.
-# Writes REPORT and enforces BOUNDS (the largest call).
+# Writes REPORT and enforces BOUNDS (the largest call) and the contract that it is at most 4x the mean.
 #   -DNM= -DQEMU="qemu-system-arm;-M;..." -DPLUGIN= -DBIN_DIR= -DTARGET_NAME= -DSHAPES="11x3;32x4"
 #   -DREPORT= -DBOUNDS=
 include(${CMAKE_CURRENT_LIST_DIR}/../../benchmarks/hundredths.cmake)
@@ -54,6 +54,10 @@ foreach(mode 0 1 2)
       set(failed "${failed}no bound ${TARGET_NAME}_worst_${mode}_${shape}_max in ${BOUNDS} (measured ${max})\n")
     elseif(max GREATER bound)
       set(failed "${failed}${TARGET_NAME} ${name} ${shape}: the largest update() call took ${max} instructions, above the bound ${bound}\n")
+    endif()
+    # The real-time contract (README): no call costs more than 4x the mean call.
+    if(ratio_x100 GREATER 400)
+      set(failed "${failed}${TARGET_NAME} ${name} ${shape}: the largest update() call is ${ratio}x the mean, above 4x\n")
     endif()
   endforeach()
 endforeach()

@@ -2,10 +2,11 @@
 // Firmware benchmark for the cost of every single update() call under QEMU: the counting plugin's
 // entry= mode (toolchain/qemu/icount_plugin.cpp) records the instructions of each call, so the
 // report shows the mean, the distribution and the worst call. Built per mode and shape:
-//   WORST_MODE 0: paper mode -- the warm-up for the first half of the stream, then min_samples is
-//                 reached (the latch's one full scan) and the latch tests every sample;
+//   WORST_MODE 0: paper mode -- the warm-up for the first half of the stream (its last cells
+//                 samples the warm-up's end), then the latch armed, testing every sample;
 //              1: sequential mode, the latch testing every sample;
-//              2: the epoch detector, with W = samples / 8 (window restarts included).
+//              2: the epoch detector, with W = samples / 8 (window restarts, and the next
+//                 window's preparation, included).
 //   WORST_STATES x WORST_ACTIONS: the table; Q16.16 throughout.
 // A synthetic stream: uniform states and actions, rewards 0..4, Q-hat in [0, 5); the bound is so
 // large that no alarm ends the latch's testing part way.
