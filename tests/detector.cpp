@@ -308,8 +308,8 @@ TEST_CASE_TEMPLATE("detector: the latched alarm equals check() after every sampl
   CHECK(at_warm_up_end >= 5);  // the warm-up's end raised some of them, beyond the table's size too
 }
 
-TEST_CASE_TEMPLATE("detector: the warm-up's end names check()'s cell - equal means go to the lower index", Value,
-                   float, double, q16_16) {
+TEST_CASE_TEMPLATE("detector: the warm-up's end names check()'s cell - equal means go to the lower index", Value, float,
+                   double, q16_16) {
   // Q-hat = 0, gamma = 0: d = -r; xi = 0.5. Three cells, min_samples = 12 > 3 cells: the cursor
   // evaluates cells before t_c = 12. Cells 2 and 1 reach mean 2 (cell 2 first), cell 0 stays at 0.
   const Value q[3][1] = {};

@@ -185,8 +185,9 @@ bool same_threshold(Value a, Value b) {
 }
 }  // namespace
 
-TEST_CASE_TEMPLATE("epoch detector: a restart swaps in a bank prepared step by step - clear cells and its window's table",
-                   Value, float, double, bdd::q16_16) {
+TEST_CASE_TEMPLATE(
+    "epoch detector: a restart swaps in a bank prepared step by step - clear cells and its window's table", Value,
+    float, double, bdd::q16_16) {
   // After every restart the new window's bank must hold what a restart done at once would give: no
   // visits from before (checked against counts kept here) and the table of its window n, bit for
   // bit. W from 1 (everything in one sample) to beyond table_steps::max_steps (one step a sample).
@@ -199,8 +200,8 @@ TEST_CASE_TEMPLATE("epoch detector: a restart swaps in a bank prepared step by s
   bdd::sequential_threshold<Value> reference;
   REQUIRE(reference.configure(traits::to_double(traits::from_double(0.3)), cells, o) == status::ok);
   using table = typename bdd::sequential_threshold<Value>::table_steps;
-  for (const std::uint64_t w : {std::uint64_t{1}, std::uint64_t{2}, std::uint64_t{7}, std::uint64_t{50},
-                                std::uint64_t{table::max_steps + 3}}) {
+  for (const std::uint64_t w :
+       {std::uint64_t{1}, std::uint64_t{2}, std::uint64_t{7}, std::uint64_t{50}, std::uint64_t{table::max_steps + 3}}) {
     CAPTURE(w);
     bdd::epoch_detector<states, actions, Value> e;
     REQUIRE(e.configure_from_double(q, 0.0, 0.3, w, o) == status::ok);
@@ -217,8 +218,8 @@ TEST_CASE_TEMPLATE("epoch detector: a restart swaps in a bank prepared step by s
         ++restarts;
         for (std::uint32_t& c : counts[restarted]) c = 0;
         window_of[restarted] = e.windows_started();
-        reference.begin_epoch(1.0 / (static_cast<double>(window_of[restarted]) *
-                                     (static_cast<double>(window_of[restarted]) + 1.0)));
+        reference.begin_epoch(
+            1.0 / (static_cast<double>(window_of[restarted]) * (static_cast<double>(window_of[restarted]) + 1.0)));
         const auto& now = e.bank_threshold(restarted);
         REQUIRE(now.first_testable_bucket() == reference.first_testable_bucket());
         for (unsigned k = 0; k < 32; ++k) {

@@ -541,3 +541,32 @@ TEST_CASE("snapshot: the bytes do not depend on the layout switches") {
   CHECK(stored_crc(snapshot_of(float_sequential)) == 3689330652u);
   CHECK(stored_crc(snapshot_of(double_epoch)) == 139547430u);
 }
+
+TEST_CASE_TEMPLATE("snapshot: restored during the warm-up's end - a cell that breached before still raises the alarm",
+                   Value, float, double, bdd::q16_16) {
+  // Q-hat = 0, gamma = 0: d = -r; xi = 0.5; 3 cells, min_samples = 12: the warm-up's end is t_c = 10
+  // to 12. Cell 2 reaches mean 2 in the first samples and is never updated again; the snapshot is
+  // taken at t_c = 10, before the cursor reaches cell 2. At t_c = 12 check() breaches on cell 2, so the
+  // restored detector must raise there too, and record cell 2.
+  using D = bdd::detector<3, 1, Value>;
+  const Value q[3][1] = {};
+  const Value bound = bdd::numeric_traits<Value>::from_double(0.5);
+  D before(q, Value(0), bound, 12);
+  for (int k = 0; k < 3; ++k)
+    REQUIRE(before.update(2, 0, bdd::numeric_traits<Value>::from_double(-2.0), 0) == status::ok);
+  for (int k = 3; k < 10; ++k) REQUIRE(before.update(0, 0, Value(0), 0) == status::ok);
+  const bytes saved = snapshot_of(before);
+  D after(q, Value(0), bound, 12);
+  REQUIRE(bdd::restore_snapshot(after, saved.data(), saved.size()) == snapshot_status::ok);
+  for (int k = 10; k < 12; ++k) {
+    CHECK_FALSE(after.breached());
+    REQUIRE(after.update(0, 0, Value(0), 0) == status::ok);
+    REQUIRE(before.update(0, 0, Value(0), 0) == status::ok);
+  }
+  REQUIRE(after.check().breach);
+  CHECK(after.breached());
+  CHECK(before.breached());
+  CHECK(after.alarm().sample == 12);
+  CHECK(after.alarm().x == 2);
+  CHECK(snapshot_of(after) == snapshot_of(before));
+}

@@ -184,8 +184,8 @@ TEST_CASE_TEMPLATE("sequential mode: false alarms stay below alpha when |mean| =
   CHECK(detections >= 190);
 }
 
-TEST_CASE_TEMPLATE("sequential mode: the warm-up's one scan finds a cell over its threshold since before min_samples",
-                   Value, float, double, q16_16) {
+TEST_CASE_TEMPLATE("sequential mode: the warm-up's end finds a cell over its threshold since before min_samples", Value,
+                   float, double, q16_16) {
   // Q-hat = 0, gamma = 0: d = -r. Cell (0,0) is driven far over its threshold in the first 20
   // samples, then never visited again; only clean samples of cell (1,1) follow. The latch starts at
   // min_samples = 100: the alarm must come exactly there, naming (0,0).
@@ -208,8 +208,8 @@ TEST_CASE_TEMPLATE("sequential mode: the warm-up's one scan finds a cell over it
   CHECK(d.alarm().threshold == d.threshold_policy().threshold(20, Value{}));
 }
 
-TEST_CASE_TEMPLATE("paper mode: the warm-up's one scan finds a kept cell over xi since before min_samples", Value,
-                   float, double, q16_16) {
+TEST_CASE_TEMPLATE("paper mode: the warm-up's end finds a kept cell over xi since before min_samples", Value, float,
+                   double, q16_16) {
   const Value q[2][2] = {};
   bdd::detector<2, 2, Value> d(q, Value(0), test::from_double<Value>(0.1), 100);
   for (int k = 0; k < 20; ++k) REQUIRE(d.update(0, 0, test::from_double<Value>(-1.0), 0) == status::ok);
@@ -272,7 +272,12 @@ TEST_CASE_TEMPLATE("sequential threshold: the table in steps - never more than m
         t.begin_epoch(share);
         CHECK(stepped.first_testable_bucket() == t.first_testable_bucket());
         for (unsigned k = t.first_testable_bucket(); k < 32; ++k) {
-          CHECK(test::to_double(stepped.threshold(1u << k, Value{})) == test::to_double(t.threshold(1u << k, Value{})));
+          const double got = test::to_double(stepped.threshold(1u << k, Value{}));
+          CHECK(got == test::to_double(t.threshold(1u << k, Value{})));
+          // against mixture_radius (radius_at_bucket), which composes log and sqrt without the job
+          const double want = 0.25 + t.radius_at_bucket(k);
+          CHECK(got >= want);
+          CHECK(got - want <= (bdd::is_fixed_v<Value> ? std::ldexp(1.0, -16) : 1e-6 * want) + 1e-12);
         }
       }
     }

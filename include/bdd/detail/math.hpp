@@ -41,7 +41,7 @@ constexpr double double_of(std::uint64_t b) noexcept {
 /// steps, so a computation spread over many calls (the epoch detector's next table) gives its bits.
 class log_steps {
  public:
-  static constexpr int steps = 21;  ///< step() calls from construction to done(), at most
+  static constexpr int steps = 21;           ///< step() calls from construction to done(), at most
   constexpr log_steps() noexcept = default;  // all zero (an object in .bss); not a computation
   constexpr explicit log_steps(double x) noexcept : k_(1) {
     if (!(x > 0.0) || !is_finite(x)) {
@@ -90,7 +90,7 @@ class log_steps {
 /// toward the correctly rounded result; one iteration a step, as log_steps.
 class sqrt_steps {
  public:
-  static constexpr int steps = 10;  ///< step() calls from construction to done(), at most
+  static constexpr int steps = 10;            ///< step() calls from construction to done(), at most
   constexpr sqrt_steps() noexcept = default;  // all zero (an object in .bss); not a computation
   constexpr explicit sqrt_steps(double x) noexcept : x_(x) {
     if (x < 0.0 || is_nan(x)) {
