@@ -2,9 +2,9 @@
 # Bounds for the x86-64 instruction counts per call (hundredths, GCC 12 -O3): measured values
 # (docs/performance.md) plus about 8%, so that a regression of the hot path fails CI.
 set(q16_16_update_max_x100 2200)             # measured 20.00 per update() call (the floor is 8)
-set(float_update_max_x100 3600)              # 33.00
+set(float_update_max_x100 3600)              # 32.00
 set(double_update_max_x100 2600)             # 24.00
-set(q16_16_sequential_update_max_x100 4650)  # 42.99 (latch tested every sample)
+set(q16_16_sequential_update_max_x100 4500)  # 41.99 (latch tested every sample)
 set(q16_16_cell_max_x100 6100)               # 56.39 per check() cell
 set(float_cell_max_x100 4800)                # 44.42
 set(double_cell_max_x100 4750)               # 43.75
