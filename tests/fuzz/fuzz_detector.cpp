@@ -128,7 +128,8 @@ class harness {
     const std::uint64_t t_before = d_.samples();
     const std::uint32_t refusals_before = d_.rejections(want);
     const bool breached_before = d_.breached();
-    const std::uint64_t alarm_before = d_.alarm().sample;
+    const auto record_before = d_.alarm();
+    const std::uint64_t alarm_before = record_before.sample;
     const status got = d_.update(x, u, r, x_next);
     FUZZ_CHECK(got == want);
     if (got != status::ok) {
@@ -153,8 +154,19 @@ class harness {
     const auto v = d_.check();
     if (d_.samples() >= d_.min_samples() && v.breach) ever_breached_ = true;
     FUZZ_CHECK(d_.breached() == ever_breached_);
-    if (d_.breached() && !breached_before) FUZZ_CHECK(d_.alarm().sample == d_.samples());
-    if (breached_before) FUZZ_CHECK(d_.alarm().sample == alarm_before);  // frozen at the first alarm
+    if (d_.breached() && !breached_before) {
+      // The record names check()'s cell: at the first alarm the breaching cell of the largest mean
+      // (the warm-up's end may find many; an armed test only the cell it updated).
+      const auto a = d_.alarm();
+      FUZZ_CHECK(a.sample == d_.samples());
+      FUZZ_CHECK(a.x == v.x && a.u == v.u && a.sign == v.sign);
+      FUZZ_CHECK(traits::to_double(a.statistic) == traits::to_double(v.max_abs_mean));
+    }
+    if (breached_before) {  // frozen at the first alarm, while its record is completed and after
+      const auto a = d_.alarm();
+      FUZZ_CHECK(a.sample == alarm_before && a.x == record_before.x && a.u == record_before.u);
+      FUZZ_CHECK(traits::to_double(a.statistic) == traits::to_double(record_before.statistic));
+    }
   }
 
   void check_against_reference() const {
