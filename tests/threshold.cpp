@@ -251,7 +251,7 @@ TEST_CASE_TEMPLATE("sequential threshold: the table in steps - never more than m
   // branches of the growth term (T / rho finite, and not: rho = 1e-300) and tables that stop early.
   using job = typename bdd::sequential_threshold<Value>::table_steps;
   unsigned most = 0;
-  for (const double rho : {64.0, 1e-300}) {
+  for (const double rho : {64.0, 1e-300, 1e-310}) {  // 1e-310: T / rho overflows in every bucket
     for (const double sigma : {1e-3, 1.0, 30.0}) {
       bdd::sequential_options o;
       o.rho_samples = rho;
@@ -282,5 +282,7 @@ TEST_CASE_TEMPLATE("sequential threshold: the table in steps - never more than m
       }
     }
   }
-  CHECK(most > job::max_steps / 2);  // a full table takes most of the bound: it is not loose
+  // A full table of the two-log branch (rho = 1e-310, sigma = 1e-3: every bucket has a threshold)
+  // takes the bound exactly: it is not loose.
+  CHECK(most == job::max_steps);
 }

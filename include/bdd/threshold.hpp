@@ -206,11 +206,7 @@ class sequential_threshold {
           phase_ = phase::bucket;
           return;
         case phase::bucket: {
-          if (bucket_ == 0) {
-            phase_ = phase::done;
-            return;
-          }
-          --bucket_;
+          --bucket_;  // >= 1 here: the store of bucket 0 ends the table
           count_ = static_cast<double>(std::uint64_t{1} << bucket_);
           const double ratio = count_ / t.options_.rho_samples;
           // as mixture_radius: log(1 + T/rho) while T/rho is finite, else log T - log rho
@@ -237,7 +233,7 @@ class sequential_threshold {
           return;
         case phase::store:
           // r grows toward small T: once a bucket has no threshold, no lower one has
-          phase_ = t.store(bucket_, radius_) ? phase::bucket : phase::done;
+          phase_ = t.store(bucket_, radius_) && bucket_ > 0 ? phase::bucket : phase::done;
           return;
         case phase::done:
           return;
