@@ -14,9 +14,14 @@ target_compile_features(bdd_sim PUBLIC cxx_std_17)
 # replay and the simulation of MDPs other than the random walk (whose 11x3 detector is inlined into
 # its loop): -O1 keeps the build short.
 # Under the sanitizers (instrumentation and -g make these ~240 s of one core each at -O1) they build
-# at -O0 with line tables only, about half of that; what runs through them there is small.
+# at -O0 with line tables only, about half of that; what runs through them there is small. GCC's
+# instrumentation still makes that 123 s each, against 45 s without it: the GCC sanitizer tree builds
+# them uninstrumented, and the clang sanitizer tree instruments them (so that .ci/run stays near 30 min).
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set(bdd_shaped_monitor_options "-O0;-g1")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND bdd_shaped_monitor_options "-fno-sanitize=all")
+  endif()
 else()
   set(bdd_shaped_monitor_options "-O1")
 endif()
