@@ -5,7 +5,6 @@
 
 #include <bdd/epoch_detector.hpp>
 #include <cmath>
-#include <cstring>
 
 #include "support.hpp"
 
@@ -174,17 +173,6 @@ TEST_CASE("epoch detector: W is at most max_visits / 2 - so that no window of 2W
   CHECK(d.configure_from_double(zero_q, 0.0, 0.1, 0, o) == status::bad_threshold_options);
 }
 
-namespace {
-template <typename Value>
-bool same_threshold(Value a, Value b) {
-  if constexpr (bdd::is_fixed_v<Value>) {
-    return a.raw() == b.raw();
-  } else {
-    return std::memcmp(&a, &b, sizeof a) == 0;
-  }
-}
-}  // namespace
-
 TEST_CASE_TEMPLATE(
     "epoch detector: a restart swaps in a bank prepared step by step - clear cells and its window's table", Value,
     float, double, bdd::q16_16) {
@@ -224,7 +212,7 @@ TEST_CASE_TEMPLATE(
         REQUIRE(now.first_testable_bucket() == reference.first_testable_bucket());
         for (unsigned k = 0; k < 32; ++k) {
           const std::uint32_t visits = std::uint32_t{1} << k;
-          REQUIRE(same_threshold(now.threshold(visits, Value{}), reference.threshold(visits, Value{})));
+          REQUIRE(test::same_bits(now.threshold(visits, Value{}), reference.threshold(visits, Value{})));
         }
       }
       const unsigned older = e.bank_samples(0) >= e.bank_samples(1) ? 0u : 1u;

@@ -99,15 +99,6 @@ status feed(Monitor& m, const stream::sample& s) {
   return m.update(s.x, s.u, test::from_double<Value>(s.r), s.x_next);
 }
 
-template <typename Value>
-bool same_bits(Value a, Value b) {
-  if constexpr (bdd::is_fixed_v<Value>) {
-    return a.raw() == b.raw();
-  } else {
-    return std::memcmp(&a, &b, sizeof a) == 0;
-  }
-}
-
 // Runs the same stream through one monitor without interruption and through another that is saved
 // and restored into a fresh object at random points; compares verdicts, alarms and the whole state.
 template <typename Mode, typename Value>
@@ -138,11 +129,11 @@ void run_interrupted(std::uint64_t seed) {
     REQUIRE(a.sign == b.sign);
     REQUIRE(a.cells_kept == b.cells_kept);
     REQUIRE(a.samples == b.samples);
-    REQUIRE(same_bits(a.max_abs_mean, b.max_abs_mean));
-    REQUIRE(same_bits(a.threshold, b.threshold));
+    REQUIRE(test::same_bits(a.max_abs_mean, b.max_abs_mean));
+    REQUIRE(test::same_bits(a.threshold, b.threshold));
     REQUIRE(steady.breached() == running->breached());
     REQUIRE(steady.alarm().sample == running->alarm().sample);
-    REQUIRE(same_bits(steady.alarm().statistic, running->alarm().statistic));
+    REQUIRE(test::same_bits(steady.alarm().statistic, running->alarm().statistic));
     REQUIRE(steady.rejections(status::bad_state) == running->rejections(status::bad_state));
     REQUIRE(snapshot_of(steady) == snapshot_of(*running));  // the whole state, byte for byte
   }

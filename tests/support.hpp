@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace bdd::detail {
@@ -35,6 +36,16 @@ struct detector_test_access {
 namespace test {
 
 __extension__ typedef unsigned __int128 u128;  // exact references for 64x32-bit products
+
+/// Whether two values are the same bit for bit (fixed point: the raw integer; floating: the pattern).
+template <typename Value>
+bool same_bits(Value a, Value b) {
+  if constexpr (bdd::is_fixed_v<Value>) {
+    return a.raw() == b.raw();
+  } else {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+  }
+}
 
 /// splitmix64: tiny, seedable, good enough for test streams.
 struct rng {
