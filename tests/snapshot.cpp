@@ -421,8 +421,10 @@ TEST_CASE("snapshot: a count above the cap is refused") {
   const double q[1][1] = {{0.0}};
   using q16_detector = bdd::detector<1, 1, bdd::q16_16>;
   q16_detector d, fresh;
-  REQUIRE(d.configure_from_double(q, 0.0, 0.1) == status::ok);
-  REQUIRE(fresh.configure_from_double(q, 0.0, 0.1) == status::ok);
+  // min_samples = 2: the one-sample states below are taken before the latch's first test, so that a
+  // sum far over xi is not also a latch that should have fired.
+  REQUIRE(d.configure_from_double(q, 0.0, 0.1, 2) == status::ok);
+  REQUIRE(fresh.configure_from_double(q, 0.0, 0.1, 2) == status::ok);
   const bytes good = snapshot_of(d);
   const std::size_t cell = 32 + 8 + 26;
   for (const std::uint32_t visits : {q16_detector::max_visits, q16_detector::max_visits + 1}) {

@@ -48,9 +48,25 @@
 //
 // Restore validates everything before it writes anything: a refused snapshot leaves the monitor as
 // it was. Beyond the checksum it refuses a state no stream can produce (snapshot_status::
-// bad_contents): a count above max_visits, counts that do not sum to t_c, a sum larger than its
-// count allows (so that continuing can never overflow), an alarm record out of range, a refusal
-// count for a reason update() never gives, an epoch bank whose t_c is not where its window puts it.
+// bad_contents). Checked, for every bank:
+//   - every count at most max_visits, the counts summing to t_c, every sum within what its count
+//     allows (so that continuing can never overflow; an unvisited cell holds D = 0);
+//   - the latch: at t_c >= max(min_samples, 1) with no alarm raised, no kept cell is over its
+//     threshold (else check() would say breach while breached() does not: a monitor that fails
+//     open). Restore refuses such a snapshot rather than raise an alarm no update raised;
+//   - a raised alarm's record: its sample in [max(min_samples, 1), t_c], its cell in range and kept
+//     at that sample with the count it has now (T only grows), a sign of +1 or -1, its threshold
+//     the policy's (xi bit for bit; in sequential mode a testable bucket's at or below the cell's),
+//     its statistic at least that threshold (floating point: within 2^-20 of it, see reaches());
+//     an alarm not raised is all zero.
+// For the detector: the refusal counts only for reasons update() gives. For the epoch detector:
+// each bank checked as above with its window's table; the banks' t_c where the windows put them;
+// the two banks of one stream (the older holds at least the younger's visits of every cell, and
+// the same D where it holds no more); the epoch's record in a window that has opened, of that
+// window's bank, at a sample within it, with a usable threshold of at least xi that its statistic
+// reaches, and equal to that bank's record while the window runs; no bank raised without it.
+// What is not checked (no stream's history is in a snapshot): that the means were the same at
+// earlier t_c, so a record's statistic is checked against its threshold, not against the cell.
 //
 // Cost: both are one pass over the cells plus a CRC-32 of the bytes (a 16-entry table, two lookups
 // a byte); restoring an epoch detector rebuilds its banks' threshold tables (64 log/sqrt in double).
@@ -430,19 +446,40 @@ struct snapshot_access {
     for (std::size_t s = 0; s < status_count; ++s) w.u32(d.rejections_[s]);
   }
 
-  // What reading a bank found: whether it passed every check, its t_c and whether its alarm fired.
+  // What reading a bank found: whether it passed every check, its t_c and its alarm record.
+  template <typename V>
   struct bank_reading {
     bool fine;
     std::uint64_t samples;
-    bool raised;
+    alarm_record<V> alarm;
   };
-  // Reads a bank and checks it against d's configuration; stores it into *into when given (the
-  // second pass, after every check of the first has passed). The latch starts at max(min_samples,
-  // 1) unless the record says it fired.
+  // Whether a record's statistic (|D/T| rounded to V) can come from a cell whose D crossed
+  // `threshold`: fixed point decides |D| > threshold * T exactly and rounds D/T monotonically, so
+  // the statistic is at least the threshold; floating point decides |D| > fl(threshold * T), which
+  // may lie an ulp below the exact product, so the statistic may too (a margin of 2^-20 of it).
+  template <typename V>
+  static bool reaches(V statistic, V threshold) noexcept {
+    using traits = numeric_traits<V>;
+    if constexpr (is_fixed_v<V>) {
+      return !traits::is_nan(statistic) && !(statistic < threshold);
+    } else {
+      return is_finite(statistic) && !(statistic < threshold - threshold * V(0x1p-20));
+    }
+  }
+  // Reads a bank and checks it against d's configuration, with `policy` the threshold table its
+  // cells are tested with (the detector's own, or an epoch bank's for its window); stores it into
+  // *into when given (the second pass, after every check of the first has passed). Refused, beyond
+  // the counts and sums: a bank whose latch should have fired (t_c at or past the latch's first
+  // test, max(min_samples, 1), some kept cell over its threshold, and no alarm raised -- check()
+  // would say breach while breached() does not), and an alarm record no update can write (raised
+  // before the latch's first test or after t_c, its cell pruned at the time it names even with
+  // today's count, its threshold not one the policy gives, its statistic below its threshold).
+  // The latch starts at max(min_samples, 1) unless the record says it fired.
   template <std::size_t S, std::size_t A, typename V, typename T, typename Bank>
-  static bank_reading get_bank(snapshot_reader& r, detector<S, A, V, T>& d, Bank* into) noexcept {
+  static bank_reading<V> get_bank(snapshot_reader& r, detector<S, A, V, T>& d, const T& policy, Bank* into) noexcept {
     using codec = snapshot_codec<V>;
     using traits = numeric_traits<V>;
+    using monitor = detector<S, A, V, T>;
     const std::uint64_t t_c = r.u64();
     alarm_record<V> a;
     const std::uint8_t raised = r.u8();
@@ -454,15 +491,18 @@ struct snapshot_access {
     a.sign = static_cast<std::int8_t>(r.u8());
     a.statistic = codec::get(r);
     a.threshold = codec::get(r);
+    const std::uint64_t from = d.first_test_at();
     bool fine = raised <= 1;
     if (a.raised) {
-      const std::uint64_t from = d.min_samples_ > 1 ? d.min_samples_ : 1;
       fine = fine && a.sample >= from && a.sample <= t_c && x < S && u < A && (a.sign == 1 || a.sign == -1) &&
-             !traits::is_nan(a.statistic) && !(a.statistic < traits::zero()) && d.usable_threshold(a.threshold);
+             d.usable_threshold(a.threshold) && reaches(a.statistic, a.threshold);
     } else {
-      fine = fine && a.sample == 0 && x == 0 && u == 0 && a.sign == 0 && bits_equal(a.statistic, traits::zero()) &&
-             bits_equal(a.threshold, traits::zero());
+      fine = fine && a.sample == 0 && x == 0 && u == 0 && a.sign == 0 && same_bits(a.statistic, traits::zero()) &&
+             same_bits(a.threshold, traits::zero());
     }
+    const std::size_t alarm_cell = a.raised && fine ? std::size_t{x} * A + u : no_cell;
+    std::uint32_t alarm_cell_visits = 0;
+    bool breaching = false;  // some kept cell over its threshold at t_c
     std::uint64_t total = 0;
     for (std::size_t i = 0; i < S * A; ++i) {
       const std::uint32_t visits = r.u32();
@@ -471,17 +511,28 @@ struct snapshot_access {
       // first: the fixed-point bound's product fits 64 bits only for T <= max_visits).
       fine = visits <= d.visit_limit_ && codec::get_sum(r, visits, sum) && fine;
       total += visits;  // cells * max_visits < 2^63: no overflow
-      if (fine && into != nullptr) {
+      if (!fine) continue;
+      if (i == alarm_cell) alarm_cell_visits = visits;
+      breaching = breaching ||
+                  (T::kept(visits, t_c, monitor::prune_factor) && policy.exceeds(sum, visits, d.bound_));
+      if (into != nullptr) {
         into->sums[i] = traits::deviation(sum, visits, d.q_hat_[i]);  // D -> what the build stores
         into->visits[i] = visits;
       }
     }
     fine = fine && total == t_c;
+    if (a.raised) {
+      // The cell was kept when it crossed: prune_factor * T > sample then, and T only grew since.
+      fine = fine && T::kept(alarm_cell_visits, a.sample, monitor::prune_factor) &&
+             policy.recordable(a.threshold, alarm_cell_visits, d.bound_);
+    } else {
+      fine = fine && !(t_c >= from && breaching);
+    }
     if (fine && into != nullptr) {
       into->alarm = a;
       d.resume(*into, t_c);
     }
-    return {fine, t_c, a.raised};
+    return {fine, t_c, a};
   }
   template <std::size_t S, std::size_t A, typename V, typename T>
   static bool get_counters(snapshot_reader& r, detector<S, A, V, T>* into) noexcept {
@@ -492,15 +543,6 @@ struct snapshot_access {
       if (into != nullptr) into->rejections_[s] = n;
     }
     return fine;
-  }
-
-  template <typename Value>
-  static bool bits_equal(Value a, Value b) noexcept {
-    if constexpr (is_fixed_v<Value>) {
-      return a.raw() == b.raw();
-    } else {
-      return bits_of(a) == bits_of(b);
-    }
   }
 
   // The frame and the identity of the snapshot against the monitor restored into.
@@ -549,7 +591,8 @@ struct snapshot_access {
     for (int pass = 0; pass < 2; ++pass) {  // check everything, then write
       auto* into = pass == 0 ? nullptr : &d;
       snapshot_reader r{data + snapshot_header_size};
-      const bool fine = get_bank(r, d, into != nullptr ? &d.bank_ : nullptr).fine && get_counters(r, into);
+      const bool fine =
+          get_bank(r, d, d.bank_.threshold, into != nullptr ? &d.bank_ : nullptr).fine && get_counters(r, into);
       if (!fine) return snapshot_status::bad_contents;
     }
     return snapshot_status::ok;
@@ -599,6 +642,44 @@ struct snapshot_access {
     return p;
   }
 
+  // Window n's bank, and the samples it covers: (start, start + length] in samples since
+  // configuration. Window 1 is bank 0's over the first 2W, window 2 bank 1's over the first W; the
+  // restart at (n - 2) W opens window n >= 3, over 2W, in bank n mod 2.
+  static unsigned bank_of_window(std::uint64_t n) noexcept { return n <= 2 ? static_cast<unsigned>(n - 1) : n % 2; }
+  static std::uint64_t window_start(std::uint64_t n, std::uint64_t w) noexcept { return n <= 2 ? 0 : (n - 2) * w; }
+  static std::uint64_t window_length(std::uint64_t n, std::uint64_t w) noexcept { return n == 2 ? w : 2 * w; }
+
+  // Whether two banks can be the windows of one stream: the one that has run longer (`older`) saw
+  // every sample the other saw, so it holds at least as many visits of every cell, and a cell it
+  // holds no more visits of than the other was visited only since the other started: both summed
+  // the same deviations from zero, and hold the same D, bit for bit.
+  template <std::size_t Cells, typename V>
+  static bool banks_agree(const std::uint8_t* data, unsigned older) noexcept {
+    constexpr std::size_t cells_at = 8 + (1 + 8 + 4 + 4 + 1 + 2 * sizeof(V));
+    constexpr std::size_t sum_bytes = snapshot_codec<V>::sum_bytes;
+    const std::uint8_t* bank[2] = {data + snapshot_header_size + cells_at,
+                                   data + snapshot_header_size + snapshot_bank_bytes<Cells, V> + cells_at};
+    snapshot_reader o{bank[older]}, y{bank[1 - older]};
+    for (std::size_t i = 0; i < Cells; ++i) {
+      const std::uint32_t older_visits = o.u32(), younger_visits = y.u32();
+      if (older_visits < younger_visits) return false;
+      if (older_visits == younger_visits) {
+        for (std::size_t k = 0; k < sum_bytes; ++k) {
+          if (o.in[k] != y.in[k]) return false;
+        }
+      }
+      o.skip(sum_bytes);
+      y.skip(sum_bytes);
+    }
+    return true;
+  }
+
+  // Restoring an epoch detector checks each bank as a detector's (get_bank), with its window's
+  // threshold table; the banks' t_c against the windows the samples put them in; the two banks
+  // against each other (banks_agree); and the epoch's alarm record against the windows: a window
+  // that has opened, its bank, a sample within it, a cell and sign, a usable threshold at least xi
+  // that its statistic reaches -- and, while that window's bank still runs, the bank's own record,
+  // which the update that raised the epoch's copied.
   template <std::size_t S, std::size_t A, typename V>
   static snapshot_status restore(epoch_detector<S, A, V>& e, const std::uint8_t* data, std::size_t size) noexcept {
     using codec = snapshot_codec<V>;
@@ -609,14 +690,28 @@ struct snapshot_access {
         s != snapshot_status::ok) {
       return s;
     }
+    // The windows first (the samples since configuration follow both banks and the counters), so
+    // that each bank's cells are tested with its own window's table.
+    snapshot_reader tail{data + snapshot_header_size + 2 * snapshot_bank_bytes<S * A, V> + snapshot_counter_bytes};
+    const std::uint64_t samples = tail.u64();
+    const std::uint64_t w = e.epoch_length_;
+    const epoch_position p = position_after(samples, w);
+    if (p.restarts >= (std::uint64_t{1} << 62)) return snapshot_status::bad_contents;
     for (int pass = 0; pass < 2; ++pass) {  // check everything, then write
       const bool commit = pass == 1;
       snapshot_reader r{data + snapshot_header_size};
-      const bank_reading banks[2] = {get_bank(r, e.primary_, commit ? &e.bank(0) : nullptr),
-                                     get_bank(r, e.primary_, commit ? &e.bank(1) : nullptr)};
-      bool fine = banks[0].fine && banks[1].fine;
+      sequential_threshold<V> policy = e.bank(0).threshold;  // the options; the share is set per window
+      bank_reading<V> banks[2] = {};
+      bool fine = true;
+      for (unsigned b = 0; b < 2; ++b) {
+        policy.begin_epoch(e.window_share(static_cast<double>(p.window_of[b])));
+        banks[b] = get_bank(r, e.primary_, policy, commit ? &e.bank(b) : nullptr);
+        fine = fine && banks[b].fine && banks[b].samples == samples - p.bank_start[b];
+        if (commit) e.bank(b).threshold = policy;
+      }
       fine = get_counters(r, commit ? &e.primary_ : nullptr) && fine;
-      const std::uint64_t samples = r.u64();
+      fine = fine && banks_agree<S * A, V>(data, banks[0].samples >= banks[1].samples ? 0u : 1u);
+      r.skip(8);  // the samples, read above
       epoch_alarm_record<V> a;
       const std::uint8_t raised = r.u8();
       a.raised = raised == 1;
@@ -629,18 +724,24 @@ struct snapshot_access {
       a.sign = static_cast<std::int8_t>(r.u8());
       a.statistic = codec::get(r);
       a.threshold = codec::get(r);
-      const epoch_position p = position_after(samples, e.epoch_length_);
-      fine = fine && raised <= 1 && p.restarts < (std::uint64_t{1} << 62);
-      for (unsigned b = 0; b < 2 && fine; ++b) fine = banks[b].samples == samples - p.bank_start[b];
+      fine = fine && raised <= 1;
       if (a.raised) {
-        fine = fine && a.sample >= 1 && a.sample <= samples && a.window >= 1 && a.window <= 2 + p.restarts &&
-               bank <= 1 && a.x < S && a.u < A && (a.sign == 1 || a.sign == -1) && !traits::is_nan(a.statistic) &&
-               !(a.statistic < traits::zero()) && !traits::is_nan(a.threshold) && !(a.threshold < traits::zero());
+        const std::uint64_t n = a.window;
+        fine = fine && n >= 1 && n <= 2 + p.restarts && bank == bank_of_window(n) &&
+               a.sample > window_start(n, w) && a.sample - window_start(n, w) <= window_length(n, w) &&
+               a.sample <= samples && a.x < S && a.u < A && (a.sign == 1 || a.sign == -1) &&
+               e.primary_.usable_threshold(a.threshold) && !(a.threshold < e.primary_.bound_) &&
+               reaches(a.statistic, a.threshold);
+        if (fine && n == p.window_of[bank]) {
+          const alarm_record<V>& own = banks[bank].alarm;
+          fine = own.raised && own.sample + p.bank_start[bank] == a.sample && own.x == a.x && own.u == a.u &&
+                 own.sign == a.sign && same_bits(own.statistic, a.statistic) && same_bits(own.threshold, a.threshold);
+        }
       } else {
         fine = fine && a.sample == 0 && a.window == 0 && bank == 0 && a.x == 0 && a.u == 0 && a.sign == 0 &&
-               bits_equal(a.statistic, traits::zero()) && bits_equal(a.threshold, traits::zero());
+               same_bits(a.statistic, traits::zero()) && same_bits(a.threshold, traits::zero());
         // A bank's alarm is copied into the epoch's record by the update that raises it.
-        fine = fine && !banks[0].raised && !banks[1].raised;
+        fine = fine && !banks[0].alarm.raised && !banks[1].alarm.raised;
       }
       if (!fine) return snapshot_status::bad_contents;
       if (commit) {
@@ -648,11 +749,8 @@ struct snapshot_access {
         e.alarm_ = a;
         e.windows_started_ = 2 + p.restarts;
         e.next_bank_ = static_cast<unsigned>((1 + p.restarts) % 2);
-        e.until_restart_ = e.epoch_length_ - samples % e.epoch_length_;
-        for (unsigned b = 0; b < 2; ++b) {
-          e.window_of_[b] = p.window_of[b];
-          e.bank(b).threshold.begin_epoch(e.window_share(static_cast<double>(p.window_of[b])));
-        }
+        e.until_restart_ = w - samples % w;
+        for (unsigned b = 0; b < 2; ++b) e.window_of_[b] = p.window_of[b];
         e.prepare_spare_from_scratch();
       }
     }

@@ -44,6 +44,18 @@
 #include "bdd/status.hpp"
 
 namespace bdd {
+namespace detail {
+/// Whether two Values are the same bits (a NaN equals itself, +0 differs from -0): what a restored
+/// snapshot's field is compared with.
+template <typename Value>
+constexpr bool same_bits(Value a, Value b) noexcept {
+  if constexpr (is_fixed_v<Value>) {
+    return a.raw() == b.raw();
+  } else {
+    return bits_of(a) == bits_of(b);
+  }
+}
+}  // namespace detail
 
 /// Algorithm 1 takes no options.
 struct paper_options {};
@@ -70,6 +82,11 @@ class paper_threshold {
     return traits::exceeds(sum, visits, bound);
   }
   constexpr Value threshold(std::uint32_t /*visits*/, Value bound) const noexcept { return bound; }
+  /// Whether an alarm record's threshold is one this policy gives (a restored snapshot's check):
+  /// xi itself, bit for bit.
+  constexpr bool recordable(Value threshold, std::uint32_t /*visits*/, Value bound) const noexcept {
+    return detail::same_bits(threshold, bound);
+  }
 };
 
 struct sequential_options {
@@ -298,6 +315,16 @@ class sequential_threshold {
   Value threshold(std::uint32_t visits, Value /*bound*/) const noexcept {
     const unsigned k = visits == 0 ? 0 : highest_bit(visits);
     return configured() && k >= first_testable_ ? thresholds_[k] : traits::nan();
+  }
+  /// Whether an alarm record's threshold is one this table gives a cell that holds `visits` visits
+  /// now at one of its visits (a restored snapshot's check): some testable bucket's threshold, bit
+  /// for bit, at or below the cell's bucket now (counts only grow).
+  bool recordable(Value threshold, std::uint32_t visits, Value /*bound*/) const noexcept {
+    if (!configured() || visits == 0) return false;
+    for (unsigned k = first_testable_; k <= highest_bit(visits); ++k) {
+      if (detail::same_bits(thresholds_[k], threshold)) return true;
+    }
+    return false;
   }
   /// r(2^k) in double at the current share of alpha (computed, not stored: it costs RAM per bank).
   /// a = alpha * share / cells enters as its log, a sum of three logs, so that no product of small
