@@ -563,3 +563,263 @@ TEST_CASE_TEMPLATE("snapshot: restored during the warm-up's end - a cell that br
   CHECK(after.alarm().x == 2);
   CHECK(snapshot_of(after) == snapshot_of(before));
 }
+
+namespace {
+// A clean 3x2 double paper-mode detector (min_samples 40) after `samples` samples of deviation
+// +-0.01, every cell visited in turn. Body at 32: t_c (8), the alarm (raised 40, sample 41, x 49, u
+// 53, sign 57, statistic 58, threshold 66), then per cell T (4) and D (8) from 74.
+struct paper_3x2 {
+  using monitor = bdd::detector<3, 2, double>;
+  static constexpr std::size_t raised = 40, sample = 41, x = 49, u = 53, sign = 57, statistic = 58, threshold = 66;
+  static constexpr std::size_t cell(std::size_t i) { return 74 + 12 * i; }
+  static void configure(monitor& m) { REQUIRE(m.configure_from_double(q3x2, 0.5, 0.3, 40) == status::ok); }
+  static bytes after(std::uint64_t samples) {
+    monitor m;
+    configure(m);
+    const double v[3] = {2.0, 1.5, 2.5};
+    for (std::uint64_t t = 0; t < samples; ++t) {
+      const std::size_t i = t % 6, xs = i / 2, us = i % 2, next = (t / 6) % 3;
+      const double r = q3x2[xs][us] - 0.5 * v[next] + ((t / 6) % 2 == 0 ? 0.01 : -0.01);
+      REQUIRE(m.update(xs, us, r, next) == status::ok);
+    }
+    REQUIRE_FALSE(m.breached());
+    return snapshot_of(m);
+  }
+  // Restores b (resealed) into a configured detector; a refusal must change nothing.
+  static snapshot_status restore(bytes b) {
+    reseal(b);
+    monitor m;
+    configure(m);
+    REQUIRE(m.update(0, 0, 1.0, 1) == status::ok);
+    const bytes before = snapshot_of(m);
+    const snapshot_status s = bdd::restore_snapshot(m, b.data(), b.size());
+    if (s != snapshot_status::ok) CHECK(snapshot_of(m) == before);
+    if (s == snapshot_status::ok && m.samples() >= m.min_samples() && m.check().breach) CHECK(m.breached());
+    return s;
+  }
+  // Gives cell i the sum mean * T.
+  static void set_mean(bytes& b, std::size_t i, double mean) {
+    std::uint32_t visits = 0;
+    for (unsigned k = 0; k < 4; ++k) visits |= static_cast<std::uint32_t>(b[cell(i) + k]) << (8 * k);
+    put_u64(b, cell(i) + 4, bdd::detail::bits_of(mean * visits));
+  }
+  // Raises the record on cell i at `at`: as an update would, with xi and the cell's mean.
+  static void set_alarm(bytes& b, std::size_t i, std::uint64_t at, double statistic, double threshold) {
+    b[raised] = 1;
+    put_u64(b, sample, at);
+    put_u32(b, x, static_cast<std::uint32_t>(i / 2));
+    put_u32(b, u, static_cast<std::uint32_t>(i % 2));
+    b[sign] = 1;
+    put_u64(b, paper_3x2::statistic, bdd::detail::bits_of(statistic));
+    put_u64(b, paper_3x2::threshold, bdd::detail::bits_of(threshold));
+  }
+};
+}  // namespace
+
+TEST_CASE("snapshot: a hidden breach - a kept cell over xi with no alarm at t_c >= min_samples - is refused") {
+  const double xi = 1.5 * 0.3;
+  bytes armed = paper_3x2::after(60);  // t_c 60 >= min_samples 40: the latch tests
+  REQUIRE(paper_3x2::restore(armed) == snapshot_status::ok);
+  bytes b = armed;
+  paper_3x2::set_mean(b, 5, 50.0);  // cell (2,1): D = 50 T, kept (T = 10 > 60 / 12)
+  CHECK(paper_3x2::restore(b) == snapshot_status::bad_contents);
+  b = armed;
+  paper_3x2::set_mean(b, 5, -xi * 1.001);  // just over xi, either sign
+  CHECK(paper_3x2::restore(b) == snapshot_status::bad_contents);
+  b = armed;
+  paper_3x2::set_mean(b, 5, xi);  // at xi exactly: not over it
+  CHECK(paper_3x2::restore(b) == snapshot_status::ok);
+  b = armed;
+  paper_3x2::set_mean(b, 5, 50.0);  // ... and with its alarm raised, the state is a stream's
+  paper_3x2::set_alarm(b, 5, 59, 50.0, xi);
+  CHECK(paper_3x2::restore(b) == snapshot_status::ok);
+  // At t_c = min_samples the latch has tested (the warm-up's end); one sample before it has not.
+  for (const std::uint64_t t_c : {39u, 40u}) {
+    b = paper_3x2::after(t_c);
+    paper_3x2::set_mean(b, 5, 50.0);
+    CHECK(paper_3x2::restore(b) == (t_c < 40 ? snapshot_status::ok : snapshot_status::bad_contents));
+  }
+}
+
+TEST_CASE("snapshot: an alarm record no update can write is refused") {
+  const double xi = 1.5 * 0.3;
+  bytes armed = paper_3x2::after(60);
+  paper_3x2::set_mean(armed, 5, 2.0);
+  bytes b = armed;
+  paper_3x2::set_alarm(b, 5, 55, 2.0, xi);  // the control: a record an update writes
+  REQUIRE(paper_3x2::restore(b) == snapshot_status::ok);
+  SUBCASE("a phantom: a cell with no visits, statistic 0") {
+    bytes p = paper_3x2::after(60);
+    put_u32(p, paper_3x2::cell(0), 0);  // cell (0,0) unvisited: its 10 visits moved to (0,1)
+    put_u32(p, paper_3x2::cell(1), 20);
+    put_u64(p, paper_3x2::cell(0) + 4, 0);
+    REQUIRE(paper_3x2::restore(p) == snapshot_status::ok);
+    paper_3x2::set_alarm(p, 0, 60, 0.0, xi);
+    p[paper_3x2::sign] = 1;
+    CHECK(paper_3x2::restore(p) == snapshot_status::bad_contents);
+  }
+  SUBCASE("its cell pruned at the sample it names") {
+    // T = 10 now; kept at sample s iff 12 * 10 > s
+    for (const std::uint64_t at : {60u}) {
+      bytes q = armed;
+      paper_3x2::set_alarm(q, 5, at, 2.0, xi);
+      CHECK(paper_3x2::restore(q) == snapshot_status::ok);
+    }
+    bytes q = paper_3x2::after(130);  // T = 21 or 22 a cell; move cell 5 down to 10 visits
+    std::uint32_t visits4 = 0;
+    for (unsigned k = 0; k < 4; ++k) visits4 |= static_cast<std::uint32_t>(q[paper_3x2::cell(4) + k]) << (8 * k);
+    std::uint32_t visits5 = 0;
+    for (unsigned k = 0; k < 4; ++k) visits5 |= static_cast<std::uint32_t>(q[paper_3x2::cell(5) + k]) << (8 * k);
+    put_u32(q, paper_3x2::cell(4), visits4 + visits5 - 11);
+    put_u32(q, paper_3x2::cell(5), 11);
+    put_u64(q, paper_3x2::cell(4) + 4, 0);
+    paper_3x2::set_mean(q, 5, 2.0);  // 12 * 11 = 132 > 130: kept now, so the latch had to fire
+    paper_3x2::set_alarm(q, 5, 131, 2.0, xi);
+    CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);  // raised after t_c
+    paper_3x2::set_alarm(q, 5, 130, 2.0, xi);
+    CHECK(paper_3x2::restore(q) == snapshot_status::ok);
+    put_u32(q, paper_3x2::cell(4), visits4 + visits5 - 10);  // 10 visits: pruned at 120 and later
+    put_u32(q, paper_3x2::cell(5), 10);
+    paper_3x2::set_mean(q, 5, 2.0);
+    paper_3x2::set_alarm(q, 5, 120, 2.0, xi);
+    CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
+    paper_3x2::set_alarm(q, 5, 119, 2.0, xi);
+    CHECK(paper_3x2::restore(q) == snapshot_status::ok);
+  }
+  SUBCASE("a threshold other than xi, or a statistic below it") {
+    bytes q = armed;
+    paper_3x2::set_alarm(q, 5, 55, 2.0, 0.5);
+    CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
+    paper_3x2::set_alarm(q, 5, 55, 0.4, xi);
+    CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
+    paper_3x2::set_alarm(q, 5, 55, xi, xi);  // at the threshold: the rounded mean of a crossing
+    CHECK(paper_3x2::restore(q) == snapshot_status::ok);
+    paper_3x2::set_alarm(q, 5, 55, std::numeric_limits<double>::infinity(), xi);
+    CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
+  }
+  SUBCASE("raised before the latch's first test") {
+    bytes q = armed;
+    paper_3x2::set_alarm(q, 5, 39, 2.0, xi);
+    CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
+    paper_3x2::set_alarm(q, 5, 40, 2.0, xi);
+    CHECK(paper_3x2::restore(q) == snapshot_status::ok);
+  }
+}
+
+TEST_CASE("snapshot: a sequential record's threshold is a bucket's the cell has reached") {
+  // 1x1 float sequential: the record's threshold must be thresholds_[k] for a testable k at or
+  // below the cell's bucket now.
+  using monitor = bdd::detector<1, 1, float, bdd::sequential_threshold<float>>;
+  const double q[1][1] = {{0.0}};
+  bdd::sequential_options o;
+  o.sigma = 0.01;
+  monitor m;
+  REQUIRE(m.configure_from_double(q, 0.0, 0.1, 0, o) == status::ok);
+  for (int k = 0; k < 20; ++k) REQUIRE(m.update(0, 0, -1.0f, 0) == status::ok);
+  REQUIRE(m.breached());
+  const float crossed = m.alarm().threshold;
+  const bytes good = snapshot_of(m);
+  // float: the alarm record from 32 + 8: raised 40, sample 41, x 49, u 53, sign 57, statistic 58,
+  // threshold 62; the cell's T at 66
+  const auto restore = [&](bytes b) {
+    reseal(b);
+    monitor t;
+    REQUIRE(t.configure_from_double(q, 0.0, 0.1, 0, o) == status::ok);
+    return bdd::restore_snapshot(t, b.data(), b.size());
+  };
+  REQUIRE(restore(good) == snapshot_status::ok);
+  const float t16 = m.threshold_policy().threshold(16, m.bound());  // bucket 4: reached (T = 20)
+  const float t32 = m.threshold_policy().threshold(32, m.bound());  // bucket 5: not reached
+  REQUIRE(t16 != crossed);
+  bytes b = good;
+  put_u32(b, 62, bdd::detail::bits_of(t16));
+  put_u32(b, 58, bdd::detail::bits_of(1.0f));
+  CHECK(restore(b) == snapshot_status::ok);
+  put_u32(b, 62, bdd::detail::bits_of(t32));
+  CHECK(restore(b) == snapshot_status::bad_contents);
+  put_u32(b, 62, bdd::detail::bits_of(std::nextafter(crossed, 1.0f)));
+  CHECK(restore(b) == snapshot_status::bad_contents);
+}
+
+TEST_CASE("snapshot: epoch banks that are not one stream's, and forged epoch records, are refused") {
+  // 2x1 double, W = 10, 15 samples: bank 0 (window 1) holds 15, bank 1 (window 3, restarted at 10) 5.
+  // A bank: 8 + 34 + 2 cells * 12 = 66 bytes, cells at +42; counters at 164, samples 216, the
+  // epoch record at 224: raised, sample 225, window 233, bank 241, x 242, u 246, sign 250,
+  // statistic 251, threshold 259.
+  using monitor = bdd::epoch_detector<2, 1, double>;
+  const double q[2][1] = {{0.0}, {0.0}};
+  bdd::sequential_options o;
+  o.sigma = 0.05;
+  const auto configure = [&](monitor& m) { REQUIRE(m.configure_from_double(q, 0.0, 0.1, 10, o) == status::ok); };
+  monitor e;
+  configure(e);
+  for (unsigned k = 0; k < 15; ++k) REQUIRE(e.update(k % 2, 0, k % 4 < 2 ? 0.01 : -0.01, 0) == status::ok);
+  REQUIRE_FALSE(e.breached());
+  REQUIRE(e.bank_samples(0) == 15);
+  REQUIRE(e.bank_samples(1) == 5);
+  const bytes good = snapshot_of(e);
+  const auto restore = [&](bytes b) {
+    reseal(b);
+    monitor t;
+    configure(t);
+    REQUIRE(t.update(0, 0, 0.5, 1) == status::ok);
+    const bytes before = snapshot_of(t);
+    const snapshot_status s = bdd::restore_snapshot(t, b.data(), b.size());
+    if (s != snapshot_status::ok) CHECK(snapshot_of(t) == before);
+    return s;
+  };
+  REQUIRE(restore(good) == snapshot_status::ok);
+  const std::size_t bank0 = 32 + 42, bank1 = 32 + 66 + 42;
+  SUBCASE("the older bank with fewer visits of a cell than the younger") {
+    bytes b = good;  // bank 0: 8 and 7 visits; bank 1: 3 and 2
+    put_u32(b, bank0, 2);
+    put_u32(b, bank0 + 12, 13);
+    put_u64(b, bank0 + 4, 0);
+    put_u64(b, bank0 + 12 + 4, 0);
+    CHECK(restore(b) == snapshot_status::bad_contents);
+  }
+  SUBCASE("as many visits in both, but another sum") {
+    bytes b = good;
+    put_u32(b, bank0, 3);
+    put_u32(b, bank0 + 12, 12);
+    std::memcpy(&b[bank0 + 4], &good[bank1 + 4], 8);  // bank 1's D of cell 0: a stream's
+    put_u64(b, bank0 + 12 + 4, 0);
+    CHECK(restore(b) == snapshot_status::ok);
+    put_u64(b, bank0 + 4, bdd::detail::bits_of(0.015));
+    CHECK(restore(b) == snapshot_status::bad_contents);
+  }
+  SUBCASE("a cell of mean 1000 with nothing latched") {
+    bytes b = good;
+    put_u64(b, bank1 + 4, bdd::detail::bits_of(1000.0 * 3));
+    CHECK(restore(b) == snapshot_status::bad_contents);
+    b = good;
+    put_u64(b, bank0 + 4, bdd::detail::bits_of(1000.0 * 8));
+    CHECK(restore(b) == snapshot_status::bad_contents);
+  }
+  SUBCASE("epoch records") {
+    monitor a;
+    configure(a);
+    for (unsigned k = 0; k < 15; ++k) REQUIRE(a.update(k % 2, 0, k % 4 < 2 ? 0.01 : -0.01, 0) == status::ok);
+    for (int k = 0; k < 6; ++k) REQUIRE(a.update(1, 0, -3.0, 0) == status::ok);
+    REQUIRE(a.breached());
+    const auto& r = a.alarm();
+    const bytes raised = snapshot_of(a);
+    REQUIRE(restore(raised) == snapshot_status::ok);
+    bytes b = raised;
+    put_u64(b, 251, bdd::detail::bits_of(std::numeric_limits<double>::infinity()));
+    put_u64(b, 259, bdd::detail::bits_of(std::numeric_limits<double>::infinity()));
+    CHECK(restore(b) == snapshot_status::bad_contents);
+    b = raised;
+    put_u64(b, 251, bdd::detail::bits_of(r.statistic * 2));  // unlike its bank's record
+    CHECK(restore(b) == snapshot_status::bad_contents);
+    b = raised;
+    put_u64(b, 233, r.window + 2);  // a window not yet opened
+    CHECK(restore(b) == snapshot_status::bad_contents);
+    b = raised;
+    b[241] = static_cast<std::uint8_t>(1 - r.bank);  // the other bank than the window's
+    CHECK(restore(b) == snapshot_status::bad_contents);
+    b = raised;
+    put_u64(b, 225, 3);  // before its window (3: from sample 11)
+    CHECK(restore(b) == snapshot_status::bad_contents);
+  }
+}

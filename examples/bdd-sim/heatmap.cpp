@@ -155,8 +155,10 @@ int cmd_heatmap(int argc, char** argv) {
   std::uint64_t last_shown = UINT64_MAX;
   rq.progress = [&](std::uint64_t done, std::uint64_t total) {
     if (total == 0 || done > total) return;
+    // Workers report as they finish, not in order: a count below one already shown is late news,
+    // and showing it would repeat a step (the lines are then at most 11, whatever the timing).
     const std::uint64_t step = tty ? done * 100 / total : done * 10 / total;
-    if (step == last_shown) return;
+    if (last_shown != UINT64_MAX && step <= last_shown) return;
     last_shown = step;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double eta = done ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;

@@ -513,8 +513,7 @@ struct snapshot_access {
       total += visits;  // cells * max_visits < 2^63: no overflow
       if (!fine) continue;
       if (i == alarm_cell) alarm_cell_visits = visits;
-      breaching = breaching ||
-                  (T::kept(visits, t_c, monitor::prune_factor) && policy.exceeds(sum, visits, d.bound_));
+      breaching = breaching || (T::kept(visits, t_c, monitor::prune_factor) && policy.exceeds(sum, visits, d.bound_));
       if (into != nullptr) {
         into->sums[i] = traits::deviation(sum, visits, d.q_hat_[i]);  // D -> what the build stores
         into->visits[i] = visits;
@@ -727,11 +726,10 @@ struct snapshot_access {
       fine = fine && raised <= 1;
       if (a.raised) {
         const std::uint64_t n = a.window;
-        fine = fine && n >= 1 && n <= 2 + p.restarts && bank == bank_of_window(n) &&
-               a.sample > window_start(n, w) && a.sample - window_start(n, w) <= window_length(n, w) &&
-               a.sample <= samples && a.x < S && a.u < A && (a.sign == 1 || a.sign == -1) &&
-               e.primary_.usable_threshold(a.threshold) && !(a.threshold < e.primary_.bound_) &&
-               reaches(a.statistic, a.threshold);
+        fine = fine && n >= 1 && n <= 2 + p.restarts && bank == bank_of_window(n) && a.sample > window_start(n, w) &&
+               a.sample - window_start(n, w) <= window_length(n, w) && a.sample <= samples && a.x < S && a.u < A &&
+               (a.sign == 1 || a.sign == -1) && e.primary_.usable_threshold(a.threshold) &&
+               !(a.threshold < e.primary_.bound_) && reaches(a.statistic, a.threshold);
         if (fine && n == p.window_of[bank]) {
           const alarm_record<V>& own = banks[bank].alarm;
           fine = own.raised && own.sample + p.bank_start[bank] == a.sample && own.x == a.x && own.u == a.u &&

@@ -7,9 +7,17 @@
 // monitor's own snapshot is the same bytes before and after); an accepted one is a state the monitor
 // saves back as exactly those bytes, and that takes further samples; the decoder never reads out of
 // bounds and reads every snapshot the library accepts.
+//
+// With bit 3 of the first byte set, the input instead drives a stream of samples into one of nine
+// 9x4 monitors (36 cells: two words of warm-up bits; paper, sequential and epoch, in Q16.16, float
+// and double), saves it, edits the snapshot (byte, 32-bit and 64-bit writes at chosen offsets),
+// reseals it and restores it into a fresh monitor. Asserted besides: after an accepted restore the
+// latch holds -- breached() is true whenever check() declares a breach at a t_c the latch tests.
 #include <bdd/sim/snapshot_file.hpp>
 #include <bdd/snapshot.hpp>
 #include <cstdint>
+#include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "fuzz_input.hpp"
@@ -25,6 +33,13 @@ bytes saved(const Monitor& m) {
   FUZZ_CHECK(bdd::save_snapshot(m, b.data(), b.size()) == bdd::snapshot_status::ok);
   return b;
 }
+
+// Whether a monitor has a warm-up (a detector; the epoch detector's banks test from their first sample).
+template <typename Monitor, typename = void>
+struct requires_min_samples : std::false_type {};
+template <typename Monitor>
+struct requires_min_samples<Monitor, std::void_t<decltype(std::declval<const Monitor&>().min_samples())>>
+    : std::true_type {};
 
 void put_u32(bytes& b, std::size_t at, std::uint32_t v) {
   for (unsigned k = 0; k < 4; ++k) b[at + k] = static_cast<std::uint8_t>(v >> (8 * k));
@@ -58,11 +73,98 @@ void run(Monitor& m, bytes b, bool reseal) {
   FUZZ_CHECK(saved(m) == after);
 }
 
+// The latch invariant a restored monitor must keep: check() declaring a breach at a t_c the latch
+// tests means breached().
+template <typename Monitor>
+bool latch_holds(const Monitor& m) {
+  const auto v = m.check();
+  if constexpr (requires_min_samples<Monitor>::value) {
+    const std::uint64_t from = m.min_samples() > 1 ? m.min_samples() : 1;
+    return !(v.breach && m.samples() >= from) || m.breached();
+  } else {
+    return !v.breach || m.breached();
+  }
+}
+
+// A stream from the input, a snapshot of it, edits, a reseal and a restore into a fresh monitor.
+template <typename Monitor, typename Configure>
+void run_generated(fuzz::input& in, Configure configure) {
+  using value = typename Monitor::value_type;
+  auto source = std::make_unique<Monitor>();
+  configure(*source);
+  const unsigned samples = 4u * in.byte();
+  for (unsigned k = 0; k < samples; ++k) {
+    const std::size_t x = in.byte() % 9, u = in.byte() % 4, next = in.byte() % 9;
+    const std::uint8_t b = in.byte();
+    const double r = b == 255 ? 100.0 : static_cast<double>(static_cast<std::int8_t>(b)) / 16.0;
+    (void)source->update(x, u, value(r), next);
+  }
+  bytes b = saved(*source);
+  while (!in.empty()) {
+    const std::size_t at = static_cast<std::size_t>(in.bits(2)) % b.size();
+    const unsigned width = 1u << (in.byte() % 4);  // 1, 2, 4 or 8 bytes
+    const std::uint64_t v = in.bits(width);
+    for (unsigned k = 0; k < width && at + k < b.size(); ++k) b[at + k] = static_cast<std::uint8_t>(v >> (8 * k));
+  }
+  const std::uint32_t crc = bdd::detail::crc32(b.data(), b.size() - 4);
+  put_u32(b, b.size() - 4, crc);
+  auto target = std::make_unique<Monitor>();
+  configure(*target);
+  const bytes before = saved(*target);
+  if (bdd::restore_snapshot(*target, b.data(), b.size()) != bdd::snapshot_status::ok) {
+    FUZZ_CHECK(saved(*target) == before);
+    return;
+  }
+  FUZZ_CHECK(saved(*target) == b);
+  FUZZ_CHECK(latch_holds(*target));
+  for (std::size_t k = 0; k < 50; ++k) {
+    (void)target->update(k % 9, k % 4, value(static_cast<double>(k % 7) - 3.0), (k * 5) % 9);
+    FUZZ_CHECK(latch_holds(*target));
+  }
+}
+
+const double q9x4[9][4] = {};
+
+void run_generated(std::uint8_t select, fuzz::input& in) {
+  bdd::sequential_options o;
+  o.sigma = 0.5;
+  const auto paper = [](auto& m) { FUZZ_CHECK(m.configure_from_double(q9x4, 0.5, 0.2, 60) == bdd::status::ok); };
+  const auto sequential = [&](auto& m) {
+    FUZZ_CHECK(m.configure_from_double(q9x4, 0.5, 0.2, 0, o) == bdd::status::ok);
+  };
+  const auto epoch = [&](auto& m) { FUZZ_CHECK(m.configure_from_double(q9x4, 0.5, 0.2, 40, o) == bdd::status::ok); };
+  switch ((select >> 4) % 9) {
+    case 0:
+      return run_generated<bdd::detector<9, 4, bdd::q16_16>>(in, paper);
+    case 1:
+      return run_generated<bdd::detector<9, 4, float>>(in, paper);
+    case 2:
+      return run_generated<bdd::detector<9, 4, double>>(in, paper);
+    case 3:
+      return run_generated<bdd::detector<9, 4, bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>>>(in, sequential);
+    case 4:
+      return run_generated<bdd::detector<9, 4, float, bdd::sequential_threshold<float>>>(in, sequential);
+    case 5:
+      return run_generated<bdd::detector<9, 4, double, bdd::sequential_threshold<double>>>(in, sequential);
+    case 6:
+      return run_generated<bdd::epoch_detector<9, 4, bdd::q16_16>>(in, epoch);
+    case 7:
+      return run_generated<bdd::epoch_detector<9, 4, float>>(in, epoch);
+    default:
+      return run_generated<bdd::epoch_detector<9, 4, double>>(in, epoch);
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
   const std::uint8_t select = data[0];
+  if ((select & 8) != 0) {
+    fuzz::input in(data + 1, size - 1);
+    run_generated(select, in);
+    return 0;
+  }
   const bytes b(data + 1, data + size);
   const bool reseal = (select & 4) != 0;
   bdd::sequential_options o;

@@ -41,8 +41,9 @@ std::string render_svg(const heatmap_chart& chart);
 bool write_text_file(const std::string& path, const std::string& text, std::string& error);
 
 /// A run's output files, all or nothing: add() writes each one's text to a temporary beside it,
-/// commit() then moves every temporary into place. A failure in any add(), or a target commit() finds
-/// it cannot replace (a directory), leaves every target as it was; so does a batch destroyed without
+/// commit() then moves every temporary into place. A failure in any add(), or a target that add() or
+/// commit() finds it cannot replace (anything but a regular file or a symbolic link: a directory, a
+/// device node, a FIFO, a socket), leaves every target as it was; so does a batch destroyed without
 /// commit() (an error later in the run), which removes its temporaries.
 class output_batch {
  public:
