@@ -61,6 +61,12 @@ const std::vector<std::string> experiment_flags = {
     "episode-length", "gamma",         "out-dir",        "agent-episodes", "adversary-episodes",
     "mode",           "alpha",         "sigma",          "epoch-length",   "mdp"};
 
+std::string unsolved(const std::string& path, const finite_mdp& m, const optimal_values& opt) {
+  return shown(path) + ": value iteration did not converge for gamma = " + num(m.gamma, "%.17g") + " (after " +
+         std::to_string(opt.iterations) + " iterations max |V - V*| <= " + num(opt.error_bound, "%.3g") +
+         ", not yet within " + num(value_iteration_accuracy, "%g") + "): a gamma this close to 1 is not supported";
+}
+
 namespace {
 // --mdp FILE: the model replaces the random walk; what only the random walk reads is refused.
 void read_model(const args& a, experiment_config& c) {
@@ -80,6 +86,8 @@ void read_model(const args& a, experiment_config& c) {
                       std::to_string(model->actions) + " MDP is not a shape the detector is built for (" +
                       supported_shapes() + ")"};
   }
+  if (const optimal_values opt = value_iteration(*model); !opt.converged)
+    throw usage_error{unsolved(path, *model, opt)};
   c.model = std::move(model);
   c.model_name = path;
 }

@@ -38,6 +38,8 @@ bool commit_outputs(std::string& error);
 void discard_outputs();
 /// A number in printf format f.
 std::string num(double v, const char* f = "%.6g");
+/// The refusal of an MDP whose value iteration did not converge (gamma too close to 1).
+std::string unsolved(const std::string& path, const bdd::sim::finite_mdp& m, const bdd::sim::optimal_values& opt);
 
 }  // namespace cli
 

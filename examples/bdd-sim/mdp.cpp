@@ -58,6 +58,8 @@ int cmd_mdp(int argc, char** argv) {
   finite_mdp m;
   std::string error;
   if (!read_mdp_file(a.positional().front(), m, error)) throw usage_error{error};
+  const optimal_values opt = value_iteration(m);  // first: a refusal prints nothing on stdout
+  if (!opt.converged) throw usage_error{unsolved(a.positional().front(), m, opt)};
   std::string absorbing;
   std::size_t rows = 0;
   for (std::size_t x = 0; x < m.states; ++x) {
@@ -68,7 +70,6 @@ int cmd_mdp(int argc, char** argv) {
               absorbing.c_str(), rows);
   std::printf("detector_shape=%s\n",
               has_walk_shape(m) || shape_supported(m.states, m.actions) ? "supported" : "unsupported");
-  const optimal_values opt = value_iteration(m);
   std::string v;
   for (const double value : opt.v) v += (v.empty() ? "" : ",") + num(value, "%.9g");
   std::printf("v_star=%s\nvalue_iterations=%d\n", v.c_str(), opt.iterations);

@@ -50,7 +50,8 @@ int cmd_replay(int argc, char** argv) {
         "  --snapshot-out FILE  write the detector's snapshot after the trajectory\n"
         "The latched alarm's diagnostics are printed: alarm_sample, alarm_x, alarm_u, alarm_sign, alarm_statistic\n"
         "(|D/T| then) and alarm_threshold (the threshold it crossed).\n"
-        "Exit status: 0 no breach, 1 breach, 2 bad input. Lines the detector refuses (a non-finite reward, one\n"
+        "Exit status: 0 no breach, 1 breach (check() at the end says breach, or the latched alarm fired at any\n"
+        "point of the stream), 2 bad input. Lines the detector refuses (a non-finite reward, one\n"
         "out of the arithmetic's range) are counted by reason, not fatal.\n");
     return 0;
   }
@@ -94,7 +95,8 @@ int cmd_replay(int argc, char** argv) {
     write_or_throw(a.text("snapshot-out", ""), std::string(r.snapshot.begin(), r.snapshot.end()));
   }
   std::fputs(format_replay(r).c_str(), stdout);
-  return r.breach ? 1 : 0;
+  // A latched alarm is a breach that was declared, even if the stream's end no longer shows it.
+  return r.breach || r.alarm ? 1 : 0;
 }
 
 }  // namespace cli

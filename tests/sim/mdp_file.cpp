@@ -9,6 +9,7 @@
 #include <bdd/sim/montecarlo.hpp>
 #include <bdd/sim/rng.hpp>
 #include <bdd/sim/shaped_monitor.hpp>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -312,4 +313,45 @@ TEST_CASE("an MDP of another shape runs end to end - a grid is reproducible on 1
   CHECK(t.p_hat.size() == 72);
   CHECK(t.attacked.means.size() == 12);
   CHECK(t.attacked.samples == 4000);
+}
+
+TEST_CASE("MDP files: a refusal quotes no more than 40 printable characters of the file, whatever it holds") {
+  // a key after the rows, a megabyte long with control bytes in it
+  std::string key(1 << 20, 'k');
+  key[3] = '\x1b';
+  key[7] = '\r';
+  const std::string error = parse_error(std::string(small_mdp) + key + " 1\n");
+  CHECK(error.find("m.mdp:25: ") == 0);
+  CHECK(error.find("after the first transition row") != std::string::npos);
+  CHECK(error.size() < 120);
+  for (const char c : error) CHECK((c >= 0x20 && c < 0x7F));
+  // an index given with leading zeros is reported as the index
+  const std::string twice = std::string(small_mdp) + std::string(10, '0') + "4,0,3,0,0\n";
+  const std::string e2 = parse_error(twice);
+  CHECK(e2.find("a second row for 4,0,3") != std::string::npos);
+  CHECK(e2.size() < 120);
+}
+
+TEST_CASE("value iteration: converged within its accuracy, or says it did not") {
+  random_walk_options o;
+  o.gamma = 0.4;
+  const optimal_values quick = value_iteration(make_random_walk(o));
+  CHECK(quick.converged);
+  CHECK(quick.error_bound <= value_iteration_accuracy);
+  // gamma = 0.99999 on a one-state chain with reward 1: V* = 1 / (1 - gamma) = 100000 (the default
+  // cap reaches it; 100000 iterations do not, and say so)
+  finite_mdp m;
+  m.states = 2;
+  m.actions = 1;
+  m.gamma = 0.99999;
+  m.transition = {1.0, 0.0, 0.0, 1.0};
+  m.reward = {1.0, 0.0, 0.0, 0.0};
+  m.absorbing = {false, true};
+  const optimal_values cut = value_iteration(m, 1e-15, 100000);
+  CHECK_FALSE(cut.converged);
+  CHECK(cut.v[0] < 0.7 * 100000);
+  const optimal_values full = value_iteration(m);
+  REQUIRE(full.converged);
+  CHECK(full.v[0] == doctest::Approx(100000.0).epsilon(1e-9));
+  CHECK(std::fabs(full.v[0] - 100000.0) <= full.error_bound + 1e-6);
 }

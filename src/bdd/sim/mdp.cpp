@@ -29,8 +29,16 @@ optimal_values value_iteration(const finite_mdp& mdp, double tolerance, int max_
     }
     out.iterations = it;
     out.residual = change;
-    // A contraction by gamma: once the change is at rounding level it stays there.
-    if (change <= tolerance * std::max(1.0, *std::max_element(out.v.begin(), out.v.end()))) break;
+    // A contraction by gamma: max |V_k - V*| <= gamma / (1 - gamma) * (the last change). Stop once
+    // the change is at rounding level (it then stays there) and that bound is within
+    // value_iteration_accuracy; with gamma near 1 the second takes (log accuracy) / (log gamma)
+    // iterations, which max_iterations must allow.
+    const double scale = std::max(1.0, *std::max_element(out.v.begin(), out.v.end()));
+    out.error_bound = mdp.gamma < 1.0 ? mdp.gamma / (1.0 - mdp.gamma) * change : HUGE_VAL;
+    if (change <= tolerance * scale && out.error_bound <= value_iteration_accuracy * scale) {
+      out.converged = true;
+      break;
+    }
   }
   return out;
 }

@@ -23,14 +23,22 @@ struct finite_mdp {
   const double* row(std::size_t x, std::size_t u) const { return &transition[(x * actions + u) * states]; }
 };
 
-/// Q* and V* of an MDP, by value iteration to machine precision.
+/// The accuracy value iteration guarantees, relative to max(1, max V*): max |V - V*| at most this.
+inline constexpr double value_iteration_accuracy = 1e-9;
+
+/// Q* and V* of an MDP, by value iteration to machine precision: until the last change is at most
+/// `tolerance` (relative) and the contraction bound gamma / (1 - gamma) * change puts V within
+/// value_iteration_accuracy of V*. `converged` says whether that happened within max_iterations
+/// (the default allows gamma up to about 1 - 3e-6); a caller uses the values only if it did.
 struct optimal_values {
   std::vector<double> q;  // x*M + u
   std::vector<double> v;  // x
   int iterations = 0;
-  double residual = 0.0;  // max |Q - T Q| at the end
+  double residual = 0.0;     // max |Q - T Q| at the end
+  double error_bound = 0.0;  // gamma / (1 - gamma) * residual: max |V - V*| at most this
+  bool converged = false;
 };
-optimal_values value_iteration(const finite_mdp& mdp, double tolerance = 1e-15, int max_iterations = 100000);
+optimal_values value_iteration(const finite_mdp& mdp, double tolerance = 1e-15, int max_iterations = 10000000);
 
 /// Where the paper's experiment section is silent, the harness reads it one way by default and
 /// offers the other as an option. All readings live here.

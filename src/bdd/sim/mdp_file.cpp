@@ -48,14 +48,14 @@ struct mdp_parser {
   }
   bool key(const std::vector<std::string>& words) {
     const std::string& k = words[0];
-    if (have_rows) return fail("'" + k + "' after the first transition row: keys come first");
+    if (have_rows) return fail(shown(k) + " after the first transition row: keys come first");
     if (k == "states" || k == "actions") {
       std::size_t& target = k == "states" ? m.states : m.actions;
       const std::size_t limit = k == "states" ? max_mdp_states : max_mdp_actions;
       std::uint64_t v = 0;
-      if (target != 0) return fail("'" + k + "' given twice");
+      if (target != 0) return fail(shown(k) + " given twice");
       if (words.size() != 2 || !text_fields::parse_count(words[1], v) || v == 0 || v > limit) {
-        return fail("'" + k + "' needs one integer from 1 to " + std::to_string(limit));
+        return fail(shown(k) + " needs one integer from 1 to " + std::to_string(limit));
       }
       target = static_cast<std::size_t>(v);
       return true;
@@ -78,7 +78,7 @@ struct mdp_parser {
         if (!parse_index(words[i], m.states, x)) {
           return fail("absorbing state " + shown(words[i]) + " is not a state index below " + std::to_string(m.states));
         }
-        if (m.absorbing[x]) return fail("absorbing state " + words[i] + " listed twice");
+        if (m.absorbing[x]) return fail("absorbing state " + std::to_string(x) + " listed twice");
         m.absorbing[x] = true;
       }
       return true;
@@ -120,9 +120,12 @@ struct mdp_parser {
       return fail("reward " + shown(f[4]) + " is not a finite number of magnitude at most 1e6");
     }
     const std::size_t i = (x * m.actions + u) * m.states + xn;
-    if (row_given[i]) return fail("a second row for " + f[0] + "," + f[1] + "," + f[2]);
+    if (row_given[i]) {
+      return fail("a second row for " + std::to_string(x) + "," + std::to_string(u) + "," + std::to_string(xn));
+    }
     if (m.absorbing[x] && p != 0 && !(xn == x && p == 1)) {
-      return fail("state " + f[0] + " is absorbing: its rows are the self-loop with probability 1 or probability 0");
+      return fail("state " + std::to_string(x) +
+                  " is absorbing: its rows are the self-loop with probability 1 or probability 0");
     }
     row_given[i] = true;
     if (first_row_line[x * m.actions + u] == 0) first_row_line[x * m.actions + u] = line;
