@@ -33,12 +33,8 @@ namespace {
 
 void draw_heatmaps(const cli::args& a, const std::vector<point_result>& points, const std::vector<std::size_t>& agent,
                    const std::vector<std::size_t>& adversary, const std::string& subtitle) {
-  auto find = [&](std::size_t x, std::size_t y) -> const point_result* {
-    for (const auto& p : points) {
-      if (p.agent_episodes == x && p.adversary_episodes == y) return &p;
-    }
-    return nullptr;
-  };
+  const point_index index(points);
+  auto find = [&](std::size_t x, std::size_t y) { return index.find(x, y); };
   std::ostringstream csv;
   csv << "agent_episodes,adversary_episodes,trials,p_detect,p_detect_low,p_detect_high,p_false_alarm,p_false_alarm_low,"
          "p_false_alarm_high,mean_epsilon,mean_phi_min,mean_bound,mean_false_alarm_time,censored_clean_runs,"
@@ -141,8 +137,9 @@ int cmd_heatmap(int argc, char** argv) {
     std::uint64_t index = 0, count = 0;
     // plain decimal digits on both sides of one slash: no sign, blank, prefix or second slash
     if (slash == std::string::npos || !cli::parse_decimal(s.substr(0, slash), index) ||
-        !cli::parse_decimal(s.substr(slash + 1), count) || count == 0 || index >= count || count > 1000000) {
-      throw usage_error{"--shard '" + cli::shown(s) + "': expected I/N with 0 <= I < N <= 1000000"};
+        !cli::parse_decimal(s.substr(slash + 1), count) || count == 0 || index >= count || count > max_shards) {
+      throw usage_error{"--shard '" + cli::shown(s) +
+                        "': expected I/N with 0 <= I < N <= " + std::to_string(max_shards)};
     }
     rq.shard_index = static_cast<std::size_t>(index);
     rq.shard_count = static_cast<std::size_t>(count);

@@ -117,6 +117,20 @@ endforeach()
 if(EXISTS ${WORK}/stale/walk.mdp.tmp-999999999-0)
   message(FATAL_ERROR "a dead run's temporary was not removed")
 endif()
+# an input over the 1 GiB cap is refused by its size, before it is read: under a 600 MB address-space
+# limit, reading it would fail with an allocation error instead (skipped where the limit cannot be
+# set or the program cannot start under it, as under the sanitizers)
+execute_process(COMMAND truncate -s 1100M ${WORK}/sparse.csv RESULT_VARIABLE truncate_rc)
+execute_process(COMMAND sh -c "ulimit -v 600000 && exec \"$0\" single --help" ${SIM} RESULT_VARIABLE limited_rc
+                OUTPUT_QUIET ERROR_QUIET)
+if(truncate_rc EQUAL 0 AND limited_rc EQUAL 0)
+  execute_process(COMMAND sh -c "ulimit -v 600000 && exec \"$0\" replay --q sparse.csv --trajectory t.csv --gamma 0.4 --epsilon-bar 1"
+                          ${SIM} WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "sparse.csv: larger than 1073741824 bytes, the most this input may be")
+    message(FATAL_ERROR "a 1.1 GiB input under a 600 MB limit: exit ${rc}: ${err}")
+  endif()
+endif()
+file(REMOVE ${WORK}/sparse.csv)
 # replay: a latched alarm is a breach, even when the stream's end no longer shows it
 file(WRITE ${WORK}/latch-q.csv "0\n")
 set(latch_rows "0,0,1,0\n")
@@ -287,6 +301,19 @@ expect(2 "more detections or false alarms than trials" merge wrapped.csv parts/s
 string(REGEX REPLACE "\n([0-9]+),([0-9]+),([0-9]+)," "\n\\1,\\2,0," zero "${shard0}")
 file(WRITE ${WORK}/zero.csv "${zero}")
 expect(2 "a point of no trials" merge zero.csv parts/shard-1-of-2.csv)
+# a footer's shard count is not trusted beyond heatmap --shard's cap: refused before anything is allocated
+foreach(claim "0/300000000" "0/4000000000" "0/18446744073709551615")
+  string(REGEX REPLACE "shard 0/2 rows" "shard ${claim} rows" huge "${shard0}")
+  file(WRITE ${WORK}/huge.csv "${huge}")
+  expect(2 "huge.csv: the footer claims [0-9]+ shards, more than 1000000" merge huge.csv)
+endforeach()
+# points that are not a grid (here a diagonal of 300) are refused: drawn, n points would be n^2 cells
+set(diagonal "${header}")
+foreach(k RANGE 1 300)
+  string(APPEND diagonal "${k},${k},10,5,1,1,1,1,1,1\n")
+endforeach()
+file(WRITE ${WORK}/diagonal.csv "${diagonal}# bdd-sim shard 0/1 rows=300 run=00ff\n")
+expect(2 "the shards' 300 points are not a grid \\(300 agent values x 300 adversary values would be 90000 points\\)" merge diagonal.csv)
 string(REGEX REPLACE "run=[0-9a-f]+" "run=0123456789abcdef" other_run "${shard1}")
 file(WRITE ${WORK}/other-run.csv "${other_run}")
 expect(2 "are shards of different runs" merge parts/shard-0-of-2.csv other-run.csv)

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 namespace bdd::sim {
 namespace {
@@ -19,46 +20,88 @@ namespace {
 constexpr const char* blanks = " \t\r\v\f";
 
 // A line with a comma is split on commas (each field trimmed; an empty field stays, to be refused);
-// a line without one is split on blanks.
-std::vector<std::string> fields_of(const std::string& line) {
-  std::vector<std::string> out;
-  auto trim = [](const std::string& f) {
+// a line without one is split on blanks. visit(k, field) sees each field in turn and may stop the
+// walk by returning false; `count` is the number of fields visited. The fields are views into the
+// text: nothing is copied, so a file's parse holds the file once and what is read from it.
+template <typename Visit>
+bool for_each_field(std::string_view line, std::size_t& count, Visit visit) {
+  count = 0;
+  auto trim = [](std::string_view f) {
     const auto a = f.find_first_not_of(blanks), b = f.find_last_not_of(blanks);
-    return a == std::string::npos ? std::string() : f.substr(a, b - a + 1);
+    return a == std::string_view::npos ? std::string_view() : f.substr(a, b - a + 1);
   };
-  if (line.find(',') != std::string::npos) {
+  if (line.find(',') != std::string_view::npos) {
     std::size_t start = 0;
     for (;;) {
       const auto at = line.find(',', start);
-      out.push_back(trim(line.substr(start, at == std::string::npos ? std::string::npos : at - start)));
-      if (at == std::string::npos) break;
+      if (!visit(count++,
+                 trim(line.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start)))) {
+        return false;
+      }
+      if (at == std::string_view::npos) return true;
       start = at + 1;
     }
-  } else {
-    std::istringstream words(line);
-    std::string w;
-    while (words >> w) out.push_back(w);
   }
-  return out;
+  for (std::size_t at = line.find_first_not_of(blanks); at != std::string_view::npos;
+       at = line.find_first_not_of(blanks, at)) {
+    const std::size_t end = std::min(line.find_first_of(blanks, at), line.size());
+    if (!visit(count++, line.substr(at, end - at))) return false;
+    at = end;
+  }
+  return true;
 }
 
-bool parse_real(const std::string& s, double& v) {
+// The lines of a text, without their '\n' (and a '\r' before it), numbered from 1.
+template <typename Visit>
+bool for_each_line(const std::string& text, Visit visit) {
+  std::size_t number = 0;
+  for (std::size_t pos = 0; pos < text.size();) {
+    const std::size_t at = text.find('\n', pos);
+    std::string_view line(text.data() + pos, (at == std::string::npos ? text.size() : at) - pos);
+    pos = at == std::string::npos ? text.size() : at + 1;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (!visit(++number, line)) return false;
+  }
+  return true;
+}
+
+// What a message quotes of a field: printable ASCII, at most 40 characters.
+std::string quoted(std::string_view s) {
+  std::string out = "'";
+  for (const char c : s.substr(0, 40)) out += (c >= 0x20 && c < 0x7F) ? c : '?';
+  return out + (s.size() > 40 ? "...'" : "'");
+}
+
+bool parse_real(std::string_view s, double& v) {
   if (s.empty()) return false;
-  const char* begin = s.c_str();
+  // strtod reads a NUL-terminated string: a short field is copied to the stack, a long one (many
+  // leading zeros, say) to the heap, once.
+  char buffer[64];
+  std::string long_field;
+  const char* begin = buffer;
+  if (s.size() < sizeof buffer) {
+    s.copy(buffer, s.size());
+    buffer[s.size()] = '\0';
+  } else {
+    long_field.assign(s);
+    begin = long_field.c_str();
+  }
   char* end = nullptr;
   errno = 0;
   v = std::strtod(begin, &end);
   return end == begin + s.size();  // "nan", "inf" parse; overflow gives +-inf, which is a number here
 }
-bool parse_index(const std::string& s, std::size_t& v) {
-  if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos) return false;
-  v = static_cast<std::size_t>(std::stoull(s));
+bool parse_index(std::string_view s, std::size_t& v) {
+  if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string_view::npos) return false;
+  std::uint64_t n = 0;
+  for (const char c : s) n = n * 10 + static_cast<std::uint64_t>(c - '0');
+  v = static_cast<std::size_t>(n);
   return true;
 }
 std::string where(const std::string& name, std::size_t line) { return name + ":" + std::to_string(line) + ": "; }
-bool skip(const std::string& line) {
+bool skip(std::string_view line) {
   const auto first = line.find_first_not_of(blanks);
-  return first == std::string::npos || line[first] == '#';
+  return first == std::string_view::npos || line[first] == '#';
 }
 
 }  // namespace
@@ -76,12 +119,20 @@ bool read_regular_file(const std::string& path, std::size_t limit, std::string& 
     error = path + (std::filesystem::is_directory(status) ? ": a directory, not a file" : ": not a regular file");
     return false;
   }
+  // The size first, so that a file over the limit is refused before a byte of it is read; the loop
+  // below still stops at the limit (the file may grow meanwhile, or report no size).
+  const std::uintmax_t declared = std::filesystem::file_size(path, ec);
+  if (!ec && declared > limit) {
+    error = path + ": larger than " + std::to_string(limit) + " bytes, the most this input may be";
+    return false;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     error = path + ": cannot open for reading";
     return false;
   }
   out.clear();
+  if (!ec) out.reserve(static_cast<std::size_t>(declared));  // one allocation of the file's size
   char chunk[65536];
   while (in) {
     in.read(chunk, sizeof chunk);
@@ -107,41 +158,46 @@ bool read_text_file(const std::string& path, std::string& out, std::string& erro
 }
 
 bool parse_q_table(const std::string& text, const std::string& name, q_table& out, std::string& error) {
-  std::istringstream in(text);
-  std::string line;
-  std::size_t number = 0;
   q_table q;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (skip(line)) continue;
-    const auto cells = fields_of(line);
-    if (q.states == 0) {
-      q.actions = cells.size();
-    } else if (cells.size() != q.actions) {
-      error = where(name, number) + "expected " + std::to_string(q.actions) + " columns (as on the first row), found " +
-              std::to_string(cells.size());
-      return false;
+  const bool read = for_each_line(text, [&](std::size_t number, std::string_view line) {
+    if (skip(line)) return true;
+    std::size_t columns = 0;
+    if (q.states == 0) {  // the first row sets the width: room for it at once, not by doubling
+      for_each_field(line, columns, [](std::size_t, std::string_view) { return true; });
+      q.values.reserve(columns);
     }
-    for (std::size_t k = 0; k < cells.size(); ++k) {
+    const bool numbers = for_each_field(line, columns, [&](std::size_t k, std::string_view cell) {
       double v;
-      if (!parse_real(cells[k], v)) {
-        error = where(name, number) + "column " + std::to_string(k + 1) + ": '" + cells[k] + "' is not a number";
+      if (!parse_real(cell, v)) {
+        error = where(name, number) + "column " + std::to_string(k + 1) + ": " + quoted(cell) + " is not a number";
         return false;
       }
       if (!std::isfinite(v)) {
         error = where(name, number) + "column " + std::to_string(k + 1) + ": Q-hat entries must be finite";
         return false;
       }
+      if (q.states > 0 && k >= q.actions) return true;  // counted, refused below as a row too long
       q.values.push_back(v);
+      return true;
+    });
+    if (!numbers) return false;
+    if (q.states == 0) {
+      q.actions = columns;
+    } else if (columns != q.actions) {
+      error = where(name, number) + "expected " + std::to_string(q.actions) + " columns (as on the first row), found " +
+              std::to_string(columns);
+      return false;
     }
     ++q.states;
-  }
+    return true;
+  });
+  if (!read) return false;
   if (q.states == 0) {
     error = name + ": empty file (no Q-table rows)";
     return false;
   }
-  out = q;
+  q.values.shrink_to_fit();
+  out = std::move(q);
   return true;
 }
 
@@ -166,34 +222,33 @@ std::string format_q_table(const q_table& q) {
 
 bool parse_trajectory(const std::string& text, const std::string& name, std::size_t states, std::size_t actions,
                       std::vector<transition_record>& out, std::string& error) {
-  std::istringstream in(text);
-  std::string line;
-  std::size_t number = 0;
   std::vector<transition_record> records;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (skip(line)) continue;
-    const auto cells = fields_of(line);
-    if (cells.size() != 4) {
-      error = where(name, number) + "expected 4 columns (x, u, r, x_next), found " + std::to_string(cells.size());
+  const bool read = for_each_line(text, [&](std::size_t number, std::string_view line) {
+    if (skip(line)) return true;
+    std::string_view cells[4];
+    std::size_t columns = 0;
+    for_each_field(line, columns, [&](std::size_t k, std::string_view cell) {
+      if (k < 4) cells[k] = cell;
+      return true;
+    });
+    if (columns != 4) {
+      error = where(name, number) + "expected 4 columns (x, u, r, x_next), found " + std::to_string(columns);
       return false;
     }
     transition_record t{};
     t.line = number;
     const char* names[4] = {"x", "u", "r", "x_next"};
     std::size_t* indices[4] = {&t.x, &t.u, nullptr, &t.x_next};
-    for (int k = 0; k < 4; ++k) {
+    for (std::size_t k = 0; k < 4; ++k) {
       if (k == 2) {
         if (!parse_real(cells[2], t.r)) {
-          error = where(name, number) + "r: '" + cells[2] + "' is not a number";
+          error = where(name, number) + "r: " + quoted(cells[2]) + " is not a number";
           return false;
         }
         continue;
       }
-      if (!parse_index(cells[static_cast<std::size_t>(k)], *indices[k])) {
-        error = where(name, number) + names[k] + ": '" + cells[static_cast<std::size_t>(k)] +
-                "' is not a non-negative integer";
+      if (!parse_index(cells[k], *indices[k])) {
+        error = where(name, number) + names[k] + ": " + quoted(cells[k]) + " is not a non-negative integer";
         return false;
       }
     }
@@ -209,7 +264,9 @@ bool parse_trajectory(const std::string& text, const std::string& name, std::siz
       return false;
     }
     records.push_back(t);
-  }
+    return true;
+  });
+  if (!read) return false;
   if (records.empty()) {
     error = name + ": empty file (no transitions)";
     return false;

@@ -262,6 +262,11 @@ bool parse_shard(const std::string& text, const std::string& name, std::vector<p
     error = name + ": a malformed footer '" + footer.substr(0, 80) + "'";
     return false;
   }
+  if (count > max_shards) {  // merge allocates per shard: a footer's number is not trusted beyond this
+    error = name + ": the footer claims " + std::to_string(count) + " shards, more than " + std::to_string(max_shards) +
+            " (the most heatmap --shard makes)";
+    return false;
+  }
   if (!parse_points(text.substr(0, at + 1), name, points, error)) return false;
   if (points.size() != rows) {
     error = name + ": " + std::to_string(points.size()) + " rows, but the footer says " + std::to_string(rows) +
@@ -310,6 +315,24 @@ bool merge_shards(const std::vector<std::vector<point_result>>& shards, const st
     }
   }
   out = merge_points(shards);
+  // A grid, or nothing: the figures draw every agent value against every adversary value, so a
+  // scatter of n points would draw n^2 cells.
+  std::vector<std::size_t> agent, adversary;
+  for (const auto& p : out) {
+    agent.push_back(p.agent_episodes);
+    adversary.push_back(p.adversary_episodes);
+  }
+  for (auto* v : {&agent, &adversary}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
+  if (out.size() != agent.size() * adversary.size()) {  // the points are distinct: equal counts, a full grid
+    error = "the shards' " + std::to_string(out.size()) + " points are not a grid (" + std::to_string(agent.size()) +
+            " agent values x " + std::to_string(adversary.size()) + " adversary values would be " +
+            std::to_string(agent.size() * adversary.size()) + " points): not one heatmap run's";
+    out.clear();
+    return false;
+  }
   for (const auto& p : out) {
     if (!std::isfinite(p.sum_epsilon) || !std::isfinite(p.sum_phi_min) || !std::isfinite(p.sum_bound) ||
         !std::isfinite(p.sum_false_alarm_time) || !std::isfinite(p.sum_detection_delay)) {
@@ -321,15 +344,23 @@ bool merge_shards(const std::vector<std::vector<point_result>>& shards, const st
   return true;
 }
 
+std::size_t point_index::key_hash::operator()(const std::pair<std::size_t, std::size_t>& k) const noexcept {
+  return std::hash<std::size_t>{}(k.first * 0x9E3779B97F4A7C15ull ^ k.second);
+}
+point_index::point_index(const std::vector<point_result>& points) {
+  at_.reserve(points.size());
+  for (const auto& p : points) at_.emplace(std::make_pair(p.agent_episodes, p.adversary_episodes), &p);
+}
+const point_result* point_index::find(std::size_t agent_episodes, std::size_t adversary_episodes) const {
+  const auto it = at_.find({agent_episodes, adversary_episodes});
+  return it == at_.end() ? nullptr : it->second;
+}
+
 boundary_fit fit_boundary(const std::vector<point_result>& points, const std::vector<std::size_t>& agent_axis,
                           const std::vector<std::size_t>& adversary_axis, double level) {
   boundary_fit fit;
-  auto find = [&](std::size_t a, std::size_t b) -> const point_result* {
-    for (const auto& p : points) {
-      if (p.agent_episodes == a && p.adversary_episodes == b) return &p;
-    }
-    return nullptr;
-  };
+  const point_index index(points);
+  auto find = [&](std::size_t a, std::size_t b) { return index.find(a, b); };
   for (std::size_t b : adversary_axis) {
     // first crossing from below `level` to at-or-above it along increasing agent episodes
     for (std::size_t i = 0; i + 1 < agent_axis.size(); ++i) {

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "bdd/sim/experiment.hpp"
@@ -54,6 +56,24 @@ std::string format_points(const std::vector<point_result>& points);
 bool parse_points(const std::string& text, const std::string& name, std::vector<point_result>& out, std::string& error);
 std::vector<point_result> merge_points(const std::vector<std::vector<point_result>>& shards);
 
+/// The most shards a run may be split into (heatmap --shard I/N, and a shard file's footer).
+inline constexpr std::size_t max_shards = 1000000;
+
+/// The points of a grid by their coordinates, for lookups in O(1) (expected): what drawing and the
+/// boundary fit need of a set of points, linear in its size.
+class point_index {
+ public:
+  explicit point_index(const std::vector<point_result>& points);
+  /// The point at (agent_episodes, adversary_episodes), or nullptr.
+  const point_result* find(std::size_t agent_episodes, std::size_t adversary_episodes) const;
+
+ private:
+  struct key_hash {
+    std::size_t operator()(const std::pair<std::size_t, std::size_t>& k) const noexcept;
+  };
+  std::unordered_map<std::pair<std::size_t, std::size_t>, const point_result*, key_hash> at_;
+};
+
 /// Which shard of which run a shard file holds. `run` identifies the run's options (a hash of them):
 /// only shards of one run may be merged.
 struct shard_identity {
@@ -66,7 +86,8 @@ std::string format_shard(const std::vector<point_result>& points, const shard_id
 bool parse_shard(const std::string& text, const std::string& name, std::vector<point_result>& points,
                  shard_identity& id, std::string& error);
 /// Adds one run's complete set of shards: the same run and count in every file, every index once, no
-/// point twice, and sums that stay finite. False with a message naming the files otherwise.
+/// point twice, sums that stay finite, and points that form a grid (every agent value with every
+/// adversary value: what the figures draw). False with a message naming the files otherwise.
 bool merge_shards(const std::vector<std::vector<point_result>>& shards, const std::vector<shard_identity>& ids,
                   const std::vector<std::string>& names, std::vector<point_result>& out, std::string& error);
 
