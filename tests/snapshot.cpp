@@ -741,7 +741,7 @@ TEST_CASE("snapshot: a sequential record's threshold is a bucket's the cell has 
   CHECK(restore(b) == snapshot_status::bad_contents);
 }
 
-TEST_CASE("snapshot: epoch banks that are not one stream's, and forged epoch records, are refused") {
+TEST_CASE("snapshot: epoch banks that are not one stream's and forged epoch records are refused") {
   // 2x1 double, W = 10, 15 samples: bank 0 (window 1) holds 15, bank 1 (window 3, restarted at 10) 5.
   // A bank: 8 + 34 + 2 cells * 12 = 66 bytes, cells at +42; counters at 164, samples 216, the
   // epoch record at 224: raised, sample 225, window 233, bank 241, x 242, u 246, sign 250,

@@ -1,34 +1,56 @@
 // SPDX-License-Identifier: MIT
 #include "common.hpp"
 
+#include <algorithm>
 #include <bdd/sim/mdp_file.hpp>
 #include <bdd/sim/plot.hpp>
 #include <bdd/sim/policy_walk.hpp>
 #include <bdd/sim/shaped_monitor.hpp>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 namespace cli {
 
 using namespace bdd::sim;
 
+namespace {
+// experiment_options without the entries of `omitted`: an entry is a line "  --FLAG ..." and the
+// lines indented further below it.
+std::string options_without(const std::vector<std::string>& omitted) {
+  std::string out;
+  bool keep = true;
+  for (std::size_t at = 0; at < std::strlen(experiment_options);) {
+    const char* text = experiment_options;
+    const std::size_t end = std::string(text).find('\n', at);
+    const std::string line(text + at, text + end + 1);
+    at = end + 1;
+    if (line.compare(0, 4, "  --") == 0) {
+      const std::string flag = line.substr(4, line.find(' ', 4) - 4);
+      keep = std::find(omitted.begin(), omitted.end(), flag) == omitted.end();
+    }
+    if (keep) out += line;
+  }
+  return out;
+}
+}  // namespace
+
 std::optional<args> experiment_command(int argc, char** argv, std::initializer_list<const char*> extra,
-                                       const char* help) {
+                                       const char* help, const not_taken& refused) {
   std::vector<std::string> flags = experiment_flags;
   flags.insert(flags.end(), extra.begin(), extra.end());
+  const std::vector<std::string> omitted(refused.flags.begin(), refused.flags.end());
   args a(argc, argv, 2, flags, {});
   a.no_positional();
   if (a.help()) {
-    std::printf(help, experiment_options);
+    std::printf(help, options_without(omitted).c_str());
     return std::nullopt;
   }
-  return a;
-}
-
-void refuse_flags(const args& a, const char* subcommand, std::initializer_list<const char*> flags, const char* why) {
-  for (const char* flag : flags) {
-    if (a.has(flag)) throw usage_error{std::string("--") + flag + " does not apply to " + subcommand + ": " + why};
+  const std::string subcommand = argc > 1 ? argv[1] : "";
+  for (const std::string& flag : omitted) {
+    if (a.has(flag)) throw usage_error{"--" + flag + " does not apply to " + subcommand + ": " + refused.why};
   }
+  return a;
 }
 
 const char* const experiment_options =

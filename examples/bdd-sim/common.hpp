@@ -17,14 +17,18 @@ namespace cli {
 /// --help text of the options every simulating subcommand takes, and their names.
 extern const char* const experiment_options;
 extern const std::vector<std::string> experiment_flags;
+/// Experiment flags a subcommand reads no value of (it sets them itself, or never uses them), and
+/// why: refused when given (a flag accepted and ignored would be a silent lie about the run), and
+/// left out of its --help.
+struct not_taken {
+  std::initializer_list<const char*> flags;
+  const char* why = "";
+};
 /// Parses a simulating subcommand's arguments: the experiment options and `extra` flags, no
-/// positional ones. On --help prints `help`, a printf format whose one %s takes experiment_options,
-/// and returns nothing.
+/// positional ones, none of `refused`. On --help prints `help`, a printf format whose one %s takes
+/// experiment_options (without `refused`'s), and returns nothing.
 std::optional<args> experiment_command(int argc, char** argv, std::initializer_list<const char*> extra,
-                                       const char* help);
-/// Refuses experiment flags this subcommand reads no value of (it sets them itself, or never uses
-/// them), saying why: a flag accepted and ignored would be a silent lie about the run.
-void refuse_flags(const args& a, const char* subcommand, std::initializer_list<const char*> flags, const char* why);
+                                       const char* help, const not_taken& refused = {});
 /// The experiment configuration from those options (a usage_error names the flag on a bad value).
 bdd::sim::experiment_config read_config(const args& a);
 /// DIR/file under --out-dir (created if missing).

@@ -40,11 +40,11 @@ int cmd_delay(int argc, char** argv) {
       "  --lags LIST         default 0,5000,20000,50000,100000\n"
       "  --horizon N         samples after the attack starts (default 20000)\n"
       "  --fractions LIST    attack fractions in percent (default 10,25,50,100)\n"
-      "  (--epoch-length defaults to horizon / 2 here)\n%s");
+      "  (--epoch-length defaults to horizon / 2 here)\n%s",
+      {{"attack", "mode", "detect-steps"},
+       "it sets the attack (async:LAG, intermittent:NU), the modes and the run lengths (--lags, --horizon)"});
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
-  refuse_flags(a, "delay", {"attack", "mode", "detect-steps"},
-               "it sets the attack (async:LAG, intermittent:NU), the modes and the run lengths (--lags, --horizon)");
   experiment_config c = read_config(a);
   c.agent_episodes = a.one_of_list("agent-episodes", 20);
   c.adversary_episodes = a.one_of_list("adversary-episodes", 2);

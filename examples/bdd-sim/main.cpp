@@ -73,7 +73,12 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const std::exception& e) {
     cli::discard_outputs();
-    std::fprintf(stderr, "bdd-sim %s: %s\n", sub.c_str(), e.what());
+    // A run's error is the model's when a file gave the model: name it.
+    std::string model;
+    for (int k = 2; k + 1 < argc; ++k) {
+      if (std::string(argv[k]) == "--mdp") model = "--mdp " + cli::shown(argv[k + 1]) + ": ";
+    }
+    std::fprintf(stderr, "bdd-sim %s: %s%s\n", cli::shown(sub).c_str(), model.c_str(), e.what());
     return 2;
   }
 }

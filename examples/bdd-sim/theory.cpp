@@ -77,11 +77,11 @@ int cmd_theory(int argc, char** argv) {
       "  --agent-episodes N        (default 20)   --adversary-episodes N  (default 2)\n"
       "  --detect-list LIST        t_c values (default 1000,10000,100000,1000000)\n"
       "  --adversary-list LIST     t_b values in episodes (default 1,2,5,10,20,50,100)\n"
-      "  --trials N                runs averaged per point (default 8)\n%s");
+      "  --trials N                runs averaged per point (default 8)\n%s",
+      {{"detect-steps", "attack", "epsilon-bar", "mode", "alpha", "sigma", "epoch-length"},
+       "it runs Algorithm 1's statistics at each t_c of --detect-list, clean and under a synchronous attack"});
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
-  refuse_flags(a, "theory", {"detect-steps", "attack", "epsilon-bar", "mode", "alpha", "sigma", "epoch-length"},
-               "it runs Algorithm 1's statistics at each t_c of --detect-list, clean and under a synchronous attack");
   experiment_config c = read_config(a);
   c.agent_episodes = a.one_of_list("agent-episodes", 20);
   c.adversary_episodes = a.one_of_list("adversary-episodes", 2);

@@ -74,13 +74,12 @@ int cmd_train(int argc, char** argv) {
       "Trains a Q-hat and writes q_hat.csv and q_hat.hpp (constexpr double and Q16.16 raw tables, gamma,\n"
       "epsilon_bar and the bound, for firmware). epsilon_bar follows --epsilon-bar (default: the true error;\n"
       "--epsilon-bar bootstrap estimates it from the training data alone, as a deployment must).\n"
-      "  --agent-episodes N   (default 5)   --namespace NAME  C++ namespace of the header (default bdd_export)\n%s");
+      "  --agent-episodes N   (default 5)   --namespace NAME  C++ namespace of the header (default bdd_export)\n%s",
+      {{"detect-steps", "attack", "arith", "mode", "alpha", "sigma", "epoch-length", "adversary-episodes",
+        "detect-explore"},
+       "it trains the agent and exports Q-hat; nothing is detected"});
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
-  refuse_flags(a, "train",
-               {"detect-steps", "attack", "arith", "mode", "alpha", "sigma", "epoch-length", "adversary-episodes",
-                "detect-explore"},
-               "it trains the agent and exports Q-hat; nothing is detected");
   experiment_config c = read_config(a);
   c.agent_episodes = a.one_of_list("agent-episodes", 5);
   const std::string ns = a.text("namespace", "bdd_export");

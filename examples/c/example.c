@@ -4,7 +4,7 @@
  * sequential-mode detector in float, bad input, reset. Runs on the host and under QEMU. */
 #include "monitors.h"
 
-static readme_monitor monitor;          /* zero bytes: unconfigured, in .bss */
+static readme_monitor monitor; /* zero bytes: unconfigured, in .bss */
 static readme_monitor resumed;
 static sequential_monitor sequential;
 static uint8_t saved[BDD_C_SNAPSHOT_BYTES(3, 2)]; /* e.g. RAM that survives a reset */
@@ -33,6 +33,12 @@ int run_readme_example(void) {
   if (readme_monitor_update(&monitor, 3, 0, 0, 0) != BDD_BAD_STATE) return 8;
   if (readme_monitor_update(&monitor, 0, 0, INT32_MIN, 0) != BDD_REWARD_NOT_FINITE) return 9; /* the NaN marker */
   if (readme_monitor_rejections(&monitor, BDD_BAD_STATE) != 1 || readme_monitor_samples(&monitor) != 30) return 10;
+  /* any integer is a safe reason: one that names no status counts nothing (not 257 - 256 = bad_state) */
+  if (readme_monitor_rejections(&monitor, (bdd_status)999) != 0 ||
+      readme_monitor_rejections(&monitor, (bdd_status)257) != 0 ||
+      readme_monitor_rejections(&monitor, (bdd_status)-1) != 0) {
+    return 26;
+  }
   /* a snapshot carries the evidence, the alarm and the counts to a freshly configured detector */
   if (readme_monitor_snapshot_size() > sizeof saved) return 19;
   if (readme_monitor_save(&monitor, saved, sizeof saved) != BDD_SNAPSHOT_OK) return 20;
@@ -60,8 +66,8 @@ int run_readme_example(void) {
     size_t x, u;
     for (x = 0; x < 3; ++x) {
       const double v_hat = q_hat[x][0] > q_hat[x][1] ? q_hat[x][0] : q_hat[x][1];
-      for (u = 0; u < 2; ++u) q_raw[x][u] = (int32_t)(q_hat[x][u] * 65536.0);            /* exact here */
-      discounted_raw[x] = (int32_t)(0.4 * v_hat * 65536.0 + 0.5);                        /* rounded, > 0 */
+      for (u = 0; u < 2; ++u) q_raw[x][u] = (int32_t)(q_hat[x][u] * 65536.0); /* exact here */
+      discounted_raw[x] = (int32_t)(0.4 * v_hat * 65536.0 + 0.5);             /* rounded, > 0 */
     }
     if (readme_monitor_configure_raw(&monitor, &q_raw[0][0], discounted_raw, 18350, 30, NULL) != BDD_OK) return 15;
     for (k = 0; k < 300 && !readme_monitor_breached(&monitor); ++k) {

@@ -66,7 +66,11 @@ typedef enum bdd_status {
   BDD_BAD_EPSILON_BAR,
   BDD_BAD_Q_TABLE,
   BDD_BAD_THRESHOLD_OPTIONS,
-  BDD_BAD_MIN_SAMPLES
+  BDD_BAD_MIN_SAMPLES,
+  /* Not statuses: they give the type the range of int in C++ too, so that any integer a C caller
+   * passes as a bdd_status (NAME_rejections) is a value of the type there, not undefined behaviour. */
+  BDD_STATUS_RANGE_MIN_ = -0x7FFFFFFF - 1,
+  BDD_STATUS_RANGE_MAX_ = 0x7FFFFFFF
 } bdd_status;
 
 /* bdd::snapshot_status, value for value. */

@@ -132,6 +132,14 @@ bdd_status c_configure_raw(Storage* s, const std::int32_t* q_raw, const std::int
   }
 }
 
+// A reason from C is any int: one that names no bdd::status counts nothing (cast straight to the
+// uint8_t-based bdd::status, 257 would wrap to bad_state).
+template <typename Detector>
+std::uint32_t c_rejections(const Detector& d, bdd_status reason) noexcept {
+  const int r = static_cast<int>(reason);
+  return r >= 0 && r < static_cast<int>(status_count) ? d.rejections(static_cast<status>(r)) : 0;
+}
+
 template <typename Detector, typename Storage>
 void c_init(Storage* s) noexcept {
   new (placement_tag{}, s->bytes) Detector();
@@ -182,7 +190,7 @@ static_assert(static_cast<int>(BDD_SNAPSHOT_BAD_CONTENTS) == static_cast<int>(bd
   extern "C" void NAME##_reset(NAME* d) { ::bdd::detail::c_object<NAME##_detector>(d).reset(); }                      \
   extern "C" uint64_t NAME##_samples(const NAME* d) { return ::bdd::detail::c_object<NAME##_detector>(d).samples(); } \
   extern "C" uint32_t NAME##_rejections(const NAME* d, bdd_status reason) {                                           \
-    return ::bdd::detail::c_object<NAME##_detector>(d).rejections(static_cast<::bdd::status>(reason));                \
+    return ::bdd::detail::c_rejections(::bdd::detail::c_object<NAME##_detector>(d), reason);                          \
   }                                                                                                                   \
   extern "C" size_t NAME##_snapshot_size(void) { return ::bdd::snapshot_size<NAME##_detector>; }                      \
   extern "C" bdd_snapshot_status NAME##_save(const NAME* d, uint8_t* buffer, size_t capacity) {                       \

@@ -315,7 +315,7 @@ TEST_CASE("an MDP of another shape runs end to end - a grid is reproducible on 1
   CHECK(t.attacked.samples == 4000);
 }
 
-TEST_CASE("MDP files: a refusal quotes no more than 40 printable characters of the file, whatever it holds") {
+TEST_CASE("MDP files: a refusal quotes no more than 40 printable characters of the file whatever it holds") {
   // a key after the rows, a megabyte long with control bytes in it
   std::string key(1 << 20, 'k');
   key[3] = '\x1b';
@@ -332,7 +332,7 @@ TEST_CASE("MDP files: a refusal quotes no more than 40 printable characters of t
   CHECK(e2.size() < 120);
 }
 
-TEST_CASE("value iteration: converged within its accuracy, or says it did not") {
+TEST_CASE("value iteration: converged within its accuracy or says it did not") {
   random_walk_options o;
   o.gamma = 0.4;
   const optimal_values quick = value_iteration(make_random_walk(o));

@@ -6,9 +6,11 @@
 #include <bdd/fixed.hpp>
 #include <bdd/sample_distribution.hpp>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 #include "bdd/sim/experiment.hpp"
 #include "bdd/sim/policy_walk.hpp"
@@ -106,6 +108,30 @@ struct shaped_walk_monitor {
   std::uint32_t visits(std::size_t x, std::size_t u) const { return d->visits(x, u); }
 };
 
+// Why the detector refused the configuration a trial gives it, in the terms of the run: the value
+// out of the arithmetic's range and what to do about it.
+template <typename Value>
+std::runtime_error configuration_refused(bdd::status s, const std::vector<double>& q_hat, const detection_request& rq) {
+  using traits = bdd::numeric_traits<Value>;
+  const char* arith = to_string(rq.arith);
+  std::string why = std::string("the detector refused its configuration (") + bdd::to_string(s) + ")";
+  char buf[200];
+  if (s == bdd::status::bad_epsilon_bar) {
+    const double bound = (1.0 + rq.truth->mdp->gamma) * rq.epsilon_bar;
+    std::snprintf(buf, sizeof buf,
+                  ": the security bound (1 + gamma) * epsilon_bar = %.6g is more than %s can test (%.6g)", bound, arith,
+                  traits::to_double(traits::largest_threshold()));
+    why += buf;
+  } else if (s == bdd::status::bad_q_table) {
+    double largest = 0.0;
+    for (const double q : q_hat) largest = std::max(largest, std::fabs(q));
+    std::snprintf(buf, sizeof buf, ": a Q-hat entry of magnitude %.6g is out of %s's range", largest, arith);
+    why += buf;
+  }
+  return std::runtime_error(why + "; the MDP's rewards are too large for --arith " + arith +
+                            " (scale them down, or use --arith double)");
+}
+
 template <typename Monitor, bool Noisy>
 detection_outcome detect(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
   using Value = typename Monitor::value_type;
@@ -114,9 +140,8 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   const finite_mdp& mdp = *rq.truth->mdp;
   Monitor d(mdp);
   const Shape shape = d.shape();
-  if (const bdd::status s = d.configure(q_hat, rq); s != bdd::status::ok) {
-    throw std::runtime_error(std::string("detector configuration refused: ") + bdd::to_string(s));
-  }
+  if (const bdd::status s = d.configure(q_hat, rq); s != bdd::status::ok)
+    throw configuration_refused<Value>(s, q_hat, rq);
   per_state<Shape, std::uint32_t> greedy(shape);
   for (std::size_t x = 0; x < shape.states; ++x) greedy[x] = greedy_action(&q_hat[x * shape.actions], shape);
   std::vector<Value> reward(mdp.reward.size());

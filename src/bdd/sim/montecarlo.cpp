@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -101,11 +102,23 @@ std::vector<point_result> run_grid(const grid_request& rq) {
       }
     }
   };
+  // A trial that throws (a detector configuration refused, say) stops the grid: the first error is
+  // kept, the other workers take no further trials, and it is rethrown once every thread has joined
+  // (an exception leaving a thread's function would terminate the process).
+  std::mutex failure_lock;
+  std::exception_ptr failure;
   auto worker = [&] {
     for (;;) {
       const std::uint64_t t = next.fetch_add(1);
       if (t >= rq.trials) return;
-      run_one_trial(t);
+      try {
+        run_one_trial(t);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_lock);
+        if (!failure) failure = std::current_exception();
+        next.store(rq.trials);
+        return;
+      }
       const std::uint64_t now = done.fetch_add(points.size()) + points.size();
       if (rq.progress) {
         std::lock_guard<std::mutex> lock(progress_lock);
@@ -119,6 +132,7 @@ std::vector<point_result> run_grid(const grid_request& rq) {
   for (unsigned k = 1; k < threads; ++k) pool.emplace_back(worker);
   worker();
   for (auto& th : pool) th.join();
+  if (failure) std::rethrow_exception(failure);
   // Sums in trial order: the same floating-point result whatever thread ran which block.
   for (std::size_t p = 0; p < points.size(); ++p) {
     for (std::uint64_t t = 0; t < rq.trials; ++t) {
