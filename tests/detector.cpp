@@ -733,3 +733,70 @@ TEST_CASE_TEMPLATE("detector: a warm-up of two samples still scans the cell visi
     if (mode == 1) run(sequential);
   }
 }
+
+TEST_CASE_TEMPLATE("detector: reset clears the cells' sums - a cell visited again after it holds only the new samples",
+                   Value, float, double, q16_16) {
+  using traits = bdd::numeric_traits<Value>;
+  const double q[1][2] = {{1.0, 0.5}};
+  auto d = bdd::detector<1, 2, Value>::from_double(q, 0.0, 10.0);
+  for (int k = 0; k < 3; ++k) REQUIRE(d.update(0, 0, traits::from_double(-2.0), 0) == status::ok);  // d = 3
+  d.reset();
+  REQUIRE(d.update(0, 0, traits::from_double(1.0), 0) == status::ok);  // d = 0
+  CHECK(d.sum_as_double(0, 0) == 0.0);
+  CHECK(test::same_bits(d.mean(0, 0), traits::from_double(0.0)));
+}
+
+TEST_CASE("detector: float sums keep their compensation - sum_as_double reports 1 + 1e-8, not 1") {
+  const double q[1][1] = {{0.0}};
+  auto d = bdd::detector<1, 1, float>::from_double(q, 0.0, 10.0);
+  REQUIRE(d.update(0, 0, -1.0f, 0) == status::ok);  // d = 1
+  for (int k = 0; k < 100; ++k) REQUIRE(d.update(0, 0, -1e-10f, 0) == status::ok);
+  // 1 + 100 * 1e-10 = 1 + 1e-8: below float's resolution at 1, held by the compensation
+  CHECK(d.sum_as_double(0, 0) == doctest::Approx(1.0 + 1e-8).epsilon(1e-12));
+  CHECK(d.sum_as_double(0, 0) > 1.0 + 0.5e-8);
+}
+
+TEST_CASE("detector: pruned() is true for an index out of range") {
+  const double q[2][2] = {};
+  auto d = bdd::detector<2, 2, double>::from_double(q, 0.0, 1.0);
+  for (int k = 0; k < 8; ++k) REQUIRE(d.update(static_cast<std::size_t>(k % 2), 0, 0.0, 0) == status::ok);
+  CHECK_FALSE(d.pruned(0, 0));
+  CHECK(d.pruned(2, 0));
+  CHECK(d.pruned(0, 2));
+  CHECK(d.pruned(bdd::no_cell, bdd::no_cell));
+}
+
+TEST_CASE("detector: sequential check() reports the breaching cell of the largest mean, not the first") {
+  using D = bdd::detector<3, 1, double, bdd::sequential_threshold<double>>;
+  const double q[3][1] = {};
+  bdd::sequential_options o;
+  o.sigma = 0.01;
+  D d;
+  REQUIRE(d.configure_from_double(q, 0.0, 0.1, 0, o) == status::ok);
+  for (int k = 0; k < 20; ++k) {
+    REQUIRE(d.update(0, 0, -1.0, 0) == status::ok);  // mean 1: breaches
+    REQUIRE(d.update(1, 0, -3.0, 0) == status::ok);  // mean 3: breaches, larger
+    REQUIRE(d.update(2, 0, 0.0, 0) == status::ok);
+  }
+  const auto v = d.check();
+  REQUIRE(v.breach);
+  CHECK(v.x == 1);
+  CHECK(v.max_abs_mean == 3.0);
+}
+
+TEST_CASE("detector: the warm-up's end prunes at t_c = min_samples - a cell kept earlier but pruned then is no alarm") {
+  // 3 cells, min_samples 12: kept at 12 iff 6 T > 12. Cell 0 is visited at samples 1 and 10 with
+  // mean 2: at t_c = 10 it is kept (12 > 10), at 12 pruned (12 > 12 is false). check() at 12 says
+  // no breach, so the latch must not fire.
+  const double q[3][1] = {};
+  auto d = bdd::detector<3, 1, double>::from_double(q, 0.0, 0.5, 12);
+  REQUIRE(d.update(0, 0, -2.0, 0) == status::ok);
+  for (std::size_t t = 2; t <= 9; ++t) REQUIRE(d.update(1 + t % 2, 0, 0.0, 0) == status::ok);
+  REQUIRE(d.update(0, 0, -2.0, 0) == status::ok);  // sample 10
+  REQUIRE(d.update(1, 0, 0.0, 0) == status::ok);
+  REQUIRE(d.update(2, 0, 0.0, 0) == status::ok);  // sample 12
+  REQUIRE(d.samples() == 12);
+  CHECK(d.pruned(0, 0));
+  CHECK_FALSE(d.check().breach);
+  CHECK_FALSE(d.breached());
+}

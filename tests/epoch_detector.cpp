@@ -221,3 +221,58 @@ TEST_CASE_TEMPLATE(
     CHECK(restarts == static_cast<int>((4 * w + 3) / w));  // one every W samples
   }
 }
+
+TEST_CASE("epoch detector: check() and mean() read the bank that has run longer - bank 1 after bank 0 restarts") {
+  // W = 10: bank 1 restarts at 10, bank 0 at 20. At 25 samples bank 1 (15 samples) is the older one.
+  // Before the first restart both hold the same samples but test at different shares (windows 1, 2):
+  // bank 0 is the one reported.
+  const double q[2][1] = {};
+  bdd::sequential_options o;
+  o.sigma = 0.5;
+  bdd::epoch_detector<2, 1, double> e;
+  REQUIRE(e.configure_from_double(q, 0.0, 0.1, 10, o) == status::ok);
+  using seq = bdd::detector<2, 1, double, bdd::sequential_threshold<double>>;
+  seq from_ten;  // the samples from the tenth on: bank 1's since its restart
+  REQUIRE(from_ten.configure_from_double(q, 0.0, 0.1, 0, o) == status::ok);
+  for (std::size_t t = 0; t < 25; ++t) {
+    const double r = t < 10 ? -0.05 : 0.02 * static_cast<double>(t % 3);
+    REQUIRE(e.update(t % 2, 0, r, 0) == status::ok);
+    if (t >= 10) REQUIRE(from_ten.update(t % 2, 0, r, 0) == status::ok);
+    if (t == 5) {
+      const auto v = e.check();
+      CHECK(test::same_bits(v.threshold, e.bank_threshold(0).threshold(e.visits(v.x, v.u), v.bound)));
+      CHECK_FALSE(test::same_bits(v.threshold, e.bank_threshold(1).threshold(e.visits(v.x, v.u), v.bound)));
+    }
+  }
+  REQUIRE(e.bank_samples(1) == 15);
+  REQUIRE(e.bank_samples(0) == 5);
+  for (std::size_t x = 0; x < 2; ++x) {
+    CHECK(e.visits(x, 0) == from_ten.visits(x, 0));
+    CHECK(test::same_bits(e.mean(x, 0), from_ten.mean(x, 0)));
+  }
+  CHECK(e.check().samples == 15);
+}
+
+TEST_CASE(
+    "epoch detector: configure fails closed for the last window - options that alarm in window 2 but not at n = 2^64 "
+    "are refused") {
+  // Search sigma for options under which a cell can alarm within 2W visits in window 2 but not in
+  // the last window a deployment can reach; configure must refuse them.
+  const double q[1][1] = {};
+  const std::uint64_t w = 4;
+  bool found = false;
+  for (double sigma = 1.0; sigma < 1e6 && !found; sigma *= 1.05) {
+    bdd::sequential_options o;
+    o.sigma = sigma;
+    bdd::detector<1, 1, bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>> d;
+    if (d.configure_from_double(q, 0.0, 0.1, 0, o) != status::ok) break;
+    auto early = d.threshold_policy(), last = d.threshold_policy();
+    early.begin_epoch(1.0 / (2.0 * 3.0));
+    last.begin_epoch(1.0 / (0x1p64 * (0x1p64 + 1.0)));
+    if (!early.alarms_within(2 * w) || last.alarms_within(2 * w)) continue;
+    found = true;
+    bdd::epoch_detector<1, 1, bdd::q16_16> e;
+    CHECK(e.configure_from_double(q, 0.0, 0.1, w, o) == status::bad_threshold_options);
+  }
+  CHECK(found);
+}

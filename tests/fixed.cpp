@@ -220,3 +220,11 @@ TEST_CASE("numeric: 64x32-bit cross products compare exactly") {
   CHECK_FALSE(bdd::detail::product_greater(6, 2, 4, 3));
   CHECK(bdd::detail::product_greater(std::uint64_t{1} << 62, 0xFFFFFFFFu, (std::uint64_t{1} << 62) - 1, 0xFFFFFFFFu));
 }
+
+TEST_CASE("fixed: the largest and smallest whole numbers convert exactly - saturation starts past them") {
+  static_assert(bdd::q16_16(32767).raw() == 32767 * 65536, "32767 is held, not saturated");
+  static_assert(bdd::q16_16(-32767).raw() == -32767 * 65536, "-32767 is held");
+  static_assert(bdd::q16_16(32768).raw() == bdd::q16_16::raw_max, "32768 saturates");
+  CHECK(bdd::q16_16(32767).to_double() == 32767.0);
+  CHECK(bdd::q1_15(0).raw() == 0);
+}

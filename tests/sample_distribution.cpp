@@ -111,3 +111,15 @@ TEST_CASE("status: every status has a distinct name") {
     }
   }
 }
+
+TEST_CASE("sample distribution: reset forgets every count - the prior again, then only what follows") {
+  bdd::sample_distribution<3, 2> f;
+  for (int k = 0; k < 3; ++k) REQUIRE(f.observe(0, 0, 1) == bdd::status::ok);
+  f.reset();
+  CHECK(f.visits(0, 0) == 0);
+  CHECK(f.probability(0, 0, 1) == doctest::Approx(1.0 / 3.0));  // the uniform prior
+  REQUIRE(f.observe(0, 0, 2) == bdd::status::ok);
+  CHECK(f.probability(0, 0, 1) == 0.0);
+  CHECK(f.probability(0, 0, 2) == 1.0);
+  CHECK(f.count(0, 0, 1) == 0);
+}

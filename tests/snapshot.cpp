@@ -823,3 +823,72 @@ TEST_CASE("snapshot: epoch banks that are not one stream's and forged epoch reco
     CHECK(restore(b) == snapshot_status::bad_contents);
   }
 }
+
+TEST_CASE("snapshot: each field check refuses on its own") {
+  bytes clean = paper_3x2::after(60);  // no alarm raised
+  REQUIRE(paper_3x2::restore(clean) == snapshot_status::ok);
+  bytes b = clean;
+  b[paper_3x2::raised] = 2;  // an all-zero record whose raised byte is neither 0 nor 1
+  CHECK(paper_3x2::restore(b) == snapshot_status::bad_contents);
+  b = clean;
+  put_u64(b, paper_3x2::sample, 5);  // not raised, but with a sample
+  CHECK(paper_3x2::restore(b) == snapshot_status::bad_contents);
+  b = clean;
+  b[29] = 1;  // reserved
+  CHECK(paper_3x2::restore(b) == snapshot_status::bad_contents);
+  b = clean;
+  b[31] = 1;  // reserved
+  CHECK(paper_3x2::restore(b) == snapshot_status::bad_contents);
+  // every reason update() counts may have a count, count_saturated the last of them
+  const std::size_t counters = paper_3x2::cell(6);
+  for (const status s : {status::bad_state, status::reward_out_of_range, status::count_saturated}) {
+    b = clean;
+    put_u32(b, counters + 4 * static_cast<std::size_t>(s), 3);
+    CHECK(paper_3x2::restore(b) == snapshot_status::ok);
+  }
+  b = clean;
+  put_u32(b, counters + 4 * static_cast<std::size_t>(status::bad_gamma), 3);
+  CHECK(paper_3x2::restore(b) == snapshot_status::bad_contents);
+}
+
+TEST_CASE("snapshot: an epoch detector's younger bank must stand where its window puts it too") {
+  // 1x1 q16_16, W = 4, 10 samples: bank 0 holds 2, bank 1 6 (as above). Bank 1 one sample further,
+  // consistently (its count and sum with it), is refused: bank 1's t_c is checked, not only bank 0's.
+  const double q[1][1] = {{0.0}};
+  bdd::sequential_options o;
+  bdd::epoch_detector<1, 1, bdd::q16_16> e, t;
+  REQUIRE(e.configure_from_double(q, 0.0, 0.1, 4, o) == status::ok);
+  REQUIRE(t.configure_from_double(q, 0.0, 0.1, 4, o) == status::ok);
+  for (int k = 0; k < 10; ++k) REQUIRE(e.update(0, 0, bdd::q16_16(0.5), 0) == status::ok);
+  const bytes good = snapshot_of(e);
+  REQUIRE(bdd::restore_snapshot(t, good.data(), good.size()) == snapshot_status::ok);
+  const std::size_t bank1 = 32 + 46;
+  bytes b = good;
+  put_u64(b, bank1, 7);
+  put_u32(b, bank1 + 34, 7);
+  put_u64(b, bank1 + 34 + 4, static_cast<std::uint64_t>(-7 * (std::int64_t{1} << 15)));
+  reseal(b);
+  CHECK(bdd::restore_snapshot(t, b.data(), b.size()) == snapshot_status::bad_contents);
+}
+
+TEST_CASE_TEMPLATE("snapshot: a warm-up of 2 restored at t_c = 1 keeps its breaching cell", Value, float, double,
+                   bdd::q16_16) {
+  // 2 cells, min_samples 2: the warm-up's end starts at t_c = 1. Cell 0 breaches at its one visit
+  // (sample 1); the snapshot is taken then. At t_c = 2 check() breaches (4 * 1 > 2: kept), so the
+  // restored detector must raise the alarm at 2, as the uninterrupted one does.
+  using D = bdd::detector<1, 2, Value>;
+  using traits = bdd::numeric_traits<Value>;
+  const Value q[1][2] = {};
+  const Value bound = traits::from_double(0.5);
+  D before(q, Value(0), bound, 2);
+  REQUIRE(before.update(0, 0, traits::from_double(-2.0), 0) == status::ok);
+  const bytes saved = snapshot_of(before);
+  D after(q, Value(0), bound, 2);
+  REQUIRE(bdd::restore_snapshot(after, saved.data(), saved.size()) == snapshot_status::ok);
+  REQUIRE(after.update(0, 1, Value(0), 0) == status::ok);
+  REQUIRE(before.update(0, 1, Value(0), 0) == status::ok);
+  REQUIRE(before.breached());
+  CHECK(after.breached());
+  CHECK(after.alarm().sample == 2);
+  CHECK(snapshot_of(after) == snapshot_of(before));
+}

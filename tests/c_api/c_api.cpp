@@ -56,3 +56,25 @@ TEST_CASE("C API: the README example in C reaches the C++ API's verdicts") {
   CHECK(from_c == from_cpp);
   CHECK(readme_monitor_save(&m, from_c.data(), from_c.size() - 1) == BDD_SNAPSHOT_BUFFER_TOO_SMALL);
 }
+
+TEST_CASE("C API: a sequential verdict reports the cell's own threshold, xi + r(T), as C++ does") {
+  const double q[3][2] = {{4.0, 5.0}, {6.0, 7.5}, {5.0, 4.5}};
+  bdd_sequential_options options = {0.05, 1.0, 64.0};
+  sequential_monitor m = {};
+  REQUIRE(sequential_monitor_configure(&m, &q[0][0], 0.4, 0.2, 0, &options) == BDD_OK);
+  bdd::sequential_options o;
+  o.alpha = 0.05;
+  o.sigma = 1.0;
+  o.rho_samples = 64.0;
+  bdd::detector<3, 2, float, bdd::sequential_threshold<float>> d;
+  REQUIRE(d.configure_from_double(q, 0.4, 0.2, 0, o) == bdd::status::ok);
+  for (int k = 0; k < 40; ++k) {
+    REQUIRE(sequential_monitor_update(&m, 1, 0, 3.4f, 2) == BDD_OK);
+    REQUIRE(d.update(1, 0, 3.4f, 2) == bdd::status::ok);
+  }
+  const bdd_verdict c = sequential_monitor_check(&m);
+  const auto cpp = d.check();
+  CHECK(c.threshold == static_cast<double>(cpp.threshold));
+  CHECK(c.threshold != c.bound);
+  CHECK(c.bound == static_cast<double>(cpp.bound));
+}

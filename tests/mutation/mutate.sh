@@ -23,7 +23,7 @@ cp -r "$work/src/include/bdd" "$work/pristine"
 list="$work/src/tests/mutation/mutants.txt"  # the list as it was at the start too
 cmake -S "$work/src" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBDD_BUILD_TESTS=ON \
   -DBDD_BUILD_EXAMPLES=OFF -DBDD_BUILD_BENCHMARKS=OFF -DBDD_WARNINGS_AS_ERRORS=OFF >/dev/null
-suites=(bdd_tests bdd_tests_sums_returns0_fold_cap0 bdd_tests_sums_returns1_fold_cap0 bdd_tests_sums_returns0_fold_cap1)
+suites=(bdd_tests bdd_c_api_tests bdd_tests_sums_returns0_fold_cap0 bdd_tests_sums_returns1_fold_cap0 bdd_tests_sums_returns0_fold_cap1)
 jobs=$(nproc 2>/dev/null || echo 2)
 
 build_and_test() {  # 0: every suite passed; 1: some suite (or a compile-time test) failed; 2: no build
