@@ -77,7 +77,7 @@ args::args(int argc, char** argv, int first, const std::vector<std::string>& fla
       continue;
     }
     if (std::find(flags.begin(), flags.end(), name) == flags.end()) {
-      throw usage_error{"unknown option --" + name + " (see --help)"};
+      throw usage_error{"unknown option --" + shown(name) + " (see --help)"};
     }
     if (!inline_value) {
       if (i + 1 >= argc) throw usage_error{"--" + name + " needs a value"};

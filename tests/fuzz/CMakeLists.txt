@@ -3,14 +3,22 @@
 # crashes. CTest runs each for a short fixed time from its committed seed corpus (corpus/NAME/), under
 # the sanitizers the build was configured with (the asan-clang preset: address, undefined and
 # float-cast-overflow). tests/fuzz/run.sh runs them for longer.
-set(BDD_FUZZ_SECONDS 20 CACHE STRING "How long CTest runs each fuzz target")
-foreach(target IN ITEMS detector fixed epoch readers snapshot)
+set(BDD_FUZZ_SECONDS 15 CACHE STRING "How long CTest runs each fuzz target")
+foreach(target IN ITEMS detector fixed epoch readers snapshot args c_api)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE bdd::bdd bdd_warnings)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   if(target STREQUAL "readers" OR target STREQUAL "snapshot")
     target_link_libraries(fuzz_${target} PRIVATE bdd::sim)
+  endif()
+  if(target STREQUAL "args")  # the command line's parser, from the bdd-sim sources
+    target_sources(fuzz_args PRIVATE ${PROJECT_SOURCE_DIR}/examples/bdd-sim/args.cpp)
+    target_include_directories(fuzz_args PRIVATE ${PROJECT_SOURCE_DIR}/examples/bdd-sim)
+  endif()
+  if(target STREQUAL "c_api")  # the C example's two detector types, defined in C++
+    target_sources(fuzz_c_api PRIVATE ${PROJECT_SOURCE_DIR}/examples/c/monitors.cpp)
+    target_include_directories(fuzz_c_api PRIVATE ${PROJECT_SOURCE_DIR}/examples/c)
   endif()
   # New inputs go to a scratch folder; the committed corpus is only read.
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/new-${target})

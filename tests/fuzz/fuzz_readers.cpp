@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 // tests/fuzz/fuzz_readers.cpp -- libFuzzer target: every reader of bdd::sim (Q-tables,
-// trajectories, shard files). Asserted: a reader never crashes or throws; a refusal says why,
-// starting with the file's name; what it accepts satisfies the format's invariants (finite Q-hat in
-// a full rectangle, indices inside the table, no more detections or false alarms than trials) and
-// survives a round trip through its writer unchanged.
+// trajectories, shard files and their merge, MDP files). Asserted: a reader never crashes or throws;
+// a refusal says why, starting with the file's name, in at most a few hundred printable bytes
+// whatever the file holds; what it accepts satisfies the format's invariants (finite Q-hat in a full
+// rectangle, indices inside the table, no more detections or false alarms than trials, a merge that
+// is a grid, probabilities that sum to 1) and survives a round trip through its writer unchanged.
+#include <algorithm>
 #include <bdd/sim/io.hpp>
+#include <bdd/sim/mdp_file.hpp>
 #include <bdd/sim/montecarlo.hpp>
 #include <cmath>
 #include <cstdint>
@@ -82,12 +85,87 @@ void shards(const std::string& text) {
   if (!bdd::sim::parse_shard(text, name, again, read, error)) FUZZ_CHECK(error.rfind(name, 0) == 0);
 }
 
+// A refusal's message: the file's name first, then a short printable reason.
+void check_message(const std::string& error, const std::string& file) {
+  FUZZ_CHECK(error.rfind(file, 0) == 0);
+  FUZZ_CHECK(error.size() < file.size() + 400);
+  for (const char c : error) FUZZ_CHECK(static_cast<unsigned char>(c) >= 0x20 && c != 0x7F);
+}
+
+void mdp_files(const std::string& text) {
+  const std::string file = "fuzz.mdp";
+  bdd::sim::finite_mdp m;
+  std::string error;
+  if (!bdd::sim::parse_mdp(text, file, m, error)) {
+    check_message(error, file);
+    return;
+  }
+  FUZZ_CHECK(m.states > 0 && m.actions > 0 && m.gamma >= 0 && m.gamma < 1);
+  FUZZ_CHECK(m.transition.size() == m.states * m.actions * m.states && m.reward.size() == m.transition.size());
+  for (std::size_t i = 0; i < m.states * m.actions; ++i) {
+    double sum = 0;
+    for (std::size_t k = 0; k < m.states; ++k) sum += m.transition[i * m.states + k];
+    FUZZ_CHECK(std::fabs(sum - 1.0) < 1e-6);
+  }
+  bdd::sim::finite_mdp again;
+  FUZZ_CHECK(bdd::sim::parse_mdp(bdd::sim::format_mdp(m, "fuzz"), file, again, error));
+  FUZZ_CHECK(again.states == m.states && again.actions == m.actions && again.gamma == m.gamma &&
+             again.transition == m.transition && again.reward == m.reward && again.absorbing == m.absorbing);
+}
+
+// Up to four shard files, separated by a 0x1E byte in the input, merged.
+void merges(const std::string& text) {
+  std::vector<std::vector<bdd::sim::point_result>> files;
+  std::vector<bdd::sim::shard_identity> ids;
+  std::vector<std::string> names;
+  std::size_t start = 0;
+  for (int k = 0; k < 4 && start <= text.size(); ++k) {
+    const std::size_t end = std::min(text.find('\x1e', start), text.size());
+    const std::string part = std::string(bdd::sim::shard_header) + "\n" + text.substr(start, end - start);
+    start = end + 1;
+    names.push_back("shard" + std::to_string(k) + ".csv");
+    std::vector<bdd::sim::point_result> points;
+    bdd::sim::shard_identity id;
+    std::string error;
+    if (!bdd::sim::parse_shard(part, names.back(), points, id, error)) {
+      check_message(error, names.back());
+      return;
+    }
+    FUZZ_CHECK(id.count >= 1 && id.count <= bdd::sim::max_shards && id.index < id.count);
+    files.push_back(points);
+    ids.push_back(id);
+  }
+  std::vector<bdd::sim::point_result> merged;
+  std::string error;
+  if (!bdd::sim::merge_shards(files, ids, names, merged, error)) {
+    FUZZ_CHECK(!error.empty());
+    return;
+  }
+  std::vector<std::size_t> agent, adversary;
+  for (const auto& p : merged) {
+    agent.push_back(p.agent_episodes);
+    adversary.push_back(p.adversary_episodes);
+    FUZZ_CHECK(p.detections <= p.trials && p.false_alarms <= p.trials);
+  }
+  std::sort(agent.begin(), agent.end());
+  agent.erase(std::unique(agent.begin(), agent.end()), agent.end());
+  std::sort(adversary.begin(), adversary.end());
+  adversary.erase(std::unique(adversary.begin(), adversary.end()), adversary.end());
+  FUZZ_CHECK(merged.size() == agent.size() * adversary.size());  // a grid
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 2) return 0;
   const std::string text(reinterpret_cast<const char*>(data) + 2, size - 2);
-  switch (data[0] % 3) {
+  switch (data[0] % 5) {
+    case 3:
+      mdp_files(data[1] % 2 ? "# bdd MDP v1\n" + text : text);
+      break;
+    case 4:
+      merges(text);
+      break;
     case 0:
       q_tables(text);
       break;

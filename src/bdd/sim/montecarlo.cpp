@@ -273,7 +273,9 @@ bool parse_shard(const std::string& text, const std::string& name, std::vector<p
   int used = 0;
   if (std::sscanf(footer.c_str(), "%llu/%llu rows=%llu run=%63[0-9a-f]%n", &index, &count, &rows, run, &used) != 4 ||
       static_cast<std::size_t>(used) != footer.size() || count == 0 || index >= count) {
-    error = name + ": a malformed footer '" + footer.substr(0, 80) + "'";
+    std::string quoted;  // printable ASCII only, at most 80 characters of the footer
+    for (const char c : footer.substr(0, 80)) quoted += (c >= 0x20 && c < 0x7F) ? c : '?';
+    error = name + ": a malformed footer '" + quoted + (footer.size() > 80 ? "...'" : "'");
     return false;
   }
   if (count > max_shards) {  // merge allocates per shard: a footer's number is not trusted beyond this
