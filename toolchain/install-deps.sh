@@ -9,7 +9,8 @@ set -euo pipefail
 
 packages=(cmake ninja-build g++ doctest-dev libbenchmark-dev valgrind clang-format parallel)
 if [[ "${1:-}" == "cross" ]]; then
-  packages+=(gcc-arm-none-eabi libnewlib-dev libstdc++-arm-none-eabi-dev qemu-system-arm clang libclang-rt-14-dev
+  packages+=(gcc-arm-none-eabi libnewlib-dev libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev
+             libstdc++-arm-none-eabi-newlib qemu-system-arm clang libclang-rt-14-dev
              libfuzzer-14-dev gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf qemu-system-misc)
 fi
 

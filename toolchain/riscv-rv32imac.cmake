@@ -46,6 +46,16 @@ if(NOT DEFINED BDD_RISCV_C_LIBRARY_FLAGS)
   endif()
 endif()
 
+# Linking C++: g++ adds -lstdc++, which this toolchain does not have ("cannot find -lstdc++"), so C++
+# programs are linked by the C driver, which adds the C library and libgcc only. bdd needs nothing of
+# libstdc++ at link time (no exceptions, RTTI, heap or iostreams); a project that does needs a
+# toolchain that has it, and sets BDD_RISCV_LINK_CXX_WITH_C OFF.
+option(BDD_RISCV_LINK_CXX_WITH_C "Link C++ programs with the C driver (the toolchain has no libstdc++)" ON)
+if(BDD_RISCV_LINK_CXX_WITH_C)
+  set(CMAKE_CXX_LINK_EXECUTABLE
+      "${CMAKE_C_COMPILER} <FLAGS> <CMAKE_CXX_LINK_FLAGS> <LINK_FLAGS> <OBJECTS> -o <TARGET> <LINK_LIBRARIES>")
+endif()
+
 set(CMAKE_C_FLAGS_INIT "${BDD_CPU_FLAGS} ${BDD_RISCV_C_LIBRARY_FLAGS} -ffunction-sections -fdata-sections")
 set(CMAKE_CXX_FLAGS_INIT
     "${BDD_CPU_FLAGS} ${BDD_RISCV_C_LIBRARY_FLAGS} ${BDD_RISCV_CXX_HEADERS} -ffunction-sections -fdata-sections")

@@ -15,3 +15,13 @@ target_compile_definitions(app_no_c_library PRIVATE APP_PROVIDES_NO_C_LIBRARY=1)
 target_link_libraries(app_no_c_library PRIVATE bdd::bdd gcc)
 target_compile_options(app_no_c_library PRIVATE -O2 -fno-exceptions -fno-rtti)
 target_link_options(app_no_c_library PRIVATE -nostdlib -nostartfiles -T${CMAKE_CURRENT_SOURCE_DIR}/app.ld)
+# A program linked the usual way, with the toolchain's C library and startup code: what a user's
+# project does with the toolchain file and nothing else (Arm: newlib-nano, libnewlib-arm-none-eabi;
+# RISC-V: picolibc, through the toolchain file's specs).
+add_executable(hosted hosted.cpp)
+set_target_properties(hosted PROPERTIES SUFFIX ".elf")
+target_link_libraries(hosted PRIVATE bdd::bdd)
+target_compile_options(hosted PRIVATE -O2 -fno-exceptions -fno-rtti -Wall -Wextra -Werror)
+if(CMAKE_SYSTEM_PROCESSOR STREQUAL "arm")
+  target_link_options(hosted PRIVATE --specs=nano.specs --specs=nosys.specs)
+endif()
