@@ -873,20 +873,22 @@ TEST_CASE("snapshot: an epoch detector's younger bank must stand where its windo
 
 TEST_CASE_TEMPLATE("snapshot: a warm-up of 2 restored at t_c = 1 keeps its breaching cell", Value, float, double,
                    bdd::q16_16) {
-  // 2 cells, min_samples 2: the warm-up's end starts at t_c = 1. Cell 0 breaches at its one visit
-  // (sample 1); the snapshot is taken then. At t_c = 2 check() breaches (4 * 1 > 2: kept), so the
-  // restored detector must raise the alarm at 2, as the uninterrupted one does.
+  // 2 cells, min_samples 2: the warm-up's end starts at t_c = 1. Cell 1 breaches at its one visit
+  // (sample 1); the snapshot is taken then. Sample 2 updates cell 0, and the cursor (at cell 0) does
+  // not reach cell 1 before t_c = 2: only the bits rebuilt on restore know it. At t_c = 2 check()
+  // breaches (4 * 1 > 2: kept), so the restored detector must raise the alarm at 2, as the
+  // uninterrupted one does.
   using D = bdd::detector<1, 2, Value>;
   using traits = bdd::numeric_traits<Value>;
   const Value q[1][2] = {};
   const Value bound = traits::from_double(0.5);
   D before(q, Value(0), bound, 2);
-  REQUIRE(before.update(0, 0, traits::from_double(-2.0), 0) == status::ok);
+  REQUIRE(before.update(0, 1, traits::from_double(-2.0), 0) == status::ok);
   const bytes saved = snapshot_of(before);
   D after(q, Value(0), bound, 2);
   REQUIRE(bdd::restore_snapshot(after, saved.data(), saved.size()) == snapshot_status::ok);
-  REQUIRE(after.update(0, 1, Value(0), 0) == status::ok);
-  REQUIRE(before.update(0, 1, Value(0), 0) == status::ok);
+  REQUIRE(after.update(0, 0, Value(0), 0) == status::ok);
+  REQUIRE(before.update(0, 0, Value(0), 0) == status::ok);
   REQUIRE(before.breached());
   CHECK(after.breached());
   CHECK(after.alarm().sample == 2);
