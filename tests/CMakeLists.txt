@@ -223,6 +223,11 @@ add_test(NAME "lint: every source file carries SPDX-License-Identifier: MIT"
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_license.cmake)
 set_tests_properties("lint: every source file carries SPDX-License-Identifier: MIT" PROPERTIES LABELS lint)
 
+# ---- coding rules: what docs/coding-rules.md says the library follows, and its named deviations --------
+add_test(NAME "lint: the library follows docs/coding-rules.md"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_coding_rules.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties("lint: the library follows docs/coding-rules.md" PROPERTIES LABELS lint)
+
 # ---- formatting: the committed .clang-format holds for every hand-written source -------------------
 find_program(BDD_CLANG_FORMAT clang-format)
 if(BDD_CLANG_FORMAT)
