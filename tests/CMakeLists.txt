@@ -228,6 +228,16 @@ add_test(NAME "lint: the library follows docs/coding-rules.md"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_coding_rules.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties("lint: the library follows docs/coding-rules.md" PROPERTIES LABELS lint)
 
+# ---- static analysis: clang-tidy (.clang-tidy's checks) over the library, cppcheck over it and src/ --
+find_program(BDD_CLANG_TIDY clang-tidy)
+find_program(BDD_CPPCHECK cppcheck)
+# (once, in the release tree: the analysis reads the sources, not the build, and costs a minute)
+if(BDD_CLANG_TIDY AND BDD_CPPCHECK AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME "lint: clang-tidy and cppcheck find nothing"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/static-analysis.sh)
+  set_tests_properties("lint: clang-tidy and cppcheck find nothing" PROPERTIES LABELS lint)
+endif()
+
 # ---- formatting: the committed .clang-format holds for every hand-written source -------------------
 find_program(BDD_CLANG_FORMAT clang-format)
 if(BDD_CLANG_FORMAT)

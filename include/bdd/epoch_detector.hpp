@@ -141,7 +141,11 @@ class epoch_detector {
 
   // Bank b: 0 and 1 are the two windows' banks, 2 the next window's, being prepared. Three banks in
   // fixed places (the primary detector's and two more); slot_ says which serves which role.
+  // (Both operands of ?: are lvalues of bank_type: the result is one of them, not a temporary, as
+  // cppcheck's returnTempReference supposes.)
+  // cppcheck-suppress returnTempReference
   const bank_type& physical(unsigned p) const noexcept { return p == 0 ? primary_.bank_ : spare_[p - 1]; }
+  // cppcheck-suppress returnTempReference
   bank_type& physical(unsigned p) noexcept { return p == 0 ? primary_.bank_ : spare_[p - 1]; }
   const bank_type& bank(unsigned b) const noexcept { return physical(slot_[b]); }
   bank_type& bank(unsigned b) noexcept { return physical(slot_[b]); }

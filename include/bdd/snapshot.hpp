@@ -214,6 +214,8 @@ struct snapshot_reader {
     return v;
   }
   std::uint8_t u8() noexcept { return *in++; }
+  // A byte written as a two's complement int8 (a sign: 1, 0 or -1 = 0xFF), read back as that int.
+  static int signed_byte(std::uint8_t b) noexcept { return b < 0x80 ? b : static_cast<int>(b) - 0x100; }
   std::uint32_t u32() noexcept { return static_cast<std::uint32_t>(uint(4)); }
   std::uint64_t u64() noexcept { return uint(8); }
   void skip(std::size_t n) noexcept { in += n; }
@@ -293,7 +295,7 @@ constexpr std::uint8_t snapshot_mode = Threshold::prunes ? 0 : 1;
 template <std::size_t Cells, typename Value>
 inline constexpr std::size_t snapshot_bank_bytes =
     8 + (1 + 8 + 4 + 4 + 1 + 2 * sizeof(Value)) + Cells*(snapshot_codec<Value>::sum_bytes + 4);
-inline constexpr std::size_t snapshot_counter_bytes = 4u * status_count;
+inline constexpr std::size_t snapshot_counter_bytes = std::size_t{4} * status_count;
 template <typename Value>
 inline constexpr std::size_t snapshot_epoch_tail_bytes = 8 + (1 + 8 + 8 + 1 + 4 + 4 + 1 + 2 * sizeof(Value));
 
@@ -488,7 +490,7 @@ struct snapshot_access {
     const std::uint32_t x = r.u32(), u = r.u32();
     a.x = x;
     a.u = u;
-    a.sign = static_cast<std::int8_t>(r.u8());
+    a.sign = snapshot_reader::signed_byte(r.u8());
     a.statistic = codec::get(r);
     a.threshold = codec::get(r);
     const std::uint64_t from = d.first_test_at();
@@ -720,7 +722,7 @@ struct snapshot_access {
       a.bank = bank;
       a.x = r.u32();
       a.u = r.u32();
-      a.sign = static_cast<std::int8_t>(r.u8());
+      a.sign = snapshot_reader::signed_byte(r.u8());
       a.statistic = codec::get(r);
       a.threshold = codec::get(r);
       fine = fine && raised <= 1;

@@ -70,6 +70,8 @@ struct walk_monitor {
       return d.configure_from_double(q, gamma, rq.epsilon_bar, 0, sequential_options_for(rq, q_hat));
     }
   }
+  // r by value, as the detector takes it: a float, a double or a 4-byte fixed-point value.
+  // cppcheck-suppress passedByValue
   bdd::status update(std::size_t x, std::size_t u, value_type r, std::size_t xn) { return d.update(x, u, r, xn); }
   bdd::verdict<value_type> check() const { return d.check(); }
   bool breached() const { return d.breached(); }
