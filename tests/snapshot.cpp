@@ -894,3 +894,34 @@ TEST_CASE_TEMPLATE("snapshot: a warm-up of 2 restored at t_c = 1 keeps its breac
   CHECK(after.alarm().sample == 2);
   CHECK(snapshot_of(after) == snapshot_of(before));
 }
+
+TEST_CASE("snapshot: an epoch record of a window that has closed must lie within that window") {
+  // 2x1 double, W = 10: an attack from the first sample raises the alarm in window 1 or 2 (both start
+  // at 0); 25 samples later both banks have restarted (windows 3 and 4), so only the record's own
+  // fields tell its window. Its sample at the window's start (0) is before the window's first sample.
+  using monitor = bdd::epoch_detector<2, 1, double>;
+  const double q[2][1] = {{0.0}, {0.0}};
+  bdd::sequential_options o;
+  o.sigma = 0.05;
+  monitor e, t;
+  REQUIRE(e.configure_from_double(q, 0.0, 0.1, 10, o) == status::ok);
+  REQUIRE(t.configure_from_double(q, 0.0, 0.1, 10, o) == status::ok);
+  for (unsigned k = 0; k < 25; ++k) REQUIRE(e.update(0, 0, k < 5 ? -3.0 : 0.0, 0) == status::ok);
+  REQUIRE(e.breached());
+  REQUIRE(e.alarm().window <= 2);
+  REQUIRE(e.windows_started() == 4);
+  const bytes good = snapshot_of(e);
+  REQUIRE(bdd::restore_snapshot(t, good.data(), good.size()) == snapshot_status::ok);
+  // the epoch record (2 cells: banks of 66 bytes, counters 52, samples 8): sample at 32 + 132 + 60 + 1
+  bytes b = good;
+  put_u64(b, 32 + 2 * 66 + 52 + 8 + 1, 0);
+  reseal(b);
+  CHECK(bdd::restore_snapshot(t, b.data(), b.size()) == snapshot_status::bad_contents);
+  b = good;
+  put_u64(b, 32 + 2 * 66 + 52 + 8 + 1, e.alarm().window == 2 ? 10 : 20);  // its window's last sample
+  reseal(b);
+  CHECK(bdd::restore_snapshot(t, b.data(), b.size()) == snapshot_status::ok);
+  put_u64(b, 32 + 2 * 66 + 52 + 8 + 1, e.alarm().window == 2 ? 11 : 21);  // past it
+  reseal(b);
+  CHECK(bdd::restore_snapshot(t, b.data(), b.size()) == snapshot_status::bad_contents);
+}
