@@ -101,6 +101,15 @@ file(GLOB special_left ${WORK}/special/*.tmp-*)
 if(special_left)
   message(FATAL_ERROR "a refused output left temporaries: ${special_left}")
 endif()
+# a file-size limit (SIGXFSZ would kill the run between writing a temporary and removing it): the
+# write fails instead, the run says so, exits 2 and leaves no temporary
+file(MAKE_DIRECTORY ${WORK}/limited)
+execute_process(COMMAND sh -c "ulimit -f 2 && exec \"$0\" mdp --random-walk --out limited/walk.mdp" ${SIM}
+                WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc ERROR_VARIABLE err)
+file(GLOB limited_left ${WORK}/limited/*)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "limited/walk.mdp: write failed \\(File too large\\)" OR limited_left)
+  message(FATAL_ERROR "a write past the file-size limit: exit ${rc}, left ${limited_left}: ${err}")
+endif()
 # a temporary of a run that was killed (its process gone) is removed by the next run writing the same
 # target; other files, and a temporary whose writer may still run, stay
 file(MAKE_DIRECTORY ${WORK}/stale)
