@@ -746,7 +746,7 @@ TEST_CASE_TEMPLATE("detector: reset clears the cells' sums - a cell visited agai
   CHECK(test::same_bits(d.mean(0, 0), traits::from_double(0.0)));
 }
 
-TEST_CASE("detector: float sums keep their compensation - sum_as_double reports 1 + 1e-8, not 1") {
+TEST_CASE("detector: float sums keep their compensation - sum_as_double reports 1 + 1e-8 and not 1") {
   const double q[1][1] = {{0.0}};
   auto d = bdd::detector<1, 1, float>::from_double(q, 0.0, 10.0);
   REQUIRE(d.update(0, 0, -1.0f, 0) == status::ok);  // d = 1
@@ -766,7 +766,7 @@ TEST_CASE("detector: pruned() is true for an index out of range") {
   CHECK(d.pruned(bdd::no_cell, bdd::no_cell));
 }
 
-TEST_CASE("detector: sequential check() reports the breaching cell of the largest mean, not the first") {
+TEST_CASE("detector: sequential check() reports the breaching cell of the largest mean and not the first") {
   using D = bdd::detector<3, 1, double, bdd::sequential_threshold<double>>;
   const double q[3][1] = {};
   bdd::sequential_options o;

@@ -112,7 +112,7 @@ TEST_CASE("status: every status has a distinct name") {
   }
 }
 
-TEST_CASE("sample distribution: reset forgets every count - the prior again, then only what follows") {
+TEST_CASE("sample distribution: reset forgets every count - the prior again and then only what follows") {
   bdd::sample_distribution<3, 2> f;
   for (int k = 0; k < 3; ++k) REQUIRE(f.observe(0, 0, 1) == bdd::status::ok);
   f.reset();

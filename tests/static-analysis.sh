@@ -14,7 +14,7 @@ clang-tidy --quiet tests/instantiate_all.cpp -- -std=c++17 -Iinclude || status=1
 if [[ "${1:-}" == "--all" ]]; then
   echo "== clang-tidy: src/bdd/sim" >&2
   for f in src/bdd/sim/*.cpp; do
-    clang-tidy --quiet --header-filter='.*/(include/bdd|src/bdd/sim)/.*' "$f" -- -std=c++17 -Iinclude -Isrc || status=1
+    clang-tidy --quiet --header-filter='(include/bdd|src/bdd/sim)/' "$f" -- -std=c++17 -Iinclude -Isrc || status=1
   done
 fi
 echo "== cppcheck: include/bdd and src/bdd/sim" >&2

@@ -57,7 +57,7 @@ TEST_CASE("C API: the README example in C reaches the C++ API's verdicts") {
   CHECK(readme_monitor_save(&m, from_c.data(), from_c.size() - 1) == BDD_SNAPSHOT_BUFFER_TOO_SMALL);
 }
 
-TEST_CASE("C API: a sequential verdict reports the cell's own threshold, xi + r(T), as C++ does") {
+TEST_CASE("C API: a sequential verdict reports the cell's own threshold xi + r(T) as C++ does") {
   const double q[3][2] = {{4.0, 5.0}, {6.0, 7.5}, {5.0, 4.5}};
   bdd_sequential_options options = {0.05, 1.0, 64.0};
   sequential_monitor m = {};

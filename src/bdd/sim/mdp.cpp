@@ -55,9 +55,11 @@ finite_mdp make_random_walk(const random_walk_options& options) {
   const double kernel[5] = {0.05, 0.15, 0.60, 0.15, 0.05};
   auto big_r = [](int s) { return 5.0 - std::abs(s); };
   for (int s = -5; s <= 5; ++s) {
-    const auto x = static_cast<std::size_t>(s + 5);
+    const int state = s + 5;  // 0..10
+    const auto x = static_cast<std::size_t>(state);
     for (int a = -1; a <= 1; ++a) {
-      const auto u = static_cast<std::size_t>(a + 1);
+      const int action = a + 1;  // 0..2
+      const auto u = static_cast<std::size_t>(action);
       double* row = &mdp.transition[(x * walk_actions + u) * walk_states];
       if (mdp.absorbing[x]) {
         row[x] = 1.0;  // from an edge every action stays
@@ -68,7 +70,8 @@ finite_mdp make_random_walk(const random_walk_options& options) {
         }
       }
       for (int sn = -5; sn <= 5; ++sn) {
-        const auto xn = static_cast<std::size_t>(sn + 5);
+        const int next = sn + 5;
+        const auto xn = static_cast<std::size_t>(next);
         mdp.reward[(x * walk_actions + u) * walk_states + xn] =
             options.reward == random_walk_options::reward_of::next_state ? big_r(sn) : big_r(s);
       }

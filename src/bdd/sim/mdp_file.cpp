@@ -104,6 +104,7 @@ struct mdp_parser {
     if (raw.size() != 5)
       return fail("a row has 5 fields x,u,x_next,probability,reward; this one has " + std::to_string(raw.size()));
     std::vector<std::string> f;
+    f.reserve(raw.size());
     for (const auto& r : raw) f.push_back(trim(r));
     std::size_t x = 0, u = 0, xn = 0;
     if (!parse_index(f[0], m.states, x))

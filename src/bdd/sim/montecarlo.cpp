@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <map>
 #include <mutex>
@@ -54,6 +55,7 @@ std::vector<point_result> run_grid(const grid_request& rq) {
   };
   std::vector<slot> slots(points.size() * rq.trials);
   std::vector<std::size_t> agent_values;
+  agent_values.reserve(points.size());
   for (const auto& p : points) agent_values.push_back(p.agent_episodes);
   std::sort(agent_values.begin(), agent_values.end());
   agent_values.erase(std::unique(agent_values.begin(), agent_values.end()), agent_values.end());
@@ -174,7 +176,9 @@ bool parse_points(const std::string& text, const std::string& name, std::vector<
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (number == 1) {
       if (line != header) {
-        error = name + ":1: not a bdd-sim shard file (expected the header '" + header + "')";
+        error = name + ":1: not a bdd-sim shard file (expected the header '";
+        error += header;
+        error += "')";
         return false;
       }
       continue;
@@ -249,6 +253,7 @@ std::vector<point_result> merge_points(const std::vector<std::vector<point_resul
     }
   }
   std::vector<point_result> out;
+  out.reserve(merged.size());
   for (auto& kv : merged) out.push_back(kv.second);
   return out;
 }
@@ -257,6 +262,34 @@ std::string format_shard(const std::vector<point_result>& points, const shard_id
   return format_points(points) + "# bdd-sim shard " + std::to_string(id.index) + "/" + std::to_string(id.count) +
          " rows=" + std::to_string(points.size()) + " run=" + id.run + "\n";
 }
+
+namespace {
+// "I/N rows=R run=RUN": I, N, R plain decimal digits (no sign, blank or prefix; at most 18 digits,
+// so that each fits), RUN 1 to 63 lower-case hexadecimal digits, and nothing after it.
+bool parse_footer(const std::string& footer, std::uint64_t& index, std::uint64_t& count, std::uint64_t& rows,
+                  std::string& run) {
+  std::size_t at = 0;
+  const auto number = [&](std::uint64_t& out) {
+    const std::size_t start = at;
+    out = 0;
+    while (at < footer.size() && at - start < 18 && footer[at] >= '0' && footer[at] <= '9') {
+      out = out * 10 + static_cast<std::uint64_t>(footer[at++] - '0');
+    }
+    return at > start && (at == footer.size() || footer[at] < '0' || footer[at] > '9');
+  };
+  const auto literal = [&](const char* text) {
+    const std::size_t n = std::strlen(text);
+    if (footer.compare(at, n, text) != 0) return false;
+    at += n;
+    return true;
+  };
+  if (!number(index) || !literal("/") || !number(count) || !literal(" rows=") || !number(rows) || !literal(" run=")) {
+    return false;
+  }
+  run = footer.substr(at);
+  return !run.empty() && run.size() <= 63 && run.find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+}  // namespace
 
 bool parse_shard(const std::string& text, const std::string& name, std::vector<point_result>& points,
                  shard_identity& id, std::string& error) {
@@ -268,11 +301,9 @@ bool parse_shard(const std::string& text, const std::string& name, std::vector<p
     return false;
   }
   const std::string footer = text.substr(at + 1 + marker.size(), text.size() - at - 2 - marker.size());
-  unsigned long long index = 0, count = 0, rows = 0;
-  char run[64] = {0};
-  int used = 0;
-  if (std::sscanf(footer.c_str(), "%llu/%llu rows=%llu run=%63[0-9a-f]%n", &index, &count, &rows, run, &used) != 4 ||
-      static_cast<std::size_t>(used) != footer.size() || count == 0 || index >= count) {
+  std::uint64_t index = 0, count = 0, rows = 0;
+  std::string run;
+  if (!parse_footer(footer, index, count, rows, run) || count == 0 || index >= count) {
     std::string quoted;  // printable ASCII only, at most 80 characters of the footer
     for (const char c : footer.substr(0, 80)) quoted += (c >= 0x20 && c < 0x7F) ? c : '?';
     error = name + ": a malformed footer '" + quoted + (footer.size() > 80 ? "...'" : "'");

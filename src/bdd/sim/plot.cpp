@@ -61,7 +61,9 @@ std::vector<double> linear_ticks(double lo, double hi) {
   const double raw = (hi - lo) / 5.0;
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   const double step = raw / mag < 1.5 ? mag : raw / mag < 3.5 ? 2 * mag : raw / mag < 7.5 ? 5 * mag : 10 * mag;
-  for (double t = std::ceil(lo / step) * step; t <= hi + step * 1e-9; t += step)
+  // The ticks are the accumulated sums t += step, as drawn in every figure so far (an integer counter
+  // would round them differently and change the SVGs); at most a dozen steps, so the drift is nil.
+  for (double t = std::ceil(lo / step) * step; t <= hi + step * 1e-9; t += step)  // NOLINT(cert-flp30-c)
     ticks.push_back(std::fabs(t) < step * 1e-9 ? 0 : t);
   return ticks;
 }
