@@ -34,7 +34,7 @@
  *   bdd_verdict NAME_check(const NAME*);      values in double (check() is rare)
  *   void       NAME_reset(NAME*);
  *   uint64_t   NAME_samples(const NAME*);
- *   uint32_t   NAME_rejections(const NAME*, bdd_status reason);
+ *   uint32_t   NAME_rejections(const NAME*, bdd_status reason);   any int: one that names no status counts 0
  *   size_t     NAME_snapshot_size(void);      bytes of a snapshot (at most BDD_C_SNAPSHOT_BYTES)
  *   bdd_snapshot_status NAME_save(const NAME*, uint8_t* buffer, size_t capacity);
  *   bdd_snapshot_status NAME_restore(NAME*, const uint8_t* data, size_t size);
