@@ -604,14 +604,14 @@ struct paper_3x2 {
     put_u64(b, cell(i) + 4, bdd::detail::bits_of(mean * visits));
   }
   // Raises the record on cell i at `at`: as an update would, with xi and the cell's mean.
-  static void set_alarm(bytes& b, std::size_t i, std::uint64_t at, double statistic, double threshold) {
+  static void set_alarm(bytes& b, std::size_t i, std::uint64_t at, double stat, double limit) {
     b[raised] = 1;
     put_u64(b, sample, at);
     put_u32(b, x, static_cast<std::uint32_t>(i / 2));
     put_u32(b, u, static_cast<std::uint32_t>(i % 2));
     b[sign] = 1;
-    put_u64(b, paper_3x2::statistic, bdd::detail::bits_of(statistic));
-    put_u64(b, paper_3x2::threshold, bdd::detail::bits_of(threshold));
+    put_u64(b, statistic, bdd::detail::bits_of(stat));
+    put_u64(b, threshold, bdd::detail::bits_of(limit));
   }
 };
 }  // namespace
