@@ -64,9 +64,9 @@
 // while t_c < max_visits no cell can be full, so below min(latch_from, max_visits) one sign test of
 // t_c does the cap and the latch, and a sample is its sum, its count and t_c. Default 1, except on
 // ARMv6-M: there the second, full path that it needs from the trigger on costs more than it saves
-// once the latch is armed (Cortex-M0+, Q16.16: the accumulation path 87 -> 66 instructions, the
-// armed latch's 212.6 -> 229.7, update() 372 -> 500 code bytes). Both settings give the same
-// results; the library suite runs under each.
+// once the latch is armed (on the Cortex-M0+ it shortens the accumulation path but lengthens the
+// armed latch's and grows update()'s code; docs/firmware-size.md has the counts of the setting in
+// use). Both settings give the same results; the library suite runs under each.
 #ifndef BDD_FOLD_CAP_INTO_T_C
 #if defined(__ARM_ARCH_6M__)
 #define BDD_FOLD_CAP_INTO_T_C 0

@@ -389,8 +389,7 @@ class detector {
   status update_in_full(std::size_t i, Value r, std::size_t x_next) noexcept {
     // This path reads t_c and the cell's count again and forms the cell's addresses afresh, so that
     // the accumulation path neither keeps them in registers for it nor hoists the count's load out
-    // of it: there GCC then adds to t_c and the count in memory (x86-64, no-ops elsewhere: the
-    // accumulation path 26 -> 20 instructions in Q16.16, 31 -> 24 in double).
+    // of it: there GCC then adds to t_c and the count in memory (x86-64; no-ops elsewhere).
     BDD_RELOAD(bank_.past_trigger);
     BDD_OPAQUE(i);
     if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) {
