@@ -31,6 +31,20 @@ void reseal(bytes& b) {
   const std::uint32_t crc = bdd::detail::crc32(b.data(), b.size() - 4);
   for (unsigned k = 0; k < 4; ++k) b[b.size() - 4 + k] = static_cast<std::uint8_t>(crc >> (8 * k));
 }
+std::uint32_t get_u32(const bytes& b, std::size_t at) {
+  std::uint32_t v = 0;
+  for (unsigned k = 0; k < 4; ++k) v |= static_cast<std::uint32_t>(b[at + k]) << (8 * k);
+  return v;
+}
+// Restores b, resealed, into m; a refusal must leave m as it was.
+template <typename Monitor>
+snapshot_status restore_resealed(Monitor& m, bytes b) {
+  reseal(b);
+  const bytes before = snapshot_of(m);
+  const snapshot_status s = bdd::restore_snapshot(m, b.data(), b.size());
+  if (s != snapshot_status::ok) CHECK(snapshot_of(m) == before);
+  return s;
+}
 void put_u32(bytes& b, std::size_t at, std::uint32_t v) {
   for (unsigned k = 0; k < 4; ++k) b[at + k] = static_cast<std::uint8_t>(v >> (8 * k));
 }
@@ -587,21 +601,16 @@ struct paper_3x2 {
   }
   // Restores b (resealed) into a configured detector; a refusal must change nothing.
   static snapshot_status restore(bytes b) {
-    reseal(b);
     monitor m;
     configure(m);
     REQUIRE(m.update(0, 0, 1.0, 1) == status::ok);
-    const bytes before = snapshot_of(m);
-    const snapshot_status s = bdd::restore_snapshot(m, b.data(), b.size());
-    if (s != snapshot_status::ok) CHECK(snapshot_of(m) == before);
+    const snapshot_status s = restore_resealed(m, std::move(b));
     if (s == snapshot_status::ok && m.samples() >= m.min_samples() && m.check().breach) CHECK(m.breached());
     return s;
   }
   // Gives cell i the sum mean * T.
   static void set_mean(bytes& b, std::size_t i, double mean) {
-    std::uint32_t visits = 0;
-    for (unsigned k = 0; k < 4; ++k) visits |= static_cast<std::uint32_t>(b[cell(i) + k]) << (8 * k);
-    put_u64(b, cell(i) + 4, bdd::detail::bits_of(mean * visits));
+    put_u64(b, cell(i) + 4, bdd::detail::bits_of(mean * get_u32(b, cell(i))));
   }
   // Raises the record on cell i at `at`: as an update would, with xi and the cell's mean.
   static void set_alarm(bytes& b, std::size_t i, std::uint64_t at, double stat, double limit) {
@@ -666,10 +675,7 @@ TEST_CASE("snapshot: an alarm record no update can write is refused") {
       CHECK(paper_3x2::restore(q) == snapshot_status::ok);
     }
     bytes q = paper_3x2::after(130);  // T = 21 or 22 a cell; move cell 5 down to 10 visits
-    std::uint32_t visits4 = 0;
-    for (unsigned k = 0; k < 4; ++k) visits4 |= static_cast<std::uint32_t>(q[paper_3x2::cell(4) + k]) << (8 * k);
-    std::uint32_t visits5 = 0;
-    for (unsigned k = 0; k < 4; ++k) visits5 |= static_cast<std::uint32_t>(q[paper_3x2::cell(5) + k]) << (8 * k);
+    const std::uint32_t visits4 = get_u32(q, paper_3x2::cell(4)), visits5 = get_u32(q, paper_3x2::cell(5));
     put_u32(q, paper_3x2::cell(4), visits4 + visits5 - 11);
     put_u32(q, paper_3x2::cell(5), 11);
     put_u64(q, paper_3x2::cell(4) + 4, 0);
@@ -759,14 +765,10 @@ TEST_CASE("snapshot: epoch banks that are not one stream's and forged epoch reco
   REQUIRE(e.bank_samples(1) == 5);
   const bytes good = snapshot_of(e);
   const auto restore = [&](bytes b) {
-    reseal(b);
     monitor t;
     configure(t);
     REQUIRE(t.update(0, 0, 0.5, 1) == status::ok);
-    const bytes before = snapshot_of(t);
-    const snapshot_status s = bdd::restore_snapshot(t, b.data(), b.size());
-    if (s != snapshot_status::ok) CHECK(snapshot_of(t) == before);
-    return s;
+    return restore_resealed(t, std::move(b));
   };
   REQUIRE(restore(good) == snapshot_status::ok);
   const std::size_t bank0 = 32 + 42, bank1 = 32 + 66 + 42;

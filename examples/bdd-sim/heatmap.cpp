@@ -218,14 +218,7 @@ int cmd_merge(int argc, char** argv) {
   std::vector<point_result> merged;
   if (std::string error; !merge_shards(shards, ids, a.positional(), merged, error)) throw usage_error{error};
   std::vector<std::size_t> agent, adversary;
-  for (const auto& p : merged) {
-    agent.push_back(p.agent_episodes);
-    adversary.push_back(p.adversary_episodes);
-  }
-  for (auto* v : {&agent, &adversary}) {
-    std::sort(v->begin(), v->end());
-    v->erase(std::unique(v->begin(), v->end()), v->end());
-  }
+  grid_axes(merged, agent, adversary);
   write_or_throw(out_path(a, "merged.csv"), format_points(merged));
   draw_heatmaps(a, merged, agent, adversary, "(merged)");
   return 0;

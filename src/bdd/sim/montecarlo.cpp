@@ -365,14 +365,7 @@ bool merge_shards(const std::vector<std::vector<point_result>>& shards, const st
   // A grid, or nothing: the figures draw every agent value against every adversary value, so a
   // scatter of n points would draw n^2 cells.
   std::vector<std::size_t> agent, adversary;
-  for (const auto& p : out) {
-    agent.push_back(p.agent_episodes);
-    adversary.push_back(p.adversary_episodes);
-  }
-  for (auto* v : {&agent, &adversary}) {
-    std::sort(v->begin(), v->end());
-    v->erase(std::unique(v->begin(), v->end()), v->end());
-  }
+  grid_axes(out, agent, adversary);
   if (out.size() != agent.size() * adversary.size()) {  // the points are distinct: equal counts, a full grid
     error = "the shards' " + std::to_string(out.size()) + " points are not a grid (" + std::to_string(agent.size()) +
             " agent values x " + std::to_string(adversary.size()) + " adversary values would be " +
@@ -389,6 +382,20 @@ bool merge_shards(const std::vector<std::vector<point_result>>& shards, const st
     }
   }
   return true;
+}
+
+void grid_axes(const std::vector<point_result>& points, std::vector<std::size_t>& agent,
+               std::vector<std::size_t>& adversary) {
+  agent.clear();
+  adversary.clear();
+  for (const auto& p : points) {
+    agent.push_back(p.agent_episodes);
+    adversary.push_back(p.adversary_episodes);
+  }
+  for (auto* v : {&agent, &adversary}) {
+    std::sort(v->begin(), v->end());
+    v->erase(std::unique(v->begin(), v->end()), v->end());
+  }
 }
 
 std::size_t point_index::key_hash::operator()(const std::pair<std::size_t, std::size_t>& k) const noexcept {

@@ -74,6 +74,10 @@ class point_index {
   std::unordered_map<std::pair<std::size_t, std::size_t>, const point_result*, key_hash> at_;
 };
 
+/// The distinct agent and adversary episode counts of a set of points, each sorted: a grid's axes.
+void grid_axes(const std::vector<point_result>& points, std::vector<std::size_t>& agent,
+               std::vector<std::size_t>& adversary);
+
 /// Which shard of which run a shard file holds. `run` identifies the run's options (a hash of them):
 /// only shards of one run may be merged.
 struct shard_identity {

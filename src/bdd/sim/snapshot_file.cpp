@@ -58,9 +58,6 @@ struct body_reader {
   }
 };
 
-// A byte written as a two's complement int8 (a sign: 1, 0 or -1 = 0xFF), as that int.
-int signed_byte(std::uint64_t b) { return b < 0x80 ? static_cast<int>(b) : static_cast<int>(b) - 0x100; }
-
 std::string number(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.9g", v);
@@ -73,7 +70,7 @@ void describe_bank(body_reader& r, const std::string& prefix, std::size_t states
   const bool raised = r.uint(1) == 1;
   const std::uint64_t sample = r.uint(8);
   const std::uint64_t x = r.uint(4), u = r.uint(4);
-  const auto sign = signed_byte(r.uint(1));
+  const auto sign = bdd::detail::snapshot_reader::signed_byte(static_cast<std::uint8_t>(r.uint(1)));
   const double statistic = r.value(), threshold = r.value();
   text += prefix + "alarm=" + (raised ? "1" : "0") + "\n";
   if (raised) {
@@ -152,7 +149,7 @@ bool describe_snapshot(const std::vector<std::uint8_t>& bytes, const std::string
     text += "samples=" + std::to_string(r.uint(8)) + "\n";
     const bool raised = r.uint(1) == 1;
     const std::uint64_t sample = r.uint(8), window = r.uint(8), which = r.uint(1), x = r.uint(4), u = r.uint(4);
-    const auto sign = signed_byte(r.uint(1));
+    const auto sign = bdd::detail::snapshot_reader::signed_byte(static_cast<std::uint8_t>(r.uint(1)));
     const double statistic = r.value(), threshold = r.value();
     text += std::string("alarm=") + (raised ? "1" : "0") + "\n";
     if (raised) {
