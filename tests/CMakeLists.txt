@@ -4,7 +4,7 @@ include(doctest)
 
 # ---- unit suites --------------------------------------------------------------------------------
 set(bdd_unit_sources main.cpp fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp epoch_detector.cpp
-                     fail_closed.cpp snapshot.cpp)
+                     fail_closed.cpp snapshot.cpp dynamic_extents.cpp)
 add_executable(bdd_tests ${bdd_unit_sources})
 target_link_libraries(bdd_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
 target_compile_definitions(bdd_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)

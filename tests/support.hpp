@@ -18,7 +18,7 @@ struct detector_test_access {
   template <typename Detector>
   static void set_cell(Detector& d, std::size_t x, std::size_t u, typename Detector::accumulator_type sum,
                        std::uint32_t visits) {
-    const std::size_t i = x * Detector::actions + u;
+    const std::size_t i = x * d.action_count() + u;
     const std::uint64_t t_c = d.bank_.samples() - d.bank_.visits[i] + visits;
     // deviation() is its own inverse: applied to D it gives what the cell stores (numeric.hpp)
     d.bank_.sums[i] = numeric_traits<typename Detector::value_type>::deviation(sum, visits, d.q_hat_[i]);

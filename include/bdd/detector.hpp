@@ -21,6 +21,7 @@
 
 #include "bdd/config.hpp"
 #include "bdd/detail/float_bits.hpp"
+#include "bdd/extents.hpp"
 #include "bdd/numeric.hpp"
 #include "bdd/status.hpp"
 #include "bdd/threshold.hpp"
@@ -79,7 +80,8 @@ struct latch_offset<false> {
 /// to its tables (Q-hat, gamma * V-hat, xi); the epoch detector runs a second bank on the same tables.
 template <std::size_t Cells, typename Value, typename Threshold>
 struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C != 0> {
-  /// A t_c the latch can never reach: t_c <= Cells * max_visits < 2^63 (the detector asserts it).
+  /// A t_c the latch can never reach: t_c <= cells * max_visits < 2^63 (the detector asserts it, or
+  /// for a run-time shape max_dynamic_cells keeps it).
   static constexpr std::uint64_t never = std::uint64_t{1} << 63;
   /// Whether a sample below the trigger skips its cell's cap test (paper mode; see below and
   /// BDD_FOLD_CAP_INTO_T_C in config.hpp).
@@ -133,8 +135,8 @@ struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C !
   std::int64_t past_trigger = 0;
   // Sums and counts in two arrays, not an array of {sum, count}: no padding (12 bytes a cell, not 16,
   // for fixed point) and on x86-64 both are addressed by the index itself, without a multiply.
-  typename numeric_traits<Value>::accumulator sums[Cells]{};
-  std::uint32_t visits[Cells]{};
+  table<Cells, typename numeric_traits<Value>::accumulator> sums{};
+  table<Cells, std::uint32_t> visits{};
   // After the counts: with an odd number of cells the 32-bit one (at most the cap) fills their padding.
   std::conditional_t<cap_folded, std::uint32_t, std::uint64_t> trigger = 0;
   alarm_record<Value> alarm{};
@@ -146,11 +148,16 @@ template <std::size_t States, std::size_t Actions, typename Value>
 class epoch_detector;
 
 /// Threshold: paper_threshold<Value> (Algorithm 1, the default) or sequential_threshold<Value>
-/// (the anytime-valid test); see threshold.hpp.
+/// (the anytime-valid test); see threshold.hpp. States and Actions: the shape, or both
+/// dynamic_extent for a shape given at run time with caller-owned storage (extents.hpp; the alias
+/// dynamic_detector below).
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold = paper_threshold<Value>>
-class detector {
+class detector : detail::extents<States, Actions> {
+  static_assert((States == dynamic_extent) == (Actions == dynamic_extent),
+                "both extents are given at compile time, or both at run time");
   static_assert(States >= 1 && Actions >= 1, "a detector needs at least one state and one action");
   using traits = numeric_traits<Value>;
+  using shape = detail::extents<States, Actions>;
 
  public:
   using value_type = Value;
@@ -158,32 +165,77 @@ class detector {
   using threshold_options = typename Threshold::options;
   using count_type = std::uint32_t;
   using accumulator_type = typename traits::accumulator;
-  static constexpr std::size_t states = States;
+  /// Whether the shape is given at run time (init()).
+  static constexpr bool dynamic = States == dynamic_extent;
+  static constexpr std::size_t states = States;  ///< dynamic_extent for a run-time shape
   static constexpr std::size_t actions = Actions;
-  static constexpr std::size_t cells = States * Actions;
+  static constexpr std::size_t cells = dynamic ? dynamic_extent : States * Actions;
+  /// The shape, at compile time or as init() set it (0 before).
+  using shape::action_count;
+  using shape::cell_count;
+  using shape::state_count;
   /// A cell's visit counter stops here (status::count_saturated); see numeric.hpp for why.
   static constexpr count_type max_visits = traits::max_visits;
+
+  static_assert(dynamic || States <= std::numeric_limits<std::size_t>::max() / Actions, "States * Actions overflows");
+  static_assert(dynamic || detail::extent_or(cells, 1) <= std::numeric_limits<std::uint64_t>::max() / 2u / max_visits,
+                "prune_factor * max_visits (and t_c = sum of all visits) must fit in 64 bits");
+  static_assert(dynamic ||
+                    static_cast<std::uint64_t>(detail::extent_or(cells, 1)) * max_visits < (std::uint64_t{1} << 63),
+                "t_c (the sum of all visits) stays below 2^63, where the latch's 'never' lies");
+  static_assert(static_cast<std::uint64_t>(max_dynamic_cells) * max_visits < (std::uint64_t{1} << 63),
+                "a run-time shape's t_c stays below 2^63 too");
   /// Pruning multiplier: a cell is kept iff prune_factor * T > t_c, i.e. T > t_c / (2*States*Actions)
   /// exactly as Algorithm 1's PRUNE, in integers, so T == t_c / (2*States*Actions) is pruned.
-  static constexpr std::uint64_t prune_factor = 2u * static_cast<std::uint64_t>(States) * Actions;
-
-  static_assert(States <= std::numeric_limits<std::size_t>::max() / Actions, "States * Actions overflows");
-  static_assert(static_cast<std::uint64_t>(States) * Actions <=
-                    std::numeric_limits<std::uint64_t>::max() / 2u / max_visits,
-                "prune_factor * max_visits (and t_c = sum of all visits) must fit in 64 bits");
-  static_assert(static_cast<std::uint64_t>(States) * Actions * max_visits < (std::uint64_t{1} << 63),
-                "t_c (the sum of all visits) stays below 2^63, where the latch's 'never' lies");
+  /// (A run-time shape: prune_multiplier().)
+  static constexpr std::uint64_t prune_factor =
+      dynamic ? 0 : 2u * static_cast<std::uint64_t>(detail::extent_or(States, 1)) * detail::extent_or(Actions, 1);
+  using shape::prune_multiplier;
   /// The largest t_c a detector can reach: every cell at max_visits. A min_samples beyond it would
   /// leave the latch unable to ever test, so configure refuses it (status::bad_min_samples).
-  static constexpr std::uint64_t max_samples = static_cast<std::uint64_t>(cells) * max_visits;
+  static constexpr std::uint64_t max_samples = static_cast<std::uint64_t>(detail::extent_or(cells, 0)) * max_visits;
+  /// The same for this detector's shape (a run-time shape: as init() set it).
+  std::uint64_t sample_limit() const noexcept { return static_cast<std::uint64_t>(cell_count()) * max_visits; }
+
+  /// The bytes of caller storage a run-time detector of this shape needs (0 for a shape it does not
+  /// take); see extents.hpp. The storage holds the cells, Q-hat, gamma * V-hat and the warm-up bits.
+  template <bool D = dynamic, typename = std::enable_if_t<D>>
+  static constexpr std::size_t storage_bytes(std::size_t n_states, std::size_t n_actions) noexcept {
+    if (!shape::valid(n_states, n_actions)) return 0;
+    detail::storage_layout layout;
+    lay_out(layout, n_states, n_actions, nullptr, nullptr);
+    return layout.used();
+  }
+  /// Gives a run-time detector its shape and storage: `bytes` at `storage` (at least
+  /// storage_bytes(states, actions), aligned to storage_alignment), which it clears. The detector
+  /// is then unconfigured, its refusal counts zero. A refusal changes nothing.
+  template <bool D = dynamic, typename = std::enable_if_t<D>>
+  storage_status init(std::size_t n_states, std::size_t n_actions, void* storage, std::size_t bytes) noexcept {
+    const storage_status s =
+        detail::check_storage(shape::valid(n_states, n_actions), storage, bytes, storage_bytes(n_states, n_actions));
+    if (s != storage_status::ok) return s;
+    detail::storage_layout layout{static_cast<unsigned char*>(storage)};
+    lay_out(layout, n_states, n_actions, this, &bank_);
+    this->set(n_states, n_actions);
+    unconfigure();
+    return storage_status::ok;
+  }
 
   /// Not configured: every update() is refused with status::not_configured until configure().
   constexpr detector() noexcept = default;
 
+  /// A caller's Q-hat: `const T (&)[States][Actions]`, or for a run-time shape `const T*` to
+  /// state_count() * action_count() entries, row-major; gamma * V-hat likewise, one entry a state.
+  template <typename T>
+  using matrix = detail::matrix_arg<States, Actions, T>;
+  template <typename T>
+  using vector = detail::vector_arg<States, T>;
+
   /// Configures from Q-hat, gamma and epsilon_bar in Value arithmetic: gamma * V-hat and
   /// xi = epsilon_bar + gamma * epsilon_bar round once per product in Value (see fixed.hpp).
   /// A refused configuration leaves an unconfigured detector; configuration() says why.
-  detector(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
+  template <bool D = dynamic, typename = std::enable_if_t<!D>>
+  detector(matrix<Value> q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
            const threshold_options& options = {}) noexcept {
     configure(q_hat, gamma, epsilon_bar, min_samples, options);
   }
@@ -192,8 +244,9 @@ class detector {
   /// V-hat, gamma * V-hat and xi = (1 + gamma) * epsilon_bar are computed in double and each
   /// rounded once to Value. Prefer this for fixed point: rounding gamma first costs precision
   /// (0.4 in Q16.16 is off by 6e-6, and that error is multiplied by V-hat).
-  static detector from_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
-                              std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept {
+  template <bool D = dynamic, typename = std::enable_if_t<!D>>
+  static detector from_double(matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples = 0,
+                              const threshold_options& options = {}) noexcept {
     detector d;
     d.configure_from_double(q_hat, gamma, epsilon_bar, min_samples, options);
     return d;
@@ -209,15 +262,18 @@ class detector {
   ///                                                 else status::bad_q_table
   ///   min_samples:  at most max_samples              else status::bad_min_samples
   /// min_samples: the latched alarm (breached()) starts testing once t_c reaches it.
-  status configure(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
+  /// A run-time shape before init() refuses with not_configured, a null table with bad_q_table.
+  status configure(matrix<Value> q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
                    const threshold_options& options = {}) noexcept {
-    return record(configure_in_value_arithmetic(q_hat, gamma, epsilon_bar, min_samples, options));
+    if (const status s = unreadable(q_hat); s != status::ok) return record(s);
+    return record(configure_in_value_arithmetic(entries(q_hat), gamma, epsilon_bar, min_samples, options));
   }
 
   /// As from_double(), on an existing object (firmware: configure a detector in static storage).
-  status configure_from_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
-                               std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept {
-    return record(configure_in_double(q_hat, gamma, epsilon_bar, min_samples, options));
+  status configure_from_double(matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples = 0,
+                               const threshold_options& options = {}) noexcept {
+    if (const status s = unreadable(q_hat); s != status::ok) return record(s);
+    return record(configure_in_double(entries(q_hat), gamma, epsilon_bar, min_samples, options));
   }
 
   /// Configures from tables already rounded to Value -- Q-hat, gamma * V-hat(x) for every state and
@@ -227,19 +283,21 @@ class detector {
   /// configure_from_double() gives from the same Q-hat, gamma and epsilon_bar. Validated as the
   /// others: every entry accepted by Value (bad_q_table), xi at most largest_threshold()
   /// (bad_epsilon_bar), min_samples at most max_samples (bad_min_samples); a refusal changes nothing.
-  status configure_from_tables(const Value (&q_hat)[States][Actions], const Value (&discounted_value)[States],
-                               Value bound, std::uint64_t min_samples = 0,
-                               const threshold_options& options = {}) noexcept {
-    return record(configure_in_tables([&](std::size_t k, std::size_t j) { return q_hat[k][j]; },
-                                      [&](std::size_t k) { return discounted_value[k]; }, bound, min_samples, options));
+  status configure_from_tables(matrix<Value> q_hat, vector<Value> discounted_value, Value bound,
+                               std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept {
+    if (const status s = unreadable(q_hat, discounted_value); s != status::ok) return record(s);
+    return record(configure_in_tables(
+        entries(q_hat), [&](std::size_t k) { return discounted_value[k]; }, bound, min_samples, options));
   }
   /// The same from the raw values of a fixed-point Value (the exported header's q_hat_q16_16,
   /// discounted_value_q16_16 and bound_q16_16 for bdd::q16_16), read in place: no copy on the stack.
   template <typename Raw, typename V = Value, typename = std::enable_if_t<is_fixed_v<V>>>
-  status configure_from_raw(const Raw (&q_hat)[States][Actions], const Raw (&discounted_value)[States], Raw bound,
-                            std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept {
+  status configure_from_raw(matrix<Raw> q_hat, vector<Raw> discounted_value, Raw bound, std::uint64_t min_samples = 0,
+                            const threshold_options& options = {}) noexcept {
     static_assert(std::is_same_v<Raw, typename V::storage_type>, "raw values of the detector's own fixed type");
-    return record(configure_in_tables([&](std::size_t k, std::size_t j) { return V::from_raw(q_hat[k][j]); },
+    if (const status s = unreadable(q_hat, discounted_value); s != status::ok) return record(s);
+    const auto raw = entries(q_hat);
+    return record(configure_in_tables([&](std::size_t k, std::size_t j) { return V::from_raw(raw(k, j)); },
                                       [&](std::size_t k) { return V::from_raw(discounted_value[k]); },
                                       V::from_raw(bound), min_samples, options));
   }
@@ -249,11 +307,11 @@ class detector {
   /// status::not_configured). A refused sample changes no table, counter or alarm; only the count of
   /// refusals for its reason goes up (saturating).
   status update(std::size_t x, std::size_t u, Value r, std::size_t x_next) noexcept {
-    if (BDD_UNLIKELY(x >= States)) return reject(status::bad_state);
-    if (BDD_UNLIKELY(u >= Actions)) return reject(status::bad_action);
-    if (BDD_UNLIKELY(x_next >= States)) return reject(status::bad_next_state);
+    if (BDD_UNLIKELY(x >= state_count())) return reject(status::bad_state);
+    if (BDD_UNLIKELY(u >= action_count())) return reject(status::bad_action);
+    if (BDD_UNLIKELY(x_next >= state_count())) return reject(status::bad_next_state);
     if (BDD_UNLIKELY(!traits::accepts(r))) return reject(traits::classify_rejected(r));
-    const std::size_t i = x * Actions + u;
+    const std::size_t i = x * action_count() + u;
     if constexpr (bank_type::cap_folded) {
       // Below the trigger (detector_bank) no cell can be full and the latch does not test: the sum,
       // the visit and t_c are all this sample does.
@@ -325,22 +383,26 @@ class detector {
   Value bound() const noexcept { return bound_; }
   /// Q-hat(x,u) as stored (rounded to Value); 0 for an index out of range.
   Value q_hat(std::size_t x, std::size_t u) const noexcept {
-    return in_range(x, u) ? q_hat_[x * Actions + u] : traits::zero();
+    return in_range(x, u) ? q_hat_[x * action_count() + u] : traits::zero();
   }
   /// gamma * V-hat(x) as stored; 0 for an index out of range.
-  Value discounted_value(std::size_t x) const noexcept { return x < States ? discounted_value_[x] : traits::zero(); }
+  Value discounted_value(std::size_t x) const noexcept {
+    return x < state_count() ? discounted_value_[x] : traits::zero();
+  }
   count_type visits(std::size_t x, std::size_t u) const noexcept {
-    return in_range(x, u) ? bank_.visits[x * Actions + u] : 0;
+    return in_range(x, u) ? bank_.visits[x * action_count() + u] : 0;
   }
   /// D/T rounded to Value; NaN (the NaN marker for fixed) for an unvisited cell or a bad index.
   Value mean(std::size_t x, std::size_t u) const noexcept { return mean_in(bank_, x, u); }
   /// D as a double (exact for fixed while |raw| < 2^53); NaN for a bad index.
   double sum_as_double(std::size_t x, std::size_t u) const noexcept {
     if (!in_range(x, u)) return std::numeric_limits<double>::quiet_NaN();
-    return traits::sum_as_double(deviation(bank_, x * Actions + u));
+    return traits::sum_as_double(deviation(bank_, x * action_count() + u));
   }
   /// Whether Algorithm 1 would prune the cell now (true for a bad index: it is not tested).
-  bool pruned(std::size_t x, std::size_t u) const noexcept { return !in_range(x, u) || !kept(bank_, x * Actions + u); }
+  bool pruned(std::size_t x, std::size_t u) const noexcept {
+    return !in_range(x, u) || !kept(bank_, x * action_count() + u);
+  }
   std::uint32_t rejections(status reason) const noexcept {
     const auto s = static_cast<std::size_t>(reason);
     return s < status_count ? rejections_[s] : 0;
@@ -366,12 +428,13 @@ class detector {
     std::uint32_t cell = 0;
     count_type visits = 0;  // 0: no cell (a breaching cell has been visited)
   };
-  static_assert(cells <= 0xFFFFFFFFu, "a cell index fits 32 bits");
+  static_assert(dynamic || cells <= 0xFFFFFFFFu, "a cell index fits 32 bits");
+  static constexpr std::size_t bit_words = dynamic ? dynamic_extent : (detail::extent_or(cells, 0) + 31) / 32;
   // The warm-up's end: a bit per cell (breaching at latch_from as last evaluated), how many are set,
   // the cursor, and the record being completed -- while the alarm is raised and some bit is still
   // set. All zero when idle (a static detector lands in .bss).
   struct warm_up_end {
-    std::uint32_t bits[(cells + 31) / 32]{};
+    detail::table<bit_words, std::uint32_t> bits{};
     std::uint32_t breaching = 0;
     std::uint32_t cursor = 0;
     candidate leader{};
@@ -416,19 +479,19 @@ class detector {
   }
   // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
   void restart(bank_type& b) noexcept {
-    for (std::size_t i = 0; i < cells; ++i) {
+    for (std::size_t i = 0; i < cell_count(); ++i) {
       b.sums[i] = accumulator_type{};
       b.visits[i] = 0;
     }
     b.alarm = alarm_record<Value>{};
-    if (&b == &bank_) end_ = warm_up_end{};
+    if (&b == &bank_) clear_warm_up_end();
     resume(b, 0);
   }
   // The t_c of the latch's first test: max(min_samples, 1).
   std::uint64_t first_test_at() const noexcept { return min_samples_ > 1 ? min_samples_ : 1; }
   // The first t_c of the warm-up's end: the last `cells` samples up to first_test_at() (from the
   // first sample if the warm-up is shorter).
-  static constexpr std::uint64_t scan_from(std::uint64_t at) noexcept { return at > cells ? at - cells + 1 : 1; }
+  std::uint64_t scan_from(std::uint64_t at) const noexcept { return at > cell_count() ? at - cell_count() + 1 : 1; }
   // Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot): the
   // latch tests from max(min_samples, 1) on, unless it has fired or the detector is unconfigured;
   // for the detector's own bank, the warm-up's end is rebuilt from the cells.
@@ -442,8 +505,8 @@ class detector {
     if (&b == &bank_ && at > 1) rebuild_warm_up_end(t_c);  // (at 1 there is no warm-up to end)
   }
   Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept {
-    if (!in_range(x, u) || b.visits[x * Actions + u] == 0) return traits::nan();
-    return traits::mean(deviation(b, x * Actions + u), b.visits[x * Actions + u]);
+    if (!in_range(x, u) || b.visits[x * action_count() + u] == 0) return traits::nan();
+    return traits::mean(deviation(b, x * action_count() + u), b.visits[x * action_count() + u]);
   }
   // D of cell i. Floating cells store D; fixed-point cells store, by default, the sum of the returns
   // and D is formed here, exactly (numeric.hpp and BDD_FIXED_SUMS_RETURNS in config.hpp say why).
@@ -456,7 +519,7 @@ class detector {
     v.bound = bound_;
     std::size_t best = no_cell, best_breach = no_cell;
     accumulator_type best_sum{}, best_breach_sum{};  // their D (see larger_mean)
-    for (std::size_t i = 0; i < cells; ++i) {
+    for (std::size_t i = 0; i < cell_count(); ++i) {
       const count_type visits = b.visits[i];
       if (!kept(b, i)) continue;
       ++v.cells_kept;
@@ -482,8 +545,8 @@ class detector {
       const accumulator_type sum = deviation(b, shown);
       v.max_abs_mean = traits::abs(traits::mean(sum, b.visits[shown]));
       v.sign = traits::sign(sum);
-      v.x = shown / Actions;
-      v.u = shown % Actions;
+      v.x = shown / action_count();
+      v.u = shown % action_count();
       v.threshold = b.threshold.threshold(b.visits[shown], bound_);
     }
     return v;
@@ -497,37 +560,46 @@ class detector {
     return s;
   }
 
-  status configure_in_value_arithmetic(const Value (&q_hat)[States][Actions], Value gamma, Value epsilon_bar,
-                                       std::uint64_t min_samples, const threshold_options& options) noexcept {
+  // What configuring checks of the threshold policy beyond its own configure(): nothing, for a
+  // detector; the epoch detector checks its last window's table (epoch_detector.hpp).
+  struct any_threshold {
+    constexpr status operator()(const Threshold&) const noexcept { return status::ok; }
+  };
+
+  // Q-hat as entry(k, j), row-major for every path: an array's rows, or a run-time shape's pointer.
+  template <typename Entry, typename Accept = any_threshold>
+  status configure_in_value_arithmetic(Entry q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples,
+                                       const threshold_options& options, Accept accept = {}) noexcept {
     if (!traits::accepts(gamma) || gamma < traits::zero() || gamma > Value(1)) return status::bad_gamma;
-    if (min_samples > max_samples) return status::bad_min_samples;
+    if (min_samples > sample_limit()) return status::bad_min_samples;
     if (!traits::accepts(epsilon_bar) || epsilon_bar < traits::zero()) return status::bad_epsilon_bar;
     const Value xi = epsilon_bar + gamma * epsilon_bar;  // not (1 + gamma): 1 + gamma may not fit Value
-    return configure_in_tables([&](std::size_t k, std::size_t j) { return q_hat[k][j]; },
-                               [&](std::size_t k) { return gamma * row_max(q_hat[k]); }, xi, min_samples, options);
+    return configure_in_tables(
+        q_hat, [&](std::size_t k) { return gamma * row_max(q_hat, k); }, xi, min_samples, options, accept);
   }
 
-  status configure_in_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
-                             std::uint64_t min_samples, const threshold_options& options) noexcept {
+  template <typename Entry, typename Accept = any_threshold>
+  status configure_in_double(Entry q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples,
+                             const threshold_options& options, Accept accept = {}) noexcept {
     if (!detail::is_finite(gamma) || gamma < 0.0 || gamma > 1.0) return status::bad_gamma;
-    if (min_samples > max_samples) return status::bad_min_samples;
+    if (min_samples > sample_limit()) return status::bad_min_samples;
     if (!detail::is_finite(epsilon_bar) || epsilon_bar < 0.0) return status::bad_epsilon_bar;
     // A non-finite entry converts to a value Value does not accept, so the tables' test refuses it.
-    return configure_in_tables([&](std::size_t k, std::size_t j) { return traits::from_double(q_hat[k][j]); },
-                               [&](std::size_t k) { return traits::from_double(gamma * row_max(q_hat[k])); },
-                               traits::from_double((1.0 + gamma) * epsilon_bar), min_samples, options);
+    return configure_in_tables([&](std::size_t k, std::size_t j) { return traits::from_double(q_hat(k, j)); },
+                               [&](std::size_t k) { return traits::from_double(gamma * row_max(q_hat, k)); },
+                               traits::from_double((1.0 + gamma) * epsilon_bar), min_samples, options, accept);
   }
 
   // The one place that validates the tables and writes them, for every configure path. gamma * V-hat
   // computed from the entries needs no test of its own (gamma in [0, 1]: |gamma * V-hat(k)| <=
   // |V-hat(k)|, rounding is monotone, and V-hat(k) is an entry); given as a table, it is tested.
-  template <typename Entry, typename Discounted>
+  template <typename Entry, typename Discounted, typename Accept = any_threshold>
   status configure_in_tables(Entry q_hat, Discounted discounted_value, Value xi, std::uint64_t min_samples,
-                             const threshold_options& options) noexcept {
-    if (min_samples > max_samples) return status::bad_min_samples;
+                             const threshold_options& options, Accept accept = {}) noexcept {
+    if (min_samples > sample_limit()) return status::bad_min_samples;
     if (!usable_threshold(xi)) return status::bad_epsilon_bar;
-    for (std::size_t k = 0; k < States; ++k) {
-      for (std::size_t j = 0; j < Actions; ++j) {
+    for (std::size_t k = 0; k < state_count(); ++k) {
+      for (std::size_t j = 0; j < action_count(); ++j) {
         if (!traits::accepts(q_hat(k, j))) return status::bad_q_table;
       }
       if (!traits::accepts(discounted_value(k))) return status::bad_q_table;
@@ -535,27 +607,85 @@ class detector {
     Threshold threshold{};
     // Paper mode takes no xi in double: no double arithmetic on this path at all.
     const double xi_in_double = Threshold::prunes ? 0.0 : traits::to_double(xi);
-    if (const status s = threshold.configure(xi_in_double, cells, options); s != status::ok) return s;
-    for (std::size_t k = 0; k < States; ++k) {
-      for (std::size_t j = 0; j < Actions; ++j) q_hat_[k * Actions + j] = q_hat(k, j);
+    if (const status s = threshold.configure(xi_in_double, cell_count(), options); s != status::ok) return s;
+    if (const status s = accept(threshold); s != status::ok) return s;
+    for (std::size_t k = 0; k < state_count(); ++k) {
+      for (std::size_t j = 0; j < action_count(); ++j) q_hat_[k * action_count() + j] = q_hat(k, j);
       discounted_value_[k] = discounted_value(k);
     }
     finish_configuration(xi, min_samples, threshold);
     return status::ok;
   }
 
-  template <typename Real>
-  static constexpr Real row_max(const Real (&row)[Actions]) noexcept {
-    Real m = row[0];
-    for (std::size_t j = 1; j < Actions; ++j) m = row[j] > m ? row[j] : m;
+  // A caller's Q-hat as entry(k, j).
+  // (By reference: an array is not copied, and a pointer is the caller's argument, which outlives
+  // the configure call that uses this.)
+  template <typename Table>
+  auto entries(const Table& q_hat) const noexcept {
+    const std::size_t columns = action_count();
+    return [=, &q_hat](std::size_t k, std::size_t j) { return detail::entry(q_hat, k, j, columns); };
+  }
+  // Why a caller's tables cannot be read: a run-time shape without storage, or a null table.
+  template <typename... Tables>
+  status unreadable(const Tables&... tables) const noexcept {
+    if (cell_count() == 0) return status::not_configured;
+    return (detail::readable(tables) && ...) ? status::ok : status::bad_q_table;
+  }
+  // V-hat(k) = max_j Q-hat(k, j).
+  template <typename Entry>
+  constexpr auto row_max(Entry q_hat, std::size_t k) const noexcept {
+    auto m = q_hat(k, 0);
+    for (std::size_t j = 1; j < action_count(); ++j) m = q_hat(k, j) > m ? q_hat(k, j) : m;
     return m;
   }
-  static constexpr bool in_range(std::size_t x, std::size_t u) noexcept { return x < States && u < Actions; }
+  // A run-time shape's storage (extents.hpp), in one order for measuring and carving: the cells,
+  // Q-hat, gamma * V-hat, the warm-up bits. With `d` (carving) the tables are d's, the cells `bank`'s.
+  static constexpr void lay_out(detail::storage_layout& layout, std::size_t n_states, std::size_t n_actions,
+                                detector* d, bank_type* bank) noexcept {
+    const std::size_t n = n_states * n_actions;
+    lay_out_bank(layout, n, bank);
+    Value* q = layout.take<Value>(n);
+    Value* v = layout.take<Value>(n_states);
+    std::uint32_t* bits = layout.take<std::uint32_t>((n + 31) / 32);
+    if constexpr (dynamic) {  // (compile-time shapes have arrays, and never call this)
+      if (d != nullptr) {
+        d->q_hat_ = q;
+        d->discounted_value_ = v;
+        d->end_.bits = bits;
+      }
+    }
+  }
+  // A bank's cells: the sums, then the counts.
+  static constexpr void lay_out_bank(detail::storage_layout& layout, std::size_t n, bank_type* bank) noexcept {
+    accumulator_type* sums = layout.take<accumulator_type>(n);
+    count_type* visits = layout.take<count_type>(n);
+    if constexpr (dynamic) {
+      if (bank != nullptr) {
+        bank->sums = sums;
+        bank->visits = visits;
+      }
+    }
+  }
+  // Every member but the storage's pointers as a default-constructed detector has them: unconfigured.
+  void unconfigure() noexcept {
+    visit_limit_ = 0;
+    bound_ = Value{};
+    min_samples_ = 0;
+    refusal_ = status::ok;
+    bank_.threshold = Threshold{};
+    bank_.alarm = alarm_record<Value>{};
+    bank_.set_samples(0, never, never, 0);
+    for (std::size_t s = 0; s < status_count; ++s) rejections_[s] = 0;
+    clear_warm_up_end();
+  }
+  constexpr bool in_range(std::size_t x, std::size_t u) const noexcept {
+    return x < state_count() && u < action_count();
+  }
   static constexpr bool usable_threshold(Value xi) noexcept {
     return traits::accepts(xi) && !(xi < traits::zero()) && !(traits::largest_threshold() < xi);
   }
-  static bool kept(const bank_type& b, std::size_t i) noexcept {
-    return Threshold::kept(b.visits[i], b.samples(), prune_factor);
+  bool kept(const bank_type& b, std::size_t i) const noexcept {
+    return Threshold::kept(b.visits[i], b.samples(), prune_multiplier());
   }
   // |sum / visits| > |D_j / T_j|, exactly for fixed point (cross products, no division). D_j is
   // the cached copy where forming it again would cost a multiply (fixed point); floating cells hold
@@ -592,8 +722,8 @@ class detector {
   }
   // The record's fields that name the cell: from its D and T when it crossed.
   void describe(alarm_record<Value>& a, const bank_type& b, const candidate& c) const noexcept {
-    a.x = c.cell / Actions;
-    a.u = c.cell % Actions;
+    a.x = c.cell / action_count();
+    a.u = c.cell % action_count();
     a.sign = traits::sign(c.deviation);
     a.statistic = traits::abs(traits::mean(c.deviation, c.visits));
     a.threshold = b.threshold.threshold(c.visits, bound_);
@@ -611,7 +741,7 @@ class detector {
         nominate(end_.leader, {traits::deviation(before, n, q_hat_[i]), static_cast<std::uint32_t>(i), n});
         set_flag(i, false);
       }
-      if (end_.cursor < cells) {
+      if (end_.cursor < cell_count()) {
         if (flagged(end_.cursor)) nominate_and_clear(end_.cursor);
         ++end_.cursor;
       }
@@ -629,7 +759,7 @@ class detector {
     if (at == 1) return test_cell(bank_, i);
     if (t_c < scan_from(at)) return status::ok;  // here only for the cap's sake (t_c >= 2^30)
     evaluate(i);
-    if (end_.cursor < cells) evaluate(end_.cursor++);
+    if (end_.cursor < cell_count()) evaluate(end_.cursor++);
     if (t_c < at || end_.breaching == 0) {  // clean at latch_from: armed from the next sample on
       bank_.set_samples(t_c, scan_from(at), at, visit_limit_);
       return status::ok;
@@ -656,7 +786,7 @@ class detector {
   // Cell i's verdict at t_c = latch_from, from its D and T now.
   void evaluate(std::size_t i) noexcept {
     const count_type n = bank_.visits[i];
-    set_flag(i, Threshold::kept(n, first_test_at(), prune_factor) &&
+    set_flag(i, Threshold::kept(n, first_test_at(), prune_multiplier()) &&
                     bank_.threshold.exceeds(deviation(bank_, i), n, bound_));
   }
   // check()'s order: the larger |D/T| wins, and among equal means the lower index.
@@ -677,20 +807,29 @@ class detector {
   alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept {
     if (&b != &bank_ || !completing()) return b.alarm;
     candidate leader = end_.leader;
-    for (std::size_t i = 0; i < cells; ++i) {
+    for (std::size_t i = 0; i < cell_count(); ++i) {
       if (flagged(i)) nominate(leader, cell_now(i));
     }
     alarm_record<Value> a = b.alarm;
     describe(a, b, leader);
     return a;
   }
+  // Every bit clear, nothing counted, no record begun (member by member: a run-time shape's bits are
+  // a pointer into its storage).
+  void clear_warm_up_end() noexcept {
+    for (std::size_t w = 0; w < bit_word_count(); ++w) end_.bits[w] = 0;
+    end_.breaching = 0;
+    end_.cursor = 0;
+    end_.leader = candidate{};
+  }
+  std::size_t bit_word_count() const noexcept { return (cell_count() + 31) / 32; }
   // From the cells alone (a restart, a restored snapshot): every bit as the cursor would have left it.
   void rebuild_warm_up_end(std::uint64_t t_c) noexcept {
-    end_ = warm_up_end{};
+    clear_warm_up_end();
     const std::uint64_t at = first_test_at();
     if (bank_.alarm.raised || t_c < scan_from(at) || t_c >= at) return;
-    for (std::size_t i = 0; i < cells; ++i) evaluate(i);
-    end_.cursor = static_cast<std::uint32_t>(cells);
+    for (std::size_t i = 0; i < cell_count(); ++i) evaluate(i);
+    end_.cursor = static_cast<std::uint32_t>(cell_count());
   }
   // Out of line, it reads visit_limit_ again itself: the sample path then needs the limit only for
   // its comparison, which takes it straight from memory (x86-64: one instruction fewer).
@@ -706,14 +845,19 @@ class detector {
   // Hot data first: on ARMv6-M a load reaches only 124 bytes past its base register without help.
   count_type visit_limit_ = 0;  // max_visits once configured, 0 before: one comparison refuses both
   bank_type bank_{};
-  Value q_hat_[cells]{};
-  Value discounted_value_[States]{};
+  detail::table<cells, Value> q_hat_{};
+  detail::table<States, Value> discounted_value_{};
   Value bound_{};
   std::uint64_t min_samples_ = 0;
   std::uint32_t rejections_[status_count]{};
   status refusal_ = status::ok;  // why the last configure of an unconfigured detector was refused
   warm_up_end end_{};
 };
+
+/// A detector whose shape is given at run time, on caller-owned storage (extents.hpp): init(), then
+/// configure as any detector, with Q-hat as a row-major pointer.
+template <typename Value, typename Threshold = paper_threshold<Value>>
+using dynamic_detector = detector<dynamic_extent, dynamic_extent, Value, Threshold>;
 
 }  // namespace bdd
 

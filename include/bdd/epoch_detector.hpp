@@ -29,6 +29,7 @@
 
 #include "bdd/config.hpp"
 #include "bdd/detector.hpp"
+#include "bdd/extents.hpp"
 #include "bdd/status.hpp"
 #include "bdd/threshold.hpp"
 
@@ -45,35 +46,90 @@ struct epoch_alarm_record {
   Value statistic{}, threshold{};
 };
 
+/// States and Actions: the shape, or both dynamic_extent for a shape given at run time with
+/// caller-owned storage (init(); extents.hpp; the alias dynamic_epoch_detector below).
 template <std::size_t States, std::size_t Actions, typename Value>
 class epoch_detector {
  public:
   using detector_type = detector<States, Actions, Value, sequential_threshold<Value>>;
   using value_type = Value;
+  static constexpr bool dynamic = detector_type::dynamic;
   static constexpr std::size_t states = States, actions = Actions;
+  static constexpr std::size_t cells = detector_type::cells;  ///< dynamic_extent for a run-time shape
+  template <typename T>
+  using matrix = typename detector_type::template matrix<T>;
+
+  std::size_t state_count() const noexcept { return primary_.state_count(); }
+  std::size_t action_count() const noexcept { return primary_.action_count(); }
+  std::size_t cell_count() const noexcept { return primary_.cell_count(); }
+
+  /// The bytes of caller storage a run-time epoch detector of this shape needs (0 for a shape it
+  /// does not take): a detector's and two more banks of cells.
+  template <bool D = dynamic, typename = std::enable_if_t<D>>
+  static constexpr std::size_t storage_bytes(std::size_t n_states, std::size_t n_actions) noexcept {
+    if (!detail::extents<dynamic_extent, dynamic_extent>::valid(n_states, n_actions)) return 0;
+    detail::storage_layout layout;
+    lay_out(layout, n_states, n_actions, nullptr);
+    return layout.used();
+  }
+  /// Gives a run-time epoch detector its shape and storage, as detector::init() does.
+  template <bool D = dynamic, typename = std::enable_if_t<D>>
+  storage_status init(std::size_t n_states, std::size_t n_actions, void* storage, std::size_t bytes) noexcept {
+    const storage_status s =
+        detail::check_storage(detail::extents<dynamic_extent, dynamic_extent>::valid(n_states, n_actions), storage,
+                              bytes, storage_bytes(n_states, n_actions));
+    if (s != storage_status::ok) return s;
+    detail::storage_layout layout{static_cast<unsigned char*>(storage)};
+    lay_out(layout, n_states, n_actions, this);
+    primary_.set(n_states, n_actions);
+    primary_.unconfigure();
+    for (bank_type& b : spare_) {
+      b.threshold = sequential_threshold<Value>{};
+      b.alarm = alarm_record<Value>{};
+      b.set_samples(0, bank_type::never, bank_type::never, 0);
+    }
+    for (auto& w : window_of_) w = 0;
+    epoch_length_ = samples_ = windows_started_ = until_restart_ = clear_per_sample_ = steps_per_sample_ = 0;
+    cleared_ = 0;
+    for (auto& slot : slot_) slot = 0;
+    next_bank_ = 0;
+    alarm_ = {};
+    job_ = {};
+    return storage_status::ok;
+  }
 
   /// Configures both banks; epoch_length is W, 1 <= W <= max_visits / 2 (so that no bank's window of
   /// 2W samples can fill a visit counter). Validates everything first. Fails closed: thresholds grow
   /// with the window number n, so the options are refused (bad_threshold_options) unless a cell can
-  /// alarm within 2W visits even in the last window a deployment can reach (n = 2^64).
-  status configure_from_double(const double (&q_hat)[States][Actions], double gamma, double epsilon_bar,
-                               std::uint64_t epoch_length, const sequential_options& options) noexcept {
+  /// alarm within 2W visits even in the last window a deployment can reach (n = 2^64). A run-time
+  /// shape before init() refuses with not_configured, a null table with bad_q_table.
+  status configure_from_double(matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t epoch_length,
+                               const sequential_options& options) noexcept {
     if (epoch_length == 0 || epoch_length > detector_type::max_visits / 2) return status::bad_threshold_options;
-    detector_type fresh;
-    if (const status s = fresh.configure_from_double(q_hat, gamma, epsilon_bar, 0, options); s != status::ok) return s;
-    sequential_threshold<Value> last_window = fresh.threshold_policy();
-    last_window.begin_epoch(window_share(0x1p64));
-    if (!last_window.alarms_within(2 * epoch_length)) return status::bad_threshold_options;
-    primary_ = fresh;
-    spare_[0] = primary_.bank_;
-    spare_[1] = primary_.bank_;
+    if (const status s = primary_.unreadable(q_hat); s != status::ok) return s;
+    // Validated in place, before anything is written (no second detector on the stack): the
+    // detector's checks, then the last window's table.
+    const auto last_window_alarms = [&](const sequential_threshold<Value>& first) {
+      sequential_threshold<Value> last_window = first;
+      last_window.begin_epoch(window_share(0x1p64));
+      return last_window.alarms_within(2 * epoch_length) ? status::ok : status::bad_threshold_options;
+    };
+    if (const status s =
+            primary_.configure_in_double(primary_.entries(q_hat), gamma, epsilon_bar, 0, options, last_window_alarms);
+        s != status::ok) {
+      return s;
+    }
+    for (bank_type& b : spare_) {
+      b.threshold = primary_.bank_.threshold;
+      primary_.restart(b);
+    }
     for (unsigned b = 0; b < 3; ++b) slot_[b] = static_cast<unsigned char>(b);
     epoch_length_ = epoch_length;
     samples_ = 0;
     windows_started_ = 0;
     alarm_ = {};
     // What a sample does for the next window: all of it within the W samples before it opens.
-    clear_per_sample_ = (cells + epoch_length - 1) / epoch_length;
+    clear_per_sample_ = (cell_count() + epoch_length - 1) / epoch_length;
     steps_per_sample_ = (table_job::max_steps + epoch_length - 1) / epoch_length;
     for (unsigned b = 0; b < 2; ++b) {
       ++windows_started_;
@@ -89,13 +145,13 @@ class epoch_detector {
   /// Validates once (the primary detector's tests, in its order, and its refusal counts), feeds both
   /// banks and prepares the next window's bank a step further.
   status update(std::size_t x, std::size_t u, Value r, std::size_t x_next) noexcept {
-    if (BDD_UNLIKELY(x >= States)) return primary_.reject(status::bad_state);
-    if (BDD_UNLIKELY(u >= Actions)) return primary_.reject(status::bad_action);
-    if (BDD_UNLIKELY(x_next >= States)) return primary_.reject(status::bad_next_state);
+    if (BDD_UNLIKELY(x >= state_count())) return primary_.reject(status::bad_state);
+    if (BDD_UNLIKELY(u >= action_count())) return primary_.reject(status::bad_action);
+    if (BDD_UNLIKELY(x_next >= state_count())) return primary_.reject(status::bad_next_state);
     if (BDD_UNLIKELY(!traits::accepts(r))) return primary_.reject(traits::classify_rejected(r));
     if (BDD_UNLIKELY(epoch_length_ == 0)) return primary_.reject(status::not_configured);
     // A bank holds at most 2W <= max_visits samples (W <= max_visits / 2): no counter can be full.
-    const std::size_t i = x * Actions + u;
+    const std::size_t i = x * action_count() + u;
     primary_.add_and_count(bank(0), i, r, x_next);
     primary_.add_and_count(bank(1), i, r, x_next);
     ++samples_;
@@ -123,7 +179,7 @@ class epoch_detector {
   /// D/T and T of a cell in that bank.
   Value mean(std::size_t x, std::size_t u) const noexcept { return primary_.mean_in(bank(older()), x, u); }
   std::uint32_t visits(std::size_t x, std::size_t u) const noexcept {
-    return x < States && u < Actions ? bank(older()).visits[x * Actions + u] : 0;
+    return primary_.in_range(x, u) ? bank(older()).visits[x * action_count() + u] : 0;
   }
   std::uint64_t bank_samples(unsigned b) const noexcept { return bank(b).samples(); }
   const sequential_threshold<Value>& bank_threshold(unsigned b) const noexcept { return bank(b).threshold; }
@@ -137,7 +193,15 @@ class epoch_detector {
   using traits = numeric_traits<Value>;
   using bank_type = typename detector_type::bank_type;
   using table_job = typename sequential_threshold<Value>::table_steps;
-  static constexpr std::size_t cells = States * Actions;
+  // The storage of a run-time shape: the primary detector's, then the two spare banks' cells.
+  static constexpr void lay_out(detail::storage_layout& layout, std::size_t n_states, std::size_t n_actions,
+                                epoch_detector* e) noexcept {
+    detector_type::lay_out(layout, n_states, n_actions, e != nullptr ? &e->primary_ : nullptr,
+                           e != nullptr ? &e->primary_.bank_ : nullptr);
+    for (unsigned b = 0; b < 2; ++b) {
+      detector_type::lay_out_bank(layout, n_states * n_actions, e != nullptr ? &e->spare_[b] : nullptr);
+    }
+  }
 
   // Bank b: 0 and 1 are the two windows' banks, 2 the next window's, being prepared. Three banks in
   // fixed places (the primary detector's and two more); slot_ says which serves which role.
@@ -170,7 +234,7 @@ class epoch_detector {
   // One sample's share of the preparation (O(1): fixed counts of cells and steps).
   void prepare_spare() noexcept {
     bank_type& next = bank(2);
-    for (std::size_t k = 0; k < clear_per_sample_ && cleared_ < cells; ++k, ++cleared_) {
+    for (std::size_t k = 0; k < clear_per_sample_ && cleared_ < cell_count(); ++k, ++cleared_) {
       next.sums[cleared_] = typename detector_type::accumulator_type{};
       next.visits[cleared_] = 0;
     }
@@ -179,7 +243,7 @@ class epoch_detector {
   // The whole preparation at once (configuration, a restored snapshot).
   void prepare_spare_from_scratch() noexcept {
     start_preparing();
-    while (cleared_ < cells || !job_.done()) prepare_spare();
+    while (cleared_ < cell_count() || !job_.done()) prepare_spare();
   }
   /// Window n's share of alpha, 1 / (n (n + 1)): the shares sum to 1 over n = 1, 2, ...
   static constexpr double window_share(double n) noexcept { return 1.0 / (n * (n + 1.0)); }
@@ -209,6 +273,10 @@ class epoch_detector {
   epoch_alarm_record<Value> alarm_{};
   table_job job_{};
 };
+
+/// An epoch detector whose shape is given at run time, on caller-owned storage (init()).
+template <typename Value>
+using dynamic_epoch_detector = epoch_detector<dynamic_extent, dynamic_extent, Value>;
 
 }  // namespace bdd
 

@@ -292,9 +292,10 @@ template <typename Threshold>
 constexpr std::uint8_t snapshot_mode = Threshold::prunes ? 0 : 1;
 
 // Bytes of the parts of a body.
-template <std::size_t Cells, typename Value>
-inline constexpr std::size_t snapshot_bank_bytes =
-    8 + (1 + 8 + 4 + 4 + 1 + 2 * sizeof(Value)) + Cells*(snapshot_codec<Value>::sum_bytes + 4);
+template <typename Value>
+constexpr std::size_t snapshot_bank_bytes(std::size_t cells) noexcept {
+  return 8 + (1 + 8 + 4 + 4 + 1 + 2 * sizeof(Value)) + cells * (snapshot_codec<Value>::sum_bytes + 4);
+}
 inline constexpr std::size_t snapshot_counter_bytes = std::size_t{4} * status_count;
 template <typename Value>
 inline constexpr std::size_t snapshot_epoch_tail_bytes = 8 + (1 + 8 + 8 + 1 + 4 + 4 + 1 + 2 * sizeof(Value));
@@ -309,21 +310,34 @@ struct snapshot_traits;
 
 template <std::size_t S, std::size_t A, typename V, typename T>
 struct snapshot_traits<detector<S, A, V, T>> {
+  static_assert(S != dynamic_extent || A == dynamic_extent, "");
   static constexpr std::uint8_t kind = 1;
-  static constexpr std::size_t size = snapshot_header_size + snapshot_bank_bytes<S * A, V> + snapshot_counter_bytes + 4;
+  static constexpr std::size_t size(std::size_t cells) noexcept {
+    return snapshot_header_size + snapshot_bank_bytes<V>(cells) + snapshot_counter_bytes + 4;
+  }
 };
 template <std::size_t S, std::size_t A, typename V>
 struct snapshot_traits<epoch_detector<S, A, V>> {
   static constexpr std::uint8_t kind = 2;
-  static constexpr std::size_t size = snapshot_header_size + 2 * snapshot_bank_bytes<S * A, V> +
-                                      snapshot_counter_bytes + snapshot_epoch_tail_bytes<V> + 4;
+  static constexpr std::size_t size(std::size_t cells) noexcept {
+    return snapshot_header_size + 2 * snapshot_bank_bytes<V>(cells) + snapshot_counter_bytes +
+           snapshot_epoch_tail_bytes<V> + 4;
+  }
 };
 
 }  // namespace detail
 
 /// The bytes a snapshot of a Monitor (a bdd::detector or bdd::epoch_detector type) takes.
 template <typename Monitor>
-inline constexpr std::size_t snapshot_size = detail::snapshot_traits<Monitor>::size;
+inline constexpr std::size_t snapshot_size = detail::snapshot_traits<Monitor>::size(Monitor::cells);
+// (A run-time shape's Monitor::cells is dynamic_extent: snapshot_bytes(monitor) gives its size.)
+
+/// The bytes a snapshot of this monitor takes: snapshot_size for a compile-time shape; for a
+/// run-time shape, from the shape init() gave it.
+template <typename Monitor>
+constexpr std::size_t snapshot_bytes(const Monitor& monitor) noexcept {
+  return detail::snapshot_traits<Monitor>::size(monitor.cell_count());
+}
 
 /// Decodes and checks a snapshot's frame: the magic, the version, the declared length against
 /// `size`, the checksum. ok: `header` holds the fields (then the body can be trusted to be the
@@ -368,8 +382,8 @@ struct snapshot_access {
   template <std::size_t S, std::size_t A, typename V, typename T>
   static void put_configuration(snapshot_writer& w, const detector<S, A, V, T>& d) noexcept {
     using codec = snapshot_codec<V>;
-    for (std::size_t i = 0; i < S * A; ++i) codec::put(w, d.q_hat_[i]);
-    for (std::size_t k = 0; k < S; ++k) codec::put(w, d.discounted_value_[k]);
+    for (std::size_t i = 0; i < d.cell_count(); ++i) codec::put(w, d.q_hat_[i]);
+    for (std::size_t k = 0; k < d.state_count(); ++k) codec::put(w, d.discounted_value_[k]);
     codec::put(w, d.bound_);
     w.u64(d.min_samples_);
     if constexpr (!T::prunes) {
@@ -396,7 +410,7 @@ struct snapshot_access {
   }
 
   template <typename Monitor>
-  static void put_header(snapshot_writer& w, std::uint32_t fingerprint) noexcept {
+  static void put_header(snapshot_writer& w, const Monitor& m, std::uint32_t fingerprint) noexcept {
     using value = typename Monitor::value_type;
     using codec = snapshot_codec<value>;
     w.byte('B');
@@ -410,9 +424,9 @@ struct snapshot_access {
     w.u8(codec::value_bytes);
     w.u8(codec::frac_bits);
     w.u8(0);
-    w.u32(static_cast<std::uint32_t>(Monitor::states));
-    w.u32(static_cast<std::uint32_t>(Monitor::actions));
-    w.u32(static_cast<std::uint32_t>(snapshot_size<Monitor>));
+    w.u32(static_cast<std::uint32_t>(m.state_count()));
+    w.u32(static_cast<std::uint32_t>(m.action_count()));
+    w.u32(static_cast<std::uint32_t>(snapshot_bytes(m)));
     w.u32(fingerprint);
     w.u8(status_count);
     w.uint(0, 3);
@@ -438,7 +452,7 @@ struct snapshot_access {
     w.u8(static_cast<std::uint8_t>(alarm.sign));
     codec::put(w, alarm.statistic);
     codec::put(w, alarm.threshold);
-    for (std::size_t i = 0; i < S * A; ++i) {
+    for (std::size_t i = 0; i < d.cell_count(); ++i) {
       w.u32(b.visits[i]);
       codec::put_sum(w, d.deviation(b, i));
     }
@@ -481,7 +495,6 @@ struct snapshot_access {
   static bank_reading<V> get_bank(snapshot_reader& r, detector<S, A, V, T>& d, const T& policy, Bank* into) noexcept {
     using codec = snapshot_codec<V>;
     using traits = numeric_traits<V>;
-    using monitor = detector<S, A, V, T>;
     const std::uint64_t t_c = r.u64();
     alarm_record<V> a;
     const std::uint8_t raised = r.u8();
@@ -496,17 +509,17 @@ struct snapshot_access {
     const std::uint64_t from = d.first_test_at();
     bool fine = raised <= 1;
     if (a.raised) {
-      fine = fine && a.sample >= from && a.sample <= t_c && x < S && u < A && (a.sign == 1 || a.sign == -1) &&
+      fine = fine && a.sample >= from && a.sample <= t_c && d.in_range(x, u) && (a.sign == 1 || a.sign == -1) &&
              d.usable_threshold(a.threshold) && reaches(a.statistic, a.threshold);
     } else {
       fine = fine && a.sample == 0 && x == 0 && u == 0 && a.sign == 0 && same_bits(a.statistic, traits::zero()) &&
              same_bits(a.threshold, traits::zero());
     }
-    const std::size_t alarm_cell = a.raised && fine ? std::size_t{x} * A + u : no_cell;
+    const std::size_t alarm_cell = a.raised && fine ? std::size_t{x} * d.action_count() + u : no_cell;
     std::uint32_t alarm_cell_visits = 0;
     bool breaching = false;  // some kept cell over its threshold at t_c
     std::uint64_t total = 0;
-    for (std::size_t i = 0; i < S * A; ++i) {
+    for (std::size_t i = 0; i < d.cell_count(); ++i) {
       const std::uint32_t visits = r.u32();
       typename traits::accumulator sum{};
       // T first, so that D is checked against what T samples can sum to (and T against the cap
@@ -515,7 +528,7 @@ struct snapshot_access {
       total += visits;  // cells * max_visits < 2^63: no overflow
       if (!fine) continue;
       if (i == alarm_cell) alarm_cell_visits = visits;
-      breaching = breaching || (T::kept(visits, t_c, monitor::prune_factor) && policy.exceeds(sum, visits, d.bound_));
+      breaching = breaching || (T::kept(visits, t_c, d.prune_multiplier()) && policy.exceeds(sum, visits, d.bound_));
       if (into != nullptr) {
         into->sums[i] = traits::deviation(sum, visits, d.q_hat_[i]);  // D -> what the build stores
         into->visits[i] = visits;
@@ -524,7 +537,7 @@ struct snapshot_access {
     fine = fine && total == t_c;
     if (a.raised) {
       // The cell was kept when it crossed: prune_factor * T > sample then, and T only grew since.
-      fine = fine && T::kept(alarm_cell_visits, a.sample, monitor::prune_factor) &&
+      fine = fine && T::kept(alarm_cell_visits, a.sample, d.prune_multiplier()) &&
              policy.recordable(a.threshold, alarm_cell_visits, d.bound_);
     } else {
       fine = fine && !(t_c >= from && breaching);
@@ -548,21 +561,21 @@ struct snapshot_access {
 
   // The frame and the identity of the snapshot against the monitor restored into.
   template <typename Monitor>
-  static snapshot_status check_identity(const std::uint8_t* data, std::size_t size, std::uint32_t fingerprint,
-                                        bool configured) noexcept {
+  static snapshot_status check_identity(const Monitor& m, const std::uint8_t* data, std::size_t size,
+                                        std::uint32_t fingerprint, bool configured) noexcept {
     using codec = snapshot_codec<typename Monitor::value_type>;
     if (!configured) return snapshot_status::not_configured;
     snapshot_header h;
     if (const snapshot_status s = read_snapshot_header(data, size, h); s != snapshot_status::ok) return s;
     if (h.kind != snapshot_traits<Monitor>::kind) return snapshot_status::other_kind;
-    if (h.states != Monitor::states || h.actions != Monitor::actions) return snapshot_status::other_shape;
+    if (h.states != m.state_count() || h.actions != m.action_count()) return snapshot_status::other_shape;
     if (h.value_type != codec::value_type || h.value_bytes != codec::value_bytes || h.frac_bits != codec::frac_bits) {
       return snapshot_status::other_value_type;
     }
     if (h.mode != mode_of<Monitor>()) return snapshot_status::other_mode;
     if (h.fingerprint != fingerprint) return snapshot_status::other_configuration;
     // A frame of this version, kind, shape and type has exactly this size and this many counters.
-    if (h.length != snapshot_size<Monitor> || h.counters != status_count || data[11] != 0 || data[29] != 0 ||
+    if (h.length != snapshot_bytes(m) || h.counters != status_count || data[11] != 0 || data[29] != 0 ||
         data[30] != 0 || data[31] != 0) {
       return snapshot_status::bad_contents;
     }
@@ -571,11 +584,10 @@ struct snapshot_access {
 
   template <std::size_t S, std::size_t A, typename V, typename T>
   static snapshot_status save(const detector<S, A, V, T>& d, std::uint8_t* buffer, std::size_t capacity) noexcept {
-    using monitor = detector<S, A, V, T>;
     if (!d.configured()) return snapshot_status::not_configured;
-    if (buffer == nullptr || capacity < snapshot_size<monitor>) return snapshot_status::buffer_too_small;
+    if (buffer == nullptr || capacity < snapshot_bytes(d)) return snapshot_status::buffer_too_small;
     snapshot_writer w{buffer};
-    put_header<monitor>(w, fingerprint(d));
+    put_header(w, d, fingerprint(d));
     put_bank(w, d, d.bank_);
     put_counters(w, d);
     w.u32(w.crc ^ 0xFFFFFFFFu);
@@ -584,8 +596,7 @@ struct snapshot_access {
 
   template <std::size_t S, std::size_t A, typename V, typename T>
   static snapshot_status restore(detector<S, A, V, T>& d, const std::uint8_t* data, std::size_t size) noexcept {
-    if (const snapshot_status s =
-            check_identity<detector<S, A, V, T>>(data, size, d.configured() ? fingerprint(d) : 0, d.configured());
+    if (const snapshot_status s = check_identity(d, data, size, d.configured() ? fingerprint(d) : 0, d.configured());
         s != snapshot_status::ok) {
       return s;
     }
@@ -601,12 +612,11 @@ struct snapshot_access {
 
   template <std::size_t S, std::size_t A, typename V>
   static snapshot_status save(const epoch_detector<S, A, V>& e, std::uint8_t* buffer, std::size_t capacity) noexcept {
-    using monitor = epoch_detector<S, A, V>;
     if (e.epoch_length_ == 0) return snapshot_status::not_configured;
-    if (buffer == nullptr || capacity < snapshot_size<monitor>) return snapshot_status::buffer_too_small;
+    if (buffer == nullptr || capacity < snapshot_bytes(e)) return snapshot_status::buffer_too_small;
     using codec = snapshot_codec<V>;
     snapshot_writer w{buffer};
-    put_header<monitor>(w, fingerprint(e));
+    put_header(w, e, fingerprint(e));
     put_bank(w, e.primary_, e.bank(0));
     put_bank(w, e.primary_, e.bank(1));
     put_counters(w, e.primary_);
@@ -654,14 +664,14 @@ struct snapshot_access {
   // every sample the other saw, so it holds at least as many visits of every cell, and a cell it
   // holds no more visits of than the other was visited only since the other started: both summed
   // the same deviations from zero, and hold the same D, bit for bit.
-  template <std::size_t Cells, typename V>
-  static bool banks_agree(const std::uint8_t* data, unsigned older) noexcept {
+  template <typename V>
+  static bool banks_agree(const std::uint8_t* data, std::size_t cells, unsigned older) noexcept {
     constexpr std::size_t cells_at = 8 + (1 + 8 + 4 + 4 + 1 + 2 * sizeof(V));
     constexpr std::size_t sum_bytes = snapshot_codec<V>::sum_bytes;
     const std::uint8_t* bank[2] = {data + snapshot_header_size + cells_at,
-                                   data + snapshot_header_size + snapshot_bank_bytes<Cells, V> + cells_at};
+                                   data + snapshot_header_size + snapshot_bank_bytes<V>(cells) + cells_at};
     snapshot_reader o{bank[older]}, y{bank[1 - older]};
-    for (std::size_t i = 0; i < Cells; ++i) {
+    for (std::size_t i = 0; i < cells; ++i) {
       const std::uint32_t older_visits = o.u32(), younger_visits = y.u32();
       if (older_visits < younger_visits) return false;
       if (older_visits == younger_visits) {
@@ -686,14 +696,14 @@ struct snapshot_access {
     using codec = snapshot_codec<V>;
     using traits = numeric_traits<V>;
     const bool configured = e.epoch_length_ != 0;
-    if (const snapshot_status s =
-            check_identity<epoch_detector<S, A, V>>(data, size, configured ? fingerprint(e) : 0, configured);
+    if (const snapshot_status s = check_identity(e, data, size, configured ? fingerprint(e) : 0, configured);
         s != snapshot_status::ok) {
       return s;
     }
     // The windows first (the samples since configuration follow both banks and the counters), so
     // that each bank's cells are tested with its own window's table.
-    snapshot_reader tail{data + snapshot_header_size + 2 * snapshot_bank_bytes<S * A, V> + snapshot_counter_bytes};
+    snapshot_reader tail{data + snapshot_header_size + 2 * snapshot_bank_bytes<V>(e.cell_count()) +
+                         snapshot_counter_bytes};
     const std::uint64_t samples = tail.u64();
     const std::uint64_t w = e.epoch_length_;
     const epoch_position p = position_after(samples, w);
@@ -711,7 +721,7 @@ struct snapshot_access {
         if (commit) e.bank(b).threshold = policy;
       }
       fine = get_counters(r, commit ? &e.primary_ : nullptr) && fine;
-      fine = fine && banks_agree<S * A, V>(data, banks[0].samples >= banks[1].samples ? 0u : 1u);
+      fine = fine && banks_agree<V>(data, e.cell_count(), banks[0].samples >= banks[1].samples ? 0u : 1u);
       r.skip(8);  // the samples, read above
       epoch_alarm_record<V> a;
       const std::uint8_t raised = r.u8();
@@ -729,9 +739,10 @@ struct snapshot_access {
       if (a.raised) {
         const std::uint64_t n = a.window;
         fine = fine && n >= 1 && n <= 2 + p.restarts && bank == bank_of_window(n) && a.sample > window_start(n, w) &&
-               a.sample - window_start(n, w) <= window_length(n, w) && a.sample <= samples && a.x < S && a.u < A &&
-               (a.sign == 1 || a.sign == -1) && e.primary_.usable_threshold(a.threshold) &&
-               !(a.threshold < e.primary_.bound_) && reaches(a.statistic, a.threshold);
+               a.sample - window_start(n, w) <= window_length(n, w) && a.sample <= samples &&
+               e.primary_.in_range(a.x, a.u) && (a.sign == 1 || a.sign == -1) &&
+               e.primary_.usable_threshold(a.threshold) && !(a.threshold < e.primary_.bound_) &&
+               reaches(a.statistic, a.threshold);
         if (fine && n == p.window_of[bank]) {
           const alarm_record<V>& own = banks[bank].alarm;
           fine = own.raised && own.sample + p.bank_start[bank] == a.sample && own.x == a.x && own.u == a.u &&

@@ -23,8 +23,8 @@ namespace {
 using bytes = std::vector<std::uint8_t>;
 // A 3x2 snapshot's header and bank (t_c, the alarm, the cells), before the refusal counters: the
 // same size for Q16.16 and float (4-byte values, 8-byte sums).
-constexpr std::size_t state_bytes = bdd::snapshot_header_size + bdd::detail::snapshot_bank_bytes<6, float>;
-static_assert(bdd::detail::snapshot_bank_bytes<6, float> == bdd::detail::snapshot_bank_bytes<6, bdd::q16_16>, "");
+constexpr std::size_t state_bytes = bdd::snapshot_header_size + bdd::detail::snapshot_bank_bytes<float>(6);
+static_assert(bdd::detail::snapshot_bank_bytes<float>(6) == bdd::detail::snapshot_bank_bytes<bdd::q16_16>(6), "");
 
 template <typename Monitor, typename Reward, typename Api>
 void drive(fuzz::input& in, const Api& api) {

@@ -1,0 +1,203 @@
+// SPDX-License-Identifier: MIT
+// bdd/extents.hpp -- a detector's shape, fixed at compile time or given at run time, and the
+// caller-owned storage a run-time shape lives in.
+//
+// bdd::detector<11, 3, q16_16> has its shape in its type: its tables are arrays inside the object,
+// every extent is a constant, and nothing here costs a byte or an instruction. With both extents
+// bdd::dynamic_extent (bdd::dynamic_detector<Value>) the shape is given to init() together with a
+// buffer the caller owns, and the tables are carved from that buffer: one compiled detector serves
+// every shape, and the buffer goes where the caller puts it (.bss, a linker section, the heap).
+// The two are one implementation -- the same member functions read the extents and index the tables
+// -- so that they give the same verdicts, alarms and snapshot bytes; tests/dynamic_extents.cpp
+// checks it on random streams in every mode and arithmetic.
+//
+// Storage contract (dynamic extents): init(states, actions, storage, bytes) needs bytes >=
+// storage_bytes(states, actions) and storage aligned to storage_alignment; it writes every byte it
+// uses (the tables start as zeros: an unconfigured detector), so the buffer's previous contents never
+// matter. A refused init leaves the detector as it was. The detector keeps pointers into the buffer:
+// it cannot be copied (a copy would share the tables), and the buffer must outlive it.
+#ifndef BDD_EXTENTS_HPP
+#define BDD_EXTENTS_HPP
+
+#include <cstddef>
+#include <cstdint>
+#include <new>
+#include <type_traits>
+
+namespace bdd {
+
+/// An extent given at run time (as std::dynamic_extent is for std::span).
+inline constexpr std::size_t dynamic_extent = static_cast<std::size_t>(-1);
+
+/// What init() says of a run-time shape and its buffer.
+enum class storage_status : std::uint8_t {
+  ok = 0,
+  bad_shape,   ///< no states or no actions, or more than max_dynamic_cells cells
+  no_storage,  ///< a null buffer
+  misaligned,  ///< the buffer is not aligned to storage_alignment
+  too_small,   ///< fewer bytes than storage_bytes(states, actions)
+};
+
+constexpr const char* to_string(storage_status s) noexcept {
+  switch (s) {
+    case storage_status::ok:
+      return "ok";
+    case storage_status::bad_shape:
+      return "bad_shape";
+    case storage_status::no_storage:
+      return "no_storage";
+    case storage_status::misaligned:
+      return "misaligned";
+    case storage_status::too_small:
+      return "too_small";
+  }
+  return "unknown";
+}
+
+/// The most cells a run-time shape may have: 2^24 (e.g. 65536 states x 256 actions). It keeps every
+/// count the compile-time shapes assert statically within its type: a cell index in 32 bits, t_c
+/// (cells * max_visits) below 2^63, and a snapshot's length in 32 bits.
+inline constexpr std::size_t max_dynamic_cells = std::size_t{1} << 24;
+
+/// The alignment a run-time detector's buffer needs: that of its widest table entry (64-bit sums).
+inline constexpr std::size_t storage_alignment = alignof(std::uint64_t) > alignof(double) ? alignof(std::uint64_t)
+                                                                                          : alignof(double);
+
+namespace detail {
+
+/// A table of N entries: an array inside the object, or (N dynamic) a pointer into the caller's
+/// buffer. Both are indexed as t[i].
+template <std::size_t N, typename T>
+struct table_of {
+  using type = T[N];
+};
+template <typename T>
+struct table_of<dynamic_extent, T> {
+  using type = T*;
+};
+template <std::size_t N, typename T>
+using table = typename table_of<N, T>::type;
+
+/// A caller's table given to configure: a reference to an array of the compile-time shape, or a
+/// pointer to a run-time shape's entries (row-major: entry (k, j) at k * actions + j).
+template <std::size_t Rows, std::size_t Cols, typename T>
+struct matrix_arg_of {
+  using type = const T (&)[Rows][Cols];
+};
+template <typename T>
+struct matrix_arg_of<dynamic_extent, dynamic_extent, T> {
+  using type = const T*;
+};
+template <std::size_t Rows, std::size_t Cols, typename T>
+using matrix_arg = typename matrix_arg_of<Rows, Cols, T>::type;
+template <std::size_t N, typename T>
+struct vector_arg_of {
+  using type = const T (&)[N];
+};
+template <typename T>
+struct vector_arg_of<dynamic_extent, T> {
+  using type = const T*;
+};
+template <std::size_t N, typename T>
+using vector_arg = typename vector_arg_of<N, T>::type;
+/// Entry (k, j) of either (the type decides: an array of arrays, or a pointer to the entries).
+template <typename Table>
+constexpr decltype(auto) entry(const Table& m, std::size_t k, std::size_t j, std::size_t cols) noexcept {
+  if constexpr (std::is_pointer_v<Table>) {
+    return m[k * cols + j];
+  } else {
+    (void)cols;
+    return m[k][j];
+  }
+}
+/// Whether a caller's table can be read: an array always; a pointer when it is not null.
+template <typename Table>
+constexpr bool readable(const Table& t) noexcept {
+  if constexpr (std::is_pointer_v<Table>) {
+    return t != nullptr;
+  } else {
+    return true;
+  }
+}
+
+/// The number of entries N stands for, or `dynamic` when N is dynamic_extent.
+constexpr std::size_t extent_or(std::size_t n, std::size_t dynamic) noexcept {
+  return n == dynamic_extent ? dynamic : n;
+}
+
+/// The shape of a detector. Compile-time: constants, no storage (an empty base class). The prune
+/// factor is Algorithm 1's 2 * States * Actions (a cell is kept iff prune_factor * T > t_c).
+template <std::size_t States, std::size_t Actions>
+struct extents {
+  static constexpr std::size_t state_count() noexcept { return States; }
+  static constexpr std::size_t action_count() noexcept { return Actions; }
+  static constexpr std::size_t cell_count() noexcept { return States * Actions; }
+  static constexpr std::uint64_t prune_multiplier() noexcept {
+    return 2u * static_cast<std::uint64_t>(States) * Actions;
+  }
+};
+/// Run time: the counts, set by init(). Not copyable: the object that holds them points into a
+/// buffer it does not own.
+template <>
+struct extents<dynamic_extent, dynamic_extent> {
+  constexpr extents() noexcept = default;
+  extents(const extents&) = delete;
+  extents& operator=(const extents&) = delete;
+  constexpr std::size_t state_count() const noexcept { return states_; }
+  constexpr std::size_t action_count() const noexcept { return actions_; }
+  constexpr std::size_t cell_count() const noexcept { return cells_; }
+  constexpr std::uint64_t prune_multiplier() const noexcept { return 2u * static_cast<std::uint64_t>(cells_); }
+
+  /// Whether states x actions is a shape a run-time detector takes.
+  static constexpr bool valid(std::size_t states, std::size_t actions) noexcept {
+    return states >= 1 && actions >= 1 && states <= max_dynamic_cells && actions <= max_dynamic_cells / states;
+  }
+  void set(std::size_t states, std::size_t actions) noexcept {
+    states_ = states;
+    actions_ = actions;
+    cells_ = states * actions;
+  }
+
+ private:
+  std::size_t states_ = 0, actions_ = 0, cells_ = 0;
+};
+
+/// Lays tables out in a caller's buffer, each at its type's alignment, in order. Measuring (no
+/// buffer) and carving (a buffer) walk the same steps, so that storage_bytes() is exactly what init
+/// uses. Carving starts each entry's lifetime as a zero value.
+class storage_layout {
+ public:
+  constexpr explicit storage_layout(unsigned char* base = nullptr) noexcept : base_(base) {}
+  template <typename T>
+  constexpr T* take(std::size_t n) noexcept {
+    static_assert(alignof(T) <= storage_alignment, "a table entry more aligned than storage_alignment");
+    used_ = (used_ + alignof(T) - 1) / alignof(T) * alignof(T);
+    T* first = nullptr;
+    if (base_ != nullptr) {
+      first = reinterpret_cast<T*>(base_ + used_);
+      for (std::size_t k = 0; k < n; ++k) ::new (static_cast<void*>(base_ + used_ + k * sizeof(T))) T{};
+    }
+    used_ += n * sizeof(T);
+    return first;
+  }
+  constexpr std::size_t used() const noexcept { return used_; }
+
+ private:
+  unsigned char* base_;
+  std::size_t used_ = 0;
+};
+
+/// init()'s checks of a buffer, in order, before anything is written.
+inline storage_status check_storage(bool shape_valid, const void* storage, std::size_t bytes,
+                                    std::size_t needed) noexcept {
+  if (!shape_valid) return storage_status::bad_shape;
+  if (storage == nullptr) return storage_status::no_storage;
+  if (reinterpret_cast<std::uintptr_t>(storage) % storage_alignment != 0) return storage_status::misaligned;
+  if (bytes < needed) return storage_status::too_small;
+  return storage_status::ok;
+}
+
+}  // namespace detail
+}  // namespace bdd
+
+#endif  // BDD_EXTENTS_HPP
