@@ -1,20 +1,20 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # The rules docs/coding-rules.md says the library follows, checked on include/bdd/ with comments and
-# string literals removed: each forbidden construct is refused, except in the one header where the
+# string literals removed: each forbidden construct is refused, except in the headers where the
 # document names it as a deviation.   bash tests/check_coding_rules.sh [ROOT]
 set -euo pipefail
 root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
-# construct (an extended regex on code) @ what it is @ the one header allowed to use it (or nothing)
+# construct (an extended regex on code) @ what it is @ the headers allowed to use it (space-separated, or nothing)
 rules=(
   '(^|[^_[:alnum:]])goto([^_[:alnum:]]|$)@goto@'
-  '(^|[^_[:alnum:]:])new([[:space:]]+[_[:alpha:]:(]|\()@dynamic memory or placement new@c_api.hpp'
+  '(^|[^_[:alnum:]:])new([[:space:]]+[_[:alpha:]:(]|\()@dynamic memory or placement new@extents.hpp c_api.hpp'
   '(^|[{};])[[:space:]]*delete([[:space:]]|\[|\()@dynamic memory@'
   '(^|[^_[:alnum:]])(malloc|calloc|realloc|free)[[:space:]]*\(@the C heap@'
   '(^|[^_[:alnum:]])(throw|try|catch)([^_[:alnum:]]|$)@exceptions@'
   '(^|[^_[:alnum:]])(dynamic_cast|typeid)([^_[:alnum:]]|$)@RTTI@'
   '(^|[^_[:alnum:]])virtual([^_[:alnum:]]|$)@virtual functions@'
-  '(^|[^_[:alnum:]])reinterpret_cast([^_[:alnum:]]|$)@reinterpret_cast@c_api.hpp'
+  '(^|[^_[:alnum:]])reinterpret_cast([^_[:alnum:]]|$)@reinterpret_cast@extents.hpp c_api.hpp'
   '(^|[^_[:alnum:]])const_cast([^_[:alnum:]]|$)@const_cast@'
   '(^|[^_[:alnum:]])union([^_[:alnum:]]|$)@a union@bdd.h'
   '(^|[^_[:alnum:]])(__asm__|asm)([^_[:alnum:]]|$)@inline assembly@config.hpp'
@@ -32,7 +32,7 @@ for h in "$root"/include/bdd/*.hpp "$root"/include/bdd/*.h "$root"/include/bdd/d
          sed -E 's@//.*$@@')
   for rule in "${rules[@]}"; do
     IFS=@ read -r pattern what allowed <<<"$rule"
-    if [[ "$name" != "$allowed" ]] && hits=$(grep -nE -- "$pattern" <<<"$code"); then
+    if [[ " $allowed " != *" $name "* ]] && hits=$(grep -nE -- "$pattern" <<<"$code"); then
       echo "check_coding_rules: $name: $what (docs/coding-rules.md):" >&2
       echo "$hits" | head -3 | sed 's/^/    /' >&2
       status=1

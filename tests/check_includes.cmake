@@ -2,9 +2,7 @@
 cmake_minimum_required(VERSION 3.21)
 # cmake -DDIR=<include dir> -P check_includes.cmake: no header under include/bdd includes a hosted header.
 file(GLOB_RECURSE headers ${DIR}/bdd/*.hpp)
-# <new>: placement new starts the lifetime of a run-time shape's tables in caller storage (freestanding
-# in C++17, [compliance]).
-set(allowed cstddef cstdint limits new type_traits utility climits cfloat)
+set(allowed cstddef cstdint limits type_traits utility climits cfloat)
 foreach(h IN LISTS headers)
   file(STRINGS ${h} lines REGEX "^[ \t]*#[ \t]*include[ \t]*<")
   foreach(line IN LISTS lines)

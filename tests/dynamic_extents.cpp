@@ -283,7 +283,7 @@ TEST_CASE_TEMPLATE("dynamic extents: the epoch detector agrees bit for bit with 
   }
 }
 
-TEST_CASE("dynamic extents: storage_bytes is what the tables take, and 0 for a shape init refuses") {
+TEST_CASE("dynamic extents: storage_bytes is what the tables take - and 0 for a shape init refuses") {
   using run_time = bdd::dynamic_detector<bdd::q16_16>;
   // 11x3 Q16.16: sums (8 each) and counts (4) for 33 cells, Q-hat (4 each), 11 discounted values, 2
   // words of warm-up bits, each table at its alignment.

@@ -105,8 +105,8 @@ void read_model(const args& a, experiment_config& c) {
   if (!read_mdp_file(path, *model, error)) throw usage_error{"--mdp: " + error};
   if (!has_walk_shape(*model) && !shape_supported(model->states, model->actions)) {
     throw usage_error{"--mdp " + shown(path) + ": a " + std::to_string(model->states) + "x" +
-                      std::to_string(model->actions) + " MDP is not a shape the detector is built for (" +
-                      supported_shapes() + ")"};
+                      std::to_string(model->actions) + " MDP is not a shape the detector takes (" + supported_shapes() +
+                      ")"};
   }
   if (const optimal_values opt = value_iteration(*model); !opt.converged)
     throw usage_error{unsolved(path, *model, opt)};

@@ -70,7 +70,7 @@ int cmd_replay(int argc, char** argv) {
   if (!read_q_table(a.text("q", ""), q, error)) throw usage_error{error};
   if (!replay_shape_supported(q.states, q.actions)) {
     throw usage_error{a.text("q", "") + ": a " + std::to_string(q.states) + "x" + std::to_string(q.actions) +
-                      " table is not a shape replay is built for (" + replay_supported_shapes() + ")"};
+                      " table is not a shape replay takes (" + replay_supported_shapes() + ")"};
   }
   if (!read_trajectory(a.text("trajectory", ""), q.states, q.actions, records, error)) throw usage_error{error};
   replay_mode mode;

@@ -20,12 +20,7 @@
 #include "bdd/detector.hpp"
 #include "bdd/snapshot.hpp"
 
-namespace bdd::detail {
-struct placement_tag {};
-}  // namespace bdd::detail
-
-// Placement new without <new> (a freestanding build may lack it), under a tag of bdd's own.
-inline void* operator new(std::size_t, bdd::detail::placement_tag, void* where) noexcept { return where; }
+// (Placement new: bdd::detail::placement_tag, extents.hpp.)
 
 namespace bdd::detail {
 

@@ -673,10 +673,7 @@ class detector : detail::extents<States, Actions> {
     min_samples_ = 0;
     refusal_ = status::ok;
     bank_.threshold = Threshold{};
-    bank_.alarm = alarm_record<Value>{};
-    bank_.set_samples(0, never, never, 0);
-    for (std::size_t s = 0; s < status_count; ++s) rejections_[s] = 0;
-    clear_warm_up_end();
+    reset();  // (the storage is zero already; this clears the rest, as unconfigured)
   }
   constexpr bool in_range(std::size_t x, std::size_t u) const noexcept {
     return x < state_count() && u < action_count();
@@ -814,13 +811,17 @@ class detector : detail::extents<States, Actions> {
     describe(a, b, leader);
     return a;
   }
-  // Every bit clear, nothing counted, no record begun (member by member: a run-time shape's bits are
-  // a pointer into its storage).
+  // Every bit clear, nothing counted, no record begun (member by member for a run-time shape, whose
+  // bits are a pointer into its storage).
   void clear_warm_up_end() noexcept {
-    for (std::size_t w = 0; w < bit_word_count(); ++w) end_.bits[w] = 0;
-    end_.breaching = 0;
-    end_.cursor = 0;
-    end_.leader = candidate{};
+    if constexpr (dynamic) {
+      for (std::size_t w = 0; w < bit_word_count(); ++w) end_.bits[w] = 0;
+      end_.breaching = 0;
+      end_.cursor = 0;
+      end_.leader = candidate{};
+    } else {
+      end_ = warm_up_end{};
+    }
   }
   std::size_t bit_word_count() const noexcept { return (cell_count() + 31) / 32; }
   // From the cells alone (a restart, a restored snapshot): every bit as the cursor would have left it.

@@ -15,14 +15,22 @@
 // storage_bytes(states, actions) and storage aligned to storage_alignment; it writes every byte it
 // uses (the tables start as zeros: an unconfigured detector), so the buffer's previous contents never
 // matter. A refused init leaves the detector as it was. The detector keeps pointers into the buffer:
-// it cannot be copied (a copy would share the tables), and the buffer must outlive it.
+// it cannot be copied (a copy would share the tables), and the buffer must outlive it. Before init
+// its shape is 0 x 0: configure refuses with not_configured, and update with bad_state.
 #ifndef BDD_EXTENTS_HPP
 #define BDD_EXTENTS_HPP
 
 #include <cstddef>
 #include <cstdint>
-#include <new>
 #include <type_traits>
+
+namespace bdd::detail {
+struct placement_tag {};
+}  // namespace bdd::detail
+
+// Placement new without <new> (a freestanding build may lack it), under a tag of bdd's own: it starts
+// the lifetime of objects in storage the caller owns (a run-time shape's tables, the C detector).
+inline void* operator new(std::size_t, bdd::detail::placement_tag, void* where) noexcept { return where; }
 
 namespace bdd {
 
@@ -175,7 +183,7 @@ class storage_layout {
     T* first = nullptr;
     if (base_ != nullptr) {
       first = reinterpret_cast<T*>(base_ + used_);
-      for (std::size_t k = 0; k < n; ++k) ::new (static_cast<void*>(base_ + used_ + k * sizeof(T))) T{};
+      for (std::size_t k = 0; k < n; ++k) new (placement_tag{}, base_ + used_ + k * sizeof(T)) T{};
     }
     used_ += n * sizeof(T);
     return first;

@@ -495,6 +495,9 @@ struct snapshot_access {
   static bank_reading<V> get_bank(snapshot_reader& r, detector<S, A, V, T>& d, const T& policy, Bank* into) noexcept {
     using codec = snapshot_codec<V>;
     using traits = numeric_traits<V>;
+    // The shape (constants for a compile-time shape).
+    const std::size_t states = d.state_count(), actions = d.action_count(), cells = states * actions;
+    const std::uint64_t prune = d.prune_multiplier();
     const std::uint64_t t_c = r.u64();
     alarm_record<V> a;
     const std::uint8_t raised = r.u8();
@@ -509,17 +512,17 @@ struct snapshot_access {
     const std::uint64_t from = d.first_test_at();
     bool fine = raised <= 1;
     if (a.raised) {
-      fine = fine && a.sample >= from && a.sample <= t_c && d.in_range(x, u) && (a.sign == 1 || a.sign == -1) &&
-             d.usable_threshold(a.threshold) && reaches(a.statistic, a.threshold);
+      fine = fine && a.sample >= from && a.sample <= t_c && x < states && u < actions &&
+             (a.sign == 1 || a.sign == -1) && d.usable_threshold(a.threshold) && reaches(a.statistic, a.threshold);
     } else {
       fine = fine && a.sample == 0 && x == 0 && u == 0 && a.sign == 0 && same_bits(a.statistic, traits::zero()) &&
              same_bits(a.threshold, traits::zero());
     }
-    const std::size_t alarm_cell = a.raised && fine ? std::size_t{x} * d.action_count() + u : no_cell;
+    const std::size_t alarm_cell = a.raised && fine ? std::size_t{x} * actions + u : no_cell;
     std::uint32_t alarm_cell_visits = 0;
     bool breaching = false;  // some kept cell over its threshold at t_c
     std::uint64_t total = 0;
-    for (std::size_t i = 0; i < d.cell_count(); ++i) {
+    for (std::size_t i = 0; i < cells; ++i) {
       const std::uint32_t visits = r.u32();
       typename traits::accumulator sum{};
       // T first, so that D is checked against what T samples can sum to (and T against the cap
@@ -528,7 +531,7 @@ struct snapshot_access {
       total += visits;  // cells * max_visits < 2^63: no overflow
       if (!fine) continue;
       if (i == alarm_cell) alarm_cell_visits = visits;
-      breaching = breaching || (T::kept(visits, t_c, d.prune_multiplier()) && policy.exceeds(sum, visits, d.bound_));
+      breaching = breaching || (T::kept(visits, t_c, prune) && policy.exceeds(sum, visits, d.bound_));
       if (into != nullptr) {
         into->sums[i] = traits::deviation(sum, visits, d.q_hat_[i]);  // D -> what the build stores
         into->visits[i] = visits;
@@ -537,7 +540,7 @@ struct snapshot_access {
     fine = fine && total == t_c;
     if (a.raised) {
       // The cell was kept when it crossed: prune_factor * T > sample then, and T only grew since.
-      fine = fine && T::kept(alarm_cell_visits, a.sample, d.prune_multiplier()) &&
+      fine = fine && T::kept(alarm_cell_visits, a.sample, prune) &&
              policy.recordable(a.threshold, alarm_cell_visits, d.bound_);
     } else {
       fine = fine && !(t_c >= from && breaching);
@@ -564,19 +567,21 @@ struct snapshot_access {
   static snapshot_status check_identity(const Monitor& m, const std::uint8_t* data, std::size_t size,
                                         std::uint32_t fingerprint, bool configured) noexcept {
     using codec = snapshot_codec<typename Monitor::value_type>;
+    // The shape and length this monitor's snapshots have (constants for a compile-time shape).
+    const std::size_t states = m.state_count(), actions = m.action_count(), length = snapshot_bytes(m);
     if (!configured) return snapshot_status::not_configured;
     snapshot_header h;
     if (const snapshot_status s = read_snapshot_header(data, size, h); s != snapshot_status::ok) return s;
     if (h.kind != snapshot_traits<Monitor>::kind) return snapshot_status::other_kind;
-    if (h.states != m.state_count() || h.actions != m.action_count()) return snapshot_status::other_shape;
+    if (h.states != states || h.actions != actions) return snapshot_status::other_shape;
     if (h.value_type != codec::value_type || h.value_bytes != codec::value_bytes || h.frac_bits != codec::frac_bits) {
       return snapshot_status::other_value_type;
     }
     if (h.mode != mode_of<Monitor>()) return snapshot_status::other_mode;
     if (h.fingerprint != fingerprint) return snapshot_status::other_configuration;
     // A frame of this version, kind, shape and type has exactly this size and this many counters.
-    if (h.length != snapshot_bytes(m) || h.counters != status_count || data[11] != 0 || data[29] != 0 ||
-        data[30] != 0 || data[31] != 0) {
+    if (h.length != length || h.counters != status_count || data[11] != 0 || data[29] != 0 || data[30] != 0 ||
+        data[31] != 0) {
       return snapshot_status::bad_contents;
     }
     return snapshot_status::ok;

@@ -133,14 +133,19 @@ TEST_CASE("replay's verdict equals the in-process detector's on the same traject
     CHECK(r.breach == d.check().breach);
     if (r.alarm) CHECK(format_replay(r).find("alarm_threshold=") != std::string::npos);
   }
-  // shapes outside the built set are refused with a message
-  q_table big{17, 1, std::vector<double>(17, 0.0)};
+  // any shape within the monitors' limits runs; one beyond them is refused with a message
+  q_table wide{1, 300, std::vector<double>(300, 0.0)};
   replay_result r;
   std::string error;
-  CHECK_FALSE(replay(big, records, 0.5, 0.3, arithmetic::f64, 0, r, error));
-  CHECK(error.find("17x1") != std::string::npos);
+  CHECK_FALSE(replay(wide, records, 0.5, 0.3, arithmetic::f64, 0, r, error));
+  CHECK(error.find("1x300") != std::string::npos);
   CHECK(replay_shape_supported(11, 3));
+  CHECK(replay_shape_supported(17, 1));
+  CHECK(replay_shape_supported(500, 6));
   CHECK(replay_shape_supported(256, 16));
+  CHECK(replay_shape_supported(65536, 256));
+  CHECK_FALSE(replay_shape_supported(65537, 1));
+  CHECK_FALSE(replay_shape_supported(1, 257));
   CHECK_FALSE(replay_shape_supported(0, 3));
 }
 

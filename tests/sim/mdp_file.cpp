@@ -119,11 +119,14 @@ TEST_CASE("MDP files: every malformed file is refused with its line and the prob
       {"# bdd MDP v2\nstates 2\n", "m.mdp:1: not a bdd MDP file"},
       {head + "colour blue\n" + good_rows, "m.mdp:5: unknown key 'colour'"},
       {head + "states 3\n" + good_rows, "m.mdp:5: 'states' given twice"},
-      {"# bdd MDP v1\nstates 0\n", "m.mdp:2: 'states' needs one integer from 1 to 64"},
-      {"# bdd MDP v1\nstates 65\n", "m.mdp:2: 'states' needs one integer from 1 to 64"},
+      {"# bdd MDP v1\nstates 0\n", "m.mdp:2: 'states' needs one integer from 1 to 4096"},
+      {"# bdd MDP v1\nstates 4097\n", "m.mdp:2: 'states' needs one integer from 1 to 4096"},
+      {"# bdd MDP v1\nstates 4096\nactions 2\n",
+       "m.mdp:3: states x actions x states = 33554432 is more than the 16777216 entries a model may have"},
+      {"# bdd MDP v1\nactions 2\nstates 4096\n", "m.mdp:3: states x actions x states = 33554432"},
       {"# bdd MDP v1\nstates -2\n", "m.mdp:2: 'states' needs one integer"},
       {"# bdd MDP v1\nstates 2 3\n", "m.mdp:2: 'states' needs one integer"},
-      {"# bdd MDP v1\nactions 17\n", "m.mdp:2: 'actions' needs one integer from 1 to 16"},
+      {"# bdd MDP v1\nactions 257\n", "m.mdp:2: 'actions' needs one integer from 1 to 256"},
       {"# bdd MDP v1\nstates 2\nactions 1\ngamma 1\n", "m.mdp:4: 'gamma' needs one number in [0, 1)"},
       {"# bdd MDP v1\nstates 2\nactions 1\ngamma nan\n", "m.mdp:4: 'gamma' needs one number in [0, 1)"},
       {"# bdd MDP v1\nstates 2\nactions 1\ngamma -0.1\n", "m.mdp:4: 'gamma' needs one number"},
@@ -165,15 +168,18 @@ TEST_CASE("MDP files: every malformed file is refused with its line and the prob
   CHECK(parse_error(head + "0,0,1,0.5,0\n0,0,0,0.5000000005,0\n1,0,0,1,0\n") == "accepted");
 }
 
-TEST_CASE("shaped monitors: the exact bdd::detector of the shape - the set is bounded") {
+TEST_CASE("shaped monitors: the library's run-time shape gives the bdd::detector of that shape's bits") {
   CHECK(shape_supported(1, 1));
-  CHECK(shape_supported(16, 4));
-  CHECK(shape_supported(25, 4));
-  CHECK(shape_supported(64, 8));
-  CHECK_FALSE(shape_supported(17, 4));
-  CHECK_FALSE(shape_supported(16, 5));
-  CHECK_FALSE(shape_supported(25, 3));
-  CHECK(make_shaped_monitor<double>(monitor_kind::paper, 17, 4) == nullptr);
+  CHECK(shape_supported(17, 4));
+  CHECK(shape_supported(100, 4));
+  CHECK(shape_supported(500, 6));
+  CHECK(shape_supported(max_monitor_states, max_monitor_actions));
+  CHECK_FALSE(shape_supported(0, 4));
+  CHECK_FALSE(shape_supported(4, 0));
+  CHECK_FALSE(shape_supported(max_monitor_states + 1, 1));
+  CHECK_FALSE(shape_supported(1, max_monitor_actions + 1));
+  CHECK(make_shaped_monitor<double>(monitor_kind::paper, 1, max_monitor_actions + 1) == nullptr);
+  CHECK(make_shaped_monitor<float>(monitor_kind::epoch, 500, 6) != nullptr);
   // The same stream through a shaped 25x4 monitor and through the detector itself: same verdicts,
   // same alarm and the same snapshot bytes, in each kind and arithmetic.
   constexpr std::size_t S = 25, A = 4;

@@ -126,7 +126,7 @@ void q_learner::run(const Shape& shape, std::size_t more_episodes) {
     q[cell] += alpha * (r + gamma * v_next - q[cell]);
     if constexpr (Record) {
       history_.push_back(
-          {static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(u), static_cast<std::uint8_t>(xn), r});
+          {static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(u), static_cast<std::uint16_t>(xn), r});
     }
     x = walk.after(xn, g);
   }

@@ -34,10 +34,11 @@ plant::plant(const finite_mdp& m, const random_walk_options& w, const std::vecto
       next_state(transition.data(), m.states * m.actions, m.states),
       walk(w),
       fixed_shape_loops(has_walk_shape(m)) {
-  if (m.states > 64) throw std::invalid_argument("plant: at most 64 states");
+  const bool restart = w.edge == random_walk_options::at_edge::restart;
+  restarts.assign(m.states, 0);
   for (std::size_t x = 0; x < m.states; ++x) {
     if (!m.absorbing[x]) interior.push_back(static_cast<std::uint32_t>(x));
-    if (m.absorbing[x]) absorbing_mask |= std::uint64_t{1} << x;
+    if (m.absorbing[x] && restart) restarts[x] = 1;
   }
 }
 

@@ -115,7 +115,7 @@ bool parse_epsilon_bar(const std::string& text, epsilon_bar_policy& out, std::st
 
 /// One observed training transition.
 struct training_sample {
-  std::uint8_t x, u, x_next;
+  std::uint16_t x, u, x_next;  // (max_mdp_states and max_mdp_actions fit 16 bits)
   double r;
 };
 
@@ -149,7 +149,7 @@ struct plant {
   const finite_mdp* mdp = nullptr;
   alias_tables next_state;  // one row per (x, u)
   std::vector<std::uint32_t> interior;
-  std::uint64_t absorbing_mask = 0;  // bit x set: state x is absorbing
+  std::vector<std::uint8_t> restarts;  // per state: 1 if absorbing and the walk restarts there
   random_walk_options walk;
   /// Whether the loops over this plant take the random walk's compile-time shape (it has that shape)
   /// or the runtime one. Tests clear it to check that both give the same bits.

@@ -58,6 +58,11 @@ struct mdp_parser {
         return fail(shown(k) + " needs one integer from 1 to " + std::to_string(limit));
       }
       target = static_cast<std::size_t>(v);
+      if (m.states != 0 && m.actions != 0 && m.states * m.actions * m.states > max_mdp_entries) {
+        return fail("states x actions x states = " + std::to_string(m.states * m.actions * m.states) +
+                    " is more than the " + std::to_string(max_mdp_entries) +
+                    " entries a model may have (P and R are dense)");
+      }
       return true;
     }
     if (k == "gamma") {

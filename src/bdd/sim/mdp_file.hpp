@@ -27,8 +27,11 @@
 
 namespace bdd::sim {
 
-/// The largest MDP a file may describe (the simulation's walk keeps a 64-bit set of absorbing states).
-inline constexpr std::size_t max_mdp_states = 64, max_mdp_actions = 16;
+/// The largest MDP a file may describe. The model is dense (P and R hold states x actions x states
+/// entries each), so their product is capped too: 2^24 entries, about 400 MB with the walk's alias
+/// tables (Taxi's 500 x 6 x 500 is 1.5 million).
+inline constexpr std::size_t max_mdp_states = 4096, max_mdp_actions = 256;
+inline constexpr std::size_t max_mdp_entries = std::size_t{1} << 24;
 /// The largest |reward| a file may give: far beyond what a Q16.16 detector holds, small enough
 /// that value iteration cannot overflow.
 inline constexpr double max_mdp_reward = 1e6;

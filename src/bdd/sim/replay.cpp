@@ -69,7 +69,7 @@ bool replay(const q_table& q, const std::vector<transition_record>& records, dou
             const replay_mode& mode) {
   if (!shape_supported(q.states, q.actions)) {
     error = "a " + std::to_string(q.states) + "x" + std::to_string(q.actions) +
-            " Q-table is not a shape replay is built for (" + supported_shapes() + ")";
+            " Q-table is not a shape replay takes (" + supported_shapes() + ")";
     return false;
   }
   out = replay_result{};

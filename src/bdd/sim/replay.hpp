@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: MIT
 // bdd/sim/replay.hpp -- the detector over a logged trajectory, for a Q-table read from a file.
 //
-// The detector's tables are sized at compile time: replay runs the shapes shaped_monitor.hpp is
-// built for (every States x Actions with States <= 16 and Actions <= 4, Sx4 gridworld shapes up to
-// 64 states, 64 x 8 and 256 x 16).
+// The detector takes the Q-table's shape at run time (shaped_monitor.hpp): 1 to 65,536 states and
+// 1 to 256 actions.
 #ifndef BDD_SIM_REPLAY_HPP
 #define BDD_SIM_REPLAY_HPP
 

@@ -1,15 +1,12 @@
 // SPDX-License-Identifier: MIT
 // bdd/sim/shaped_monitor.hpp -- the library's detectors for a table shape known only at run time.
 //
-// bdd::detector and bdd::epoch_detector are sized at compile time, as firmware needs. A Q-table read
-// from a file (replay) or an MDP read from a file (the simulation) has its shape at run time, so the
-// harness instantiates the detectors for a bounded set of shapes, once, behind this interface: a
-// monitor made here IS bdd::detector<S, A, Value, Threshold> (or the epoch detector) for the exact
-// shape, reached through one virtual call per method. The set (supported_shapes()):
-//   every States x Actions with States <= 16 and Actions <= 4;
-//   States x 4 for States in {20, 24, 25, 30, 32, 36, 40, 48, 49, 64} (gridworlds 5x5 to 8x8);
-//   64 x 8 and 256 x 16.
-// Built in three translation units (paper, sequential, epoch) so that they compile in parallel.
+// A Q-table read from a file (replay) or an MDP read from a file (the simulation) has its shape at
+// run time: a monitor made here is the library's run-time-shaped detector (bdd::dynamic_detector, or
+// bdd::dynamic_epoch_detector) on storage the monitor owns, reached through one virtual call per
+// method. It gives the verdicts, alarms and snapshot bytes of bdd::detector<S, A, ...> of the same
+// shape (tests/dynamic_extents.cpp). Shapes: 1 to max_monitor_states states, 1 to
+// max_monitor_actions actions (their product within the library's max_dynamic_cells).
 #ifndef BDD_SIM_SHAPED_MONITOR_HPP
 #define BDD_SIM_SHAPED_MONITOR_HPP
 
@@ -23,6 +20,9 @@
 #include <vector>
 
 namespace bdd::sim {
+
+/// The largest shapes a monitor takes: 2^16 states x 2^8 actions is the library's 2^24 cells.
+inline constexpr std::size_t max_monitor_states = 65536, max_monitor_actions = 256;
 
 /// Which detector: Algorithm 1 with the latch (paper), the anytime-valid test (sequential), or two
 /// staggered sequential banks (epoch).
@@ -56,11 +56,11 @@ class shaped_monitor {
   virtual bdd::snapshot_status restore(const std::uint8_t* data, std::size_t size) = 0;
 };
 
-/// A fresh, unconfigured monitor of that shape, or nullptr when the shape is not in the set.
+/// A fresh, unconfigured monitor of that shape, or nullptr when shape_supported() refuses it.
 template <typename Value>
 std::unique_ptr<shaped_monitor<Value>> make_shaped_monitor(monitor_kind kind, std::size_t states, std::size_t actions);
 bool shape_supported(std::size_t states, std::size_t actions);
-/// The set, in words, for messages and --help.
+/// The supported shapes, in words, for messages and --help.
 std::string supported_shapes();
 
 }  // namespace bdd::sim

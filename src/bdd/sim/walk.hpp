@@ -59,13 +59,13 @@ struct walker {
   // otherwise reload these every step.
   const std::uint32_t* interior;
   std::uint32_t interior_count;
-  std::uint64_t restart_mask;  // absorbing states, when the walk restarts there (0 when it stays)
+  const std::uint8_t* restarts;  // per state: 1 where the walk restarts (absorbing, at_edge::restart)
   std::size_t episode_length;
   std::size_t step_in_episode = 0;
   explicit walker(const plant& world)
       : interior(world.interior.data()),
         interior_count(static_cast<std::uint32_t>(world.interior.size())),
-        restart_mask(world.walk.edge == random_walk_options::at_edge::restart ? world.absorbing_mask : 0),
+        restarts(world.restarts.data()),
         episode_length(world.walk.episode_length) {}
   // Inlined even on the cold restart path: a call would take the generator's address and keep a
   // loop's local copy of it in memory instead of registers.
@@ -84,7 +84,7 @@ struct walker {
     step_in_episode = 0;
     return true;
   }
-  bool restarts_at(std::uint32_t x) const { return ((restart_mask >> x) & 1u) != 0; }
+  bool restarts_at(std::uint32_t x) const { return restarts[x] != 0; }
   /// How many steps from here on do not end the episode.
   std::size_t steps_before_episode_end() const { return episode_length - 1 - step_in_episode; }
 };
