@@ -47,7 +47,7 @@ add_library(bdd_c_example OBJECT ${PROJECT_SOURCE_DIR}/examples/c/example.c)
 target_link_libraries(bdd_c_example PRIVATE bdd::bdd)
 set_target_properties(bdd_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(bdd_c_example PRIVATE -Wall -Wextra -Wpedantic -Werror)
-add_executable(bdd_c_api_tests main.cpp c_api/c_api.cpp ${PROJECT_SOURCE_DIR}/examples/c/monitors.cpp
+add_executable(bdd_c_api_tests main.cpp c_api/c_api.cpp ${PROJECT_SOURCE_DIR}/examples/c/bdd_c.cpp
                                $<TARGET_OBJECTS:bdd_c_example>)
 target_include_directories(bdd_c_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/c)
 target_link_libraries(bdd_c_api_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
@@ -73,7 +73,7 @@ endif()
 if(TARGET bdd-sim)
   add_test(NAME "cli: bdd-sim end to end"
            COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:bdd-sim> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
-                   -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli.cmake)
+                   -DSOURCE=${PROJECT_SOURCE_DIR} -DCC=${CMAKE_C_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli.cmake)
   set_tests_properties("cli: bdd-sim end to end" PROPERTIES LABELS sim)
   find_program(BDD_GNU_PARALLEL parallel)
   if(BDD_GNU_PARALLEL)

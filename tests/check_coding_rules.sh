@@ -16,7 +16,7 @@ rules=(
   '(^|[^_[:alnum:]])virtual([^_[:alnum:]]|$)@virtual functions@'
   '(^|[^_[:alnum:]])reinterpret_cast([^_[:alnum:]]|$)@reinterpret_cast@extents.hpp c_api.hpp'
   '(^|[^_[:alnum:]])const_cast([^_[:alnum:]]|$)@const_cast@'
-  '(^|[^_[:alnum:]])union([^_[:alnum:]]|$)@a union@bdd.h'
+  '(^|[^_[:alnum:]])union([^_[:alnum:]]|$)@a union@'
   '(^|[^_[:alnum:]])(__asm__|asm)([^_[:alnum:]]|$)@inline assembly@config.hpp'
   '(^|[^_[:alnum:]])(setjmp|longjmp)([^_[:alnum:]]|$)@setjmp/longjmp@'
   '#[[:space:]]*include[[:space:]]*<(cstdio|cstdlib|cmath|cstring|iostream|string|vector|array|algorithm|memory|new|functional|thread|mutex|atomic)>@a hosted header@'

@@ -34,11 +34,5 @@ BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::dynamic_epoch_detector<double>))
 template class bdd::sample_distribution<11, 3>;
 template class bdd::fixed<16, std::int32_t>;
 template class bdd::fixed<15, std::int16_t>;
-// the C interface's definitions, in each arithmetic and mode
+// the C interface: every function of every family (bdd/c_api.hpp defines them)
 #include <bdd/c_api.hpp>
-BDD_C_DECLARE(inst_q16_paper, 11, 3, int32_t);
-BDD_C_DEFINE(inst_q16_paper, 11, 3, bdd::q16_16, bdd::paper_threshold);
-BDD_C_DECLARE(inst_f32_sequential, 32, 4, float);
-BDD_C_DEFINE(inst_f32_sequential, 32, 4, float, bdd::sequential_threshold);
-BDD_C_DECLARE(inst_f64_paper, 64, 8, double);
-BDD_C_DEFINE(inst_f64_paper, 64, 8, double, bdd::paper_threshold);

@@ -71,10 +71,12 @@ int cmd_train(int argc, char** argv) {
   const auto parsed = experiment_command(
       argc, argv, {"namespace"},
       "usage: bdd-sim train [--agent-episodes N] [--seed N] [--namespace NAME] [--out-dir DIR] [options]\n"
-      "Trains a Q-hat and writes q_hat.csv and q_hat.hpp (constexpr double and Q16.16 raw tables, gamma,\n"
-      "epsilon_bar and the bound, for firmware). epsilon_bar follows --epsilon-bar (default: the true error;\n"
+      "Trains a Q-hat and writes q_hat.csv, q_hat.hpp (constexpr double and Q16.16 raw tables, gamma,\n"
+      "epsilon_bar and the bound, for firmware) and q_hat.h (the same as C99 macros, NAME_... upper-cased).\n"
+      "epsilon_bar follows --epsilon-bar (default: the true error;\n"
       "--epsilon-bar bootstrap estimates it from the training data alone, as a deployment must).\n"
-      "  --agent-episodes N   (default 5)   --namespace NAME  C++ namespace of the header (default bdd_export)\n%s",
+      "  --agent-episodes N   (default 5)\n"
+      "  --namespace NAME     the C++ header's namespace and the C header's macro prefix (default bdd_export)\n%s",
       {{"detect-steps", "attack", "arith", "mode", "alpha", "sigma", "epoch-length", "adversary-episodes",
         "detect-explore"},
        "it trains the agent and exports Q-hat; nothing is detected"});
@@ -115,6 +117,7 @@ int cmd_train(int argc, char** argv) {
                                  " seed=" + std::to_string(c.seed) + " " + describe_plant(c) +
                                  " epsilon=" + num(epsilon);
   write_or_throw(out_path(a, "q_hat.hpp"), format_firmware_header(q, mdp.gamma, eps_bar, ns, provenance));
+  write_or_throw(out_path(a, "q_hat.h"), format_firmware_c_header(q, mdp.gamma, eps_bar, ns, provenance));
   std::printf("epsilon=%.9g epsilon_bar=%.9g bound=%.9g gamma=%.9g\n", epsilon, eps_bar, (1 + mdp.gamma) * eps_bar,
               mdp.gamma);
   return 0;

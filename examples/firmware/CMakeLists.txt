@@ -55,7 +55,7 @@ target_compile_features(bdd_firmware PRIVATE cxx_std_17)
 
 # The C interface on the device: examples/c's C99 program (the README example through bdd.h).
 bdd_board_executable(bdd_c_example ${CMAKE_CURRENT_SOURCE_DIR}/../c/c_main.c ${CMAKE_CURRENT_SOURCE_DIR}/../c/example.c
-                     ${CMAKE_CURRENT_SOURCE_DIR}/../c/monitors.cpp)
+                     ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c.cpp)
 target_compile_options(bdd_c_example PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${fw_options}>
                                              $<$<COMPILE_LANGUAGE:C>:-O2 -ffreestanding -Wall -Wextra -Wpedantic -Werror>)
 set_target_properties(bdd_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

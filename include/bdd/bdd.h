@@ -1,47 +1,54 @@
 /* SPDX-License-Identifier: MIT */
 /* bdd/bdd.h -- the C interface (C99, freestanding: <stdbool.h>, <stddef.h>, <stdint.h> only).
  *
- * A C program chooses each detector's shape, arithmetic and mode at compile time, as the C++ API
- * does, and owns its storage: no heap. Two macros make a detector type NAME:
+ * One family of functions for every shape, CMSIS-style: a detector is a buffer the caller owns,
+ * of BDD_STORAGE_BYTES(arith, mode, states, actions) bytes, aligned to 8 (an array of uint64_t is),
+ * and the functions of its arithmetic and mode:
  *
- *   in a header the C code includes (C or C++):
- *       BDD_C_DECLARE(plant_monitor, 11, 3, int32_t)      reward type: int32_t (Q16.16 raw), float or double
- *   in one C++ source file of the firmware (it instantiates the C++ detector behind the functions):
- *       #include <bdd/c_api.hpp>
- *       #include "plant_monitor.h"
- *       BDD_C_DEFINE(plant_monitor, 11, 3, bdd::q16_16, bdd::paper_threshold)   or bdd::sequential_threshold
+ *   static uint64_t storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, 11, 3)];
+ *   bdd_detector* monitor = (bdd_detector*)storage;
+ *   if (bdd_q16_paper_init(monitor, sizeof storage, 11, 3) != BDD_OK) { ... }
+ *   bdd_q16_paper_configure_raw(monitor, &q_hat_raw[0][0], discounted_raw, bound_raw, 5000, NULL);
+ *   if (bdd_q16_paper_update(monitor, x, u, reward_raw, x_next) != BDD_OK) { ... refused ... }
+ *   if (bdd_q16_paper_breached(monitor)) { ... fail safe ... }
  *
- * and then, in C:
- *       static plant_monitor monitor;                     zero bytes: an unconfigured detector, in .bss
- *       plant_monitor_configure(&monitor, &q_hat[0][0], 0.4, 0.2, 5000, NULL);
- *       if (plant_monitor_update(&monitor, x, u, reward_raw, x_next) != BDD_OK) { ... refused ... }
- *       if (plant_monitor_breached(&monitor)) { ... fail safe ... }
+ * Families: bdd_<arith>_<mode>_..., arith q16 (Q16.16, rewards as raw int32_t), f32 (float) or f64
+ * (double); mode paper (Algorithm 1 with the latch), sequential (the anytime-valid test) or epoch
+ * (two staggered sequential banks; `samples` is the window W). The C++ side of every function is
+ * include/bdd/c_api.hpp: compile exactly one C++ file that includes it (examples/c/bdd_c.cpp).
  *
- * Storage must start as zero bytes (static storage, or `= {0}`) or be passed to NAME_init first;
- * zero bytes are an unconfigured detector. Functions of NAME (every pointer must be valid; q_hat and
- * the raw tables are row-major):
- *   void       NAME_init(NAME*);              an unconfigured detector, as zero bytes are
- *   bdd_status NAME_configure(NAME*, const double* q_hat, double gamma, double epsilon_bar,
- *                             uint64_t min_samples, const bdd_sequential_options* options);
- *              options: NULL for the defaults (alpha 0.05, sigma 1, rho 64); ignored in paper mode
- *   bdd_status NAME_configure_raw(NAME*, const int32_t* q_hat_raw, const int32_t* discounted_raw,
- *                                 int32_t bound_raw, uint64_t min_samples, const bdd_sequential_options*);
- *              Q16.16 only (the tables bdd-sim train exports), no double arithmetic in paper mode;
- *              other arithmetic: BDD_NOT_CONFIGURED
- *   bdd_status NAME_update(NAME*, size_t x, size_t u, REWARD r, size_t x_next);
- *   bool       NAME_breached(const NAME*);
- *   bdd_alarm  NAME_alarm(const NAME*);
- *   bdd_verdict NAME_check(const NAME*);      values in double (check() is rare)
- *   void       NAME_reset(NAME*);
- *   uint64_t   NAME_samples(const NAME*);
- *   uint32_t   NAME_rejections(const NAME*, bdd_status reason);   any int: one that names no status counts 0
- *   size_t     NAME_snapshot_size(void);      bytes of a snapshot (at most BDD_C_SNAPSHOT_BYTES)
- *   bdd_snapshot_status NAME_save(const NAME*, uint8_t* buffer, size_t capacity);
- *   bdd_snapshot_status NAME_restore(NAME*, const uint8_t* data, size_t size);
+ * Storage: init checks the shape (1 to 2^24 cells), the buffer (not null, aligned to 8, at least
+ * F_storage_bytes(states, actions) bytes: BDD_STORAGE_BYTES is that or more) and writes all of it.
+ * A buffer init has not accepted -- never initialised, another family's, or copied to another
+ * address -- is refused by every function: BDD_NOT_INITIALISED (snapshots: BDD_SNAPSHOT_NOT_CONFIGURED;
+ * F_breached reads true: fail closed; F_samples 0). Functions of a family F (q_hat and the raw
+ * tables row-major):
+ *   size_t     F_storage_bytes(size_t states, size_t actions);   exact; 0 for a shape init refuses
+ *   bdd_status F_init(bdd_detector*, size_t bytes, size_t states, size_t actions);   unconfigured
+ *   bdd_status F_configure(bdd_detector*, const double* q_hat, double gamma, double epsilon_bar,
+ *                          uint64_t samples, const bdd_sequential_options* options);
+ *              samples: min_samples (paper, sequential) or W (epoch); options: NULL for the
+ *              defaults (alpha 0.05, sigma 1, rho 64), ignored in paper mode
+ *   bdd_status F_configure_raw(bdd_detector*, const int32_t* q_hat_raw, const int32_t* discounted_raw,
+ *                              int32_t bound_raw, uint64_t samples, const bdd_sequential_options*);
+ *              q16 only: the tables bdd-sim train exports, no double arithmetic in paper mode
+ *   bdd_status F_update(bdd_detector*, size_t x, size_t u, REWARD r, size_t x_next);
+ *   bool       F_breached(const bdd_detector*);
+ *   bdd_status F_alarm(const bdd_detector*, bdd_alarm* out);       values in double
+ *   bdd_status F_check(const bdd_detector*, bdd_verdict* out);     values in double
+ *   bdd_status F_alarm_raw / F_check_raw(..., bdd_alarm_q16* / bdd_verdict_q16*)   q16 only: raw
+ *              Q16.16 values, so that a Q16.16 monitor links no soft double
+ *   bdd_status F_reset(bdd_detector*);                               paper and sequential only
+ *   uint64_t   F_samples(const bdd_detector*);
+ *   uint32_t   F_rejections(const bdd_detector*, int reason);        any int: one that names no
+ *                                                                    bdd_status counts 0
+ *   size_t     F_snapshot_size(const bdd_detector*);
+ *   bdd_snapshot_status F_save(const bdd_detector*, uint8_t* buffer, size_t capacity);
+ *   bdd_snapshot_status F_restore(bdd_detector*, const uint8_t* data, size_t size);
  *              the detector's whole state to bytes and back (bdd/snapshot.hpp: the format, what a
  *              restore checks; configure first, as at every boot); a refusal changes nothing
- * Semantics, validation and numeric contract are the C++ detector's (README); the statuses are
- * bdd::status's, value for value. Concurrency as in C++: no call on one object is reentrant. */
+ * Semantics, validation and numeric contract are the C++ detector's (README); bdd_status is
+ * bdd::status value for value, then the C interface's own. No call on one detector is reentrant. */
 #ifndef BDD_BDD_H
 #define BDD_BDD_H
 
@@ -67,8 +74,14 @@ typedef enum bdd_status {
   BDD_BAD_Q_TABLE,
   BDD_BAD_THRESHOLD_OPTIONS,
   BDD_BAD_MIN_SAMPLES,
+  /* The C interface's own (init and the buffer): */
+  BDD_BAD_SHAPE = 32,      /* no states or no actions, or more than 2^24 cells */
+  BDD_NO_STORAGE,          /* a null buffer */
+  BDD_MISALIGNED_STORAGE,  /* not aligned to 8 */
+  BDD_STORAGE_TOO_SMALL,   /* fewer bytes than F_storage_bytes(states, actions) */
+  BDD_NOT_INITIALISED,     /* a buffer this family's init has not accepted at this address */
   /* Not statuses: they give the type the range of int in C++ too, so that any integer a C caller
-   * passes as a bdd_status (NAME_rejections) is a value of the type there, not undefined behaviour. */
+   * passes where a bdd_status goes is a value of the type there, not undefined behaviour. */
   BDD_STATUS_RANGE_MIN_ = -0x7FFFFFFF - 1,
   BDD_STATUS_RANGE_MAX_ = 0x7FFFFFFF
 } bdd_status;
@@ -90,6 +103,10 @@ typedef enum bdd_snapshot_status {
   BDD_SNAPSHOT_BAD_CONTENTS
 } bdd_snapshot_status;
 
+/* The arithmetic and the mode, for the storage macros. */
+enum bdd_arithmetic { BDD_Q16_16 = 1, BDD_F32 = 2, BDD_F64 = 3 };
+enum bdd_mode { BDD_PAPER = 1, BDD_SEQUENTIAL = 2, BDD_EPOCH = 3 };
+
 typedef struct bdd_sequential_options {
   double alpha;       /* bound on P(any false alarm, ever), over all cells */
   double sigma;       /* sub-Gaussian scale of a cell's TD error about its mean */
@@ -110,48 +127,113 @@ typedef struct bdd_verdict {
 typedef struct bdd_alarm {
   bool raised; /* the other fields are meaningful only when raised */
   uint64_t sample;
+  uint64_t window; /* epoch mode: the window that crossed (0 otherwise) */
+  unsigned bank;   /* epoch mode: its bank */
   size_t x, u;
   int sign;
   double statistic, threshold;
 } bdd_alarm;
 
-#ifdef __cplusplus
-#define BDD_C_LINKAGE extern "C"
-#else
-#define BDD_C_LINKAGE
-#endif
+/* The same with Q16.16 values as raw int32_t (value * 65536). */
+typedef struct bdd_verdict_q16 {
+  bool breach;
+  int32_t max_abs_mean;
+  size_t x, u;
+  int sign;
+  size_t cells_kept;
+  uint64_t samples;
+  int32_t bound, threshold;
+} bdd_verdict_q16;
 
-/* Bytes of storage a detector of States x Actions cells takes, in any arithmetic and mode: an upper
- * bound (the C++ side checks at compile time that its object fits). */
-#define BDD_C_BYTES(States, Actions) (24u * (size_t)(States) * (size_t)(Actions) + 8u * (size_t)(States) + 640u)
+typedef struct bdd_alarm_q16 {
+  bool raised;
+  uint64_t sample;
+  uint64_t window;
+  unsigned bank;
+  size_t x, u;
+  int sign;
+  int32_t statistic, threshold;
+} bdd_alarm_q16;
 
-/* Bytes of a detector's snapshot, an upper bound in any arithmetic and mode (NAME_snapshot_size()
- * is exact): a header, 12 bytes a cell, t_c, the alarm and the refusal counts. */
-#define BDD_C_SNAPSHOT_BYTES(States, Actions) (12u * (size_t)(States) * (size_t)(Actions) + 136u)
+/* A detector: the caller's buffer, seen through this type (never complete: only pointers to it). */
+typedef struct bdd_detector bdd_detector;
 
-/* Declares the detector type NAME and its functions (see above). REWARD: int32_t (Q16.16 raw),
- * float or double, as the definition's arithmetic. */
-#define BDD_C_DECLARE(NAME, States, Actions, REWARD)                                                              \
-  typedef union NAME {                                                                                           \
-    uint64_t align_u64;                                                                                          \
-    double align_double;                                                                                         \
-    unsigned char bytes[BDD_C_BYTES(States, Actions)];                                                          \
-  } NAME;                                                                                                        \
-  BDD_C_LINKAGE void NAME##_init(NAME* d);                                                                       \
-  BDD_C_LINKAGE bdd_status NAME##_configure(NAME* d, const double* q_hat, double gamma, double epsilon_bar, uint64_t min_samples, \
-                              const bdd_sequential_options* options);                                            \
-  BDD_C_LINKAGE bdd_status NAME##_configure_raw(NAME* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,              \
-                                  int32_t bound_raw, uint64_t min_samples, const bdd_sequential_options* options); \
-  BDD_C_LINKAGE bdd_status NAME##_update(NAME* d, size_t x, size_t u, REWARD r, size_t x_next);                                \
-  BDD_C_LINKAGE bool NAME##_breached(const NAME* d);                                                                           \
-  BDD_C_LINKAGE bdd_alarm NAME##_alarm(const NAME* d);                                                                         \
-  BDD_C_LINKAGE bdd_verdict NAME##_check(const NAME* d);                                                                       \
-  BDD_C_LINKAGE void NAME##_reset(NAME* d);                                                                                    \
-  BDD_C_LINKAGE uint64_t NAME##_samples(const NAME* d);                                                                        \
-  BDD_C_LINKAGE uint32_t NAME##_rejections(const NAME* d, bdd_status reason);                                                 \
-  BDD_C_LINKAGE size_t NAME##_snapshot_size(void);                                                                             \
-  BDD_C_LINKAGE bdd_snapshot_status NAME##_save(const NAME* d, uint8_t* buffer, size_t capacity);                              \
-  BDD_C_LINKAGE bdd_snapshot_status NAME##_restore(NAME* d, const uint8_t* data, size_t size)
+/* ---- storage --------------------------------------------------------------------------------------
+ * What a detector's buffer holds: a 16-byte tag, the C++ object (at most BDD_OBJECT_BYTES_, which
+ * c_api.hpp checks against sizeof on every target it is built for), then the tables as the C++
+ * run-time detector lays them out (extents.hpp): per cell a sum (8 bytes) and a count (4), Q-hat (V
+ * bytes a cell), gamma * V-hat (V a state), the warm-up bits (a 32-bit word per 32 cells), each
+ * table at its alignment; the epoch detector adds two banks of sums and counts. V is 8 for f64, 4
+ * otherwise. F_storage_bytes() is exact on the target; the macro exceeds it by the object bound's
+ * slack (at most 88 bytes on 32-bit cores). */
+#define BDD_ALIGN_UP_(n, a) ((((size_t)(n)) + (size_t)(a) - 1u) / (size_t)(a) * (size_t)(a))
+#define BDD_CELLS_(S, A) ((size_t)(S) * (size_t)(A))
+#define BDD_VALUE_BYTES_(arith) ((arith) == BDD_F64 ? 8u : 4u)
+#define BDD_SUM_ALIGN_(arith) ((arith) == BDD_F32 ? 4u : 8u)
+#define BDD_OBJECT_BYTES_(arith, mode)                                                                    \
+  ((mode) == BDD_PAPER ? ((arith) == BDD_F64 ? 256u : 248u)                                               \
+                       : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 552u : 416u)                    \
+                                                  : ((arith) == BDD_F64 ? 1640u : 1224u))
+#define BDD_TABLE_BYTES_(arith, S, A)                                                                     \
+  (BDD_ALIGN_UP_(BDD_ALIGN_UP_(12u * BDD_CELLS_(S, A), BDD_VALUE_BYTES_(arith)) +                          \
+                     BDD_VALUE_BYTES_(arith) * (BDD_CELLS_(S, A) + (size_t)(S)),                          \
+                 4u) +                                                                                    \
+   4u * ((BDD_CELLS_(S, A) + 31u) / 32u))
+#define BDD_BANK_BYTES_(arith, S, A, at) (BDD_ALIGN_UP_(at, BDD_SUM_ALIGN_(arith)) + 12u * BDD_CELLS_(S, A))
+#define BDD_TABLES_BYTES_(arith, mode, S, A)                                                              \
+  ((mode) == BDD_EPOCH                                                                                    \
+       ? BDD_BANK_BYTES_(arith, S, A, BDD_BANK_BYTES_(arith, S, A, BDD_TABLE_BYTES_(arith, S, A)))        \
+       : BDD_TABLE_BYTES_(arith, S, A))
+/* Bytes of a detector's buffer (a compile-time constant: static storage can be sized with it). */
+#define BDD_STORAGE_BYTES(arith, mode, S, A) \
+  (16u + BDD_ALIGN_UP_(BDD_OBJECT_BYTES_(arith, mode), 8u) + BDD_TABLES_BYTES_(arith, mode, S, A))
+/* The same in uint64_t words (an array of them is aligned as the buffer needs). */
+#define BDD_STORAGE_WORDS(arith, mode, S, A) ((BDD_STORAGE_BYTES(arith, mode, S, A) + 7u) / 8u)
+/* Bytes of a detector's snapshot, an upper bound in any arithmetic and mode (F_snapshot_size() is
+ * exact): a header, 12 bytes a cell, t_c, the alarm and the refusal counts; twice the cells and
+ * more for the epoch detector. */
+#define BDD_SNAPSHOT_BYTES(S, A) (24u * BDD_CELLS_(S, A) + 256u)
+
+/* ---- the families ------------------------------------------------------------------------------- */
+#define BDD_C_FAMILY_(F, REWARD)                                                                          \
+  size_t F##_storage_bytes(size_t states, size_t actions);                                                \
+  bdd_status F##_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);                      \
+  bdd_status F##_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,        \
+                           uint64_t samples, const bdd_sequential_options* options);                      \
+  bdd_status F##_update(bdd_detector* d, size_t x, size_t u, REWARD r, size_t x_next);                    \
+  bool F##_breached(const bdd_detector* d);                                                               \
+  bdd_status F##_alarm(const bdd_detector* d, bdd_alarm* out);                                            \
+  bdd_status F##_check(const bdd_detector* d, bdd_verdict* out);                                          \
+  uint64_t F##_samples(const bdd_detector* d);                                                            \
+  uint32_t F##_rejections(const bdd_detector* d, int reason);                                             \
+  size_t F##_snapshot_size(const bdd_detector* d);                                                        \
+  bdd_snapshot_status F##_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);                  \
+  bdd_snapshot_status F##_restore(bdd_detector* d, const uint8_t* data, size_t size)
+#define BDD_C_RESET_(F) bdd_status F##_reset(bdd_detector* d)
+#define BDD_C_RAW_(F)                                                                                     \
+  bdd_status F##_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,  \
+                               int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options); \
+  bdd_status F##_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out);                                    \
+  bdd_status F##_check_raw(const bdd_detector* d, bdd_verdict_q16* out)
+
+BDD_C_FAMILY_(bdd_q16_paper, int32_t);
+BDD_C_FAMILY_(bdd_q16_sequential, int32_t);
+BDD_C_FAMILY_(bdd_q16_epoch, int32_t);
+BDD_C_FAMILY_(bdd_f32_paper, float);
+BDD_C_FAMILY_(bdd_f32_sequential, float);
+BDD_C_FAMILY_(bdd_f32_epoch, float);
+BDD_C_FAMILY_(bdd_f64_paper, double);
+BDD_C_FAMILY_(bdd_f64_sequential, double);
+BDD_C_FAMILY_(bdd_f64_epoch, double);
+BDD_C_RAW_(bdd_q16_paper);
+BDD_C_RAW_(bdd_q16_sequential);
+BDD_C_RAW_(bdd_q16_epoch);
+BDD_C_RESET_(bdd_q16_paper);
+BDD_C_RESET_(bdd_q16_sequential);
+BDD_C_RESET_(bdd_f32_paper);
+BDD_C_RESET_(bdd_f32_sequential);
+BDD_C_RESET_(bdd_f64_paper);
+BDD_C_RESET_(bdd_f64_sequential);
 
 #ifdef __cplusplus
 }

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: MIT
-// bdd/c_api.hpp -- the C++ side of the C interface (bdd.h): BDD_C_DEFINE instantiates one detector
-// type behind the C functions that BDD_C_DECLARE declared. Use it in one C++ file per type.
+// bdd/c_api.hpp -- the C++ side of the C interface (bdd.h): every function of the nine families
+// (q16, f32, f64 x paper, sequential, epoch), on the library's run-time-shaped detectors. Compile
+// exactly one C++ file that includes it (examples/c/bdd_c.cpp); with -ffunction-sections and
+// --gc-sections a firmware image keeps only the functions it calls.
 //
-//   BDD_C_DEFINE(NAME, States, Actions, Value, ThresholdTemplate)
-//     Value:             bdd::q16_16 (C reward type int32_t, the raw Q16.16 value), float or double
-//     ThresholdTemplate: bdd::paper_threshold or bdd::sequential_threshold
-//
-// The C storage is a union of bytes (bdd.h); the detector lives in it. An all-zero union is an
-// unconfigured detector (the C++ detector's unconfigured state is all zero bytes, tested), so a
-// static or zero-initialised NAME needs no constructor call; configure() constructs it afresh.
+// A detector's buffer (bdd.h): a 16-byte header (a tag that names the family and the buffer's own
+// address, so that a buffer never initialised, another family's or a copy is refused), the C++
+// object (bdd::dynamic_detector or bdd::dynamic_epoch_detector, constructed there by init), then its
+// tables. There is no per-shape declaration to get wrong: the shape is init's argument, and the
+// buffer's size is checked against the shape's exact need.
 #ifndef BDD_C_API_HPP
 #define BDD_C_API_HPP
 
@@ -18,9 +18,10 @@
 
 #include "bdd/bdd.h"
 #include "bdd/detector.hpp"
+#include "bdd/epoch_detector.hpp"
+#include "bdd/extents.hpp"
+#include "bdd/fixed.hpp"
 #include "bdd/snapshot.hpp"
-
-// (Placement new: bdd::detail::placement_tag, extents.hpp.)
 
 namespace bdd::detail {
 
@@ -36,12 +37,6 @@ struct c_reward<fixed<F, Storage>> {
   static constexpr fixed<F, Storage> to_value(Storage r) noexcept { return fixed<F, Storage>::from_raw(r); }
 };
 
-// Whether the C raw tables (int32_t) are Value's raw values.
-template <typename Value>
-struct takes_int32_raw : std::false_type {};
-template <int F>
-struct takes_int32_raw<fixed<F, std::int32_t>> : std::true_type {};
-
 template <typename Options>
 Options c_options(const bdd_sequential_options* o) noexcept {
   Options options{};
@@ -56,89 +51,176 @@ template <typename Value>
 double c_double(Value v) noexcept {
   return numeric_traits<Value>::to_double(v);
 }
-
-template <typename Detector>
-bdd_verdict c_verdict(const Detector& d) noexcept {
-  const auto v = d.check();
-  bdd_verdict out{};
-  out.breach = v.breach;
-  out.max_abs_mean = c_double(v.max_abs_mean);
-  out.x = v.x;
-  out.u = v.u;
-  out.sign = v.sign;
-  out.cells_kept = v.cells_kept;
-  out.samples = v.samples;
-  out.bound = c_double(v.bound);
-  out.threshold = c_double(v.threshold);
-  return out;
+template <typename Value>
+std::int32_t c_raw(Value v) noexcept {
+  return v.raw();
 }
 
 template <typename Detector>
-bdd_alarm c_alarm(const Detector& d) noexcept {
-  const auto& a = d.alarm();
-  bdd_alarm out{};
-  out.raised = a.raised;
-  out.sample = a.sample;
-  out.x = a.x;
-  out.u = a.u;
-  out.sign = a.sign;
-  out.statistic = c_double(a.statistic);
-  out.threshold = c_double(a.threshold);
-  return out;
-}
+struct c_epoch : std::false_type {};
+template <std::size_t S, std::size_t A, typename V>
+struct c_epoch<epoch_detector<S, A, V>> : std::true_type {};
+template <typename Detector>
+constexpr bool c_is_epoch = c_epoch<Detector>::value;
 
-template <typename Detector, typename Storage>
-Detector& c_object(Storage* s) noexcept {
-  static_assert(sizeof(Detector) <= sizeof(Storage), "BDD_C_BYTES is too small for this detector");
-  static_assert(alignof(Detector) <= alignof(Storage), "the C storage is not aligned for this detector");
-  static_assert(std::is_trivially_copyable_v<Detector>, "the C storage holds a plain object");
-  return *reinterpret_cast<Detector*>(s->bytes);
-}
-template <typename Detector, typename Storage>
-const Detector& c_object(const Storage* s) noexcept {
-  return *reinterpret_cast<const Detector*>(s->bytes);
-}
+// One family: its detector type, its number (in the tag) and the bound bdd.h gives its object.
+template <typename Detector, std::uint32_t Family, std::size_t ObjectBound>
+struct c_family {
+  using value_type = typename Detector::value_type;
+  static constexpr std::uint32_t tag_seed = 0xBDDC0DE0u ^ (Family << 24);
+  static constexpr std::size_t object_at = 16;  // after the header
+  static constexpr std::size_t tables_at = object_at + (sizeof(Detector) + 7) / 8 * 8;
+  static_assert(sizeof(Detector) <= ObjectBound, "bdd.h's BDD_OBJECT_BYTES_ is too small for this target");
+  static_assert(alignof(Detector) <= 8 && storage_alignment <= 8, "the buffer is aligned to 8");
 
-// Configures in place: the detector validates everything before it writes, so a refusal changes
-// nothing (and no second object, which could be large, is built on the stack).
-template <typename Detector, typename Storage>
-bdd_status c_configure(Storage* s, const double* q, double gamma, double epsilon_bar, std::uint64_t min_samples,
-                       const bdd_sequential_options* o) noexcept {
-  // the C array is row-major States x Actions: the C++ table type views the same doubles
-  using table = const double[Detector::states][Detector::actions];
-  return static_cast<bdd_status>(
-      c_object<Detector>(s).configure_from_double(*reinterpret_cast<table*>(q), gamma, epsilon_bar, min_samples,
-                                                  c_options<typename Detector::threshold_options>(o)));
-}
-
-template <typename Detector, typename Storage>
-bdd_status c_configure_raw(Storage* s, const std::int32_t* q_raw, const std::int32_t* discounted_raw,
-                           std::int32_t bound_raw, std::uint64_t min_samples,
-                           const bdd_sequential_options* o) noexcept {
-  if constexpr (takes_int32_raw<typename Detector::value_type>::value) {
-    using table = const std::int32_t[Detector::states][Detector::actions];
-    using values = const std::int32_t[Detector::states];
-    return static_cast<bdd_status>(c_object<Detector>(s).configure_from_raw(
-        *reinterpret_cast<table*>(q_raw), *reinterpret_cast<values*>(discounted_raw), bound_raw, min_samples,
-        c_options<typename Detector::threshold_options>(o)));
-  } else {
-    (void)s, (void)q_raw, (void)discounted_raw, (void)bound_raw, (void)min_samples, (void)o;
-    return BDD_NOT_CONFIGURED;
+  // The tag of a buffer at this address: the family and the address itself (a copy elsewhere fails).
+  static std::uint32_t tag_for(const void* d) noexcept {
+    const auto a = static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(d));
+    return tag_seed ^ static_cast<std::uint32_t>(a) ^ static_cast<std::uint32_t>(a >> 32);
   }
-}
+  static const std::uint32_t* header(const bdd_detector* d) noexcept {
+    return reinterpret_cast<const std::uint32_t*>(d);
+  }
+  static Detector* object(bdd_detector* d) noexcept {
+    if (d == nullptr || header(d)[0] != tag_for(d) || header(d)[1] != Family) return nullptr;
+    return reinterpret_cast<Detector*>(reinterpret_cast<unsigned char*>(d) + object_at);
+  }
+  static const Detector* object(const bdd_detector* d) noexcept {
+    if (d == nullptr || header(d)[0] != tag_for(d) || header(d)[1] != Family) return nullptr;
+    return reinterpret_cast<const Detector*>(reinterpret_cast<const unsigned char*>(d) + object_at);
+  }
 
-// A reason from C is any int: one that names no bdd::status counts nothing (cast straight to the
-// uint8_t-based bdd::status, 257 would wrap to bad_state).
-template <typename Detector>
-std::uint32_t c_rejections(const Detector& d, bdd_status reason) noexcept {
-  const int r = static_cast<int>(reason);
-  return r >= 0 && r < static_cast<int>(status_count) ? d.rejections(static_cast<status>(r)) : 0;
-}
+  static std::size_t storage_bytes(std::size_t states, std::size_t actions) noexcept {
+    const std::size_t tables = Detector::storage_bytes(states, actions);
+    return tables == 0 ? 0 : tables_at + tables;
+  }
+  // Every check before anything is written: a refusal changes nothing.
+  static bdd_status init(bdd_detector* d, std::size_t bytes, std::size_t states, std::size_t actions) noexcept {
+    const std::size_t need = storage_bytes(states, actions);
+    if (need == 0) return BDD_BAD_SHAPE;
+    if (d == nullptr) return BDD_NO_STORAGE;
+    if (reinterpret_cast<std::uintptr_t>(d) % 8 != 0) return BDD_MISALIGNED_STORAGE;
+    if (bytes < need) return BDD_STORAGE_TOO_SMALL;
+    auto* base = reinterpret_cast<unsigned char*>(d);
+    auto* o = new (placement_tag{}, base + object_at) Detector();
+    if (o->init(states, actions, base + tables_at, bytes - tables_at) != storage_status::ok) return BDD_BAD_SHAPE;
+    const std::uint32_t words[4] = {tag_for(d), Family, 0, 0};
+    for (std::size_t k = 0; k < 4; ++k) new (placement_tag{}, base + 4 * k) std::uint32_t{words[k]};
+    return BDD_OK;
+  }
 
-template <typename Detector, typename Storage>
-void c_init(Storage* s) noexcept {
-  new (placement_tag{}, s->bytes) Detector();
-}
+  static bdd_status configure(bdd_detector* d, const double* q, double gamma, double epsilon_bar, std::uint64_t samples,
+                              const bdd_sequential_options* o) noexcept {
+    Detector* m = object(d);
+    if (m == nullptr) return BDD_NOT_INITIALISED;
+    if constexpr (c_is_epoch<Detector>) {
+      return static_cast<bdd_status>(
+          m->configure_from_double(q, gamma, epsilon_bar, samples, c_options<sequential_options>(o)));
+    } else {
+      return static_cast<bdd_status>(
+          m->configure_from_double(q, gamma, epsilon_bar, samples, c_options<typename Detector::threshold_options>(o)));
+    }
+  }
+  static bdd_status configure_raw(bdd_detector* d, const std::int32_t* q, const std::int32_t* discounted,
+                                  std::int32_t bound, std::uint64_t samples, const bdd_sequential_options* o) noexcept {
+    Detector* m = object(d);
+    if (m == nullptr) return BDD_NOT_INITIALISED;
+    if constexpr (c_is_epoch<Detector>) {
+      return static_cast<bdd_status>(
+          m->configure_from_raw(q, discounted, bound, samples, c_options<sequential_options>(o)));
+    } else {
+      return static_cast<bdd_status>(
+          m->configure_from_raw(q, discounted, bound, samples, c_options<typename Detector::threshold_options>(o)));
+    }
+  }
+  static bdd_status update(bdd_detector* d, std::size_t x, std::size_t u, typename c_reward<value_type>::type r,
+                           std::size_t x_next) noexcept {
+    Detector* m = object(d);
+    if (BDD_UNLIKELY(m == nullptr)) return BDD_NOT_INITIALISED;
+    return static_cast<bdd_status>(m->update(x, u, c_reward<value_type>::to_value(r), x_next));
+  }
+  // Fail closed: a buffer that is not a detector of this family reads as breached.
+  static bool breached(const bdd_detector* d) noexcept {
+    const Detector* m = object(d);
+    return m == nullptr || m->breached();
+  }
+  template <typename Out, typename Convert>
+  static bdd_status alarm(const bdd_detector* d, Out* out, Convert convert) noexcept {
+    const Detector* m = object(d);
+    if (m == nullptr) return BDD_NOT_INITIALISED;
+    if (out == nullptr) return BDD_NO_STORAGE;
+    const auto& a = m->alarm();
+    Out r{};
+    r.raised = a.raised;
+    r.sample = a.sample;
+    if constexpr (c_is_epoch<Detector>) {
+      r.window = a.window;
+      r.bank = a.bank;
+    }
+    r.x = a.x;
+    r.u = a.u;
+    r.sign = a.sign;
+    r.statistic = convert(a.statistic);
+    r.threshold = convert(a.threshold);
+    *out = r;
+    return BDD_OK;
+  }
+  template <typename Out, typename Convert>
+  static bdd_status check(const bdd_detector* d, Out* out, Convert convert) noexcept {
+    const Detector* m = object(d);
+    if (m == nullptr) return BDD_NOT_INITIALISED;
+    if (out == nullptr) return BDD_NO_STORAGE;
+    const auto v = m->check();
+    Out r{};
+    r.breach = v.breach;
+    r.max_abs_mean = convert(v.max_abs_mean);
+    r.x = v.x;
+    r.u = v.u;
+    r.sign = v.sign;
+    r.cells_kept = v.cells_kept;
+    r.samples = v.samples;
+    r.bound = convert(v.bound);
+    r.threshold = convert(v.threshold);
+    *out = r;
+    return BDD_OK;
+  }
+  static bdd_status reset(bdd_detector* d) noexcept {
+    Detector* m = object(d);
+    if (m == nullptr) return BDD_NOT_INITIALISED;
+    m->reset();
+    return BDD_OK;
+  }
+  static std::uint64_t samples(const bdd_detector* d) noexcept {
+    const Detector* m = object(d);
+    return m == nullptr ? 0 : m->samples();
+  }
+  // A reason from C is any int: one that names no bdd::status counts nothing (cast straight to the
+  // uint8_t-based bdd::status, 257 would wrap to bad_state).
+  static std::uint32_t rejections(const bdd_detector* d, int reason) noexcept {
+    const Detector* m = object(d);
+    if (m == nullptr || reason < 0 || reason >= static_cast<int>(status_count)) return 0;
+    return m->rejections(static_cast<status>(reason));
+  }
+  static std::size_t snapshot_size(const bdd_detector* d) noexcept {
+    const Detector* m = object(d);
+    return m == nullptr ? 0 : snapshot_bytes(*m);
+  }
+  static bdd_snapshot_status save(const bdd_detector* d, std::uint8_t* buffer, std::size_t capacity) noexcept {
+    const Detector* m = object(d);
+    if (m == nullptr) return BDD_SNAPSHOT_NOT_CONFIGURED;
+    return static_cast<bdd_snapshot_status>(save_snapshot(*m, buffer, capacity));
+  }
+  static bdd_snapshot_status restore(bdd_detector* d, const std::uint8_t* data, std::size_t size) noexcept {
+    Detector* m = object(d);
+    if (m == nullptr) return BDD_SNAPSHOT_NOT_CONFIGURED;
+    return static_cast<bdd_snapshot_status>(restore_snapshot(*m, data, size));
+  }
+};
+
+template <typename Value>
+using c_paper = dynamic_detector<Value, paper_threshold<Value>>;
+template <typename Value>
+using c_sequential = dynamic_detector<Value, sequential_threshold<Value>>;
 
 }  // namespace bdd::detail
 
@@ -146,7 +228,7 @@ void c_init(Storage* s) noexcept {
 static_assert(static_cast<int>(BDD_BAD_MIN_SAMPLES) == static_cast<int>(bdd::status::bad_min_samples) &&
                   static_cast<int>(BDD_NOT_CONFIGURED) == static_cast<int>(bdd::status::not_configured) &&
                   static_cast<int>(BDD_BAD_THRESHOLD_OPTIONS) == static_cast<int>(bdd::status::bad_threshold_options) &&
-                  BDD_BAD_MIN_SAMPLES + 1 == bdd::status_count,
+                  BDD_BAD_MIN_SAMPLES + 1 == bdd::status_count && BDD_BAD_SHAPE > bdd::status_count,
               "bdd.h's bdd_status must match bdd::status");
 static_assert(static_cast<int>(BDD_SNAPSHOT_BAD_CONTENTS) == static_cast<int>(bdd::snapshot_status::bad_contents) &&
                   static_cast<int>(BDD_SNAPSHOT_OTHER_CONFIGURATION) ==
@@ -155,49 +237,80 @@ static_assert(static_cast<int>(BDD_SNAPSHOT_BAD_CONTENTS) == static_cast<int>(bd
                       static_cast<int>(bdd::snapshot_status::buffer_too_small),
               "bdd.h's bdd_snapshot_status must match bdd::snapshot_status");
 
-#define BDD_C_DEFINE(NAME, States, Actions, Value, ThresholdTemplate)                                                 \
-  namespace {                                                                                                         \
-  using NAME##_detector = ::bdd::detector<States, Actions, Value, ThresholdTemplate<Value>>;                          \
-  using NAME##_reward = ::bdd::detail::c_reward<Value>;                                                               \
+// One family's functions (declared in bdd.h by BDD_C_FAMILY_).
+#define BDD_C_DEFINE_FAMILY_(F, Impl)                                                                                 \
+  extern "C" size_t F##_storage_bytes(size_t states, size_t actions) { return Impl::storage_bytes(states, actions); } \
+  extern "C" bdd_status F##_init(bdd_detector* d, size_t bytes, size_t states, size_t actions) {                      \
+    return Impl::init(d, bytes, states, actions);                                                                     \
   }                                                                                                                   \
-  extern "C" void NAME##_init(NAME* d) { ::bdd::detail::c_init<NAME##_detector>(d); }                                 \
-  extern "C" bdd_status NAME##_configure(NAME* d, const double* q_hat, double gamma, double epsilon_bar,              \
-                                         uint64_t min_samples, const bdd_sequential_options* options) {               \
-    return ::bdd::detail::c_configure<NAME##_detector>(d, q_hat, gamma, epsilon_bar, min_samples, options);           \
+  extern "C" bdd_status F##_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,         \
+                                      uint64_t samples, const bdd_sequential_options* options) {                      \
+    return Impl::configure(d, q_hat, gamma, epsilon_bar, samples, options);                                           \
   }                                                                                                                   \
-  extern "C" bdd_status NAME##_configure_raw(NAME* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,        \
-                                             int32_t bound_raw, uint64_t min_samples,                                 \
-                                             const bdd_sequential_options* options) {                                 \
-    return ::bdd::detail::c_configure_raw<NAME##_detector>(d, q_hat_raw, discounted_raw, bound_raw, min_samples,      \
-                                                           options);                                                  \
+  extern "C" bdd_status F##_update(bdd_detector* d, size_t x, size_t u,                                               \
+                                   ::bdd::detail::c_reward<Impl::value_type>::type r, size_t x_next) {                \
+    return Impl::update(d, x, u, r, x_next);                                                                          \
   }                                                                                                                   \
-  extern "C" bdd_status NAME##_update(NAME* d, size_t x, size_t u, NAME##_reward::type r, size_t x_next) {            \
-    return static_cast<bdd_status>(                                                                                   \
-        ::bdd::detail::c_object<NAME##_detector>(d).update(x, u, NAME##_reward::to_value(r), x_next));                \
+  extern "C" bool F##_breached(const bdd_detector* d) { return Impl::breached(d); }                                   \
+  extern "C" bdd_status F##_alarm(const bdd_detector* d, bdd_alarm* out) {                                            \
+    return Impl::alarm(d, out, [](Impl::value_type v) { return ::bdd::detail::c_double(v); });                        \
   }                                                                                                                   \
-  extern "C" bool NAME##_breached(const NAME* d) { return ::bdd::detail::c_object<NAME##_detector>(d).breached(); }   \
-  extern "C" bdd_alarm NAME##_alarm(const NAME* d) {                                                                  \
-    return ::bdd::detail::c_alarm(::bdd::detail::c_object<NAME##_detector>(d));                                       \
+  extern "C" bdd_status F##_check(const bdd_detector* d, bdd_verdict* out) {                                          \
+    return Impl::check(d, out, [](Impl::value_type v) { return ::bdd::detail::c_double(v); });                        \
   }                                                                                                                   \
-  extern "C" bdd_verdict NAME##_check(const NAME* d) {                                                                \
-    return ::bdd::detail::c_verdict(::bdd::detail::c_object<NAME##_detector>(d));                                     \
+  extern "C" uint64_t F##_samples(const bdd_detector* d) { return Impl::samples(d); }                                 \
+  extern "C" uint32_t F##_rejections(const bdd_detector* d, int reason) { return Impl::rejections(d, reason); }       \
+  extern "C" size_t F##_snapshot_size(const bdd_detector* d) { return Impl::snapshot_size(d); }                       \
+  extern "C" bdd_snapshot_status F##_save(const bdd_detector* d, uint8_t* buffer, size_t capacity) {                  \
+    return Impl::save(d, buffer, capacity);                                                                           \
   }                                                                                                                   \
-  extern "C" void NAME##_reset(NAME* d) { ::bdd::detail::c_object<NAME##_detector>(d).reset(); }                      \
-  extern "C" uint64_t NAME##_samples(const NAME* d) { return ::bdd::detail::c_object<NAME##_detector>(d).samples(); } \
-  extern "C" uint32_t NAME##_rejections(const NAME* d, bdd_status reason) {                                           \
-    return ::bdd::detail::c_rejections(::bdd::detail::c_object<NAME##_detector>(d), reason);                          \
-  }                                                                                                                   \
-  extern "C" size_t NAME##_snapshot_size(void) { return ::bdd::snapshot_size<NAME##_detector>; }                      \
-  extern "C" bdd_snapshot_status NAME##_save(const NAME* d, uint8_t* buffer, size_t capacity) {                       \
-    return static_cast<bdd_snapshot_status>(                                                                          \
-        ::bdd::save_snapshot(::bdd::detail::c_object<NAME##_detector>(d), buffer, capacity));                         \
-  }                                                                                                                   \
-  extern "C" bdd_snapshot_status NAME##_restore(NAME* d, const uint8_t* data, size_t size) {                          \
-    return static_cast<bdd_snapshot_status>(                                                                          \
-        ::bdd::restore_snapshot(::bdd::detail::c_object<NAME##_detector>(d), data, size));                            \
-  }                                                                                                                   \
-  static_assert(::bdd::snapshot_size<NAME##_detector> <= BDD_C_SNAPSHOT_BYTES(States, Actions),                       \
-                "BDD_C_SNAPSHOT_BYTES is too small for this detector");                                               \
-  static_assert(sizeof(NAME##_detector) <= sizeof(NAME), "BDD_C_BYTES is too small for this detector")
+  extern "C" bdd_snapshot_status F##_restore(bdd_detector* d, const uint8_t* data, size_t size) {                     \
+    return Impl::restore(d, data, size);                                                                              \
+  }
+#define BDD_C_DEFINE_RESET_(F, Impl) \
+  extern "C" bdd_status F##_reset(bdd_detector* d) { return Impl::reset(d); }
+#define BDD_C_DEFINE_RAW_(F, Impl)                                                                                  \
+  extern "C" bdd_status F##_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw, \
+                                          int32_t bound_raw, uint64_t samples,                                      \
+                                          const bdd_sequential_options* options) {                                  \
+    return Impl::configure_raw(d, q_hat_raw, discounted_raw, bound_raw, samples, options);                          \
+  }                                                                                                                 \
+  extern "C" bdd_status F##_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out) {                                  \
+    return Impl::alarm(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                         \
+  }                                                                                                                 \
+  extern "C" bdd_status F##_check_raw(const bdd_detector* d, bdd_verdict_q16* out) {                                \
+    return Impl::check(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                         \
+  }
+
+namespace bdd::detail {
+using c_q16_paper = c_family<c_paper<q16_16>, 1, BDD_OBJECT_BYTES_(BDD_Q16_16, BDD_PAPER)>;
+using c_q16_sequential = c_family<c_sequential<q16_16>, 2, BDD_OBJECT_BYTES_(BDD_Q16_16, BDD_SEQUENTIAL)>;
+using c_q16_epoch = c_family<dynamic_epoch_detector<q16_16>, 3, BDD_OBJECT_BYTES_(BDD_Q16_16, BDD_EPOCH)>;
+using c_f32_paper = c_family<c_paper<float>, 4, BDD_OBJECT_BYTES_(BDD_F32, BDD_PAPER)>;
+using c_f32_sequential = c_family<c_sequential<float>, 5, BDD_OBJECT_BYTES_(BDD_F32, BDD_SEQUENTIAL)>;
+using c_f32_epoch = c_family<dynamic_epoch_detector<float>, 6, BDD_OBJECT_BYTES_(BDD_F32, BDD_EPOCH)>;
+using c_f64_paper = c_family<c_paper<double>, 7, BDD_OBJECT_BYTES_(BDD_F64, BDD_PAPER)>;
+using c_f64_sequential = c_family<c_sequential<double>, 8, BDD_OBJECT_BYTES_(BDD_F64, BDD_SEQUENTIAL)>;
+using c_f64_epoch = c_family<dynamic_epoch_detector<double>, 9, BDD_OBJECT_BYTES_(BDD_F64, BDD_EPOCH)>;
+}  // namespace bdd::detail
+
+BDD_C_DEFINE_FAMILY_(bdd_q16_paper, ::bdd::detail::c_q16_paper)
+BDD_C_DEFINE_FAMILY_(bdd_q16_sequential, ::bdd::detail::c_q16_sequential)
+BDD_C_DEFINE_FAMILY_(bdd_q16_epoch, ::bdd::detail::c_q16_epoch)
+BDD_C_DEFINE_FAMILY_(bdd_f32_paper, ::bdd::detail::c_f32_paper)
+BDD_C_DEFINE_FAMILY_(bdd_f32_sequential, ::bdd::detail::c_f32_sequential)
+BDD_C_DEFINE_FAMILY_(bdd_f32_epoch, ::bdd::detail::c_f32_epoch)
+BDD_C_DEFINE_FAMILY_(bdd_f64_paper, ::bdd::detail::c_f64_paper)
+BDD_C_DEFINE_FAMILY_(bdd_f64_sequential, ::bdd::detail::c_f64_sequential)
+BDD_C_DEFINE_FAMILY_(bdd_f64_epoch, ::bdd::detail::c_f64_epoch)
+BDD_C_DEFINE_RAW_(bdd_q16_paper, ::bdd::detail::c_q16_paper)
+BDD_C_DEFINE_RAW_(bdd_q16_sequential, ::bdd::detail::c_q16_sequential)
+BDD_C_DEFINE_RAW_(bdd_q16_epoch, ::bdd::detail::c_q16_epoch)
+BDD_C_DEFINE_RESET_(bdd_q16_paper, ::bdd::detail::c_q16_paper)
+BDD_C_DEFINE_RESET_(bdd_q16_sequential, ::bdd::detail::c_q16_sequential)
+BDD_C_DEFINE_RESET_(bdd_f32_paper, ::bdd::detail::c_f32_paper)
+BDD_C_DEFINE_RESET_(bdd_f32_sequential, ::bdd::detail::c_f32_sequential)
+BDD_C_DEFINE_RESET_(bdd_f64_paper, ::bdd::detail::c_f64_paper)
+BDD_C_DEFINE_RESET_(bdd_f64_sequential, ::bdd::detail::c_f64_sequential)
 
 #endif  // BDD_C_API_HPP

@@ -105,41 +105,24 @@ class epoch_detector {
   /// shape before init() refuses with not_configured, a null table with bad_q_table.
   status configure_from_double(matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t epoch_length,
                                const sequential_options& options) noexcept {
-    if (epoch_length == 0 || epoch_length > detector_type::max_visits / 2) return status::bad_threshold_options;
-    if (const status s = primary_.unreadable(q_hat); s != status::ok) return s;
-    // Validated in place, before anything is written (no second detector on the stack): the
-    // detector's checks, then the last window's table.
-    const auto last_window_alarms = [&](const sequential_threshold<Value>& first) {
-      sequential_threshold<Value> last_window = first;
-      last_window.begin_epoch(window_share(0x1p64));
-      return last_window.alarms_within(2 * epoch_length) ? status::ok : status::bad_threshold_options;
-    };
-    if (const status s =
-            primary_.configure_in_double(primary_.entries(q_hat), gamma, epsilon_bar, 0, options, last_window_alarms);
-        s != status::ok) {
-      return s;
-    }
-    for (bank_type& b : spare_) {
-      b.threshold = primary_.bank_.threshold;
-      primary_.restart(b);
-    }
-    for (unsigned b = 0; b < 3; ++b) slot_[b] = static_cast<unsigned char>(b);
-    epoch_length_ = epoch_length;
-    samples_ = 0;
-    windows_started_ = 0;
-    alarm_ = {};
-    // What a sample does for the next window: all of it within the W samples before it opens.
-    clear_per_sample_ = (cell_count() + epoch_length - 1) / epoch_length;
-    steps_per_sample_ = (table_job::max_steps + epoch_length - 1) / epoch_length;
-    for (unsigned b = 0; b < 2; ++b) {
-      ++windows_started_;
-      window_of_[b] = windows_started_;
-      bank(b).threshold.begin_epoch(window_share(static_cast<double>(windows_started_)));
-    }
-    prepare_spare_from_scratch();
-    next_bank_ = 1;
-    until_restart_ = epoch_length;
-    return status::ok;
+    return configure_epoch(epoch_length, [&](auto last_window_alarms) {
+      if (const status s = primary_.unreadable(q_hat); s != status::ok) return s;
+      return primary_.configure_in_double(primary_.entries(q_hat), gamma, epsilon_bar, 0, options, last_window_alarms);
+    });
+  }
+  /// The same from the raw tables of a fixed-point Value (bdd-sim train's q_hat_q16_16,
+  /// discounted_value_q16_16 and bound_q16_16 for bdd::q16_16), as detector::configure_from_raw.
+  template <typename Raw, typename V = Value, typename = std::enable_if_t<is_fixed_v<V>>>
+  status configure_from_raw(matrix<Raw> q_hat, typename detector_type::template vector<Raw> discounted_value, Raw bound,
+                            std::uint64_t epoch_length, const sequential_options& options) noexcept {
+    static_assert(std::is_same_v<Raw, typename V::storage_type>, "raw values of the detector's own fixed type");
+    return configure_epoch(epoch_length, [&](auto last_window_alarms) {
+      if (const status s = primary_.unreadable(q_hat, discounted_value); s != status::ok) return s;
+      const auto raw = primary_.entries(q_hat);
+      return primary_.configure_in_tables([&](std::size_t k, std::size_t j) { return V::from_raw(raw(k, j)); },
+                                          [&](std::size_t k) { return V::from_raw(discounted_value[k]); },
+                                          V::from_raw(bound), 0, options, last_window_alarms);
+    });
   }
 
   /// Validates once (the primary detector's tests, in its order, and its refusal counts), feeds both
@@ -201,6 +184,41 @@ class epoch_detector {
     for (unsigned b = 0; b < 2; ++b) {
       detector_type::lay_out_bank(layout, n_states * n_actions, e != nullptr ? &e->spare_[b] : nullptr);
     }
+  }
+
+  // Both configure paths: W checked first, then `configure(accept)` -- the primary detector's
+  // validation and writing, with `accept` its last check, the last window's table, which runs before
+  // anything is written (no second detector on the stack) -- then the banks and windows.
+  template <typename Configure>
+  status configure_epoch(std::uint64_t epoch_length, Configure configure) noexcept {
+    if (epoch_length == 0 || epoch_length > detector_type::max_visits / 2) return status::bad_threshold_options;
+    const auto last_window_alarms = [epoch_length](const sequential_threshold<Value>& first) {
+      sequential_threshold<Value> last_window = first;
+      last_window.begin_epoch(window_share(0x1p64));
+      return last_window.alarms_within(2 * epoch_length) ? status::ok : status::bad_threshold_options;
+    };
+    if (const status s = configure(last_window_alarms); s != status::ok) return s;
+    for (bank_type& b : spare_) {
+      b.threshold = primary_.bank_.threshold;
+      primary_.restart(b);
+    }
+    for (unsigned b = 0; b < 3; ++b) slot_[b] = static_cast<unsigned char>(b);
+    epoch_length_ = epoch_length;
+    samples_ = 0;
+    windows_started_ = 0;
+    alarm_ = {};
+    // What a sample does for the next window: all of it within the W samples before it opens.
+    clear_per_sample_ = (cell_count() + epoch_length - 1) / epoch_length;
+    steps_per_sample_ = (table_job::max_steps + epoch_length - 1) / epoch_length;
+    for (unsigned b = 0; b < 2; ++b) {
+      ++windows_started_;
+      window_of_[b] = windows_started_;
+      bank(b).threshold.begin_epoch(window_share(static_cast<double>(windows_started_)));
+    }
+    prepare_spare_from_scratch();
+    next_bank_ = 1;
+    until_restart_ = epoch_length;
+    return status::ok;
   }
 
   // Bank b: 0 and 1 are the two windows' banks, 2 the next window's, being prepared. Three banks in

@@ -1,20 +1,79 @@
 // SPDX-License-Identifier: MIT
 // tests/c_api/c_api.cpp -- the C interface: the C example (example.c, built as C99 with warnings as
-// errors) reaches the verdicts the C++ API reaches on the same input.
+// errors) reaches the verdicts the C++ API reaches on the same input; every family gives the C++
+// detector's statuses, alarms and snapshot bytes; the storage macros cover the exact need; a buffer
+// that init has not accepted is refused by every function.
 #include <doctest/doctest.h>
 
 #include <bdd/detector.hpp>
+#include <bdd/epoch_detector.hpp>
+#include <bdd/fixed.hpp>
 #include <bdd/snapshot.hpp>
+#include <cstring>
+#include <type_traits>
 #include <vector>
 
+#include "../support.hpp"
+
 extern "C" {
-#include "monitors.h"
+#include "example.h"
 }
 
+namespace {
+
+using bytes = std::vector<std::uint8_t>;
+const double q3x2[3][2] = {{4.0, 5.0}, {6.0, 7.5}, {5.0, 4.5}};
+
+// Caller storage for a C detector: words, so that it is aligned to 8.
+struct buffer {
+  std::vector<std::uint64_t> words;
+  explicit buffer(std::size_t n) : words((n + 7) / 8, 0x5A5A5A5A5A5A5A5Aull) {}
+  bdd_detector* get() { return reinterpret_cast<bdd_detector*>(words.data()); }
+  std::size_t size() const { return words.size() * 8; }
+};
+
+// A type given to a macro in parentheses (its template arguments hold commas).
+template <typename T>
+struct unparen;
+template <typename T>
+struct unparen<void(T)> {
+  using type = T;
+};
+
+// One C family's functions, and the C++ detector of the same arithmetic and mode.
+#define BDD_TEST_FAMILY(F, Cpp, Reward)                       \
+  struct F##_api {                                            \
+    using cpp = unparen<void Cpp>::type;                      \
+    using reward = Reward;                                    \
+    static constexpr auto storage_bytes = &F##_storage_bytes; \
+    static constexpr auto init = &F##_init;                   \
+    static constexpr auto configure = &F##_configure;         \
+    static constexpr auto update = &F##_update;               \
+    static constexpr auto breached = &F##_breached;           \
+    static constexpr auto alarm = &F##_alarm;                 \
+    static constexpr auto check = &F##_check;                 \
+    static constexpr auto samples = &F##_samples;             \
+    static constexpr auto rejections = &F##_rejections;       \
+    static constexpr auto snapshot_size = &F##_snapshot_size; \
+    static constexpr auto save = &F##_save;                   \
+    static constexpr auto restore = &F##_restore;             \
+  };
+BDD_TEST_FAMILY(bdd_q16_paper, (bdd::detector<3, 2, bdd::q16_16>), std::int32_t)
+BDD_TEST_FAMILY(bdd_q16_sequential, (bdd::detector<3, 2, bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>>),
+                std::int32_t)
+BDD_TEST_FAMILY(bdd_q16_epoch, (bdd::epoch_detector<3, 2, bdd::q16_16>), std::int32_t)
+BDD_TEST_FAMILY(bdd_f32_paper, (bdd::detector<3, 2, float>), float)
+BDD_TEST_FAMILY(bdd_f32_sequential, (bdd::detector<3, 2, float, bdd::sequential_threshold<float>>), float)
+BDD_TEST_FAMILY(bdd_f32_epoch, (bdd::epoch_detector<3, 2, float>), float)
+BDD_TEST_FAMILY(bdd_f64_paper, (bdd::detector<3, 2, double>), double)
+BDD_TEST_FAMILY(bdd_f64_sequential, (bdd::detector<3, 2, double, bdd::sequential_threshold<double>>), double)
+BDD_TEST_FAMILY(bdd_f64_epoch, (bdd::epoch_detector<3, 2, double>), double)
+#undef BDD_TEST_FAMILY
+
+}  // namespace
+
 TEST_CASE("C API: the README example in C reaches the C++ API's verdicts") {
-  // the C++ API on the same input, against the values example.c checks
-  const double q[3][2] = {{4.0, 5.0}, {6.0, 7.5}, {5.0, 4.5}};
-  auto d = bdd::detector<3, 2, bdd::q16_16>::from_double(q, 0.4, 0.2, 30);
+  auto d = bdd::detector<3, 2, bdd::q16_16>::from_double(q3x2, 0.4, 0.2, 30);
   for (int k = 0; k < 300 && !d.breached(); ++k) {
     REQUIRE(d.update(static_cast<std::size_t>(k % 3), 1, bdd::q16_16(3), static_cast<std::size_t>((k + 1) % 3)) ==
             bdd::status::ok);
@@ -25,56 +84,173 @@ TEST_CASE("C API: the README example in C reaches the C++ API's verdicts") {
   CHECK(d.alarm().u == README_CELL_U);
   // and the C program, which checks itself and returns the number of the first failed check
   CHECK(run_readme_example() == 0);
-  // the C detector's verdict equals the C++ one field by field
-  readme_monitor m = {};
-  REQUIRE(readme_monitor_configure(&m, &q[0][0], 0.4, 0.2, 30, nullptr) == BDD_OK);
-  for (int k = 0; k < 300; ++k) {
-    REQUIRE(readme_monitor_update(&m, static_cast<std::size_t>(k % 3), 1, 3 * 65536,
-                                  static_cast<std::size_t>((k + 1) % 3)) == BDD_OK);
-  }
-  auto e = bdd::detector<3, 2, bdd::q16_16>::from_double(q, 0.4, 0.2, 30);
-  for (int k = 0; k < 300; ++k) {
-    REQUIRE(e.update(static_cast<std::size_t>(k % 3), 1, bdd::q16_16(3), static_cast<std::size_t>((k + 1) % 3)) ==
-            bdd::status::ok);
-  }
-  const bdd_verdict c = readme_monitor_check(&m);
-  const auto cpp = e.check();
-  CHECK(c.breach == cpp.breach);
-  CHECK(c.x == cpp.x);
-  CHECK(c.u == cpp.u);
-  CHECK(c.sign == cpp.sign);
-  CHECK(c.cells_kept == cpp.cells_kept);
-  CHECK(c.samples == cpp.samples);
-  CHECK(c.max_abs_mean == cpp.max_abs_mean.to_double());
-  CHECK(c.bound == cpp.bound.to_double());
-  CHECK(readme_monitor_samples(&m) == e.samples());
-  // and its snapshot is the C++ detector's, byte for byte
-  REQUIRE(readme_monitor_snapshot_size() == bdd::snapshot_size<decltype(e)>);
-  std::vector<std::uint8_t> from_c(readme_monitor_snapshot_size()), from_cpp(bdd::snapshot_size<decltype(e)>);
-  REQUIRE(readme_monitor_save(&m, from_c.data(), from_c.size()) == BDD_SNAPSHOT_OK);
-  REQUIRE(bdd::save_snapshot(e, from_cpp.data(), from_cpp.size()) == bdd::snapshot_status::ok);
-  CHECK(from_c == from_cpp);
-  CHECK(readme_monitor_save(&m, from_c.data(), from_c.size() - 1) == BDD_SNAPSHOT_BUFFER_TOO_SMALL);
 }
 
-TEST_CASE("C API: a sequential verdict reports the cell's own threshold xi + r(T) as C++ does") {
-  const double q[3][2] = {{4.0, 5.0}, {6.0, 7.5}, {5.0, 4.5}};
-  bdd_sequential_options options = {0.05, 1.0, 64.0};
-  sequential_monitor m = {};
-  REQUIRE(sequential_monitor_configure(&m, &q[0][0], 0.4, 0.2, 0, &options) == BDD_OK);
-  bdd::sequential_options o;
-  o.alpha = 0.05;
-  o.sigma = 1.0;
-  o.rho_samples = 64.0;
-  bdd::detector<3, 2, float, bdd::sequential_threshold<float>> d;
-  REQUIRE(d.configure_from_double(q, 0.4, 0.2, 0, o) == bdd::status::ok);
-  for (int k = 0; k < 40; ++k) {
-    REQUIRE(sequential_monitor_update(&m, 1, 0, 3.4f, 2) == BDD_OK);
-    REQUIRE(d.update(1, 0, 3.4f, 2) == bdd::status::ok);
+TEST_CASE("C API: the storage macro covers every family's exact need") {
+  const std::size_t shapes[][2] = {{1, 1}, {3, 2}, {11, 3}, {7, 5}, {33, 2}, {256, 16}, {500, 6}, {1, 1000}};
+  for (const auto& s : shapes) {
+    CAPTURE(s[0]);
+    CAPTURE(s[1]);
+    const std::size_t a = s[0], b = s[1];
+    const auto covers = [&](std::size_t macro, std::size_t exact, std::size_t bound) {
+      CHECK(exact > 0);
+      CHECK(macro >= exact);
+      CHECK(macro - exact <= bound);  // only the object bound's slack on this target
+    };
+    covers(BDD_STORAGE_BYTES(BDD_Q16_16, BDD_PAPER, a, b), bdd_q16_paper_storage_bytes(a, b), 88);
+    covers(BDD_STORAGE_BYTES(BDD_Q16_16, BDD_SEQUENTIAL, a, b), bdd_q16_sequential_storage_bytes(a, b), 88);
+    covers(BDD_STORAGE_BYTES(BDD_Q16_16, BDD_EPOCH, a, b), bdd_q16_epoch_storage_bytes(a, b), 88);
+    covers(BDD_STORAGE_BYTES(BDD_F32, BDD_PAPER, a, b), bdd_f32_paper_storage_bytes(a, b), 88);
+    covers(BDD_STORAGE_BYTES(BDD_F32, BDD_SEQUENTIAL, a, b), bdd_f32_sequential_storage_bytes(a, b), 88);
+    covers(BDD_STORAGE_BYTES(BDD_F32, BDD_EPOCH, a, b), bdd_f32_epoch_storage_bytes(a, b), 88);
+    covers(BDD_STORAGE_BYTES(BDD_F64, BDD_PAPER, a, b), bdd_f64_paper_storage_bytes(a, b), 88);
+    covers(BDD_STORAGE_BYTES(BDD_F64, BDD_SEQUENTIAL, a, b), bdd_f64_sequential_storage_bytes(a, b), 88);
+    covers(BDD_STORAGE_BYTES(BDD_F64, BDD_EPOCH, a, b), bdd_f64_epoch_storage_bytes(a, b), 88);
+    CHECK(BDD_SNAPSHOT_BYTES(a, b) >= bdd::snapshot_size<bdd::epoch_detector<1, 1, double>> - 24 + 24 * a * b);
   }
-  const bdd_verdict c = sequential_monitor_check(&m);
-  const auto cpp = d.check();
-  CHECK(c.threshold == static_cast<double>(cpp.threshold));
-  CHECK(c.threshold != c.bound);
-  CHECK(c.bound == static_cast<double>(cpp.bound));
+  // On the host (64-bit) the bounds are the objects' exact sizes: the macro is exact.
+  if (sizeof(void*) == 8) {
+    CHECK(BDD_STORAGE_BYTES(BDD_Q16_16, BDD_PAPER, 11, 3) == bdd_q16_paper_storage_bytes(11, 3));
+    CHECK(BDD_STORAGE_BYTES(BDD_F64, BDD_EPOCH, 11, 3) == bdd_f64_epoch_storage_bytes(11, 3));
+  }
+  CHECK(bdd_q16_paper_storage_bytes(0, 3) == 0);
+  CHECK(bdd_q16_paper_storage_bytes(bdd::max_dynamic_cells, 2) == 0);
+  // one byte short is refused; exactly the need is enough, and init writes nothing past it
+  for (const int extra : {0, 1}) {
+    const std::size_t need = bdd_f64_epoch_storage_bytes(11, 3);
+    std::vector<unsigned char> raw(need + 64 + 8, 0xEE);
+    auto* base = raw.data() + (8 - reinterpret_cast<std::uintptr_t>(raw.data()) % 8) % 8;
+    auto* d = reinterpret_cast<bdd_detector*>(base);
+    if (extra == 0) {
+      CHECK(bdd_f64_epoch_init(d, need - 1, 11, 3) == BDD_STORAGE_TOO_SMALL);
+      CHECK(bdd_f64_epoch_update(d, 0, 0, 0.0, 0) == BDD_NOT_INITIALISED);  // and the refusal wrote nothing
+    }
+    REQUIRE(bdd_f64_epoch_init(d, need, 11, 3) == BDD_OK);
+    std::vector<double> q(33, 1.0);
+    REQUIRE(bdd_f64_epoch_configure(d, q.data(), 0.5, 0.2, 100, nullptr) == BDD_OK);
+    for (std::size_t t = 0; t < 3000; ++t) REQUIRE(bdd_f64_epoch_update(d, t % 11, t % 3, 1.0, (t + 1) % 11) == BDD_OK);
+    for (std::size_t k = need; k < need + 64; ++k) REQUIRE(base[k] == 0xEE);
+  }
+}
+
+TEST_CASE_TEMPLATE("C API: every family gives the C++ detector's statuses - alarms and snapshot bytes", Api,
+                   bdd_q16_paper_api, bdd_q16_sequential_api, bdd_q16_epoch_api, bdd_f32_paper_api,
+                   bdd_f32_sequential_api, bdd_f32_epoch_api, bdd_f64_paper_api, bdd_f64_sequential_api,
+                   bdd_f64_epoch_api) {
+  using cpp = typename Api::cpp;
+  using value = typename cpp::value_type;
+  constexpr bool epoch = std::is_same_v<cpp, bdd::epoch_detector<3, 2, value>>;
+  buffer storage(Api::storage_bytes(3, 2));
+  bdd_detector* d = storage.get();
+  REQUIRE(Api::init(d, storage.size(), 3, 2) == BDD_OK);
+  bdd_sequential_options o = {0.05, 1.0, 64.0};
+  bdd::sequential_options so;
+  cpp c;
+  const std::uint64_t samples = epoch ? 200 : 40;
+  REQUIRE(Api::configure(d, &q3x2[0][0], 0.4, 0.2, samples, &o) == BDD_OK);
+  if constexpr (epoch) {
+    REQUIRE(c.configure_from_double(q3x2, 0.4, 0.2, samples, so) == bdd::status::ok);
+  } else if constexpr (cpp::threshold_type::prunes) {
+    REQUIRE(c.configure_from_double(q3x2, 0.4, 0.2, samples) == bdd::status::ok);
+  } else {
+    REQUIRE(c.configure_from_double(q3x2, 0.4, 0.2, samples, so) == bdd::status::ok);
+  }
+  test::rng g(17);
+  for (int t = 0; t < 2000; ++t) {
+    const std::size_t x = g.below(4), u = g.below(2), xn = g.below(3);  // x = 3: a refused sample
+    const double r = g.uniform(0.0, 4.0) + (t > 1000 && x == 1 && u == 1 ? -3.0 : 0.0);
+    const value v = test::from_double<value>(r);
+    typename Api::reward cr;
+    if constexpr (bdd::is_fixed_v<value>) {
+      cr = v.raw();
+    } else {
+      cr = v;
+    }
+    REQUIRE(static_cast<int>(Api::update(d, x, u, cr, xn)) == static_cast<int>(c.update(x, u, v, xn)));
+    REQUIRE(Api::breached(d) == c.breached());
+  }
+  CHECK(c.breached());
+  bdd_alarm a;
+  REQUIRE(Api::alarm(d, &a) == BDD_OK);
+  CHECK(a.raised == c.alarm().raised);
+  CHECK(a.sample == c.alarm().sample);
+  CHECK(a.x == c.alarm().x);
+  CHECK(a.u == c.alarm().u);
+  CHECK(a.statistic == bdd::numeric_traits<value>::to_double(c.alarm().statistic));
+  if constexpr (epoch) CHECK(a.window == c.alarm().window);
+  bdd_verdict v;
+  REQUIRE(Api::check(d, &v) == BDD_OK);
+  CHECK(v.breach == c.check().breach);
+  CHECK(v.threshold == bdd::numeric_traits<value>::to_double(c.check().threshold));
+  CHECK(Api::samples(d) == c.samples());
+  CHECK(Api::rejections(d, BDD_BAD_STATE) == c.rejections(bdd::status::bad_state));
+  CHECK(Api::rejections(d, BDD_BAD_STATE) > 0);
+  REQUIRE(Api::snapshot_size(d) == bdd::snapshot_size<cpp>);
+  bytes from_c(Api::snapshot_size(d)), from_cpp(bdd::snapshot_size<cpp>);
+  REQUIRE(Api::save(d, from_c.data(), from_c.size()) == BDD_SNAPSHOT_OK);
+  REQUIRE(bdd::save_snapshot(c, from_cpp.data(), from_cpp.size()) == bdd::snapshot_status::ok);
+  CHECK(from_c == from_cpp);
+  CHECK(Api::save(d, from_c.data(), from_c.size() - 1) == BDD_SNAPSHOT_BUFFER_TOO_SMALL);
+  CHECK(Api::restore(d, from_cpp.data(), from_cpp.size()) == BDD_SNAPSHOT_OK);
+}
+
+TEST_CASE_TEMPLATE("C API: a buffer init has not accepted is refused by every function", Api, bdd_q16_paper_api,
+                   bdd_q16_epoch_api, bdd_f32_sequential_api, bdd_f64_paper_api) {
+  for (const std::uint64_t fill : {0ull, 0x5A5A5A5A5A5A5A5Aull, ~0ull}) {
+    buffer storage(Api::storage_bytes(3, 2));
+    for (auto& w : storage.words) w = fill;
+    bdd_detector* d = storage.get();
+    const std::vector<std::uint64_t> before = storage.words;
+    CHECK(Api::configure(d, &q3x2[0][0], 0.4, 0.2, 100, nullptr) == BDD_NOT_INITIALISED);
+    CHECK(Api::update(d, 0, 0, typename Api::reward{}, 0) == BDD_NOT_INITIALISED);
+    CHECK(Api::breached(d));  // fail closed
+    bdd_alarm a;
+    bdd_verdict v;
+    CHECK(Api::alarm(d, &a) == BDD_NOT_INITIALISED);
+    CHECK(Api::check(d, &v) == BDD_NOT_INITIALISED);
+    CHECK(Api::samples(d) == 0);
+    CHECK(Api::rejections(d, BDD_BAD_STATE) == 0);
+    CHECK(Api::snapshot_size(d) == 0);
+    std::uint8_t b[64] = {};
+    CHECK(Api::save(d, b, sizeof b) == BDD_SNAPSHOT_NOT_CONFIGURED);
+    CHECK(Api::restore(d, b, sizeof b) == BDD_SNAPSHOT_NOT_CONFIGURED);
+    CHECK(storage.words == before);  // nothing written
+  }
+  // A detector's bytes copied to another buffer are not a detector there; another family's functions
+  // do not take it either.
+  buffer one(Api::storage_bytes(3, 2)), two(Api::storage_bytes(3, 2));
+  REQUIRE(Api::init(one.get(), one.size(), 3, 2) == BDD_OK);
+  REQUIRE(Api::configure(one.get(), &q3x2[0][0], 0.4, 0.2, 100, nullptr) == BDD_OK);
+  two.words = one.words;
+  CHECK(Api::update(two.get(), 0, 0, typename Api::reward{}, 0) == BDD_NOT_INITIALISED);
+  CHECK(Api::update(one.get(), 0, 0, typename Api::reward{}, 0) == BDD_OK);
+  if constexpr (!std::is_same_v<Api, bdd_f64_paper_api>) {
+    CHECK(bdd_f64_paper_update(one.get(), 0, 0, 0.0, 0) == BDD_NOT_INITIALISED);
+  }
+  CHECK(Api::init(one.get(), one.size(), 0, 2) == BDD_BAD_SHAPE);
+  CHECK(Api::update(one.get(), 0, 0, typename Api::reward{}, 0) == BDD_OK);  // a refused init changed nothing
+}
+
+TEST_CASE("C API: raw Q16.16 observers report the C++ detector's raw values") {
+  buffer storage(bdd_q16_sequential_storage_bytes(3, 2));
+  bdd_detector* d = storage.get();
+  REQUIRE(bdd_q16_sequential_init(d, storage.size(), 3, 2) == BDD_OK);
+  auto c = bdd::detector<3, 2, bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>>();
+  REQUIRE(c.configure_from_double(q3x2, 0.4, 0.2, 0, {}) == bdd::status::ok);
+  REQUIRE(bdd_q16_sequential_configure(d, &q3x2[0][0], 0.4, 0.2, 0, nullptr) == BDD_OK);
+  for (int k = 0; k < 40; ++k) {
+    REQUIRE(bdd_q16_sequential_update(d, 1, 0, bdd::q16_16(3.4).raw(), 2) == BDD_OK);
+    REQUIRE(c.update(1, 0, bdd::q16_16(3.4), 2) == bdd::status::ok);
+  }
+  bdd_verdict_q16 v;
+  bdd_alarm_q16 a;
+  REQUIRE(bdd_q16_sequential_check_raw(d, &v) == BDD_OK);
+  REQUIRE(bdd_q16_sequential_alarm_raw(d, &a) == BDD_OK);
+  CHECK(v.threshold == c.check().threshold.raw());
+  CHECK(v.bound == c.check().bound.raw());
+  CHECK(v.max_abs_mean == c.check().max_abs_mean.raw());
+  CHECK(v.threshold != v.bound);
+  CHECK(a.raised == c.breached());
+  CHECK(a.statistic == c.alarm().statistic.raw());
+  CHECK(bdd_q16_sequential_check_raw(d, nullptr) == BDD_NO_STORAGE);
 }

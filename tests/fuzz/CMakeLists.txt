@@ -17,7 +17,7 @@ foreach(target IN ITEMS detector fixed epoch readers snapshot args c_api)
     target_include_directories(fuzz_args PRIVATE ${PROJECT_SOURCE_DIR}/examples/bdd-sim)
   endif()
   if(target STREQUAL "c_api")  # the C example's two detector types, defined in C++
-    target_sources(fuzz_c_api PRIVATE ${PROJECT_SOURCE_DIR}/examples/c/monitors.cpp)
+    target_sources(fuzz_c_api PRIVATE ${PROJECT_SOURCE_DIR}/examples/c/bdd_c.cpp)
     target_include_directories(fuzz_c_api PRIVATE ${PROJECT_SOURCE_DIR}/examples/c)
   endif()
   # New inputs go to a scratch folder; the committed corpus is only read.

@@ -369,6 +369,21 @@ file(READ ${WORK}/grid-train/q_hat.hpp grid_header)
 if(NOT grid_header MATCHES "q_hat_q16_16.25..4. = ")
   message(FATAL_ERROR "train --mdp gridworld: the header does not hold a 25x4 table")
 endif()
+# the C header: C99 with warnings as errors takes it, and it configures the C interface's detector
+file(WRITE ${WORK}/grid-train/use.c "#include <bdd/bdd.h>\n#include \"q_hat.h\"\n"
+     "static const int32_t q_raw[BDD_EXPORT_STATES][BDD_EXPORT_ACTIONS] = BDD_EXPORT_Q_HAT_Q16_16;\n"
+     "static const int32_t discounted_raw[BDD_EXPORT_STATES] = BDD_EXPORT_DISCOUNTED_VALUE_Q16_16;\n"
+     "static const double q_hat[BDD_EXPORT_STATES][BDD_EXPORT_ACTIONS] = BDD_EXPORT_Q_HAT;\n"
+     "static uint64_t storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, BDD_EXPORT_STATES, BDD_EXPORT_ACTIONS)];\n"
+     "int configure(void) {\n  bdd_detector* d = (bdd_detector*)storage;\n"
+     "  if (bdd_q16_paper_init(d, sizeof storage, BDD_EXPORT_STATES, BDD_EXPORT_ACTIONS) != BDD_OK) return 1;\n"
+     "  if (q_hat[0][0] > 1e9) return 2;\n"
+     "  return (int)bdd_q16_paper_configure_raw(d, &q_raw[0][0], discounted_raw, BDD_EXPORT_BOUND_Q16_16, 100, NULL);\n}\n")
+execute_process(COMMAND ${CC} -std=c99 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -I${SOURCE}/include
+                        -I${WORK}/grid-train ${WORK}/grid-train/use.c RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "train --mdp gridworld: C99 refuses q_hat.h: ${err}")
+endif()
 file(WRITE ${WORK}/grid-steps.csv "0,1,1,8
 1,1,2,9
 2,2,7,9

@@ -50,6 +50,10 @@ bool read_text_file(const std::string& path, std::string& out, std::string& erro
 /// gamma, epsilon_bar and the security bound, in namespace `ns`. Freestanding: <cstddef>/<cstdint>.
 std::string format_firmware_header(const q_table& q, double gamma, double epsilon_bar, const std::string& ns,
                                    const std::string& provenance);
+/// The same tables for C (C99): macros named PREFIX_... (the prefix upper-cased) -- the shape, gamma,
+/// epsilon_bar, the bounds, and the tables as initialisers for arrays the firmware defines.
+std::string format_firmware_c_header(const q_table& q, double gamma, double epsilon_bar, const std::string& prefix,
+                                     const std::string& provenance);
 
 }  // namespace bdd::sim
 
