@@ -52,6 +52,6 @@ set(virt_flash_max 41300)                           # 37552: with the snapshot a
 set(virt_ram_max 1765)                              # 1608
 set(virt_config_raw_flash_max 5900)                 # 5360 (from double: 9960)
 # save_snapshot + restore_snapshot for detector<11, 3, q16_16>: flash they add to the minimal monitor
-set(mps2-an386_snapshot_flash_max 3370)             # 3248: restore rebuilds the warm-up's end and checks the latch and the record, save completes the record
-set(microbit_snapshot_flash_max 3540)               # 3488
+set(mps2-an386_snapshot_flash_max 3370)             # 3080: restore rebuilds the warm-up's end and checks the latch and the record, save completes the record
+set(microbit_snapshot_flash_max 3540)               # 3192
 set(virt_snapshot_flash_max 4110)                   # 3736: GCC inlines restore_snapshot into its one caller no longer (its size limit)
