@@ -4,8 +4,15 @@ include(doctest)
 
 # ---- unit suites --------------------------------------------------------------------------------
 set(bdd_unit_sources main.cpp fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp epoch_detector.cpp
-                     fail_closed.cpp snapshot.cpp dynamic_extents.cpp)
-add_executable(bdd_tests ${bdd_unit_sources})
+                     fail_closed.cpp snapshot.cpp)
+# The run-time shapes against the compile-time ones: in the two layouts targets build (the default, and
+# ARMv6-M's below), not in the two mixed ones. It instantiates both detectors at three shapes in every
+# mode and arithmetic; under the sanitizers -O1 halves its build (GCC's ASan: 110 s -> 67 s).
+set(bdd_dynamic_sources dynamic_extents.cpp)
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set_source_files_properties(dynamic_extents.cpp PROPERTIES COMPILE_OPTIONS "-O1")
+endif()
+add_executable(bdd_tests ${bdd_unit_sources} ${bdd_dynamic_sources})
 target_link_libraries(bdd_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
 target_compile_definitions(bdd_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
 doctest_discover_tests(bdd_tests TEST_PREFIX "unit: " PROPERTIES LABELS unit)
@@ -23,7 +30,11 @@ foreach(layout IN ITEMS 00 10 01)  # BDD_FIXED_SUMS_RETURNS, BDD_FOLD_CAP_INTO_T
   string(SUBSTRING ${layout} 0 1 sums_returns)
   string(SUBSTRING ${layout} 1 1 fold_cap)
   set(suite bdd_tests_sums_returns${sums_returns}_fold_cap${fold_cap})
-  add_executable(${suite} ${bdd_unit_sources})
+  if(layout STREQUAL "00")
+    add_executable(${suite} ${bdd_unit_sources} ${bdd_dynamic_sources})
+  else()
+    add_executable(${suite} ${bdd_unit_sources})
+  endif()
   target_link_libraries(${suite} PRIVATE bdd::bdd doctest::doctest bdd_warnings)
   target_compile_definitions(${suite} PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS
                                               BDD_FIXED_SUMS_RETURNS=${sums_returns} BDD_FOLD_CAP_INTO_T_C=${fold_cap})

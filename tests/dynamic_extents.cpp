@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // tests/dynamic_extents.cpp -- a detector whose shape is given at run time, on caller storage: the
 // same verdicts, alarms, refusals and snapshot bytes as the compile-time detector of that shape, in
-// every mode and arithmetic; init()'s refusals; storage used exactly as storage_bytes() says.
+// every mode and arithmetic (at 1x1, 3x2 and 7x5); init()'s refusals; storage used exactly as storage_bytes() says.
 #include <doctest/doctest.h>
 
 #include <bdd/detector.hpp>
@@ -250,15 +250,15 @@ void epochs_agree_on_random_streams(std::uint64_t seed) {
 
 template <typename Value, typename Threshold>
 void all_shapes(std::uint64_t seed) {
+  // Three shapes (each instantiates both detectors and their snapshots: the suite compiles in four
+  // layouts and under two sanitizers), one of several words of warm-up bits.
   int alarms = 0;
-  for (std::uint64_t k = 0; k < 4; ++k) {
+  for (std::uint64_t k = 0; k < 6; ++k) {
     alarms += agree_on_random_streams<1, 1, Value, Threshold>(seed + k);
     alarms += agree_on_random_streams<3, 2, Value, Threshold>(seed + 10 + k);
-    alarms += agree_on_random_streams<11, 3, Value, Threshold>(seed + 20 + k);
     alarms += agree_on_random_streams<7, 5, Value, Threshold>(seed + 30 + k);  // 35 cells: two words of bits
-    alarms += agree_on_random_streams<33, 2, Value, Threshold>(seed + 40 + k);
   }
-  MESSAGE(alarms << " of 20 streams alarmed");
+  MESSAGE(alarms << " of 18 streams alarmed");
   CHECK(alarms >= 8);
 }
 
@@ -276,8 +276,7 @@ TEST_CASE_TEMPLATE("dynamic extents: sequential mode agrees bit for bit with the
 
 TEST_CASE_TEMPLATE("dynamic extents: the epoch detector agrees bit for bit with the compile-time one", Value, float,
                    double, bdd::q16_16) {
-  for (std::uint64_t k = 0; k < 3; ++k) {
-    epochs_agree_on_random_streams<1, 1, Value>(300 + k);
+  for (std::uint64_t k = 0; k < 4; ++k) {
     epochs_agree_on_random_streams<3, 2, Value>(310 + k);
     epochs_agree_on_random_streams<7, 5, Value>(320 + k);
   }
