@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // tests/dynamic_extents.cpp -- a detector whose shape is given at run time, on caller storage: the
 // same verdicts, alarms, refusals and snapshot bytes as the compile-time detector of that shape, in
-// every mode and arithmetic (at 1x1, 3x2 and 7x5); init()'s refusals; storage used exactly as storage_bytes() says.
+// every mode and arithmetic (at 1x1, 3x2 and 7x5), with the tables in the buffer or borrowed where the
+// caller keeps them; init()'s refusals; storage used exactly as storage_bytes() says.
 #include <doctest/doctest.h>
 
 #include <bdd/detector.hpp>
@@ -122,6 +123,35 @@ sample draw(const world& w, test::rng& g, std::uint64_t t, std::uint64_t attack_
   return s;
 }
 
+// A configured detector's own tables, as a caller keeps them for one that borrows its tables: raw
+// integers for fixed point (as `bdd-sim train` exports them), Value otherwise.
+template <typename Value>
+struct lent_tables {
+  using entry = typename bdd::detail::raw_entry<Value>::type;
+  std::vector<entry> q_hat, discounted_value;
+  entry bound{};
+  template <typename Detector>
+  explicit lent_tables(const Detector& d) : bound(bdd::detail::raw_entry<Value>::entry(d.bound())) {
+    for (std::size_t x = 0; x < d.state_count(); ++x) {
+      for (std::size_t u = 0; u < d.action_count(); ++u) {
+        q_hat.push_back(bdd::detail::raw_entry<Value>::entry(d.q_hat(x, u)));
+      }
+      discounted_value.push_back(bdd::detail::raw_entry<Value>::entry(d.discounted_value(x)));
+    }
+  }
+};
+
+// Lends the tables to a detector that borrows them: configure_from_raw for fixed point, else
+// configure_from_tables; `last` is min_samples for a detector, W for the epoch detector.
+template <typename Value, typename Borrower, typename Options>
+status lend(Borrower& b, const lent_tables<Value>& t, std::uint64_t last, const Options& options) {
+  if constexpr (bdd::is_fixed_v<Value>) {
+    return b.configure_from_raw(t.q_hat.data(), t.discounted_value.data(), t.bound, last, options);
+  } else {
+    return b.configure_from_tables(t.q_hat.data(), t.discounted_value.data(), t.bound, last, options);
+  }
+}
+
 template <typename Value>
 Value value_of(double r) {
   if constexpr (bdd::is_fixed_v<Value>) {
@@ -164,6 +194,15 @@ bool agree_on_random_streams(std::uint64_t seed) {
   REQUIRE(d->configure_from_double(w.q.data(), w.gamma, epsilon_bar, min_samples, options) == status::ok);
   REQUIRE(bdd::snapshot_fingerprint(*c) == bdd::snapshot_fingerprint(*d));
   REQUIRE(bdd::snapshot_bytes(*d) == bdd::snapshot_size<fixed_shape>);
+  // A third, on the compile-time detector's tables where the caller keeps them.
+  const lent_tables<Value> tables(*c);
+  auto b = std::make_unique<run_time>();
+  guarded_storage cells_only(run_time::storage_bytes(S, A, bdd::table_storage::borrowed));
+  REQUIRE(b->init(S, A, cells_only.data(), cells_only.bytes, bdd::table_storage::borrowed) == storage_status::ok);
+  REQUIRE(b->borrows_tables());
+  REQUIRE(b->configure_from_double(w.q.data(), w.gamma, epsilon_bar, min_samples, options) == status::bad_q_table);
+  REQUIRE(lend(*b, tables, min_samples, options) == status::ok);
+  REQUIRE(bdd::snapshot_fingerprint(*b) == bdd::snapshot_fingerprint(*c));
 
   const std::uint64_t length = 40 * S * A + 200;
   const std::uint64_t attack_at = g.below(length);
@@ -171,18 +210,25 @@ bool agree_on_random_streams(std::uint64_t seed) {
   for (std::uint64_t t = 0; t < length; ++t) {
     const sample s = draw(w, g, t, attack_at, shift);
     const Value r = value_of<Value>(s.r);
-    REQUIRE(c->update(s.x, s.u, r, s.x_next) == d->update(s.x, s.u, r, s.x_next));
+    const status expected = c->update(s.x, s.u, r, s.x_next);
+    REQUIRE(d->update(s.x, s.u, r, s.x_next) == expected);
+    REQUIRE(b->update(s.x, s.u, r, s.x_next) == expected);
     REQUIRE(c->breached() == d->breached());
+    REQUIRE(c->breached() == b->breached());
     if (t % 7 == 0 || c->breached()) {
       require_same_verdict(c->check(), d->check());
       require_same_alarm(c->alarm(), d->alarm());
+      require_same_verdict(c->check(), b->check());
+      require_same_alarm(c->alarm(), b->alarm());
     }
     if (t % 97 == 0) {
-      const bytes a = snapshot_of(*c), b = snapshot_of(*d);
-      REQUIRE(a == b);
+      const bytes a = snapshot_of(*c);
+      REQUIRE(snapshot_of(*d) == a);
+      REQUIRE(snapshot_of(*b) == a);
       // Across the two: the run-time detector restores the compile-time one's bytes and goes on.
       REQUIRE(bdd::restore_snapshot(*d, a.data(), a.size()) == snapshot_status::ok);
       REQUIRE(snapshot_of(*d) == a);
+      REQUIRE(bdd::restore_snapshot(*b, a.data(), a.size()) == snapshot_status::ok);
     }
   }
   for (std::size_t x = 0; x < S + 1; ++x) {
@@ -191,12 +237,18 @@ bool agree_on_random_streams(std::uint64_t seed) {
       REQUIRE(test::same_bits(c->mean(x, u), d->mean(x, u)));
       REQUIRE(c->pruned(x, u) == d->pruned(x, u));
       REQUIRE(test::same_bits(c->q_hat(x, u), d->q_hat(x, u)));
+      REQUIRE(test::same_bits(c->q_hat(x, u), b->q_hat(x, u)));
+      REQUIRE(test::same_bits(c->mean(x, u), b->mean(x, u)));
+      REQUIRE(test::same_bits(c->sum_as_double(x, u), b->sum_as_double(x, u)));
     }
+    REQUIRE(test::same_bits(c->discounted_value(x), b->discounted_value(x)));
   }
   for (std::uint8_t k = 0; k < bdd::status_count; ++k) {
     REQUIRE(c->rejections(static_cast<status>(k)) == d->rejections(static_cast<status>(k)));
   }
   REQUIRE(snapshot_of(*c) == snapshot_of(*d));
+  REQUIRE(snapshot_of(*c) == snapshot_of(*b));
+  REQUIRE(cells_only.guards_intact());
   const bool alarmed = c->breached();
   d->reset();
   c->reset();
@@ -223,14 +275,30 @@ void epochs_agree_on_random_streams(std::uint64_t seed) {
                                    options) == status::ok);
   REQUIRE(d->configure_from_double(w.q.data(), w.gamma, 0.4, epoch_length, options) == status::ok);
   REQUIRE(bdd::snapshot_bytes(*d) == bdd::snapshot_size<fixed_shape>);
+  // A third on borrowed tables: those a detector of the same configuration holds.
+  bdd::detector<S, A, Value, bdd::sequential_threshold<Value>> same_tables;
+  REQUIRE(same_tables.configure_from_double(*reinterpret_cast<const double(*)[S][A]>(w.q.data()), w.gamma, 0.4, 0,
+                                            options) == status::ok);
+  const lent_tables<Value> tables(same_tables);
+  auto b = std::make_unique<run_time>();
+  guarded_storage cells_only(run_time::storage_bytes(S, A, bdd::table_storage::borrowed));
+  REQUIRE(b->init(S, A, cells_only.data(), cells_only.bytes, bdd::table_storage::borrowed) == storage_status::ok);
+  REQUIRE(b->configure_from_double(w.q.data(), w.gamma, 0.4, epoch_length, options) == status::bad_q_table);
+  REQUIRE(lend(*b, tables, epoch_length, options) == status::ok);
+  REQUIRE(snapshot_of(*b) == snapshot_of(*c));
   const std::uint64_t length = 7 * epoch_length;
   const std::uint64_t attack_at = 3 * epoch_length + g.below(epoch_length);
   for (std::uint64_t t = 0; t < length; ++t) {
     const sample s = draw(w, g, t, attack_at, 8.0);  // a window's threshold is xi + r(T) at T <= 2W
     const Value r = value_of<Value>(s.r);
-    REQUIRE(c->update(s.x, s.u, r, s.x_next) == d->update(s.x, s.u, r, s.x_next));
+    const status expected = c->update(s.x, s.u, r, s.x_next);
+    REQUIRE(d->update(s.x, s.u, r, s.x_next) == expected);
+    REQUIRE(b->update(s.x, s.u, r, s.x_next) == expected);
     REQUIRE(c->breached() == d->breached());
+    REQUIRE(c->breached() == b->breached());
     if (t % 11 == 0 || c->breached()) {
+      require_same_verdict(c->check(), b->check());
+      require_same_alarm(c->alarm(), b->alarm());
       require_same_verdict(c->check(), d->check());
       REQUIRE(c->alarm().window == d->alarm().window);
       REQUIRE(c->alarm().bank == d->alarm().bank);
@@ -240,12 +308,16 @@ void epochs_agree_on_random_streams(std::uint64_t seed) {
     if (t % 131 == 0) {
       const bytes a = snapshot_of(*c);
       REQUIRE(a == snapshot_of(*d));
+      REQUIRE(a == snapshot_of(*b));
       REQUIRE(bdd::restore_snapshot(*d, a.data(), a.size()) == snapshot_status::ok);
+      REQUIRE(bdd::restore_snapshot(*b, a.data(), a.size()) == snapshot_status::ok);
     }
   }
   CHECK(c->breached());
   REQUIRE(snapshot_of(*c) == snapshot_of(*d));
+  REQUIRE(snapshot_of(*c) == snapshot_of(*b));
   REQUIRE(storage.guards_intact());
+  REQUIRE(cells_only.guards_intact());
 }
 
 template <typename Value, typename Threshold>
@@ -298,6 +370,83 @@ TEST_CASE("dynamic extents: storage_bytes is what the tables take - and 0 for a 
   CHECK(run_time::storage_bytes(65536, 257) == 0);
   // usable in a constant expression: a static buffer sized at compile time
   static_assert(bdd::dynamic_detector<float>::storage_bytes(4, 4) > 0);
+}
+
+TEST_CASE("dynamic extents: borrowed tables - the buffer holds the cells only") {
+  using run_time = bdd::dynamic_detector<bdd::q16_16>;
+  // 11x3 Q16.16 without Q-hat (33 x 4) and gamma * V-hat (11 x 4): sums, counts, warm-up bits.
+  CHECK(run_time::storage_bytes(11, 3, bdd::table_storage::borrowed) == 33 * 8 + 33 * 4 + 2 * 4);
+  CHECK(run_time::storage_bytes(11, 3) - run_time::storage_bytes(11, 3, bdd::table_storage::borrowed) == 44 * 4);
+  CHECK(bdd::dynamic_epoch_detector<bdd::q16_16>::storage_bytes(11, 3, bdd::table_storage::borrowed) ==
+        bdd::dynamic_epoch_detector<bdd::q16_16>::storage_bytes(11, 3) - 44 * 4);
+  CHECK(run_time::storage_bytes(0, 3, bdd::table_storage::borrowed) == 0);
+  static_assert(bdd::dynamic_detector<float>::storage_bytes(4, 4, bdd::table_storage::borrowed) > 0);
+}
+
+TEST_CASE("dynamic extents: a detector on borrowed tables reads them in place and refuses what it cannot hold") {
+  using run_time = bdd::dynamic_detector<bdd::q16_16>;
+  guarded_storage storage(run_time::storage_bytes(2, 2, bdd::table_storage::borrowed));
+  run_time d;
+  REQUIRE(d.init(2, 2, storage.data(), storage.bytes, bdd::table_storage::borrowed) == storage_status::ok);
+  // Before any table is lent: nothing to read, and every sample refused.
+  CHECK(d.borrows_tables());
+  CHECK(d.q_hat(1, 1).raw() == 0);
+  CHECK(d.discounted_value(1).raw() == 0);
+  CHECK(d.sum_as_double(1, 1) == 0.0);
+  CHECK_FALSE(d.check().breach);
+  CHECK(d.update(0, 0, bdd::q16_16(0.0), 1) == status::not_configured);
+  const std::int32_t q[4] = {65536, 2 * 65536, 3 * 65536, 4 * 65536};
+  const std::int32_t v[2] = {65536, 2 * 65536};
+  const bdd::q16_16 qv[4]{};
+  const bdd::q16_16 vv[2]{};
+  const double qd[4]{};
+  // Paths that compute or convert the tables have nowhere to put them.
+  CHECK(d.configure_from_double(qd, 0.5, 0.1) == status::bad_q_table);
+  CHECK(d.configure(qv, bdd::q16_16(0.5), bdd::q16_16(0.1)) == status::bad_q_table);
+  CHECK(d.configure_from_tables(qv, vv, bdd::q16_16(0.1)) == status::bad_q_table);
+  CHECK(d.configure_from_raw(static_cast<const std::int32_t*>(nullptr), v, 6554) == status::bad_q_table);
+  CHECK_FALSE(d.configured());
+  REQUIRE(d.configure_from_raw(q, v, 6554) == status::ok);
+  CHECK(d.q_hat(1, 0).raw() == 3 * 65536);
+  CHECK(d.discounted_value(1).raw() == 2 * 65536);
+  REQUIRE(d.update(1, 0, bdd::q16_16(1.0), 0) == status::ok);
+  CHECK(d.mean(1, 0).raw() == 3 * 65536 - 65536 - 65536);
+  // A refused configuration (an entry Q16.16 does not accept) keeps the tables it had.
+  const std::int32_t bad[4] = {0, 0, bdd::q16_16::raw_nan, 0};
+  CHECK(d.configure_from_raw(bad, v, 6554) == status::bad_q_table);
+  CHECK(d.q_hat(1, 0).raw() == 3 * 65536);
+  CHECK(d.visits(1, 0) == 1);
+  // Another table lent: read from then on.
+  const std::int32_t other[4] = {0, 0, 5 * 65536, 0};
+  REQUIRE(d.configure_from_raw(other, v, 6554) == status::ok);
+  CHECK(d.q_hat(1, 0).raw() == 5 * 65536);
+  CHECK(d.visits(1, 0) == 0);
+  // A snapshot taken on other tables does not restore here (the fingerprint covers the tables).
+  run_time e;
+  guarded_storage storage_e(run_time::storage_bytes(2, 2, bdd::table_storage::borrowed));
+  REQUIRE(e.init(2, 2, storage_e.data(), storage_e.bytes, bdd::table_storage::borrowed) == storage_status::ok);
+  REQUIRE(e.configure_from_raw(q, v, 6554) == status::ok);
+  const bytes snap = snapshot_of(e);
+  CHECK(bdd::restore_snapshot(d, snap.data(), snap.size()) == snapshot_status::other_configuration);
+  CHECK(storage.guards_intact());
+  CHECK(storage_e.guards_intact());
+}
+
+TEST_CASE("dynamic extents: a float epoch detector borrows its tables too") {
+  using run_time = bdd::dynamic_epoch_detector<float>;
+  guarded_storage storage(run_time::storage_bytes(2, 2, bdd::table_storage::borrowed));
+  run_time e;
+  REQUIRE(e.init(2, 2, storage.data(), storage.bytes, bdd::table_storage::borrowed) == storage_status::ok);
+  const float q[4] = {1, 2, 3, 4};
+  const float v[2] = {1, 2};
+  const double qd[4]{};
+  bdd::sequential_options o;
+  o.sigma = 1.0;
+  CHECK(e.configure_from_double(qd, 0.5, 0.1, 100, o) == status::bad_q_table);
+  REQUIRE(e.configure_from_tables(q, v, 0.2f, 100, o) == status::ok);
+  REQUIRE(e.update(1, 0, 1.0f, 0) == status::ok);
+  CHECK(e.mean(1, 0) == 3.0f - 1.0f - 1.0f);
+  CHECK(storage.guards_intact());
 }
 
 TEST_CASE_TEMPLATE("dynamic extents: init refuses a bad shape or buffer and changes nothing", Value, float, double,

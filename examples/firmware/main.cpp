@@ -12,7 +12,12 @@
 // saves a snapshot to RAM that the reset keeps (bdd_retained, the linker script's), and resets the
 // board. Booting again, it finds the snapshot, configures the detector as always, restores, feeds
 // the rest, and must reach the host's verdict and the host's very snapshot bytes (their CRC-32).
+//
+// Tables in flash: a run-time Q16.16 detector of the same shape whose buffer holds only the cells
+// reads Q-hat and gamma * V-hat where the exported header keeps them (constant arrays: .rodata, in
+// flash), and must give the same verdicts and snapshot bytes as the compile-time detector.
 #include <bdd/detector.hpp>
+#include <bdd/extents.hpp>
 #include <bdd/snapshot.hpp>
 
 #include "q_hat.hpp"
@@ -35,6 +40,10 @@ namespace {
 // Static storage: the detectors live in .bss, placed by the linker, not on the stack.
 q16_monitor q16_detector;
 bdd::detector<11, 3, float> f32_detector;
+using borrowing_monitor = bdd::dynamic_detector<bdd::q16_16>;
+borrowing_monitor borrowing_detector;
+alignas(bdd::storage_alignment) unsigned char cells_only[borrowing_monitor::storage_bytes(
+    bdd_firmware_q::states, bdd_firmware_q::actions, bdd::table_storage::borrowed)];
 
 char line[160];
 unsigned used = 0;
@@ -89,6 +98,10 @@ bdd::status configure(q16_monitor& d) {
   return d.configure_from_raw(bdd_firmware_q::q_hat_q16_16, bdd_firmware_q::discounted_value_q16_16,
                               bdd_firmware_q::bound_q16_16);
 }
+bdd::status configure(borrowing_monitor& d) {
+  return d.configure_from_raw(&bdd_firmware_q::q_hat_q16_16[0][0], bdd_firmware_q::discounted_value_q16_16,
+                              bdd_firmware_q::bound_q16_16);
+}
 bdd::status configure(bdd::detector<11, 3, float>& d) {
   return d.configure_from_double(bdd_firmware_q::q_hat, bdd_firmware_q::gamma, bdd_firmware_q::epsilon_bar);
 }
@@ -111,7 +124,8 @@ bdd::q16_16 q16_reward(unsigned r) { return bdd::q16_16(static_cast<int>(r)); }
 
 // The CRC-32 that ends a snapshot of the detector: equal to the host's, the bytes are the host's.
 // The snapshot is written to the retained region (what it holds is rewritten before every reset).
-bool snapshot_matches_host(const q16_monitor& d, std::uint32_t host_crc) {
+template <typename Monitor>
+bool snapshot_matches_host(const Monitor& d, std::uint32_t host_crc) {
   std::uint8_t* const bytes = bdd_retained.snapshot;
   constexpr unsigned size = sizeof bdd_retained.snapshot;
   if (bdd::save_snapshot(d, bytes, size) != bdd::snapshot_status::ok) return false;
@@ -138,19 +152,39 @@ bdd::verdict<typename Detector::value_type> consistent_check(const Detector& d) 
   return copy.check();
 }
 
+template <typename Monitor>
+bool matches_host(const Monitor& d, const bdd::verdict<bdd::q16_16>& v, const bdd_firmware_data::expected_q16& want) {
+  return v.breach == want.breach && v.x == want.x && v.u == want.u && v.sign == want.sign &&
+         v.max_abs_mean.raw() == want.max_abs_mean_raw && v.cells_kept == want.cells_kept &&
+         snapshot_matches_host(d, want.snapshot_crc);
+}
+
 bool run_q16(const char* name, const bdd_firmware_data::transition (&tr)[bdd_firmware_data::steps],
              const bdd_firmware_data::expected_q16& want) {
   const bool fed = replay(q16_detector, tr, q16_reward);
   const auto v = consistent_check(q16_detector);
-  const bool ok = fed && v.breach == want.breach && v.x == want.x && v.u == want.u && v.sign == want.sign &&
-                  v.max_abs_mean.raw() == want.max_abs_mean_raw && v.cells_kept == want.cells_kept &&
-                  snapshot_matches_host(q16_detector, want.snapshot_crc);
+  const bool ok = fed && matches_host(q16_detector, v, want);
   put_verdict("q16_16 ", name, v);
   put(" max_abs_mean_raw=");
   put_int(v.max_abs_mean.raw());
   put(" host=");
   put_int(want.max_abs_mean_raw);
   put(ok ? " ok\n" : " MISMATCH\n");
+  flush();
+  return ok;
+}
+
+// The run-time detector on the tables in flash (init again: every run starts from clear cells).
+bool run_borrowing(const char* name, const bdd_firmware_data::transition (&tr)[bdd_firmware_data::steps],
+                   const bdd_firmware_data::expected_q16& want) {
+  const bool initialised =
+      borrowing_detector.init(bdd_firmware_q::states, bdd_firmware_q::actions, cells_only, sizeof cells_only,
+                              bdd::table_storage::borrowed) == bdd::storage_status::ok;
+  const bool fed = initialised && borrowing_detector.borrows_tables() && replay(borrowing_detector, tr, q16_reward);
+  const auto v = borrowing_detector.check();
+  const bool ok = fed && matches_host(borrowing_detector, v, want);
+  put_verdict("q16_16, tables in flash ", name, v);
+  put(ok ? " same verdict and snapshot as the host ok\n" : " MISMATCH\n");
   flush();
   return ok;
 }
@@ -198,10 +232,7 @@ bool restore_and_finish() {
   ok = restored == bdd::snapshot_status::ok && q16_detector.samples() == cut_at && ok;
   ok = feed(q16_detector, bdd_firmware_data::spoofed, cut_at, bdd_firmware_data::steps, q16_reward) && ok;
   const auto v = q16_detector.check();
-  const auto& want = bdd_firmware_data::spoofed_q16;
-  ok = ok && v.breach == want.breach && v.x == want.x && v.u == want.u && v.sign == want.sign &&
-       v.max_abs_mean.raw() == want.max_abs_mean_raw && v.cells_kept == want.cells_kept &&
-       snapshot_matches_host(q16_detector, want.snapshot_crc);
+  ok = ok && matches_host(q16_detector, v, bdd_firmware_data::spoofed_q16);
   bdd_retained.snapshot[0] = 0;  // consumed: the next boot starts afresh
   put("after reset: restore=");
   put(bdd::to_string(restored));
@@ -227,6 +258,8 @@ int main() {
   bool ok = true;
   ok = run_q16("clean", bdd_firmware_data::clean, bdd_firmware_data::clean_q16) && ok;
   ok = run_q16("spoofed", bdd_firmware_data::spoofed, bdd_firmware_data::spoofed_q16) && ok;
+  ok = run_borrowing("clean", bdd_firmware_data::clean, bdd_firmware_data::clean_q16) && ok;
+  ok = run_borrowing("spoofed", bdd_firmware_data::spoofed, bdd_firmware_data::spoofed_q16) && ok;
   ok = run_f32("clean", bdd_firmware_data::clean, bdd_firmware_data::clean_f32) && ok;
   ok = run_f32("spoofed", bdd_firmware_data::spoofed, bdd_firmware_data::spoofed_f32) && ok;
   save_and_reset(ok);

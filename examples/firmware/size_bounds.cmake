@@ -15,8 +15,8 @@ set(mps2-an386_q16_sizeof_max 752)                  # 752: the state is exact, n
 set(mps2-an386_f32_sizeof_max 752)                  # 752
 set(mps2-an386_q16_sequential_sizeof_max 928)       # 928
 set(mps2-an386_q16_epoch_sizeof_max 2472)           # 2472: three banks (the next window's prepared meanwhile) and the table's job
-set(mps2-an386_flash_max 34100)                     # 30972: with the snapshot across a reset
-set(mps2-an386_ram_max 1765)                        # 1604
+set(mps2-an386_flash_max 39300)                     # 35756: with the snapshot across a reset and the run-time detector on tables in flash
+set(mps2-an386_ram_max 2530)                        # 2296: 620 of it the run-time detector and its cells
 
 set(microbit_q16_update_max 572)                    # 520: the latch's 16x16-bit products inline (no libgcc)
 set(microbit_q16_check_max 717)                     # 652
@@ -30,8 +30,8 @@ set(microbit_q16_sizeof_max 752)                    # 752
 set(microbit_f32_sizeof_max 752)                    # 752
 set(microbit_q16_sequential_sizeof_max 928)         # 928
 set(microbit_q16_epoch_sizeof_max 2472)             # 2472
-set(microbit_flash_max 43200)                       # 39312: with the snapshot across a reset
-set(microbit_ram_max 1765)                          # 1604
+set(microbit_flash_max 50500)                       # 45880: with the snapshot across a reset and the run-time detector
+set(microbit_ram_max 2520)                          # 2288
 # A minimal q16_16 monitor configured from raw tables (config_probe.cpp; from double: 5288 / 9896)
 set(mps2-an386_config_raw_flash_max 4640)           # 4216: the warm-up's end (per-cell bits, record completion) is linked in
 set(microbit_config_raw_flash_max 5900)             # 5360
@@ -48,10 +48,19 @@ set(virt_q16_sizeof_max 752)                        # 752
 set(virt_f32_sizeof_max 752)                        # 752
 set(virt_q16_sequential_sizeof_max 928)             # 928
 set(virt_q16_epoch_sizeof_max 2472)                 # 2472
-set(virt_flash_max 41300)                           # 37552: with the snapshot across a reset
-set(virt_ram_max 1765)                              # 1608
+set(virt_flash_max 47900)                           # 43544: with the snapshot across a reset and the run-time detector
+set(virt_ram_max 2530)                              # 2296
 set(virt_config_raw_flash_max 5900)                 # 5360 (from double: 9960)
 # save_snapshot + restore_snapshot for detector<11, 3, q16_16>: flash they add to the minimal monitor
 set(mps2-an386_snapshot_flash_max 3370)             # 3080: restore rebuilds the warm-up's end and checks the latch and the record, save completes the record
 set(microbit_snapshot_flash_max 3540)               # 3192
 set(virt_snapshot_flash_max 4110)                   # 3736: GCC inlines restore_snapshot into its one caller no longer (its size limit)
+# RAM of a run-time Q16.16 detector whose tables are borrowed (in flash): the object and its buffer of
+# cells, exact (no margin), at 11x3 and 256x16. With the tables in the buffer: 796 and 67288 (M0+: 788,
+# 67280); the compile-time detector: 752 and 67248 (M0+: 67240).
+set(mps2-an386_ram_tables_in_flash_11x3_max 620)
+set(mps2-an386_ram_tables_in_flash_256x16_max 49880)
+set(microbit_ram_tables_in_flash_11x3_max 612)
+set(microbit_ram_tables_in_flash_256x16_max 49872)
+set(virt_ram_tables_in_flash_11x3_max 620)
+set(virt_ram_tables_in_flash_256x16_max 49880)

@@ -142,6 +142,31 @@ struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C !
   alarm_record<Value> alarm{};
   Threshold threshold{};
 };
+
+// A run-time shape's tables hold Value's raw representation (fixed point: its integer), so that they
+// can be a caller's own constant arrays (table_storage::borrowed, read in place).
+template <typename Value, bool = is_fixed_v<Value>>
+struct raw_entry {
+  using type = Value;
+  static constexpr Value value(Value e) noexcept { return e; }
+  static constexpr Value entry(Value v) noexcept { return v; }
+};
+template <typename Value>
+struct raw_entry<Value, true> {
+  using type = typename Value::storage_type;
+  static constexpr Value value(type e) noexcept { return Value::from_raw(e); }
+  static constexpr type entry(Value v) noexcept { return v.raw(); }
+};
+
+// Where the tables a detector writes at configure are: its own arrays (a compile-time shape: nothing
+// here, an empty base), or for a run-time shape the part of the caller's buffer they were carved
+// from, null when the detector borrows the caller's tables instead.
+template <bool Dynamic, typename Entry>
+struct table_home {};
+template <typename Entry>
+struct table_home<true, Entry> {
+  Entry* writable = nullptr;
+};
 }  // namespace detail
 
 template <std::size_t States, std::size_t Actions, typename Value>
@@ -152,7 +177,8 @@ class epoch_detector;
 /// dynamic_extent for a shape given at run time with caller-owned storage (extents.hpp; the alias
 /// dynamic_detector below).
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold = paper_threshold<Value>>
-class detector : detail::extents<States, Actions> {
+class detector : detail::extents<States, Actions>,
+                 detail::table_home<States == dynamic_extent, typename detail::raw_entry<Value>::type> {
   static_assert((States == dynamic_extent) == (Actions == dynamic_extent),
                 "both extents are given at compile time, or both at run time");
   static_assert(States >= 1 && Actions >= 1, "a detector needs at least one state and one action");
@@ -198,27 +224,39 @@ class detector : detail::extents<States, Actions> {
   std::uint64_t sample_limit() const noexcept { return static_cast<std::uint64_t>(cell_count()) * max_visits; }
 
   /// The bytes of caller storage a run-time detector of this shape needs (0 for a shape it does not
-  /// take); see extents.hpp. The storage holds the cells, Q-hat, gamma * V-hat and the warm-up bits.
+  /// take); see extents.hpp. The storage holds the cells, the warm-up bits and, unless the detector
+  /// borrows them (table_storage::borrowed), Q-hat and gamma * V-hat.
   template <bool D = dynamic, typename = std::enable_if_t<D>>
-  static constexpr std::size_t storage_bytes(std::size_t n_states, std::size_t n_actions) noexcept {
+  static constexpr std::size_t storage_bytes(std::size_t n_states, std::size_t n_actions,
+                                             table_storage tables = table_storage::in_buffer) noexcept {
     if (!shape::valid(n_states, n_actions)) return 0;
     detail::storage_layout layout;
-    lay_out(layout, n_states, n_actions, nullptr, nullptr);
+    lay_out(layout, n_states, n_actions, tables, nullptr, nullptr);
     return layout.used();
   }
   /// Gives a run-time detector its shape and storage: `bytes` at `storage` (at least
-  /// storage_bytes(states, actions), aligned to storage_alignment), which it clears. The detector
-  /// is then unconfigured, its refusal counts zero. A refusal changes nothing.
+  /// storage_bytes(states, actions, tables), aligned to storage_alignment), which it clears. The
+  /// detector is then unconfigured, its refusal counts zero. A refusal changes nothing.
   template <bool D = dynamic, typename = std::enable_if_t<D>>
-  storage_status init(std::size_t n_states, std::size_t n_actions, void* storage, std::size_t bytes) noexcept {
-    const storage_status s =
-        detail::check_storage(shape::valid(n_states, n_actions), storage, bytes, storage_bytes(n_states, n_actions));
+  storage_status init(std::size_t n_states, std::size_t n_actions, void* storage, std::size_t bytes,
+                      table_storage tables = table_storage::in_buffer) noexcept {
+    const storage_status s = detail::check_storage(shape::valid(n_states, n_actions), storage, bytes,
+                                                   storage_bytes(n_states, n_actions, tables));
     if (s != storage_status::ok) return s;
     detail::storage_layout layout{static_cast<unsigned char*>(storage)};
-    lay_out(layout, n_states, n_actions, this, &bank_);
+    lay_out(layout, n_states, n_actions, tables, this, &bank_);
     this->set(n_states, n_actions);
     unconfigure();
     return storage_status::ok;
+  }
+  /// Whether the detector reads Q-hat and gamma * V-hat where the caller keeps them (a run-time shape
+  /// initialised with table_storage::borrowed).
+  bool borrows_tables() const noexcept {
+    if constexpr (dynamic) {
+      return this->writable == nullptr && cell_count() != 0;
+    } else {
+      return false;
+    }
   }
 
   /// Not configured: every update() is refused with status::not_configured until configure().
@@ -283,11 +321,15 @@ class detector : detail::extents<States, Actions> {
   /// configure_from_double() gives from the same Q-hat, gamma and epsilon_bar. Validated as the
   /// others: every entry accepted by Value (bad_q_table), xi at most largest_threshold()
   /// (bad_epsilon_bar), min_samples at most max_samples (bad_min_samples); a refusal changes nothing.
+  /// A detector that borrows its tables (table_storage::borrowed) keeps these very tables and reads
+  /// them in place from now on -- for fixed point, only configure_from_raw's raw tables can be read
+  /// so (a fixed-point Value's tables are then bad_q_table).
   status configure_from_tables(matrix<Value> q_hat, vector<Value> discounted_value, Value bound,
                                std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept {
     if (const status s = unreadable(q_hat, discounted_value); s != status::ok) return record(s);
     return record(configure_in_tables(
-        entries(q_hat), [&](std::size_t k) { return discounted_value[k]; }, bound, min_samples, options));
+        entries(q_hat), [&](std::size_t k) { return discounted_value[k]; }, bound, min_samples, options,
+        any_threshold{}, borrowable(q_hat, discounted_value)));
   }
   /// The same from the raw values of a fixed-point Value (the exported header's q_hat_q16_16,
   /// discounted_value_q16_16 and bound_q16_16 for bdd::q16_16), read in place: no copy on the stack.
@@ -299,7 +341,8 @@ class detector : detail::extents<States, Actions> {
     const auto raw = entries(q_hat);
     return record(configure_in_tables([&](std::size_t k, std::size_t j) { return V::from_raw(raw(k, j)); },
                                       [&](std::size_t k) { return V::from_raw(discounted_value[k]); },
-                                      V::from_raw(bound), min_samples, options));
+                                      V::from_raw(bound), min_samples, options, any_threshold{},
+                                      borrowable(q_hat, discounted_value)));
   }
 
   /// Accumulates one transition. Tests, in this order: x, u, x_next, r (finite and in range), the
@@ -381,13 +424,14 @@ class detector : detail::extents<States, Actions> {
   std::uint64_t samples() const noexcept { return bank_.samples(); }
   std::uint64_t min_samples() const noexcept { return min_samples_; }
   Value bound() const noexcept { return bound_; }
-  /// Q-hat(x,u) as stored (rounded to Value); 0 for an index out of range.
+  /// Q-hat(x,u) as stored (rounded to Value); 0 for an index out of range (or no table yet: a
+  /// detector that borrows its tables before its first configuration).
   Value q_hat(std::size_t x, std::size_t u) const noexcept {
-    return in_range(x, u) ? q_hat_[x * action_count() + u] : traits::zero();
+    return in_range(x, u) && has_tables() ? q_entry(x * action_count() + u) : traits::zero();
   }
-  /// gamma * V-hat(x) as stored; 0 for an index out of range.
+  /// gamma * V-hat(x) as stored; 0 for an index out of range (or no table yet).
   Value discounted_value(std::size_t x) const noexcept {
-    return x < state_count() ? discounted_value_[x] : traits::zero();
+    return x < state_count() && has_tables() ? discounted_entry(x) : traits::zero();
   }
   count_type visits(std::size_t x, std::size_t u) const noexcept {
     return in_range(x, u) ? bank_.visits[x * action_count() + u] : 0;
@@ -397,6 +441,7 @@ class detector : detail::extents<States, Actions> {
   /// D as a double (exact for fixed while |raw| < 2^53); NaN for a bad index.
   double sum_as_double(std::size_t x, std::size_t u) const noexcept {
     if (!in_range(x, u)) return std::numeric_limits<double>::quiet_NaN();
+    if (!has_tables()) return 0.0;  // (no sample yet: an unconfigured detector refuses every one)
     return traits::sum_as_double(deviation(bank_, x * action_count() + u));
   }
   /// Whether Algorithm 1 would prune the cell now (true for a bad index: it is not tested).
@@ -421,6 +466,14 @@ class detector : detail::extents<States, Actions> {
 
   using bank_type = detail::detector_bank<cells, Value, Threshold>;
   static constexpr std::uint64_t never = bank_type::never;
+  // A table entry: Value in a compile-time shape's arrays, Value's raw representation in a run-time
+  // shape's (detail::raw_entry).
+  using entry_traits = std::conditional_t<dynamic, detail::raw_entry<Value>, detail::raw_entry<Value, false>>;
+  using entry_type = typename entry_traits::type;
+  struct lent_tables {
+    const entry_type* q_hat = nullptr;
+    const entry_type* discounted_value = nullptr;
+  };
 
   // A cell, its D and its T: the alarm's record is described from these.
   struct candidate {
@@ -443,7 +496,7 @@ class detector : detail::extents<States, Actions> {
   // D[i] += d, T[i] += 1: the one copy of the per-sample sum, for every path and both of the epoch
   // detector's banks. Inputs are validated, and t_c counted, by the caller.
   void add_to_cell(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
-    traits::accumulate(b.sums[i], q_hat_[i], r, discounted_value_[x_next]);
+    traits::accumulate(b.sums[i], q_entry(i), r, discounted_entry(x_next));
     ++b.visits[i];
   }
   // A sample counted at or past the trigger (paper mode, the cap folded): its cell's cap, then the
@@ -511,7 +564,7 @@ class detector : detail::extents<States, Actions> {
   // D of cell i. Floating cells store D; fixed-point cells store, by default, the sum of the returns
   // and D is formed here, exactly (numeric.hpp and BDD_FIXED_SUMS_RETURNS in config.hpp say why).
   accumulator_type deviation(const bank_type& b, std::size_t i) const noexcept {
-    return traits::deviation(b.sums[i], b.visits[i], q_hat_[i]);
+    return traits::deviation(b.sums[i], b.visits[i], q_entry(i));
   }
   verdict<Value> check_bank(const bank_type& b) const noexcept {
     verdict<Value> v;
@@ -593,9 +646,12 @@ class detector : detail::extents<States, Actions> {
   // The one place that validates the tables and writes them, for every configure path. gamma * V-hat
   // computed from the entries needs no test of its own (gamma in [0, 1]: |gamma * V-hat(k)| <=
   // |V-hat(k)|, rounding is monotone, and V-hat(k) is an entry); given as a table, it is tested.
+  // `lent`: the caller's tables themselves, where a detector that borrows its tables can keep them
+  // (null where the call computes or converts them: then such a detector refuses, bad_q_table).
   template <typename Entry, typename Discounted, typename Accept = any_threshold>
   status configure_in_tables(Entry q_hat, Discounted discounted_value, Value xi, std::uint64_t min_samples,
-                             const threshold_options& options, Accept accept = {}) noexcept {
+                             const threshold_options& options, Accept accept = {}, lent_tables lent = {}) noexcept {
+    if (borrows_tables() && lent.q_hat == nullptr) return status::bad_q_table;
     if (min_samples > sample_limit()) return status::bad_min_samples;
     if (!usable_threshold(xi)) return status::bad_epsilon_bar;
     for (std::size_t k = 0; k < state_count(); ++k) {
@@ -609,9 +665,15 @@ class detector : detail::extents<States, Actions> {
     const double xi_in_double = Threshold::prunes ? 0.0 : traits::to_double(xi);
     if (const status s = threshold.configure(xi_in_double, cell_count(), options); s != status::ok) return s;
     if (const status s = accept(threshold); s != status::ok) return s;
-    for (std::size_t k = 0; k < state_count(); ++k) {
-      for (std::size_t j = 0; j < action_count(); ++j) q_hat_[k * action_count() + j] = q_hat(k, j);
-      discounted_value_[k] = discounted_value(k);
+    if (borrows_tables()) {
+      read_in_place(lent);
+    } else {
+      entry_type* q = writable_q_hat();
+      entry_type* v = writable_discounted_value();
+      for (std::size_t k = 0; k < state_count(); ++k) {
+        for (std::size_t j = 0; j < action_count(); ++j) q[k * action_count() + j] = as_entry(q_hat(k, j));
+        v[k] = as_entry(discounted_value(k));
+      }
     }
     finish_configuration(xi, min_samples, threshold);
     return status::ok;
@@ -639,20 +701,71 @@ class detector : detail::extents<States, Actions> {
     return m;
   }
   // A run-time shape's storage (extents.hpp), in one order for measuring and carving: the cells,
-  // Q-hat, gamma * V-hat, the warm-up bits. With `d` (carving) the tables are d's, the cells `bank`'s.
+  // Q-hat and gamma * V-hat (one run of entries; none if borrowed), the warm-up bits. With `d`
+  // (carving) the tables are d's, the cells `bank`'s.
   static constexpr void lay_out(detail::storage_layout& layout, std::size_t n_states, std::size_t n_actions,
-                                detector* d, bank_type* bank) noexcept {
+                                table_storage tables, detector* d, bank_type* bank) noexcept {
     const std::size_t n = n_states * n_actions;
     lay_out_bank(layout, n, bank);
-    Value* q = layout.take<Value>(n);
-    Value* v = layout.take<Value>(n_states);
+    entry_type* q = tables == table_storage::borrowed ? nullptr : layout.take<entry_type>(n + n_states);
     std::uint32_t* bits = layout.take<std::uint32_t>((n + 31) / 32);
     if constexpr (dynamic) {  // (compile-time shapes have arrays, and never call this)
       if (d != nullptr) {
+        d->writable = q;  // null: borrowed, until a configuration lends the caller's tables
         d->q_hat_ = q;
-        d->discounted_value_ = v;
+        d->discounted_value_ = q != nullptr ? q + n : nullptr;
         d->end_.bits = bits;
       }
+    }
+  }
+  // The tables as configure writes them: a compile-time shape's arrays, or a run-time shape's run of
+  // entries in its buffer (not called when the detector borrows its tables).
+  entry_type* writable_q_hat() noexcept {
+    if constexpr (dynamic) {
+      return this->writable;
+    } else {
+      return q_hat_;
+    }
+  }
+  entry_type* writable_discounted_value() noexcept {
+    if constexpr (dynamic) {
+      return this->writable + cell_count();
+    } else {
+      return discounted_value_;
+    }
+  }
+  // A detector that borrows its tables reads these from now on.
+  void read_in_place(const lent_tables& lent) noexcept {
+    if constexpr (dynamic) {  // (only a run-time shape borrows)
+      q_hat_ = lent.q_hat;
+      discounted_value_ = lent.discounted_value;
+    } else {
+      (void)lent;
+    }
+  }
+  // The tables' entries as Value (a run-time shape's hold the raw representation).
+  Value q_entry(std::size_t i) const noexcept { return entry_traits::value(q_hat_[i]); }
+  Value discounted_entry(std::size_t k) const noexcept { return entry_traits::value(discounted_value_[k]); }
+  static constexpr entry_type as_entry(Value v) noexcept { return entry_traits::entry(v); }
+  // Whether the tables can be read: always, but for a detector that borrows its tables before its
+  // first configuration (which update() never reaches: it refuses every sample unconfigured).
+  bool has_tables() const noexcept {
+    if constexpr (dynamic) {
+      return q_hat_ != nullptr;
+    } else {
+      return true;
+    }
+  }
+  // The caller's tables a detector that borrows its tables can keep: theirs when they are in the
+  // representation the detector reads (a run-time shape's raw entries), else none.
+  template <typename Q, typename V>
+  static lent_tables borrowable(const Q& q_hat, const V& discounted_value) noexcept {
+    if constexpr (std::is_same_v<Q, const entry_type*> && std::is_same_v<V, const entry_type*>) {
+      return {q_hat, discounted_value};
+    } else {
+      (void)q_hat;
+      (void)discounted_value;
+      return {};
     }
   }
   // A bank's cells: the sums, then the counts.
@@ -735,7 +848,7 @@ class detector : detail::extents<States, Actions> {
     if (completing()) {
       if (flagged(i)) {  // its D and T at latch_from are those before this update
         const count_type n = bank_.visits[i] - 1;
-        nominate(end_.leader, {traits::deviation(before, n, q_hat_[i]), static_cast<std::uint32_t>(i), n});
+        nominate(end_.leader, {traits::deviation(before, n, q_entry(i)), static_cast<std::uint32_t>(i), n});
         set_flag(i, false);
       }
       if (end_.cursor < cell_count()) {
@@ -846,8 +959,8 @@ class detector : detail::extents<States, Actions> {
   // Hot data first: on ARMv6-M a load reaches only 124 bytes past its base register without help.
   count_type visit_limit_ = 0;  // max_visits once configured, 0 before: one comparison refuses both
   bank_type bank_{};
-  detail::table<cells, Value> q_hat_{};
-  detail::table<States, Value> discounted_value_{};
+  detail::table<cells, entry_type, true> q_hat_{};  // (run-time shape: read-only, they may be the caller's)
+  detail::table<States, entry_type, true> discounted_value_{};
   Value bound_{};
   std::uint64_t min_samples_ = 0;
   std::uint32_t rejections_[status_count]{};

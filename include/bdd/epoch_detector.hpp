@@ -58,6 +58,8 @@ class epoch_detector {
   static constexpr std::size_t cells = detector_type::cells;  ///< dynamic_extent for a run-time shape
   template <typename T>
   using matrix = typename detector_type::template matrix<T>;
+  template <typename T>
+  using vector = typename detector_type::template vector<T>;
 
   std::size_t state_count() const noexcept { return primary_.state_count(); }
   std::size_t action_count() const noexcept { return primary_.action_count(); }
@@ -66,21 +68,25 @@ class epoch_detector {
   /// The bytes of caller storage a run-time epoch detector of this shape needs (0 for a shape it
   /// does not take): a detector's and two more banks of cells.
   template <bool D = dynamic, typename = std::enable_if_t<D>>
-  static constexpr std::size_t storage_bytes(std::size_t n_states, std::size_t n_actions) noexcept {
+  static constexpr std::size_t storage_bytes(std::size_t n_states, std::size_t n_actions,
+                                             table_storage tables = table_storage::in_buffer) noexcept {
     if (!detail::extents<dynamic_extent, dynamic_extent>::valid(n_states, n_actions)) return 0;
     detail::storage_layout layout;
-    lay_out(layout, n_states, n_actions, nullptr);
+    lay_out(layout, n_states, n_actions, tables, nullptr);
     return layout.used();
   }
-  /// Gives a run-time epoch detector its shape and storage, as detector::init() does.
+  /// Gives a run-time epoch detector its shape and storage, as detector::init() does; borrowed
+  /// tables (table_storage::borrowed) are then lent by configure_from_tables (floating point) or
+  /// configure_from_raw (fixed point), as for a detector.
   template <bool D = dynamic, typename = std::enable_if_t<D>>
-  storage_status init(std::size_t n_states, std::size_t n_actions, void* storage, std::size_t bytes) noexcept {
+  storage_status init(std::size_t n_states, std::size_t n_actions, void* storage, std::size_t bytes,
+                      table_storage tables = table_storage::in_buffer) noexcept {
     const storage_status s =
         detail::check_storage(detail::extents<dynamic_extent, dynamic_extent>::valid(n_states, n_actions), storage,
-                              bytes, storage_bytes(n_states, n_actions));
+                              bytes, storage_bytes(n_states, n_actions, tables));
     if (s != storage_status::ok) return s;
     detail::storage_layout layout{static_cast<unsigned char*>(storage)};
-    lay_out(layout, n_states, n_actions, this);
+    lay_out(layout, n_states, n_actions, tables, this);
     primary_.set(n_states, n_actions);
     primary_.unconfigure();
     for (bank_type& b : spare_) {
@@ -110,18 +116,30 @@ class epoch_detector {
       return primary_.configure_in_double(primary_.entries(q_hat), gamma, epsilon_bar, 0, options, last_window_alarms);
     });
   }
+  /// The same from tables already rounded to Value (Q-hat, gamma * V-hat, the bound xi), as
+  /// detector::configure_from_tables.
+  status configure_from_tables(matrix<Value> q_hat, vector<Value> discounted_value, Value bound,
+                               std::uint64_t epoch_length, const sequential_options& options) noexcept {
+    return configure_epoch(epoch_length, [&](auto last_window_alarms) {
+      if (const status s = primary_.unreadable(q_hat, discounted_value); s != status::ok) return s;
+      return primary_.configure_in_tables(
+          primary_.entries(q_hat), [&](std::size_t k) { return discounted_value[k]; }, bound, 0, options,
+          last_window_alarms, primary_.borrowable(q_hat, discounted_value));
+    });
+  }
   /// The same from the raw tables of a fixed-point Value (bdd-sim train's q_hat_q16_16,
   /// discounted_value_q16_16 and bound_q16_16 for bdd::q16_16), as detector::configure_from_raw.
   template <typename Raw, typename V = Value, typename = std::enable_if_t<is_fixed_v<V>>>
-  status configure_from_raw(matrix<Raw> q_hat, typename detector_type::template vector<Raw> discounted_value, Raw bound,
-                            std::uint64_t epoch_length, const sequential_options& options) noexcept {
+  status configure_from_raw(matrix<Raw> q_hat, vector<Raw> discounted_value, Raw bound, std::uint64_t epoch_length,
+                            const sequential_options& options) noexcept {
     static_assert(std::is_same_v<Raw, typename V::storage_type>, "raw values of the detector's own fixed type");
     return configure_epoch(epoch_length, [&](auto last_window_alarms) {
       if (const status s = primary_.unreadable(q_hat, discounted_value); s != status::ok) return s;
       const auto raw = primary_.entries(q_hat);
       return primary_.configure_in_tables([&](std::size_t k, std::size_t j) { return V::from_raw(raw(k, j)); },
                                           [&](std::size_t k) { return V::from_raw(discounted_value[k]); },
-                                          V::from_raw(bound), 0, options, last_window_alarms);
+                                          V::from_raw(bound), 0, options, last_window_alarms,
+                                          primary_.borrowable(q_hat, discounted_value));
     });
   }
 
@@ -178,8 +196,8 @@ class epoch_detector {
   using table_job = typename sequential_threshold<Value>::table_steps;
   // The storage of a run-time shape: the primary detector's, then the two spare banks' cells.
   static constexpr void lay_out(detail::storage_layout& layout, std::size_t n_states, std::size_t n_actions,
-                                epoch_detector* e) noexcept {
-    detector_type::lay_out(layout, n_states, n_actions, e != nullptr ? &e->primary_ : nullptr,
+                                table_storage tables, epoch_detector* e) noexcept {
+    detector_type::lay_out(layout, n_states, n_actions, tables, e != nullptr ? &e->primary_ : nullptr,
                            e != nullptr ? &e->primary_.bank_ : nullptr);
     for (unsigned b = 0; b < 2; ++b) {
       detector_type::lay_out_bank(layout, n_states * n_actions, e != nullptr ? &e->spare_[b] : nullptr);

@@ -17,6 +17,14 @@
 // matter. A refused init leaves the detector as it was. The detector keeps pointers into the buffer:
 // it cannot be copied (a copy would share the tables), and the buffer must outlive it. Before init
 // its shape is 0 x 0: configure refuses with not_configured, and update with bad_state.
+//
+// Tables where the caller keeps them (table_storage::borrowed): the buffer then holds only the cells
+// and the warm-up bits, and the detector reads Q-hat and gamma * V-hat in place from the tables a
+// configure_from_tables() / configure_from_raw() call gives it -- e.g. the constant raw Q16.16 arrays
+// `bdd-sim train` exports, left in flash. Those tables are validated at that call as any configure
+// validates, and must then stay unchanged and outlive the configuration (a later configure replaces
+// them); the other configure paths, which compute the tables, have nowhere to put them and refuse
+// with bad_q_table.
 #ifndef BDD_EXTENTS_HPP
 #define BDD_EXTENTS_HPP
 
@@ -62,6 +70,12 @@ constexpr const char* to_string(storage_status s) noexcept {
   return "unknown";
 }
 
+/// Where a run-time detector keeps Q-hat and gamma * V-hat (see the storage contract above).
+enum class table_storage : std::uint8_t {
+  in_buffer,  ///< copied into the caller's buffer at configure: any configure path
+  borrowed,   ///< read where the caller keeps them: configure_from_tables / configure_from_raw only
+};
+
 /// The most cells a run-time shape may have: 2^24 (e.g. 65536 states x 256 actions). It keeps every
 /// count the compile-time shapes assert statically within its type: a cell index in 32 bits, t_c
 /// (cells * max_visits) below 2^63, and a snapshot's length in 32 bits.
@@ -74,17 +88,18 @@ inline constexpr std::size_t storage_alignment = alignof(std::uint64_t) > aligno
 namespace detail {
 
 /// A table of N entries: an array inside the object, or (N dynamic) a pointer into the caller's
-/// buffer. Both are indexed as t[i].
-template <std::size_t N, typename T>
+/// buffer -- to const entries if ReadOnly (they may be the caller's own, borrowed). Both are
+/// indexed as t[i].
+template <std::size_t N, typename T, bool ReadOnly>
 struct table_of {
   using type = T[N];
 };
-template <typename T>
-struct table_of<dynamic_extent, T> {
-  using type = T*;
+template <typename T, bool ReadOnly>
+struct table_of<dynamic_extent, T, ReadOnly> {
+  using type = std::conditional_t<ReadOnly, const T*, T*>;
 };
-template <std::size_t N, typename T>
-using table = typename table_of<N, T>::type;
+template <std::size_t N, typename T, bool ReadOnly = false>
+using table = typename table_of<N, T, ReadOnly>::type;
 
 /// A caller's table given to configure: a reference to an array of the compile-time shape, or a
 /// pointer to a run-time shape's entries (row-major: entry (k, j) at k * actions + j).

@@ -382,8 +382,8 @@ struct snapshot_access {
   template <std::size_t S, std::size_t A, typename V, typename T>
   static void put_configuration(snapshot_writer& w, const detector<S, A, V, T>& d) noexcept {
     using codec = snapshot_codec<V>;
-    for (std::size_t i = 0; i < d.cell_count(); ++i) codec::put(w, d.q_hat_[i]);
-    for (std::size_t k = 0; k < d.state_count(); ++k) codec::put(w, d.discounted_value_[k]);
+    for (std::size_t i = 0; i < d.cell_count(); ++i) codec::put(w, d.q_entry(i));
+    for (std::size_t k = 0; k < d.state_count(); ++k) codec::put(w, d.discounted_entry(k));
     codec::put(w, d.bound_);
     w.u64(d.min_samples_);
     if constexpr (!T::prunes) {
@@ -533,7 +533,7 @@ struct snapshot_access {
       if (i == alarm_cell) alarm_cell_visits = visits;
       breaching = breaching || (T::kept(visits, t_c, prune) && policy.exceeds(sum, visits, d.bound_));
       if (into != nullptr) {
-        into->sums[i] = traits::deviation(sum, visits, d.q_hat_[i]);  // D -> what the build stores
+        into->sums[i] = traits::deviation(sum, visits, d.q_entry(i));  // D -> what the build stores
         into->visits[i] = visits;
       }
     }
