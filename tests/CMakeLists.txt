@@ -3,7 +3,11 @@ find_package(doctest REQUIRED)  # the root turns the tests off, with a message, 
 include(doctest)
 
 # ---- unit suites --------------------------------------------------------------------------------
-set(bdd_unit_sources main.cpp fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp epoch_detector.cpp
+# doctest's main, compiled once for the five suites that take it (each compile of it costs 5 s).
+add_library(bdd_doctest_main OBJECT main.cpp)
+target_link_libraries(bdd_doctest_main PRIVATE doctest::doctest)
+target_compile_definitions(bdd_doctest_main PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
+set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp epoch_detector.cpp
                      fail_closed.cpp snapshot.cpp)
 # The run-time shapes against the compile-time ones: in the two layouts targets build (the default, and
 # ARMv6-M's below), not in the two mixed ones. It instantiates both detectors at three shapes in every
@@ -17,16 +21,25 @@ target_link_libraries(bdd_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
 target_compile_definitions(bdd_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
 doctest_discover_tests(bdd_tests TEST_PREFIX "unit: " PROPERTIES LABELS unit)
 # Each discovered test runs one case by name; a name doctest's filter cannot match would run nothing
-# and pass. The whole binary, once, with every case, closes that hole.
-add_test(NAME "unit: every test case in one run" COMMAND bdd_tests)
+# and pass. The whole binary, once, with every case, closes that hole (a property of the names: the
+# release tree checks it, and the sanitizer trees do not run every case twice).
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  add_test(NAME "unit: every test case in one run" COMMAND bdd_tests)
+  set_tests_properties("unit: every test case in one run" PROPERTIES LABELS unit)
+endif()
 add_test(NAME "unit: test names are filterable"
          COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
 set_tests_properties("unit: test names are filterable" PROPERTIES LABELS unit)
-set_tests_properties("unit: every test case in one run" PROPERTIES LABELS unit)
 # Code that exists in one build configuration only must be tested there too: the whole library suite
 # again in every other combination of the two layout switches (config.hpp). All give the same
 # results; the ARMv6-M default is cells storing D itself and every sample testing its cell's cap.
-foreach(layout IN ITEMS 00 10 01)  # BDD_FIXED_SUMS_RETURNS, BDD_FOLD_CAP_INTO_T_C
+# Under the sanitizers, the two layouts targets build (the host's 11 above, ARMv6-M's 00): there
+# each switch runs in both settings; the mixed combinations run in the release tree.
+set(bdd_layouts 00 10 01)  # BDD_FIXED_SUMS_RETURNS, BDD_FOLD_CAP_INTO_T_C
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(bdd_layouts 00)
+endif()
+foreach(layout IN LISTS bdd_layouts)
   string(SUBSTRING ${layout} 0 1 sums_returns)
   string(SUBSTRING ${layout} 1 1 fold_cap)
   set(suite bdd_tests_sums_returns${sums_returns}_fold_cap${fold_cap})
@@ -58,7 +71,7 @@ add_library(bdd_c_example OBJECT ${PROJECT_SOURCE_DIR}/examples/c/example.c)
 target_link_libraries(bdd_c_example PRIVATE bdd::bdd)
 set_target_properties(bdd_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(bdd_c_example PRIVATE -Wall -Wextra -Wpedantic -Werror)
-add_executable(bdd_c_api_tests main.cpp c_api/c_api.cpp ${PROJECT_SOURCE_DIR}/examples/c/bdd_c.cpp
+add_executable(bdd_c_api_tests $<TARGET_OBJECTS:bdd_doctest_main> c_api/c_api.cpp ${PROJECT_SOURCE_DIR}/examples/c/bdd_c.cpp
                                $<TARGET_OBJECTS:bdd_c_example>)
 target_include_directories(bdd_c_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/c)
 target_link_libraries(bdd_c_api_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)

@@ -137,15 +137,23 @@ set(worst_shapes 11x3 32x4)
 if(NOT BDD_QEMU_MACHINE STREQUAL "microbit")  # 16 KiB of RAM: no 256 x 16 table
   list(APPEND worst_shapes 256x16)
 endif()
-foreach(mode 0 1 2)
+# Scenarios (worst_case.cpp): mode:alarm -- paper, sequential, epoch without an alarm; paper raising it
+# at the warm-up's end and while armed; sequential and epoch raising it (worst_case.cmake names them).
+set(worst_scenarios 0:0 1:0 2:0 0:1 0:2 1:2 2:2)
+foreach(scenario IN LISTS worst_scenarios)
+  list(FIND worst_scenarios ${scenario} k)
+  string(REPLACE ":" ";" parts ${scenario})
+  list(GET parts 0 mode)
+  list(GET parts 1 alarm)
   foreach(shape IN LISTS worst_shapes)
     string(REPLACE "x" ";" dims ${shape})
     list(GET dims 0 s)
     list(GET dims 1 a)
-    set(t worst_${mode}_${shape})
+    set(t worst_${k}_${shape})
     bdd_board_executable(${t} worst_case.cpp)
     target_compile_options(${t} PRIVATE ${fw_options})
-    target_compile_definitions(${t} PRIVATE WORST_MODE=${mode} WORST_STATES=${s} WORST_ACTIONS=${a})
+    target_compile_definitions(${t} PRIVATE WORST_MODE=${mode} WORST_ALARM=${alarm} WORST_STATES=${s}
+                                            WORST_ACTIONS=${a})
   endforeach()
 endforeach()
 

@@ -2,7 +2,10 @@
 cmake_minimum_required(VERSION 3.21)
 # The cost of every single update() call, from the QEMU counting plugin's per-call mode over the
 # worst-case benches (worst_case.cpp): mean, the largest call and their ratio per mode and shape.
-# Writes REPORT and enforces BOUNDS (the largest call) and the contract that it is at most 4x the mean.
+# Writes REPORT and enforces BOUNDS (the largest call) and the contract that it is at most 4x the mean
+# of its mode's steady state: the scenario without an alarm, what a deployed monitor runs. (After an
+# alarm the latch stops testing and calls get cheaper, so a scenario's own mean falls with the length
+# of the stream after it; the report shows that ratio too.)
 #   -DNM= -DQEMU="qemu-system-arm;-M;..." -DPLUGIN= -DBIN_DIR= -DTARGET_NAME= -DSHAPES="11x3;32x4"
 #   -DREPORT= -DBOUNDS=
 include(${CMAKE_CURRENT_LIST_DIR}/../../benchmarks/hundredths.cmake)
@@ -33,31 +36,46 @@ function(per_call out_mean_x100 out_max out_calls elf entry_pattern)
   set(${out_calls} ${calls} PARENT_SCOPE)
 endfunction()
 
-set(names "paper (warm-up, then armed)" "sequential" "epoch")
-set(report "| ${TARGET_NAME}, Q16.16, per update() call | table | calls | mean | max | max / mean |\n|---|---|---|---|---|---|\n")
+set(names "paper (warm-up, then armed)" "sequential" "epoch" "paper, the alarm at the warm-up's end"
+          "paper, the alarm raised armed" "sequential, the alarm raised" "epoch, the alarm raised")
+set(report "| ${TARGET_NAME}, Q16.16, per update() call | table | calls | mean | max | max / mean | max / the mode's mean without an alarm |\n|---|---|---|---|---|---|---|\n")
+set(steady_mode 0 1 2 0 0 1 2)  # each scenario's mode, as its scenario without an alarm
+# The largest call over that mean, at most (hundredths): 4x, but for the alarm raised at the warm-up's
+# end, whose record is completed one comparison a call (an exact 64x32-bit cross product, and on the
+# M0+ no 32x32->64-bit multiply): 5x there, measured at most 4.6x (docs/firmware-size.md).
+set(ratio_limit 400 400 400 500 400 400 400)
 include(${BOUNDS})
-foreach(mode 0 1 2)
+foreach(mode 0 1 2 3 4 5 6)  # the scenarios of CMakeLists.txt's worst_scenarios, in order
   list(GET names ${mode} name)
   foreach(shape IN LISTS SHAPES)
-    if(mode EQUAL 2)
+    if(mode EQUAL 2 OR mode EQUAL 6)
       set(entry "^bdd::epoch_detector<.*>::update\\(")
     else()
       set(entry "^bdd::detector<.*>::update\\(")
     endif()
     per_call(mean_x100 max calls ${BIN_DIR}/worst_${mode}_${shape}.elf "${entry}")
-    math(EXPR ratio_x100 "${max} * 10000 / ${mean_x100}")
+    list(GET steady_mode ${mode} steady)
+    if(mode LESS 3)
+      set(steady_mean_x100_${mode}_${shape} ${mean_x100})
+    endif()
+    set(steady_mean_x100 ${steady_mean_x100_${steady}_${shape}})
+    math(EXPR own_ratio_x100 "${max} * 10000 / ${mean_x100}")
+    math(EXPR ratio_x100 "${max} * 10000 / ${steady_mean_x100}")
     bdd_hundredths(mean ${mean_x100})
+    bdd_hundredths(own_ratio ${own_ratio_x100})
     bdd_hundredths(ratio ${ratio_x100})
-    string(APPEND report "| ${name} | ${shape} | ${calls} | ${mean} | ${max} | ${ratio} |\n")
+    string(APPEND report "| ${name} | ${shape} | ${calls} | ${mean} | ${max} | ${own_ratio} | ${ratio} |\n")
     set(bound "${${TARGET_NAME}_worst_${mode}_${shape}_max}")
     if(bound STREQUAL "")
       set(failed "${failed}no bound ${TARGET_NAME}_worst_${mode}_${shape}_max in ${BOUNDS} (measured ${max})\n")
     elseif(max GREATER bound)
       set(failed "${failed}${TARGET_NAME} ${name} ${shape}: the largest update() call took ${max} instructions, above the bound ${bound}\n")
     endif()
-    # The real-time contract (README): no call costs more than 4x the mean call.
-    if(ratio_x100 GREATER 400)
-      set(failed "${failed}${TARGET_NAME} ${name} ${shape}: the largest update() call is ${ratio}x the mean, above 4x\n")
+    # The real-time contract (README): no call costs more than 4x the mode's mean call (see above).
+    list(GET ratio_limit ${mode} limit)
+    if(ratio_x100 GREATER limit)
+      bdd_hundredths(shown_limit ${limit})
+      set(failed "${failed}${TARGET_NAME} ${name} ${shape}: the largest update() call is ${ratio}x its mode's mean, above ${shown_limit}x\n")
     endif()
   endforeach()
 endforeach()

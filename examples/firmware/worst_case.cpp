@@ -7,9 +7,14 @@
 //              1: sequential mode, the latch testing every sample;
 //              2: the epoch detector, with W = samples / 8 (window restarts, and the next
 //                 window's preparation, included).
+//   WORST_ALARM 0: no alarm: the bound is so large that none ends the latch's testing part way;
+//               1: the alarm raised at the warm-up's end (paper mode: a tiny bound), its record then
+//                  completed over the following calls;
+//               2: the alarm raised by the latch armed: from three quarters of the stream on every
+//                  reward is spoofed to -100, and a cell's mean crosses the bound (xi = 15, which no
+//                  clean sample can exceed: |Q-hat - r - gamma V-hat| < 5 + 4 + 2.5).
 //   WORST_STATES x WORST_ACTIONS: the table; Q16.16 throughout.
-// A synthetic stream: uniform states and actions, rewards 0..4, Q-hat in [0, 5); the bound is so
-// large that no alarm ends the latch's testing part way.
+// A synthetic stream: uniform states and actions, rewards 0..4, Q-hat in [0, 5).
 #include <bdd/detector.hpp>
 #include <bdd/epoch_detector.hpp>
 
@@ -47,20 +52,25 @@ int main() {
     for (std::size_t u = 0; u < actions; ++u) q_hat[x][u] = static_cast<double>((x * 7 + u * 3) % 20) / 4.0;
   }
   bdd::status s;
+  constexpr double epsilon_bar = WORST_ALARM == 0 ? 1000.0 : WORST_ALARM == 1 ? 0.01 : 10.0;
 #if WORST_MODE == 2
-  s = monitor.configure_from_double(q_hat, 0.5, 1000.0, samples / 8, bdd::sequential_options{});
+  s = monitor.configure_from_double(q_hat, 0.5, epsilon_bar, samples / 8, bdd::sequential_options{});
 #elif WORST_MODE == 1
-  s = monitor.configure_from_double(q_hat, 0.5, 1000.0, 0, bdd::sequential_options{});
+  s = monitor.configure_from_double(q_hat, 0.5, epsilon_bar, 0, bdd::sequential_options{});
 #else
-  s = monitor.configure_from_double(q_hat, 0.5, 1000.0, samples / 2);
+  s = monitor.configure_from_double(q_hat, 0.5, epsilon_bar, samples / 2);
 #endif
   if (s != bdd::status::ok) return 1;
   unsigned bad = 0;
+  constexpr unsigned spoofed_from = WORST_ALARM == 2 ? samples / 4 * 3 : samples;
   for (unsigned k = 0; k < samples; ++k) {
     const std::size_t x = below(states), u = below(actions), x_next = below(states);
-    const auto reward = value::from_raw(static_cast<std::int32_t>(below(5) << 16));
-    bad += (monitor.*update_fn)(x, u, reward, x_next) != bdd::status::ok;
+    const std::int32_t r = k < spoofed_from ? static_cast<std::int32_t>(below(5)) : -100;
+    bad += (monitor.*update_fn)(x, u, value::from_raw(r * 65536), x_next) != bdd::status::ok;
   }
-  bdd_semihost_write(bad == 0 ? "worst case done\n" : "worst case FAILED\n");
-  return bad == 0 ? 0 : 1;
+  // The scenario is what it says: an alarm raised exactly when it should be.
+  const bool alarmed = monitor.breached();
+  const bool as_planned = WORST_ALARM == 0 ? !alarmed : alarmed;
+  bdd_semihost_write(bad == 0 && as_planned ? "worst case done\n" : "worst case FAILED\n");
+  return bad == 0 && as_planned ? 0 : 1;
 }

@@ -171,9 +171,9 @@ typedef struct bdd_detector bdd_detector;
 #define BDD_VALUE_BYTES_(arith) ((arith) == BDD_F64 ? 8u : 4u)
 #define BDD_SUM_ALIGN_(arith) ((arith) == BDD_F32 ? 4u : 8u)
 #define BDD_OBJECT_BYTES_(arith, mode)                                                                    \
-  ((mode) == BDD_PAPER ? ((arith) == BDD_F64 ? 264u : 256u)                                               \
-                       : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 560u : 424u)                    \
-                                                  : ((arith) == BDD_F64 ? 1648u : 1232u))
+  ((mode) == BDD_PAPER ? ((arith) == BDD_F64 ? 280u : 272u)                                               \
+                       : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 576u : 440u)                    \
+                                                  : ((arith) == BDD_F64 ? 1712u : 1296u))
 #define BDD_TABLE_BYTES_(arith, S, A)                                                                     \
   (BDD_ALIGN_UP_(BDD_ALIGN_UP_(12u * BDD_CELLS_(S, A), BDD_VALUE_BYTES_(arith)) +                          \
                      BDD_VALUE_BYTES_(arith) * (BDD_CELLS_(S, A) + (size_t)(S)),                          \

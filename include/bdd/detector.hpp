@@ -75,6 +75,23 @@ struct latch_offset<false> {
   static constexpr std::int64_t latch_after = 0;
 };
 
+/// A cell, its D and its T: the crossing an alarm is recorded from, and check()'s candidates.
+template <typename Accumulator>
+struct cell_evidence {
+  Accumulator deviation{};
+  std::uint32_t cell = 0;
+  std::uint32_t visits = 0;  // 0: no cell (a crossing cell has been visited)
+};
+
+/// A bank's latched alarm: the record, and the crossing it was raised on while the record's mean
+/// and cell are not yet written. The update that raises the alarm writes the record's sign and
+/// threshold (no division); alarm() and snapshots form the mean, a division, and the cell's (x, u)
+/// from the crossing -- so that the call that raises the alarm costs about what any call costs.
+template <typename Value, typename Accumulator>
+struct latched_alarm : alarm_record<Value> {
+  cell_evidence<Accumulator> crossing{};  // visits 0: nothing pending (x, u, statistic written)
+};
+
 /// The state that changes with the samples -- per-cell sums and counts, t_c, the latch, and the
 /// threshold table (which the epoch detector rebuilds per window). A detector holds one bank next
 /// to its tables (Q-hat, gamma * V-hat, xi); the epoch detector runs a second bank on the same tables.
@@ -139,7 +156,7 @@ struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C !
   table<Cells, std::uint32_t> visits{};
   // After the counts: with an odd number of cells the 32-bit one (at most the cap) fills their padding.
   std::conditional_t<cap_folded, std::uint32_t, std::uint64_t> trigger = 0;
-  alarm_record<Value> alarm{};
+  latched_alarm<Value, typename numeric_traits<Value>::accumulator> alarm{};
   Threshold threshold{};
 };
 
@@ -397,16 +414,17 @@ class detector : detail::extents<States, Actions>,
   /// all (T = 0, pruned). So the count is non-zero exactly when check() would say breach, and the
   /// latch fires at that sample. The record it reports is check()'s cell (the breaching cell of the
   /// largest |mean|, the lowest index among equals): its bits name every breaching cell, which the
-  /// following samples compare one cell a sample, each cell before it is next updated; alarm()
-  /// completes the comparison itself if asked sooner. Conversely the latch fires only on a cell that
-  /// is kept and over the bound at that very t_c, i.e. exactly when check() would say breach.
-  /// tests/detector.cpp checks this equivalence, and the record, on random streams.
+  /// following samples compare one cell a sample (within 2 * cells samples), each cell before it is
+  /// next updated; alarm() completes the comparison itself if asked sooner. Conversely the latch fires only on a cell
+  /// that is kept and over the bound at that very t_c, i.e. exactly when check() would say breach. tests/detector.cpp
+  /// checks this equivalence, and the record, on random streams.
   ///
   /// In sequential mode the argument is simpler still: no cell is ever pruned, and a cell's
   /// statistic and threshold (which depends on T only) are constant between its visits.
   bool breached() const noexcept { return bank_.alarm.raised; }
-  /// What the latch recorded. O(1), except in the first cells samples after an alarm raised by the
-  /// warm-up's end, while its record is being completed: then O(cells) (one pass over the bits).
+  /// What the latch recorded. O(1) (one division forms the mean), except in the first 2 * cells
+  /// samples at most after an alarm raised by the warm-up's end, while its record is being
+  /// completed: then O(cells) (one pass over the bits).
   alarm_record<Value> alarm() const noexcept { return recorded_alarm(bank_); }
   const Threshold& threshold_policy() const noexcept { return bank_.threshold; }
 
@@ -476,11 +494,7 @@ class detector : detail::extents<States, Actions>,
   };
 
   // A cell, its D and its T: the alarm's record is described from these.
-  struct candidate {
-    accumulator_type deviation{};
-    std::uint32_t cell = 0;
-    count_type visits = 0;  // 0: no cell (a breaching cell has been visited)
-  };
+  using candidate = detail::cell_evidence<accumulator_type>;
   static_assert(dynamic || cells <= 0xFFFFFFFFu, "a cell index fits 32 bits");
   static constexpr std::size_t bit_words = dynamic ? dynamic_extent : (detail::extent_or(cells, 0) + 31) / 32;
   // The warm-up's end: a bit per cell (breaching at latch_from as last evaluated), how many are set,
@@ -536,7 +550,7 @@ class detector : detail::extents<States, Actions>,
       b.sums[i] = accumulator_type{};
       b.visits[i] = 0;
     }
-    b.alarm = alarm_record<Value>{};
+    b.alarm = {};
     if (&b == &bank_) clear_warm_up_end();
     resume(b, 0);
   }
@@ -826,17 +840,23 @@ class detector : detail::extents<States, Actions>,
   BDD_COLD status raise_alarm(bank_type& b, std::size_t i) noexcept {
     b.alarm.raised = true;
     b.alarm.sample = b.samples();
-    describe(b.alarm, b, {deviation(b, i), static_cast<std::uint32_t>(i), b.visits[i]});
+    latch_crossing(b, {deviation(b, i), static_cast<std::uint32_t>(i), b.visits[i]});
     b.set_samples(b.samples(), never, never, visit_limit_);
     return status::ok;
   }
-  // The record's fields that name the cell: from its D and T when it crossed.
-  void describe(alarm_record<Value>& a, const bank_type& b, const candidate& c) const noexcept {
+  // The record from the crossing cell's D and T: its sign and threshold now, the rest (a division)
+  // when the record is read (latched_alarm).
+  void latch_crossing(bank_type& b, const candidate& c) const noexcept {
+    b.alarm.sign = traits::sign(c.deviation);
+    b.alarm.threshold = b.threshold.threshold(c.visits, bound_);
+    b.alarm.crossing = c;
+  }
+  // The fields that name the cell and its mean, from its D and T when it crossed.
+  template <typename Record>
+  void name_cell(Record& a, const candidate& c) const noexcept {
     a.x = c.cell / action_count();
     a.u = c.cell % action_count();
-    a.sign = traits::sign(c.deviation);
     a.statistic = traits::abs(traits::mean(c.deviation, c.visits));
-    a.threshold = b.threshold.threshold(c.visits, bound_);
   }
 
   // ---- the warm-up's end (breached() explains it) --------------------------------------------
@@ -846,17 +866,19 @@ class detector : detail::extents<States, Actions>,
   // no loop.
   BDD_COLD status end_warm_up(std::size_t i, accumulator_type before) noexcept {
     if (completing()) {
-      if (flagged(i)) {  // its D and T at latch_from are those before this update
+      // One comparison a call: the updated cell's, if it is still to be compared (its D and T at
+      // latch_from are those before this update), else the cursor's, which then moves on. Each call
+      // clears a bit or moves the cursor, so the record is complete within 2 * cells calls.
+      if (flagged(i)) {
         const count_type n = bank_.visits[i] - 1;
         nominate(end_.leader, {traits::deviation(before, n, q_entry(i)), static_cast<std::uint32_t>(i), n});
         set_flag(i, false);
-      }
-      if (end_.cursor < cell_count()) {
+      } else if (end_.cursor < cell_count()) {
         if (flagged(end_.cursor)) nominate_and_clear(end_.cursor);
         ++end_.cursor;
       }
       if (end_.breaching == 0) {  // every breaching cell compared: the record is complete
-        describe(bank_.alarm, bank_, end_.leader);
+        latch_crossing(bank_, end_.leader);
         bank_.set_samples(bank_.samples(), never, never, visit_limit_);
       } else {
         bank_.set_samples(bank_.samples(), bank_.samples() + 1, never, visit_limit_);
@@ -901,10 +923,13 @@ class detector : detail::extents<States, Actions>,
   }
   // check()'s order: the larger |D/T| wins, and among equal means the lower index.
   static void nominate(candidate& leader, const candidate& c) noexcept {
-    if (leader.visits == 0 || traits::abs_mean_greater(c.deviation, c.visits, leader.deviation, leader.visits) ||
-        (c.cell < leader.cell && !traits::abs_mean_greater(leader.deviation, leader.visits, c.deviation, c.visits))) {
+    if (leader.visits == 0) {
       leader = c;
+      return;
     }
+    // One exact three-way comparison of the cross products decides both the mean and the tie.
+    const int order = traits::compare_abs_means(c.deviation, c.visits, leader.deviation, leader.visits);
+    if (order > 0 || (order == 0 && c.cell < leader.cell)) leader = c;
   }
   candidate cell_now(std::size_t i) const noexcept {
     return {deviation(bank_, i), static_cast<std::uint32_t>(i), bank_.visits[i]};
@@ -913,15 +938,20 @@ class detector : detail::extents<States, Actions>,
     nominate(end_.leader, cell_now(i));
     set_flag(i, false);
   }
-  // The bank's record; for the detector's own bank while it is being completed, completed here.
+  // The bank's record, every field written; for the detector's own bank while it is being
+  // completed, completed here.
   alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept {
-    if (&b != &bank_ || !completing()) return b.alarm;
-    candidate leader = end_.leader;
-    for (std::size_t i = 0; i < cell_count(); ++i) {
-      if (flagged(i)) nominate(leader, cell_now(i));
-    }
     alarm_record<Value> a = b.alarm;
-    describe(a, b, leader);
+    candidate crossing = b.alarm.crossing;
+    if (&b == &bank_ && completing()) {
+      crossing = end_.leader;
+      for (std::size_t i = 0; i < cell_count(); ++i) {
+        if (flagged(i)) nominate(crossing, cell_now(i));
+      }
+      a.sign = traits::sign(crossing.deviation);
+      a.threshold = b.threshold.threshold(crossing.visits, bound_);
+    }
+    if (crossing.visits != 0) name_cell(a, crossing);
     return a;
   }
   // Every bit clear, nothing counted, no record begun (member by member for a run-time shape, whose

@@ -91,7 +91,7 @@ class epoch_detector {
     primary_.unconfigure();
     for (bank_type& b : spare_) {
       b.threshold = sequential_threshold<Value>{};
-      b.alarm = alarm_record<Value>{};
+      b.alarm = {};
       b.set_samples(0, bank_type::never, bank_type::never, 0);
     }
     for (auto& w : window_of_) w = 0;
@@ -100,6 +100,7 @@ class epoch_detector {
     for (auto& slot : slot_) slot = 0;
     next_bank_ = 0;
     alarm_ = {};
+    crossing_ = {};
     job_ = {};
     return storage_status::ok;
   }
@@ -174,7 +175,12 @@ class epoch_detector {
   }
 
   bool breached() const noexcept { return alarm_.raised; }
-  const epoch_alarm_record<Value>& alarm() const noexcept { return alarm_; }
+  /// What the latch recorded (O(1): the update that raised it left the mean, one division, to here).
+  epoch_alarm_record<Value> alarm() const noexcept {
+    epoch_alarm_record<Value> a = alarm_;
+    if (crossing_.visits != 0) primary_.name_cell(a, crossing_);
+    return a;
+  }
   /// The verdict of the bank that has run longer (it covers between W and 2W samples once t >= W).
   verdict<Value> check() const noexcept { return primary_.check_bank(bank(older())); }
   /// D/T and T of a cell in that bank.
@@ -225,6 +231,7 @@ class epoch_detector {
     samples_ = 0;
     windows_started_ = 0;
     alarm_ = {};
+    crossing_ = {};
     // What a sample does for the next window: all of it within the W samples before it opens.
     clear_per_sample_ = (cell_count() + epoch_length - 1) / epoch_length;
     steps_per_sample_ = (table_job::max_steps + epoch_length - 1) / epoch_length;
@@ -258,7 +265,7 @@ class epoch_detector {
     slot_[2] = retired;
     ++windows_started_;
     window_of_[b] = windows_started_;
-    bank(b).alarm = alarm_record<Value>{};
+    bank(b).alarm = {};
     primary_.resume(bank(b), 0);
     start_preparing();
   }
@@ -283,17 +290,16 @@ class epoch_detector {
   }
   /// Window n's share of alpha, 1 / (n (n + 1)): the shares sum to 1 over n = 1, 2, ...
   static constexpr double window_share(double n) noexcept { return 1.0 / (n * (n + 1.0)); }
+  // The epoch's record from the bank's, its mean and cell left to alarm() as the bank left them.
   BDD_COLD void raise(unsigned b) noexcept {
     const auto& a = bank(b).alarm;
     alarm_.raised = true;
     alarm_.sample = samples_;
     alarm_.window = window_of_[b];
     alarm_.bank = b;
-    alarm_.x = a.x;
-    alarm_.u = a.u;
     alarm_.sign = a.sign;
-    alarm_.statistic = a.statistic;
     alarm_.threshold = a.threshold;
+    crossing_ = a.crossing;
   }
 
   detector_type primary_{};  // the tables (Q-hat, gamma * V-hat, xi), a bank and the refusal counts
@@ -307,6 +313,7 @@ class epoch_detector {
   unsigned char slot_[3]{};
   unsigned next_bank_ = 0;
   epoch_alarm_record<Value> alarm_{};
+  detail::cell_evidence<typename detector_type::accumulator_type> crossing_{};  // as latched_alarm's
   table_job job_{};
 };
 

@@ -83,17 +83,6 @@ struct floating_traits_base {
   }
 };
 
-/// |a| * b > |c| * d for a, c < 2^63 in magnitude and b, d < 2^32, exactly: 64x32-bit products are
-/// formed as 96-bit (high 64, low 32) pairs, because __int128 does not exist on 32-bit targets.
-constexpr bool product_greater(std::uint64_t a, std::uint32_t b, std::uint64_t c, std::uint32_t d) noexcept {
-  const std::uint64_t a_low = (a & 0xFFFFFFFFu) * b;
-  const std::uint64_t a_high = (a >> 32) * b + (a_low >> 32);
-  const std::uint64_t c_low = (c & 0xFFFFFFFFu) * d;
-  const std::uint64_t c_high = (c >> 32) * d + (c_low >> 32);
-  if (a_high != c_high) return a_high > c_high;
-  return (a_low & 0xFFFFFFFFu) > (c_low & 0xFFFFFFFFu);
-}
-
 /// a * b, exactly, from four 16x16-bit products (each fits 32 bits).
 constexpr std::uint64_t product_of_halves(std::uint32_t a, std::uint32_t b) noexcept {
   const std::uint32_t a_low = a & 0xFFFFu, a_high = a >> 16, b_low = b & 0xFFFFu, b_high = b >> 16;
@@ -118,6 +107,27 @@ constexpr std::uint64_t wide_product(std::uint32_t a, std::uint32_t b) noexcept 
 #endif
 }
 
+/// The sign of a * b - c * d for a, c < 2^64 and b, d < 2^32, exactly (-1, 0 or 1): 64x32-bit products
+/// are formed as 96-bit (high 64, low 32) pairs from 32x32-bit ones, because __int128 does not exist
+/// on 32-bit targets.
+constexpr int product_compare(std::uint64_t a, std::uint32_t b, std::uint64_t c, std::uint32_t d) noexcept {
+  const std::uint64_t a_low = wide_product(static_cast<std::uint32_t>(a), b);
+  const std::uint64_t a_high = wide_product(static_cast<std::uint32_t>(a >> 32), b) + (a_low >> 32);
+  const std::uint64_t c_low = wide_product(static_cast<std::uint32_t>(c), d);
+  const std::uint64_t c_high = wide_product(static_cast<std::uint32_t>(c >> 32), d) + (c_low >> 32);
+  if (a_high != c_high) return a_high > c_high ? 1 : -1;
+  const auto a_rest = static_cast<std::uint32_t>(a_low), c_rest = static_cast<std::uint32_t>(c_low);
+  return a_rest > c_rest ? 1 : (a_rest < c_rest ? -1 : 0);
+}
+/// a * b > c * d, exactly (as product_compare).
+constexpr bool product_greater(std::uint64_t a, std::uint32_t b, std::uint64_t c, std::uint32_t d) noexcept {
+  return product_compare(a, b, c, d) > 0;
+}
+static_assert(product_compare(0xFFFFFFFFFFFFFFFFull, 0xFFFFFFFFu, 0xFFFFFFFFFFFFFFFFull, 0xFFFFFFFEu) == 1 &&
+                  product_compare(6, 2, 4, 3) == 0 && product_compare(5, 2, 4, 3) == -1 &&
+                  product_compare(0x100000000ull, 3, 0xFFFFFFFFull, 3) == 1,
+              "product_compare is exact");
+
 constexpr std::uint64_t magnitude(std::int64_t v) noexcept {
   return v < 0 ? static_cast<std::uint64_t>(-(v + 1)) + 1u : static_cast<std::uint64_t>(v);
 }
@@ -141,7 +151,14 @@ struct numeric_traits<float> : detail::floating_traits_base<float> {
   }
   static constexpr bool abs_mean_greater(const accumulator& a, std::uint32_t na, const accumulator& b,
                                          std::uint32_t nb) noexcept {
-    return detail::abs(total(a)) * static_cast<float>(nb) > detail::abs(total(b)) * static_cast<float>(na);
+    return compare_abs_means(a, na, b, nb) > 0;
+  }
+  /// The sign of |a / na| - |b / nb|, from the cross products (as abs_mean_greater decides).
+  static constexpr int compare_abs_means(const accumulator& a, std::uint32_t na, const accumulator& b,
+                                         std::uint32_t nb) noexcept {
+    const float left = detail::abs(total(a)) * static_cast<float>(nb);
+    const float right = detail::abs(total(b)) * static_cast<float>(na);
+    return left > right ? 1 : (left < right ? -1 : 0);
   }
   static constexpr float mean(const accumulator& a, std::uint32_t count) noexcept {
     return total(a) / static_cast<float>(count);
@@ -163,7 +180,14 @@ struct numeric_traits<double> : detail::floating_traits_base<double> {
   }
   static constexpr bool abs_mean_greater(const accumulator& a, std::uint32_t na, const accumulator& b,
                                          std::uint32_t nb) noexcept {
-    return detail::abs(a) * static_cast<double>(nb) > detail::abs(b) * static_cast<double>(na);
+    return compare_abs_means(a, na, b, nb) > 0;
+  }
+  /// The sign of |a / na| - |b / nb|, from the cross products (as abs_mean_greater decides).
+  static constexpr int compare_abs_means(const accumulator& a, std::uint32_t na, const accumulator& b,
+                                         std::uint32_t nb) noexcept {
+    const double left = detail::abs(a) * static_cast<double>(nb);
+    const double right = detail::abs(b) * static_cast<double>(na);
+    return left > right ? 1 : (left < right ? -1 : 0);
   }
   static constexpr double mean(const accumulator& a, std::uint32_t count) noexcept {
     return a / static_cast<double>(count);
@@ -251,6 +275,11 @@ struct numeric_traits<fixed<F, Storage>> {
   static constexpr bool abs_mean_greater(const accumulator& a, std::uint32_t na, const accumulator& b,
                                          std::uint32_t nb) noexcept {
     return detail::product_greater(detail::magnitude(a.raw()), nb, detail::magnitude(b.raw()), na);
+  }
+  /// The sign of |a / na| - |b / nb|, exactly (cross products, no division).
+  static constexpr int compare_abs_means(const accumulator& a, std::uint32_t na, const accumulator& b,
+                                         std::uint32_t nb) noexcept {
+    return detail::product_compare(detail::magnitude(a.raw()), nb, detail::magnitude(b.raw()), na);
   }
   static constexpr value_type mean(const accumulator& a, std::uint32_t count) noexcept {
     return a.template mean<Storage>(count);

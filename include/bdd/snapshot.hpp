@@ -546,7 +546,8 @@ struct snapshot_access {
       fine = fine && !(t_c >= from && breaching);
     }
     if (fine && into != nullptr) {
-      into->alarm = a;
+      into->alarm = {};
+      static_cast<alarm_record<V>&>(into->alarm) = a;  // complete: no crossing left to name
       d.resume(*into, t_c);
     }
     return {fine, t_c, a};
@@ -626,7 +627,7 @@ struct snapshot_access {
     put_bank(w, e.primary_, e.bank(1));
     put_counters(w, e.primary_);
     w.u64(e.samples_);
-    const epoch_alarm_record<V>& a = e.alarm_;
+    const epoch_alarm_record<V> a = e.alarm();
     w.u8(a.raised ? 1 : 0);
     w.u64(a.sample);
     w.u64(a.window);
@@ -763,6 +764,7 @@ struct snapshot_access {
       if (commit) {
         e.samples_ = samples;
         e.alarm_ = a;
+        e.crossing_ = {};  // (the record is complete)
         e.windows_started_ = 2 + p.restarts;
         e.next_bank_ = static_cast<unsigned>((1 + p.restarts) % 2);
         e.until_restart_ = w - samples % w;
