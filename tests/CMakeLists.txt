@@ -142,8 +142,10 @@ set_tests_properties("freestanding: no hosted header is included" PROPERTIES LAB
 # ---- warnings: every public template instantiated, g++ and clang++, host and both Cortex-M targets --
 add_test(NAME "warnings: every public template compiles warning-free with g++ and clang++, host and Cortex-M"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_warnings.sh ${PROJECT_SOURCE_DIR})
+# COST (seconds, as measured): ctest -j starts the long tests first, so that the short ones fill the
+# other core meanwhile instead of one long test running alone at the end.
 set_tests_properties("warnings: every public template compiles warning-free with g++ and clang++, host and Cortex-M"
-                     PROPERTIES LABELS freestanding)
+                     PROPERTIES LABELS freestanding COST 160)
 
 # ---- no heap, no exceptions: the symbols of a freestanding instantiation ---------------------------
 add_library(bdd_freestanding_object OBJECT freestanding_instantiation.cpp)
@@ -180,7 +182,7 @@ foreach(target arm-cortex-m4f arm-cortex-m0plus riscv-rv32imac)
                    -DPLUGIN=$<TARGET_FILE:bdd_qemu_icount>
                    -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/firmware-${target}
                    -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware.cmake)
-  set_tests_properties("firmware: ${target}" PROPERTIES LABELS firmware TIMEOUT 600)
+  set_tests_properties("firmware: ${target}" PROPERTIES LABELS firmware TIMEOUT 600 COST 40)
 endforeach()
 
 # The toolchain files serve a project of its own: its own startup and linker script, bdd::bdd linked.
@@ -205,7 +207,7 @@ foreach(mode no-doctest cross)
   add_test(NAME "consumer: the repository root, ${mode}"
            COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/root-${mode}
                    -DGENERATOR=${CMAKE_GENERATOR} -DMODE=${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/root_configurations.cmake)
-  set_tests_properties("consumer: the repository root, ${mode}" PROPERTIES LABELS consumer TIMEOUT 600)
+  set_tests_properties("consumer: the repository root, ${mode}" PROPERTIES LABELS consumer TIMEOUT 600 COST 30)
 endforeach()
 
 # ---- the firmware's committed data headers are what the host generator writes today ---------------
@@ -259,7 +261,7 @@ find_program(BDD_CPPCHECK cppcheck)
 if(BDD_CLANG_TIDY AND BDD_CPPCHECK AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_test(NAME "lint: clang-tidy and cppcheck find nothing"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/static-analysis.sh)
-  set_tests_properties("lint: clang-tidy and cppcheck find nothing" PROPERTIES LABELS lint)
+  set_tests_properties("lint: clang-tidy and cppcheck find nothing" PROPERTIES LABELS lint COST 110)
 endif()
 
 # ---- formatting: the committed .clang-format holds for every hand-written source -------------------
