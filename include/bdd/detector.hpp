@@ -83,12 +83,13 @@ struct cell_evidence {
   std::uint32_t visits = 0;  // 0: no cell (a crossing cell has been visited)
 };
 
-/// A bank's latched alarm: the record, and the crossing it was raised on while the record's mean
-/// and cell are not yet written. The update that raises the alarm writes the record's sign and
-/// threshold (no division); alarm() and snapshots form the mean, a division, and the cell's (x, u)
-/// from the crossing -- so that the call that raises the alarm costs about what any call costs.
-template <typename Value, typename Accumulator>
-struct latched_alarm : alarm_record<Value> {
+/// A latched alarm: the record (a bank's, or the epoch detector's), and the crossing it was raised
+/// on while the record's mean and cell are not yet written. The update that raises the alarm writes
+/// the record's sign and threshold (no division); alarm() and snapshots form the mean, a division,
+/// and the cell's (x, u) from the crossing -- so that the call that raises the alarm costs about
+/// what any call costs. Reset as one: clearing the record clears the crossing.
+template <typename Record, typename Accumulator>
+struct latched_alarm : Record {
   cell_evidence<Accumulator> crossing{};  // visits 0: nothing pending (x, u, statistic written)
 };
 
@@ -156,7 +157,7 @@ struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C !
   table<Cells, std::uint32_t> visits{};
   // After the counts: with an odd number of cells the 32-bit one (at most the cap) fills their padding.
   std::conditional_t<cap_folded, std::uint32_t, std::uint64_t> trigger = 0;
-  latched_alarm<Value, typename numeric_traits<Value>::accumulator> alarm{};
+  latched_alarm<alarm_record<Value>, typename numeric_traits<Value>::accumulator> alarm{};
   Threshold threshold{};
 };
 
@@ -840,16 +841,25 @@ class detector : detail::extents<States, Actions>,
   BDD_COLD status raise_alarm(bank_type& b, std::size_t i) noexcept {
     b.alarm.raised = true;
     b.alarm.sample = b.samples();
-    latch_crossing(b, {deviation(b, i), static_cast<std::uint32_t>(i), b.visits[i]});
+    latch_crossing(b.alarm, b, {deviation(b, i), static_cast<std::uint32_t>(i), b.visits[i]});
     b.set_samples(b.samples(), never, never, visit_limit_);
     return status::ok;
   }
   // The record from the crossing cell's D and T: its sign and threshold now, the rest (a division)
   // when the record is read (latched_alarm).
-  void latch_crossing(bank_type& b, const candidate& c) const noexcept {
-    b.alarm.sign = traits::sign(c.deviation);
-    b.alarm.threshold = b.threshold.threshold(c.visits, bound_);
-    b.alarm.crossing = c;
+  template <typename Record>
+  void latch_crossing(detail::latched_alarm<Record, accumulator_type>& a, const bank_type& b,
+                      const candidate& c) const noexcept {
+    a.sign = traits::sign(c.deviation);
+    a.threshold = b.threshold.threshold(c.visits, bound_);
+    a.crossing = c;
+  }
+  // The record with every field written (the mean and the cell formed from a pending crossing).
+  template <typename Record>
+  Record completed(const detail::latched_alarm<Record, accumulator_type>& latched) const noexcept {
+    Record a = latched;
+    if (latched.crossing.visits != 0) name_cell(a, latched.crossing);
+    return a;
   }
   // The fields that name the cell and its mean, from its D and T when it crossed.
   template <typename Record>
@@ -878,7 +888,7 @@ class detector : detail::extents<States, Actions>,
         ++end_.cursor;
       }
       if (end_.breaching == 0) {  // every breaching cell compared: the record is complete
-        latch_crossing(bank_, end_.leader);
+        latch_crossing(bank_.alarm, bank_, end_.leader);
         bank_.set_samples(bank_.samples(), never, never, visit_limit_);
       } else {
         bank_.set_samples(bank_.samples(), bank_.samples() + 1, never, visit_limit_);
@@ -941,18 +951,14 @@ class detector : detail::extents<States, Actions>,
   // The bank's record, every field written; for the detector's own bank while it is being
   // completed, completed here.
   alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept {
-    alarm_record<Value> a = b.alarm;
-    candidate crossing = b.alarm.crossing;
-    if (&b == &bank_ && completing()) {
-      crossing = end_.leader;
-      for (std::size_t i = 0; i < cell_count(); ++i) {
-        if (flagged(i)) nominate(crossing, cell_now(i));
-      }
-      a.sign = traits::sign(crossing.deviation);
-      a.threshold = b.threshold.threshold(crossing.visits, bound_);
+    if (&b != &bank_ || !completing()) return completed(b.alarm);
+    candidate leader = end_.leader;
+    for (std::size_t i = 0; i < cell_count(); ++i) {
+      if (flagged(i)) nominate(leader, cell_now(i));
     }
-    if (crossing.visits != 0) name_cell(a, crossing);
-    return a;
+    auto a = b.alarm;
+    latch_crossing(a, b, leader);
+    return completed(a);
   }
   // Every bit clear, nothing counted, no record begun (member by member for a run-time shape, whose
   // bits are a pointer into its storage).

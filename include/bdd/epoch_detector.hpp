@@ -100,7 +100,6 @@ class epoch_detector {
     for (auto& slot : slot_) slot = 0;
     next_bank_ = 0;
     alarm_ = {};
-    crossing_ = {};
     job_ = {};
     return storage_status::ok;
   }
@@ -176,11 +175,7 @@ class epoch_detector {
 
   bool breached() const noexcept { return alarm_.raised; }
   /// What the latch recorded (O(1): the update that raised it left the mean, one division, to here).
-  epoch_alarm_record<Value> alarm() const noexcept {
-    epoch_alarm_record<Value> a = alarm_;
-    if (crossing_.visits != 0) primary_.name_cell(a, crossing_);
-    return a;
-  }
+  epoch_alarm_record<Value> alarm() const noexcept { return primary_.completed(alarm_); }
   /// The verdict of the bank that has run longer (it covers between W and 2W samples once t >= W).
   verdict<Value> check() const noexcept { return primary_.check_bank(bank(older())); }
   /// D/T and T of a cell in that bank.
@@ -231,7 +226,6 @@ class epoch_detector {
     samples_ = 0;
     windows_started_ = 0;
     alarm_ = {};
-    crossing_ = {};
     // What a sample does for the next window: all of it within the W samples before it opens.
     clear_per_sample_ = (cell_count() + epoch_length - 1) / epoch_length;
     steps_per_sample_ = (table_job::max_steps + epoch_length - 1) / epoch_length;
@@ -299,7 +293,7 @@ class epoch_detector {
     alarm_.bank = b;
     alarm_.sign = a.sign;
     alarm_.threshold = a.threshold;
-    crossing_ = a.crossing;
+    alarm_.crossing = a.crossing;
   }
 
   detector_type primary_{};  // the tables (Q-hat, gamma * V-hat, xi), a bank and the refusal counts
@@ -312,8 +306,7 @@ class epoch_detector {
   std::size_t cleared_ = 0;  // the next window's bank's cells below this are clear
   unsigned char slot_[3]{};
   unsigned next_bank_ = 0;
-  epoch_alarm_record<Value> alarm_{};
-  detail::cell_evidence<typename detector_type::accumulator_type> crossing_{};  // as latched_alarm's
+  detail::latched_alarm<epoch_alarm_record<Value>, typename detector_type::accumulator_type> alarm_{};
   table_job job_{};
 };
 

@@ -763,8 +763,8 @@ struct snapshot_access {
       if (!fine) return snapshot_status::bad_contents;
       if (commit) {
         e.samples_ = samples;
-        e.alarm_ = a;
-        e.crossing_ = {};  // (the record is complete)
+        e.alarm_ = {};
+        static_cast<epoch_alarm_record<V>&>(e.alarm_) = a;  // complete: no crossing left to name
         e.windows_started_ = 2 + p.restarts;
         e.next_bank_ = static_cast<unsigned>((1 + p.restarts) % 2);
         e.until_restart_ = w - samples % w;
