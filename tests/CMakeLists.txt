@@ -93,6 +93,11 @@ if(TARGET bdd_sim)
   doctest_discover_tests(bdd_sim_tests TEST_PREFIX "sim: " PROPERTIES LABELS sim)
   add_test(NAME "sim: every test case in one run" COMMAND bdd_sim_tests)
   set_tests_properties("sim: every test case in one run" PROPERTIES LABELS sim)
+  add_executable(bdd_output_signals sim/output_signals.cpp)
+  target_link_libraries(bdd_output_signals PRIVATE bdd::sim bdd_warnings)
+  add_test(NAME "sim: a run ended by SIGINT - SIGTERM or SIGHUP leaves no temporaries"
+           COMMAND bdd_output_signals ${CMAKE_CURRENT_BINARY_DIR}/output-signals)
+  set_tests_properties("sim: a run ended by SIGINT - SIGTERM or SIGHUP leaves no temporaries" PROPERTIES LABELS sim)
 endif()
 if(TARGET bdd-sim)
   add_test(NAME "cli: bdd-sim end to end"
@@ -261,7 +266,7 @@ find_program(BDD_CPPCHECK cppcheck)
 if(BDD_CLANG_TIDY AND BDD_CPPCHECK AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_test(NAME "lint: clang-tidy and cppcheck find nothing"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/static-analysis.sh)
-  set_tests_properties("lint: clang-tidy and cppcheck find nothing" PROPERTIES LABELS lint COST 110)
+  set_tests_properties("lint: clang-tidy and cppcheck find nothing" PROPERTIES LABELS lint COST 200)
 endif()
 
 # ---- formatting: the committed .clang-format holds for every hand-written source -------------------

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <bdd/sim/mdp_file.hpp>
-#include <bdd/sim/plot.hpp>
+#include <bdd/sim/output_files.hpp>
 #include <bdd/sim/policy_walk.hpp>
 #include <bdd/sim/shaped_monitor.hpp>
 #include <cstdio>

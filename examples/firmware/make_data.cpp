@@ -9,7 +9,7 @@
 #include <bdd/sim/experiment.hpp>
 #include <bdd/sim/io.hpp>
 #include <bdd/sim/mdp.hpp>
-#include <bdd/sim/plot.hpp>
+#include <bdd/sim/output_files.hpp>
 #include <bdd/snapshot.hpp>
 #include <cstdio>
 #include <sstream>

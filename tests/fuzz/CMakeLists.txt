@@ -4,12 +4,12 @@
 # the sanitizers the build was configured with (the asan-clang preset: address, undefined and
 # float-cast-overflow). tests/fuzz/run.sh runs them for longer.
 set(BDD_FUZZ_SECONDS 15 CACHE STRING "How long CTest runs each fuzz target")
-foreach(target IN ITEMS detector fixed epoch readers snapshot args c_api)
+foreach(target IN ITEMS detector fixed epoch readers snapshot args c_api output)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE bdd::bdd bdd_warnings)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
-  if(target STREQUAL "readers" OR target STREQUAL "snapshot")
+  if(target STREQUAL "readers" OR target STREQUAL "snapshot" OR target STREQUAL "output")
     target_link_libraries(fuzz_${target} PRIVATE bdd::sim)
   endif()
   if(target STREQUAL "args")  # the command line's parser, from the bdd-sim sources

@@ -37,34 +37,6 @@ struct heatmap_chart {
 };
 std::string render_svg(const heatmap_chart& chart);
 
-/// Writes text to a file; false with a message on failure.
-bool write_text_file(const std::string& path, const std::string& text, std::string& error);
-
-/// A run's output files, all or nothing: add() writes each one's text to a temporary beside it,
-/// commit() then moves every temporary into place. A failure in any add(), or a target that add() or
-/// commit() finds it cannot replace (anything but a regular file or a symbolic link: a directory, a
-/// device node, a FIFO, a socket), leaves every target as it was; so does a batch destroyed without
-/// commit() (an error later in the run), which removes its temporaries.
-class output_batch {
- public:
-  output_batch() = default;
-  output_batch(const output_batch&) = delete;
-  output_batch& operator=(const output_batch&) = delete;
-  ~output_batch() { discard(); }
-  bool add(const std::string& path, const std::string& text, std::string& error);
-  bool commit(std::string& error);
-  void discard();
-  /// The targets committed so far, in the order added.
-  const std::vector<std::string>& committed() const { return committed_; }
-
- private:
-  struct pending {
-    std::string path, temporary;
-  };
-  std::vector<pending> pending_;
-  std::vector<std::string> committed_;
-};
-
 }  // namespace bdd::sim
 
 #endif  // BDD_SIM_PLOT_HPP

@@ -18,16 +18,22 @@ class runtime_monitor final : public shaped_monitor<Value> {
     init_ = d_.init(states, actions, storage_.data(), storage_.size() * sizeof(std::uint64_t));
   }
   bool usable() const { return init_ == bdd::storage_status::ok; }
+  // The epoch detector and sequential mode take the sequential options; paper mode (which prunes) does not.
+  static constexpr bool takes_options = [] {
+    if constexpr (is_epoch_detector<Detector>) {
+      return true;
+    } else {
+      return !Detector::threshold_type::prunes;
+    }
+  }();
   std::size_t states() const override { return d_.state_count(); }
   std::size_t actions() const override { return d_.action_count(); }
   bdd::status configure(const double* q_hat, double gamma, double epsilon_bar, std::uint64_t samples,
                         const bdd::sequential_options& options) override {
-    if constexpr (is_epoch_detector<Detector>) {
+    if constexpr (takes_options) {
       return d_.configure_from_double(q_hat, gamma, epsilon_bar, samples, options);
-    } else if constexpr (Detector::threshold_type::prunes) {
-      return d_.configure_from_double(q_hat, gamma, epsilon_bar, samples);
     } else {
-      return d_.configure_from_double(q_hat, gamma, epsilon_bar, samples, options);
+      return d_.configure_from_double(q_hat, gamma, epsilon_bar, samples);
     }
   }
   bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t x_next) override {

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+// bdd/sim/output_files.hpp -- the harness's output files: written whole, all of a run's or none,
+// and only over regular files.
+//
+// Every file is written to a temporary "<target>.tmp-<pid>-<n>" beside its target and renamed into
+// place, so that a reader never sees a file cut mid-row. What can leave a temporary behind:
+//   - an error in the run: the batch removes its temporaries (discard(), or its destructor);
+//   - SIGINT, SIGTERM or SIGHUP (left at their default action by the caller): the handler this file
+//     installs removes every live temporary, then dies of the signal as it would have;
+//   - a file-size limit: SIGXFSZ is ignored, so the write fails with EFBIG and the batch discards;
+//   - SIGKILL, a power cut: nothing runs; the next run that writes the same target removes the
+//     temporaries of processes that no longer exist.
+#ifndef BDD_SIM_OUTPUT_FILES_HPP
+#define BDD_SIM_OUTPUT_FILES_HPP
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace bdd::sim {
+
+/// Writes text to a file (an output_batch of one); false with a message on failure.
+bool write_text_file(const std::string& path, const std::string& text, std::string& error);
+
+/// A run's output files, all or nothing: add() writes each one's text to a temporary beside it,
+/// commit() then moves every temporary into place. A failure in any add(), or a target that add() or
+/// commit() finds it cannot replace (anything but a regular file or a symbolic link: a directory, a
+/// device node, a FIFO, a socket), leaves every target as it was; so does a batch destroyed without
+/// commit() (an error later in the run), which removes its temporaries. A batch is used from one
+/// thread (the signal handler reads what it registers).
+class output_batch {
+ public:
+  output_batch() = default;
+  output_batch(const output_batch&) = delete;
+  output_batch& operator=(const output_batch&) = delete;
+  ~output_batch() { discard(); }
+  bool add(const std::string& path, const std::string& text, std::string& error);
+  bool commit(std::string& error);
+  void discard();
+  /// The targets committed so far, in the order added.
+  const std::vector<std::string>& committed() const { return committed_; }
+
+ private:
+  struct pending {
+    std::string path, temporary;
+    std::size_t signal_slot;  ///< where the signal handler finds the temporary (none if the table was full)
+  };
+  std::vector<pending> pending_;
+  std::vector<std::string> committed_;
+};
+
+/// How many temporaries the signal handler can remove at once (more are left to the next run's sweep).
+inline constexpr std::size_t max_signal_cleaned_temporaries = 64;
+
+}  // namespace bdd::sim
+
+#endif  // BDD_SIM_OUTPUT_FILES_HPP
