@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # Builds the firmware for Cortex-M4F, Cortex-M0+ and RV32IMAC, runs its tests under QEMU, and writes the
-# size, RAM, instruction-count and per-call worst-case tables to docs/firmware-size.md.   bash toolchain/size-report.sh
+# size, RAM, instruction-count, per-call worst-case and stack tables to docs/firmware-size.md.   bash toolchain/size-report.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash toolchain/install-deps.sh cross
@@ -41,6 +41,11 @@ plugin="$PWD/build/default/tests/libbdd_qemu_icount.so"
     cat "$dir/instruction-counts.md"
     echo
     cat "$dir/worst-case.md"
+    echo
+    echo "Stack of every public call, callees and libgcc included: the deepest word a painted stack shows"
+    echo "written under QEMU (examples/firmware/stack_probe.cpp), for update() over whole streams."
+    echo
+    cat "$dir/stack.md"
   done
 } > "$out.tmp"  # the old report stays until the new one is complete
 mv "$out.tmp" "$out"

@@ -157,6 +157,28 @@ foreach(scenario IN LISTS worst_scenarios)
   endforeach()
 endforeach()
 
+# The stack of every public call, callees included (stack_probe.cpp): each mode and arithmetic at
+# each table size the board's RAM holds.
+foreach(mode 0 1 2)
+  foreach(value 0 1)
+    foreach(shape IN LISTS worst_shapes)
+      string(REPLACE "x" ";" dims ${shape})
+      list(GET dims 0 s)
+      list(GET dims 1 a)
+      set(t stack_${mode}_${value}_${shape})
+      bdd_board_executable(${t} stack_probe.cpp)
+      target_compile_options(${t} PRIVATE ${fw_options})
+      target_compile_definitions(${t} PRIVATE STACK_MODE=${mode} STACK_VALUE=${value} STACK_STATES=${s}
+                                              STACK_ACTIONS=${a})
+    endforeach()
+  endforeach()
+endforeach()
+add_test(NAME firmware_stack_per_call
+         COMMAND ${CMAKE_COMMAND} "-DQEMU=${CMAKE_CROSSCOMPILING_EMULATOR}" -DBIN_DIR=${CMAKE_CURRENT_BINARY_DIR}
+                 -DTARGET_NAME=${BDD_FIRMWARE_TARGET} "-DSHAPES=${worst_shapes}"
+                 -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/stack.md -P ${CMAKE_CURRENT_SOURCE_DIR}/stack_report.cmake)
+set_tests_properties(firmware_stack_per_call PROPERTIES TIMEOUT 600)
+
 if(BDD_QEMU_PLUGIN)
   add_test(NAME firmware_worst_case_per_call
            COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DQEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"
