@@ -34,7 +34,8 @@ void BM_check(benchmark::State& state) {
     return;
   }
   const auto& s = random_stream<S, A>();
-  for (const auto& t : s) d->update(t.x, t.u, bdd::numeric_traits<Value>::from_double(t.r), t.xn);
+  // refusals are counted and tested below, once
+  for (const auto& t : s) (void)d->update(t.x, t.u, bdd::numeric_traits<Value>::from_double(t.r), t.xn);
   if (d->rejected() != 0) {
     state.SkipWithError("update() refused samples: check() would see fewer than the stream's");
     return;

@@ -20,6 +20,6 @@ BENCHMARK(loops::BM_floor<11, 3, baseline::validated_floor_loop<11, 3>>)->Name("
 BENCHMARK(loops::BM_update<bdd::q16_16, 11, 3, false, false>)->Name("update/q16_16/11x3/random");
 BENCHMARK(loops::BM_update<float, 11, 3, false, false>)->Name("update/float/11x3/random");
 BENCHMARK(loops::BM_update<double, 11, 3, false, false>)->Name("update/double/11x3/random");
-// The armed path, the steady state of a deployed monitor (issue #12 measures it against the floor).
+// The armed path, the steady state of a deployed monitor, measured against the floor.
 BENCHMARK(loops::BM_update<bdd::q16_16, 11, 3, false, true>)->Name("latched_update/q16_16/11x3/random");
 BENCHMARK_MAIN();

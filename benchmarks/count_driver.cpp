@@ -51,7 +51,12 @@ int run(bool check, unsigned long n, bool armed = false) {
       acc += static_cast<unsigned>((d.*update_fn)(s.x, s.u, rewards[s.r], s.xn));
     }
   } else {
-    for (const sample& s : stream) d.update(s.x, s.u, rewards[s.r], s.xn);
+    for (const sample& s : stream) {
+      if (d.update(s.x, s.u, rewards[s.r], s.xn) != bdd::status::ok) {
+        std::fprintf(stderr, "update() refused a sample of the stream check() is counted on\n");
+        return 1;
+      }
+    }
     for (unsigned long i = 0; i < n; ++i) acc += (d.*check_fn)().cells_kept;
   }
   std::printf("%llu\n", acc);

@@ -10,13 +10,22 @@ function(bdd_hundredths out x100)
   set(${out} "${whole}.${frac}" PARENT_SCOPE)
 endfunction()
 
-# bdd_report_counts(report name...): prints the report, writes it to REPORT when that is set, and,
-# when BOUNDS names a bounds file, fails if any measured ${name}_x100 exceeds its ${name}_max_x100.
+# bdd_report_counts(report name...): prints the report, writes it to REPORT when that is set, fails
+# when DOC is set and does not hold the report verbatim, and, when BOUNDS names a bounds file, fails
+# if any measured ${name}_x100 exceeds its ${name}_max_x100.
 # Shared by the host count scripts (callgrind per call, and per simulated step).
 function(bdd_report_counts report)
   message(STATUS "\n${report}")
   if(DEFINED REPORT)
     file(WRITE ${REPORT} "${report}")
+  endif()
+  if(DEFINED DOC)  # the document that quotes these counts must show them as measured, verbatim
+    file(READ ${DOC} text)
+    string(FIND "${text}" "${report}" at)
+    if(at EQUAL -1)
+      message(FATAL_ERROR "${DOC} does not show these counts (the build's are above): regenerate it with "
+                          "bash benchmarks/run.sh")
+    endif()
   endif()
   if(NOT DEFINED BOUNDS)
     return()

@@ -43,8 +43,8 @@ void BM_update(benchmark::State& state) {
   q_table(q);
   auto d = std::make_unique<bdd::detector<S, A, Value>>();
   // epsilon_bar = 1000: no alarm stops the latch's path part way, and the bound (1 + gamma) * 1000
-  // fits Q16.16. (Until session 4 this said 1e6, which Q16.16 cannot hold: the fixed-point detector
-  // stayed unconfigured and these loops timed the refusal path. Hence both checks here.)
+  // fits Q16.16. A bound Q16.16 cannot hold would leave the fixed-point detector unconfigured and the
+  // loop timing the refusal path: hence both checks here.
   if (d->configure_from_double(q, 0.4, 1e3, Latched ? 0 : bdd::detector<S, A, Value>::max_samples) != bdd::status::ok) {
     state.SkipWithError("configure_from_double refused the benchmark's configuration");
     return;

@@ -231,7 +231,7 @@ function(bdd_count_test name driver script)
     add_test(NAME "counts: ${name}"
              COMMAND ${CMAKE_COMMAND} -DVALGRIND=${BDD_VALGRIND} -DDRIVER=$<TARGET_FILE:${driver}>
                      -DBOUNDS=${PROJECT_SOURCE_DIR}/benchmarks/instruction_bounds.cmake
-                     -P ${PROJECT_SOURCE_DIR}/benchmarks/${script})
+                     -DDOC=${PROJECT_SOURCE_DIR}/docs/performance.md -P ${PROJECT_SOURCE_DIR}/benchmarks/${script})
     set_tests_properties("counts: ${name}" PROPERTIES LABELS counts)
   endif()
 endfunction()
@@ -258,8 +258,11 @@ set_tests_properties("lint: every source file carries SPDX-License-Identifier: M
 add_test(NAME "lint: the library follows docs/coding-rules.md"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_coding_rules.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties("lint: the library follows docs/coding-rules.md" PROPERTIES LABELS lint)
+add_test(NAME "lint: docs and comments describe the code as it is (no history)"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_history.sh)
+set_tests_properties("lint: docs and comments describe the code as it is (no history)" PROPERTIES LABELS lint)
 
-# ---- static analysis: clang-tidy (.clang-tidy's checks) over the library, cppcheck over it and src/ --
+# ---- static analysis: clang-tidy (.clang-tidy's checks) and cppcheck over the library and src/ ------
 find_program(BDD_CLANG_TIDY clang-tidy)
 find_program(BDD_CPPCHECK cppcheck)
 # (once, in the release tree: the analysis reads the sources, not the build, and costs a minute)

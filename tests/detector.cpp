@@ -533,14 +533,17 @@ TEST_CASE("detector<float>: the compensated sum keeps the mean of 10^8 samples a
   test::rng g(42);
   double reference = 0.0;
   float plain = 0.0f;  // what a plain float running sum gives, to show the test has teeth
+  std::uint32_t refused = 0;
   constexpr std::uint32_t n = 100'000'000;
   for (std::uint32_t k = 0; k < n; ++k) {
     const auto r = static_cast<float>(3.38 + (static_cast<double>(g.next() >> 40) * 0x1p-23 - 1.0));
-    d.update(0, 0, r, 0);
+    refused += d.update(0, 0, r, 0) != bdd::status::ok;
     const float inc = 7.3f - r - gv;
     reference += static_cast<double>(7.3f) - static_cast<double>(r) - static_cast<double>(gv);
     plain += inc;
   }
+  REQUIRE(refused == 0);
+
   REQUIRE(d.visits(0, 0) == n);
   const double want = reference / n;
   const double got = static_cast<double>(d.mean(0, 0));

@@ -4,7 +4,9 @@
 #include <doctest/doctest.h>
 
 #include <bdd/epoch_detector.hpp>
+#include <bdd/snapshot.hpp>
 #include <cmath>
+#include <cstring>
 
 #include "support.hpp"
 
@@ -64,12 +66,14 @@ TEST_CASE("epoch detector: a late attack is caught within a bounded delay - the 
     auto cumulative =
         bdd::detector<2, 2, double, bdd::sequential_threshold<double>>::from_double(zero_q, 0.0, 0.1, 0, o);
     late_attack s{attack_at, 0.5, test::rng(seed)};
+    std::uint64_t refused = 0;
     for (std::uint64_t t = 0; t < horizon; ++t) {
       const std::size_t cell = s.g.below(4);
       const double r = s.next_reward(t, cell);
-      epoch.update(cell / 2, cell % 2, r, 0);
-      cumulative.update(cell / 2, cell % 2, r, 0);
+      refused += epoch.update(cell / 2, cell % 2, r, 0) != status::ok;
+      refused += cumulative.update(cell / 2, cell % 2, r, 0) != status::ok;
     }
+    REQUIRE(refused == 0);
     if (epoch.breached() && epoch.alarm().sample > attack_at) {
       ++epoch_caught;
       worst_delay = std::max(worst_delay, epoch.alarm().sample - attack_at);
@@ -93,10 +97,12 @@ TEST_CASE("epoch detector: no false alarm over many windows at |mean| = xi") {
     bdd::epoch_detector<2, 2, double> d;
     REQUIRE(d.configure_from_double(zero_q, 0.0, 0.2, 2000, o) == status::ok);
     test::rng g(seed + 1000);
+    std::uint64_t refused = 0;
     for (int t = 0; t < 100000 && !d.breached(); ++t) {  // 50 windows
       const std::size_t cell = g.below(4);
-      d.update(cell / 2, cell % 2, -((cell % 2 ? 0.2 : -0.2) + g.uniform(-1.0, 1.0)), 0);
+      refused += d.update(cell / 2, cell % 2, -((cell % 2 ? 0.2 : -0.2) + g.uniform(-1.0, 1.0)), 0) != status::ok;
     }
+    REQUIRE(refused == 0);
     alarms += d.breached() ? 1 : 0;
   }
   // P(any false alarm) <= 0.1 per stream; 40 streams: <= 4 expected at most, allow 3 sigma (~5.7)
@@ -275,4 +281,61 @@ TEST_CASE(
     CHECK(e.configure_from_double(q, 0.0, 0.1, w, o) == status::bad_threshold_options);
   }
   CHECK(found);
+}
+
+TEST_CASE_TEMPLATE("epoch detector: reset() continues as a detector configured afresh - bit for bit", Value, float,
+                   double, bdd::q16_16) {
+  // One detector runs a stream past several windows and an alarm, then reset(); another is
+  // configured afresh. On the same second stream both give the same statuses, alarm records,
+  // verdicts and snapshot bytes at every sample. reset() keeps the configuration and clears the
+  // refusal counts; unconfigured it only clears the counts.
+  using traits = bdd::numeric_traits<Value>;
+  constexpr std::size_t states = 3, actions = 2;
+  const double q[states][actions] = {{0.5, 1.0}, {0.0, 2.0}, {1.5, 0.25}};
+  bdd::sequential_options o;
+  o.sigma = 0.5;
+  constexpr std::uint64_t w = 40;
+  bdd::epoch_detector<states, actions, Value> used, fresh, never;
+  REQUIRE(used.configure_from_double(q, 0.0, 0.3, w, o) == status::ok);
+  REQUIRE(fresh.configure_from_double(q, 0.0, 0.3, w, o) == status::ok);
+  test::rng g(7);
+  for (int t = 0; t < 500; ++t) {  // a spoofed cell: the alarm, then more windows
+    const std::size_t x = g.below(states), u = g.below(actions);
+    const double r = x == 1 && u == 0 ? -5.0 : g.uniform(-0.2, 0.2);
+    REQUIRE(used.update(x, u, traits::from_double(r), g.below(states)) == status::ok);
+  }
+  REQUIRE(used.update(states, 0, Value{}, 0) == status::bad_state);
+  REQUIRE(used.breached());
+  REQUIRE(used.windows_started() > 3);
+  used.reset();
+  CHECK(used.configured());
+  CHECK_FALSE(used.breached());
+  CHECK(used.samples() == 0);
+  CHECK(used.windows_started() == 2);
+  CHECK(used.rejections(status::bad_state) == 0);
+  std::uint8_t a[bdd::snapshot_size<decltype(used)>], b[sizeof a];
+  for (int t = 0; t < 300; ++t) {
+    const std::size_t x = g.below(states), u = g.below(actions), x_next = g.below(states);
+    const Value r = traits::from_double(x == 2 && u == 1 && t > 150 ? 4.0 : g.uniform(-0.2, 0.2));
+    REQUIRE(used.update(x, u, r, x_next) == fresh.update(x, u, r, x_next));
+    REQUIRE(used.breached() == fresh.breached());
+    REQUIRE(used.windows_started() == fresh.windows_started());
+    const auto ra = used.alarm(), rb = fresh.alarm();
+    REQUIRE((ra.raised == rb.raised && ra.sample == rb.sample && ra.window == rb.window && ra.bank == rb.bank &&
+             ra.x == rb.x && ra.u == rb.u && ra.sign == rb.sign && test::same_bits(ra.statistic, rb.statistic) &&
+             test::same_bits(ra.threshold, rb.threshold)));
+    const auto va = used.check(), vb = fresh.check();
+    REQUIRE((va.breach == vb.breach && va.x == vb.x && va.u == vb.u && va.samples == vb.samples &&
+             test::same_bits(va.max_abs_mean, vb.max_abs_mean)));
+    REQUIRE(bdd::save_snapshot(used, a, sizeof a) == bdd::snapshot_status::ok);
+    REQUIRE(bdd::save_snapshot(fresh, b, sizeof b) == bdd::snapshot_status::ok);
+    REQUIRE(std::memcmp(a, b, sizeof a) == 0);
+  }
+  CHECK(fresh.breached());  // the second stream's spoofed cell alarmed in both
+  CHECK_FALSE(never.configured());
+  REQUIRE(never.update(0, 0, Value{}, 0) == status::not_configured);
+  never.reset();
+  CHECK(never.rejections(status::not_configured) == 0);
+  CHECK_FALSE(never.configured());
+  CHECK(never.update(0, 0, Value{}, 0) == status::not_configured);
 }

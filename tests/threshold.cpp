@@ -161,7 +161,7 @@ int streams_alarming(double mean, double xi, double sigma, double alpha, int n, 
     for (int t = 0; t < length && !d.breached(); ++t) {
       const std::size_t i = g.below(4);
       const double m = i % 2 == 0 ? mean : -mean;
-      d.update(i / 2, i % 2, test::from_double<Value>(-(m + g.uniform(-sigma, sigma))), 0);
+      REQUIRE(d.update(i / 2, i % 2, test::from_double<Value>(-(m + g.uniform(-sigma, sigma))), 0) == status::ok);
     }
     alarms += d.breached() ? 1 : 0;
   }

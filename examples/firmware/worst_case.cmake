@@ -42,7 +42,7 @@ set(report "| ${TARGET_NAME}, Q16.16, per update() call | table | calls | mean |
 set(steady_mode 0 1 2 0 0 1 2)  # each scenario's mode, as its scenario without an alarm
 # The largest call over that mean, at most (hundredths): 4x, but for the alarm raised at the warm-up's
 # end, whose record is completed one comparison a call (an exact 64x32-bit cross product, and on the
-# M0+ no 32x32->64-bit multiply): 5x there, measured at most 4.6x (docs/firmware-size.md).
+# M0+ no 32x32->64-bit multiply): 5x there (the measured ratios: docs/firmware-size.md).
 set(ratio_limit 400 400 400 500 400 400 400)
 include(${BOUNDS})
 foreach(mode 0 1 2 3 4 5 6)  # the scenarios of CMakeLists.txt's worst_scenarios, in order

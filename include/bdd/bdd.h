@@ -38,7 +38,7 @@
  *   bdd_status F_check(const bdd_detector*, bdd_verdict* out);     values in double
  *   bdd_status F_alarm_raw / F_check_raw(..., bdd_alarm_q16* / bdd_verdict_q16*)   q16 only: raw
  *              Q16.16 values, so that a Q16.16 monitor links no soft double
- *   bdd_status F_reset(bdd_detector*);                               paper and sequential only
+ *   bdd_status F_reset(bdd_detector*);                               keeps the configuration
  *   uint64_t   F_samples(const bdd_detector*);
  *   uint32_t   F_rejections(const bdd_detector*, int reason);        any int: one that names no
  *                                                                    bdd_status counts 0
@@ -234,6 +234,9 @@ BDD_C_RESET_(bdd_f32_paper);
 BDD_C_RESET_(bdd_f32_sequential);
 BDD_C_RESET_(bdd_f64_paper);
 BDD_C_RESET_(bdd_f64_sequential);
+BDD_C_RESET_(bdd_q16_epoch);
+BDD_C_RESET_(bdd_f32_epoch);
+BDD_C_RESET_(bdd_f64_epoch);
 
 #ifdef __cplusplus
 }

@@ -312,5 +312,8 @@ BDD_C_DEFINE_RESET_(bdd_f32_paper, ::bdd::detail::c_f32_paper)
 BDD_C_DEFINE_RESET_(bdd_f32_sequential, ::bdd::detail::c_f32_sequential)
 BDD_C_DEFINE_RESET_(bdd_f64_paper, ::bdd::detail::c_f64_paper)
 BDD_C_DEFINE_RESET_(bdd_f64_sequential, ::bdd::detail::c_f64_sequential)
+BDD_C_DEFINE_RESET_(bdd_q16_epoch, ::bdd::detail::c_q16_epoch)
+BDD_C_DEFINE_RESET_(bdd_f32_epoch, ::bdd::detail::c_f32_epoch)
+BDD_C_DEFINE_RESET_(bdd_f64_epoch, ::bdd::detail::c_f64_epoch)
 
 #endif  // BDD_C_API_HPP

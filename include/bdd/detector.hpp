@@ -293,7 +293,7 @@ class detector : detail::extents<States, Actions>,
   template <bool D = dynamic, typename = std::enable_if_t<!D>>
   detector(matrix<Value> q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
            const threshold_options& options = {}) noexcept {
-    configure(q_hat, gamma, epsilon_bar, min_samples, options);
+    (void)configure(q_hat, gamma, epsilon_bar, min_samples, options);  // configuration() keeps the status
   }
 
   /// Builds a detector of any Value type from double-precision Q-hat, gamma and epsilon_bar:
@@ -304,7 +304,7 @@ class detector : detail::extents<States, Actions>,
   static detector from_double(matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples = 0,
                               const threshold_options& options = {}) noexcept {
     detector d;
-    d.configure_from_double(q_hat, gamma, epsilon_bar, min_samples, options);
+    (void)d.configure_from_double(q_hat, gamma, epsilon_bar, min_samples, options);  // d.configuration() keeps it
     return d;
   }
 

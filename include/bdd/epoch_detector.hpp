@@ -173,6 +173,15 @@ class epoch_detector {
     return status::ok;
   }
 
+  /// Clears every bank, the windows, the alarm and the refusal counts; keeps the configuration (the
+  /// tables and W): the detector continues as one configured afresh would. Not per-sample work: the
+  /// three banks' cells and the first windows' tables (in double), as configure does.
+  void reset() noexcept {
+    primary_.reset();
+    if (configured()) begin_stream(epoch_length_);
+  }
+
+  bool configured() const noexcept { return epoch_length_ != 0; }
   bool breached() const noexcept { return alarm_.raised; }
   /// What the latch recorded (O(1): the update that raised it left the mean, one division, to here).
   epoch_alarm_record<Value> alarm() const noexcept { return primary_.completed(alarm_); }
@@ -217,6 +226,12 @@ class epoch_detector {
       return last_window.alarms_within(2 * epoch_length) ? status::ok : status::bad_threshold_options;
     };
     if (const status s = configure(last_window_alarms); s != status::ok) return s;
+    begin_stream(epoch_length);
+    return status::ok;
+  }
+  // The state of a stream's first sample: three empty banks, windows 1 and 2 open, window 3's bank
+  // prepared, no alarm (after a configuration, or a reset).
+  void begin_stream(std::uint64_t epoch_length) noexcept {
     for (bank_type& b : spare_) {
       b.threshold = primary_.bank_.threshold;
       primary_.restart(b);
@@ -237,7 +252,6 @@ class epoch_detector {
     prepare_spare_from_scratch();
     next_bank_ = 1;
     until_restart_ = epoch_length;
-    return status::ok;
   }
 
   // Bank b: 0 and 1 are the two windows' banks, 2 the next window's, being prepared. Three banks in

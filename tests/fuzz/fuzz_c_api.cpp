@@ -32,7 +32,7 @@ struct family {
   bool (*breached)(const bdd_detector*);
   bdd_status (*alarm)(const bdd_detector*, bdd_alarm*);
   bdd_status (*check)(const bdd_detector*, bdd_verdict*);
-  bdd_status (*reset)(bdd_detector*);  // not the epoch detector's
+  bdd_status (*reset)(bdd_detector*);
   std::uint64_t (*samples)(const bdd_detector*);
   std::uint32_t (*rejections)(const bdd_detector*, int);
   std::size_t (*snapshot_size)(const bdd_detector*);
@@ -200,7 +200,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     }
     case 2: {
-      const family<std::int32_t> f = BDD_FUZZ_FAMILY(bdd_q16_epoch, bdd_q16_epoch_configure_raw, nullptr, false);
+      const family<std::int32_t> f = BDD_FUZZ_FAMILY(bdd_q16_epoch, bdd_q16_epoch_configure_raw, bdd_q16_epoch_reset, false);
       drive(in, f);
       break;
     }
@@ -215,7 +215,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     }
     case 5: {
-      const family<float> f = BDD_FUZZ_FAMILY(bdd_f32_epoch, nullptr, nullptr, false);
+      const family<float> f = BDD_FUZZ_FAMILY(bdd_f32_epoch, nullptr, bdd_f32_epoch_reset, false);
       drive(in, f);
       break;
     }
@@ -230,7 +230,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     }
     default: {
-      const family<double> f = BDD_FUZZ_FAMILY(bdd_f64_epoch, nullptr, nullptr, false);
+      const family<double> f = BDD_FUZZ_FAMILY(bdd_f64_epoch, nullptr, bdd_f64_epoch_reset, false);
       drive(in, f);
     }
   }

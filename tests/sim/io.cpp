@@ -92,7 +92,8 @@ TEST_CASE("replay's verdict equals the in-process detector's on the same traject
     REQUIRE(replay(q, records, 0.5, 0.3, arith, 100, r, error));
     auto check_against = [&](auto detector) {
       using traits = bdd::numeric_traits<typename decltype(detector)::value_type>;
-      for (const auto& t : records) detector.update(t.x, t.u, traits::from_double(t.r), t.x_next);
+      // as replay does: a refused record is counted, not fatal
+      for (const auto& t : records) (void)detector.update(t.x, t.u, traits::from_double(t.r), t.x_next);
       const auto v = detector.check();
       CHECK(r.breach == v.breach);
       CHECK(r.max_abs_mean == traits::to_double(v.max_abs_mean));
@@ -125,7 +126,7 @@ TEST_CASE("replay's verdict equals the in-process detector's on the same traject
     o.sigma = 1.0;
     o.alpha = 0.05;
     auto d = bdd::detector<3, 2, double, bdd::sequential_threshold<double>>::from_double(q_arr, 0.5, 0.01, 0, o);
-    for (const auto& t : records) d.update(t.x, t.u, t.r, t.x_next);
+    for (const auto& t : records) (void)d.update(t.x, t.u, t.r, t.x_next);  // as replay does
     CHECK(r.alarm == d.breached());
     CHECK(r.alarm_sample == d.alarm().sample);
     CHECK(r.alarm_statistic == d.alarm().statistic);

@@ -194,13 +194,14 @@ TEST_CASE("shaped monitors: the library's run-time shape gives the bdd::detector
     for (int t = 0; t < 5000; ++t) {
       const auto x = s.below(S), u = s.below(A), xn = s.below(S);
       using V = typename std::decay_t<decltype(d)>::value_type;
-      d.update(x, u, bdd::numeric_traits<V>::from_double(2.0 * s.uniform() + (t > 2500 ? 1.5 : 0.0)), xn);
+      REQUIRE(d.update(x, u, bdd::numeric_traits<V>::from_double(2.0 * s.uniform() + (t > 2500 ? 1.5 : 0.0)), xn) ==
+              bdd::status::ok);
     }
   };
   struct wrapped {  // a shaped monitor with the detector's update() signature, for `stream`
     using value_type = bdd::q16_16;
     shaped_monitor<bdd::q16_16>& m;
-    void update(std::size_t x, std::size_t u, bdd::q16_16 r, std::size_t xn) { m.update(x, u, r, xn); }
+    bdd::status update(std::size_t x, std::size_t u, bdd::q16_16 r, std::size_t xn) { return m.update(x, u, r, xn); }
   };
   {
     bdd::detector<S, A, bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>> direct;

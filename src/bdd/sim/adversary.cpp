@@ -69,7 +69,7 @@ void eavesdropper::observe_in(const Shape& shape, std::size_t more_episodes) {
     const std::uint32_t u = explore.choose(e, greedy[x]);
     BDD_ASSUME(x < shape.states && u < shape.actions && xn < shape.states);  // as in the detection loop
     if constexpr (Shape::fixed) {
-      estimator->observe(x, u, xn);
+      (void)estimator->observe(x, u, xn);  // indices in range (above); a count cannot fill in a run
     } else {
       const std::size_t pair = x * shape.actions + u;
       ++visits[pair];  // 2^32 visits of one pair would take days; the random walk's estimator counts them
@@ -90,7 +90,7 @@ std::vector<double> eavesdropper::p_hat() const {
       double* row = &out[(x * m + u) * n];
       if (estimator_) {
         double walk_row[walk_states];
-        estimator_->row(x, u, walk_row);
+        (void)estimator_->row(x, u, walk_row);  // x and u in range by the loops
         std::copy(walk_row, walk_row + walk_states, row);
         continue;
       }

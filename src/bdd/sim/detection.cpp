@@ -191,7 +191,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     // explorer's action is below A): the detector's range tests on them then compile away here. It
     // still tests r, and everything, for every other caller.
     BDD_ASSUME(x < shape.states && u < shape.actions && xn < shape.states);
-    d.update(x, u, r, xn);  // a refusal (e.g. a Cauchy outlier beyond Q16.16) is counted, not fatal
+    (void)d.update(x, u, r, xn);  // a refusal (e.g. a Cauchy outlier beyond Q16.16) is counted, not fatal
     return next;
   };
   std::uint32_t at = blocks.of(walk.start(g));

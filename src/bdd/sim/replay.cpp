@@ -32,7 +32,8 @@ bool run(const q_table& q, const std::vector<transition_record>& records, double
       return false;
     }
   }
-  for (const auto& t : records) d->update(t.x, t.u, traits::from_double(t.r), t.x_next);
+  // A refused record (a NaN reward, say) is counted by reason and reported from the counts: not fatal.
+  for (const auto& t : records) (void)d->update(t.x, t.u, traits::from_double(t.r), t.x_next);
   out.snapshot = d->save();
   const auto v = d->check();
   out.breach = v.breach;

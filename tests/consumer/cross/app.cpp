@@ -30,9 +30,11 @@ extern "C" void* memcpy(void* dst, const void* src, std::size_t n) {
 #endif
 
 extern "C" [[noreturn]] void app_reset() {
-  monitor.configure_from_double(q_hat, 0.4, 0.2, 30);
-  sequential.configure_from_double(q_hat, 0.4, 0.2, 0, bdd::sequential_options{});
-  epoch.configure_from_double(q_hat, 0.4, 0.2, 100, bdd::sequential_options{});
+  // A refused configuration leaves a monitor that refuses every sample and never alarms: this link
+  // test only needs the code, so it goes on; firmware would stop here.
+  (void)monitor.configure_from_double(q_hat, 0.4, 0.2, 30);
+  (void)sequential.configure_from_double(q_hat, 0.4, 0.2, 0, bdd::sequential_options{});
+  (void)epoch.configure_from_double(q_hat, 0.4, 0.2, 100, bdd::sequential_options{});
   (void)bdd::restore_snapshot(epoch, retained, sizeof retained);  // the evidence from before a reset
   for (unsigned k = 0;; ++k) {
     (void)monitor.update(k % 3, 1, bdd::q16_16(3), (k + 1) % 3);
