@@ -200,7 +200,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     }
     case 2: {
-      const family<std::int32_t> f = BDD_FUZZ_FAMILY(bdd_q16_epoch, bdd_q16_epoch_configure_raw, bdd_q16_epoch_reset, false);
+      const family<std::int32_t> f =
+          BDD_FUZZ_FAMILY(bdd_q16_epoch, bdd_q16_epoch_configure_raw, bdd_q16_epoch_reset, false);
       drive(in, f);
       break;
     }
