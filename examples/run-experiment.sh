@@ -22,11 +22,14 @@ echo "== ... and at 5x the detection length, with sigma = 1.5 (an assumption abo
 echo "== a second environment: the slippery 5x5 gridworld (examples/mdp/gridworld-5x5.mdp, 100 cells against 33)"
 "$sim" heatmap --trials 200 --mdp examples/mdp/gridworld-5x5.mdp --agent-episodes 10..100:10 \
   --adversary-episodes 1..10 --out-dir "$out/gridworld"
+echo "== a standard benchmark: FrozenLake 8x8, slippery (examples/mdp/frozenlake-8x8.mdp, 256 cells)"
+"$sim" heatmap --trials 200 --mdp examples/mdp/frozenlake-8x8.mdp --agent-episodes 100..1000:100 \
+  --adversary-episodes 1..10 --out-dir "$out/frozenlake-8x8"
 echo "== late and intermittent attacks: cumulative sequential vs epoch detector (sigma = 1.5)"
 "$sim" delay --trials 100 --sigma 1.5 --adversary-episodes 1 --out-dir "$out/delay"
 echo "== epsilon_bar from the training data alone (bootstrap) against the oracle"
 "$sim" epsilon --trials 100 --out-dir "$out/epsilon"
 echo "== theory checks: BDPM against the theorems' limits, the adversary's drift against t_b"
 "$sim" theory --trials 4 --detect-list 1000,10000,100000,1000000 --out-dir "$out/theory"
-echo "figures in $out/: single/single.svg, {heatmap{,-sequential,-sequential-50k},gridworld}/heatmap_{detect,false_alarm}.svg,"
+echo "figures in $out/: single/single.svg, {heatmap{,-sequential,-sequential-50k},gridworld,frozenlake-8x8}/heatmap_{detect,false_alarm}.svg,"
 echo "theory/theory_{tc,tb}.svg, delay/delay_{lag,fraction}.svg (a CSV beside each), epsilon/epsilon.csv"

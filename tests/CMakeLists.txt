@@ -104,6 +104,16 @@ if(TARGET bdd-sim)
            COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:bdd-sim> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
                    -DSOURCE=${PROJECT_SOURCE_DIR} -DCC=${CMAKE_C_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli.cmake)
   set_tests_properties("cli: bdd-sim end to end" PROPERTIES LABELS sim)
+  find_program(BDD_PYTHON3 python3)
+  set(python_arg "")
+  if(BDD_PYTHON3)
+    set(python_arg -DPYTHON=${BDD_PYTHON3})
+  endif()
+  add_test(NAME "cli: the standard benchmarks (FrozenLake - CliffWalking - Taxi) run end to end"
+           COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:bdd-sim> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/standard-mdps
+                   -DSOURCE=${PROJECT_SOURCE_DIR} ${python_arg} -P ${CMAKE_CURRENT_SOURCE_DIR}/sim/standard_mdps.cmake)
+  set_tests_properties("cli: the standard benchmarks (FrozenLake - CliffWalking - Taxi) run end to end" PROPERTIES
+                       LABELS sim)
   find_program(BDD_GNU_PARALLEL parallel)
   if(BDD_GNU_PARALLEL)
     add_test(NAME "cli: a grid in 4 shards under GNU parallel merges to the unsharded files"
