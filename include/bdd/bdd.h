@@ -32,6 +32,12 @@
  *   bdd_status F_configure_raw(bdd_detector*, const int32_t* q_hat_raw, const int32_t* discounted_raw,
  *                              int32_t bound_raw, uint64_t samples, const bdd_sequential_options*);
  *              q16 only: the tables bdd-sim train exports, no double arithmetic in paper mode
+ *   size_t     F_storage_bytes_borrowed(size_t states, size_t actions);   q16 only: exact
+ *   bdd_status F_init_borrowed(bdd_detector*, size_t bytes, size_t states, size_t actions);
+ *              q16 only: a buffer of the cells alone (BDD_Q16_BORROWED_STORAGE_BYTES); Q-hat and
+ *              gamma * V-hat stay where the caller keeps them (e.g. const arrays in flash), lent by
+ *              F_configure_raw and read in place: they must outlive the configuration unchanged.
+ *              F_configure, which computes tables, refuses there (BDD_BAD_Q_TABLE).
  *   bdd_status F_update(bdd_detector*, size_t x, size_t u, REWARD r, size_t x_next);
  *   bool       F_breached(const bdd_detector*);
  *   bdd_status F_alarm(const bdd_detector*, bdd_alarm* out);       values in double
@@ -187,6 +193,16 @@ typedef struct bdd_detector bdd_detector;
 /* Bytes of a detector's buffer (a compile-time constant: static storage can be sized with it). */
 #define BDD_STORAGE_BYTES(arith, mode, S, A) \
   (16u + BDD_ALIGN_UP_(BDD_OBJECT_BYTES_(arith, mode), 8u) + BDD_TABLES_BYTES_(arith, mode, S, A))
+/* Bytes of a Q16.16 detector's buffer when F_init_borrowed leaves its tables with the caller: the
+ * tag, the object and the cells only (sums, counts and the warm-up bits; the epoch detector's two
+ * more banks). */
+#define BDD_BORROWED_TABLES_BYTES_(mode, S, A)                                                            \
+  ((mode) == BDD_EPOCH ? BDD_BANK_BYTES_(BDD_Q16_16, S, A, BDD_BANK_BYTES_(BDD_Q16_16, S, A, BDD_CELL_BYTES_(S, A))) \
+                       : BDD_CELL_BYTES_(S, A))
+#define BDD_CELL_BYTES_(S, A) (BDD_ALIGN_UP_(12u * BDD_CELLS_(S, A), 4u) + 4u * ((BDD_CELLS_(S, A) + 31u) / 32u))
+#define BDD_Q16_BORROWED_STORAGE_BYTES(mode, S, A) \
+  (16u + BDD_ALIGN_UP_(BDD_OBJECT_BYTES_(BDD_Q16_16, mode), 8u) + BDD_BORROWED_TABLES_BYTES_(mode, S, A))
+#define BDD_Q16_BORROWED_STORAGE_WORDS(mode, S, A) ((BDD_Q16_BORROWED_STORAGE_BYTES(mode, S, A) + 7u) / 8u)
 /* The same in uint64_t words (an array of them is aligned as the buffer needs). */
 #define BDD_STORAGE_WORDS(arith, mode, S, A) ((BDD_STORAGE_BYTES(arith, mode, S, A) + 7u) / 8u)
 /* Bytes of a detector's snapshot, an upper bound in any arithmetic and mode (F_snapshot_size() is
@@ -211,6 +227,8 @@ typedef struct bdd_detector bdd_detector;
   bdd_snapshot_status F##_restore(bdd_detector* d, const uint8_t* data, size_t size)
 #define BDD_C_RESET_(F) bdd_status F##_reset(bdd_detector* d)
 #define BDD_C_RAW_(F)                                                                                     \
+  size_t F##_storage_bytes_borrowed(size_t states, size_t actions);                                       \
+  bdd_status F##_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions);             \
   bdd_status F##_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,  \
                                int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options); \
   bdd_status F##_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out);                                    \

@@ -90,20 +90,23 @@ struct c_family {
     return reinterpret_cast<const Detector*>(reinterpret_cast<const unsigned char*>(d) + object_at);
   }
 
-  static std::size_t storage_bytes(std::size_t states, std::size_t actions) noexcept {
-    const std::size_t tables = Detector::storage_bytes(states, actions);
-    return tables == 0 ? 0 : tables_at + tables;
+  static std::size_t storage_bytes(std::size_t states, std::size_t actions,
+                                   table_storage tables = table_storage::in_buffer) noexcept {
+    const std::size_t cells = Detector::storage_bytes(states, actions, tables);
+    return cells == 0 ? 0 : tables_at + cells;
   }
   // Every check before anything is written: a refusal changes nothing.
-  static bdd_status init(bdd_detector* d, std::size_t bytes, std::size_t states, std::size_t actions) noexcept {
-    const std::size_t need = storage_bytes(states, actions);
+  static bdd_status init(bdd_detector* d, std::size_t bytes, std::size_t states, std::size_t actions,
+                         table_storage tables = table_storage::in_buffer) noexcept {
+    const std::size_t need = storage_bytes(states, actions, tables);
     if (need == 0) return BDD_BAD_SHAPE;
     if (d == nullptr) return BDD_NO_STORAGE;
     if (reinterpret_cast<std::uintptr_t>(d) % 8 != 0) return BDD_MISALIGNED_STORAGE;
     if (bytes < need) return BDD_STORAGE_TOO_SMALL;
     auto* base = reinterpret_cast<unsigned char*>(d);
     auto* o = new (placement_tag{}, base + object_at) Detector();
-    if (o->init(states, actions, base + tables_at, bytes - tables_at) != storage_status::ok) return BDD_BAD_SHAPE;
+    if (o->init(states, actions, base + tables_at, bytes - tables_at, tables) != storage_status::ok)
+      return BDD_BAD_SHAPE;
     const std::uint32_t words[4] = {tag_for(d), Family, 0, 0};
     for (std::size_t k = 0; k < 4; ++k) new (placement_tag{}, base + 4 * k) std::uint32_t{words[k]};
     return BDD_OK;
@@ -270,6 +273,12 @@ static_assert(static_cast<int>(BDD_SNAPSHOT_BAD_CONTENTS) == static_cast<int>(bd
 #define BDD_C_DEFINE_RESET_(F, Impl) \
   extern "C" bdd_status F##_reset(bdd_detector* d) { return Impl::reset(d); }
 #define BDD_C_DEFINE_RAW_(F, Impl)                                                                                  \
+  extern "C" size_t F##_storage_bytes_borrowed(size_t states, size_t actions) {                                     \
+    return Impl::storage_bytes(states, actions, ::bdd::table_storage::borrowed);                                    \
+  }                                                                                                                 \
+  extern "C" bdd_status F##_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions) {           \
+    return Impl::init(d, bytes, states, actions, ::bdd::table_storage::borrowed);                                   \
+  }                                                                                                                 \
   extern "C" bdd_status F##_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw, \
                                           int32_t bound_raw, uint64_t samples,                                      \
                                           const bdd_sequential_options* options) {                                  \

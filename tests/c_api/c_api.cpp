@@ -254,3 +254,86 @@ TEST_CASE("C API: raw Q16.16 observers report the C++ detector's raw values") {
   CHECK(a.statistic == c.alarm().statistic.raw());
   CHECK(bdd_q16_sequential_check_raw(d, nullptr) == BDD_NO_STORAGE);
 }
+
+TEST_CASE("C API: Q16.16 on borrowed tables - the cells alone in the buffer and the in-buffer detector's results") {
+  // The exported raw tables, as firmware keeps them in flash; each mode runs in a buffer of the cells
+  // alone beside one that holds the tables too, on the same stream: same statuses, alarms and bytes.
+  auto source = bdd::detector<3, 2, bdd::q16_16>::from_double(q3x2, 0.4, 0.2);
+  REQUIRE(source.configuration() == bdd::status::ok);
+  static std::int32_t q_raw[3][2], v_raw[3];
+  for (std::size_t x = 0; x < 3; ++x) {
+    for (std::size_t u = 0; u < 2; ++u) q_raw[x][u] = source.q_hat(x, u).raw();
+    v_raw[x] = source.discounted_value(x).raw();
+  }
+  const std::int32_t bound = source.bound().raw();
+  const std::size_t shapes[][2] = {{1, 1}, {3, 2}, {11, 3}, {33, 2}, {256, 16}, {500, 6}};
+  for (const auto& s : shapes) {  // the macro covers the exact need, by the object bound's slack only
+    CAPTURE(s[0]);
+    CAPTURE(s[1]);
+    const std::size_t a = s[0], b = s[1];
+    CHECK(BDD_Q16_BORROWED_STORAGE_BYTES(BDD_PAPER, a, b) >= bdd_q16_paper_storage_bytes_borrowed(a, b));
+    CHECK(BDD_Q16_BORROWED_STORAGE_BYTES(BDD_PAPER, a, b) - bdd_q16_paper_storage_bytes_borrowed(a, b) <= 88);
+    CHECK(BDD_Q16_BORROWED_STORAGE_BYTES(BDD_SEQUENTIAL, a, b) >= bdd_q16_sequential_storage_bytes_borrowed(a, b));
+    CHECK(BDD_Q16_BORROWED_STORAGE_BYTES(BDD_SEQUENTIAL, a, b) - bdd_q16_sequential_storage_bytes_borrowed(a, b) <= 88);
+    CHECK(BDD_Q16_BORROWED_STORAGE_BYTES(BDD_EPOCH, a, b) >= bdd_q16_epoch_storage_bytes_borrowed(a, b));
+    CHECK(BDD_Q16_BORROWED_STORAGE_BYTES(BDD_EPOCH, a, b) - bdd_q16_epoch_storage_bytes_borrowed(a, b) <= 88);
+    CHECK(bdd_q16_paper_storage_bytes_borrowed(a, b) < bdd_q16_paper_storage_bytes(a, b));
+  }
+  if (sizeof(void*) == 8) {
+    CHECK(BDD_Q16_BORROWED_STORAGE_BYTES(BDD_PAPER, 11, 3) == bdd_q16_paper_storage_bytes_borrowed(11, 3));
+    CHECK(BDD_Q16_BORROWED_STORAGE_BYTES(BDD_EPOCH, 11, 3) == bdd_q16_epoch_storage_bytes_borrowed(11, 3));
+  }
+  CHECK(bdd_q16_paper_storage_bytes_borrowed(0, 2) == 0);
+
+  struct family {
+    const char* name;
+    decltype(&bdd_q16_paper_storage_bytes_borrowed) borrowed_bytes;
+    decltype(&bdd_q16_paper_init_borrowed) init_borrowed;
+    decltype(&bdd_q16_paper_storage_bytes) bytes;
+    decltype(&bdd_q16_paper_init) init;
+    decltype(&bdd_q16_paper_configure) configure;
+    decltype(&bdd_q16_paper_configure_raw) configure_raw;
+    decltype(&bdd_q16_paper_update) update;
+    decltype(&bdd_q16_paper_alarm_raw) alarm_raw;
+    decltype(&bdd_q16_paper_save) save;
+    decltype(&bdd_q16_paper_snapshot_size) snapshot_size;
+    std::uint64_t samples;
+  };
+#define BDD_TEST_BORROWED(F, n)                                                                                       \
+  family {                                                                                                            \
+#F, F##_storage_bytes_borrowed, F##_init_borrowed, F##_storage_bytes, F##_init, F##_configure, F##_configure_raw, \
+        F##_update, F##_alarm_raw, F##_save, F##_snapshot_size, n                                                     \
+  }
+  const family families[] = {BDD_TEST_BORROWED(bdd_q16_paper, 30), BDD_TEST_BORROWED(bdd_q16_sequential, 0),
+                             BDD_TEST_BORROWED(bdd_q16_epoch, 20)};
+#undef BDD_TEST_BORROWED
+  for (const family& f : families) {
+    CAPTURE(f.name);
+    buffer cells(f.borrowed_bytes(3, 2)), whole(f.bytes(3, 2));
+    bdd_detector* lent = cells.get();
+    bdd_detector* own = whole.get();
+    CHECK(f.init_borrowed(lent, f.borrowed_bytes(3, 2) - 1, 3, 2) == BDD_STORAGE_TOO_SMALL);
+    REQUIRE(f.init_borrowed(lent, f.borrowed_bytes(3, 2), 3, 2) == BDD_OK);
+    REQUIRE(f.init(own, whole.size(), 3, 2) == BDD_OK);
+    // computing tables needs room for them: refused on borrowed storage, which stays unconfigured
+    CHECK(f.configure(lent, &q3x2[0][0], 0.4, 0.2, f.samples, nullptr) == BDD_BAD_Q_TABLE);
+    CHECK(f.update(lent, 0, 0, 0, 0) == BDD_NOT_CONFIGURED);
+    REQUIRE(f.configure_raw(lent, &q_raw[0][0], v_raw, bound, f.samples, nullptr) == BDD_OK);
+    REQUIRE(f.configure_raw(own, &q_raw[0][0], v_raw, bound, f.samples, nullptr) == BDD_OK);
+    for (int k = 0; k < 200; ++k) {
+      const std::size_t x = static_cast<std::size_t>(k % 3), u = static_cast<std::size_t>(k % 2);
+      const std::int32_t r = k > 100 && x == 1 ? -20 * 65536 : (k % 5) * 65536;
+      REQUIRE(f.update(lent, x, u, r, (x + 1) % 3) == f.update(own, x, u, r, (x + 1) % 3));
+    }
+    bdd_alarm_q16 a{}, b{};
+    REQUIRE(f.alarm_raw(lent, &a) == BDD_OK);
+    REQUIRE(f.alarm_raw(own, &b) == BDD_OK);
+    CHECK(a.raised);
+    CHECK((a.raised == b.raised && a.sample == b.sample && a.x == b.x && a.u == b.u && a.statistic == b.statistic &&
+           a.threshold == b.threshold));
+    bytes one(f.snapshot_size(lent)), two(f.snapshot_size(own));
+    REQUIRE(f.save(lent, one.data(), one.size()) == BDD_SNAPSHOT_OK);
+    REQUIRE(f.save(own, two.data(), two.size()) == BDD_SNAPSHOT_OK);
+    CHECK(one == two);
+  }
+}
