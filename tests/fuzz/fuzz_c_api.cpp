@@ -10,6 +10,7 @@
 // buffer init has not accepted is refused.
 #include <bdd/bdd.h>
 
+#include <algorithm>
 #include <bdd/snapshot.hpp>
 #include <cstdint>
 #include <cstring>
@@ -53,7 +54,7 @@ bool is_status(bdd_status s) {
 
 template <typename Reward>
 void drive(fuzz::input& in, const family<Reward>& api) {
-  std::vector<std::uint64_t> words(512, 0);  // more than any 4x3 detector takes
+  std::vector<std::uint64_t> words(512, 0);  // more than any 4x3 detector takes (init may accept more)
   std::vector<std::uint64_t> other(512, 0);
   auto* d = reinterpret_cast<bdd_detector*>(words.data());
   const auto buffer = [&] {
@@ -92,11 +93,13 @@ void drive(fuzz::input& in, const family<Reward>& api) {
         break;
       }
       case 1: {
-        double q[12];
+        // Q-hat as large as the shape init accepted: C passes a pointer, and the size is the caller's
+        // to get right (an index() of 255 gives a shape beyond 4x3 that a large enough buffer holds).
+        std::vector<double> q(std::max<std::size_t>(1, states * actions));
         for (double& v : q) v = in.real();
         bdd_sequential_options o = {in.real(), in.real(), in.real()};
         const std::uint64_t asked = in.bits(1);
-        const bdd_status s = api.configure(d, q, in.real(), in.real(), asked, in.byte() % 2 ? &o : nullptr);
+        const bdd_status s = api.configure(d, q.data(), in.real(), in.real(), asked, in.byte() % 2 ? &o : nullptr);
         FUZZ_CHECK(is_status(s));
         FUZZ_CHECK(initialised || s == BDD_NOT_INITIALISED);
         if (s == BDD_OK) min_samples = asked;  // a refusal keeps the configuration before it
@@ -104,11 +107,12 @@ void drive(fuzz::input& in, const family<Reward>& api) {
       }
       case 2: {
         if (api.configure_raw == nullptr) break;
-        std::int32_t q[12], v[4];
+        std::vector<std::int32_t> q(std::max<std::size_t>(1, states * actions)), v(std::max<std::size_t>(1, states));
         for (auto& e : q) e = static_cast<std::int32_t>(in.bits(4));
         for (auto& e : v) e = static_cast<std::int32_t>(in.bits(4));
         const std::uint64_t asked = in.bits(1);
-        const bdd_status s = api.configure_raw(d, q, v, static_cast<std::int32_t>(in.bits(4)), asked, nullptr);
+        const bdd_status s =
+            api.configure_raw(d, q.data(), v.data(), static_cast<std::int32_t>(in.bits(4)), asked, nullptr);
         FUZZ_CHECK(is_status(s));
         if (s == BDD_OK) min_samples = asked;
         break;
