@@ -192,6 +192,7 @@ TEST_CASE("snapshot: the header says what was saved") {
   CHECK(h.counters == bdd::status_count);
   // 32 header + bank (8 + 26 + 6 cells * 12) + 13 counters * 4 + 4 checksum
   CHECK(bdd::snapshot_size<paper<bdd::q16_16>::monitor> == 32 + 8 + 26 + 6 * 12 + 52 + 4);
+  CHECK(bdd::snapshot_size<bdd::detector<11, 3, bdd::q16_16>> == 518);  // docs/firmware.md quotes it
   CHECK(bdd::snapshot_size<epoch<float>::monitor> == 32 + 2 * (8 + 26 + 6 * 12) + 52 + 8 + 35 + 4);
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 namespace cli {
@@ -119,8 +120,9 @@ double args::real(const std::string& flag, double fallback, double min, double m
     throw usage_error{"--" + flag + " '" + shown(s) + "': expected a number"};
   }
   if (v < min || v > max) {
-    throw usage_error{"--" + flag + " " + shown(s) + ": must be between " + std::to_string(min) + " and " +
-                      std::to_string(max)};
+    char range[64];  // %g: "between 0 and 0.5", not std::to_string's "0.000000 and 0.500000"
+    std::snprintf(range, sizeof range, "%g and %g", min, max);
+    throw usage_error{"--" + flag + " " + shown(s) + ": must be between " + range};
   }
   return v;
 }

@@ -9,6 +9,8 @@ int cmd_heatmap(int argc, char** argv);
 int cmd_merge(int argc, char** argv);
 int cmd_theory(int argc, char** argv);
 int cmd_delay(int argc, char** argv);
+int cmd_roc(int argc, char** argv);
+int cmd_min_samples(int argc, char** argv);
 int cmd_epsilon(int argc, char** argv);
 int cmd_replay(int argc, char** argv);
 int cmd_train(int argc, char** argv);

@@ -18,6 +18,8 @@ constexpr const char* top_usage =
     "  merge     combine heatmap shard files and draw the figures\n"
     "  theory    empirical BDPM against the theorems' limits; the adversary's drift against t_b\n"
     "  delay     late and intermittent attacks: detection against the attack lag and fraction, by mode\n"
+    "  roc       ROC curves and their areas: BDD's three modes against pooled and per-cell CUSUM, same streams\n"
+    "  min-samples  P(false alarm) and P(detect) of the latched alarm against min_samples, paper and sequential\n"
     "  epsilon   a bootstrap epsilon_bar from the training data alone: coverage and detection against the oracle\n"
     "  replay    run the detector over a logged trajectory\n"
     "  train     train a Q-hat and export it as CSV and as a C++ header for firmware\n"
@@ -32,6 +34,8 @@ int run(const std::string& sub, int argc, char** argv) {
   if (sub == "merge") return cli::cmd_merge(argc, argv);
   if (sub == "theory") return cli::cmd_theory(argc, argv);
   if (sub == "delay") return cli::cmd_delay(argc, argv);
+  if (sub == "roc") return cli::cmd_roc(argc, argv);
+  if (sub == "min-samples") return cli::cmd_min_samples(argc, argv);
   if (sub == "epsilon") return cli::cmd_epsilon(argc, argv);
   if (sub == "replay") return cli::cmd_replay(argc, argv);
   if (sub == "train") return cli::cmd_train(argc, argv);

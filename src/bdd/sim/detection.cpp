@@ -37,6 +37,13 @@ bdd::sequential_options sequential_options_for(const detection_request& rq, cons
   return o;
 }
 
+// The request's min_samples, or the mode's own: paper mode t_c (the latch tests once, at the end,
+// which is Algorithm 1's single check), sequential mode none (it tests from the first sample).
+std::uint64_t min_samples_for(const detection_request& rq) {
+  if (rq.min_samples != 0) return rq.min_samples;
+  return rq.mode == detection_mode::paper ? rq.steps : 0;
+}
+
 std::uint64_t epoch_window(const detection_request& rq) {
   return rq.sequential.epoch_length ? rq.sequential.epoch_length : std::max<std::uint64_t>(1, rq.steps / 10);
 }
@@ -64,10 +71,9 @@ struct walk_monitor {
     if constexpr (is_epoch_detector<Detector>) {
       return d.configure_from_double(q, gamma, rq.epsilon_bar, epoch_window(rq), sequential_options_for(rq, q_hat));
     } else if constexpr (Detector::threshold_type::prunes) {
-      // min_samples = t_c: the latch tests once, at the end, which is Algorithm 1's single check.
-      return d.configure_from_double(q, gamma, rq.epsilon_bar, rq.steps);
+      return d.configure_from_double(q, gamma, rq.epsilon_bar, min_samples_for(rq));
     } else {
-      return d.configure_from_double(q, gamma, rq.epsilon_bar, 0, sequential_options_for(rq, q_hat));
+      return d.configure_from_double(q, gamma, rq.epsilon_bar, min_samples_for(rq), sequential_options_for(rq, q_hat));
     }
   }
   // r by value, as the detector takes it: a float, a double or a 4-byte fixed-point value.
@@ -97,9 +103,7 @@ struct shaped_walk_monitor {
   }
   shape_type shape() const { return s; }
   bdd::status configure(const std::vector<double>& q_hat, const detection_request& rq) {
-    const std::uint64_t samples = Kind == monitor_kind::paper   ? rq.steps
-                                  : Kind == monitor_kind::epoch ? epoch_window(rq)
-                                                                : 0;
+    const std::uint64_t samples = Kind == monitor_kind::epoch ? epoch_window(rq) : min_samples_for(rq);
     return d->configure(q_hat.data(), rq.truth->mdp->gamma, rq.epsilon_bar, samples, sequential_options_for(rq, q_hat));
   }
   bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t xn) { return d->update(x, u, r, xn); }
@@ -109,6 +113,51 @@ struct shaped_walk_monitor {
   Value mean(std::size_t x, std::size_t u) const { return d->mean(x, u); }
   std::uint32_t visits(std::size_t x, std::size_t u) const { return d->visits(x, u); }
 };
+
+// Records the stream instead of watching it (record_stream): the same walk, with every transition
+// kept as the detector would have been fed it.
+struct recording_monitor {
+  using value_type = double;
+  using shape_type = runtime_shape;
+  static constexpr bool checks_once = true;
+  runtime_shape s;
+  recorded_stream* out;
+  recording_monitor(const finite_mdp& m, recorded_stream* into) : s(m.states, m.actions), out(into) {}
+  shape_type shape() const { return s; }
+  bdd::status configure(const std::vector<double>&, const detection_request& rq) {
+    out->transitions.clear();
+    out->transitions.reserve(static_cast<std::size_t>(rq.steps));
+    return bdd::status::ok;
+  }
+  bdd::status update(std::size_t x, std::size_t u, double r, std::size_t xn) {
+    out->transitions.push_back(
+        {static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(u), static_cast<std::uint32_t>(xn), r});
+    return bdd::status::ok;
+  }
+  bdd::verdict<double> check() const { return {}; }
+  bool breached() const { return false; }
+  std::uint64_t alarm_sample() const { return 0; }
+  double mean(std::size_t, std::size_t) const { return 0.0; }
+  std::uint32_t visits(std::size_t, std::size_t) const { return 0; }
+};
+
+// What a run ends with: the verdict at t_c and the latched alarm, in double.
+template <typename Monitor>
+void conclude(const Monitor& d, detection_outcome& out) {
+  const auto v = d.check();
+  // paper: Algorithm 1's check at t_c; sequential and epoch: an alarm at any t <= t_c.
+  out.breach = Monitor::checks_once ? v.breach : d.breached();
+  out.latched = d.breached();
+  out.alarm_sample = d.breached() ? d.alarm_sample() : 0;
+  out.threshold = as_double(v.threshold);
+  out.max_abs_mean = as_double(v.max_abs_mean);
+  out.x = v.x;
+  out.u = v.u;
+  out.sign = v.sign;
+  out.cells_kept = v.cells_kept;
+  out.samples = v.samples;
+  out.bound = as_double(v.bound);
+}
 
 // Why the detector refused the configuration a trial gives it, in the terms of the run: the value
 // out of the arithmetic's range and what to do about it.
@@ -134,13 +183,14 @@ std::runtime_error configuration_refused(bdd::status s, const std::vector<double
                             " (scale them down, or use --arith double)");
 }
 
-template <typename Monitor, bool Noisy>
-detection_outcome detect(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
+template <typename Monitor, bool Noisy, typename... MonitorArgs>
+detection_outcome detect(const detection_request& rq, const std::vector<double>& q_hat, rng& g,
+                         MonitorArgs... monitor_args) {
   using Value = typename Monitor::value_type;
   using traits = bdd::numeric_traits<Value>;
   using Shape = typename Monitor::shape_type;
   const finite_mdp& mdp = *rq.truth->mdp;
-  Monitor d(mdp);
+  Monitor d(mdp, monitor_args...);
   const Shape shape = d.shape();
   if (const bdd::status s = d.configure(q_hat, rq); s != bdd::status::ok)
     throw configuration_refused<Value>(s, q_hat, rq);
@@ -232,19 +282,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   }
   out.attacked_steps = attacked_steps;
   out.first_attacked = schedule.first_attacked();
-  const auto v = d.check();
-  // paper: Algorithm 1's check at t_c; sequential and epoch: an alarm at any t <= t_c.
-  out.breach = Monitor::checks_once ? v.breach : d.breached();
-  out.latched = d.breached();
-  out.alarm_sample = d.breached() ? d.alarm_sample() : 0;
-  out.threshold = as_double(v.threshold);
-  out.max_abs_mean = as_double(v.max_abs_mean);
-  out.x = v.x;
-  out.u = v.u;
-  out.sign = v.sign;
-  out.cells_kept = v.cells_kept;
-  out.samples = v.samples;
-  out.bound = as_double(v.bound);
+  conclude(d, out);
   out.means.resize(shape.cells);
   out.visits.resize(shape.cells);
   for (std::size_t i = 0; i < shape.cells; ++i) {
@@ -254,10 +292,24 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   return out;
 }
 
-template <typename Monitor>
-detection_outcome detect_noise(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
-  return rq.noise.type == reward_noise::kind::none ? detect<Monitor, false>(rq, q_hat, g)
-                                                   : detect<Monitor, true>(rq, q_hat, g);
+template <typename Monitor, typename... MonitorArgs>
+detection_outcome detect_noise(const detection_request& rq, const std::vector<double>& q_hat, rng& g,
+                               MonitorArgs... monitor_args) {
+  return rq.noise.type == reward_noise::kind::none ? detect<Monitor, false>(rq, q_hat, g, monitor_args...)
+                                                   : detect<Monitor, true>(rq, q_hat, g, monitor_args...);
+}
+
+template <monitor_kind Kind>
+detection_outcome replay_as(const detection_request& rq, const std::vector<double>& q_hat,
+                            const recorded_stream& stream) {
+  shaped_walk_monitor<double, Kind> d(*rq.truth->mdp);
+  if (const bdd::status s = d.configure(q_hat, rq); s != bdd::status::ok)
+    throw configuration_refused<double>(s, q_hat, rq);
+  for (const observed_transition& o : stream.transitions) (void)d.update(o.x, o.u, o.r, o.x_next);  // as detect()
+  detection_outcome out;
+  out.first_attacked = stream.first_attacked;
+  conclude(d, out);
+  return out;
 }
 template <typename Value>
 detection_outcome detect_dispatch(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
@@ -280,13 +332,41 @@ detection_outcome detect_dispatch(const detection_request& rq, const std::vector
 
 }  // namespace
 
-detection_outcome run_detection(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
+namespace {
+void check_request(const detection_request& rq, const std::vector<double>& q_hat, const char* who) {
   if (rq.truth == nullptr || q_hat.size() != rq.truth->mdp->states * rq.truth->mdp->actions) {
-    throw std::invalid_argument("run_detection: Q-hat does not have the plant's shape");
+    throw std::invalid_argument(std::string(who) + ": Q-hat does not have the plant's shape");
   }
   if (rq.schedule.type != attack_schedule::kind::none && rq.spoof == nullptr) {
-    throw std::invalid_argument("run_detection: an attack needs the adversary's plant");
+    throw std::invalid_argument(std::string(who) + ": an attack needs the adversary's plant");
   }
+}
+}  // namespace
+
+recorded_stream record_stream(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
+  check_request(rq, q_hat, "record_stream");
+  if (rq.arith != arithmetic::f64) throw std::invalid_argument("record_stream: the rewards are recorded in double");
+  recorded_stream stream;
+  stream.first_attacked = detect_noise<recording_monitor>(rq, q_hat, g, &stream).first_attacked;
+  return stream;
+}
+
+detection_outcome replay_detection(const detection_request& rq, const std::vector<double>& q_hat,
+                                   const recorded_stream& stream) {
+  check_request(rq, q_hat, "replay_detection");
+  switch (rq.mode) {
+    case detection_mode::paper:
+      return replay_as<monitor_kind::paper>(rq, q_hat, stream);
+    case detection_mode::sequential:
+      return replay_as<monitor_kind::sequential>(rq, q_hat, stream);
+    case detection_mode::epoch:
+      return replay_as<monitor_kind::epoch>(rq, q_hat, stream);
+  }
+  throw std::invalid_argument("replay_detection: unknown mode");
+}
+
+detection_outcome run_detection(const detection_request& rq, const std::vector<double>& q_hat, rng& g) {
+  check_request(rq, q_hat, "run_detection");
   switch (rq.arith) {
     case arithmetic::f64:
       return detect_dispatch<double>(rq, q_hat, g);

@@ -258,9 +258,33 @@ struct detection_request {
   std::size_t trace_points = 0;  ///< log-spaced points of the largest |BDPM| to record (0: none)
   detection_mode mode = detection_mode::paper;
   sequential_settings sequential{};
+  /// Paper and sequential mode: the detector's min_samples, the t_c of the latch's first test. 0: the
+  /// mode's own (paper: t_c, so that the latch tests once, at the end: Algorithm 1's single check;
+  /// sequential: from the first sample). The epoch detector has none.
+  std::uint64_t min_samples = 0;
 };
 /// One detection run with the real bdd::detector<11, 3, Value>.
 detection_outcome run_detection(const detection_request& request, const std::vector<double>& q_hat, rng& g);
+
+/// One transition as the detector is fed it (the reward in double, noise included).
+struct observed_transition {
+  std::uint32_t x, u, x_next;
+  double r;
+};
+/// The transitions of one detection run, in order, and the index (from 1) of its first attacked one
+/// (0: none). The plant's walk does not depend on the detector, so one recorded stream replayed into
+/// any detector is what run_detection with the same request and generator would have fed it.
+struct recorded_stream {
+  std::vector<observed_transition> transitions;
+  std::uint64_t first_attacked = 0;
+};
+/// The stream run_detection(request, q_hat, g) walks, recorded instead of watched (request.arith must
+/// be f64: the rewards are kept in double).
+recorded_stream record_stream(const detection_request& request, const std::vector<double>& q_hat, rng& g);
+/// run_detection's outcome on a recorded stream, in double, by the run-time-shaped detector of
+/// request.mode (the verdict fields and the alarm; not the per-cell tables or a trace).
+detection_outcome replay_detection(const detection_request& request, const std::vector<double>& q_hat,
+                                   const recorded_stream& stream);
 
 /// Minimum value drift (the paper's Phi_min) and the per-cell drift |p~ (r + gamma v)|.
 struct drift_report {

@@ -2,16 +2,14 @@
 #include "bdd/sim/montecarlo.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <exception>
 #include <map>
-#include <mutex>
 #include <sstream>
-#include <thread>
+
+#include "bdd/sim/parallel.hpp"
 
 namespace bdd::sim {
 
@@ -24,7 +22,8 @@ interval wilson(std::uint64_t k, std::uint64_t n, double z) {
   const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
   const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
   const double half = z * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn)) / (1 + z2 / nn);
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At k = 0 (k = n) the bound is 0 (1) exactly; centre - half rounds to a few ulps beside it.
+  return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 std::vector<point_result> run_grid(const grid_request& rq) {
@@ -60,9 +59,6 @@ std::vector<point_result> run_grid(const grid_request& rq) {
   std::sort(agent_values.begin(), agent_values.end());
   agent_values.erase(std::unique(agent_values.begin(), agent_values.end()), agent_values.end());
   const plant truth(mdp, rq.base.walk);
-  std::atomic<std::uint64_t> next{0};
-  std::atomic<std::uint64_t> done{0};
-  std::mutex progress_lock;
   const std::uint64_t total = points.size() * rq.trials;
   auto run_one_trial = [&](std::uint64_t t) {
     const experiment_config& c = rq.base;
@@ -104,37 +100,9 @@ std::vector<point_result> run_grid(const grid_request& rq) {
       }
     }
   };
-  // A trial that throws (a detector configuration refused, say) stops the grid: the first error is
-  // kept, the other workers take no further trials, and it is rethrown once every thread has joined
-  // (an exception leaving a thread's function would terminate the process).
-  std::mutex failure_lock;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (;;) {
-      const std::uint64_t t = next.fetch_add(1);
-      if (t >= rq.trials) return;
-      try {
-        run_one_trial(t);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_lock);
-        if (!failure) failure = std::current_exception();
-        next.store(rq.trials);
-        return;
-      }
-      const std::uint64_t now = done.fetch_add(points.size()) + points.size();
-      if (rq.progress) {
-        std::lock_guard<std::mutex> lock(progress_lock);
-        rq.progress(now, total);
-      }
-    }
-  };
-  unsigned threads = rq.threads ? rq.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::uint64_t>(threads, std::max<std::uint64_t>(1, rq.trials)));
-  std::vector<std::thread> pool;
-  for (unsigned k = 1; k < threads; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(rq.trials, rq.threads, run_one_trial, [&](std::uint64_t trials_done) {
+    if (rq.progress) rq.progress(trials_done * points.size(), total);
+  });
   // Sums in trial order: the same floating-point result whatever thread ran which block.
   for (std::size_t p = 0; p < points.size(); ++p) {
     for (std::uint64_t t = 0; t < rq.trials; ++t) {

@@ -157,6 +157,24 @@ std::string render_svg(const line_chart& chart) {
       << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << fmt(py + 4)
       << "\" text-anchor=\"end\" font-size=\"11\">" << tick_label(t) << "</text>\n";
   }
+  for (const band& b : chart.bands) {
+    // Along `high`, back along `low`; points not drawable on the axes are left out.
+    if (b.low.size() != b.x.size() || b.high.size() != b.x.size()) continue;
+    const auto drawable = [&](std::size_t i, double y) {
+      return std::isfinite(b.x[i]) && std::isfinite(y) && !(chart.log_x && b.x[i] <= 0) && !(chart.log_y && y <= 0);
+    };
+    std::ostringstream outline;
+    std::size_t drawn = 0;
+    for (std::size_t i = 0; i < b.x.size(); ++i) {
+      if (drawable(i, b.high[i]))
+        outline << (drawn++ ? " L" : "M") << fmt(ax.map(b.x[i])) << ' ' << fmt(ay.map(b.high[i]));
+    }
+    for (std::size_t i = b.x.size(); i-- > 0;) {
+      if (drawable(i, b.low[i]))
+        outline << (drawn++ ? " L" : "M") << fmt(ax.map(b.x[i])) << ' ' << fmt(ay.map(b.low[i]));
+    }
+    if (drawn > 2) o << "<path d=\"" << outline.str() << " Z\" fill=\"" << b.color << "\" fill-opacity=\"0.15\"/>\n";
+  }
   double legend_y = top + 16;
   for (const auto& s : chart.lines) {
     std::ostringstream path;

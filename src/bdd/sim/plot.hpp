@@ -17,10 +17,17 @@ struct series {
   bool markers = false;  ///< points instead of a line
 };
 
+/// A shaded band between two curves over the same x (e.g. a confidence interval), under the lines.
+struct band {
+  std::vector<double> x, low, high;
+  std::string color = "#1f77b4";
+};
+
 struct line_chart {
   std::string title, x_label, y_label;
   bool log_x = false, log_y = false;
   std::vector<series> lines;
+  std::vector<band> bands;
 };
 std::string render_svg(const line_chart& chart);
 
