@@ -40,6 +40,19 @@ TEST_CASE("Q-table reader: every malformed input names the file - the line and t
   CHECK(error == "q.csv: empty file (no Q-table rows)");
   REQUIRE(parse_q_table("\f1 2\v\n\v\n3\v4\n", "q.csv", q, error));
   CHECK(q.values == std::vector<double>{1, 2, 3, 4});
+  // Wider or longer than any detector takes: refused at the first row too wide, the first row too many.
+  std::string wide = "0";
+  for (int k = 1; k < 257; ++k) wide += ",0";
+  CHECK_FALSE(parse_q_table(wide + "\n", "q.csv", q, error));
+  CHECK(error == "q.csv:1: 257 columns: a Q-table has at most 256 actions");
+  REQUIRE(parse_q_table(wide.substr(2) + "\n", "q.csv", q, error));
+  CHECK(q.actions == 256);
+  std::string tall;
+  for (int k = 0; k < 65536; ++k) tall += "1\n";
+  REQUIRE(parse_q_table(tall, "q.csv", q, error));
+  CHECK(q.states == 65536);
+  CHECK_FALSE(parse_q_table(tall + "# a comment\n2\n", "q.csv", q, error));
+  CHECK(error == "q.csv:65538: more than 65536 rows: a Q-table has at most that many states");
   CHECK_FALSE(read_q_table("/nonexistent/q.csv", q, error));
   CHECK(error == "/nonexistent/q.csv: cannot open for reading");
 }

@@ -164,7 +164,19 @@ bool parse_q_table(const std::string& text, const std::string& name, q_table& ou
     std::size_t columns = 0;
     if (q.states == 0) {  // the first row sets the width: room for it at once, not by doubling
       for_each_field(line, columns, [](std::size_t, std::string_view) { return true; });
+      // No detector takes a wider table, so nothing is allocated for one: a file of one long line
+      // costs its text, not eight bytes per field besides.
+      if (columns > max_q_table_actions) {
+        error = where(name, number) + std::to_string(columns) + " columns: a Q-table has at most " +
+                std::to_string(max_q_table_actions) + " actions";
+        return false;
+      }
       q.values.reserve(columns);
+    }
+    if (q.states == max_q_table_states) {
+      error = where(name, number) + "more than " + std::to_string(max_q_table_states) +
+              " rows: a Q-table has at most that many states";
+      return false;
     }
     const bool numbers = for_each_field(line, columns, [&](std::size_t k, std::string_view cell) {
       double v;

@@ -19,10 +19,14 @@
 #include <string>
 #include <vector>
 
+#include "bdd/sim/io.hpp"
+
 namespace bdd::sim {
 
 /// The largest shapes a monitor takes: 2^16 states x 2^8 actions is the library's 2^24 cells.
 inline constexpr std::size_t max_monitor_states = 65536, max_monitor_actions = 256;
+static_assert(max_monitor_states == max_q_table_states && max_monitor_actions == max_q_table_actions,
+              "the Q-table reader takes what a monitor takes");
 
 /// Which detector: Algorithm 1 with the latch (paper), the anytime-valid test (sequential), or two
 /// staggered sequential banks (epoch).
