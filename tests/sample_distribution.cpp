@@ -123,3 +123,71 @@ TEST_CASE("sample distribution: reset forgets every count - the prior again and 
   CHECK(f.probability(0, 0, 2) == 1.0);
   CHECK(f.count(0, 0, 1) == 0);
 }
+
+TEST_CASE("dynamic_sample_distribution: the compile-time estimator's counts and estimates at any shape") {
+  // Random transitions (bad indices among them) into both: every status, count, probability, row
+  // and refusal count agrees.
+  bdd::sample_distribution<5, 3> fixed;
+  bdd::dynamic_sample_distribution<> dynamic;
+  alignas(bdd::storage_alignment) unsigned char storage[4 * (15 + 75)];
+  REQUIRE(bdd::dynamic_sample_distribution<>::storage_bytes(5, 3) == sizeof storage);
+  REQUIRE(dynamic.init(5, 3, storage, sizeof storage) == bdd::storage_status::ok);
+  CHECK(dynamic.state_count() == 5);
+  CHECK(dynamic.action_count() == 3);
+  test::rng g(17);
+  for (int k = 0; k < 5000; ++k) {
+    const std::size_t x = g.below(6), u = g.below(4), xn = g.below(6);
+    REQUIRE(dynamic.observe(x, u, xn) == fixed.observe(x, u, xn));
+  }
+  CHECK(dynamic.observed() == fixed.observed());
+  for (std::size_t x = 0; x < 6; ++x) {
+    for (std::size_t u = 0; u < 4; ++u) {
+      CHECK(dynamic.visits(x, u) == fixed.visits(x, u));
+      double a[5] = {}, b[5] = {};
+      CHECK(dynamic.row<double>(x, u, a) == fixed.row(x, u, b));
+      for (std::size_t xn = 0; xn < 6; ++xn) {
+        CHECK(dynamic.count(x, u, xn) == fixed.count(x, u, xn));
+        const double p = dynamic.probability(x, u, xn), q = fixed.probability(x, u, xn);
+        CHECK((p == q || (std::isnan(p) && std::isnan(q))));
+        if (xn < 5) CHECK(a[xn] == b[xn]);
+      }
+    }
+  }
+  for (const status s : {status::bad_state, status::bad_action, status::bad_next_state}) {
+    CHECK(dynamic.rejections(s) == fixed.rejections(s));
+    CHECK(dynamic.rejections(s) > 0);
+  }
+  dynamic.reset();
+  CHECK(dynamic.observed() == 0);
+  CHECK(dynamic.probability(1, 1, 1) == 0.2);
+}
+
+TEST_CASE("dynamic_sample_distribution: before init nothing is counted - a refused init changes nothing") {
+  bdd::dynamic_sample_distribution<> d;
+  CHECK(d.observe(0, 0, 0) == status::bad_state);  // shape 0 x 0: no table is read
+  CHECK(d.visits(0, 0) == 0);
+  double row[1] = {7};
+  CHECK(d.row<double>(0, 0, row) == status::bad_state);
+  CHECK(row[0] == 7);
+  using dyn = bdd::dynamic_sample_distribution<>;
+  CHECK(dyn::storage_bytes(0, 3) == 0);
+  CHECK(dyn::storage_bytes(3, 0) == 0);
+  CHECK(dyn::storage_bytes(1 << 15, 1 << 4) == 0);            // 2^34 counts: beyond max_dynamic_transition_counts
+  CHECK(dyn::storage_bytes(500, 6) == 4 * (3000 + 1500000));  // Taxi
+  alignas(bdd::storage_alignment) unsigned char storage[4 * (6 + 18) + 8];
+  REQUIRE(d.init(3, 2, storage, sizeof storage) == bdd::storage_status::ok);
+  REQUIRE(d.observe(2, 1, 0) == status::ok);
+  CHECK(d.init(0, 2, storage, sizeof storage) == bdd::storage_status::bad_shape);
+  CHECK(d.init(3, 2, nullptr, sizeof storage) == bdd::storage_status::no_storage);
+  CHECK(d.init(3, 2, storage + 1, sizeof storage - 1) == bdd::storage_status::misaligned);
+  CHECK(d.init(3, 2, storage, dyn::storage_bytes(3, 2) - 1) == bdd::storage_status::too_small);
+  CHECK(d.state_count() == 3);  // every refusal left it as it was
+  CHECK(d.visits(2, 1) == 1);
+  CHECK(d.observed() == 1);
+  // A second init starts afresh: the buffer's contents do not matter.
+  for (unsigned char& b : storage) b = 0xA5;
+  REQUIRE(d.init(2, 2, storage, sizeof storage) == bdd::storage_status::ok);
+  CHECK(d.observed() == 0);
+  CHECK(d.visits(1, 1) == 0);
+  CHECK(d.probability(1, 1, 0) == 0.5);
+}

@@ -127,8 +127,8 @@ int cmd_theory(int argc, char** argv) {
         if (attacked.visits[i] * 66ull > attacked.samples)
           ea = std::max(ea, std::fabs(attacked.means[i] - lim.attacked[i]));
         if (k + 1 == tc_list.size() && t == 0) {
-          cells << t << ',' << tc_list[k] << ',' << i / 3 << ',' << i % 3 << ',' << clean.visits[i] << ','
-                << num(clean.means[i]) << ',' << num(lim.secure[i]) << ',' << attacked.visits[i] << ','
+          cells << t << ',' << tc_list[k] << ',' << i / mdp.actions << ',' << i % mdp.actions << ',' << clean.visits[i]
+                << ',' << num(clean.means[i]) << ',' << num(lim.secure[i]) << ',' << attacked.visits[i] << ','
                 << num(attacked.means[i]) << ',' << num(lim.attacked[i]) << '\n';
         }
       }
@@ -168,7 +168,7 @@ int cmd_theory(int argc, char** argv) {
       double sq = 0;
       std::size_t n = 0;
       for (std::size_t i = 0; i < d.drift.size(); ++i) {
-        if (mdp.absorbing[i / 3]) continue;  // edges are never left in restart mode: never estimated
+        if (mdp.absorbing[i / mdp.actions]) continue;  // edges are never left in restart mode: never estimated
         sq += d.drift[i] * d.drift[i];
         ++n;
       }

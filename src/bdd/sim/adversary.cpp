@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 #include "bdd/sim/experiment.hpp"
 #include "bdd/sim/policy_walk.hpp"
@@ -25,8 +26,20 @@ eavesdropper::eavesdropper(const plant& world, const std::vector<double>& q_hat,
   if (world.fixed_shape_loops) {
     estimator_ = std::make_unique<bdd::sample_distribution<walk_states, walk_actions>>();
   } else {
-    visits_.assign(m.states * m.actions, 0);
-    counts_.assign(m.states * m.actions * m.states, 0);
+    using estimator = bdd::dynamic_sample_distribution<>;
+    const std::size_t bytes = estimator::storage_bytes(m.states, m.actions);
+    if (bytes == 0) {
+      throw std::invalid_argument("Algorithm 2's estimator takes at most " +
+                                  std::to_string(bdd::max_dynamic_transition_counts) + " transition counts, not " +
+                                  std::to_string(m.states) + "x" + std::to_string(m.actions) + "x" +
+                                  std::to_string(m.states));
+    }
+    storage_.assign((bytes + sizeof(std::uint64_t) - 1) / sizeof(std::uint64_t), 0);
+    shaped_estimator_ = std::make_unique<estimator>();
+    if (shaped_estimator_->init(m.states, m.actions, storage_.data(), storage_.size() * sizeof(std::uint64_t)) !=
+        bdd::storage_status::ok) {
+      throw std::logic_error("eavesdropper: the estimator refused the storage sized for it");
+    }
   }
   const runtime_shape shape(m.states, m.actions);
   for (std::size_t x = 0; x < m.states; ++x) greedy_.push_back(greedy_action(&q_hat[x * m.actions], shape));
@@ -50,8 +63,7 @@ void eavesdropper::observe_in(const Shape& shape, std::size_t more_episodes) {
   per_state<Shape, std::uint32_t> greedy(shape);
   std::copy(greedy_.begin(), greedy_.end(), greedy.data());
   auto* const estimator = estimator_.get();
-  std::uint32_t* const visits = visits_.data();
-  std::uint32_t* const counts = counts_.data();
+  auto* const shaped_estimator = shaped_estimator_.get();
   const explorer explore(exploration_, shape.actions);
   const policy_walk<Shape> walk_of_policy(world_->next_state.data(), greedy.data(), shape);
   const policy_walk<Shape>* const policy = &walk_of_policy;
@@ -68,12 +80,12 @@ void eavesdropper::observe_in(const Shape& shape, std::size_t more_episodes) {
     const std::uint32_t x = policy->state(at), xn = policy->state(next);
     const std::uint32_t u = explore.choose(e, greedy[x]);
     BDD_ASSUME(x < shape.states && u < shape.actions && xn < shape.states);  // as in the detection loop
+    // Indices in range (above); a pair's count fills only after 2^32 visits, days of eavesdropping,
+    // and would then be refused, not wrapped.
     if constexpr (Shape::fixed) {
-      (void)estimator->observe(x, u, xn);  // indices in range (above); a count cannot fill in a run
+      (void)estimator->observe(x, u, xn);
     } else {
-      const std::size_t pair = x * shape.actions + u;
-      ++visits[pair];  // 2^32 visits of one pair would take days; the random walk's estimator counts them
-      ++counts[pair * shape.states + xn];
+      (void)shaped_estimator->observe(x, u, xn);
     }
     at = walk.after(next, g, blocks);
   }
@@ -92,13 +104,8 @@ std::vector<double> eavesdropper::p_hat() const {
         double walk_row[walk_states];
         (void)estimator_->row(x, u, walk_row);  // x and u in range by the loops
         std::copy(walk_row, walk_row + walk_states, row);
-        continue;
-      }
-      // As sample_distribution::row: the empirical distribution, uniform for a pair never seen.
-      const std::uint32_t visits = visits_[x * m + u];
-      for (std::size_t k = 0; k < n; ++k) {
-        row[k] = visits == 0 ? 1.0 / static_cast<double>(n)
-                             : static_cast<double>(counts_[(x * m + u) * n + k]) / static_cast<double>(visits);
+      } else {
+        (void)shaped_estimator_->row<double>(x, u, row);
       }
     }
   }

@@ -203,10 +203,11 @@ class eavesdropper {
   rng g_;
   template <typename Shape>
   void observe_in(const Shape& shape, std::size_t more_episodes);
-  // Algorithm 2's counts: bdd::sample_distribution for the random walk; for another MDP the same
-  // counts in vectors (visits per (x,u), then per (x,u,x')).
+  // Algorithm 2's counts, the library's own estimator: of the random walk's compile-time shape
+  // (its loops then know every extent), or of the MDP's run-time shape on storage held here.
   std::unique_ptr<bdd::sample_distribution<walk_states, walk_actions>> estimator_;
-  std::vector<std::uint32_t> visits_, counts_;
+  std::vector<std::uint64_t> storage_;  // (64-bit words: aligned to storage_alignment)
+  std::unique_ptr<bdd::dynamic_sample_distribution<>> shaped_estimator_;
   std::vector<std::uint32_t> greedy_;
   std::uint32_t x_ = 0;
   std::size_t step_in_episode_ = 0, episodes_ = 0;
