@@ -1,24 +1,14 @@
 // SPDX-License-Identifier: MIT
 // bdd-sim delay: late and intermittent attacks: detection against the lag and the fraction.
-#include <unistd.h>
 
 #include <algorithm>
-#include <bdd/config.hpp>
-#include <bdd/numeric.hpp>
 #include <bdd/sim/experiment.hpp>
-#include <bdd/sim/io.hpp>
 #include <bdd/sim/mdp.hpp>
 #include <bdd/sim/montecarlo.hpp>
 #include <bdd/sim/plot.hpp>
-#include <bdd/sim/replay.hpp>
-#include <bdd/sim/snapshot_file.hpp>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
 #include <string>
-#include <vector>
 
 #include "args.hpp"
 #include "commands.hpp"

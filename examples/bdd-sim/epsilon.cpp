@@ -1,24 +1,11 @@
 // SPDX-License-Identifier: MIT
 // bdd-sim epsilon: a bootstrap epsilon_bar from the training data alone.
-#include <unistd.h>
 
-#include <algorithm>
-#include <bdd/config.hpp>
-#include <bdd/numeric.hpp>
 #include <bdd/sim/experiment.hpp>
-#include <bdd/sim/io.hpp>
 #include <bdd/sim/mdp.hpp>
 #include <bdd/sim/montecarlo.hpp>
-#include <bdd/sim/plot.hpp>
-#include <bdd/sim/replay.hpp>
-#include <bdd/sim/snapshot_file.hpp>
-#include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <sstream>
-#include <string>
-#include <vector>
 
 #include "args.hpp"
 #include "commands.hpp"

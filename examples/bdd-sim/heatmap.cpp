@@ -4,15 +4,11 @@
 
 #include <algorithm>
 #include <bdd/config.hpp>
-#include <bdd/numeric.hpp>
 #include <bdd/sim/experiment.hpp>
 #include <bdd/sim/io.hpp>
-#include <bdd/sim/mdp.hpp>
 #include <bdd/sim/mdp_file.hpp>
 #include <bdd/sim/montecarlo.hpp>
 #include <bdd/sim/plot.hpp>
-#include <bdd/sim/replay.hpp>
-#include <bdd/sim/snapshot_file.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>

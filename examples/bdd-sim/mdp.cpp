@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: MIT
 // bdd-sim mdp: check an MDP file and say what it holds, or write the paper's random walk as one.
-#include <bdd/sim/io.hpp>
 #include <bdd/sim/mdp.hpp>
 #include <bdd/sim/mdp_file.hpp>
 #include <bdd/sim/policy_walk.hpp>
