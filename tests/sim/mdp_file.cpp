@@ -178,8 +178,8 @@ TEST_CASE("shaped monitors: the library's run-time shape gives the bdd::detector
   CHECK_FALSE(shape_supported(4, 0));
   CHECK_FALSE(shape_supported(max_monitor_states + 1, 1));
   CHECK_FALSE(shape_supported(1, max_monitor_actions + 1));
-  CHECK(make_shaped_monitor<double>(monitor_kind::paper, 1, max_monitor_actions + 1) == nullptr);
-  CHECK(make_shaped_monitor<float>(monitor_kind::epoch, 500, 6) != nullptr);
+  CHECK(make_shaped_monitor<double>(detection_mode::paper, 1, max_monitor_actions + 1) == nullptr);
+  CHECK(make_shaped_monitor<float>(detection_mode::epoch, 500, 6) != nullptr);
   // The same stream through a shaped 25x4 monitor and through the detector itself: same verdicts,
   // same alarm and the same snapshot bytes, in each kind and arithmetic.
   constexpr std::size_t S = 25, A = 4;
@@ -206,7 +206,7 @@ TEST_CASE("shaped monitors: the library's run-time shape gives the bdd::detector
   {
     bdd::detector<S, A, bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>> direct;
     REQUIRE(direct.configure_from_double(table, 0.6, 0.1, 0, options) == bdd::status::ok);
-    const auto shaped = make_shaped_monitor<bdd::q16_16>(monitor_kind::sequential, S, A);
+    const auto shaped = make_shaped_monitor<bdd::q16_16>(detection_mode::sequential, S, A);
     REQUIRE(shaped != nullptr);
     REQUIRE(shaped->configure(q.data(), 0.6, 0.1, 0, options) == bdd::status::ok);
     wrapped w{*shaped};
@@ -225,7 +225,7 @@ TEST_CASE("shaped monitors: the library's run-time shape gives the bdd::detector
   {
     bdd::epoch_detector<S, A, bdd::q16_16> direct;
     REQUIRE(direct.configure_from_double(table, 0.6, 0.1, 1000, options) == bdd::status::ok);
-    const auto shaped = make_shaped_monitor<bdd::q16_16>(monitor_kind::epoch, S, A);
+    const auto shaped = make_shaped_monitor<bdd::q16_16>(detection_mode::epoch, S, A);
     REQUIRE(shaped->configure(q.data(), 0.6, 0.1, 1000, options) == bdd::status::ok);
     wrapped w{*shaped};
     stream(direct);

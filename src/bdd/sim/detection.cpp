@@ -87,15 +87,15 @@ struct walk_monitor {
 };
 
 // Any other MDP: the same detectors, of the MDP's shape, through shaped_monitor.
-template <typename Value, monitor_kind Kind>
+template <typename Value, detection_mode Mode>
 struct shaped_walk_monitor {
   using value_type = Value;
   using shape_type = runtime_shape;
-  static constexpr bool checks_once = Kind == monitor_kind::paper;
+  static constexpr bool checks_once = Mode == detection_mode::paper;
   runtime_shape s;
   std::unique_ptr<shaped_monitor<Value>> d;
   explicit shaped_walk_monitor(const finite_mdp& m)
-      : s(m.states, m.actions), d(make_shaped_monitor<Value>(Kind, m.states, m.actions)) {
+      : s(m.states, m.actions), d(make_shaped_monitor<Value>(Mode, m.states, m.actions)) {
     if (!d) {
       throw std::invalid_argument("the detector is not built for a " + std::to_string(m.states) + "x" +
                                   std::to_string(m.actions) + " table (" + supported_shapes() + ")");
@@ -103,7 +103,7 @@ struct shaped_walk_monitor {
   }
   shape_type shape() const { return s; }
   bdd::status configure(const std::vector<double>& q_hat, const detection_request& rq) {
-    const std::uint64_t samples = Kind == monitor_kind::epoch ? epoch_window(rq) : min_samples_for(rq);
+    const std::uint64_t samples = Mode == detection_mode::epoch ? epoch_window(rq) : min_samples_for(rq);
     return d->configure(q_hat.data(), rq.truth->mdp->gamma, rq.epsilon_bar, samples, sequential_options_for(rq, q_hat));
   }
   bdd::status update(std::size_t x, std::size_t u, Value r, std::size_t xn) { return d->update(x, u, r, xn); }
@@ -299,10 +299,10 @@ detection_outcome detect_noise(const detection_request& rq, const std::vector<do
                                                    : detect<Monitor, true>(rq, q_hat, g, monitor_args...);
 }
 
-template <monitor_kind Kind>
+template <detection_mode Mode>
 detection_outcome replay_as(const detection_request& rq, const std::vector<double>& q_hat,
                             const recorded_stream& stream) {
-  shaped_walk_monitor<double, Kind> d(*rq.truth->mdp);
+  shaped_walk_monitor<double, Mode> d(*rq.truth->mdp);
   if (const bdd::status s = d.configure(q_hat, rq); s != bdd::status::ok)
     throw configuration_refused<double>(s, q_hat, rq);
   for (const observed_transition& o : stream.transitions) (void)d.update(o.x, o.u, o.r, o.x_next);  // as detect()
@@ -318,14 +318,14 @@ detection_outcome detect_dispatch(const detection_request& rq, const std::vector
   switch (rq.mode) {
     case detection_mode::paper:
       return walk ? detect_noise<walk_monitor<bdd::detector<S, A, Value>>>(rq, q_hat, g)
-                  : detect_noise<shaped_walk_monitor<Value, monitor_kind::paper>>(rq, q_hat, g);
+                  : detect_noise<shaped_walk_monitor<Value, detection_mode::paper>>(rq, q_hat, g);
     case detection_mode::sequential:
       return walk ? detect_noise<walk_monitor<bdd::detector<S, A, Value, bdd::sequential_threshold<Value>>>>(rq, q_hat,
                                                                                                              g)
-                  : detect_noise<shaped_walk_monitor<Value, monitor_kind::sequential>>(rq, q_hat, g);
+                  : detect_noise<shaped_walk_monitor<Value, detection_mode::sequential>>(rq, q_hat, g);
     case detection_mode::epoch:
       return walk ? detect_noise<walk_monitor<bdd::epoch_detector<S, A, Value>>>(rq, q_hat, g)
-                  : detect_noise<shaped_walk_monitor<Value, monitor_kind::epoch>>(rq, q_hat, g);
+                  : detect_noise<shaped_walk_monitor<Value, detection_mode::epoch>>(rq, q_hat, g);
   }
   throw std::invalid_argument("run_detection: unknown mode");
 }
@@ -356,11 +356,11 @@ detection_outcome replay_detection(const detection_request& rq, const std::vecto
   check_request(rq, q_hat, "replay_detection");
   switch (rq.mode) {
     case detection_mode::paper:
-      return replay_as<monitor_kind::paper>(rq, q_hat, stream);
+      return replay_as<detection_mode::paper>(rq, q_hat, stream);
     case detection_mode::sequential:
-      return replay_as<monitor_kind::sequential>(rq, q_hat, stream);
+      return replay_as<detection_mode::sequential>(rq, q_hat, stream);
     case detection_mode::epoch:
-      return replay_as<monitor_kind::epoch>(rq, q_hat, stream);
+      return replay_as<detection_mode::epoch>(rq, q_hat, stream);
   }
   throw std::invalid_argument("replay_detection: unknown mode");
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bdd/sim/alias.hpp"
+#include "bdd/sim/detection_mode.hpp"
 #include "bdd/sim/mdp.hpp"
 #include "bdd/sim/rng.hpp"
 
@@ -21,12 +22,6 @@ namespace bdd::sim {
 enum class arithmetic { f64, f32, q16_16 };
 const char* to_string(arithmetic a);
 bool parse_arithmetic(const std::string& text, arithmetic& out);
-
-/// paper: Algorithm 1, checked once at t_c. sequential: the anytime-valid test checked after every
-/// sample (an alarm at any t <= t_c counts). epoch: two staggered sequential banks of 2W samples.
-enum class detection_mode { paper, sequential, epoch };
-const char* to_string(detection_mode m);
-bool parse_mode(const std::string& text, detection_mode& out);
 
 struct sequential_settings {
   double alpha = 0.05;

@@ -12,8 +12,8 @@ template <typename Value>
 bool run(const q_table& q, const std::vector<transition_record>& records, double gamma, double epsilon_bar,
          std::uint64_t min_samples, const replay_mode& mode, replay_result& out, std::string& error) {
   using traits = bdd::numeric_traits<Value>;
-  const auto d =
-      make_shaped_monitor<Value>(mode.sequential ? monitor_kind::sequential : monitor_kind::paper, q.states, q.actions);
+  const auto d = make_shaped_monitor<Value>(mode.sequential ? detection_mode::sequential : detection_mode::paper,
+                                            q.states, q.actions);
   bdd::sequential_options options;
   options.alpha = mode.alpha;
   options.sigma = mode.sigma;

@@ -78,21 +78,22 @@ bool shape_supported(std::size_t states, std::size_t actions) {
 }
 
 template <typename Value>
-std::unique_ptr<shaped_monitor<Value>> make_shaped_monitor(monitor_kind kind, std::size_t states, std::size_t actions) {
+std::unique_ptr<shaped_monitor<Value>> make_shaped_monitor(detection_mode mode, std::size_t states,
+                                                           std::size_t actions) {
   if (!shape_supported(states, actions)) return nullptr;
-  switch (kind) {
-    case monitor_kind::paper:
+  switch (mode) {
+    case detection_mode::paper:
       return make<Value, bdd::dynamic_detector<Value, bdd::paper_threshold<Value>>>(states, actions);
-    case monitor_kind::sequential:
+    case detection_mode::sequential:
       return make<Value, bdd::dynamic_detector<Value, bdd::sequential_threshold<Value>>>(states, actions);
-    case monitor_kind::epoch:
+    case detection_mode::epoch:
       return make<Value, bdd::dynamic_epoch_detector<Value>>(states, actions);
   }
   return nullptr;
 }
-template std::unique_ptr<shaped_monitor<double>> make_shaped_monitor<double>(monitor_kind, std::size_t, std::size_t);
-template std::unique_ptr<shaped_monitor<float>> make_shaped_monitor<float>(monitor_kind, std::size_t, std::size_t);
-template std::unique_ptr<shaped_monitor<bdd::q16_16>> make_shaped_monitor<bdd::q16_16>(monitor_kind, std::size_t,
+template std::unique_ptr<shaped_monitor<double>> make_shaped_monitor<double>(detection_mode, std::size_t, std::size_t);
+template std::unique_ptr<shaped_monitor<float>> make_shaped_monitor<float>(detection_mode, std::size_t, std::size_t);
+template std::unique_ptr<shaped_monitor<bdd::q16_16>> make_shaped_monitor<bdd::q16_16>(detection_mode, std::size_t,
                                                                                        std::size_t);
 
 std::string supported_shapes() {

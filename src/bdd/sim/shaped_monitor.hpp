@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bdd/sim/detection_mode.hpp"
 #include "bdd/sim/io.hpp"
 
 namespace bdd::sim {
@@ -27,10 +28,6 @@ namespace bdd::sim {
 inline constexpr std::size_t max_monitor_states = 65536, max_monitor_actions = 256;
 static_assert(max_monitor_states == max_q_table_states && max_monitor_actions == max_q_table_actions,
               "the Q-table reader takes what a monitor takes");
-
-/// Which detector: Algorithm 1 with the latch (paper), the anytime-valid test (sequential), or two
-/// staggered sequential banks (epoch).
-enum class monitor_kind { paper, sequential, epoch };
 
 /// Whether a detector type is an epoch_detector (configured with a window, not min_samples).
 template <typename Detector>
@@ -62,7 +59,8 @@ class shaped_monitor {
 
 /// A fresh, unconfigured monitor of that shape, or nullptr when shape_supported() refuses it.
 template <typename Value>
-std::unique_ptr<shaped_monitor<Value>> make_shaped_monitor(monitor_kind kind, std::size_t states, std::size_t actions);
+std::unique_ptr<shaped_monitor<Value>> make_shaped_monitor(detection_mode mode, std::size_t states,
+                                                           std::size_t actions);
 bool shape_supported(std::size_t states, std::size_t actions);
 /// The supported shapes, in words, for messages and --help.
 std::string supported_shapes();
