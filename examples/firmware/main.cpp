@@ -20,10 +20,10 @@
 #include <bdd/extents.hpp>
 #include <bdd/snapshot.hpp>
 
+#include "print.hpp"
 #include "q_hat.hpp"
 #include "trajectories.hpp"
 
-extern "C" void bdd_semihost_write(const char* text);
 extern "C" [[noreturn]] void bdd_board_reset();
 
 using q16_monitor = bdd::detector<11, 3, bdd::q16_16>;
@@ -44,32 +44,6 @@ using borrowing_monitor = bdd::dynamic_detector<bdd::q16_16>;
 borrowing_monitor borrowing_detector;
 alignas(bdd::storage_alignment) unsigned char cells_only[borrowing_monitor::storage_bytes(
     bdd_firmware_q::states, bdd_firmware_q::actions, bdd::table_storage::borrowed)];
-
-char line[160];
-unsigned used = 0;
-void put(const char* s) {
-  while (*s && used + 1 < sizeof line) line[used++] = *s++;
-}
-void put_int(long long v) {
-  char digits[24];
-  int n = 0;
-  const bool negative = v < 0;
-  unsigned long long m = negative ? 0ull - static_cast<unsigned long long>(v) : static_cast<unsigned long long>(v);
-  do {
-    digits[n++] = static_cast<char>('0' + m % 10);
-    m /= 10;
-  } while (m != 0);
-  if (negative) put("-");
-  while (n > 0) {
-    const char c[2] = {digits[--n], 0};
-    put(c);
-  }
-}
-void flush() {
-  line[used] = 0;
-  bdd_semihost_write(line);
-  used = 0;
-}
 
 // "<kind><name>: breach=B cell=(x,u)", the part both arithmetics print.
 template <typename Verdict>

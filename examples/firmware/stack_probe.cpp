@@ -12,10 +12,11 @@
 // stack pointer at its call: the deepest single call of the stream.
 // Prints "stack <call> <bytes>" lines over semihosting; examples/firmware/stack_report.cmake reads them.
 #include <bdd/detector.hpp>
-#include <bdd/epoch_detector.hpp>
 #include <bdd/snapshot.hpp>
 
-extern "C" void bdd_semihost_write(const char* text);
+#include "monitor_mode.hpp"
+#include "print.hpp"
+
 extern "C" char __bss_end[];  // the linker scripts': the free stack lies between it and the stack pointer
 
 namespace {
@@ -28,13 +29,7 @@ using value = float;
 using value = bdd::q16_16;
 #define BDD_PROBE_CONFIGURE configure_from_raw
 #endif
-#if STACK_MODE == 2
-using monitor_type = bdd::epoch_detector<states, actions, value>;
-#elif STACK_MODE == 1
-using monitor_type = bdd::detector<states, actions, value, bdd::sequential_threshold<value> >;
-#else
-using monitor_type = bdd::detector<states, actions, value>;
-#endif
+using monitor_type = monitor_for_mode<STACK_MODE, states, actions, value>;
 constexpr unsigned stream_samples = 8 * cells > 4000 ? 8 * cells : 4000;
 
 monitor_type monitor;
@@ -49,30 +44,6 @@ std::int32_t discounted_raw[states];
 std::uint8_t snapshot[bdd::snapshot_size<monitor_type>];
 volatile std::uintptr_t sink;  // keeps the observers' results
 bdd::status configured = bdd::status::not_configured;
-
-// ---- printing without a C library ----------------------------------------------------------------
-char line[96];
-std::size_t used = 0;
-void put(const char* s) {
-  while (*s != 0 && used + 1 < sizeof line) line[used++] = *s++;
-}
-void put_unsigned(std::size_t v) {
-  char digits[24];
-  int n = 0;
-  do {
-    digits[n++] = static_cast<char>('0' + v % 10);
-    v /= 10;
-  } while (v != 0);
-  while (n > 0) {
-    const char c[2] = {digits[--n], 0};
-    put(c);
-  }
-}
-void flush() {
-  line[used] = 0;
-  bdd_semihost_write(line);
-  used = 0;
-}
 
 // ---- the watermark -------------------------------------------------------------------------------
 constexpr std::uint32_t paint = 0xA55AC33Cu;
@@ -114,7 +85,7 @@ void report(const char* call, std::size_t bytes) {
   put("stack ");
   put(call);
   put(" ");
-  put_unsigned(bytes);
+  put_int(static_cast<long long>(bytes));
   put("\n");
   flush();
 }

@@ -15,8 +15,7 @@
 //                  clean sample can exceed: |Q-hat - r - gamma V-hat| < 5 + 4 + 2.5).
 //   WORST_STATES x WORST_ACTIONS: the table; Q16.16 throughout.
 // A synthetic stream: uniform states and actions, rewards 0..4, Q-hat in [0, 5).
-#include <bdd/detector.hpp>
-#include <bdd/epoch_detector.hpp>
+#include "monitor_mode.hpp"
 
 extern "C" void bdd_semihost_write(const char* text);
 
@@ -27,13 +26,7 @@ constexpr std::size_t states = WORST_STATES, actions = WORST_ACTIONS, cells = st
 constexpr unsigned samples = 8 * cells > 20000 ? 8 * cells : 20000;
 using value = bdd::q16_16;
 
-#if WORST_MODE == 2
-using monitor_type = bdd::epoch_detector<states, actions, value>;
-#elif WORST_MODE == 1
-using monitor_type = bdd::detector<states, actions, value, bdd::sequential_threshold<value> >;
-#else
-using monitor_type = bdd::detector<states, actions, value>;
-#endif
+using monitor_type = monitor_for_mode<WORST_MODE, states, actions, value>;
 monitor_type monitor;
 bdd::status (monitor_type::*volatile update_fn)(std::size_t, std::size_t, value, std::size_t) = &monitor_type::update;
 

@@ -180,11 +180,14 @@ typedef struct bdd_detector bdd_detector;
   ((mode) == BDD_PAPER ? ((arith) == BDD_F64 ? 280u : 272u)                                               \
                        : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 576u : 440u)                    \
                                                   : ((arith) == BDD_F64 ? 1712u : 1296u))
+/* The warm-up bits: a 32-bit word per 32 cells, the last table of either layout. */
+#define BDD_WARM_UP_BITS_BYTES_(S, A) (4u * ((BDD_CELLS_(S, A) + 31u) / 32u))
+/* In the buffer: the cells (12 bytes each), Q-hat and gamma * V-hat at V bytes an entry, the bits. */
 #define BDD_TABLE_BYTES_(arith, S, A)                                                                     \
   (BDD_ALIGN_UP_(BDD_ALIGN_UP_(12u * BDD_CELLS_(S, A), BDD_VALUE_BYTES_(arith)) +                          \
                      BDD_VALUE_BYTES_(arith) * (BDD_CELLS_(S, A) + (size_t)(S)),                          \
                  4u) +                                                                                    \
-   4u * ((BDD_CELLS_(S, A) + 31u) / 32u))
+   BDD_WARM_UP_BITS_BYTES_(S, A))
 #define BDD_BANK_BYTES_(arith, S, A, at) (BDD_ALIGN_UP_(at, BDD_SUM_ALIGN_(arith)) + 12u * BDD_CELLS_(S, A))
 #define BDD_TABLES_BYTES_(arith, mode, S, A)                                                              \
   ((mode) == BDD_EPOCH                                                                                    \
@@ -199,7 +202,8 @@ typedef struct bdd_detector bdd_detector;
 #define BDD_BORROWED_TABLES_BYTES_(mode, S, A)                                                            \
   ((mode) == BDD_EPOCH ? BDD_BANK_BYTES_(BDD_Q16_16, S, A, BDD_BANK_BYTES_(BDD_Q16_16, S, A, BDD_CELL_BYTES_(S, A))) \
                        : BDD_CELL_BYTES_(S, A))
-#define BDD_CELL_BYTES_(S, A) (BDD_ALIGN_UP_(12u * BDD_CELLS_(S, A), 4u) + 4u * ((BDD_CELLS_(S, A) + 31u) / 32u))
+/* Borrowed: the cells and the bits only. */
+#define BDD_CELL_BYTES_(S, A) (BDD_ALIGN_UP_(12u * BDD_CELLS_(S, A), 4u) + BDD_WARM_UP_BITS_BYTES_(S, A))
 #define BDD_Q16_BORROWED_STORAGE_BYTES(mode, S, A) \
   (16u + BDD_ALIGN_UP_(BDD_OBJECT_BYTES_(BDD_Q16_16, mode), 8u) + BDD_BORROWED_TABLES_BYTES_(mode, S, A))
 #define BDD_Q16_BORROWED_STORAGE_WORDS(mode, S, A) ((BDD_Q16_BORROWED_STORAGE_BYTES(mode, S, A) + 7u) / 8u)

@@ -46,14 +46,17 @@ namespace bdd {
 inline constexpr std::size_t dynamic_extent = static_cast<std::size_t>(-1);
 
 /// What init() says of a run-time shape and its buffer.
-enum class [[nodiscard]] storage_status : std::uint8_t{
-    // dropped only with (void), as status
-    ok = 0,
-    bad_shape,   ///< no states or no actions, or more than max_dynamic_cells cells
-    no_storage,  ///< a null buffer
-    misaligned,  ///< the buffer is not aligned to storage_alignment
-    too_small,   ///< fewer bytes than storage_bytes(states, actions)
+/// [[nodiscard]]: dropped only with (void), as status.
+// (clang-format 14 reads "[[nodiscard]] name : type {" as a bit-field and breaks the body apart)
+// clang-format off
+enum class [[nodiscard]] storage_status : std::uint8_t {
+  ok = 0,
+  bad_shape,   ///< no states or no actions, or more than max_dynamic_cells cells
+  no_storage,  ///< a null buffer
+  misaligned,  ///< the buffer is not aligned to storage_alignment
+  too_small,   ///< fewer bytes than storage_bytes(states, actions)
 };
+// clang-format on
 
 constexpr const char* to_string(storage_status s) noexcept {
   switch (s) {

@@ -90,22 +90,25 @@
 namespace bdd {
 
 /// What save_snapshot, restore_snapshot and read_snapshot_header report. A refusal changes nothing.
-enum class [[nodiscard]] snapshot_status : std::uint8_t{
-    // dropped only with (void), as status
-    ok = 0,
-    buffer_too_small,     ///< save: the buffer holds fewer than snapshot_size bytes
-    not_configured,       ///< the monitor saved or restored into is not configured
-    not_a_snapshot,       ///< the bytes do not start with the magic "BDDS"
-    other_version,        ///< another format version
-    truncated,            ///< the buffer ends before the length the snapshot declares
-    bad_checksum,         ///< the CRC-32 does not match: the bytes were damaged
-    other_kind,           ///< a detector's snapshot for an epoch detector, or the other way round
-    other_shape,          ///< other States or Actions
-    other_value_type,     ///< another Value type (float, double, which fixed format)
-    other_mode,           ///< paper mode's snapshot for a sequential detector, or the other way round
-    other_configuration,  ///< the fingerprint differs: another Q-hat, gamma, epsilon_bar or options
-    bad_contents,         ///< checksum right, but a state no stream of samples can produce
+/// [[nodiscard]]: dropped only with (void), as status.
+// (clang-format 14 reads "[[nodiscard]] name : type {" as a bit-field and breaks the body apart)
+// clang-format off
+enum class [[nodiscard]] snapshot_status : std::uint8_t {
+  ok = 0,
+  buffer_too_small,     ///< save: the buffer holds fewer than snapshot_size bytes
+  not_configured,       ///< the monitor saved or restored into is not configured
+  not_a_snapshot,       ///< the bytes do not start with the magic "BDDS"
+  other_version,        ///< another format version
+  truncated,            ///< the buffer ends before the length the snapshot declares
+  bad_checksum,         ///< the CRC-32 does not match: the bytes were damaged
+  other_kind,           ///< a detector's snapshot for an epoch detector, or the other way round
+  other_shape,          ///< other States or Actions
+  other_value_type,     ///< another Value type (float, double, which fixed format)
+  other_mode,           ///< paper mode's snapshot for a sequential detector, or the other way round
+  other_configuration,  ///< the fingerprint differs: another Q-hat, gamma, epsilon_bar or options
+  bad_contents,         ///< checksum right, but a state no stream of samples can produce
 };
+// clang-format on
 
 constexpr const char* to_string(snapshot_status s) noexcept {
   switch (s) {

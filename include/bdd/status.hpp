@@ -13,24 +13,27 @@ namespace bdd {
 // [[nodiscard]]: every function returning a status warns when its caller drops it (an error under
 // -Werror): a refused configuration or sample ignored looks like a monitor that works. A caller
 // that means to drop one says so with (void).
-enum class [[nodiscard]] status : std::uint8_t{
-    ok = 0,
-    // Per-sample input (detector::update, sample_distribution::observe), in the order they are tested:
-    bad_state,            ///< x is not below States
-    bad_action,           ///< u is not below Actions
-    bad_next_state,       ///< x_next is not below States
-    reward_not_finite,    ///< NaN or infinity (for fixed point: the NaN marker, raw minimum)
-    reward_out_of_range,  ///< finite, but outside what the arithmetic type accepts (see numeric.hpp)
-    count_saturated,      ///< the cell's visit counter is at its limit; the sample is not counted
-    not_configured,       ///< the object was default-constructed or its configuration was refused
-    // Configuration (detector::configure):
-    bad_gamma,              ///< the discount is not in [0, 1] or not representable
-    bad_epsilon_bar,        ///< the error over-estimate is negative, non-finite, or its bound overflows
-    bad_q_table,            ///< an entry of Q-hat (or gamma * V-hat) is non-finite or out of range
-    bad_threshold_options,  ///< the threshold policy's options are invalid (e.g. alpha not in (0, 1)),
-                            ///< or give thresholds with which no cell could ever alarm
-    bad_min_samples,        ///< the latch's warm-up is longer than any stream the table can count
+// (clang-format 14 reads "[[nodiscard]] name : type {" as a bit-field and breaks the body apart)
+// clang-format off
+enum class [[nodiscard]] status : std::uint8_t {
+  ok = 0,
+  // Per-sample input (detector::update, sample_distribution::observe), in the order they are tested:
+  bad_state,            ///< x is not below States
+  bad_action,           ///< u is not below Actions
+  bad_next_state,       ///< x_next is not below States
+  reward_not_finite,    ///< NaN or infinity (for fixed point: the NaN marker, raw minimum)
+  reward_out_of_range,  ///< finite, but outside what the arithmetic type accepts (see numeric.hpp)
+  count_saturated,      ///< the cell's visit counter is at its limit; the sample is not counted
+  not_configured,       ///< the object was default-constructed or its configuration was refused
+  // Configuration (detector::configure):
+  bad_gamma,              ///< the discount is not in [0, 1] or not representable
+  bad_epsilon_bar,        ///< the error over-estimate is negative, non-finite, or its bound overflows
+  bad_q_table,            ///< an entry of Q-hat (or gamma * V-hat) is non-finite or out of range
+  bad_threshold_options,  ///< the threshold policy's options are invalid (e.g. alpha not in (0, 1)),
+                          ///< or give thresholds with which no cell could ever alarm
+  bad_min_samples,        ///< the latch's warm-up is longer than any stream the table can count
 };
+// clang-format on
 
 /// Number of enumerators; rejection counters are indexed by status.
 inline constexpr std::uint8_t status_count = 13;

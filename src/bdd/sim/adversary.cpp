@@ -112,14 +112,6 @@ std::vector<double> eavesdropper::p_hat() const {
   return out;
 }
 
-std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration, const reward_noise& noise,
-                                rng& g, std::vector<std::uint32_t>* visits_out) {
-  q_learner learner(world, exploration, noise, g.next());
-  learner.train(episodes);
-  if (visits_out) *visits_out = learner.visits();
-  return learner.q();
-}
-
 std::vector<double> learn_plant(const plant& world, const std::vector<double>& q_hat, std::size_t episodes,
                                 double exploration, rng& g) {
   eavesdropper spy(world, q_hat, exploration, g.next());

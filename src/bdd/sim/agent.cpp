@@ -135,4 +135,12 @@ void q_learner::run(const Shape& shape, std::size_t more_episodes) {
   g_ = g;
 }
 
+std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration, const reward_noise& noise,
+                                rng& g, std::vector<std::uint32_t>* visits_out) {
+  q_learner learner(world, exploration, noise, g.next());
+  learner.train(episodes);
+  if (visits_out) *visits_out = learner.visits();
+  return learner.q();
+}
+
 }  // namespace bdd::sim
