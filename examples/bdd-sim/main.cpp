@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -45,9 +48,21 @@ int run(const std::string& sub, int argc, char** argv) {
   return 2;
 }
 
+// A large MDP's tables are allocated and freed at every detection run (Taxi's plant walks: 14 MB
+// each, two a run). Above glibc's mmap threshold each would be a fresh mapping, its pages faulted in
+// and unmapped again at every run: a Taxi heatmap spent five sixths of its time so. Kept in the heap,
+// and the heap not trimmed, the memory is reused. Results do not depend on it.
+void keep_large_allocations_in_the_heap() {
+#if defined(__GLIBC__)
+  (void)mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest on 64-bit hosts
+  (void)mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_large_allocations_in_the_heap();
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::fputs(top_usage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
