@@ -184,7 +184,8 @@ TEST_CASE_TEMPLATE(
     float, double, bdd::q16_16) {
   // After every restart the new window's bank must hold what a restart done at once would give: no
   // visits from before (checked against counts kept here) and the table of its window n, bit for
-  // bit. W from 1 (everything in one sample) to beyond table_steps::max_steps (one step a sample).
+  // bit. W from 1 (everything in one sample) to beyond table_steps::max_steps (one step a sample),
+  // and W = max_read_steps: one step a sample, the whole budget used by a window's table.
   using traits = bdd::numeric_traits<Value>;
   constexpr std::size_t states = 3, actions = 2, cells = states * actions;
   const double q[states][actions] = {{0.5, 1.0}, {0.0, 2.0}, {1.5, 0.25}};
@@ -194,8 +195,8 @@ TEST_CASE_TEMPLATE(
   bdd::sequential_threshold<Value> reference;
   REQUIRE(reference.configure(traits::to_double(traits::from_double(0.3)), cells, o) == status::ok);
   using table = typename bdd::sequential_threshold<Value>::table_steps;
-  for (const std::uint64_t w :
-       {std::uint64_t{1}, std::uint64_t{2}, std::uint64_t{7}, std::uint64_t{50}, std::uint64_t{table::max_steps + 3}}) {
+  for (const std::uint64_t w : {std::uint64_t{1}, std::uint64_t{2}, std::uint64_t{7}, std::uint64_t{50},
+                                std::uint64_t{table::max_read_steps}, std::uint64_t{table::max_steps + 3}}) {
     CAPTURE(w);
     bdd::epoch_detector<states, actions, Value> e;
     REQUIRE(e.configure_from_double(q, 0.0, 0.3, w, o) == status::ok);

@@ -284,5 +284,56 @@ TEST_CASE_TEMPLATE("sequential threshold: the table in steps - never more than m
   }
   // A full table of the two-log branch (rho = 1e-310, sigma = 1e-3: every bucket has a threshold)
   // takes the bound exactly: it is not loose.
-  CHECK(most == job::max_steps);
+  CHECK(most + 1 == job::max_steps);  // start_window's first step, the window's share, is the one more
+}
+
+TEST_CASE_TEMPLATE(
+    "sequential threshold: a window's table from the shared invariants - bit for bit - in far fewer steps", Value,
+    float, double, q16_16) {
+  // The epoch detector fills the invariants with its first window's table and reads them for every
+  // later one. Each read table must be the full job's, bit for bit, at any share (windows 2 to 2^64),
+  // for options that reach both growth branches and tables that stop early; and reading must skip
+  // every share-independent term: a log and a step, and per bucket a square root and three steps.
+  using threshold = bdd::sequential_threshold<Value>;
+  using job = typename threshold::table_steps;
+  constexpr unsigned read_bound = job::max_read_steps;
+  for (const double rho : {64.0, 1e-300, 1e-310}) {
+    for (const double sigma : {1e-3, 1.0, 30.0}) {
+      for (const std::size_t cells : {std::size_t{1}, std::size_t{33}, std::size_t{4096}}) {
+        CAPTURE(rho);
+        CAPTURE(sigma);
+        CAPTURE(cells);
+        bdd::sequential_options o;
+        o.rho_samples = rho;
+        o.sigma = sigma;
+        threshold first;
+        if (first.configure(0.25, cells, o) != status::ok) continue;
+        typename threshold::invariants shared;
+        first.begin_epoch(0.5, &shared);  // window 1 fills them
+        REQUIRE(shared.ready);
+        threshold plain = first;
+        plain.begin_epoch(0.5);
+        CHECK(plain.first_testable_bucket() == first.first_testable_bucket());
+        for (const double n : {2.0, 3.0, 17.0, 1000.0, 0x1p20, 0x1p40, 0x1p64}) {
+          CAPTURE(n);
+          const double share = 1.0 / (n * (n + 1.0));
+          threshold read = first, full = first;
+          job j;
+          j.start(read, share, &shared);
+          unsigned steps = 0;
+          while (!j.done()) {
+            j.step(read, &shared);
+            ++steps;
+          }
+          CHECK(steps <= read_bound);
+          full.begin_epoch(share);
+          REQUIRE(read.first_testable_bucket() == full.first_testable_bucket());
+          for (unsigned k = full.first_testable_bucket(); k < 32; ++k) {
+            CHECK(test::same_bits(read.threshold(1u << k, Value{}), full.threshold(1u << k, Value{})));
+          }
+        }
+      }
+    }
+  }
+  CHECK(read_bound * 3 < job::max_steps);  // under a third of the full job's bound
 }

@@ -34,7 +34,20 @@ constexpr unsigned stream_samples = 8 * cells > 4000 ? 8 * cells : 4000;
 
 monitor_type monitor;
 bdd::detector<states, actions, value> tables_source;  // the tables configure_from_raw/_tables lend
-double q_hat[states][actions];
+// Q-hat in double, built at compile time so that it lies in flash: the micro:bit's 16 KB of RAM
+// then still leave the deepest call its stack at 32x4.
+struct double_table {
+  double entries[states][actions];
+};
+constexpr double_table make_q_hat() {
+  double_table t{};
+  for (std::size_t x = 0; x < states; ++x) {
+    for (std::size_t u = 0; u < actions; ++u) t.entries[x][u] = static_cast<double>((x * 7 + u * 3) % 20) / 4.0;
+  }
+  return t;
+}
+constexpr double_table q_hat_table = make_q_hat();
+constexpr const double (&q_hat)[states][actions] = q_hat_table.entries;
 value q_table[states][actions];
 value discounted[states];
 #if STACK_VALUE == 0
@@ -161,9 +174,6 @@ std::size_t deepest_update_call() {
 }  // namespace
 
 int main() {
-  for (std::size_t x = 0; x < states; ++x) {
-    for (std::size_t u = 0; u < actions; ++u) q_hat[x][u] = static_cast<double>((x * 7 + u * 3) % 20) / 4.0;
-  }
   expect(tables_source.configure_from_double(q_hat, 0.5, epsilon_bar, 0) == bdd::status::ok, "the table source");
   for (std::size_t x = 0; x < states; ++x) {
     for (std::size_t u = 0; u < actions; ++u) {

@@ -179,7 +179,7 @@ typedef struct bdd_detector bdd_detector;
 #define BDD_OBJECT_BYTES_(arith, mode)                                                                    \
   ((mode) == BDD_PAPER ? ((arith) == BDD_F64 ? 280u : 272u)                                               \
                        : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 576u : 440u)                    \
-                                                  : ((arith) == BDD_F64 ? 1712u : 1296u))
+                                                  : ((arith) == BDD_F64 ? 2264u : 1848u))
 /* The warm-up bits: a 32-bit word per 32 cells, the last table of either layout. */
 #define BDD_WARM_UP_BITS_BYTES_(S, A) (4u * ((BDD_CELLS_(S, A) + 31u) / 32u))
 /* In the buffer: the cells (12 bytes each), Q-hat and gamma * V-hat at V bytes an entry, the bits. */

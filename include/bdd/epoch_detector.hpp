@@ -17,10 +17,12 @@
 //
 // Cost: every update() is O(1), the restarts included. It validates once and accumulates into both
 // banks; a third bank is prepared meanwhile for the next window -- ceil(S*A / W) of its cells
-// cleared and ceil(max_steps / W) steps of its threshold table (32 log/sqrt evaluations in double,
-// threshold.hpp's table_steps: a series term or a Newton iteration a step) per sample -- so that a
-// restart only swaps it in. Memory: one detector (its tables, a bank, the refusal counts) plus two
-// banks on the same tables and the table's job.
+// cleared and at most ceil(max_steps / W) steps of its threshold table per sample (threshold.hpp's
+// table_steps: a series term or a Newton iteration a step), so that a restart only swaps it in. The
+// terms all windows share are computed once, at configuration (sequential_threshold::invariants):
+// a window's table is then the log of its share and a square root per bucket, in double. Memory:
+// one detector (its tables, a bank, the refusal counts) plus two banks on the same tables, the
+// table's job and those shared terms.
 #ifndef BDD_EPOCH_DETECTOR_HPP
 #define BDD_EPOCH_DETECTOR_HPP
 
@@ -101,6 +103,7 @@ class epoch_detector {
     next_bank_ = 0;
     alarm_ = {};
     job_ = {};
+    invariants_ = {};
     return storage_status::ok;
   }
 
@@ -244,11 +247,13 @@ class epoch_detector {
     alarm_ = {};
     // What a sample does for the next window: all of it within the W samples before it opens.
     clear_per_sample_ = (cell_count() + epoch_length - 1) / epoch_length;
-    steps_per_sample_ = (table_job::max_steps + epoch_length - 1) / epoch_length;
+    // (every job after the first window's reads the invariants that one filled)
+    steps_per_sample_ = (table_job::max_read_steps + epoch_length - 1) / epoch_length;
+    invariants_ = {};  // filled by the first window's table, read by every later one
     for (unsigned b = 0; b < 2; ++b) {
       ++windows_started_;
       window_of_[b] = windows_started_;
-      bank(b).threshold.begin_epoch(window_share(static_cast<double>(windows_started_)));
+      bank(b).threshold.begin_epoch(window_share(static_cast<double>(windows_started_)), &invariants_);
     }
     prepare_spare_from_scratch();
     next_bank_ = 1;
@@ -281,7 +286,7 @@ class epoch_detector {
   // The retired bank becomes the next window's: clearing from its first cell, its table from the start.
   void start_preparing() noexcept {
     cleared_ = 0;
-    job_.start(bank(2).threshold, window_share(static_cast<double>(windows_started_ + 1)));
+    job_.start_window(bank(2).threshold, static_cast<double>(windows_started_ + 1), &invariants_);
   }
   // One sample's share of the preparation (O(1): fixed counts of cells and steps).
   void prepare_spare() noexcept {
@@ -290,7 +295,7 @@ class epoch_detector {
       next.sums[cleared_] = typename detector_type::accumulator_type{};
       next.visits[cleared_] = 0;
     }
-    for (std::uint64_t k = 0; k < steps_per_sample_ && !job_.done(); ++k) job_.step(next.threshold);
+    for (std::uint64_t k = 0; k < steps_per_sample_ && !job_.done(); ++k) job_.step(next.threshold, &invariants_);
   }
   // The whole preparation at once (configuration, a restored snapshot).
   void prepare_spare_from_scratch() noexcept {
@@ -298,7 +303,7 @@ class epoch_detector {
     while (cleared_ < cell_count() || !job_.done()) prepare_spare();
   }
   /// Window n's share of alpha, 1 / (n (n + 1)): the shares sum to 1 over n = 1, 2, ...
-  static constexpr double window_share(double n) noexcept { return 1.0 / (n * (n + 1.0)); }
+  static constexpr double window_share(double n) noexcept { return epoch_window_share(n); }
   // The epoch's record from the bank's, its mean and cell left to alarm() as the bank left them.
   BDD_COLD void raise(unsigned b) noexcept {
     const auto& a = bank(b).alarm;
@@ -323,6 +328,9 @@ class epoch_detector {
   unsigned next_bank_ = 0;
   detail::latched_alarm<epoch_alarm_record<Value>, typename detector_type::accumulator_type> alarm_{};
   table_job job_{};
+  // The terms every window's table shares (threshold.hpp): computed once per configuration, so
+  // that a window's table costs its own terms only.
+  typename sequential_threshold<Value>::invariants invariants_{};
 };
 
 /// An epoch detector whose shape is given at run time, on caller-owned storage (init()).

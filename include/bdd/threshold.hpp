@@ -141,6 +141,10 @@ constexpr double mixture_radius(double t, double sigma, double rho_samples, doub
   return sigma * (detail::sqrt(t + rho_samples) * detail::sqrt(level) / t);
 }
 
+/// The share of alpha the epoch detector spends on its n-th window (n = 1, 2, ...): 1 / (n (n + 1)),
+/// which sums to 1 over all windows (epoch_detector.hpp).
+constexpr double epoch_window_share(double n) noexcept { return 1.0 / (n * (n + 1.0)); }
+
 template <typename Value>
 class sequential_threshold {
   using traits = numeric_traits<Value>;
@@ -170,12 +174,27 @@ class sequential_threshold {
     return status::ok;
   }
 
+  /// What the tables of every window share: the terms of r(2^k) that do not depend on the share of
+  /// alpha -- log alpha, log cells, and per bucket log(1 + 2^k / rho) and sqrt(2^k + rho). A job
+  /// given invariants not yet ready fills them as it computes them; a job given ready ones reads
+  /// them instead of computing them again. Either way the doubles are the ones the full job forms,
+  /// so the table is the same bit for bit, and a window's table takes its share's log and, per
+  /// bucket, one square root: under a third of the full job's steps (the epoch detector builds one
+  /// a window).
+  struct invariants {
+    double log_alpha = 0.0, log_cells = 0.0;
+    double growth[buckets]{}, root_of_count[buckets]{};
+    unsigned filled = 0;  ///< buckets 32 - filled .. 31 hold their terms (all zero: none, in .bss)
+    bool ready = false;
+  };
+
   /// Rebuilds the table for the share alpha_share * alpha of the error budget (the epoch detector
-  /// spends alpha over its epochs this way), 0 < alpha_share <= 1: table_steps run to the end.
-  void begin_epoch(double alpha_share) noexcept {
+  /// spends alpha over its epochs this way), 0 < alpha_share <= 1: table_steps run to the end, with
+  /// `shared` (filled, or read) if given.
+  void begin_epoch(double alpha_share, invariants* shared = nullptr) noexcept {
     table_steps job;
-    job.start(*this, alpha_share);
-    while (!job.done()) job.step(*this);
+    job.start(*this, alpha_share, shared);
+    while (!job.done()) job.step(*this, shared);
   }
 
   /// begin_epoch() one step at a time, for a table not in use meanwhile (the epoch detector builds
@@ -193,31 +212,64 @@ class sequential_threshold {
     static constexpr unsigned sqrt_calls = detail::sqrt_steps::steps + 1;
 
    public:
-    /// step() calls from start() to done(), at most: three logs, then per bucket one step to begin
-    /// it, at most two logs, two square roots, and the store.
-    static constexpr unsigned max_steps = 3 * log_calls + buckets * (2 + 2 * log_calls + 2 * sqrt_calls);
+    /// step() calls from start() or start_window() to done(), at most: the window's share, three
+    /// logs, then per bucket one step to begin it, at most two logs, two square roots, the radius's
+    /// scaling and padding, the limit xi + r, its rounding (two) and its store.
+    static constexpr unsigned max_steps = 1 + 3 * log_calls + buckets * (7 + 2 * log_calls + 2 * sqrt_calls);
+    /// The same for a job reading ready invariants: the window's share, its log and log a, then per
+    /// bucket three steps to begin it, one square root, the radius (two), its padding, the limit, its
+    /// rounding (two), the store. (Such a
+    /// job never needs a bucket the invariants lack: a later window's thresholds are larger, so its
+    /// table ends no lower than the first window's, which filled them.)
+    static constexpr unsigned max_read_steps = 1 + log_calls + 1 + buckets * (3 + sqrt_calls + 6);
 
-    void start(sequential_threshold& t, double alpha_share) noexcept {
+    /// `shared`: nullptr, or the invariants this job fills (not ready) or reads (ready); every
+    /// step() of the job must be given the same.
+    void start(sequential_threshold& t, double alpha_share, const invariants* shared = nullptr) noexcept {
       t.alpha_share_ = alpha_share;
       t.first_testable_ = buckets;
-      begin_log(t.options_.alpha, phase::log_alpha);
+      reading_ = shared != nullptr && shared->ready;
+      begin_table(t, shared);
+    }
+    /// start() for the epoch detector's window n: the share epoch_window_share(n), formed by the first
+    /// step (a double division), not by the caller (whose call restarts a window).
+    void start_window(sequential_threshold& t, double n, const invariants* shared) noexcept {
+      t.first_testable_ = buckets;
+      reading_ = shared != nullptr && shared->ready;
+      argument_ = n;  // (no log runs before the share is formed: the window number waits here)
+      phase_ = phase::window_share;
     }
     bool done() const noexcept { return phase_ == phase::done; }
-    void step(sequential_threshold& t) noexcept {
+    void step(sequential_threshold& t, invariants* shared = nullptr) noexcept {
       if (running_log() && !log_.done()) return log_.step();
       if (running_sqrt() && !sqrt_.done()) return sqrt_.step();
+      invariants* const filling = reading_ ? nullptr : shared;
       switch (phase_) {
+        case phase::window_share:
+          t.alpha_share_ = epoch_window_share(argument_);
+          return begin_table(t, shared);
         case phase::log_start:
           log_ = detail::log_steps(argument_);
           phase_ = then_;
           return;
         case phase::log_alpha:
           log_sum_ = log_.result();
+          if (filling != nullptr) filling->log_alpha = log_sum_;
           return begin_log(t.alpha_share_, phase::log_share);
         case phase::log_share:
           log_sum_ += log_.result();
+          if (reading_) {
+            phase_ = phase::level;  // log a in a step of its own: the log's result is this one's work
+            return;
+          }
           return begin_log(static_cast<double>(t.cells_), phase::log_cells);
+        case phase::level:
+          log_a_ = log_sum_ - shared->log_cells;
+          bucket_ = buckets;
+          phase_ = phase::bucket;
+          return;
         case phase::log_cells:
+          if (filling != nullptr) filling->log_cells = log_.result();
           log_a_ = log_sum_ - log_.result();
           bucket_ = buckets;
           phase_ = phase::bucket;
@@ -225,6 +277,12 @@ class sequential_threshold {
         case phase::bucket: {
           --bucket_;  // >= 1 here: the store of bucket 0 ends the table
           count_ = static_cast<double>(std::uint64_t{1} << bucket_);
+          if (reading_ && bucket_ + shared->filled >= buckets) {  // the window's own term only
+            growth_ = shared->growth[bucket_];
+            root_of_count_ = shared->root_of_count[bucket_];
+            phase_ = phase::level_root;  // its argument in a step of its own
+            return;
+          }
           const double ratio = count_ / t.options_.rho_samples;
           // as mixture_radius: log(1 + T/rho) while T/rho is finite, else log T - log rho
           if (detail::is_finite(ratio)) return begin_log(1.0 + ratio, phase::growth);
@@ -241,16 +299,49 @@ class sequential_threshold {
           return roots(t);
         case phase::root_of_count:
           root_of_count_ = sqrt_.result();
-          sqrt_ = detail::sqrt_steps(growth_ - 2.0 * log_a_);
+          if (filling != nullptr) {
+            filling->growth[bucket_] = growth_;
+            filling->root_of_count[bucket_] = root_of_count_;
+            filling->filled = buckets - bucket_;
+          }
+          return root_of_level();
+        case phase::level_root:  // the level's argument, then (next step) its root begun
+          growth_ = growth_ - 2.0 * log_a_;
+          phase_ = phase::level_root_start;
+          return;
+        case phase::level_root_start:
+          sqrt_ = detail::sqrt_steps(growth_);
           phase_ = phase::root_of_level;
           return;
-        case phase::root_of_level:
-          radius_ = t.options_.sigma * (root_of_count_ * sqrt_.result() / count_);
+        case phase::root_of_level:  // r = sigma * (root_of_count * root_of_level / 2^k), in two steps
+          radius_ = root_of_count_ * sqrt_.result() / count_;
+          phase_ = phase::scale;
+          return;
+        case phase::scale:
+          radius_ = t.options_.sigma * radius_;
+          phase_ = phase::pad;
+          return;
+        // r padded, xi + r, its rounding up to Value (two), the store: five steps, each a step's share
+        case phase::pad:
+          radius_ = conservative(radius_);
+          phase_ = phase::limit;
+          return;
+        case phase::limit:
+          radius_ = t.limit_of(radius_);
+          phase_ = phase::round;
+          return;
+        case phase::round:
+          rounded_ = traits::from_double(radius_);
+          phase_ = phase::round_check;
+          return;
+        case phase::round_check:
+          rounded_ = round_up_from(rounded_, radius_);
           phase_ = phase::store;
           return;
         case phase::store:
           // r grows toward small T: once a bucket has no threshold, no lower one has
-          phase_ = t.store(bucket_, radius_) && bucket_ > 0 ? phase::bucket : phase::done;
+          phase_ = t.store(bucket_, rounded_) && bucket_ > 0 ? phase::bucket : phase::done;
+          if (phase_ == phase::done && filling != nullptr) filling->ready = true;
           return;
         case phase::done:
           return;
@@ -260,16 +351,25 @@ class sequential_threshold {
    private:
     enum class phase : unsigned char {
       done,  // 0: a job in static storage is idle
+      window_share,
       log_start,
       log_alpha,
       log_share,
+      level,
       log_cells,
       bucket,
       growth,
       log_count,
       log_rho,
       root_of_count,
+      level_root,
+      level_root_start,
       root_of_level,
+      scale,
+      pad,
+      limit,
+      round,
+      round_check,
       store
     };
     bool running_log() const noexcept {
@@ -283,17 +383,31 @@ class sequential_threshold {
       then_ = then;
       phase_ = phase::log_start;
     }
+    // The share is set: the table's first log (the share's own, with ready invariants).
+    void begin_table(const sequential_threshold& t, const invariants* shared) noexcept {
+      if (reading_) {
+        log_sum_ = shared->log_alpha;
+        return begin_log(t.alpha_share_, phase::log_share);
+      }
+      begin_log(t.options_.alpha, phase::log_alpha);
+    }
     void roots(const sequential_threshold& t) noexcept {
       sqrt_ = detail::sqrt_steps(count_ + t.options_.rho_samples);
       phase_ = phase::root_of_count;
+    }
+    void root_of_level() noexcept {
+      sqrt_ = detail::sqrt_steps(growth_ - 2.0 * log_a_);
+      phase_ = phase::root_of_level;
     }
 
     detail::log_steps log_{};
     detail::sqrt_steps sqrt_{};
     double argument_ = 0.0, log_sum_ = 0.0, log_a_ = 0.0, count_ = 0.0, growth_ = 0.0, root_of_count_ = 0.0;
     double radius_ = 0.0;
+    Value rounded_{};
     unsigned bucket_ = 0;
     phase phase_ = phase::done, then_ = phase::done;
+    bool reading_ = false;  // reads ready invariants (else computes every term, filling any given)
   };
 
   /// Whether a cell of at most `visits` visits can alarm under this table: the bucket of some
@@ -351,8 +465,9 @@ class sequential_threshold {
     return padded > 0x1p-1000 ? padded : 0x1p-1000;
   }
   // The smallest Value >= x (conservative: a threshold never rounds below the boundary).
-  static Value round_up(double x) noexcept {
-    Value v = traits::from_double(x);
+  static Value round_up(double x) noexcept { return round_up_from(traits::from_double(x), x); }
+  // The same from v = from_double(x) (the table's job forms the two in separate steps).
+  static Value round_up_from(Value v, double x) noexcept {
     if (!traits::accepts(v)) return v;
     if (traits::to_double(v) < x) {
       if constexpr (is_fixed_v<Value>) {
@@ -365,13 +480,15 @@ class sequential_threshold {
   }
 
   bool configured() const noexcept { return cells_ != 0; }
-  // Bucket k's threshold from its radius: xi + r rounded up to Value; false (and nothing stored)
-  // if Value cannot hold it or it exceeds largest_threshold().
-  bool store(unsigned k, double radius) noexcept {
-    const double r = conservative(radius);
+  // xi + r for a radius already padded (conservative), in double and never below the true sum.
+  double limit_of(double r) const noexcept {
     double limit = xi_ + r;
     if (detail::is_finite(limit) && limit - xi_ < r) limit = detail::next_up(limit);  // xi + r rounded down
-    const Value v = round_up(limit);
+    return limit;
+  }
+  // Bucket k's threshold, its limit (limit_of) rounded up to Value; false (and nothing stored) if
+  // Value cannot hold it or it exceeds largest_threshold().
+  bool store(unsigned k, Value v) noexcept {
     if (!traits::accepts(v) || traits::largest_threshold() < v) return false;
     thresholds_[k] = v;
     first_testable_ = k;

@@ -37,11 +37,13 @@ constexpr double double_of(std::uint64_t b) noexcept {
 
 /// Natural logarithm, one term of its series at a time: construct, step() until done(), result().
 /// x = m * 2^e with m in [sqrt(1/2), sqrt(2)); log x = e ln 2 + 2 atanh(z), z = (m - 1)/(m + 1),
-/// |z| < 0.172, whose odd series converges to double precision in 21 terms. log() runs these very
+/// |z| < 0.172, whose odd series converges to double precision in 21 terms: a first step forms z,
+/// each later one adds a term (a division and a few more operations each). log() runs these very
 /// steps, so a computation spread over many calls (the epoch detector's next table) gives its bits.
 class log_steps {
  public:
-  static constexpr int steps = 21;           ///< step() calls from construction to done(), at most
+  static constexpr int terms = 21;           ///< of the series
+  static constexpr int steps = terms + 1;    ///< step() calls from construction to done(), at most
   constexpr log_steps() noexcept = default;  // all zero (an object in .bss); not a computation
   constexpr explicit log_steps(double x) noexcept : k_(1) {
     if (!(x > 0.0) || !is_finite(x)) {
@@ -62,12 +64,18 @@ class log_steps {
       m *= 0.5;  // exact
       e_ += 1;
     }
-    const double z = (m - 1.0) / (m + 1.0);
-    z2_ = z * z;
-    term_ = z;
+    term_ = m;  // (until the first step, which forms z from m -- a division -- each later one a term)
+    k_ = -1;
   }
   constexpr bool done() const noexcept { return k_ > last_k; }
   constexpr void step() noexcept {
+    if (k_ < 0) {
+      const double z = (term_ - 1.0) / (term_ + 1.0);
+      z2_ = z * z;
+      term_ = z;
+      k_ = 1;
+      return;
+    }
     sum_ += term_ / k_;
     term_ *= z2_;
     k_ += 2;
@@ -79,18 +87,19 @@ class log_steps {
   }
 
  private:
-  static constexpr int last_k = 2 * steps - 1;
+  static constexpr int last_k = 2 * terms - 1;
   double z2_ = 0.0, term_ = 0.0, sum_ = 0.0;
   double special_ = 0.0;  // the result for x <= 0, infinity or NaN
   int e_ = 0, k_ = 0;
   bool special_case_ = false;
 };
 
-/// Square root by Newton's iteration from an exponent-halved first guess, then two correction steps
-/// toward the correctly rounded result; one iteration a step, as log_steps.
+/// Square root by Newton's iteration from an exponent-halved first guess, then two corrections toward
+/// the correctly rounded result; one iteration (or half a correction: at most two double operations
+/// besides a comparison) a step, as log_steps.
 class sqrt_steps {
  public:
-  static constexpr int steps = 10;            ///< step() calls from construction to done(), at most
+  static constexpr int steps = 12;            ///< step() calls from construction to done(), at most
   constexpr sqrt_steps() noexcept = default;  // all zero (an object in .bss); not a computation
   constexpr explicit sqrt_steps(double x) noexcept : x_(x) {
     if (x < 0.0 || is_nan(x)) {
@@ -107,9 +116,11 @@ class sqrt_steps {
   constexpr void step() noexcept {
     if (k_ < newton_steps) {
       y_ = 0.5 * (y_ + x_ / y_);
-    } else {  // Newton converges from above; step down one ulp while that is still at least as close
+    } else if ((k_ - newton_steps) % 2 == 0) {  // a correction in two steps: the error of y first,
+      error_ = detail::abs(y_ * y_ - x_);
+    } else {  // then, Newton converging from above, one ulp down while that is still at least as close
       const double below = double_of(bits_of(y_) - 1);
-      if (detail::abs(below * below - x_) <= detail::abs(y_ * y_ - x_)) y_ = below;
+      if (detail::abs(below * below - x_) <= error_) y_ = below;
     }
     ++k_;
   }
@@ -117,7 +128,7 @@ class sqrt_steps {
 
  private:
   static constexpr int newton_steps = 8;
-  double x_ = 0.0, y_ = 0.0;
+  double x_ = 0.0, y_ = 0.0, error_ = 0.0;
   int k_ = 0;
 };
 
