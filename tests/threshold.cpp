@@ -4,10 +4,13 @@
 // after every sample, and Monte Carlo false-alarm and detection rates with fixed seeds.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <bdd/detail/math.hpp>
 #include <bdd/detector.hpp>
 #include <bdd/threshold.hpp>
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <vector>
 
 #include "support.hpp"
@@ -37,6 +40,46 @@ TEST_CASE("math: freestanding log and sqrt against <cmath>") {
   CHECK(std::isnan(bdd::detail::log(-1.0)));
   CHECK(std::isnan(bdd::detail::sqrt(-1.0)));
   CHECK(std::isinf(bdd::detail::log(0.0)));
+  for (const double x : {0x1p-1074, 0x1.8p-1060, 0x1p-1030, 0x1.fffp-1023}) {  // subnormal: scaled, exact
+    CAPTURE(x);
+    CHECK(bdd::detail::sqrt(x) == std::sqrt(x));
+  }
+}
+
+// A reference with three iterations more than sqrt_steps takes: eight from the same first guess, and
+// the same two corrections.
+static double sqrt_of_eight_iterations(double x) {
+  using bdd::detail::bits_of;
+  using bdd::detail::double_of;
+  double y = double_of((bits_of(x) >> 1) + (0x3FF0000000000000ull >> 1));
+  for (int k = 0; k < 8; ++k) y = 0.5 * (y + x / y);
+  for (int c = 0; c < 2; ++c) {
+    const double error = std::fabs(y * y - x), below = double_of(bits_of(y) - 1);
+    if (std::fabs(below * below - x) <= error) y = below;
+  }
+  return y;
+}
+
+TEST_CASE("math: sqrt's first guess within 6.1 percent - five iterations give eight's bits") {
+  // The threshold tables depend on every bit of sqrt: fewer iterations must change none. Random
+  // bit patterns over every normal exponent, and each mantissa's extremes.
+  std::mt19937_64 g(5);
+  double worst_guess = 0;
+  unsigned differ = 0, tried = 0;
+  for (int i = 0; i < 1000000; ++i) {
+    const std::uint64_t bits = i < 4096
+                                   ? (static_cast<std::uint64_t>(i / 2 + 1) << 52) | (i % 2 ? 0xFFFFFFFFFFFFFull : 0)
+                                   : g() & 0x7FFFFFFFFFFFFFFFull;
+    const double x = bdd::detail::double_of(bits);
+    if (!std::isfinite(x) || x < 0x1p-1022) continue;
+    ++tried;
+    const double guess = bdd::detail::double_of((bits >> 1) + (0x3FF0000000000000ull >> 1));
+    worst_guess = std::max(worst_guess, std::fabs(guess / std::sqrt(x) - 1.0));
+    differ += bdd::detail::sqrt(x) != sqrt_of_eight_iterations(x);
+  }
+  CHECK(tried > 990000);
+  CHECK(worst_guess < 0.061);
+  CHECK(differ == 0);
 }
 
 namespace {
@@ -284,7 +327,7 @@ TEST_CASE_TEMPLATE("sequential threshold: the table in steps - never more than m
   }
   // A full table of the two-log branch (rho = 1e-310, sigma = 1e-3: every bucket has a threshold)
   // takes the bound exactly: it is not loose.
-  CHECK(most + 1 == job::max_steps);  // start_window's first step, the window's share, is the one more
+  CHECK(most + 2 == job::max_steps);  // start_window's first two steps, the window's share, are the two more
 }
 
 TEST_CASE_TEMPLATE(

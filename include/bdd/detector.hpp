@@ -137,12 +137,22 @@ struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C !
     past_trigger =
         t_c >= trigger ? static_cast<std::int64_t>(t_c - trigger) : -static_cast<std::int64_t>(trigger - t_c - 1) - 1;
   }
+  /// set_samples(t_c, scan_from, latch_from, cap) again, for a sample of the warm-up's end or of its
+  /// alarm's completion (scan_from <= t_c < latch_from) after set_samples gave those three: the next
+  /// sample comes to the warm-up's end too. Folded, nothing changes (the trigger is min(scan_from, cap) <= t_c
+  /// throughout); unfolded, the trigger moves to the next sample.
+  constexpr void keep_scanning(std::uint64_t t_c) noexcept {
+    if constexpr (!cap_folded) {
+      trigger = t_c + 1;
+      past_trigger = -1;
+    }
+  }
 
   // t_c is stored as t_c - trigger, signed. In paper mode trigger = min(scan_from, cap): below it a
   // sample needs neither the latch nor its cell's cap test (a cell holds at most t_c visits), so
   // one 64-bit increment and its sign test do t_c, the cap and the latch's "time to test?" together
   // (x86-64: add $1, mem; jns) and the count's increment is a plain one. From the trigger on -- the
-  // warm-up's last cells samples, the latch armed, or t_c at the cap (2^30 or more samples) -- a
+  // warm-up's last cells + 1 samples, the latch armed, or t_c at the cap (2^30 or more samples) -- a
   // sample takes the full path: the cap, then up to latch_from = trigger + latch_after the warm-up's
   // end (detector::end_warm_up), after it the sum and the latch's test. Sequential mode tests
   // the latch from its first sample, with nothing to skip, and ARMv6-M does not fold the cap
@@ -406,7 +416,7 @@ class detector : detail::extents<States, Actions>,
   /// last visit before the warm-up ended (t_k < min_samples <= t), which the test at t_c =
   /// min_samples must cover: it decides for every cell, not only the updated one.
   ///
-  /// That decision is spread over the warm-up's last cells samples, so that no call scans the table:
+  /// That decision is spread over the warm-up's last cells + 1 samples, so that no call scans the table:
   /// each of them evaluates "kept at t_c = min_samples and over its threshold" for the cell it
   /// updates and for one more cell (a cursor), and keeps a bit per cell and their count. A cell's
   /// bit is then its verdict at min_samples as of its last evaluation, and at t_c = min_samples every
@@ -557,9 +567,10 @@ class detector : detail::extents<States, Actions>,
   }
   // The t_c of the latch's first test: max(min_samples, 1).
   std::uint64_t first_test_at() const noexcept { return min_samples_ > 1 ? min_samples_ : 1; }
-  // The first t_c of the warm-up's end: the last `cells` samples up to first_test_at() (from the
-  // first sample if the warm-up is shorter).
-  std::uint64_t scan_from(std::uint64_t at) const noexcept { return at > cell_count() ? at - cell_count() + 1 : 1; }
+  // The first t_c of the warm-up's end: the last cells + 1 samples up to first_test_at() (from the
+  // first sample if the warm-up is shorter). The cursor's pass then ends a sample before the latch's
+  // first test, so that the call which may raise the alarm evaluates only its own cell.
+  std::uint64_t scan_from(std::uint64_t at) const noexcept { return at > cell_count() ? at - cell_count() : 1; }
   // Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot): the
   // latch tests from max(min_samples, 1) on, unless it has fired or the detector is unconfigured;
   // for the detector's own bank, the warm-up's end is rebuilt from the cells.
@@ -891,7 +902,7 @@ class detector : detail::extents<States, Actions>,
         latch_crossing(bank_.alarm, bank_, end_.leader);
         bank_.set_samples(bank_.samples(), never, never, visit_limit_);
       } else {
-        bank_.set_samples(bank_.samples(), bank_.samples() + 1, never, visit_limit_);
+        bank_.keep_scanning(bank_.samples());  // (the raising call gave scan_from t_c + 1, latch_from never)
       }
       return status::ok;
     }
@@ -902,7 +913,11 @@ class detector : detail::extents<States, Actions>,
     if (t_c < scan_from(at)) return status::ok;  // here only for the cap's sake (t_c >= 2^30)
     evaluate(i);
     if (end_.cursor < cell_count()) evaluate(end_.cursor++);
-    if (t_c < at || end_.breaching == 0) {  // clean at latch_from: armed from the next sample on
+    if (t_c < at) {
+      bank_.keep_scanning(t_c);
+      return status::ok;
+    }
+    if (end_.breaching == 0) {  // clean at latch_from: armed from the next sample on
       bank_.set_samples(t_c, scan_from(at), at, visit_limit_);
       return status::ok;
     }

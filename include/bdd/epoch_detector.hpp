@@ -17,8 +17,8 @@
 //
 // Cost: every update() is O(1), the restarts included. It validates once and accumulates into both
 // banks; a third bank is prepared meanwhile for the next window -- ceil(S*A / W) of its cells
-// cleared and at most ceil(max_steps / W) steps of its threshold table per sample (threshold.hpp's
-// table_steps: a series term or a Newton iteration a step), so that a restart only swaps it in. The
+// cleared and at most ceil(max_read_steps / W) steps of its threshold table per sample (threshold.hpp's
+// table_steps: at most one double division a step), so that a restart only swaps it in. The
 // terms all windows share are computed once, at configuration (sequential_threshold::invariants):
 // a window's table is then the log of its share and a square root per bucket, in double. Memory:
 // one detector (its tables, a bank, the refusal counts) plus two banks on the same tables, the
@@ -97,8 +97,9 @@ class epoch_detector {
       b.set_samples(0, bank_type::never, bank_type::never, 0);
     }
     for (auto& w : window_of_) w = 0;
-    epoch_length_ = samples_ = windows_started_ = until_restart_ = clear_per_sample_ = steps_per_sample_ = 0;
-    cleared_ = 0;
+    epoch_length_ = samples_ = windows_started_ = until_restart_ = 0;
+    clear_per_sample_ = steps_per_sample_ = cleared_ = 0;
+    preparing_ = false;
     for (auto& slot : slot_) slot = 0;
     next_bank_ = 0;
     alarm_ = {};
@@ -156,17 +157,16 @@ class epoch_detector {
     if (BDD_UNLIKELY(epoch_length_ == 0)) return primary_.reject(status::not_configured);
     // A bank holds at most 2W <= max_visits samples (W <= max_visits / 2): no counter can be full.
     const std::size_t i = x * action_count() + u;
-    primary_.add_and_count(bank(0), i, r, x_next);
-    primary_.add_and_count(bank(1), i, r, x_next);
+    // Both banks found once: the stores below may alias slot_ (a char) as far as the compiler knows.
+    bank_type& first = bank(0);
+    bank_type& second = bank(1);
+    primary_.add_and_count(first, i, r, x_next);
+    primary_.add_and_count(second, i, r, x_next);
     ++samples_;
-    // Until the first alarm this runs every sample: one test of both banks' flags, and the loop only
-    // when one has just been raised.
-    if (!alarm_.raised && BDD_UNLIKELY(bank(0).alarm.raised || bank(1).alarm.raised)) {
-      for (unsigned b = 0; b < 2; ++b) {
-        if (bank(b).alarm.raised) raise(b);
-      }
-    }
-    prepare_spare();
+    // Until the first alarm this runs every sample: one test of both banks' flags, and the raising
+    // only when one has just been raised (by both at once: bank 1's record, the later test).
+    if (BDD_UNLIKELY(first.alarm.raised || second.alarm.raised) && !alarm_.raised) raise(second.alarm.raised ? 1u : 0u);
+    if (BDD_UNLIKELY(preparing_)) prepare_spare();
     // bank 1 restarts first at W, then every 2W; bank 0 at 2W, 4W, ... (a countdown: no division)
     if (BDD_UNLIKELY(--until_restart_ == 0)) {
       start_window(next_bank_);
@@ -246,9 +246,9 @@ class epoch_detector {
     windows_started_ = 0;
     alarm_ = {};
     // What a sample does for the next window: all of it within the W samples before it opens.
-    clear_per_sample_ = (cell_count() + epoch_length - 1) / epoch_length;
+    clear_per_sample_ = static_cast<std::size_t>((cell_count() + epoch_length - 1) / epoch_length);  // <= cells
     // (every job after the first window's reads the invariants that one filled)
-    steps_per_sample_ = (table_job::max_read_steps + epoch_length - 1) / epoch_length;
+    steps_per_sample_ = static_cast<std::size_t>((table_job::max_read_steps + epoch_length - 1) / epoch_length);
     invariants_ = {};  // filled by the first window's table, read by every later one
     for (unsigned b = 0; b < 2; ++b) {
       ++windows_started_;
@@ -286,21 +286,23 @@ class epoch_detector {
   // The retired bank becomes the next window's: clearing from its first cell, its table from the start.
   void start_preparing() noexcept {
     cleared_ = 0;
+    preparing_ = true;
     job_.start_window(bank(2).threshold, static_cast<double>(windows_started_ + 1), &invariants_);
   }
-  // One sample's share of the preparation (O(1): fixed counts of cells and steps).
+  // One sample's share of the preparation (O(1): fixed counts of cells and steps), while it lasts.
   void prepare_spare() noexcept {
     bank_type& next = bank(2);
     for (std::size_t k = 0; k < clear_per_sample_ && cleared_ < cell_count(); ++k, ++cleared_) {
       next.sums[cleared_] = typename detector_type::accumulator_type{};
       next.visits[cleared_] = 0;
     }
-    for (std::uint64_t k = 0; k < steps_per_sample_ && !job_.done(); ++k) job_.step(next.threshold, &invariants_);
+    for (std::size_t k = 0; k < steps_per_sample_ && !job_.done(); ++k) job_.step(next.threshold, &invariants_);
+    preparing_ = cleared_ < cell_count() || !job_.done();
   }
   // The whole preparation at once (configuration, a restored snapshot).
   void prepare_spare_from_scratch() noexcept {
     start_preparing();
-    while (cleared_ < cell_count() || !job_.done()) prepare_spare();
+    while (preparing_) prepare_spare();
   }
   /// Window n's share of alpha, 1 / (n (n + 1)): the shares sum to 1 over n = 1, 2, ...
   static constexpr double window_share(double n) noexcept { return epoch_window_share(n); }
@@ -322,9 +324,10 @@ class epoch_detector {
   // All zero until configured (a static epoch detector lands in .bss); update() refuses every
   // sample before that, so the countdown is never taken.
   std::uint64_t epoch_length_ = 0, samples_ = 0, windows_started_ = 0, until_restart_ = 0;
-  std::uint64_t clear_per_sample_ = 0, steps_per_sample_ = 0;
+  std::size_t clear_per_sample_ = 0, steps_per_sample_ = 0;
   std::size_t cleared_ = 0;  // the next window's bank's cells below this are clear
   unsigned char slot_[3]{};
+  bool preparing_ = false;  // the next window's bank is not ready yet (prepare_spare has work)
   unsigned next_bank_ = 0;
   detail::latched_alarm<epoch_alarm_record<Value>, typename detector_type::accumulator_type> alarm_{};
   table_job job_{};

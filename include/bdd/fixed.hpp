@@ -72,9 +72,10 @@ constexpr Storage raw_from_double(double v) noexcept {
   const double scaled = v * static_cast<double>(std::uint64_t{1} << F);  // exact: a power of two
   if (scaled >= limit) return std::numeric_limits<Storage>::max();       // also +infinity
   if (scaled <= -limit) return static_cast<Storage>(-std::numeric_limits<Storage>::max());
-  // |scaled| < 2^31 here. Truncate, then look at the fraction, which is exact (it lies on the same
-  // ulp grid as `scaled`). Adding 0.5 before truncating would round 0.49999999999999994 up.
-  const auto whole = static_cast<std::int64_t>(scaled);
+  // |scaled| < 2^31 here. Truncate (in 32 bits: no 64-bit conversion helper on a 32-bit core), then
+  // look at the fraction, which is exact (it lies on the same ulp grid as `scaled`). Adding 0.5
+  // before truncating would round 0.49999999999999994 up.
+  const auto whole = static_cast<std::int32_t>(scaled);
   const double fraction = scaled - static_cast<double>(whole);
   std::int64_t r = whole;
   if (fraction >= 0.5) r = whole + 1;

@@ -199,10 +199,10 @@ class sequential_threshold {
 
   /// begin_epoch() one step at a time, for a table not in use meanwhile (the epoch detector builds
   /// its next window's over the samples of the current one): start(), then step() until done().
-  /// A step is one term of a log series, one iteration of a square root, or the few operations that
-  /// join them -- at most one double division and a handful of other double operations -- so its
-  /// cost is bounded and small; begin_epoch() runs the same steps, so the table is the same bit for
-  /// bit. Per bucket k, from 31 down:
+  /// A step is half a term of a log series, half an iteration of a square root, or the few
+  /// operations that join them -- at most one double division, or a handful of other double
+  /// operations -- so its cost is bounded and small; begin_epoch() runs the same steps, so the table is the same bit
+  /// for bit. Per bucket k, from 31 down:
   ///     r(2^k) = sigma * (sqrt(2^k + rho) * sqrt(L) / 2^k),  L = log(1 + 2^k / rho) - 2 log a
   /// (mixture_radius), with log a = log alpha + log share - log cells once per table.
   class table_steps {
@@ -212,16 +212,16 @@ class sequential_threshold {
     static constexpr unsigned sqrt_calls = detail::sqrt_steps::steps + 1;
 
    public:
-    /// step() calls from start() or start_window() to done(), at most: the window's share, three
-    /// logs, then per bucket one step to begin it, at most two logs, two square roots, the radius's
-    /// scaling and padding, the limit xi + r, its rounding (two) and its store.
-    static constexpr unsigned max_steps = 1 + 3 * log_calls + buckets * (7 + 2 * log_calls + 2 * sqrt_calls);
-    /// The same for a job reading ready invariants: the window's share, its log and log a, then per
-    /// bucket three steps to begin it, one square root, the radius (two), its padding, the limit, its
-    /// rounding (two), the store. (Such a
+    /// step() calls from start() or start_window() to done(), at most: the window's share (two),
+    /// three logs, then per bucket one step to begin it, at most two logs, two square roots, the
+    /// radius's scaling and padding, the limit xi + r, its rounding (two) and its store.
+    static constexpr unsigned max_steps = 2 + 3 * log_calls + buckets * (7 + 2 * log_calls + 2 * sqrt_calls);
+    /// The same for a job reading ready invariants: the window's share (two), its log and log a,
+    /// then per bucket three steps to begin it, one square root, the radius (two), its padding, the
+    /// limit, its rounding (two), the store. (Such a
     /// job never needs a bucket the invariants lack: a later window's thresholds are larger, so its
     /// table ends no lower than the first window's, which filled them.)
-    static constexpr unsigned max_read_steps = 1 + log_calls + 1 + buckets * (3 + sqrt_calls + 6);
+    static constexpr unsigned max_read_steps = 2 + log_calls + 1 + buckets * (3 + sqrt_calls + 6);
 
     /// `shared`: nullptr, or the invariants this job fills (not ready) or reads (ready); every
     /// step() of the job must be given the same.
@@ -232,12 +232,12 @@ class sequential_threshold {
       begin_table(t, shared);
     }
     /// start() for the epoch detector's window n: the share epoch_window_share(n), formed by the first
-    /// step (a double division), not by the caller (whose call restarts a window).
+    /// two steps (n (n + 1), then its reciprocal), not by the caller (whose call restarts a window).
     void start_window(sequential_threshold& t, double n, const invariants* shared) noexcept {
       t.first_testable_ = buckets;
       reading_ = shared != nullptr && shared->ready;
       argument_ = n;  // (no log runs before the share is formed: the window number waits here)
-      phase_ = phase::window_share;
+      phase_ = phase::window_product;
     }
     bool done() const noexcept { return phase_ == phase::done; }
     void step(sequential_threshold& t, invariants* shared = nullptr) noexcept {
@@ -245,8 +245,12 @@ class sequential_threshold {
       if (running_sqrt() && !sqrt_.done()) return sqrt_.step();
       invariants* const filling = reading_ ? nullptr : shared;
       switch (phase_) {
+        case phase::window_product:  // epoch_window_share(n) in two steps, the same operations
+          argument_ = argument_ * (argument_ + 1.0);
+          phase_ = phase::window_share;
+          return;
         case phase::window_share:
-          t.alpha_share_ = epoch_window_share(argument_);
+          t.alpha_share_ = 1.0 / argument_;
           return begin_table(t, shared);
         case phase::log_start:
           log_ = detail::log_steps(argument_);
@@ -314,7 +318,8 @@ class sequential_threshold {
           phase_ = phase::root_of_level;
           return;
         case phase::root_of_level:  // r = sigma * (root_of_count * root_of_level / 2^k), in two steps
-          radius_ = root_of_count_ * sqrt_.result() / count_;
+          // (/ 2^k as * 2^-k: both are the exact quotient rounded once, the same double; no division)
+          radius_ = root_of_count_ * sqrt_.result() * detail::double_of(std::uint64_t{1023u - bucket_} << 52);
           phase_ = phase::scale;
           return;
         case phase::scale:
@@ -351,6 +356,7 @@ class sequential_threshold {
    private:
     enum class phase : unsigned char {
       done,  // 0: a job in static storage is idle
+      window_product,
       window_share,
       log_start,
       log_alpha,
