@@ -10,24 +10,24 @@ set(mps2-an386_worst_0_256x16_max 232)              # 211: paper: a call of the 
 set(mps2-an386_worst_1_11x3_max 110)                # 100: sequential: its longest path (the test of a cell)
 set(mps2-an386_worst_1_32x4_max 110)                # 100: sequential: its longest path (the test of a cell)
 set(mps2-an386_worst_1_256x16_max 122)              # 111: sequential: its longest path (the test of a cell)
-set(mps2-an386_worst_2_11x3_max 1072)               # 975: epoch: a step of the next table (one double division)
-set(mps2-an386_worst_2_32x4_max 1079)               # 981: epoch: a step of the next table (one double division)
-set(mps2-an386_worst_2_256x16_max 1097)             # 997: epoch: a step of the next table (one double division)
+set(mps2-an386_worst_2_11x3_max 937)                # 852: epoch: a step of the next table (one double division)
+set(mps2-an386_worst_2_32x4_max 939)                # 854: epoch: a step of the next table (one double division)
+set(mps2-an386_worst_2_256x16_max 957)              # 870: epoch: a step of the next table (one double division)
 set(microbit_worst_0_11x3_max 507)                  # 461: paper: a call of the warm-up's end (two cell evaluations)
 set(microbit_worst_0_32x4_max 492)                  # 447: paper: a call of the warm-up's end (two cell evaluations)
 set(microbit_worst_1_11x3_max 296)                  # 269: sequential: its longest path (the test of a cell)
 set(microbit_worst_1_32x4_max 299)                  # 272: sequential: its longest path (the test of a cell)
-set(microbit_worst_2_11x3_max 1824)                 # 1658: epoch: a step of the next table (one double division)
-set(microbit_worst_2_32x4_max 1822)                 # 1656: epoch: a step of the next table (one double division)
+set(microbit_worst_2_11x3_max 1825)                 # 1659: epoch: a step of the next table (one double division)
+set(microbit_worst_2_32x4_max 1819)                 # 1654: epoch: a step of the next table (one double division)
 set(virt_worst_0_11x3_max 257)                      # 234: paper: a call of the warm-up's end (two cell evaluations)
 set(virt_worst_0_32x4_max 257)                      # 234: paper: a call of the warm-up's end (two cell evaluations)
 set(virt_worst_0_256x16_max 278)                    # 253: paper: a call of the warm-up's end (two cell evaluations)
 set(virt_worst_1_11x3_max 175)                      # 159: sequential: its longest path (the test of a cell)
 set(virt_worst_1_32x4_max 179)                      # 163: sequential: its longest path (the test of a cell)
 set(virt_worst_1_256x16_max 193)                    # 175: sequential: its longest path (the test of a cell)
-set(virt_worst_2_11x3_max 1299)                     # 1181: epoch: a step of the next table (one double division)
+set(virt_worst_2_11x3_max 1304)                     # 1185: epoch: a step of the next table (one double division)
 set(virt_worst_2_32x4_max 1323)                     # 1203: epoch: a step of the next table (one double division)
-set(virt_worst_2_256x16_max 1348)                   # 1225: epoch: a step of the next table (one double division)
+set(virt_worst_2_256x16_max 1342)                   # 1220: epoch: a step of the next table (one double division)
 # The scenarios that raise the alarm (worst_case.cpp WORST_ALARM 1 and 2).
 set(mps2-an386_worst_3_11x3_max 229)                # 208: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
 set(mps2-an386_worst_3_32x4_max 231)                # 210: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
@@ -38,17 +38,17 @@ set(mps2-an386_worst_4_256x16_max 232)              # 211: paper: a call of the 
 set(mps2-an386_worst_5_11x3_max 116)                # 105: sequential: the call that raises the alarm
 set(mps2-an386_worst_5_32x4_max 116)                # 105: sequential: the call that raises the alarm
 set(mps2-an386_worst_5_256x16_max 124)              # 113: sequential: the call that raises the alarm
-set(mps2-an386_worst_6_11x3_max 1072)               # 975: epoch: a step of the next table (one double division)
-set(mps2-an386_worst_6_32x4_max 1079)               # 981: epoch: a step of the next table (one double division)
-set(mps2-an386_worst_6_256x16_max 1097)             # 997: epoch: a step of the next table (one double division)
+set(mps2-an386_worst_6_11x3_max 937)                # 852: epoch: a step of the next table (one double division)
+set(mps2-an386_worst_6_32x4_max 939)                # 854: epoch: a step of the next table (one double division)
+set(mps2-an386_worst_6_256x16_max 957)              # 870: epoch: a step of the next table (one double division)
 set(microbit_worst_3_11x3_max 667)                  # 606: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
 set(microbit_worst_3_32x4_max 660)                  # 600: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
 set(microbit_worst_4_11x3_max 514)                  # 467: paper: a call of the warm-up's end (the raising call is cheaper)
 set(microbit_worst_4_32x4_max 498)                  # 453: paper: a call of the warm-up's end (the raising call is cheaper)
 set(microbit_worst_5_11x3_max 377)                  # 343: sequential: the call that raises the alarm
 set(microbit_worst_5_32x4_max 387)                  # 352: sequential: the call that raises the alarm
-set(microbit_worst_6_11x3_max 1812)                 # 1647: epoch: a step of the next table (one double division)
-set(microbit_worst_6_32x4_max 1810)                 # 1645: epoch: a step of the next table (one double division)
+set(microbit_worst_6_11x3_max 1815)                 # 1650: epoch: a step of the next table (one double division)
+set(microbit_worst_6_32x4_max 1807)                 # 1643: epoch: a step of the next table (one double division)
 set(virt_worst_3_11x3_max 338)                      # 307: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
 set(virt_worst_3_32x4_max 350)                      # 318: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
 set(virt_worst_3_256x16_max 365)                    # 332: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
@@ -58,6 +58,6 @@ set(virt_worst_4_256x16_max 278)                    # 253: paper: a call of the 
 set(virt_worst_5_11x3_max 314)                      # 285: sequential: the call that raises the alarm
 set(virt_worst_5_32x4_max 316)                      # 287: sequential: the call that raises the alarm
 set(virt_worst_5_256x16_max 217)                    # 197: sequential: the call that raises the alarm
-set(virt_worst_6_11x3_max 1295)                     # 1177: epoch: a step of the next table (one double division)
+set(virt_worst_6_11x3_max 1299)                     # 1181: epoch: a step of the next table (one double division)
 set(virt_worst_6_32x4_max 1318)                     # 1198: epoch: a step of the next table (one double division)
 set(virt_worst_6_256x16_max 1342)                   # 1220: epoch: a step of the next table (one double division)

@@ -103,8 +103,7 @@ class epoch_detector {
     for (auto& slot : slot_) slot = 0;
     next_bank_ = 0;
     alarm_ = {};
-    job_ = {};
-    invariants_ = {};
+    job_ = {};  // (the shared terms wait for configure, whose first table fills them)
     return storage_status::ok;
   }
 

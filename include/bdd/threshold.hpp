@@ -213,15 +213,16 @@ class sequential_threshold {
 
    public:
     /// step() calls from start() or start_window() to done(), at most: the window's share (two),
-    /// three logs, then per bucket one step to begin it, at most two logs, two square roots, the
-    /// radius's scaling and padding, the limit xi + r, its rounding (two) and its store.
-    static constexpr unsigned max_steps = 2 + 3 * log_calls + buckets * (7 + 2 * log_calls + 2 * sqrt_calls);
+    /// three logs, then per bucket one step to begin it, at most two logs, two square roots (the
+    /// second's last step forms the radius), the limit xi + r padded, its rounding (two) and its
+    /// store.
+    static constexpr unsigned max_steps = 2 + 3 * log_calls + buckets * (5 + 2 * log_calls + 2 * sqrt_calls);
     /// The same for a job reading ready invariants: the window's share (two), its log and log a,
-    /// then per bucket three steps to begin it, one square root, the radius (two), its padding, the
-    /// limit, its rounding (two), the store. (Such a
+    /// then per bucket two steps to begin it, one square root (its last step the radius), the limit,
+    /// its rounding (two), the store. (Such a
     /// job never needs a bucket the invariants lack: a later window's thresholds are larger, so its
     /// table ends no lower than the first window's, which filled them.)
-    static constexpr unsigned max_read_steps = 2 + log_calls + 1 + buckets * (3 + sqrt_calls + 6);
+    static constexpr unsigned max_read_steps = 2 + log_calls + 1 + buckets * (2 + sqrt_calls + 4);
 
     /// `shared`: nullptr, or the invariants this job fills (not ready) or reads (ready); every
     /// step() of the job must be given the same.
@@ -279,14 +280,14 @@ class sequential_threshold {
           phase_ = phase::bucket;
           return;
         case phase::bucket: {
-          --bucket_;  // >= 1 here: the store of bucket 0 ends the table
-          count_ = static_cast<double>(std::uint64_t{1} << bucket_);
+          --bucket_;                                              // >= 1 here: the store of bucket 0 ends the table
           if (reading_ && bucket_ + shared->filled >= buckets) {  // the window's own term only
             growth_ = shared->growth[bucket_];
             root_of_count_ = shared->root_of_count[bucket_];
-            phase_ = phase::level_root;  // its argument in a step of its own
+            phase_ = phase::level_root;  // its root begun in a step of its own
             return;
           }
+          count_ = static_cast<double>(std::uint64_t{1} << bucket_);
           const double ratio = count_ / t.options_.rho_samples;
           // as mixture_radius: log(1 + T/rho) while T/rho is finite, else log T - log rho
           if (detail::is_finite(ratio)) return begin_log(1.0 + ratio, phase::growth);
@@ -309,30 +310,17 @@ class sequential_threshold {
             filling->filled = buckets - bucket_;
           }
           return root_of_level();
-        case phase::level_root:  // the level's argument, then (next step) its root begun
-          growth_ = growth_ - 2.0 * log_a_;
-          phase_ = phase::level_root_start;
-          return;
-        case phase::level_root_start:
-          sqrt_ = detail::sqrt_steps(growth_);
-          phase_ = phase::root_of_level;
-          return;
-        case phase::root_of_level:  // r = sigma * (root_of_count * root_of_level / 2^k), in two steps
+        case phase::level_root:
+          return root_of_level();
+        case phase::root_of_level:  // r = sigma * (root_of_count * root_of_level / 2^k)
           // (/ 2^k as * 2^-k: both are the exact quotient rounded once, the same double; no division)
-          radius_ = root_of_count_ * sqrt_.result() * detail::double_of(std::uint64_t{1023u - bucket_} << 52);
-          phase_ = phase::scale;
-          return;
-        case phase::scale:
-          radius_ = t.options_.sigma * radius_;
-          phase_ = phase::pad;
-          return;
-        // r padded, xi + r, its rounding up to Value (two), the store: five steps, each a step's share
-        case phase::pad:
-          radius_ = conservative(radius_);
+          radius_ = t.options_.sigma *
+                    (root_of_count_ * sqrt_.result() * detail::double_of(std::uint64_t{1023u - bucket_} << 52));
           phase_ = phase::limit;
           return;
+        // r padded and xi + r, its rounding up to Value (two), the store: four steps
         case phase::limit:
-          radius_ = t.limit_of(radius_);
+          radius_ = t.limit_of(conservative(radius_));
           phase_ = phase::round;
           return;
         case phase::round:
@@ -369,10 +357,7 @@ class sequential_threshold {
       log_rho,
       root_of_count,
       level_root,
-      level_root_start,
       root_of_level,
-      scale,
-      pad,
       limit,
       round,
       round_check,

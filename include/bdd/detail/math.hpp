@@ -37,16 +37,16 @@ constexpr double double_of(std::uint64_t b) noexcept {
 
 /// Natural logarithm, half a term of its series at a time: construct, step() until done(), result().
 /// x = m * 2^e with m in [sqrt(1/2), sqrt(2)); log x = e ln 2 + 2 atanh(z), z = (m - 1)/(m + 1),
-/// |z| < 0.172, whose odd series converges to double precision in 21 terms: a first step forms z (a
-/// division), a second z^2, then each term takes two, its quotient z^k / k (a division) and its
-/// addition (an addition and the next power's multiplication): no step holds more than one
-/// soft-double division and two other operations. log()
+/// |z| < 0.172, whose odd series converges to double precision in 21 terms: two first steps form z
+/// (m - 1 and m + 1, then their quotient), a third z^2, then each term takes two, its quotient
+/// z^k / k (a division) and its addition (an addition and the next power's multiplication): no step
+/// holds more than one soft-double division, or two other operations. log()
 /// runs these very steps, so a computation spread over many calls (the epoch detector's next
 /// table) gives its bits.
 class log_steps {
  public:
   static constexpr int terms = 21;             ///< of the series
-  static constexpr int steps = 2 * terms + 2;  ///< step() calls from construction to done(), at most
+  static constexpr int steps = 2 * terms + 3;  ///< step() calls from construction to done(), at most
   constexpr log_steps() noexcept = default;    // all zero (an object in .bss); not a computation
   constexpr explicit log_steps(double x) noexcept : k_(1) {
     if (!(x > 0.0) || !is_finite(x)) {
@@ -67,13 +67,19 @@ class log_steps {
       m *= 0.5;  // exact
       e_ += 1;
     }
-    term_ = m;  // (until the first step, which forms z from m, the second z^2)
-    k_ = -1;
+    term_ = m;  // (until the first two steps form z from m, the third z^2)
+    k_ = -2;
   }
   constexpr bool done() const noexcept { return k_ > last_k; }
   constexpr void step() noexcept {
-    if (k_ < 0) {
-      term_ = (term_ - 1.0) / (term_ + 1.0);  // z
+    if (k_ == -2) {
+      z2_ = term_ + 1.0;  // (z2_ holds m + 1 until z is formed)
+      term_ = term_ - 1.0;
+      k_ = -1;
+      return;
+    }
+    if (k_ == -1) {
+      term_ = term_ / z2_;  // z = (m - 1) / (m + 1)
       k_ = 0;
       return;
     }

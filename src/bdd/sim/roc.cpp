@@ -112,6 +112,7 @@ recorded_trial record_trial(const experiment_config& c, const plant& truth, cons
   s.q_hat = setup.learner.q();
   s.request = make_request(c, truth, setup.epsilon_bar);
   s.sigma = c.sequential.sigma > 0 ? c.sequential.sigma : sigma_bound(*truth.mdp, s.q_hat);
+  s.xi = (1.0 + truth.mdp->gamma) * setup.epsilon_bar;
   s.spoof = std::make_shared<const plant>(std::move(setup.spoof));
   rng clean_rng(clean_stream(c.seed, c.agent_episodes, t));
   rng attack_rng(attack_stream(c.seed, c.agent_episodes, c.adversary_episodes, t));
@@ -168,7 +169,6 @@ double score(roc_detector d, const recorded_trial& s, bool attacked) {
   const recorded_stream& stream = attacked ? s.attacked : s.clean;
   const std::vector<double>& td = attacked ? s.attacked_td : s.clean_td;
   const std::size_t actions = s.request.truth->mdp->actions, cells = s.q_hat.size();
-  const double xi = (1.0 + s.request.truth->mdp->gamma) * s.request.epsilon_bar;
   switch (d) {
     case roc_detector::paper: {
       const detection_outcome o = bdd_at(s, detection_mode::paper, 1.0, stream);
@@ -179,7 +179,7 @@ double score(roc_detector d, const recorded_trial& s, bool attacked) {
       return bdd_scale_score(s, mode_of(d), stream);
     case roc_detector::pooled_cusum:
     case roc_detector::cell_cusum:
-      return run_cusum(stream, td, cells, actions, d == roc_detector::cell_cusum, xi,
+      return run_cusum(stream, td, cells, actions, d == roc_detector::cell_cusum, s.xi,
                        std::numeric_limits<double>::infinity())
           .peak;
   }
@@ -191,9 +191,8 @@ stream_verdict verdict_at(roc_detector d, const recorded_trial& s, bool attacked
   stream_verdict v;
   if (d == roc_detector::pooled_cusum || d == roc_detector::cell_cusum) {
     const std::vector<double>& td = attacked ? s.attacked_td : s.clean_td;
-    const double xi = (1.0 + s.request.truth->mdp->gamma) * s.request.epsilon_bar;
     const cusum_run r = run_cusum(stream, td, s.q_hat.size(), s.request.truth->mdp->actions,
-                                  d == roc_detector::cell_cusum, xi, threshold);
+                                  d == roc_detector::cell_cusum, s.xi, threshold);
     v.alarm = r.alarm_sample != 0;
     v.alarm_sample = r.alarm_sample;
     return v;

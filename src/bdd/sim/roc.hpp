@@ -66,6 +66,7 @@ struct recorded_trial {
   detection_request request;  ///< the clean run's (config's mode, the trial's epsilon_bar)
   std::vector<double> q_hat;
   double sigma = 0;  ///< the sequential test's, as run_detection derives it when the config gives none
+  double xi = 0;     ///< the per-cell bound (1 + gamma) epsilon_bar, the CUSUMs' reference value
   std::shared_ptr<const plant> spoof;
   recorded_stream clean, attacked;
   std::vector<double> clean_td, attacked_td;  ///< td_errors of each
