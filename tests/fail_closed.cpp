@@ -225,7 +225,7 @@ TEST_CASE("fail closed: the sequential options that once silenced the detector n
     // stays above 0 (2^-1000 stands for it), never below the true boundary
     o.sigma = std::numeric_limits<double>::denorm_min();
     REQUIRE(d.configure_from_double(q, 0.0, 0.0, 0, o) == status::ok);
-    CHECK(bdd::mixture_radius(0x1p31, o.sigma, o.rho_samples, std::log(o.alpha / 2)) == 0.0);
+    CHECK(bdd::detail::mixture_radius(0x1p31, o.sigma, o.rho_samples, std::log(o.alpha / 2)) == 0.0);
     CHECK(d.threshold_policy().threshold(0x80000000u, 0.0) > 0.0);
   }
   SUBCASE("Q16.16: the top reachable bucket (2^30: max_visits < 2^31) may be the only testable one") {
@@ -255,7 +255,7 @@ TEST_CASE("fail closed: the sequential options that once silenced the detector n
   SUBCASE("a huge sigma beside a tiny alpha: radii beyond every bucket's reach are refused") {
     o.sigma = 1e307;
     o.alpha = 1e-300;
-    CHECK(std::isinf(bdd::mixture_radius(1.0, o.sigma, o.rho_samples, std::log(o.alpha / 2))));
+    CHECK(std::isinf(bdd::detail::mixture_radius(1.0, o.sigma, o.rho_samples, std::log(o.alpha / 2))));
     CHECK(D::from_double(q, 0.0, 0.1, 0, o).configuration() == status::bad_threshold_options);
     o.sigma = 1e25;  // finite radii, but even bucket 31's threshold exceeds half the reward range
     o.alpha = 0.05;

@@ -20,8 +20,8 @@ using bdd::status;
 
 static_assert(bdd::detail::sqrt(4.0) == 2.0 && bdd::detail::sqrt(0.0) == 0.0);
 static_assert(bdd::detail::log(1.0) == 0.0);
-static_assert(bdd::highest_bit(1) == 0 && bdd::highest_bit(2) == 1 && bdd::highest_bit(3) == 1 &&
-              bdd::highest_bit(0x80000000u) == 31);
+static_assert(bdd::detail::highest_bit(1) == 0 && bdd::detail::highest_bit(2) == 1 &&
+              bdd::detail::highest_bit(3) == 1 && bdd::detail::highest_bit(0x80000000u) == 31);
 
 TEST_CASE("math: freestanding log and sqrt against <cmath>") {
   test::rng g(11);
@@ -272,13 +272,13 @@ TEST_CASE("threshold: the ARMv6-M helpers equal the plain operations") {
   test::rng g(77);
   for (unsigned k = 0; k < 32; ++k) {
     const std::uint32_t p = std::uint32_t{1} << k;
-    CHECK(bdd::highest_bit_without_clz(p) == k);
-    CHECK(bdd::highest_bit_without_clz(p | (p - 1)) == k);
-    if (k > 0) CHECK(bdd::highest_bit_without_clz(p + 1) == (k == 31 ? 31u : k));
+    CHECK(bdd::detail::highest_bit_without_clz(p) == k);
+    CHECK(bdd::detail::highest_bit_without_clz(p | (p - 1)) == k);
+    if (k > 0) CHECK(bdd::detail::highest_bit_without_clz(p + 1) == (k == 31 ? 31u : k));
   }
   for (int n = 0; n < 100000; ++n) {
     const auto a = static_cast<std::uint32_t>(g.next()), b = static_cast<std::uint32_t>(g.next() >> (g.next() % 32));
-    if (a != 0) REQUIRE(bdd::highest_bit_without_clz(a) == 31u - static_cast<unsigned>(__builtin_clz(a)));
+    if (a != 0) REQUIRE(bdd::detail::highest_bit_without_clz(a) == 31u - static_cast<unsigned>(__builtin_clz(a)));
     REQUIRE(bdd::detail::product_of_halves(a, b) == static_cast<std::uint64_t>(a) * b);
   }
   for (const std::uint32_t a : {0u, 1u, 0xFFFFu, 0x10000u, 0xFFFFFFFFu, 0x80000000u}) {

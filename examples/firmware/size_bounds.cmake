@@ -14,7 +14,7 @@ set(mps2-an386_f32_check_stack_max 72)              # 64
 set(mps2-an386_q16_sizeof_max 768)                  # 768: the state is exact, no margin (32 B of it the warm-up's end, 16 the alarm's crossing)
 set(mps2-an386_f32_sizeof_max 768)                  # 768
 set(mps2-an386_q16_sequential_sizeof_max 944)       # 944
-set(mps2-an386_q16_epoch_sizeof_max 3104)           # 3088: three banks (the next window's prepared meanwhile), the table's job and the terms every window shares
+set(mps2-an386_q16_epoch_sizeof_max 3104)           # 3080: three banks (the next window's prepared meanwhile), the table's job and the terms every window shares
 set(mps2-an386_flash_max 39300)                     # 35756: with the snapshot across a reset and the run-time detector on tables in flash
 set(mps2-an386_ram_max 2530)                        # 2296: 620 of it the run-time detector and its cells
 
@@ -29,7 +29,7 @@ set(microbit_f32_check_stack_max 106)               # 96
 set(microbit_q16_sizeof_max 768)                    # 768
 set(microbit_f32_sizeof_max 768)                    # 768
 set(microbit_q16_sequential_sizeof_max 944)         # 944
-set(microbit_q16_epoch_sizeof_max 3104)             # 3088
+set(microbit_q16_epoch_sizeof_max 3104)             # 3080
 set(microbit_flash_max 50500)                       # 45880: with the snapshot across a reset and the run-time detector
 set(microbit_ram_max 2520)                          # 2288
 # A minimal q16_16 monitor configured from raw tables (config_probe.cpp; from double: 5288 / 9896)
@@ -47,7 +47,7 @@ set(virt_f32_check_stack_max 106)                   # 96
 set(virt_q16_sizeof_max 768)                        # 768
 set(virt_f32_sizeof_max 768)                        # 768
 set(virt_q16_sequential_sizeof_max 944)             # 944
-set(virt_q16_epoch_sizeof_max 3104)                 # 3088
+set(virt_q16_epoch_sizeof_max 3104)                 # 3080
 set(virt_flash_max 47900)                           # 43544: with the snapshot across a reset and the run-time detector
 set(virt_ram_max 2530)                              # 2296
 set(virt_config_raw_flash_max 5900)                 # 5360 (from double: 9960)

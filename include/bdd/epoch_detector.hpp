@@ -304,7 +304,7 @@ class epoch_detector {
     while (preparing_) prepare_spare();
   }
   /// Window n's share of alpha, 1 / (n (n + 1)): the shares sum to 1 over n = 1, 2, ...
-  static constexpr double window_share(double n) noexcept { return epoch_window_share(n); }
+  static constexpr double window_share(double n) noexcept { return detail::epoch_window_share(n); }
   // The epoch's record from the bank's, its mean and cell left to alarm() as the bank left them.
   BDD_COLD void raise(unsigned b) noexcept {
     const auto& a = bank(b).alarm;

@@ -99,7 +99,6 @@ namespace detail {
 // The position of each 2^k - 1 under the De Bruijn multiply of highest_bit_without_clz.
 inline constexpr unsigned char de_bruijn_positions[32] = {0, 9,  1,  10, 13, 21, 2,  29, 11, 14, 16, 18, 22, 25, 3, 30,
                                                           8, 12, 20, 28, 15, 17, 24, 7,  19, 27, 23, 6,  26, 5,  4, 31};
-}  // namespace detail
 
 /// Position of the highest set bit of v > 0 (floor(log2 v)) without a CLZ instruction: smear the
 /// highest bit into every lower one (2^(k+1) - 1), then a De Bruijn multiply and a table lookup.
@@ -109,7 +108,7 @@ constexpr unsigned highest_bit_without_clz(std::uint32_t v) noexcept {
   v |= v >> 4;
   v |= v >> 8;
   v |= v >> 16;
-  return detail::de_bruijn_positions[static_cast<std::uint32_t>(v * 0x07C4ACDDu) >> 27];
+  return de_bruijn_positions[static_cast<std::uint32_t>(v * 0x07C4ACDDu) >> 27];
 }
 
 /// Position of the highest set bit of v > 0 (floor(log2 v)).
@@ -144,6 +143,8 @@ constexpr double mixture_radius(double t, double sigma, double rho_samples, doub
 /// The share of alpha the epoch detector spends on its n-th window (n = 1, 2, ...): 1 / (n (n + 1)),
 /// which sums to 1 over all windows (epoch_detector.hpp).
 constexpr double epoch_window_share(double n) noexcept { return 1.0 / (n * (n + 1.0)); }
+
+}  // namespace detail
 
 template <typename Value>
 class sequential_threshold {
@@ -406,19 +407,19 @@ class sequential_threshold {
   bool alarms_within(std::uint64_t visits) const noexcept {
     const std::uint32_t reachable =
         visits < traits::max_visits ? static_cast<std::uint32_t>(visits) : traits::max_visits;
-    return reachable > 0 && first_testable_ <= highest_bit(reachable);
+    return reachable > 0 && first_testable_ <= detail::highest_bit(reachable);
   }
 
   static constexpr bool kept(std::uint32_t visits, std::uint64_t /*samples*/, std::uint64_t /*prune*/) noexcept {
     return visits > 0;
   }
   bool exceeds(const typename traits::accumulator& sum, std::uint32_t visits, Value /*bound*/) const noexcept {
-    const unsigned k = highest_bit(visits);
+    const unsigned k = detail::highest_bit(visits);
     return k >= first_testable_ && traits::exceeds(sum, visits, thresholds_[k]);
   }
   /// xi + r at this visit count as used (the bucket's, rounded up); Value's NaN if it never alarms.
   Value threshold(std::uint32_t visits, Value /*bound*/) const noexcept {
-    const unsigned k = visits == 0 ? 0 : highest_bit(visits);
+    const unsigned k = visits == 0 ? 0 : detail::highest_bit(visits);
     return configured() && k >= first_testable_ ? thresholds_[k] : traits::nan();
   }
   /// Whether an alarm record's threshold is one this table gives a cell that holds `visits` visits
@@ -426,7 +427,7 @@ class sequential_threshold {
   /// for bit, at or below the cell's bucket now (counts only grow).
   bool recordable(Value threshold, std::uint32_t visits, Value /*bound*/) const noexcept {
     if (!configured() || visits == 0) return false;
-    for (unsigned k = first_testable_; k <= highest_bit(visits); ++k) {
+    for (unsigned k = first_testable_; k <= detail::highest_bit(visits); ++k) {
       if (detail::same_bits(thresholds_[k], threshold)) return true;
     }
     return false;
@@ -446,7 +447,8 @@ class sequential_threshold {
     return detail::log(options_.alpha) + detail::log(alpha_share_) - detail::log(static_cast<double>(cells_));
   }
   double radius_at(unsigned k, double log_a) const noexcept {
-    return mixture_radius(static_cast<double>(std::uint64_t{1} << k), options_.sigma, options_.rho_samples, log_a);
+    return detail::mixture_radius(static_cast<double>(std::uint64_t{1} << k), options_.sigma, options_.rho_samples,
+                                  log_a);
   }
   // An upper bound on the true radius: the factor covers the few ulps by which detail::log and sqrt
   // may fall short of it; a radius that rounded into the subnormal range or to 0 (sigma below about
