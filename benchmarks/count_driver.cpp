@@ -32,7 +32,7 @@ int run(bool check, unsigned long n, bool armed = false) {
   // path an always-on monitor runs, and Algorithm 1's after its warm-up; paper: min_samples = max_samples,
   // the plain accumulation path. epsilon_bar = 1000: no alarm ends the test path part way.
   const bool latch_every_sample = !Threshold::prunes || armed;
-  if (d.configure_from_double(q, 0.4, 1e3, latch_every_sample ? 0 : detector_type::max_samples) != bdd::status::ok) {
+  if (d.configure_from_double(q, 0.4, 1e3, latch_every_sample ? 0 : detector_type::max_samples()) != bdd::status::ok) {
     std::fprintf(stderr, "configure_from_double refused the driver's configuration\n");
     return 1;
   }

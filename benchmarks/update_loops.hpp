@@ -45,7 +45,8 @@ void BM_update(benchmark::State& state) {
   // epsilon_bar = 1000: no alarm stops the latch's path part way, and the bound (1 + gamma) * 1000
   // fits Q16.16. A bound Q16.16 cannot hold would leave the fixed-point detector unconfigured and the
   // loop timing the refusal path: hence both checks here.
-  if (d->configure_from_double(q, 0.4, 1e3, Latched ? 0 : bdd::detector<S, A, Value>::max_samples) != bdd::status::ok) {
+  if (d->configure_from_double(q, 0.4, 1e3, Latched ? 0 : bdd::detector<S, A, Value>::max_samples()) !=
+      bdd::status::ok) {
     state.SkipWithError("configure_from_double refused the benchmark's configuration");
     return;
   }

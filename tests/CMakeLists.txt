@@ -171,6 +171,13 @@ add_test(NAME "freestanding: no heap or exception symbols"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.cmake)
 set_tests_properties("freestanding: no heap or exception symbols" PROPERTIES LABELS freestanding)
 
+# ---- the layout macros select an inline namespace: mismatched translation units fail to link -------
+add_test(NAME "freestanding: units built with different layout macros fail to link"
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/layout
+                 -DINCLUDE=${PROJECT_SOURCE_DIR}/include -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layout_link
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layout_link.cmake)
+set_tests_properties("freestanding: units built with different layout macros fail to link" PROPERTIES LABELS freestanding)
+
 # ---- CMake consumers: find_package from an install prefix, add_subdirectory, FetchContent ----------
 foreach(mode find_package add_subdirectory fetchcontent)
   add_test(NAME "consumer: ${mode}"

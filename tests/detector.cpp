@@ -417,7 +417,7 @@ TEST_CASE_TEMPLATE("detector: in the warm-up the counter stops at max_visits too
                    Value, float, double, q16_16) {
   using D = bdd::detector<2, 1, Value>;
   const Value q[2][1] = {{v<Value>(1.0)}, {v<Value>(2.0)}};
-  D d(q, v<Value>(0.5), v<Value>(0.1), /*min_samples=*/D::max_samples);
+  D d(q, v<Value>(0.5), v<Value>(0.1), /*min_samples=*/D::max_samples());
   REQUIRE(d.configuration() == status::ok);
   typename D::accumulator_type sum{};
   access::set_cell(d, 0, 0, sum, D::max_visits - 2);      // t_c = max - 2 too
@@ -660,7 +660,7 @@ TEST_CASE(
   CHECK(from_raw.configure_from_raw(q_raw, bad_gv, bound_raw) == status::bad_q_table);
   CHECK(from_raw.configure_from_raw(q_raw, gv_raw, -1) == status::bad_epsilon_bar);
   CHECK(from_raw.configure_from_raw(q_raw, gv_raw, q16_16::raw_max / 2 + 1) == status::bad_epsilon_bar);
-  CHECK(from_raw.configure_from_raw(q_raw, gv_raw, bound_raw, D::max_samples + 1) == status::bad_min_samples);
+  CHECK(from_raw.configure_from_raw(q_raw, gv_raw, bound_raw, D::max_samples() + 1) == status::bad_min_samples);
   CHECK(from_raw.samples() == samples);
   CHECK(from_raw.configuration() == status::ok);
   // the Value-table form, for any Value type

@@ -187,8 +187,8 @@ bool agree_on_random_streams(std::uint64_t seed) {
   REQUIRE(d->state_count() == S);
   REQUIRE(d->action_count() == A);
   REQUIRE(d->cell_count() == S * A);
-  REQUIRE(d->prune_multiplier() == fixed_shape::prune_factor);
-  REQUIRE(d->sample_limit() == fixed_shape::max_samples);
+  REQUIRE(d->prune_factor() == fixed_shape::prune_factor());
+  REQUIRE(d->max_samples() == fixed_shape::max_samples());
   REQUIRE(c->configure_from_double(*reinterpret_cast<const double(*)[S][A]>(table), w.gamma, epsilon_bar, min_samples,
                                    options) == status::ok);
   REQUIRE(d->configure_from_double(w.q.data(), w.gamma, epsilon_bar, min_samples, options) == status::ok);

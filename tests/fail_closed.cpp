@@ -121,7 +121,7 @@ void check_accepted_configurations_alarm(std::uint64_t seed) {
   test::rng g(seed);
   int accepted = 0, refused = 0;
   for (int trial = 0; trial < 3000; ++trial) {
-    const auto c = draw_config<Value, S, A>(g, D::max_samples);
+    const auto c = draw_config<Value, S, A>(g, D::max_samples());
     CAPTURE(trial);
     CAPTURE(c.gamma);
     CAPTURE(c.epsilon_bar);
@@ -283,10 +283,11 @@ TEST_CASE_TEMPLATE("fail closed: xi above half the reward range and an unreachab
     above = static_cast<double>(std::nextafter(static_cast<Value>(half), Value(1e30)));
   CHECK(D::from_double(q, 0.0, above).configuration() == status::bad_epsilon_bar);
   CHECK(D::from_double(q, 1.0, half / 2).configuration() == status::ok);  // xi = 2 * epsilon_bar = half
-  CHECK(D::from_double(q, 0.0, 0.1, D::max_samples).configuration() == status::ok);
-  CHECK(D::from_double(q, 0.0, 0.1, D::max_samples + 1).configuration() == status::bad_min_samples);
+  CHECK(D::from_double(q, 0.0, 0.1, D::max_samples()).configuration() == status::ok);
+  CHECK(D::from_double(q, 0.0, 0.1, D::max_samples() + 1).configuration() == status::bad_min_samples);
   const Value vq[2][2] = {};
-  CHECK(D(vq, Value(0), test::from_double<Value>(0.1), D::max_samples + 1).configuration() == status::bad_min_samples);
+  CHECK(D(vq, Value(0), test::from_double<Value>(0.1), D::max_samples() + 1).configuration() ==
+        status::bad_min_samples);
   // A refused warm-up leaves a configured detector as it was.
   D d = D::from_double(q, 0.0, 0.1, 5);
   REQUIRE(d.update(0, 0, Value(0), 0) == status::ok);

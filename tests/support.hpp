@@ -11,7 +11,8 @@
 #include <cstring>
 #include <vector>
 
-namespace bdd::detail {
+BDD_NAMESPACE_BEGIN
+namespace detail {
 // Test-only door into the detector: start counters and sums near their limits.
 struct detector_test_access {
   // Starts cell (x, u) at deviation sum D (what sum_as_double reports) after `visits` visits.
@@ -31,7 +32,8 @@ struct detector_test_access {
     d.rejections_[static_cast<std::size_t>(reason)] = n;
   }
 };
-}  // namespace bdd::detail
+}  // namespace detail
+BDD_NAMESPACE_END
 
 namespace test {
 

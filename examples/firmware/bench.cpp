@@ -53,7 +53,7 @@ namespace {
 using detector_type = bdd::detector<11, 3, value, threshold_type>;
 #if !BENCH_SEQUENTIAL && !BENCH_ARMED
 // the latch waits for the largest t_c the table can reach: the accumulation path alone
-constexpr unsigned long long warm_up = detector_type::max_samples;
+constexpr unsigned long long warm_up = detector_type::max_samples();
 #endif
 detector_type d;
 // Called through volatile member pointers, update() and check() cannot be inlined into this loop:

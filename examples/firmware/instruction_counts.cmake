@@ -8,7 +8,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/plugin_ranges.cmake)
 list(REMOVE_ITEM QEMU "-kernel")
 function(count_in out elf function)
   # the function itself and the compiler's helpers (libgcc)
-  bdd_plugin_ranges(merged ${elf} "^(__|(bdd::detector<.*>|baseline::(float_)?floor_loop<.*>)::${function})")
+  bdd_plugin_ranges(merged ${elf} "^(__|(bdd::[a-z_]+::detector<.*>|baseline::(float_)?floor_loop<.*>)::${function})")
   execute_process(COMMAND ${QEMU} -plugin ${merged} -d plugin -kernel ${elf}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e TIMEOUT 300)
   if(NOT rc EQUAL 0)

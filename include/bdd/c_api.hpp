@@ -17,13 +17,15 @@
 #include <type_traits>
 
 #include "bdd/bdd.h"
+#include "bdd/config.hpp"
 #include "bdd/detector.hpp"
 #include "bdd/epoch_detector.hpp"
 #include "bdd/extents.hpp"
 #include "bdd/fixed.hpp"
 #include "bdd/snapshot.hpp"
 
-namespace bdd::detail {
+BDD_NAMESPACE_BEGIN
+namespace detail {
 
 // The C reward of a Value: the raw integer for fixed point, the number itself for floating types.
 template <typename Value>
@@ -225,7 +227,8 @@ using c_paper = dynamic_detector<Value, paper_threshold<Value>>;
 template <typename Value>
 using c_sequential = dynamic_detector<Value, sequential_threshold<Value>>;
 
-}  // namespace bdd::detail
+}  // namespace detail
+BDD_NAMESPACE_END
 
 // The statuses of bdd.h are bdd::status's, value for value.
 static_assert(static_cast<int>(BDD_BAD_MIN_SAMPLES) == static_cast<int>(bdd::status::bad_min_samples) &&
@@ -291,7 +294,8 @@ static_assert(static_cast<int>(BDD_SNAPSHOT_BAD_CONTENTS) == static_cast<int>(bd
     return Impl::check(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                         \
   }
 
-namespace bdd::detail {
+BDD_NAMESPACE_BEGIN
+namespace detail {
 using c_q16_paper = c_family<c_paper<q16_16>, 1, BDD_OBJECT_BYTES_(BDD_Q16_16, BDD_PAPER)>;
 using c_q16_sequential = c_family<c_sequential<q16_16>, 2, BDD_OBJECT_BYTES_(BDD_Q16_16, BDD_SEQUENTIAL)>;
 using c_q16_epoch = c_family<dynamic_epoch_detector<q16_16>, 3, BDD_OBJECT_BYTES_(BDD_Q16_16, BDD_EPOCH)>;
@@ -301,7 +305,8 @@ using c_f32_epoch = c_family<dynamic_epoch_detector<float>, 6, BDD_OBJECT_BYTES_
 using c_f64_paper = c_family<c_paper<double>, 7, BDD_OBJECT_BYTES_(BDD_F64, BDD_PAPER)>;
 using c_f64_sequential = c_family<c_sequential<double>, 8, BDD_OBJECT_BYTES_(BDD_F64, BDD_SEQUENTIAL)>;
 using c_f64_epoch = c_family<dynamic_epoch_detector<double>, 9, BDD_OBJECT_BYTES_(BDD_F64, BDD_EPOCH)>;
-}  // namespace bdd::detail
+}  // namespace detail
+BDD_NAMESPACE_END
 
 BDD_C_DEFINE_FAMILY_(bdd_q16_paper, ::bdd::detail::c_q16_paper)
 BDD_C_DEFINE_FAMILY_(bdd_q16_sequential, ::bdd::detail::c_q16_sequential)

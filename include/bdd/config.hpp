@@ -89,6 +89,33 @@
 #endif
 #endif
 
+#if (BDD_FOLD_CAP_INTO_T_C != 0 && BDD_FOLD_CAP_INTO_T_C != 1) || \
+    (BDD_FIXED_SUMS_RETURNS != 0 && BDD_FIXED_SUMS_RETURNS != 1)
+#error "bdd: BDD_FOLD_CAP_INTO_T_C and BDD_FIXED_SUMS_RETURNS are 0 or 1"
+#endif
+
+// The two macros above change the layout of detector, epoch_detector and their cells. Everything
+// bdd declares lives in an inline namespace named after the layout in use (the way nlohmann/json tags
+// its ABI), so two translation units built with different settings do not share one symbol with
+// two meanings: a function of one that takes or returns a detector of the other fails to link
+// instead of reading the object wrongly. Code names bdd::detector as ever. (A global variable's
+// name carries no type in C++: `extern bdd::detector<...> d;` across such units is not caught.)
+#if BDD_FOLD_CAP_INTO_T_C && BDD_FIXED_SUMS_RETURNS
+#define BDD_LAYOUT_NAMESPACE cap_in_t_c_sums_of_returns
+#elif BDD_FOLD_CAP_INTO_T_C
+#define BDD_LAYOUT_NAMESPACE cap_in_t_c_sums_of_deviations
+#elif BDD_FIXED_SUMS_RETURNS
+#define BDD_LAYOUT_NAMESPACE cap_per_cell_sums_of_returns
+#else
+#define BDD_LAYOUT_NAMESPACE cap_per_cell_sums_of_deviations
+#endif
+#define BDD_NAMESPACE_BEGIN \
+  namespace bdd {           \
+  inline namespace BDD_LAYOUT_NAMESPACE {
+#define BDD_NAMESPACE_END \
+  }                       \
+  }
+
 // Kahan summation is destroyed by value-changing floating-point optimisation: under -ffast-math the
 // compiler may prove the compensation term is zero and delete it. Refuse to build rather than
 // silently lose the accuracy the float detector promises.

@@ -20,181 +20,21 @@
 #include <type_traits>
 
 #include "bdd/config.hpp"
+#include "bdd/detail/detector_bank.hpp"
 #include "bdd/detail/float_bits.hpp"
+#include "bdd/detail/table_entry.hpp"
 #include "bdd/extents.hpp"
 #include "bdd/numeric.hpp"
 #include "bdd/status.hpp"
 #include "bdd/threshold.hpp"
+#include "bdd/verdict.hpp"
 
-namespace bdd {
-
-/// The index reported when there is no cell to report (nothing kept, no alarm raised).
-inline constexpr std::size_t no_cell = static_cast<std::size_t>(-1);
-
-/// The result of Algorithm 1 (or the sequential test) at one instant.
-template <typename Value>
-struct verdict {
-  bool breach = false;  ///< some kept cell is over its threshold (decided without division)
-  /// |D/T| of the reported cell, rounded to Value (0 if none kept). The reported cell is the
-  /// breaching cell with the largest |D/T| or, without a breach, the kept cell with the largest |D/T|.
-  Value max_abs_mean{};
-  std::size_t x = no_cell;  ///< the reported cell (no_cell if none kept)
-  std::size_t u = no_cell;
-  int sign = 0;  ///< sign of that cell's mean D/T: +1, -1, or 0
-  std::size_t cells_kept = 0;
-  std::uint64_t samples = 0;  ///< t_c: accepted transitions so far
-  Value bound{};              ///< xi = (1 + gamma) * epsilon_bar
-  Value threshold{};          ///< the reported cell's threshold: xi (paper mode) or xi + r(T)
-};
-
-/// What the latched alarm recorded when it first fired. All zero until it is raised (so that a
-/// detector in static storage is all zero bytes, in .bss): read the fields only when `raised`.
-template <typename Value>
-struct alarm_record {
-  bool raised = false;
-  std::uint64_t sample = 0;  ///< t_c at which it fired
-  std::size_t x = 0;         ///< the cell that crossed
-  std::size_t u = 0;
-  int sign = 0;
-  Value statistic{};  ///< |D/T| of the cell then, rounded
-  Value threshold{};  ///< the threshold it crossed: xi, or xi + r(T) in sequential mode
-};
+BDD_NAMESPACE_BEGIN
 
 namespace detail {
 struct detector_test_access;  // defined by the test suite only: starts counters near their limits
-struct snapshot_access;       // snapshot.hpp: saves and restores the state below
-
-// How far past the trigger the latch starts (detector_bank): stored where the trigger can come from
-// the cells' cap; otherwise always 0, the trigger moving to each sample that needs the slow path.
-template <bool CapFolded>
-struct latch_offset {
-  std::int64_t latch_after = 0;
-};
-template <>
-struct latch_offset<false> {
-  static constexpr std::int64_t latch_after = 0;
-};
-
-/// A cell, its D and its T: the crossing an alarm is recorded from, and check()'s candidates.
-template <typename Accumulator>
-struct cell_evidence {
-  Accumulator deviation{};
-  std::uint32_t cell = 0;
-  std::uint32_t visits = 0;  // 0: no cell (a crossing cell has been visited)
-};
-
-/// A latched alarm: the record (a bank's, or the epoch detector's), and the crossing it was raised
-/// on while the record's mean and cell are not yet written. The update that raises the alarm writes
-/// the record's sign and threshold (no division); alarm() and snapshots form the mean, a division,
-/// and the cell's (x, u) from the crossing -- so that the call that raises the alarm costs about
-/// what any call costs. Reset as one: clearing the record clears the crossing.
-template <typename Record, typename Accumulator>
-struct latched_alarm : Record {
-  cell_evidence<Accumulator> crossing{};  // visits 0: nothing pending (x, u, statistic written)
-};
-
-/// The state that changes with the samples -- per-cell sums and counts, t_c, the latch, and the
-/// threshold table (which the epoch detector rebuilds per window). A detector holds one bank next
-/// to its tables (Q-hat, gamma * V-hat, xi); the epoch detector runs a second bank on the same tables.
-template <std::size_t Cells, typename Value, typename Threshold>
-struct detector_bank : latch_offset<Threshold::prunes && BDD_FOLD_CAP_INTO_T_C != 0> {
-  /// A t_c the latch can never reach: t_c <= cells * max_visits < 2^63 (the detector asserts it, or
-  /// for a run-time shape max_dynamic_cells keeps it).
-  static constexpr std::uint64_t never = std::uint64_t{1} << 63;
-  /// Whether a sample below the trigger skips its cell's cap test (paper mode; see below and
-  /// BDD_FOLD_CAP_INTO_T_C in config.hpp).
-  static constexpr bool cap_folded = Threshold::prunes && BDD_FOLD_CAP_INTO_T_C != 0;
-  using latch_offset<cap_folded>::latch_after;
-
-  /// t_c, the accepted transitions so far.
-  constexpr std::uint64_t samples() const noexcept { return static_cast<std::uint64_t>(past_trigger) + trigger; }
-  /// Counts one more sample; true once t_c >= trigger.
-  constexpr bool count_sample() noexcept { return ++past_trigger >= 0; }
-  /// Takes back the count of a sample refused after it was counted.
-  constexpr void uncount_sample() noexcept { --past_trigger; }
-  /// Whether a sample counted past the trigger goes to the warm-up's end (t_c <= latch_from, or an
-  /// alarm's record still being completed) rather than to the armed latch's test.
-  constexpr bool before_armed() const noexcept { return past_trigger <= latch_after; }
-  /// Sets t_c, the t_c from which samples leave the accumulation path for the warm-up's end
-  /// (1 <= scan_from <= latch_from), the t_c at which the latch first tests (latch_from <= never:
-  /// never, it does not) and the cells' cap (0: not configured).
-  constexpr void set_samples(std::uint64_t t_c, std::uint64_t scan_from, std::uint64_t latch_from,
-                             std::uint32_t cap) noexcept {
-    if constexpr (cap_folded) {
-      // A cell holds at most t_c visits: while t_c (this sample counted) is below the cap, none is
-      // full. Unconfigured (cap 0), the first sample already takes the full path, which refuses it.
-      const std::uint32_t first_full = cap > 0 ? cap : 1;
-      trigger = scan_from < first_full ? static_cast<std::uint32_t>(scan_from) : first_full;
-      this->latch_after = static_cast<std::int64_t>(latch_from - trigger);  // < 2^63: trigger >= 1
-    } else {
-      // The trigger is the next t_c that needs more than the armed test (before_armed: t_c ==
-      // trigger): the next sample while the warm-up's end lasts, else latch_from itself.
-      (void)cap;
-      const std::uint64_t next = t_c + 1 > scan_from ? t_c + 1 : scan_from;
-      trigger = t_c < latch_from ? next : latch_from;
-    }
-    // t_c - trigger as a signed number: both are at most 2^63, so it lies in [-2^63, 2^63).
-    past_trigger =
-        t_c >= trigger ? static_cast<std::int64_t>(t_c - trigger) : -static_cast<std::int64_t>(trigger - t_c - 1) - 1;
-  }
-  /// set_samples(t_c, scan_from, latch_from, cap) again, for a sample of the warm-up's end or of its
-  /// alarm's completion (scan_from <= t_c < latch_from) after set_samples gave those three: the next
-  /// sample comes to the warm-up's end too. Folded, nothing changes (the trigger is min(scan_from, cap) <= t_c
-  /// throughout); unfolded, the trigger moves to the next sample.
-  constexpr void keep_scanning(std::uint64_t t_c) noexcept {
-    if constexpr (!cap_folded) {
-      trigger = t_c + 1;
-      past_trigger = -1;
-    }
-  }
-
-  // t_c is stored as t_c - trigger, signed. In paper mode trigger = min(scan_from, cap): below it a
-  // sample needs neither the latch nor its cell's cap test (a cell holds at most t_c visits), so
-  // one 64-bit increment and its sign test do t_c, the cap and the latch's "time to test?" together
-  // (x86-64: add $1, mem; jns) and the count's increment is a plain one. From the trigger on -- the
-  // warm-up's last cells + 1 samples, the latch armed, or t_c at the cap (2^30 or more samples) -- a
-  // sample takes the full path: the cap, then up to latch_from = trigger + latch_after the warm-up's
-  // end (detector::end_warm_up), after it the sum and the latch's test. Sequential mode tests
-  // the latch from its first sample, with nothing to skip, and ARMv6-M does not fold the cap
-  // (BDD_FOLD_CAP_INTO_T_C): there trigger = scan_from, and every sample tests its cell's cap.
-  // Unconfigured, every member is zero (a static detector lands in .bss): t_c = 0 and the trigger 0,
-  // so that folded, the first sample takes the full path, whose cap test refuses it (the visit limit
-  // is 0); unfolded, the cap test refuses it first.
-  std::int64_t past_trigger = 0;
-  // Sums and counts in two arrays, not an array of {sum, count}: no padding (12 bytes a cell, not 16,
-  // for fixed point) and on x86-64 both are addressed by the index itself, without a multiply.
-  table<Cells, typename numeric_traits<Value>::accumulator> sums{};
-  table<Cells, std::uint32_t> visits{};
-  // After the counts: with an odd number of cells the 32-bit one (at most the cap) fills their padding.
-  std::conditional_t<cap_folded, std::uint32_t, std::uint64_t> trigger = 0;
-  latched_alarm<alarm_record<Value>, typename numeric_traits<Value>::accumulator> alarm{};
-  Threshold threshold{};
-};
-
-// A run-time shape's tables hold Value's raw representation (fixed point: its integer), so that they
-// can be a caller's own constant arrays (table_storage::borrowed, read in place).
-template <typename Value, bool = is_fixed_v<Value>>
-struct raw_entry {
-  using type = Value;
-  static constexpr Value value(Value e) noexcept { return e; }
-  static constexpr Value entry(Value v) noexcept { return v; }
-};
-template <typename Value>
-struct raw_entry<Value, true> {
-  using type = typename Value::storage_type;
-  static constexpr Value value(type e) noexcept { return Value::from_raw(e); }
-  static constexpr type entry(Value v) noexcept { return v.raw(); }
-};
-
-// Where the tables a detector writes at configure are: its own arrays (a compile-time shape: nothing
-// here, an empty base), or for a run-time shape the part of the caller's buffer they were carved
-// from, null when the detector borrows the caller's tables instead.
-template <bool Dynamic, typename Entry>
-struct table_home {};
-template <typename Entry>
-struct table_home<true, Entry> {
-  Entry* writable = nullptr;
-};
+struct detector_snapshot;     // detail/detector_snapshot.hpp: saves and restores the state below
+struct epoch_snapshot;        // detail/epoch_snapshot.hpp: the same for an epoch detector
 }  // namespace detail
 
 template <std::size_t States, std::size_t Actions, typename Value>
@@ -205,13 +45,13 @@ class epoch_detector;
 /// dynamic_extent for a shape given at run time with caller-owned storage (extents.hpp; the alias
 /// dynamic_detector below).
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold = paper_threshold<Value>>
-class detector : detail::extents<States, Actions>,
+class detector : detail::extents<States, Actions, numeric_traits<Value>::max_visits>,
                  detail::table_home<States == dynamic_extent, typename detail::raw_entry<Value>::type> {
   static_assert((States == dynamic_extent) == (Actions == dynamic_extent),
                 "both extents are given at compile time, or both at run time");
   static_assert(States >= 1 && Actions >= 1, "a detector needs at least one state and one action");
   using traits = numeric_traits<Value>;
-  using shape = detail::extents<States, Actions>;
+  using shape = detail::extents<States, Actions, numeric_traits<Value>::max_visits>;
 
  public:
   using value_type = Value;
@@ -233,23 +73,19 @@ class detector : detail::extents<States, Actions>,
 
   static_assert(dynamic || States <= std::numeric_limits<std::size_t>::max() / Actions, "States * Actions overflows");
   static_assert(dynamic || detail::extent_or(cells, 1) <= std::numeric_limits<std::uint64_t>::max() / 2u / max_visits,
-                "prune_factor * max_visits (and t_c = sum of all visits) must fit in 64 bits");
+                "prune_factor() * max_visits (and t_c = sum of all visits) must fit in 64 bits");
   static_assert(dynamic ||
                     static_cast<std::uint64_t>(detail::extent_or(cells, 1)) * max_visits < (std::uint64_t{1} << 63),
                 "t_c (the sum of all visits) stays below 2^63, where the latch's 'never' lies");
   static_assert(static_cast<std::uint64_t>(max_dynamic_cells) * max_visits < (std::uint64_t{1} << 63),
                 "a run-time shape's t_c stays below 2^63 too");
-  /// Pruning multiplier: a cell is kept iff prune_factor * T > t_c, i.e. T > t_c / (2*States*Actions)
+  /// Pruning factor: a cell is kept iff prune_factor() * T > t_c, i.e. T > t_c / (2*States*Actions)
   /// exactly as Algorithm 1's PRUNE, in integers, so T == t_c / (2*States*Actions) is pruned.
-  /// (A run-time shape: prune_multiplier().)
-  static constexpr std::uint64_t prune_factor =
-      dynamic ? 0 : 2u * static_cast<std::uint64_t>(detail::extent_or(States, 1)) * detail::extent_or(Actions, 1);
-  using shape::prune_multiplier;
+  using shape::prune_factor;
   /// The largest t_c a detector can reach: every cell at max_visits. A min_samples beyond it would
   /// leave the latch unable to ever test, so configure refuses it (status::bad_min_samples).
-  static constexpr std::uint64_t max_samples = static_cast<std::uint64_t>(detail::extent_or(cells, 0)) * max_visits;
-  /// The same for this detector's shape (a run-time shape: as init() set it).
-  std::uint64_t sample_limit() const noexcept { return static_cast<std::uint64_t>(cell_count()) * max_visits; }
+  /// Both are static constexpr for a compile-time shape; for a run-time one, as init() set it.
+  using shape::max_samples;
 
   /// The bytes of caller storage a run-time detector of this shape needs (0 for a shape it does not
   /// take); see extents.hpp. The storage holds the cells, the warm-up bits and, unless the detector
@@ -326,7 +162,7 @@ class detector : detail::extents<States, Actions>,
   ///                                                 else status::bad_epsilon_bar
   ///   Q-hat:        every entry accepted by Value (numeric.hpp; then so is every gamma * V-hat)
   ///                                                 else status::bad_q_table
-  ///   min_samples:  at most max_samples              else status::bad_min_samples
+  ///   min_samples:  at most max_samples()            else status::bad_min_samples
   /// min_samples: the latched alarm (breached()) starts testing once t_c reaches it.
   /// A run-time shape before init() refuses with not_configured, a null table with bad_q_table.
   status configure(matrix<Value> q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
@@ -348,7 +184,7 @@ class detector : detail::extents<States, Actions>,
   /// its radius table in double, once). From the exported tables it gives the very detector that
   /// configure_from_double() gives from the same Q-hat, gamma and epsilon_bar. Validated as the
   /// others: every entry accepted by Value (bad_q_table), xi at most largest_threshold()
-  /// (bad_epsilon_bar), min_samples at most max_samples (bad_min_samples); a refusal changes nothing.
+  /// (bad_epsilon_bar), min_samples at most max_samples() (bad_min_samples); a refusal changes nothing.
   /// A detector that borrows its tables (table_storage::borrowed) keeps these very tables and reads
   /// them in place from now on -- for fixed point, only configure_from_raw's raw tables can be read
   /// so (a fixed-point Value's tables are then bad_q_table).
@@ -489,7 +325,8 @@ class detector : detail::extents<States, Actions>,
 
  private:
   friend struct detail::detector_test_access;
-  friend struct detail::snapshot_access;
+  friend struct detail::detector_snapshot;
+  friend struct detail::epoch_snapshot;
   template <std::size_t, std::size_t, typename>
   friend class epoch_detector;
 
@@ -650,7 +487,7 @@ class detector : detail::extents<States, Actions>,
   status configure_in_value_arithmetic(Entry q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples,
                                        const threshold_options& options, Accept accept = {}) noexcept {
     if (!traits::accepts(gamma) || gamma < traits::zero() || gamma > Value(1)) return status::bad_gamma;
-    if (min_samples > sample_limit()) return status::bad_min_samples;
+    if (min_samples > max_samples()) return status::bad_min_samples;
     if (!traits::accepts(epsilon_bar) || epsilon_bar < traits::zero()) return status::bad_epsilon_bar;
     const Value xi = epsilon_bar + gamma * epsilon_bar;  // not (1 + gamma): 1 + gamma may not fit Value
     return configure_in_tables(
@@ -661,7 +498,7 @@ class detector : detail::extents<States, Actions>,
   status configure_in_double(Entry q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples,
                              const threshold_options& options, Accept accept = {}) noexcept {
     if (!detail::is_finite(gamma) || gamma < 0.0 || gamma > 1.0) return status::bad_gamma;
-    if (min_samples > sample_limit()) return status::bad_min_samples;
+    if (min_samples > max_samples()) return status::bad_min_samples;
     if (!detail::is_finite(epsilon_bar) || epsilon_bar < 0.0) return status::bad_epsilon_bar;
     // A non-finite entry converts to a value Value does not accept, so the tables' test refuses it.
     return configure_in_tables([&](std::size_t k, std::size_t j) { return traits::from_double(q_hat(k, j)); },
@@ -678,7 +515,7 @@ class detector : detail::extents<States, Actions>,
   status configure_in_tables(Entry q_hat, Discounted discounted_value, Value xi, std::uint64_t min_samples,
                              const threshold_options& options, Accept accept = {}, lent_tables lent = {}) noexcept {
     if (borrows_tables() && lent.q_hat == nullptr) return status::bad_q_table;
-    if (min_samples > sample_limit()) return status::bad_min_samples;
+    if (min_samples > max_samples()) return status::bad_min_samples;
     if (!usable_threshold(xi)) return status::bad_epsilon_bar;
     for (std::size_t k = 0; k < state_count(); ++k) {
       for (std::size_t j = 0; j < action_count(); ++j) {
@@ -821,7 +658,7 @@ class detector : detail::extents<States, Actions>,
     return traits::accepts(xi) && !(xi < traits::zero()) && !(traits::largest_threshold() < xi);
   }
   bool kept(const bank_type& b, std::size_t i) const noexcept {
-    return Threshold::kept(b.visits[i], b.samples(), prune_multiplier());
+    return Threshold::kept(b.visits[i], b.samples(), prune_factor());
   }
   // |sum / visits| > |D_j / T_j|, exactly for fixed point (cross products, no division). D_j is
   // the cached copy where forming it again would cost a multiply (fixed point); floating cells hold
@@ -943,7 +780,7 @@ class detector : detail::extents<States, Actions>,
   // Cell i's verdict at t_c = latch_from, from its D and T now.
   void evaluate(std::size_t i) noexcept {
     const count_type n = bank_.visits[i];
-    set_flag(i, Threshold::kept(n, first_test_at(), prune_multiplier()) &&
+    set_flag(i, Threshold::kept(n, first_test_at(), prune_factor()) &&
                     bank_.threshold.exceeds(deviation(bank_, i), n, bound_));
   }
   // check()'s order: the larger |D/T| wins, and among equal means the lower index.
@@ -1024,6 +861,6 @@ class detector : detail::extents<States, Actions>,
 template <typename Value, typename Threshold = paper_threshold<Value>>
 using dynamic_detector = detector<dynamic_extent, dynamic_extent, Value, Threshold>;
 
-}  // namespace bdd
+BDD_NAMESPACE_END
 
 #endif  // BDD_DETECTOR_HPP

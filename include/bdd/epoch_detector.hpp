@@ -35,7 +35,7 @@
 #include "bdd/status.hpp"
 #include "bdd/threshold.hpp"
 
-namespace bdd {
+BDD_NAMESPACE_BEGIN
 
 template <typename Value>
 struct epoch_alarm_record {
@@ -202,7 +202,7 @@ class epoch_detector {
   std::uint32_t rejections(status reason) const noexcept { return primary_.rejections(reason); }
 
  private:
-  friend struct detail::snapshot_access;
+  friend struct detail::epoch_snapshot;
   using traits = numeric_traits<Value>;
   using bank_type = typename detector_type::bank_type;
   using table_job = typename sequential_threshold<Value>::table_steps;
@@ -339,6 +339,6 @@ class epoch_detector {
 template <typename Value>
 using dynamic_epoch_detector = epoch_detector<dynamic_extent, dynamic_extent, Value>;
 
-}  // namespace bdd
+BDD_NAMESPACE_END
 
 #endif  // BDD_EPOCH_DETECTOR_HPP

@@ -32,15 +32,19 @@
 #include <cstdint>
 #include <type_traits>
 
-namespace bdd::detail {
+#include "bdd/config.hpp"
+
+BDD_NAMESPACE_BEGIN
+namespace detail {
 struct placement_tag {};
-}  // namespace bdd::detail
+}  // namespace detail
+BDD_NAMESPACE_END
 
 // Placement new without <new> (a freestanding build may lack it), under a tag of bdd's own: it starts
 // the lifetime of objects in storage the caller owns (a run-time shape's tables, the C detector).
 inline void* operator new(std::size_t, bdd::detail::placement_tag, void* where) noexcept { return where; }
 
-namespace bdd {
+BDD_NAMESPACE_BEGIN
 
 /// An extent given at run time (as std::dynamic_extent is for std::span).
 inline constexpr std::size_t dynamic_extent = static_cast<std::size_t>(-1);
@@ -153,27 +157,31 @@ constexpr std::size_t extent_or(std::size_t n, std::size_t dynamic) noexcept {
 }
 
 /// The shape of a detector. Compile-time: constants, no storage (an empty base class). The prune
-/// factor is Algorithm 1's 2 * States * Actions (a cell is kept iff prune_factor * T > t_c).
-template <std::size_t States, std::size_t Actions>
+/// factor is Algorithm 1's 2 * States * Actions (a cell is kept iff prune_factor * T > t_c);
+/// max_samples the largest t_c: every cell at VisitLimit, the visits a cell counts at most (0 for
+/// an object that keeps no such count).
+template <std::size_t States, std::size_t Actions, std::uint64_t VisitLimit = 0>
 struct extents {
   static constexpr std::size_t state_count() noexcept { return States; }
   static constexpr std::size_t action_count() noexcept { return Actions; }
   static constexpr std::size_t cell_count() noexcept { return States * Actions; }
-  static constexpr std::uint64_t prune_multiplier() noexcept {
-    return 2u * static_cast<std::uint64_t>(States) * Actions;
+  static constexpr std::uint64_t prune_factor() noexcept { return 2u * static_cast<std::uint64_t>(States) * Actions; }
+  static constexpr std::uint64_t max_samples() noexcept {
+    return static_cast<std::uint64_t>(States) * Actions * VisitLimit;
   }
 };
 /// Run time: the counts, set by init(). Not copyable: the object that holds them points into a
 /// buffer it does not own.
-template <>
-struct extents<dynamic_extent, dynamic_extent> {
+template <std::uint64_t VisitLimit>
+struct extents<dynamic_extent, dynamic_extent, VisitLimit> {
   constexpr extents() noexcept = default;
   extents(const extents&) = delete;
   extents& operator=(const extents&) = delete;
   constexpr std::size_t state_count() const noexcept { return states_; }
   constexpr std::size_t action_count() const noexcept { return actions_; }
   constexpr std::size_t cell_count() const noexcept { return cells_; }
-  constexpr std::uint64_t prune_multiplier() const noexcept { return 2u * static_cast<std::uint64_t>(cells_); }
+  constexpr std::uint64_t prune_factor() const noexcept { return 2u * static_cast<std::uint64_t>(cells_); }
+  constexpr std::uint64_t max_samples() const noexcept { return static_cast<std::uint64_t>(cells_) * VisitLimit; }
 
   /// Whether states x actions is a shape a run-time detector takes.
   static constexpr bool valid(std::size_t states, std::size_t actions) noexcept {
@@ -225,6 +233,6 @@ inline storage_status check_storage(bool shape_valid, const void* storage, std::
 }
 
 }  // namespace detail
-}  // namespace bdd
+BDD_NAMESPACE_END
 
 #endif  // BDD_EXTENTS_HPP

@@ -32,7 +32,7 @@
 #include "bdd/config.hpp"
 #include "bdd/detail/float_bits.hpp"
 
-namespace bdd {
+BDD_NAMESPACE_BEGIN
 
 namespace detail {
 
@@ -252,6 +252,6 @@ class wide_accumulator {
 static_assert(wide_accumulator<16>::terms_within_budget(std::uint64_t{1} << 31) == 0xFFFFFFFFu,
               "the wide accumulator must sum any uint32 count of int32 raw values exactly");
 
-}  // namespace bdd
+BDD_NAMESPACE_END
 
 #endif  // BDD_FIXED_HPP

@@ -40,7 +40,7 @@
 #include "bdd/fixed.hpp"
 #include "bdd/status.hpp"
 
-namespace bdd {
+BDD_NAMESPACE_BEGIN
 
 template <typename Value, typename = void>
 struct numeric_traits;  // float, double, fixed<F, S>
@@ -288,6 +288,6 @@ struct numeric_traits<fixed<F, Storage>> {
   static constexpr double sum_as_double(const accumulator& a) noexcept { return a.to_double(); }
 };
 
-}  // namespace bdd
+BDD_NAMESPACE_END
 
 #endif  // BDD_NUMERIC_HPP

@@ -25,7 +25,7 @@
 #include "bdd/extents.hpp"
 #include "bdd/status.hpp"
 
-namespace bdd {
+BDD_NAMESPACE_BEGIN
 
 /// The most counts F[x][u][x'] a run-time shape may have: 2^28 (1 GiB of 32-bit counts), so that its
 /// storage's size fits a 32-bit size_t.
@@ -180,6 +180,6 @@ class sample_distribution : private detail::extents<States, Actions> {
 template <typename Count = std::uint32_t>
 using dynamic_sample_distribution = sample_distribution<dynamic_extent, dynamic_extent, Count>;
 
-}  // namespace bdd
+BDD_NAMESPACE_END
 
 #endif  // BDD_SAMPLE_DISTRIBUTION_HPP

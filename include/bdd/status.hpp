@@ -8,7 +8,9 @@
 
 #include <cstdint>
 
-namespace bdd {
+#include "bdd/config.hpp"
+
+BDD_NAMESPACE_BEGIN
 
 // [[nodiscard]]: every function returning a status warns when its caller drops it (an error under
 // -Werror): a refused configuration or sample ignored looks like a monitor that works. A caller
@@ -71,6 +73,6 @@ constexpr const char* to_string(status s) noexcept {
   return "unknown";
 }
 
-}  // namespace bdd
+BDD_NAMESPACE_END
 
 #endif  // BDD_STATUS_HPP

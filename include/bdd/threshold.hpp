@@ -43,7 +43,7 @@
 #include "bdd/numeric.hpp"
 #include "bdd/status.hpp"
 
-namespace bdd {
+BDD_NAMESPACE_BEGIN
 namespace detail {
 /// Whether two Values are the same bits (a NaN equals itself, +0 differs from -0): what a restored
 /// snapshot's field is compared with.
@@ -497,6 +497,6 @@ class sequential_threshold {
   std::size_t cells_ = 0;
 };
 
-}  // namespace bdd
+BDD_NAMESPACE_END
 
 #endif  // BDD_THRESHOLD_HPP

@@ -11,7 +11,8 @@
 
 #include "bdd/config.hpp"
 
-namespace bdd::detail {
+BDD_NAMESPACE_BEGIN
+namespace detail {
 
 static_assert(std::numeric_limits<float>::is_iec559 && sizeof(float) == 4, "bdd needs IEEE-754 binary32 float");
 static_assert(std::numeric_limits<double>::is_iec559 && sizeof(double) == 8, "bdd needs IEEE-754 binary64 double");
@@ -105,6 +106,7 @@ constexpr Real from_bits(typename float_layout<Real>::bits_type b) noexcept {
 #endif
 }
 
-}  // namespace bdd::detail
+}  // namespace detail
+BDD_NAMESPACE_END
 
 #endif  // BDD_DETAIL_FLOAT_BITS_HPP

@@ -14,7 +14,8 @@
 #include "bdd/config.hpp"
 #include "bdd/detail/float_bits.hpp"
 
-namespace bdd::detail {
+BDD_NAMESPACE_BEGIN
+namespace detail {
 
 constexpr std::uint64_t bits_of(double v) noexcept {
 #if BDD_HAS_BUILTIN_BIT_CAST
@@ -178,6 +179,7 @@ constexpr double sqrt(double x) noexcept {
   return s.result();
 }
 
-}  // namespace bdd::detail
+}  // namespace detail
+BDD_NAMESPACE_END
 
 #endif  // BDD_DETAIL_MATH_HPP

@@ -19,7 +19,7 @@ bool read_binary_file(const std::string& path, std::size_t limit, std::vector<st
 
 namespace {
 
-// The body, read field by field in the order bdd/snapshot.hpp documents.
+// The body, read field by field in the order bdd/snapshot_format.hpp documents.
 struct body_reader {
   const std::uint8_t* at;
   unsigned value_type, value_bytes, frac_bits;
