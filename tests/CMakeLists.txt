@@ -11,7 +11,8 @@ set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp s
                      fail_closed.cpp snapshot.cpp)
 # The run-time shapes against the compile-time ones: in the two layouts targets build (the default, and
 # ARMv6-M's below), not in the two mixed ones. It instantiates both detectors at three shapes in every
-# mode and arithmetic; under the sanitizers -O1 halves its build (GCC's ASan: 110 s -> 67 s).
+# mode and arithmetic, so the sanitizer trees build it at -O1 (clang's tree builds the rest at -O2;
+# GCC's builds everything at -O1, CMakePresets.json): it takes -O2 twice as long to build.
 set(bdd_dynamic_sources dynamic_extents.cpp)
 if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set_source_files_properties(dynamic_extents.cpp PROPERTIES COMPILE_OPTIONS "-O1")
