@@ -49,7 +49,7 @@ TEST_CASE("epoch detector: banks restart in turn every W samples - each window a
   CHECK(d.update(2, 0, 0.0, 0) == status::bad_state);
   CHECK(d.rejections(status::bad_state) == 1);
   CHECK(d.samples() == 2200);
-  CHECK(d.configure_from_double(zero_q, 0.0, 0.1, 0, o) == status::bad_threshold_options);
+  CHECK(d.configure_from_double(zero_q, 0.0, 0.1, 0, o) == status::bad_epoch_length);
 }
 
 TEST_CASE("epoch detector: a late attack is caught within a bounded delay - the cumulative test is diluted") {
@@ -174,9 +174,9 @@ TEST_CASE("epoch detector: W is at most max_visits / 2 - so that no window of 2W
   E d;
   CHECK(d.configure_from_double(zero_q, 0.0, 0.1, largest, o) == status::ok);
   CHECK(d.epoch_length() == largest);
-  CHECK(d.configure_from_double(zero_q, 0.0, 0.1, largest + 1, o) == status::bad_threshold_options);
+  CHECK(d.configure_from_double(zero_q, 0.0, 0.1, largest + 1, o) == status::bad_epoch_length);
   CHECK(d.epoch_length() == largest);  // the refusal changed nothing
-  CHECK(d.configure_from_double(zero_q, 0.0, 0.1, 0, o) == status::bad_threshold_options);
+  CHECK(d.configure_from_double(zero_q, 0.0, 0.1, 0, o) == status::bad_epoch_length);
 }
 
 TEST_CASE_TEMPLATE(

@@ -189,7 +189,7 @@ TEST_CASE("snapshot: the header says what was saved") {
   CHECK(h.actions == 2);
   CHECK(h.length == b.size());
   CHECK(h.fingerprint == bdd::snapshot_fingerprint(d));
-  CHECK(h.counters == bdd::status_count);
+  CHECK(h.counters == bdd::refusal_counters);
   // 32 header + bank (8 + 26 + 6 cells * 12) + 13 counters * 4 + 4 checksum
   CHECK(bdd::snapshot_size<paper<bdd::q16_16>::monitor> == 32 + 8 + 26 + 6 * 12 + 52 + 4);
   CHECK(bdd::snapshot_size<bdd::detector<11, 3, bdd::q16_16>> == 518);  // docs/firmware.md quotes it

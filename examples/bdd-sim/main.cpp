@@ -14,37 +14,47 @@
 #include "common.hpp"
 
 namespace {
-constexpr const char* top_usage =
-    "usage: bdd-sim SUBCOMMAND [options]\n"
-    "  single    one instance with and without attack (the paper's Fig. 2)\n"
-    "  heatmap   P(detect) and P(false alarm) over agent x adversary episodes (Fig. 3)\n"
-    "  merge     combine heatmap shard files and draw the figures\n"
-    "  theory    empirical BDPM against the theorems' limits; the adversary's drift against t_b\n"
-    "  delay     late and intermittent attacks: detection against the attack lag and fraction, by mode\n"
-    "  roc       ROC curves and their areas: BDD's three modes against pooled and per-cell CUSUM, same streams\n"
-    "  min-samples  P(false alarm) and P(detect) of the latched alarm against min_samples, paper and sequential\n"
-    "  epsilon   a bootstrap epsilon_bar from the training data alone: coverage and detection against the oracle\n"
-    "  replay    run the detector over a logged trajectory\n"
-    "  train     train a Q-hat and export it as CSV and as a C++ header for firmware\n"
-    "  snapshot  decode a detector's snapshot (bdd/snapshot.hpp), e.g. one a device saved\n"
-    "  mdp       check an MDP file (the --mdp FILE every simulating subcommand takes), or write the random walk as "
-    "one\n"
-    "Each takes --help. Exit status: 0 success (replay: no breach), 1 breach (replay), 2 bad input.\n";
+// The subcommands: the top-level usage lists them in this order, and run() dispatches by name.
+struct subcommand {
+  const char* name;
+  int (*run)(int argc, char** argv);
+  const char* summary;  // the usage line after the name
+};
+constexpr subcommand subcommands[] = {
+    {"single", cli::cmd_single, "one instance with and without attack (the paper's Fig. 2)"},
+    {"heatmap", cli::cmd_heatmap, "P(detect) and P(false alarm) over agent x adversary episodes (Fig. 3)"},
+    {"merge", cli::cmd_merge, "combine heatmap shard files and draw the figures"},
+    {"theory", cli::cmd_theory, "empirical BDPM against the theorems' limits; the adversary's drift against t_b"},
+    {"delay", cli::cmd_delay, "late and intermittent attacks: detection against the attack lag and fraction, by mode"},
+    {"roc", cli::cmd_roc,
+     "ROC curves and their areas: BDD's three modes against pooled and per-cell CUSUM, same streams"},
+    {"min-samples", cli::cmd_min_samples,
+     "P(false alarm) and P(detect) of the latched alarm against min_samples, paper and sequential"},
+    {"epsilon", cli::cmd_epsilon,
+     "a bootstrap epsilon_bar from the training data alone: coverage and detection against the oracle"},
+    {"replay", cli::cmd_replay, "run the detector over a logged trajectory"},
+    {"train", cli::cmd_train, "train a Q-hat and export it as CSV and as a C++ header for firmware"},
+    {"snapshot", cli::cmd_snapshot, "decode a detector's snapshot (bdd/snapshot.hpp), e.g. one a device saved"},
+    {"mdp", cli::cmd_mdp,
+     "check an MDP file (the --mdp FILE every simulating subcommand takes), or write the random walk as one"},
+};
+
+// "usage: ...", then each subcommand's name in a column of 10 (a longer name and two spaces), then its summary.
+std::string top_usage() {
+  std::string usage = "usage: bdd-sim SUBCOMMAND [options]\n";
+  for (const subcommand& c : subcommands) {
+    std::string name = c.name;
+    name += name.size() < 10 ? std::string(10 - name.size(), ' ') : std::string("  ");
+    usage += "  " + name + c.summary + "\n";
+  }
+  return usage + "Each takes --help. Exit status: 0 success (replay: no breach), 1 breach (replay), 2 bad input.\n";
+}
 
 int run(const std::string& sub, int argc, char** argv) {
-  if (sub == "single") return cli::cmd_single(argc, argv);
-  if (sub == "heatmap") return cli::cmd_heatmap(argc, argv);
-  if (sub == "merge") return cli::cmd_merge(argc, argv);
-  if (sub == "theory") return cli::cmd_theory(argc, argv);
-  if (sub == "delay") return cli::cmd_delay(argc, argv);
-  if (sub == "roc") return cli::cmd_roc(argc, argv);
-  if (sub == "min-samples") return cli::cmd_min_samples(argc, argv);
-  if (sub == "epsilon") return cli::cmd_epsilon(argc, argv);
-  if (sub == "replay") return cli::cmd_replay(argc, argv);
-  if (sub == "train") return cli::cmd_train(argc, argv);
-  if (sub == "snapshot") return cli::cmd_snapshot(argc, argv);
-  if (sub == "mdp") return cli::cmd_mdp(argc, argv);
-  std::fprintf(stderr, "bdd-sim: unknown subcommand '%s'\n%s", cli::shown(sub).c_str(), top_usage);
+  for (const subcommand& c : subcommands) {
+    if (sub == c.name) return c.run(argc, argv);
+  }
+  std::fprintf(stderr, "bdd-sim: unknown subcommand '%s'\n%s", cli::shown(sub).c_str(), top_usage().c_str());
   return 2;
 }
 
@@ -64,7 +74,7 @@ void keep_large_allocations_in_the_heap() {
 int main(int argc, char** argv) {
   keep_large_allocations_in_the_heap();
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::fputs(top_usage, argc < 2 ? stderr : stdout);
+    std::fputs(top_usage().c_str(), argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
   }
   const std::string sub = argv[1];

@@ -116,7 +116,7 @@ static int raw_tables_and_epoch(int32_t q_raw[3][2], int32_t discounted_raw[3]) 
   if (bdd_q16_paper_check_raw(monitor, &v) != BDD_OK || !v.breach || v.bound != 18350) return 37;
   /* the epoch detector (window W = 100), from the same raw tables */
   if (bdd_q16_epoch_init(epoch, sizeof epoch_storage, 3, 2) != BDD_OK) return 38;
-  if (bdd_q16_epoch_configure_raw(epoch, &q_raw[0][0], discounted_raw, 18350, 0, NULL) != BDD_BAD_THRESHOLD_OPTIONS) {
+  if (bdd_q16_epoch_configure_raw(epoch, &q_raw[0][0], discounted_raw, 18350, 0, NULL) != BDD_BAD_EPOCH_LENGTH) {
     return 39; /* W = 0 */
   }
   if (bdd_q16_epoch_configure_raw(epoch, &q_raw[0][0], discounted_raw, 18350, 100, NULL) != BDD_OK) return 40;

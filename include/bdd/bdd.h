@@ -80,6 +80,7 @@ typedef enum bdd_status {
   BDD_BAD_Q_TABLE,
   BDD_BAD_THRESHOLD_OPTIONS,
   BDD_BAD_MIN_SAMPLES,
+  BDD_BAD_EPOCH_LENGTH,    /* the epoch detector's window W is 0 or longer than max_visits / 2 */
   /* The C interface's own (init and the buffer): */
   BDD_BAD_SHAPE = 32,      /* no states or no actions, or more than 2^24 cells */
   BDD_NO_STORAGE,          /* a null buffer */

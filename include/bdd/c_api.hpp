@@ -234,7 +234,8 @@ BDD_NAMESPACE_END
 static_assert(static_cast<int>(BDD_BAD_MIN_SAMPLES) == static_cast<int>(bdd::status::bad_min_samples) &&
                   static_cast<int>(BDD_NOT_CONFIGURED) == static_cast<int>(bdd::status::not_configured) &&
                   static_cast<int>(BDD_BAD_THRESHOLD_OPTIONS) == static_cast<int>(bdd::status::bad_threshold_options) &&
-                  BDD_BAD_MIN_SAMPLES + 1 == bdd::status_count && BDD_BAD_SHAPE > bdd::status_count,
+                  static_cast<int>(BDD_BAD_EPOCH_LENGTH) == static_cast<int>(bdd::status::bad_epoch_length) &&
+                  BDD_BAD_EPOCH_LENGTH + 1 == bdd::status_count && BDD_BAD_SHAPE > bdd::status_count,
               "bdd.h's bdd_status must match bdd::status");
 static_assert(static_cast<int>(BDD_SNAPSHOT_BAD_CONTENTS) == static_cast<int>(bdd::snapshot_status::bad_contents) &&
                   static_cast<int>(BDD_SNAPSHOT_OTHER_CONFIGURATION) ==

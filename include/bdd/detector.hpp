@@ -278,7 +278,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   /// Clears D, T, t_c, the alarm and the refusal counts; keeps the configuration.
   void reset() noexcept {
     restart(bank_);
-    for (std::size_t s = 0; s < status_count; ++s) rejections_[s] = 0;
+    for (std::size_t s = 0; s < refusal_counters; ++s) rejections_[s] = 0;
   }
 
   // ---- observers -------------------------------------------------------------------------------
@@ -315,11 +315,11 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   }
   std::uint32_t rejections(status reason) const noexcept {
     const auto s = static_cast<std::size_t>(reason);
-    return s < status_count ? rejections_[s] : 0;
+    return s < refusal_counters ? rejections_[s] : 0;
   }
   std::uint64_t rejected() const noexcept {
     std::uint64_t n = 0;
-    for (std::size_t s = 0; s < status_count; ++s) n += rejections_[s];
+    for (std::size_t s = 0; s < refusal_counters; ++s) n += rejections_[s];
     return n;
   }
 
@@ -851,7 +851,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   detail::table<States, entry_type, true> discounted_value_{};
   Value bound_{};
   std::uint64_t min_samples_ = 0;
-  std::uint32_t rejections_[status_count]{};
+  std::uint32_t rejections_[refusal_counters]{};
   status refusal_ = status::ok;  // why the last configure of an unconfigured detector was refused
   warm_up_end end_{};
 };

@@ -108,10 +108,11 @@ class epoch_detector {
   }
 
   /// Configures both banks; epoch_length is W, 1 <= W <= max_visits / 2 (so that no bank's window of
-  /// 2W samples can fill a visit counter). Validates everything first. Fails closed: thresholds grow
-  /// with the window number n, so the options are refused (bad_threshold_options) unless a cell can
-  /// alarm within 2W visits even in the last window a deployment can reach (n = 2^64). A run-time
-  /// shape before init() refuses with not_configured, a null table with bad_q_table.
+  /// 2W samples can fill a visit counter; else bad_epoch_length, tested first). Validates everything
+  /// first. Fails closed: thresholds grow with the window number n, so the options are refused
+  /// (bad_threshold_options) unless a cell can alarm within 2W visits even in the last window a
+  /// deployment can reach (n = 2^64). A run-time shape before init() refuses with not_configured, a
+  /// null table with bad_q_table.
   status configure_from_double(matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t epoch_length,
                                const sequential_options& options) noexcept {
     return configure_epoch(epoch_length, [&](auto last_window_alarms) {
@@ -221,7 +222,7 @@ class epoch_detector {
   // anything is written (no second detector on the stack) -- then the banks and windows.
   template <typename Configure>
   status configure_epoch(std::uint64_t epoch_length, Configure configure) noexcept {
-    if (epoch_length == 0 || epoch_length > detector_type::max_visits / 2) return status::bad_threshold_options;
+    if (epoch_length == 0 || epoch_length > detector_type::max_visits / 2) return status::bad_epoch_length;
     const auto last_window_alarms = [epoch_length](const sequential_threshold<Value>& first) {
       sequential_threshold<Value> last_window = first;
       last_window.begin_epoch(window_share(0x1p64));

@@ -80,7 +80,7 @@ class sample_distribution : private detail::extents<States, Actions> {
     visits_ = layout.take<Count>(n_states * n_actions);
     counts_ = layout.take<Count>(n_states * n_actions * n_states);
     this->set(n_states, n_actions);
-    for (std::size_t k = 0; k < status_count; ++k) rejections_[k] = 0;
+    for (std::size_t k = 0; k < refusal_counters; ++k) rejections_[k] = 0;
     observed_ = 0;
     return storage_status::ok;
   }
@@ -137,14 +137,14 @@ class sample_distribution : private detail::extents<States, Actions> {
 
   std::uint32_t rejections(status reason) const noexcept {
     const auto s = static_cast<std::size_t>(reason);
-    return s < status_count ? rejections_[s] : 0;
+    return s < refusal_counters ? rejections_[s] : 0;
   }
 
   void reset() noexcept {
     const std::size_t pairs = state_count() * action_count();
     for (std::size_t i = 0; i < pairs; ++i) visits_[i] = 0;
     for (std::size_t i = 0; i < pairs * state_count(); ++i) counts_[i] = 0;
-    for (std::size_t s = 0; s < status_count; ++s) rejections_[s] = 0;
+    for (std::size_t s = 0; s < refusal_counters; ++s) rejections_[s] = 0;
     observed_ = 0;
   }
 
@@ -173,7 +173,7 @@ class sample_distribution : private detail::extents<States, Actions> {
   detail::table<pair_extent, Count> visits_{};
   detail::table<count_extent, Count> counts_{};
   std::uint64_t observed_ = 0;
-  std::uint32_t rejections_[status_count]{};
+  std::uint32_t rejections_[refusal_counters]{};
 };
 
 /// Algorithm 2 for a shape given at run time, on caller-owned storage (see init()).

@@ -17,7 +17,7 @@
 //       16      4  Actions
 //       20      4  total length in bytes, this header and the checksum included
 //       24      4  configuration fingerprint
-//       28      1  number of refusal counters (status_count)
+//       28      1  number of refusal counters (refusal_counters, 13)
 //       29      3  zero
 //       32         body
 //   length-4    4  CRC-32 (IEEE 802.3: reflected polynomial 0xEDB88320, initial value and final

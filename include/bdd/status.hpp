@@ -34,11 +34,18 @@ enum class [[nodiscard]] status : std::uint8_t {
   bad_threshold_options,  ///< the threshold policy's options are invalid (e.g. alpha not in (0, 1)),
                           ///< or give thresholds with which no cell could ever alarm
   bad_min_samples,        ///< the latch's warm-up is longer than any stream the table can count
+  bad_epoch_length,       ///< the epoch detector's window W is 0 or longer than max_visits / 2
 };
 // clang-format on
 
-/// Number of enumerators; rejection counters are indexed by status.
-inline constexpr std::uint8_t status_count = 13;
+/// Number of enumerators.
+inline constexpr std::uint8_t status_count = 14;
+/// The refusal counters an object keeps (rejections()), indexed by status: one for each of the first
+/// 13 statuses, ok .. bad_min_samples -- the number a snapshot holds (snapshot_format.hpp). Only the
+/// reasons update() and observe() give are ever counted; a status added later refuses a
+/// configuration, which is never counted, and leaves the counters and the snapshot's bytes as they are.
+inline constexpr std::uint8_t refusal_counters = 13;
+static_assert(refusal_counters <= status_count, "");
 
 /// A stable, lower-case name for logs and key=value output.
 constexpr const char* to_string(status s) noexcept {
@@ -69,6 +76,8 @@ constexpr const char* to_string(status s) noexcept {
       return "bad_threshold_options";
     case status::bad_min_samples:
       return "bad_min_samples";
+    case status::bad_epoch_length:
+      return "bad_epoch_length";
   }
   return "unknown";
 }

@@ -49,7 +49,7 @@ struct family {
   }
 
 bool is_status(bdd_status s) {
-  return (s >= BDD_OK && s <= BDD_BAD_MIN_SAMPLES) || (s >= BDD_BAD_SHAPE && s <= BDD_NOT_INITIALISED);
+  return (s >= BDD_OK && s <= BDD_BAD_EPOCH_LENGTH) || (s >= BDD_BAD_SHAPE && s <= BDD_NOT_INITIALISED);
 }
 
 template <typename Reward>

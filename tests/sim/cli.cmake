@@ -145,6 +145,9 @@ file(REMOVE ${WORK}/sparse.csv)
 file(WRITE ${WORK}/large-rewards.mdp "# bdd MDP v1\nstates 2\nactions 1\ngamma 0.5\nabsorbing 1\n0,0,0,0.5,60000\n0,0,1,0.5,0\n")
 expect(2 "--mdp large-rewards.mdp: the detector refused its configuration \\(bad_q_table\\): a Q-hat entry of magnitude [0-9.e+]+ is out of q16_16's range"
        heatmap --mdp large-rewards.mdp --arith q16_16 --agent-episodes 2 --adversary-episodes 1 --trials 4 --detect-steps 100 --threads 2 --out-dir large)
+# a window longer than the epoch detector's counters allow: the flag and the limit, not the rewards
+expect(2 "the detector refused its configuration \\(bad_epoch_length\\): --epoch-length 3000000000 is more than q16_16's counters allow \\(at most [0-9]+\\)"
+       single --mode epoch --epoch-length 3000000000 --arith q16_16 --detect-steps 100 --out-dir long-window)
 # replay: a latched alarm is a breach, even when the stream's end no longer shows it
 file(WRITE ${WORK}/latch-q.csv "0\n")
 set(latch_rows "0,0,1,0\n")

@@ -63,7 +63,7 @@ struct detector_snapshot {
     w.u32(static_cast<std::uint32_t>(m.action_count()));
     w.u32(static_cast<std::uint32_t>(snapshot_bytes(m)));
     w.u32(fingerprint);
-    w.u8(status_count);
+    w.u8(refusal_counters);
     w.uint(0, 3);
   }
   template <typename Monitor>
@@ -94,7 +94,7 @@ struct detector_snapshot {
   }
   template <std::size_t S, std::size_t A, typename V, typename T>
   static void put_counters(snapshot_writer& w, const detector<S, A, V, T>& d) noexcept {
-    for (std::size_t s = 0; s < status_count; ++s) w.u32(d.rejections_[s]);
+    for (std::size_t s = 0; s < refusal_counters; ++s) w.u32(d.rejections_[s]);
   }
 
   // What reading a bank found: whether it passed every check, its t_c and its alarm record.
@@ -190,7 +190,7 @@ struct detector_snapshot {
   template <std::size_t S, std::size_t A, typename V, typename T>
   static bool get_counters(snapshot_reader& r, detector<S, A, V, T>* into) noexcept {
     bool fine = true;
-    for (std::size_t s = 0; s < status_count; ++s) {
+    for (std::size_t s = 0; s < refusal_counters; ++s) {
       const std::uint32_t n = r.u32();
       fine = fine && (n == 0 || counted_by_update(s));
       if (into != nullptr) into->rejections_[s] = n;
@@ -216,7 +216,7 @@ struct detector_snapshot {
     if (h.mode != mode_of<Monitor>()) return snapshot_status::other_mode;
     if (h.fingerprint != fingerprint) return snapshot_status::other_configuration;
     // A frame of this version, kind, shape and type has exactly this size and this many counters.
-    if (h.length != length || h.counters != status_count || data[11] != 0 || data[29] != 0 || data[30] != 0 ||
+    if (h.length != length || h.counters != refusal_counters || data[11] != 0 || data[29] != 0 || data[30] != 0 ||
         data[31] != 0) {
       return snapshot_status::bad_contents;
     }

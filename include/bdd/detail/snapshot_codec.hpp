@@ -128,7 +128,7 @@ template <typename Value>
 constexpr std::size_t snapshot_bank_bytes(std::size_t cells) noexcept {
   return 8 + (1 + 8 + 4 + 4 + 1 + 2 * sizeof(Value)) + cells * (snapshot_codec<Value>::sum_bytes + 4);
 }
-inline constexpr std::size_t snapshot_counter_bytes = std::size_t{4} * status_count;
+inline constexpr std::size_t snapshot_counter_bytes = std::size_t{4} * refusal_counters;
 template <typename Value>
 inline constexpr std::size_t snapshot_epoch_tail_bytes = 8 + (1 + 8 + 8 + 1 + 4 + 4 + 1 + 2 * sizeof(Value));
 

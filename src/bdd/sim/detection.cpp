@@ -167,6 +167,12 @@ std::runtime_error configuration_refused(bdd::status s, const std::vector<double
   const char* arith = to_string(rq.arith);
   std::string why = std::string("the detector refused its configuration (") + bdd::to_string(s) + ")";
   char buf[200];
+  if (s == bdd::status::bad_epoch_length) {
+    std::snprintf(buf, sizeof buf, ": --epoch-length %llu is more than %s's counters allow (at most %llu)",
+                  static_cast<unsigned long long>(epoch_window(rq)), arith,
+                  static_cast<unsigned long long>(traits::max_visits / 2));
+    return std::runtime_error(why + buf);
+  }
   if (s == bdd::status::bad_epsilon_bar) {
     const double bound = (1.0 + rq.truth->mdp->gamma) * rq.epsilon_bar;
     std::snprintf(buf, sizeof buf,

@@ -10,45 +10,22 @@
 #include <memory>
 #include <stdexcept>
 
+#include "bdd/sim/enum_names.hpp"
 #include "bdd/sim/experiment.hpp"
 #include "bdd/sim/text_fields.hpp"
 
 namespace bdd::sim {
 
 // ---- option parsing ---------------------------------------------------------------------------
-const char* to_string(arithmetic a) {
-  switch (a) {
-    case arithmetic::f64:
-      return "double";
-    case arithmetic::f32:
-      return "float";
-    case arithmetic::q16_16:
-      return "q16_16";
-  }
-  return "?";
-}
-const char* to_string(detection_mode m) {
-  switch (m) {
-    case detection_mode::paper:
-      return "paper";
-    case detection_mode::sequential:
-      return "sequential";
-    case detection_mode::epoch:
-      return "epoch";
-  }
-  return "?";
-}
-bool parse_mode(const std::string& text, detection_mode& out) {
-  if (text == "paper")
-    out = detection_mode::paper;
-  else if (text == "sequential")
-    out = detection_mode::sequential;
-  else if (text == "epoch")
-    out = detection_mode::epoch;
-  else
-    return false;
-  return true;
-}
+constexpr enum_name<arithmetic> arithmetic_names[] = {
+    {arithmetic::f64, "double"}, {arithmetic::f32, "float"}, {arithmetic::q16_16, "q16_16"}};
+constexpr enum_name<detection_mode> mode_names[] = {
+    {detection_mode::paper, "paper"}, {detection_mode::sequential, "sequential"}, {detection_mode::epoch, "epoch"}};
+
+const char* to_string(arithmetic a) { return name_in(arithmetic_names, a); }
+const char* to_string(detection_mode m) { return name_in(mode_names, m); }
+bool parse_mode(const std::string& text, detection_mode& out) { return value_in(mode_names, text, out); }
+bool parse_arithmetic(const std::string& text, arithmetic& out) { return value_in(arithmetic_names, text, out); }
 
 double sigma_bound(const finite_mdp& mdp, const std::vector<double>& q_hat) {
   const auto [r_lo, r_hi] = std::minmax_element(mdp.reward.begin(), mdp.reward.end());
@@ -60,18 +37,6 @@ double sigma_bound(const finite_mdp& mdp, const std::vector<double>& q_hat) {
     v_hi = std::max(v_hi, v);
   }
   return 0.5 * ((*r_hi - *r_lo) + mdp.gamma * (v_hi - v_lo));
-}
-
-bool parse_arithmetic(const std::string& text, arithmetic& out) {
-  if (text == "double")
-    out = arithmetic::f64;
-  else if (text == "float")
-    out = arithmetic::f32;
-  else if (text == "q16_16")
-    out = arithmetic::q16_16;
-  else
-    return false;
-  return true;
 }
 
 bool parse_noise(const std::string& text, reward_noise& out, std::string& error) {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "bdd/sim/enum_names.hpp"
 #include "bdd/sim/parallel.hpp"
 
 namespace bdd::sim {
@@ -89,21 +90,12 @@ double threshold_for_rate(std::vector<double> clean, double rate) {
   return clean[std::min(allowed, clean.size() - 1)];
 }
 
-const char* to_string(roc_detector d) {
-  switch (d) {
-    case roc_detector::paper:
-      return "bdd_paper";
-    case roc_detector::sequential:
-      return "bdd_sequential";
-    case roc_detector::epoch:
-      return "bdd_epoch";
-    case roc_detector::pooled_cusum:
-      return "cusum_pooled";
-    case roc_detector::cell_cusum:
-      return "cusum_per_cell";
-  }
-  return "?";
-}
+constexpr enum_name<roc_detector> roc_detector_names[] = {{roc_detector::paper, "bdd_paper"},
+                                                          {roc_detector::sequential, "bdd_sequential"},
+                                                          {roc_detector::epoch, "bdd_epoch"},
+                                                          {roc_detector::pooled_cusum, "cusum_pooled"},
+                                                          {roc_detector::cell_cusum, "cusum_per_cell"}};
+const char* to_string(roc_detector d) { return name_in(roc_detector_names, d); }
 
 recorded_trial record_trial(const experiment_config& c, const plant& truth, const optimal_values& opt,
                             std::uint64_t t) {
