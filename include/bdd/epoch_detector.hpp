@@ -66,6 +66,8 @@ class epoch_detector {
   std::size_t state_count() const noexcept { return primary_.state_count(); }
   std::size_t action_count() const noexcept { return primary_.action_count(); }
   std::size_t cell_count() const noexcept { return primary_.cell_count(); }
+  /// The longest window W configure takes: no bank's 2W samples can fill a visit counter.
+  static constexpr std::uint64_t max_epoch_length = detector_type::max_visits / 2;
 
   /// The bytes of caller storage a run-time epoch detector of this shape needs (0 for a shape it
   /// does not take): a detector's and two more banks of cells.
@@ -222,7 +224,7 @@ class epoch_detector {
   // anything is written (no second detector on the stack) -- then the banks and windows.
   template <typename Configure>
   status configure_epoch(std::uint64_t epoch_length, Configure configure) noexcept {
-    if (epoch_length == 0 || epoch_length > detector_type::max_visits / 2) return status::bad_epoch_length;
+    if (epoch_length == 0 || epoch_length > max_epoch_length) return status::bad_epoch_length;
     const auto last_window_alarms = [epoch_length](const sequential_threshold<Value>& first) {
       sequential_threshold<Value> last_window = first;
       last_window.begin_epoch(window_share(0x1p64));

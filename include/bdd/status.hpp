@@ -44,8 +44,8 @@ inline constexpr std::uint8_t status_count = 14;
 /// 13 statuses, ok .. bad_min_samples -- the number a snapshot holds (snapshot_format.hpp). Only the
 /// reasons update() and observe() give are ever counted; a status added later refuses a
 /// configuration, which is never counted, and leaves the counters and the snapshot's bytes as they are.
-inline constexpr std::uint8_t refusal_counters = 13;
-static_assert(refusal_counters <= status_count, "");
+inline constexpr std::uint8_t refusal_counters = static_cast<std::uint8_t>(status::bad_min_samples) + 1;
+static_assert(refusal_counters == 13, "a snapshot holds 13 refusal counters (snapshot_format.hpp)");
 
 /// A stable, lower-case name for logs and key=value output.
 constexpr const char* to_string(status s) noexcept {

@@ -170,7 +170,7 @@ std::runtime_error configuration_refused(bdd::status s, const std::vector<double
   if (s == bdd::status::bad_epoch_length) {
     std::snprintf(buf, sizeof buf, ": --epoch-length %llu is more than %s's counters allow (at most %llu)",
                   static_cast<unsigned long long>(epoch_window(rq)), arith,
-                  static_cast<unsigned long long>(traits::max_visits / 2));
+                  static_cast<unsigned long long>(bdd::dynamic_epoch_detector<Value>::max_epoch_length));
     return std::runtime_error(why + buf);
   }
   if (s == bdd::status::bad_epsilon_bar) {
