@@ -252,19 +252,10 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   /// last visit before the warm-up ended (t_k < min_samples <= t), which the test at t_c =
   /// min_samples must cover: it decides for every cell, not only the updated one.
   ///
-  /// That decision is spread over the warm-up's last cells + 1 samples, so that no call scans the table:
-  /// each of them evaluates "kept at t_c = min_samples and over its threshold" for the cell it
-  /// updates and for one more cell (a cursor), and keeps a bit per cell and their count. A cell's
-  /// bit is then its verdict at min_samples as of its last evaluation, and at t_c = min_samples every
-  /// cell has been evaluated since its last visit: by the cursor (which passes every cell within
-  /// those samples), or at that visit, or -- a warm-up shorter than the table -- never visited at
-  /// all (T = 0, pruned). So the count is non-zero exactly when check() would say breach, and the
-  /// latch fires at that sample. The record it reports is check()'s cell (the breaching cell of the
-  /// largest |mean|, the lowest index among equals): its bits name every breaching cell, which the
-  /// following samples compare one cell a sample (within 2 * cells samples), each cell before it is
-  /// next updated; alarm() completes the comparison itself if asked sooner. Conversely the latch fires only on a cell
-  /// that is kept and over the bound at that very t_c, i.e. exactly when check() would say breach. tests/detector.cpp
-  /// checks this equivalence, and the record, on random streams.
+  /// That decision is spread over the warm-up's last cells + 1 samples, one cell's bit and a cursor's
+  /// a sample, so that no call scans the table, and fires exactly when check() at t_c = min_samples
+  /// would say breach, on check()'s cell (detail/detector_warm_up_end.hpp gives the argument;
+  /// tests/detector.cpp checks the equivalence, and the record, on random streams).
   ///
   /// In sequential mode the argument is simpler still: no cell is ever pruned, and a cell's
   /// statistic and threshold (which depends on T only) are constant between its visits.
@@ -429,44 +420,8 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   accumulator_type deviation(const bank_type& b, std::size_t i) const noexcept {
     return traits::deviation(b.sums[i], b.visits[i], q_entry(i));
   }
-  verdict<Value> check_bank(const bank_type& b) const noexcept {
-    verdict<Value> v;
-    v.samples = b.samples();
-    v.bound = bound_;
-    std::size_t best = no_cell, best_breach = no_cell;
-    accumulator_type best_sum{}, best_breach_sum{};  // their D (see larger_mean)
-    for (std::size_t i = 0; i < cell_count(); ++i) {
-      const count_type visits = b.visits[i];
-      if (!kept(b, i)) continue;
-      ++v.cells_kept;
-      const accumulator_type sum = deviation(b, i);
-      if (best == no_cell || larger_mean(b, sum, visits, best, best_sum)) {
-        best = i;
-        best_sum = sum;
-      }
-      if (b.threshold.exceeds(sum, visits, bound_)) {
-        v.breach = true;
-        // With one threshold for every cell (paper mode) the largest mean is the largest breaching
-        // one whenever any cell breaches; only per-cell thresholds need the second argmax.
-        if constexpr (!Threshold::prunes) {
-          if (best_breach == no_cell || larger_mean(b, sum, visits, best_breach, best_breach_sum)) {
-            best_breach = i;
-            best_breach_sum = sum;
-          }
-        }
-      }
-    }
-    const std::size_t shown = best_breach != no_cell ? best_breach : best;
-    if (shown != no_cell) {
-      const accumulator_type sum = deviation(b, shown);
-      v.max_abs_mean = traits::abs(traits::mean(sum, b.visits[shown]));
-      v.sign = traits::sign(sum);
-      v.x = shown / action_count();
-      v.u = shown % action_count();
-      v.threshold = b.threshold.threshold(b.visits[shown], bound_);
-    }
-    return v;
-  }
+  // Algorithm 1 at the bank's t_c (defined in detail/detector_check.hpp).
+  verdict<Value> check_bank(const bank_type& b) const noexcept;
 
   // Records the outcome of a configure call. A refusal keeps an earlier configuration, and with it
   // configuration() == ok (which then does not read refusal_); on an unconfigured detector
@@ -537,17 +492,9 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   bool kept(const bank_type& b, std::size_t i) const noexcept {
     return Threshold::kept(b.visits[i], b.samples(), prune_factor());
   }
-  // |sum / visits| > |D_j / T_j|, exactly for fixed point (cross products, no division). D_j is
-  // the cached copy where forming it again would cost a multiply (fixed point); floating cells hold
-  // D already, and re-reading it beats keeping the copy live (the copy's stores are then dead).
+  // |sum / visits| > |D_j / T_j|, exactly (detail/detector_check.hpp).
   bool larger_mean(const bank_type& b, const accumulator_type& sum, count_type visits, std::size_t j,
-                   const accumulator_type& cached_d_j) const noexcept {
-    if constexpr (traits::stores_deviation) {
-      return traits::abs_mean_greater(sum, visits, b.sums[j], b.visits[j]);
-    } else {
-      return traits::abs_mean_greater(sum, visits, cached_d_j, b.visits[j]);
-    }
-  }
+                   const accumulator_type& cached_d_j) const noexcept;
 
   // The O(1) latch: only the cell just updated can have newly crossed the bound. Returns
   // status::ok from the end of every path, so that the cold alarm call is a tail call.
@@ -586,122 +533,22 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
     a.statistic = traits::abs(traits::mean(c.deviation, c.visits));
   }
 
-  // ---- the warm-up's end (breached() explains it) --------------------------------------------
+  // ---- the warm-up's end (defined in detail/detector_warm_up_end.hpp) ---------------------------
   // A sample counted from scan_from to latch_from, or one while an alarm raised at latch_from has
-  // its record completed; its cell i is updated, `before` is its sum before. Per call: at most two
-  // cell evaluations (this cell's and the cursor's), or two comparisons with the record's leader;
-  // no loop.
-  BDD_COLD status end_warm_up(std::size_t i, accumulator_type before) noexcept {
-    if (completing()) {
-      // One comparison a call: the updated cell's, if it is still to be compared (its D and T at
-      // latch_from are those before this update), else the cursor's, which then moves on. Each call
-      // clears a bit or moves the cursor, so the record is complete within 2 * cells calls.
-      if (flagged(i)) {
-        const count_type n = bank_.visits[i] - 1;
-        nominate(end_.leader, {traits::deviation(before, n, q_entry(i)), static_cast<std::uint32_t>(i), n});
-        set_flag(i, false);
-      } else if (end_.cursor < cell_count()) {
-        if (flagged(end_.cursor)) nominate_and_clear(end_.cursor);
-        ++end_.cursor;
-      }
-      if (end_.breaching == 0) {  // every breaching cell compared: the record is complete
-        latch_crossing(bank_.alarm, bank_, end_.leader);
-        bank_.set_samples(bank_.samples(), never, never, visit_limit_);
-      } else {
-        bank_.keep_scanning(bank_.samples());  // (the raising call gave scan_from t_c + 1, latch_from never)
-      }
-      return status::ok;
-    }
-    const std::uint64_t t_c = bank_.samples(), at = first_test_at();
-    // No warm-up (or a bank of the epoch detector just restarted): the one sample so far is this
-    // cell's, and testing it is the whole test.
-    if (at == 1) return test_cell(bank_, i);
-    if (t_c < scan_from(at)) return status::ok;  // here only for the cap's sake (t_c >= 2^30)
-    evaluate(i);
-    if (end_.cursor < cell_count()) evaluate(end_.cursor++);
-    if (t_c < at) {
-      bank_.keep_scanning(t_c);
-      return status::ok;
-    }
-    if (end_.breaching == 0) {  // clean at latch_from: armed from the next sample on
-      bank_.set_samples(t_c, scan_from(at), at, visit_limit_);
-      return status::ok;
-    }
-    bank_.alarm.raised = true;
-    bank_.alarm.sample = t_c;
-    end_.cursor = 0;
-    end_.leader = candidate{};
-    bank_.set_samples(t_c, t_c + 1, never, visit_limit_);  // every sample comes here until complete
-    return status::ok;
-  }
-  // Whether the alarm raised at latch_from still has breaching cells to compare for its record.
-  bool completing() const noexcept { return end_.breaching != 0 && bank_.alarm.raised; }
-  bool flagged(std::size_t i) const noexcept { return ((end_.bits[i / 32] >> (i % 32)) & 1u) != 0; }
-  void set_flag(std::size_t i, bool breaching) noexcept {
-    if (breaching == flagged(i)) return;
-    end_.bits[i / 32] ^= std::uint32_t{1} << (i % 32);
-    if (breaching) {
-      ++end_.breaching;
-    } else {
-      --end_.breaching;
-    }
-  }
-  // Cell i's verdict at t_c = latch_from, from its D and T now.
-  void evaluate(std::size_t i) noexcept {
-    const count_type n = bank_.visits[i];
-    set_flag(i, Threshold::kept(n, first_test_at(), prune_factor()) &&
-                    bank_.threshold.exceeds(deviation(bank_, i), n, bound_));
-  }
-  // check()'s order: the larger |D/T| wins, and among equal means the lower index.
-  static void nominate(candidate& leader, const candidate& c) noexcept {
-    if (leader.visits == 0) {
-      leader = c;
-      return;
-    }
-    // One exact three-way comparison of the cross products decides both the mean and the tie.
-    const int order = traits::compare_abs_means(c.deviation, c.visits, leader.deviation, leader.visits);
-    if (order > 0 || (order == 0 && c.cell < leader.cell)) leader = c;
-  }
-  candidate cell_now(std::size_t i) const noexcept {
-    return {deviation(bank_, i), static_cast<std::uint32_t>(i), bank_.visits[i]};
-  }
-  void nominate_and_clear(std::size_t i) noexcept {
-    nominate(end_.leader, cell_now(i));
-    set_flag(i, false);
-  }
-  // The bank's record, every field written; for the detector's own bank while it is being
-  // completed, completed here.
-  alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept {
-    if (&b != &bank_ || !completing()) return completed(b.alarm);
-    candidate leader = end_.leader;
-    for (std::size_t i = 0; i < cell_count(); ++i) {
-      if (flagged(i)) nominate(leader, cell_now(i));
-    }
-    auto a = b.alarm;
-    latch_crossing(a, b, leader);
-    return completed(a);
-  }
-  // Every bit clear, nothing counted, no record begun (member by member for a run-time shape, whose
-  // bits are a pointer into its storage).
-  void clear_warm_up_end() noexcept {
-    if constexpr (dynamic) {
-      for (std::size_t w = 0; w < bit_word_count(); ++w) end_.bits[w] = 0;
-      end_.breaching = 0;
-      end_.cursor = 0;
-      end_.leader = candidate{};
-    } else {
-      end_ = warm_up_end{};
-    }
-  }
+  // its record completed; its cell i is updated, `before` is its sum before. At most two cell
+  // evaluations or two comparisons with the record's leader a call; no loop.
+  BDD_COLD status end_warm_up(std::size_t i, accumulator_type before) noexcept;
+  bool completing() const noexcept;
+  bool flagged(std::size_t i) const noexcept;
+  void set_flag(std::size_t i, bool breaching) noexcept;
+  void evaluate(std::size_t i) noexcept;
+  static void nominate(candidate& leader, const candidate& c) noexcept;
+  candidate cell_now(std::size_t i) const noexcept;
+  void nominate_and_clear(std::size_t i) noexcept;
+  alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept;
+  void clear_warm_up_end() noexcept;
   std::size_t bit_word_count() const noexcept { return (cell_count() + 31) / 32; }
-  // From the cells alone (a restart, a restored snapshot): every bit as the cursor would have left it.
-  void rebuild_warm_up_end(std::uint64_t t_c) noexcept {
-    clear_warm_up_end();
-    const std::uint64_t at = first_test_at();
-    if (bank_.alarm.raised || t_c < scan_from(at) || t_c >= at) return;
-    for (std::size_t i = 0; i < cell_count(); ++i) evaluate(i);
-    end_.cursor = static_cast<std::uint32_t>(cell_count());
-  }
+  void rebuild_warm_up_end(std::uint64_t t_c) noexcept;
   // Out of line, it reads visit_limit_ again itself: the sample path then needs the limit only for
   // its comparison, which takes it straight from memory (x86-64: one instruction fewer).
   BDD_COLD status reject_full_cell() noexcept {
@@ -732,7 +579,11 @@ using dynamic_detector = detector<dynamic_extent, dynamic_extent, Value, Thresho
 
 BDD_NAMESPACE_END
 
-// The configuration's definitions (declared in the class above; no per-sample code).
+// Definitions declared in the class above, none on the armed per-sample path: the configuration,
+// Algorithm 1's pass over the cells, and the warm-up's end (the samples leading up to the latch's
+// first test).
+#include "bdd/detail/detector_check.hpp"
 #include "bdd/detail/detector_configuration.hpp"
+#include "bdd/detail/detector_warm_up_end.hpp"
 
 #endif  // BDD_DETECTOR_HPP

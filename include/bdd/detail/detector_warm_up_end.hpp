@@ -1,0 +1,178 @@
+// SPDX-License-Identifier: MIT
+// bdd/detail/detector_warm_up_end.hpp -- the warm-up's end (detector.hpp declares it): the latch's
+// first test, at t_c = latch_from = max(min_samples, 1), must decide for every cell, not only the
+// updated one (detector::breached() says why the test of the updated cell suffices after it).
+//
+// That decision is spread over the last cells + 1 samples up to latch_from, so that no call scans
+// the table: each of them evaluates "kept at t_c = latch_from and over its threshold" for the cell
+// it updates and for one more cell (a cursor), and keeps a bit per cell and their count. A cell's
+// bit is then its verdict at latch_from as of its last evaluation, and at t_c = latch_from every
+// cell has been evaluated since its last visit: by the cursor (which passes every cell within those
+// samples), or at that visit, or -- a warm-up shorter than the table -- never visited at all
+// (T = 0, pruned). So the count is non-zero exactly when check() would say breach, and the latch
+// fires at that sample; conversely it fires only on a cell that is kept and over the bound at that
+// very t_c. The record it reports is check()'s cell (the breaching cell of the largest |mean|, the
+// lowest index among equals): the bits name every breaching cell, which the following samples
+// compare one a sample (within 2 * cells samples), each cell before it is next updated; alarm()
+// completes the comparison itself if asked sooner.
+//
+// None of it is on the armed path: a sample comes here only while the bank's clock (detector_bank)
+// says the warm-up's end or a record's completion is due.
+#ifndef BDD_DETAIL_DETECTOR_WARM_UP_END_HPP
+#define BDD_DETAIL_DETECTOR_WARM_UP_END_HPP
+
+#include <cstddef>
+#include <cstdint>
+
+#include "bdd/config.hpp"
+#include "bdd/detector.hpp"
+#include "bdd/status.hpp"
+#include "bdd/verdict.hpp"
+
+BDD_NAMESPACE_BEGIN
+
+// A sample counted from scan_from to latch_from, or one while an alarm raised at latch_from has its
+// record completed; its cell i is updated, `before` is its sum before. Per call: at most two cell
+// evaluations (this cell's and the cursor's), or two comparisons with the record's leader; no loop.
+// (Not `inline`: it is declared BDD_COLD, never inlined; a template's definition needs no `inline`.)
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+status detector<States, Actions, Value, Threshold>::end_warm_up(std::size_t i, accumulator_type before) noexcept {
+  if (completing()) {
+    // One comparison a call: the updated cell's, if it is still to be compared (its D and T at
+    // latch_from are those before this update), else the cursor's, which then moves on. Each call
+    // clears a bit or moves the cursor, so the record is complete within 2 * cells calls.
+    if (flagged(i)) {
+      const count_type n = bank_.visits[i] - 1;
+      nominate(end_.leader, {traits::deviation(before, n, q_entry(i)), static_cast<std::uint32_t>(i), n});
+      set_flag(i, false);
+    } else if (end_.cursor < cell_count()) {
+      if (flagged(end_.cursor)) nominate_and_clear(end_.cursor);
+      ++end_.cursor;
+    }
+    if (end_.breaching == 0) {  // every breaching cell compared: the record is complete
+      latch_crossing(bank_.alarm, bank_, end_.leader);
+      bank_.set_samples(bank_.samples(), never, never, visit_limit_);
+    } else {
+      bank_.keep_scanning(bank_.samples());  // (the raising call gave scan_from t_c + 1, latch_from never)
+    }
+    return status::ok;
+  }
+  const std::uint64_t t_c = bank_.samples(), at = first_test_at();
+  // No warm-up (or a bank of the epoch detector just restarted): the one sample so far is this
+  // cell's, and testing it is the whole test.
+  if (at == 1) return test_cell(bank_, i);
+  if (t_c < scan_from(at)) return status::ok;  // here only for the cap's sake (t_c >= 2^30)
+  evaluate(i);
+  if (end_.cursor < cell_count()) evaluate(end_.cursor++);
+  if (t_c < at) {
+    bank_.keep_scanning(t_c);
+    return status::ok;
+  }
+  if (end_.breaching == 0) {  // clean at latch_from: armed from the next sample on
+    bank_.set_samples(t_c, scan_from(at), at, visit_limit_);
+    return status::ok;
+  }
+  bank_.alarm.raised = true;
+  bank_.alarm.sample = t_c;
+  end_.cursor = 0;
+  end_.leader = candidate{};
+  bank_.set_samples(t_c, t_c + 1, never, visit_limit_);  // every sample comes here until complete
+  return status::ok;
+}
+
+// Whether the alarm raised at latch_from still has breaching cells to compare for its record.
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline bool detector<States, Actions, Value, Threshold>::completing() const noexcept {
+  return end_.breaching != 0 && bank_.alarm.raised;
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline bool detector<States, Actions, Value, Threshold>::flagged(std::size_t i) const noexcept {
+  return ((end_.bits[i / 32] >> (i % 32)) & 1u) != 0;
+}
+
+// Cell i's bit, and the count of set bits with it.
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline void detector<States, Actions, Value, Threshold>::set_flag(std::size_t i, bool breaching) noexcept {
+  if (breaching == flagged(i)) return;
+  end_.bits[i / 32] ^= std::uint32_t{1} << (i % 32);
+  if (breaching) {
+    ++end_.breaching;
+  } else {
+    --end_.breaching;
+  }
+}
+
+// Cell i's verdict at t_c = latch_from, from its D and T now.
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline void detector<States, Actions, Value, Threshold>::evaluate(std::size_t i) noexcept {
+  const count_type n = bank_.visits[i];
+  set_flag(i, Threshold::kept(n, first_test_at(), prune_factor()) &&
+                  bank_.threshold.exceeds(deviation(bank_, i), n, bound_));
+}
+
+// check()'s order: the larger |D/T| wins, and among equal means the lower index.
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline void detector<States, Actions, Value, Threshold>::nominate(candidate& leader, const candidate& c) noexcept {
+  if (leader.visits == 0) {
+    leader = c;
+    return;
+  }
+  // One exact three-way comparison of the cross products decides both the mean and the tie.
+  const int order = traits::compare_abs_means(c.deviation, c.visits, leader.deviation, leader.visits);
+  if (order > 0 || (order == 0 && c.cell < leader.cell)) leader = c;
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline auto detector<States, Actions, Value, Threshold>::cell_now(std::size_t i) const noexcept -> candidate {
+  return {deviation(bank_, i), static_cast<std::uint32_t>(i), bank_.visits[i]};
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline void detector<States, Actions, Value, Threshold>::nominate_and_clear(std::size_t i) noexcept {
+  nominate(end_.leader, cell_now(i));
+  set_flag(i, false);
+}
+
+// The bank's record, every field written; for the detector's own bank while it is being completed,
+// completed here (one pass over the bits).
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline alarm_record<Value> detector<States, Actions, Value, Threshold>::recorded_alarm(
+    const bank_type& b) const noexcept {
+  if (&b != &bank_ || !completing()) return completed(b.alarm);
+  candidate leader = end_.leader;
+  for (std::size_t i = 0; i < cell_count(); ++i) {
+    if (flagged(i)) nominate(leader, cell_now(i));
+  }
+  auto a = b.alarm;
+  latch_crossing(a, b, leader);
+  return completed(a);
+}
+
+// Every bit clear, nothing counted, no record begun (member by member for a run-time shape, whose
+// bits are a pointer into its storage).
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline void detector<States, Actions, Value, Threshold>::clear_warm_up_end() noexcept {
+  if constexpr (dynamic) {
+    for (std::size_t w = 0; w < bit_word_count(); ++w) end_.bits[w] = 0;
+    end_.breaching = 0;
+    end_.cursor = 0;
+    end_.leader = candidate{};
+  } else {
+    end_ = warm_up_end{};
+  }
+}
+
+// From the cells alone (a restart, a restored snapshot): every bit as the cursor would have left it.
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline void detector<States, Actions, Value, Threshold>::rebuild_warm_up_end(std::uint64_t t_c) noexcept {
+  clear_warm_up_end();
+  const std::uint64_t at = first_test_at();
+  if (bank_.alarm.raised || t_c < scan_from(at) || t_c >= at) return;
+  for (std::size_t i = 0; i < cell_count(); ++i) evaluate(i);
+  end_.cursor = static_cast<std::uint32_t>(cell_count());
+}
+
+BDD_NAMESPACE_END
+
+#endif  // BDD_DETAIL_DETECTOR_WARM_UP_END_HPP
