@@ -85,7 +85,7 @@ int cmd_replay(int argc, char** argv) {
   }
   std::fputs(format_replay(r).c_str(), stdout);
   // A latched alarm is a breach that was declared, even if the stream's end no longer shows it.
-  return r.breach || r.alarm ? 1 : 0;
+  return r.verdict.raised || r.alarm.raised ? 1 : 0;
 }
 
 }  // namespace cli

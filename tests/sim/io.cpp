@@ -108,19 +108,19 @@ TEST_CASE("replay's verdict equals the in-process detector's on the same traject
       // as replay does: a refused record is counted, not fatal
       for (const auto& t : records) (void)detector.update(t.x, t.u, traits::from_double(t.r), t.x_next);
       const auto v = detector.check();
-      CHECK(r.breach == v.breach);
-      CHECK(r.max_abs_mean == traits::to_double(v.max_abs_mean));
-      CHECK(r.x == v.x);
-      CHECK(r.u == v.u);
+      CHECK(r.verdict.raised == v.breach);
+      CHECK(r.verdict.statistic == traits::to_double(v.max_abs_mean));
+      CHECK(r.verdict.x == v.x);
+      CHECK(r.verdict.u == v.u);
       CHECK(r.cells_kept == v.cells_kept);
-      CHECK(r.samples == v.samples);
-      CHECK(r.alarm == detector.breached());
-      CHECK(r.alarm_sample == detector.alarm().sample);
+      CHECK(r.verdict.samples == v.samples);
+      CHECK(r.alarm.raised == detector.breached());
+      CHECK(r.alarm.samples == detector.alarm().sample);
     };
     if (arith == arithmetic::f64) check_against(bdd::detector<3, 2, double>::from_double(q_arr, 0.5, 0.3, 100));
     if (arith == arithmetic::f32) check_against(bdd::detector<3, 2, float>::from_double(q_arr, 0.5, 0.3, 100));
     if (arith == arithmetic::q16_16) check_against(bdd::detector<3, 2, bdd::q16_16>::from_double(q_arr, 0.5, 0.3, 100));
-    CHECK(r.samples == 500);
+    CHECK(r.verdict.samples == 500);
     REQUIRE(r.rejected.size() == 1);
     CHECK(r.rejected[0].first == "reward_not_finite");
     CHECK(r.rejected[0].second == 1);
@@ -140,12 +140,12 @@ TEST_CASE("replay's verdict equals the in-process detector's on the same traject
     o.alpha = 0.05;
     auto d = bdd::detector<3, 2, double, bdd::sequential_threshold<double>>::from_double(q_arr, 0.5, 0.01, 0, o);
     for (const auto& t : records) (void)d.update(t.x, t.u, t.r, t.x_next);  // as replay does
-    CHECK(r.alarm == d.breached());
-    CHECK(r.alarm_sample == d.alarm().sample);
-    CHECK(r.alarm_statistic == d.alarm().statistic);
-    CHECK(r.alarm_threshold == d.alarm().threshold);
-    CHECK(r.breach == d.check().breach);
-    if (r.alarm) CHECK(format_replay(r).find("alarm_threshold=") != std::string::npos);
+    CHECK(r.alarm.raised == d.breached());
+    CHECK(r.alarm.samples == d.alarm().sample);
+    CHECK(r.alarm.statistic == d.alarm().statistic);
+    CHECK(r.alarm.threshold == d.alarm().threshold);
+    CHECK(r.verdict.raised == d.check().breach);
+    if (r.alarm.raised) CHECK(format_replay(r).find("alarm_threshold=") != std::string::npos);
   }
   // any shape within the monitors' limits runs; one beyond them is refused with a message
   q_table wide{1, 300, std::vector<double>(300, 0.0)};

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// bdd/sim/detection_mode.hpp -- which of the library's detectors a run uses.
+// bdd/sim/detection_mode.hpp -- which of the library's detectors a run uses, in which arithmetic.
 #ifndef BDD_SIM_DETECTION_MODE_HPP
 #define BDD_SIM_DETECTION_MODE_HPP
 
@@ -13,6 +13,11 @@ namespace bdd::sim {
 enum class detection_mode { paper, sequential, epoch };
 const char* to_string(detection_mode m);
 bool parse_mode(const std::string& text, detection_mode& out);
+
+/// The detector's Value: double, float or bdd::q16_16.
+enum class arithmetic { f64, f32, q16_16 };
+const char* to_string(arithmetic a);
+bool parse_arithmetic(const std::string& text, arithmetic& out);
 
 }  // namespace bdd::sim
 

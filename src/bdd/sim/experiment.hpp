@@ -19,10 +19,6 @@
 
 namespace bdd::sim {
 
-enum class arithmetic { f64, f32, q16_16 };
-const char* to_string(arithmetic a);
-bool parse_arithmetic(const std::string& text, arithmetic& out);
-
 struct sequential_settings {
   double alpha = 0.05;
   double sigma = 0.0;  ///< <= 0: derived from the reward range and Q-hat (see sigma_bound)

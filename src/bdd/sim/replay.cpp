@@ -36,27 +36,16 @@ bool run(const q_table& q, const std::vector<transition_record>& records, double
   for (const auto& t : records) (void)d->update(t.x, t.u, traits::from_double(t.r), t.x_next);
   out.snapshot = d->save();
   const auto v = d->check();
-  out.breach = v.breach;
-  out.max_abs_mean = traits::to_double(v.max_abs_mean);
-  out.x = v.x;
-  out.u = v.u;
-  out.sign = v.sign;
+  out.verdict = {
+      v.breach, v.samples, v.x, v.u, v.sign, traits::to_double(v.max_abs_mean), traits::to_double(v.threshold)};
   out.cells_kept = v.cells_kept;
-  out.samples = v.samples;
   out.bound = traits::to_double(v.bound);
-  out.threshold = traits::to_double(v.threshold);
   for (std::uint8_t s = 1; s < bdd::status_count; ++s) {
     const auto n = d->rejections(static_cast<bdd::status>(s));
     if (n != 0) out.rejected.emplace_back(bdd::to_string(static_cast<bdd::status>(s)), n);
   }
-  const auto alarm = d->alarm();
-  out.alarm = alarm.raised;
-  out.alarm_sample = alarm.sample;
-  out.alarm_x = alarm.x;
-  out.alarm_u = alarm.u;
-  out.alarm_sign = alarm.sign;
-  out.alarm_statistic = traits::to_double(alarm.statistic);
-  out.alarm_threshold = traits::to_double(alarm.threshold);
+  const auto a = d->alarm();
+  out.alarm = {a.raised, a.sample, a.x, a.u, a.sign, traits::to_double(a.statistic), traits::to_double(a.threshold)};
   return true;
 }
 
@@ -88,17 +77,18 @@ bool replay(const q_table& q, const std::vector<transition_record>& records, dou
 std::string format_replay(const replay_result& r) {
   char buf[128];
   std::string o;
-  o += std::string("breach=") + (r.breach ? "1" : "0") + "\n";
-  std::snprintf(buf, sizeof buf, "max_abs_mean=%.9g\n", r.max_abs_mean);
+  const cell_report& v = r.verdict;
+  o += std::string("breach=") + (v.raised ? "1" : "0") + "\n";
+  std::snprintf(buf, sizeof buf, "max_abs_mean=%.9g\n", v.statistic);
   o += buf;
   if (r.cells_kept > 0) {
-    o += "x=" + std::to_string(r.x) + "\nu=" + std::to_string(r.u) + "\n";
+    o += "x=" + std::to_string(v.x) + "\nu=" + std::to_string(v.u) + "\n";
   } else {
     o += "x=none\nu=none\n";
   }
-  o += "sign=" + std::to_string(r.sign) + "\ncells_kept=" + std::to_string(r.cells_kept) +
-       "\nsamples=" + std::to_string(r.samples) + "\n";
-  std::snprintf(buf, sizeof buf, "bound=%.9g\nthreshold=%.9g\n", r.bound, r.threshold);
+  o += "sign=" + std::to_string(v.sign) + "\ncells_kept=" + std::to_string(r.cells_kept) +
+       "\nsamples=" + std::to_string(v.samples) + "\n";
+  std::snprintf(buf, sizeof buf, "bound=%.9g\nthreshold=%.9g\n", r.bound, v.threshold);
   o += buf;
   std::uint64_t total = 0;
   for (const auto& [reason, n] : r.rejected) {
@@ -106,12 +96,12 @@ std::string format_replay(const replay_result& r) {
     total += n;
   }
   o += "rejected=" + std::to_string(total) + "\n";
-  o += std::string("alarm=") + (r.alarm ? "1" : "0") + "\n";
-  if (r.alarm) {
-    o += "alarm_sample=" + std::to_string(r.alarm_sample) + "\nalarm_x=" + std::to_string(r.alarm_x) +
-         "\nalarm_u=" + std::to_string(r.alarm_u) + "\nalarm_sign=" + std::to_string(r.alarm_sign) + "\n";
-    std::snprintf(buf, sizeof buf, "alarm_statistic=%.9g\nalarm_threshold=%.9g\n", r.alarm_statistic,
-                  r.alarm_threshold);
+  const cell_report& a = r.alarm;
+  o += std::string("alarm=") + (a.raised ? "1" : "0") + "\n";
+  if (a.raised) {
+    o += "alarm_sample=" + std::to_string(a.samples) + "\nalarm_x=" + std::to_string(a.x) +
+         "\nalarm_u=" + std::to_string(a.u) + "\nalarm_sign=" + std::to_string(a.sign) + "\n";
+    std::snprintf(buf, sizeof buf, "alarm_statistic=%.9g\nalarm_threshold=%.9g\n", a.statistic, a.threshold);
     o += buf;
   }
   return o;

@@ -15,22 +15,23 @@
 
 namespace bdd::sim {
 
-struct replay_result {
-  bool breach = false;
-  double max_abs_mean = 0;
+/// One cell as the detector reports it: check()'s verdict now, or the latched alarm's record.
+struct cell_report {
+  bool raised = false;        ///< a breach now; the alarm latched
+  std::uint64_t samples = 0;  ///< t_c now; the t_c it latched at
   std::size_t x = 0, u = 0;
   int sign = 0;
+  double statistic = 0;  ///< |D/T| of the cell (now; when it latched)
+  double threshold = 0;  ///< the cell's threshold (now; the one it crossed)
+};
+
+struct replay_result {
+  cell_report verdict;  ///< check() after the records
   std::size_t cells_kept = 0;
-  std::uint64_t samples = 0;
   double bound = 0;
   std::vector<std::pair<std::string, std::uint32_t>> rejected;  ///< reason, count (non-zero only)
-  bool alarm = false;                                           ///< the latched alarm
-  std::uint64_t alarm_sample = 0;
-  std::size_t alarm_x = 0, alarm_u = 0;
-  int alarm_sign = 0;
-  double alarm_statistic = 0, alarm_threshold = 0;  ///< |D/T| then, and the threshold it crossed
-  double threshold = 0;                             ///< the reported cell's threshold now
-  std::vector<std::uint8_t> snapshot;               ///< the detector's snapshot after the records
+  cell_report alarm;                                            ///< the latched alarm
+  std::vector<std::uint8_t> snapshot;                           ///< the detector's snapshot after the records
 };
 
 /// The test to replay with: Algorithm 1 (paper) or the anytime-valid sequential threshold.
