@@ -11,8 +11,8 @@ set(mps2-an386_q16_update_stack_max 36)             # 32
 set(mps2-an386_q16_check_stack_max 106)             # 96
 set(mps2-an386_f32_update_stack_max 24)             # 24
 set(mps2-an386_f32_check_stack_max 72)              # 64
-set(mps2-an386_q16_sizeof_max 768)                  # 768: the state is exact, no margin (32 B of it the warm-up's end, 16 the alarm's crossing)
-set(mps2-an386_f32_sizeof_max 768)                  # 768
+set(mps2-an386_q16_sizeof_max 776)                  # 776: the state is exact, no margin (32 B of it the warm-up's end, 16 the alarm's crossing, 8 padding: the clock's after its 32-bit trigger, the visit counts' after an odd number of cells)
+set(mps2-an386_f32_sizeof_max 776)                  # 776
 set(mps2-an386_q16_sequential_sizeof_max 944)       # 944
 set(mps2-an386_q16_epoch_sizeof_max 3104)           # 3080: three banks (the next window's prepared meanwhile), the table's job and the terms every window shares
 set(mps2-an386_flash_max 39300)                     # 35756: with the snapshot across a reset and the run-time detector on tables in flash
@@ -44,8 +44,8 @@ set(virt_q16_update_stack_max 8)                    # 0
 set(virt_q16_check_stack_max 88)                    # 80
 set(virt_f32_update_stack_max 53)                   # 48
 set(virt_f32_check_stack_max 106)                   # 96
-set(virt_q16_sizeof_max 768)                        # 768
-set(virt_f32_sizeof_max 768)                        # 768
+set(virt_q16_sizeof_max 776)                        # 776
+set(virt_f32_sizeof_max 776)                        # 776
 set(virt_q16_sequential_sizeof_max 944)             # 944
 set(virt_q16_epoch_sizeof_max 3104)                 # 3080
 set(virt_flash_max 47900)                           # 43544: with the snapshot across a reset and the run-time detector

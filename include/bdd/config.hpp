@@ -60,7 +60,7 @@
 #define BDD_OPAQUE(x) ((void)0)
 #endif
 
-// Whether paper mode's update() skips a cell's cap test while t_c is below the cap (detector_bank):
+// Whether paper mode's update() skips a cell's cap test while t_c is below the cap (detail/sample_clock.hpp):
 // while t_c < max_visits no cell can be full, so below min(latch_from, max_visits) one sign test of
 // t_c does the cap and the latch, and a sample is its sum, its count and t_c. Default 1, except on
 // ARMv6-M: there the second, full path that it needs from the trigger on costs more than it saves

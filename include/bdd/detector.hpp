@@ -220,17 +220,17 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
     if (BDD_UNLIKELY(!traits::accepts(r))) return reject(traits::classify_rejected(r));
     const std::size_t i = x * action_count() + u;
     if constexpr (bank_type::cap_folded) {
-      // Below the trigger (detector_bank) no cell can be full and the latch does not test: the sum,
+      // Below the trigger (detail/sample_clock.hpp) no cell can be full and the latch does not test: the sum,
       // the visit and t_c are all this sample does.
-      if (BDD_UNLIKELY(bank_.count_sample())) return update_in_full(i, r, x_next);
+      if (BDD_UNLIKELY(bank_.clock.count_sample())) return update_in_full(i, r, x_next);
       add_to_cell(bank_, i, r, x_next);
       return status::ok;
     } else {
       // Every sample tests its cell's cap (sequential mode tests the latch from its first sample on:
       // no accumulation path to shorten; ARMv6-M, BDD_FOLD_CAP_INTO_T_C).
       if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) return reject_full_cell();
-      if (bank_.count_sample()) {
-        if (BDD_UNLIKELY(bank_.before_armed())) return add_and_end_warm_up(i, r, x_next);
+      if (bank_.clock.count_sample()) {
+        if (BDD_UNLIKELY(bank_.clock.before_armed())) return add_and_end_warm_up(i, r, x_next);
         add_to_cell(bank_, i, r, x_next);
         return test_cell(bank_, i);
       }
@@ -359,15 +359,15 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
     // This path reads t_c and the cell's count again and forms the cell's addresses afresh, so that
     // the accumulation path neither keeps them in registers for it nor hoists the count's load out
     // of it: there GCC then adds to t_c and the count in memory (x86-64; no-ops elsewhere).
-    BDD_RELOAD(bank_.past_trigger);
+    BDD_RELOAD(bank_.clock.past_trigger);
     BDD_OPAQUE(i);
     if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) {
-      bank_.uncount_sample();  // a refused sample changes nothing
+      bank_.clock.uncount_sample();  // a refused sample changes nothing
       return reject_full_cell();
     }
     // Decided before the sum, which the cold path does itself: the armed path is the sum and its
     // test alone (x86-64: 2 instructions fewer than deciding after it).
-    if (BDD_UNLIKELY(bank_.before_armed())) return add_and_end_warm_up(i, r, x_next);
+    if (BDD_UNLIKELY(bank_.clock.before_armed())) return add_and_end_warm_up(i, r, x_next);
     add_to_cell(bank_, i, r, x_next);
     return test_cell(bank_, i);
   }
@@ -381,7 +381,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   // updated cell is the whole test.
   void add_and_count(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
     add_to_cell(b, i, r, x_next);
-    if (b.count_sample()) (void)test_cell(b, i);
+    if (b.clock.count_sample()) (void)test_cell(b, i);
   }
   // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
   void restart(bank_type& b) noexcept {
@@ -405,9 +405,9 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   void resume(bank_type& b, std::uint64_t t_c) noexcept {
     const std::uint64_t at = first_test_at();
     if (visit_limit_ == 0 || b.alarm.raised || at > never) {
-      b.set_samples(t_c, never, never, visit_limit_);
+      b.clock.set(t_c, never, never, visit_limit_);
     } else {
-      b.set_samples(t_c, scan_from(at), at, visit_limit_);
+      b.clock.set(t_c, scan_from(at), at, visit_limit_);
     }
     if (&b == &bank_ && at > 1) rebuild_warm_up_end(t_c);  // (at 1 there is no warm-up to end)
   }
@@ -506,7 +506,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
     b.alarm.raised = true;
     b.alarm.sample = b.samples();
     latch_crossing(b.alarm, b, {deviation(b, i), static_cast<std::uint32_t>(i), b.visits[i]});
-    b.set_samples(b.samples(), never, never, visit_limit_);
+    b.clock.set(b.samples(), never, never, visit_limit_);
     return status::ok;
   }
   // The record from the crossing cell's D and T: its sign and threshold now, the rest (a division)

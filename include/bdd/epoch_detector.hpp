@@ -96,7 +96,7 @@ class epoch_detector {
     for (bank_type& b : spare_) {
       b.threshold = sequential_threshold<Value>{};
       b.alarm = {};
-      b.set_samples(0, bank_type::never, bank_type::never, 0);
+      b.clock.set(0, bank_type::never, bank_type::never, 0);
     }
     for (auto& w : window_of_) w = 0;
     epoch_length_ = samples_ = windows_started_ = until_restart_ = 0;

@@ -16,7 +16,7 @@
 // compare one a sample (within 2 * cells samples), each cell before it is next updated; alarm()
 // completes the comparison itself if asked sooner.
 //
-// None of it is on the armed path: a sample comes here only while the bank's clock (detector_bank)
+// None of it is on the armed path: a sample comes here only while the bank's clock (sample_clock.hpp)
 // says the warm-up's end or a record's completion is due.
 #ifndef BDD_DETAIL_DETECTOR_WARM_UP_END_HPP
 #define BDD_DETAIL_DETECTOR_WARM_UP_END_HPP
@@ -51,9 +51,9 @@ status detector<States, Actions, Value, Threshold>::end_warm_up(std::size_t i, a
     }
     if (end_.breaching == 0) {  // every breaching cell compared: the record is complete
       latch_crossing(bank_.alarm, bank_, end_.leader);
-      bank_.set_samples(bank_.samples(), never, never, visit_limit_);
+      bank_.clock.set(bank_.samples(), never, never, visit_limit_);
     } else {
-      bank_.keep_scanning(bank_.samples());  // (the raising call gave scan_from t_c + 1, latch_from never)
+      bank_.clock.keep_scanning(bank_.samples());  // (the raising call gave scan_from t_c + 1, latch_from never)
     }
     return status::ok;
   }
@@ -65,18 +65,18 @@ status detector<States, Actions, Value, Threshold>::end_warm_up(std::size_t i, a
   evaluate(i);
   if (end_.cursor < cell_count()) evaluate(end_.cursor++);
   if (t_c < at) {
-    bank_.keep_scanning(t_c);
+    bank_.clock.keep_scanning(t_c);
     return status::ok;
   }
   if (end_.breaching == 0) {  // clean at latch_from: armed from the next sample on
-    bank_.set_samples(t_c, scan_from(at), at, visit_limit_);
+    bank_.clock.set(t_c, scan_from(at), at, visit_limit_);
     return status::ok;
   }
   bank_.alarm.raised = true;
   bank_.alarm.sample = t_c;
   end_.cursor = 0;
   end_.leader = candidate{};
-  bank_.set_samples(t_c, t_c + 1, never, visit_limit_);  // every sample comes here until complete
+  bank_.clock.set(t_c, t_c + 1, never, visit_limit_);  // every sample comes here until complete
   return status::ok;
 }
 
