@@ -43,7 +43,8 @@ std::optional<args> experiment_command(int argc, char** argv, std::initializer_l
   args a(argc, argv, 2, flags, {});
   a.no_positional();
   if (a.help()) {
-    std::printf(help, options_without(omitted).c_str());
+    std::fputs(help, stdout);
+    std::fputs(options_without(omitted).c_str(), stdout);
     return std::nullopt;
   }
   const std::string subcommand = argc > 1 ? argv[1] : "";
@@ -114,6 +115,13 @@ void read_model(const args& a, experiment_config& c) {
   c.model_name = path;
 }
 }  // namespace
+
+experiment_config read_config_at(const args& a, grid_point defaults) {
+  experiment_config c = read_config(a);
+  c.agent_episodes = a.one_of_list("agent-episodes", defaults.agent_episodes);
+  c.adversary_episodes = a.one_of_list("adversary-episodes", defaults.adversary_episodes);
+  return c;
+}
 
 experiment_config read_config(const args& a) {
   experiment_config c;

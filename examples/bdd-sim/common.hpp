@@ -25,12 +25,19 @@ struct not_taken {
   const char* why = "";
 };
 /// Parses a simulating subcommand's arguments: the experiment options and `extra` flags, no
-/// positional ones, none of `refused`. On --help prints `help`, a printf format whose one %s takes
+/// positional ones, none of `refused`. On --help prints `help` (examples/bdd-sim/help/NAME.txt), then
 /// experiment_options (without `refused`'s), and returns nothing.
 std::optional<args> experiment_command(int argc, char** argv, std::initializer_list<const char*> extra,
                                        const char* help, const not_taken& refused = {});
 /// The experiment configuration from those options (a usage_error names the flag on a bad value).
 bdd::sim::experiment_config read_config(const args& a);
+/// The agent's and the adversary's episode counts of a subcommand that runs at one grid point.
+struct grid_point {
+  std::size_t agent_episodes, adversary_episodes;
+};
+/// read_config(a) at one grid point: --agent-episodes and --adversary-episodes, each a single count,
+/// `defaults` when absent.
+bdd::sim::experiment_config read_config_at(const args& a, grid_point defaults);
 /// DIR/file under --out-dir (created if missing).
 std::string out_path(const args& a, const std::string& file);
 /// Adds a file to the run's outputs (bdd::sim::output_batch); a failure is a usage_error. The files

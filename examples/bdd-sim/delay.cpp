@@ -13,6 +13,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "help_texts.hpp"
 
 namespace cli {
 
@@ -20,24 +21,12 @@ using namespace bdd::sim;
 
 int cmd_delay(int argc, char** argv) {
   const auto parsed = experiment_command(
-      argc, argv, {"trials", "lags", "horizon", "fractions"},
-      "usage: bdd-sim delay [options]\nLate and intermittent attacks. For each attack lag t_L (async:t_L, run for\n"
-      "t_L + horizon samples) the cumulative sequential detector and the epoch detector watch the same\n"
-      "trajectory: P(detect after the attack starts), the mean delay from the first attacked transition, and\n"
-      "false alarms before it. Then P(detect) against the attack fraction nu (intermittent:nu:100, horizon\n"
-      "samples) for the paper, sequential and epoch modes. Writes delay_lag.csv/.svg, delay_fraction.csv/.svg.\n"
-      "  --agent-episodes N  (default 20)   --adversary-episodes N  (default 2)   --trials N (default 50)\n"
-      "  --lags LIST         default 0,5000,20000,50000,100000\n"
-      "  --horizon N         samples after the attack starts (default 20000)\n"
-      "  --fractions LIST    attack fractions in percent (default 10,25,50,100)\n"
-      "  (--epoch-length defaults to horizon / 2 here)\n%s",
+      argc, argv, {"trials", "lags", "horizon", "fractions"}, help::delay,
       {{"attack", "mode", "detect-steps"},
        "it sets the attack (async:LAG, intermittent:NU), the modes and the run lengths (--lags, --horizon)"});
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
-  experiment_config c = read_config(a);
-  c.agent_episodes = a.one_of_list("agent-episodes", 20);
-  c.adversary_episodes = a.one_of_list("adversary-episodes", 2);
+  experiment_config c = read_config_at(a, {20, 2});
   const std::uint64_t trials = a.count("trials", 50, 1, 1000000);
   const auto lags = a.list("lags", {0, 5000, 20000, 50000, 100000});
   const std::uint64_t horizon = a.count("horizon", 20000, 1, 100000000);

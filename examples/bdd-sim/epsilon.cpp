@@ -10,21 +10,14 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "help_texts.hpp"
 
 namespace cli {
 
 using namespace bdd::sim;
 
 int cmd_epsilon(int argc, char** argv) {
-  const auto parsed = experiment_command(
-      argc, argv, {"trials"},
-      "usage: bdd-sim epsilon [options]\nepsilon_bar without Q*: for each agent episode count, the bootstrap\n"
-      "estimate (--epsilon-bar bootstrap[:B[:QUANTILE]], default bootstrap:20:0.9) against the true\n"
-      "epsilon(t_a): its coverage (the share of trials where it is >= the true error), and what the detector\n"
-      "achieves with it against the oracle epsilon_bar on the same trajectories (P(detect), P(false alarm)).\n"
-      "Writes epsilon.csv.\n"
-      "  --agent-episodes LIST   (default 5,10,20,30)   --adversary-episodes N  (default 2)\n"
-      "  --trials N              (default 100)\n%s");
+  const auto parsed = experiment_command(argc, argv, {"trials"}, help::epsilon);
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
   experiment_config c = read_config(a);

@@ -20,6 +20,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "help_texts.hpp"
 
 namespace cli {
 
@@ -106,18 +107,7 @@ const std::vector<std::size_t> default_adversary_axis = {1, 2, 3, 4, 5, 6, 7, 8,
 }  // namespace
 
 int cmd_heatmap(int argc, char** argv) {
-  const auto parsed = experiment_command(
-      argc, argv, {"trials", "threads", "shard", "shard-out"},
-      "usage: bdd-sim heatmap [options]\nThe Monte Carlo grid (the paper's Fig. 3): for every agent x adversary\n"
-      "point, --trials trials of one clean and one attacked run. Writes heatmap.csv (P(detect), P(false alarm)\n"
-      "with 95%% Wilson intervals, mean epsilon, Phi_min, bound), boundary.csv (where P(detect) crosses 0.5 and\n"
-      "the fitted line t_a = c t_b + b), heatmap_detect.svg and heatmap_false_alarm.svg.\n"
-      "  --agent-episodes LIST     default 2..30:2 (a LIST is 1,2,5 or 1..10 or 10..100:10)\n"
-      "  --adversary-episodes LIST default 1..10\n"
-      "  --trials N                trials per point (default 1000)\n"
-      "  --threads N               worker threads (default: all cores)\n"
-      "  --shard I/N               run only points p with p %% N == I and write a shard file\n"
-      "  --shard-out FILE          the shard file (default shard-I-of-N.csv in --out-dir); combine with merge\n%s");
+  const auto parsed = experiment_command(argc, argv, {"trials", "threads", "shard", "shard-out"}, help::heatmap);
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
   grid_request rq;
@@ -196,9 +186,7 @@ int cmd_heatmap(int argc, char** argv) {
 int cmd_merge(int argc, char** argv) {
   cli::args a(argc, argv, 2, {"out-dir"}, {});
   if (a.help() || a.positional().empty()) {
-    std::printf(
-        "usage: bdd-sim merge [--out-dir DIR] SHARD.csv...\nAdds the points of heatmap shard files and draws "
-        "the heatmap figures (as heatmap does).\n");
+    std::fputs(help::merge, stdout);
     return a.help() ? 0 : 2;
   }
   std::vector<std::vector<point_result>> shards;

@@ -10,6 +10,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "help_texts.hpp"
 
 namespace cli {
 
@@ -18,14 +19,7 @@ using namespace bdd::sim;
 int cmd_mdp(int argc, char** argv) {
   args a(argc, argv, 2, {"reward", "gamma", "out"}, {"random-walk"});
   if (a.help()) {
-    std::printf(
-        "usage: bdd-sim mdp FILE\n"
-        "       bdd-sim mdp --random-walk [--reward next|current] [--gamma X] [--out FILE]\n"
-        "Reads an MDP file ('# bdd MDP v1', docs/harness.md) as --mdp does and prints what it holds as\n"
-        "key=value lines: the shape, gamma, the absorbing states, the rows, whether the detector is built for\n"
-        "the shape, and V* by value iteration. --random-walk writes the paper's random walk as an MDP file\n"
-        "instead (to stdout, or to --out FILE): --mdp with it gives the built-in walk's results bit for bit.\n"
-        "Exit status: 0 read (or written), 2 a malformed file or argument.\n");
+    std::fputs(help::mdp, stdout);
     return 0;
   }
   if (a.on("random-walk")) {

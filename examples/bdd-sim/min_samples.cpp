@@ -11,28 +11,19 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "help_texts.hpp"
 
 namespace cli {
 
 using namespace bdd::sim;
 
 int cmd_min_samples(int argc, char** argv) {
-  const auto parsed = experiment_command(
-      argc, argv, {"trials", "min-samples"},
-      "usage: bdd-sim min-samples [options]\nP(false alarm) and P(detect) of the latched alarm by t_c against "
-      "min_samples, the\n"
-      "t_c of the latch's first test, in paper and sequential mode, on the streams `roc` reads (the\n"
-      "heatmap's trials at one point). In paper mode min_samples = t_c is Algorithm 1's single check; a\n"
-      "smaller one tests every sample from there on. Writes min_samples.csv and min_samples.svg.\n"
-      "  --agent-episodes N  (default 10)   --adversary-episodes N  (default 2)   --trials N (default 200)\n"
-      "  --min-samples LIST  default 1,10,100,300,1000,3000,10000 (each at least 1)\n%s",
-      {{"mode", "arith"}, "it runs paper and sequential mode, in double"});
+  const auto parsed = experiment_command(argc, argv, {"trials", "min-samples"}, help::min_samples,
+                                         {{"mode", "arith"}, "it runs paper and sequential mode, in double"});
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
   min_samples_request rq;
-  rq.base = read_config(a);
-  rq.base.agent_episodes = a.one_of_list("agent-episodes", 10);
-  rq.base.adversary_episodes = a.one_of_list("adversary-episodes", 2);
+  rq.base = read_config_at(a, {10, 2});
   rq.trials = a.count("trials", 200, 1, 1000000);
   for (const std::size_t m : a.list("min-samples", {1, 10, 100, 300, 1000, 3000, 10000})) {
     if (m == 0) throw usage_error{"--min-samples: every value at least 1"};

@@ -12,6 +12,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "help_texts.hpp"
 
 namespace cli {
 
@@ -24,24 +25,7 @@ int cmd_replay(int argc, char** argv) {
               {});
   a.no_positional();
   if (a.help()) {
-    std::printf(
-        "usage: bdd-sim replay --q FILE --trajectory FILE --gamma X --epsilon-bar X [--arith double|float|q16_16]\n"
-        "                      [--min-samples N]\n"
-        "Runs bdd::detector over a logged trajectory and prints the verdict as key=value lines.\n"
-        "  --q FILE           States rows x Actions columns of numbers (comma or blank separated)\n"
-        "  --trajectory FILE  one transition per line: x, u, r, x_next ('#' starts a comment)\n"
-        "  --min-samples N    warm-up of the latched alarm (default 0)\n"
-        "  --mode paper|sequential  Algorithm 1 (default) or the anytime-valid threshold; sequential needs\n"
-        "                     --sigma X (the TD error's sub-Gaussian scale) and takes --alpha X (default 0.05)\n"
-        "  --resume FILE      restore this snapshot (bdd/snapshot.hpp, e.g. saved by a device) first and continue\n"
-        "                     its stream; it must have been taken under the same Q-hat, gamma, epsilon_bar,\n"
-        "                     --min-samples, --arith and --mode\n"
-        "  --snapshot-out FILE  write the detector's snapshot after the trajectory\n"
-        "The latched alarm's diagnostics are printed: alarm_sample, alarm_x, alarm_u, alarm_sign, alarm_statistic\n"
-        "(|D/T| then) and alarm_threshold (the threshold it crossed).\n"
-        "Exit status: 0 no breach, 1 breach (check() at the end says breach, or the latched alarm fired at any\n"
-        "point of the stream), 2 bad input. Lines the detector refuses (a non-finite reward, one\n"
-        "out of the arithmetic's range) are counted by reason, not fatal.\n");
+    std::fputs(help::replay, stdout);
     return 0;
   }
   for (const char* required : {"q", "trajectory", "gamma", "epsilon-bar"}) {

@@ -13,6 +13,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "help_texts.hpp"
 
 namespace cli {
 
@@ -35,24 +36,12 @@ double mean(const std::vector<double>& v) {
 }  // namespace
 
 int cmd_roc(int argc, char** argv) {
-  const auto parsed = experiment_command(
-      argc, argv, {"trials", "false-alarm"},
-      "usage: bdd-sim roc [options]\nROC curves at one grid point: each trial's clean and attacked streams (those of\n"
-      "the heatmap's trial at that point) scored by BDD in paper, sequential and epoch mode (a threshold\n"
-      "of k * epsilon_bar, k swept) and by a pooled and a per-cell two-sided CUSUM of the TD error\n"
-      "(reference value (1 + gamma) * epsilon_bar, the level swept). Writes roc.csv (the curves, with\n"
-      "95% Wilson intervals and each curve's auc), roc_summary.csv (each detector at the threshold that\n"
-      "gives at most --false-alarm on the clean streams, measured: P(detect), the delay from the first\n"
-      "attacked sample) and roc.svg. The ROC is the statistic's: computed in double.\n"
-      "  --agent-episodes N  (default 10)   --adversary-episodes N  (default 2)   --trials N (default 200)\n"
-      "  --false-alarm P     the operating points' false-alarm rate, 0 to 0.5 (default 0.05)\n%s",
-      {{"mode", "arith"}, "it runs every mode, in double"});
+  const auto parsed = experiment_command(argc, argv, {"trials", "false-alarm"}, help::roc,
+                                         {{"mode", "arith"}, "it runs every mode, in double"});
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
   roc_request rq;
-  rq.base = read_config(a);
-  rq.base.agent_episodes = a.one_of_list("agent-episodes", 10);
-  rq.base.adversary_episodes = a.one_of_list("adversary-episodes", 2);
+  rq.base = read_config_at(a, {10, 2});
   rq.trials = a.count("trials", 200, 2, 1000000);
   rq.false_alarm_rate = a.real("false-alarm", 0.05, 0.0, 0.5);
   const roc_study study = run_roc(rq);

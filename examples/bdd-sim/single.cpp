@@ -11,24 +11,17 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "help_texts.hpp"
 
 namespace cli {
 
 using namespace bdd::sim;
 
 int cmd_single(int argc, char** argv) {
-  const auto parsed =
-      experiment_command(argc, argv, {},
-                         "usage: bdd-sim single [options]\nOne instance of the experiment with and without attack "
-                         "(the paper's Fig. 2): prints epsilon, Phi_min, the bound and both verdicts, and writes\n"
-                         "single.csv and single.svg (the largest |BDPM| over time and the security bound).\n"
-                         "  --agent-episodes N        agent training episodes (default 5, as in the paper)\n"
-                         "  --adversary-episodes N    adversary eavesdropping episodes (default 1)\n%s");
+  const auto parsed = experiment_command(argc, argv, {}, help::single);
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
-  experiment_config c = read_config(a);
-  c.agent_episodes = a.one_of_list("agent-episodes", 5);
-  c.adversary_episodes = a.one_of_list("adversary-episodes", 1);
+  experiment_config c = read_config_at(a, {5, 1});
   const finite_mdp mdp = make_mdp(c);
   const optimal_values opt = value_iteration(mdp);
   trial_options o;

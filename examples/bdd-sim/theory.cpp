@@ -14,6 +14,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "help_texts.hpp"
 
 namespace cli {
 
@@ -60,22 +61,12 @@ double fit_log_slope(const std::vector<double>& x, const std::vector<double>& y)
 
 int cmd_theory(int argc, char** argv) {
   const auto parsed = experiment_command(
-      argc, argv, {"trials", "detect-list", "adversary-list"},
-      "usage: bdd-sim theory [options]\nLong detection runs: per cell the empirical BDPM against the limits of\n"
-      "Theorem 1 (no attack) and Theorem 3 (attack), and the largest error against t_c (expected slope -1/2 on\n"
-      "log-log); and the adversary's drift |p~ (r + gamma v)| against t_b (Theorem 7: slope -1/2).\n"
-      "Writes theory_cells.csv, theory_tc.csv/.svg, theory_tb.csv/.svg.\n"
-      "  --agent-episodes N        (default 20)   --adversary-episodes N  (default 2)\n"
-      "  --detect-list LIST        t_c values (default 1000,10000,100000,1000000)\n"
-      "  --adversary-list LIST     t_b values in episodes (default 1,2,5,10,20,50,100)\n"
-      "  --trials N                runs averaged per point (default 8)\n%s",
+      argc, argv, {"trials", "detect-list", "adversary-list"}, help::theory,
       {{"detect-steps", "attack", "epsilon-bar", "mode", "alpha", "sigma", "epoch-length"},
        "it runs Algorithm 1's statistics at each t_c of --detect-list, clean and under a synchronous attack"});
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
-  experiment_config c = read_config(a);
-  c.agent_episodes = a.one_of_list("agent-episodes", 20);
-  c.adversary_episodes = a.one_of_list("adversary-episodes", 2);
+  experiment_config c = read_config_at(a, {20, 2});
   const auto tc_list = a.list("detect-list", {1000, 10000, 100000, 1000000});
   const auto tb_list = a.list("adversary-list", {1, 2, 5, 10, 20, 50, 100});
   // the slopes are fitted in log-log: a zero has no logarithm

@@ -12,6 +12,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "help_texts.hpp"
 
 namespace cli {
 
@@ -57,18 +58,10 @@ bool exportable_configuration(const q_table& q, double gamma, double epsilon_bar
 }  // namespace
 
 int cmd_train(int argc, char** argv) {
-  const auto parsed = experiment_command(
-      argc, argv, {"namespace"},
-      "usage: bdd-sim train [--agent-episodes N] [--seed N] [--namespace NAME] [--out-dir DIR] [options]\n"
-      "Trains a Q-hat and writes q_hat.csv, q_hat.hpp (constexpr double and Q16.16 raw tables, gamma,\n"
-      "epsilon_bar and the bound, for firmware) and q_hat.h (the same as C99 macros, NAME_... upper-cased).\n"
-      "epsilon_bar follows --epsilon-bar (default: the true error;\n"
-      "--epsilon-bar bootstrap estimates it from the training data alone, as a deployment must).\n"
-      "  --agent-episodes N   (default 5)\n"
-      "  --namespace NAME     the C++ header's namespace and the C header's macro prefix (default bdd_export)\n%s",
-      {{"detect-steps", "attack", "arith", "mode", "alpha", "sigma", "epoch-length", "adversary-episodes",
-        "detect-explore"},
-       "it trains the agent and exports Q-hat; nothing is detected"});
+  const auto parsed = experiment_command(argc, argv, {"namespace"}, help::train,
+                                         {{"detect-steps", "attack", "arith", "mode", "alpha", "sigma", "epoch-length",
+                                           "adversary-episodes", "detect-explore"},
+                                          "it trains the agent and exports Q-hat; nothing is detected"});
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
   experiment_config c = read_config(a);
