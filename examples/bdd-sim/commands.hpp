@@ -1,22 +1,14 @@
 // SPDX-License-Identifier: MIT
-// examples/bdd-sim/commands.hpp -- the subcommands, one file each (examples/bdd-sim/NAME.cpp).
+// examples/bdd-sim/commands.hpp -- the subcommands, one file each (examples/bdd-sim/NAME.cpp; merge
+// in heatmap.cpp). main.cpp's table names each with its summary.
 #ifndef BDD_SIM_COMMANDS_HPP
 #define BDD_SIM_COMMANDS_HPP
 
 namespace cli {
-int cmd_single(int argc, char** argv);
-int cmd_heatmap(int argc, char** argv);
-int cmd_merge(int argc, char** argv);
-int cmd_theory(int argc, char** argv);
-int cmd_delay(int argc, char** argv);
-int cmd_roc(int argc, char** argv);
-int cmd_min_samples(int argc, char** argv);
-int cmd_epsilon(int argc, char** argv);
-int cmd_replay(int argc, char** argv);
-int cmd_train(int argc, char** argv);
-/// bdd-sim snapshot FILE: decodes a detector's snapshot (examples/bdd-sim/snapshot.cpp).
-int cmd_snapshot(int argc, char** argv);
-int cmd_mdp(int argc, char** argv);
+/// A subcommand: argv[1] is its name; returns the exit status (main() turns a usage_error into 2).
+using command = int(int argc, char** argv);
+command cmd_single, cmd_heatmap, cmd_merge, cmd_theory, cmd_delay, cmd_roc, cmd_min_samples, cmd_epsilon, cmd_replay,
+    cmd_train, cmd_snapshot, cmd_mdp;
 }  // namespace cli
 
 #endif

@@ -123,6 +123,17 @@ experiment_config read_config_at(const args& a, grid_point defaults) {
   return c;
 }
 
+std::optional<args> point_study_command(int argc, char** argv, std::initializer_list<const char*> extra,
+                                        const char* help, const char* why, point_streams& out,
+                                        std::uint64_t min_trials) {
+  std::optional<args> parsed = experiment_command(argc, argv, extra, help, {{"mode", "arith"}, why});
+  if (parsed) {
+    out.base = read_config_at(*parsed, {10, 2});
+    out.trials = parsed->count("trials", 200, min_trials, 1000000);
+  }
+  return parsed;
+}
+
 experiment_config read_config(const args& a) {
   experiment_config c;
   c.seed = a.count("seed", 1);

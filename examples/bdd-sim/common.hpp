@@ -5,6 +5,7 @@
 #define BDD_SIM_COMMON_HPP
 
 #include <bdd/sim/experiment.hpp>
+#include <bdd/sim/roc.hpp>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -29,6 +30,12 @@ struct not_taken {
 /// experiment_options (without `refused`'s), and returns nothing.
 std::optional<args> experiment_command(int argc, char** argv, std::initializer_list<const char*> extra,
                                        const char* help, const not_taken& refused = {});
+/// A study of the streams at one grid point (roc, min-samples): experiment_command with --mode and
+/// --arith refused for `why` (a study runs its own modes, in double); then `out` gets the point
+/// (default t_a = 10, t_b = 2) and --trials (default 200, at least `min_trials`).
+std::optional<args> point_study_command(int argc, char** argv, std::initializer_list<const char*> extra,
+                                        const char* help, const char* why, bdd::sim::point_streams& out,
+                                        std::uint64_t min_trials);
 /// The experiment configuration from those options (a usage_error names the flag on a bad value).
 bdd::sim::experiment_config read_config(const args& a);
 /// The agent's and the adversary's episode counts of a subcommand that runs at one grid point.

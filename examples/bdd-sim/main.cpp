@@ -17,7 +17,7 @@ namespace {
 // The subcommands: the top-level usage lists them in this order, and run() dispatches by name.
 struct subcommand {
   const char* name;
-  int (*run)(int argc, char** argv);
+  cli::command* run;
   const char* summary;  // the usage line after the name
 };
 constexpr subcommand subcommands[] = {

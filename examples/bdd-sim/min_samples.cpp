@@ -18,13 +18,11 @@ namespace cli {
 using namespace bdd::sim;
 
 int cmd_min_samples(int argc, char** argv) {
-  const auto parsed = experiment_command(argc, argv, {"trials", "min-samples"}, help::min_samples,
-                                         {{"mode", "arith"}, "it runs paper and sequential mode, in double"});
+  min_samples_request rq;
+  const auto parsed = point_study_command(argc, argv, {"trials", "min-samples"}, help::min_samples,
+                                          "it runs paper and sequential mode, in double", rq, 1);
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
-  min_samples_request rq;
-  rq.base = read_config_at(a, {10, 2});
-  rq.trials = a.count("trials", 200, 1, 1000000);
   for (const std::size_t m : a.list("min-samples", {1, 10, 100, 300, 1000, 3000, 10000})) {
     if (m == 0) throw usage_error{"--min-samples: every value at least 1"};
     rq.min_samples.push_back(m);

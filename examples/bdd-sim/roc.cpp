@@ -36,13 +36,11 @@ double mean(const std::vector<double>& v) {
 }  // namespace
 
 int cmd_roc(int argc, char** argv) {
-  const auto parsed = experiment_command(argc, argv, {"trials", "false-alarm"}, help::roc,
-                                         {{"mode", "arith"}, "it runs every mode, in double"});
+  roc_request rq;
+  const auto parsed =
+      point_study_command(argc, argv, {"trials", "false-alarm"}, help::roc, "it runs every mode, in double", rq, 2);
   if (!parsed) return 0;  // --help
   const args& a = *parsed;
-  roc_request rq;
-  rq.base = read_config_at(a, {10, 2});
-  rq.trials = a.count("trials", 200, 2, 1000000);
   rq.false_alarm_rate = a.real("false-alarm", 0.05, 0.0, 0.5);
   const roc_study study = run_roc(rq);
 

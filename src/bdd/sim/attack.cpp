@@ -82,24 +82,20 @@ std::string attack_schedule::describe() const {
   return "?";
 }
 bool parse_attack(const std::string& text, attack_schedule& out, std::string& error) {
-  const auto parts = text_fields::split(text, ':');
-  attack_schedule s;
-  if (parts[0] == "none" && parts.size() == 1) {
-    s.type = attack_schedule::kind::none;
-  } else if (parts[0] == "sync" && parts.size() == 1) {
-    s.type = attack_schedule::kind::synchronous;
-  } else if (parts[0] == "async" && parts.size() == 2 && text_fields::parse_count(parts[1], s.lag)) {
-    s.type = attack_schedule::kind::asynchronous;
-  } else if (parts[0] == "intermittent" && (parts.size() == 2 || parts.size() == 3) &&
-             text_fields::parse_number(parts[1], s.fraction) && s.fraction >= 0.0 && s.fraction <= 1.0 &&
-             (parts.size() == 2 || (text_fields::parse_count(parts[2], s.period) && s.period > 0))) {
-    s.type = attack_schedule::kind::intermittent;
-  } else {
-    error = "--attack '" + text + "': expected none, sync, async:LAG or intermittent:NU[:PERIOD] with 0 <= NU <= 1";
-    return false;
-  }
-  out = s;
-  return true;
+  using kind = attack_schedule::kind;
+  using text_fields::parse_count, text_fields::parse_number, text_fields::spec_args;
+  constexpr auto lag = [](const spec_args& a, attack_schedule& s) { return parse_count(a[0], s.lag); };
+  constexpr auto share = [](const spec_args& a, attack_schedule& s) {
+    return parse_number(a[0], s.fraction) && s.fraction >= 0.0 && s.fraction <= 1.0 &&
+           (a.size() == 1 || (parse_count(a[1], s.period) && s.period > 0));
+  };
+  return text_fields::parse_spec<attack_schedule>(
+      "--attack", text,
+      {{"none", kind::none},
+       {"sync", kind::synchronous},
+       {"async", kind::asynchronous, 1, 1, lag},
+       {"intermittent", kind::intermittent, 1, 2, share}},
+      "expected none, sync, async:LAG or intermittent:NU[:PERIOD] with 0 <= NU <= 1", out, error);
 }
 
 }  // namespace bdd::sim

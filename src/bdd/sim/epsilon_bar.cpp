@@ -17,42 +17,32 @@
 namespace bdd::sim {
 
 double epsilon_bar_policy::apply(double true_epsilon) const {
-  switch (type) {
-    case kind::true_error:
-      return true_epsilon;
-    case kind::fixed:
-      return value;
-    case kind::multiple:
-      return value * true_epsilon;
-    case kind::bootstrap:
-      throw std::logic_error("epsilon_bar_policy::apply: a bootstrap needs the training data");
-  }
-  return true_epsilon;
+  if (type == kind::bootstrap) throw std::logic_error("epsilon_bar_policy::apply: a bootstrap needs the training data");
+  if (type == kind::fixed) return value;
+  return type == kind::multiple ? value * true_epsilon : true_epsilon;
 }
 bool parse_epsilon_bar(const std::string& text, epsilon_bar_policy& out, std::string& error) {
-  const auto parts = text_fields::split(text, ':');
-  epsilon_bar_policy p;
-  if (parts[0] == "true" && parts.size() == 1) {
-    p.type = epsilon_bar_policy::kind::true_error;
-  } else if ((parts[0] == "fixed" || parts[0] == "multiple") && parts.size() == 2 &&
-             text_fields::parse_number(parts[1], p.value) && p.value >= 0.0) {
-    p.type = parts[0] == "fixed" ? epsilon_bar_policy::kind::fixed : epsilon_bar_policy::kind::multiple;
-  } else if (parts[0] == "bootstrap" && parts.size() <= 3) {
-    p.type = epsilon_bar_policy::kind::bootstrap;
+  using kind = epsilon_bar_policy::kind;
+  using text_fields::parse_count, text_fields::parse_number, text_fields::spec_args;
+  constexpr auto value = [](const spec_args& a, epsilon_bar_policy& p) {
+    return parse_number(a[0], p.value) && p.value >= 0.0;
+  };
+  constexpr auto resampling = [](const spec_args& a, epsilon_bar_policy& p) {
     p.value = 0.9;
     std::uint64_t b = 20;
-    if ((parts.size() >= 2 && (!text_fields::parse_count(parts[1], b) || b < 2 || b > 100000)) ||
-        (parts.size() == 3 && (!text_fields::parse_number(parts[2], p.value) || p.value <= 0.0 || p.value > 1.0))) {
-      error = "--epsilon-bar '" + text + "': bootstrap[:B[:QUANTILE]] takes 2 <= B <= 100000 and 0 < QUANTILE <= 1";
-      return false;
-    }
+    if (!a.empty() && (!parse_count(a[0], b) || b < 2 || b > 100000)) return false;
+    if (a.size() == 2 && (!parse_number(a[1], p.value) || p.value <= 0.0 || p.value > 1.0)) return false;
     p.resamples = static_cast<std::size_t>(b);
-  } else {
-    error = "--epsilon-bar '" + text + "': expected true, fixed:X, multiple:K (X, K >= 0) or bootstrap[:B[:QUANTILE]]";
-    return false;
-  }
-  out = p;
-  return true;
+    return true;
+  };
+  return text_fields::parse_spec<epsilon_bar_policy>(
+      "--epsilon-bar", text,
+      {{"true", kind::true_error},
+       {"fixed", kind::fixed, 1, 1, value},
+       {"multiple", kind::multiple, 1, 1, value},
+       {"bootstrap", kind::bootstrap, 0, 2, resampling,
+        "bootstrap[:B[:QUANTILE]] takes 2 <= B <= 100000 and 0 < QUANTILE <= 1"}},
+      "expected true, fixed:X, multiple:K (X, K >= 0) or bootstrap[:B[:QUANTILE]]", out, error);
 }
 
 double epsilon_bar_for(const experiment_config& config, const q_learner& learner, double true_epsilon,

@@ -40,19 +40,15 @@ double sigma_bound(const finite_mdp& mdp, const std::vector<double>& q_hat) {
 }
 
 bool parse_noise(const std::string& text, reward_noise& out, std::string& error) {
-  const auto parts = text_fields::split(text, ':');
-  reward_noise n;
-  if (parts[0] == "none" && parts.size() == 1) {
-    n.type = reward_noise::kind::none;
-  } else if ((parts[0] == "gaussian" || parts[0] == "cauchy") && parts.size() == 2 &&
-             text_fields::parse_number(parts[1], n.scale) && n.scale >= 0.0) {
-    n.type = parts[0] == "gaussian" ? reward_noise::kind::gaussian : reward_noise::kind::cauchy;
-  } else {
-    error = "--reward-noise '" + text + "': expected none, gaussian:SIGMA or cauchy:SCALE with a scale >= 0";
-    return false;
-  }
-  out = n;
-  return true;
+  using kind = reward_noise::kind;
+  using text_fields::spec_args;
+  constexpr auto scale = [](const spec_args& a, reward_noise& n) {
+    return text_fields::parse_number(a[0], n.scale) && n.scale >= 0.0;
+  };
+  return text_fields::parse_spec<reward_noise>(
+      "--reward-noise", text,
+      {{"none", kind::none}, {"gaussian", kind::gaussian, 1, 1, scale}, {"cauchy", kind::cauchy, 1, 1, scale}},
+      "expected none, gaussian:SIGMA or cauchy:SCALE with a scale >= 0", out, error);
 }
 
 }  // namespace bdd::sim

@@ -84,11 +84,16 @@ const char* to_string(roc_detector d);
 inline constexpr double roc_scale_min = 0x1p-10, roc_scale_max = 0x1p10;
 inline constexpr int roc_bisection_steps = 14;
 
-struct roc_request {
+/// The streams the ROC and min_samples studies score: the heatmap's trials at one grid point, each
+/// trial's clean and attacked run recorded once and read in double.
+struct point_streams {
   experiment_config base;  ///< one grid point: agent and adversary episodes, t_c, the attack
   std::uint64_t trials = 200;
+  unsigned threads = 0;  ///< 0: all cores
+};
+
+struct roc_request : point_streams {
   double false_alarm_rate = 0.05;  ///< the rate each detector's operating point is set for
-  unsigned threads = 0;            ///< 0: all cores
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
 };
 
@@ -117,12 +122,9 @@ roc_study run_roc(const roc_request& request);
 
 /// How min_samples (the latch's first test) trades false alarms against detection: for each value,
 /// the share of clean and attacked streams on which the latched alarm fires by t_c, in paper and in
-/// sequential mode, on the streams run_roc reads.
-struct min_samples_request {
-  experiment_config base;  ///< one grid point (its mode is not read: both modes run)
-  std::uint64_t trials = 200;
+/// sequential mode, on the streams run_roc reads (base's mode is not read: both modes run).
+struct min_samples_request : point_streams {
   std::vector<std::uint64_t> min_samples;  ///< each at least 1
-  unsigned threads = 0;
 };
 struct min_samples_row {
   detection_mode mode{};

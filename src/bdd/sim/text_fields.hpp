@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,46 @@ inline std::vector<std::string> split(const std::string& text, char sep) {
     if (at == std::string::npos) return parts;
     start = at + 1;
   }
+}
+
+/// A SPEC's arguments: the fields after its kind ("async:5000" -> {"5000"}).
+using spec_args = std::vector<std::string>;
+
+/// One form a SPEC can take: its name (the text before the first ':'), the kind it selects (T's
+/// `type`), how many arguments follow, and what reads them into the value (nullptr: none follow;
+/// false: an argument is not valid). `invalid` is the message for arguments read() refuses;
+/// nullptr: the parser's `expected`.
+template <typename T>
+struct spec_form {
+  const char* name;
+  decltype(T::type) kind;
+  std::size_t min_args = 0, max_args = 0;
+  bool (*read)(const spec_args& args, T& value) = nullptr;
+  const char* invalid = nullptr;
+};
+
+/// Reads `text` as the first of `forms` whose name and argument count it has. On success writes
+/// `out`; otherwise sets `error` to "FLAG 'TEXT': <why>" and leaves `out` as it was.
+template <typename T>
+bool parse_spec(const char* flag, const std::string& text, std::initializer_list<spec_form<T>> forms,
+                const char* expected, T& out, std::string& error) {
+  spec_args args = split(text, ':');
+  const std::string name = args.front();
+  args.erase(args.begin());
+  const char* why = expected;
+  for (const spec_form<T>& form : forms) {
+    if (name != form.name || args.size() < form.min_args || args.size() > form.max_args) continue;
+    T value{};
+    value.type = form.kind;
+    if (form.read == nullptr || form.read(args, value)) {
+      out = value;
+      return true;
+    }
+    if (form.invalid != nullptr) why = form.invalid;
+    break;
+  }
+  error = std::string(flag) + " '" + text + "': " + why;
+  return false;
 }
 
 }  // namespace bdd::sim::text_fields
