@@ -92,7 +92,7 @@ TEST_CASE_TEMPLATE("detector: a 2x2 example worked by hand", Value, float, doubl
   CHECK(verdict.x == 0);
   CHECK(verdict.u == 0);
   CHECK(verdict.sign == -1);
-  CHECK(test::to_double(verdict.max_abs_mean) == 0.5);
+  CHECK(test::to_double(verdict.statistic) == 0.5);
   CHECK(verdict.breach);  // 0.5 > 0.375
   CHECK(test::to_double(verdict.bound) == 0.375);
 }
@@ -124,7 +124,7 @@ TEST_CASE_TEMPLATE("detector: the pruning boundary T = t_c / (2NM) is pruned - o
     CHECK(kept.x == 0);
     CHECK(kept.u == 0);
     CHECK(kept.sign == 1);
-    CHECK(test::to_double(kept.max_abs_mean) == 1.0);
+    CHECK(test::to_double(kept.statistic) == 1.0);
   }
   SUBCASE("a visit elsewhere keeps it pruned: 8*2 <= 17") {
     REQUIRE(d.update(1, 1, v<Value>(0.0), 1) == status::ok);
@@ -173,7 +173,7 @@ TEST_CASE("detector: no kept cell gives an empty verdict") {
   CHECK(empty.x == bdd::no_cell);
   CHECK(empty.u == bdd::no_cell);
   CHECK(empty.sign == 0);
-  CHECK(empty.max_abs_mean == 0.0);
+  CHECK(empty.statistic == 0.0);
   CHECK(empty.samples == 0);
 }
 
@@ -249,7 +249,7 @@ TEST_CASE_TEMPLATE("detector: agrees with a plain double reference on random str
         REQUIRE(std::fabs(test::to_double(d.mean(i / stream_maker::m, i % stream_maker::m)) - ref.mean(i)) <= tol);
       }
       if (want.cell == bdd::no_cell) continue;
-      CHECK(std::fabs(test::to_double(got.max_abs_mean) - want.max_abs_mean) <= tol);
+      CHECK(std::fabs(test::to_double(got.statistic) - want.max_abs_mean) <= tol);
       if (want.max_abs_mean - want.second > 2 * tol) CHECK(got.x * stream_maker::m + got.u == want.cell);
       if (std::fabs(want.max_abs_mean - ref.bound()) > tol + bound_error) {
         ++decided;
@@ -289,7 +289,7 @@ TEST_CASE_TEMPLATE("detector: the latched alarm equals check() after every sampl
         CHECK(first_record.x == now.x);
         CHECK(first_record.u == now.u);
         CHECK(first_record.sign == now.sign);
-        CHECK(test::to_double(first_record.statistic) == test::to_double(now.max_abs_mean));
+        CHECK(test::to_double(first_record.statistic) == test::to_double(now.statistic));
         CHECK(test::to_double(first_record.threshold) == test::to_double(now.threshold));
         at_warm_up_end += t == min_samples && min_samples > 1 ? 1 : 0;
       }
@@ -452,7 +452,7 @@ TEST_CASE("detector<q16_16>: the int64 sum at the extreme of its bit budget neit
   const auto verdict = d.check();  // |D| vs xi*T and the cross products run at their limits (UBSan watches)
   CHECK(verdict.breach);
   CHECK(verdict.sign == -1);
-  CHECK(verdict.max_abs_mean == q16_16::max());  // |mean| = 3 * big saturates when reported
+  CHECK(verdict.statistic == q16_16::max());  // |mean| = 3 * big saturates when reported
   CHECK(d.update(0, 0, q16_16::from_raw(big), 1) == status::count_saturated);
   static_assert(static_cast<test::u128>(D::max_visits) * 3u * static_cast<unsigned>(q16_16::raw_max) <=
                 static_cast<test::u128>(std::numeric_limits<std::int64_t>::max()));
@@ -651,7 +651,7 @@ TEST_CASE(
     REQUIRE(from_raw.update(x, u, r, xn) == from_double.update(x, u, r, xn));
     REQUIRE(from_raw.breached() == from_double.breached());
   }
-  CHECK(from_raw.check().max_abs_mean == from_double.check().max_abs_mean);
+  CHECK(from_raw.check().statistic == from_double.check().statistic);
   // validated like the others, and a refusal changes nothing
   const auto samples = from_raw.samples();
   std::int32_t bad_q[3][2] = {{0, 0}, {0, q16_16::raw_nan}, {0, 0}};
@@ -784,7 +784,7 @@ TEST_CASE("detector: sequential check() reports the breaching cell of the larges
   const auto v = d.check();
   REQUIRE(v.breach);
   CHECK(v.x == 1);
-  CHECK(v.max_abs_mean == 3.0);
+  CHECK(v.statistic == 3.0);
 }
 
 TEST_CASE("detector: the warm-up's end prunes at t_c = min_samples - a cell kept earlier but pruned then is no alarm") {

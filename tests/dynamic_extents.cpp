@@ -66,7 +66,7 @@ void require_same_verdict(const A& a, const B& b) {
   REQUIRE(a.sign == b.sign);
   REQUIRE(a.cells_kept == b.cells_kept);
   REQUIRE(a.samples == b.samples);
-  REQUIRE(test::same_bits(a.max_abs_mean, b.max_abs_mean));
+  REQUIRE(test::same_bits(a.statistic, b.statistic));
   REQUIRE(test::same_bits(a.bound, b.bound));
   REQUIRE(test::same_bits(a.threshold, b.threshold));
 }

@@ -327,7 +327,7 @@ TEST_CASE_TEMPLATE("epoch detector: reset() continues as a detector configured a
              test::same_bits(ra.threshold, rb.threshold)));
     const auto va = used.check(), vb = fresh.check();
     REQUIRE((va.breach == vb.breach && va.x == vb.x && va.u == vb.u && va.samples == vb.samples &&
-             test::same_bits(va.max_abs_mean, vb.max_abs_mean)));
+             test::same_bits(va.statistic, vb.statistic)));
     REQUIRE(bdd::save_snapshot(used, a, sizeof a) == bdd::snapshot_status::ok);
     REQUIRE(bdd::save_snapshot(fresh, b, sizeof b) == bdd::snapshot_status::ok);
     REQUIRE(std::memcmp(a, b, sizeof a) == 0);

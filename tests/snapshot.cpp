@@ -143,7 +143,7 @@ void run_interrupted(std::uint64_t seed) {
     REQUIRE(a.sign == b.sign);
     REQUIRE(a.cells_kept == b.cells_kept);
     REQUIRE(a.samples == b.samples);
-    REQUIRE(test::same_bits(a.max_abs_mean, b.max_abs_mean));
+    REQUIRE(test::same_bits(a.statistic, b.statistic));
     REQUIRE(test::same_bits(a.threshold, b.threshold));
     REQUIRE(steady.breached() == running->breached());
     REQUIRE(steady.alarm().sample == running->alarm().sample);

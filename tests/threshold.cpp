@@ -177,7 +177,7 @@ TEST_CASE_TEMPLATE("sequential mode: the O(1) latch equals a full check after ev
         CHECK(d.alarm().x == now.x);
         CHECK(d.alarm().u == now.u);
         CHECK(d.alarm().threshold == now.threshold);
-        CHECK(d.alarm().statistic == now.max_abs_mean);
+        CHECK(d.alarm().statistic == now.statistic);
         CHECK(test::to_double(d.alarm().statistic) > test::to_double(d.alarm().threshold) - 1e-4);
       }
     }

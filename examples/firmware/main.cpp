@@ -129,7 +129,7 @@ bdd::verdict<typename Detector::value_type> consistent_check(const Detector& d) 
 template <typename Monitor>
 bool matches_host(const Monitor& d, const bdd::verdict<bdd::q16_16>& v, const bdd_firmware_data::expected_q16& want) {
   return v.breach == want.breach && v.x == want.x && v.u == want.u && v.sign == want.sign &&
-         v.max_abs_mean.raw() == want.max_abs_mean_raw && v.cells_kept == want.cells_kept &&
+         v.statistic.raw() == want.statistic_raw && v.cells_kept == want.cells_kept &&
          snapshot_matches_host(d, want.snapshot_crc);
 }
 
@@ -139,10 +139,10 @@ bool run_q16(const char* name, const bdd_firmware_data::transition (&tr)[bdd_fir
   const auto v = consistent_check(q16_detector);
   const bool ok = fed && matches_host(q16_detector, v, want);
   put_verdict("q16_16 ", name, v);
-  put(" max_abs_mean_raw=");
-  put_int(v.max_abs_mean.raw());
+  put(" statistic_raw=");
+  put_int(v.statistic.raw());
   put(" host=");
-  put_int(want.max_abs_mean_raw);
+  put_int(want.statistic_raw);
   put(ok ? " ok\n" : " MISMATCH\n");
   flush();
   return ok;
@@ -167,13 +167,13 @@ bool run_f32(const char* name, const bdd_firmware_data::transition (&tr)[bdd_fir
              const bdd_firmware_data::expected_f32& want) {
   const bool fed = replay(f32_detector, tr, [](unsigned r) { return static_cast<float>(r); });
   const auto v = f32_detector.check();
-  const float err = relative_error(v.max_abs_mean, want.max_abs_mean);
+  const float err = relative_error(v.statistic, want.statistic);
   const bool ok = fed && v.breach == want.breach && v.x == want.x && v.u == want.u && v.sign == want.sign &&
                   v.cells_kept == want.cells_kept && err <= 1e-6f;
   put_verdict("float  ", name, v);
-  put(" max_abs_mean*1e6=");
-  put_int(static_cast<long long>(v.max_abs_mean * 1e6f));
-  put(v.max_abs_mean == want.max_abs_mean ? " (bit-identical to host)" : " (within 1e-6 of host)");
+  put(" statistic*1e6=");
+  put_int(static_cast<long long>(v.statistic * 1e6f));
+  put(v.statistic == want.statistic ? " (bit-identical to host)" : " (within 1e-6 of host)");
   put(ok ? " ok\n" : " MISMATCH\n");
   flush();
   return ok;
@@ -211,8 +211,8 @@ bool restore_and_finish() {
   put("after reset: restore=");
   put(bdd::to_string(restored));
   put_verdict(" q16_16 ", "spoofed", v);
-  put(" max_abs_mean_raw=");
-  put_int(v.max_abs_mean.raw());
+  put(" statistic_raw=");
+  put_int(v.statistic.raw());
   put(ok ? " same verdict and snapshot as the host ok\n" : " MISMATCH\n");
   flush();
   return ok;

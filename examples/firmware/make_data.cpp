@@ -118,24 +118,24 @@ int main(int argc, char** argv) {
     }
     o << "};\n";
   }
-  o << "\nstruct expected_q16 {\n  bool breach;\n  unsigned x, u;\n  int sign;\n  std::int32_t max_abs_mean_raw;\n  "
+  o << "\nstruct expected_q16 {\n  bool breach;\n  unsigned x, u;\n  int sign;\n  std::int32_t statistic_raw;\n  "
        "unsigned cells_kept;\n  std::uint32_t snapshot_crc;  // the CRC-32 ending the detector's snapshot "
        "afterwards\n};\n"
-       "struct expected_f32 {\n  bool breach;\n  unsigned x, u;\n  int sign;\n  float max_abs_mean;\n  unsigned "
+       "struct expected_f32 {\n  bool breach;\n  unsigned x, u;\n  int sign;\n  float statistic;\n  unsigned "
        "cells_kept;\n};\n";
   for (const auto* tr : {&clean, &spoofed}) {
     const char* name = tr == &clean ? "clean" : "spoofed";
     const auto vq = verdict_of<bdd::q16_16>(qd, mdp.gamma, epsilon, *tr);
     const auto vf = verdict_of<float>(qd, mdp.gamma, epsilon, *tr);
     char fbuf[48];
-    std::snprintf(fbuf, sizeof fbuf, "%.9gf", static_cast<double>(vf.max_abs_mean));
+    std::snprintf(fbuf, sizeof fbuf, "%.9gf", static_cast<double>(vf.statistic));
     o << "inline constexpr expected_q16 " << name << "_q16 = {" << (vq.breach ? "true" : "false") << ", " << vq.x
-      << ", " << vq.u << ", " << vq.sign << ", " << vq.max_abs_mean.raw() << ", " << vq.cells_kept << ", "
+      << ", " << vq.u << ", " << vq.sign << ", " << vq.statistic.raw() << ", " << vq.cells_kept << ", "
       << snapshot_crc_of(qd, mdp.gamma, epsilon, *tr) << "u};\n";
     o << "inline constexpr expected_f32 " << name << "_f32 = {" << (vf.breach ? "true" : "false") << ", " << vf.x
       << ", " << vf.u << ", " << vf.sign << ", " << fbuf << ", " << vf.cells_kept << "};\n";
     std::printf("%s: q16 breach=%d cell=(%zu,%zu) raw=%d; float breach=%d |mean|=%s\n", name, vq.breach, vq.x, vq.u,
-                vq.max_abs_mean.raw(), vf.breach, fbuf);
+                vq.statistic.raw(), vf.breach, fbuf);
   }
   o << "\n}  // namespace bdd_firmware_data\n\n#endif\n";
   if (!write_text_file(dir + "/trajectories.hpp", o.str(), error)) {

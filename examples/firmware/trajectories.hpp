@@ -520,7 +520,7 @@ struct expected_q16 {
   bool breach;
   unsigned x, u;
   int sign;
-  std::int32_t max_abs_mean_raw;
+  std::int32_t statistic_raw;
   unsigned cells_kept;
   std::uint32_t snapshot_crc;  // the CRC-32 ending the detector's snapshot afterwards
 };
@@ -528,7 +528,7 @@ struct expected_f32 {
   bool breach;
   unsigned x, u;
   int sign;
-  float max_abs_mean;
+  float statistic;
   unsigned cells_kept;
 };
 inline constexpr expected_q16 clean_q16 = {false, 2, 2, 1, 16636, 12, 1192538708u};

@@ -122,7 +122,7 @@ typedef struct bdd_sequential_options {
 
 typedef struct bdd_verdict {
   bool breach;
-  double max_abs_mean; /* |D/T| of the reported cell (0 if none kept) */
+  double statistic;    /* |D/T| of the reported cell (0 if none kept), as in bdd_alarm */
   size_t x, u;         /* the reported cell; SIZE_MAX if none kept */
   int sign;
   size_t cells_kept;
@@ -144,7 +144,7 @@ typedef struct bdd_alarm {
 /* The same with Q16.16 values as raw int32_t (value * 65536). */
 typedef struct bdd_verdict_q16 {
   bool breach;
-  int32_t max_abs_mean;
+  int32_t statistic;
   size_t x, u;
   int sign;
   size_t cells_kept;

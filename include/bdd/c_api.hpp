@@ -178,7 +178,7 @@ struct c_family {
     const auto v = m->check();
     Out r{};
     r.breach = v.breach;
-    r.max_abs_mean = convert(v.max_abs_mean);
+    r.statistic = convert(v.statistic);
     r.x = v.x;
     r.u = v.u;
     r.sign = v.sign;

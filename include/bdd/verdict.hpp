@@ -20,7 +20,7 @@ struct verdict {
   bool breach = false;  ///< some kept cell is over its threshold (decided without division)
   /// |D/T| of the reported cell, rounded to Value (0 if none kept). The reported cell is the
   /// breaching cell with the largest |D/T| or, without a breach, the kept cell with the largest |D/T|.
-  Value max_abs_mean{};
+  Value statistic{};
   std::size_t x = no_cell;  ///< the reported cell (no_cell if none kept)
   std::size_t u = no_cell;
   int sign = 0;  ///< sign of that cell's mean D/T: +1, -1, or 0

@@ -248,7 +248,7 @@ TEST_CASE("C API: raw Q16.16 observers report the C++ detector's raw values") {
   REQUIRE(bdd_q16_sequential_alarm_raw(d, &a) == BDD_OK);
   CHECK(v.threshold == c.check().threshold.raw());
   CHECK(v.bound == c.check().bound.raw());
-  CHECK(v.max_abs_mean == c.check().max_abs_mean.raw());
+  CHECK(v.statistic == c.check().statistic.raw());
   CHECK(v.threshold != v.bound);
   CHECK(a.raised == c.breached());
   CHECK(a.statistic == c.alarm().statistic.raw());

@@ -160,7 +160,7 @@ class harness {
       const auto a = d_.alarm();
       FUZZ_CHECK(a.sample == d_.samples());
       FUZZ_CHECK(a.x == v.x && a.u == v.u && a.sign == v.sign);
-      FUZZ_CHECK(traits::to_double(a.statistic) == traits::to_double(v.max_abs_mean));
+      FUZZ_CHECK(traits::to_double(a.statistic) == traits::to_double(v.statistic));
     }
     if (breached_before) {  // frozen at the first alarm, while its record is completed and after
       const auto a = d_.alarm();

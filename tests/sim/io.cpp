@@ -109,7 +109,7 @@ TEST_CASE("replay's verdict equals the in-process detector's on the same traject
       for (const auto& t : records) (void)detector.update(t.x, t.u, traits::from_double(t.r), t.x_next);
       const auto v = detector.check();
       CHECK(r.verdict.raised == v.breach);
-      CHECK(r.verdict.statistic == traits::to_double(v.max_abs_mean));
+      CHECK(r.verdict.statistic == traits::to_double(v.statistic));
       CHECK(r.verdict.x == v.x);
       CHECK(r.verdict.u == v.u);
       CHECK(r.cells_kept == v.cells_kept);

@@ -215,7 +215,7 @@ TEST_CASE("shaped monitors: the library's run-time shape gives the bdd::detector
     CHECK(direct.breached());
     CHECK(shaped->breached() == direct.breached());
     CHECK(shaped->alarm().sample == direct.alarm().sample);
-    CHECK(shaped->check().max_abs_mean == direct.check().max_abs_mean);
+    CHECK(shaped->check().statistic == direct.check().statistic);
     std::vector<std::uint8_t> bytes(bdd::snapshot_size<decltype(direct)>);
     REQUIRE(bdd::save_snapshot(direct, bytes.data(), bytes.size()) == bdd::snapshot_status::ok);
     CHECK(shaped->save() == bytes);

@@ -45,7 +45,7 @@ inline verdict<Value> detector<States, Actions, Value, Threshold>::check_bank(co
   const std::size_t shown = best_breach != no_cell ? best_breach : best;
   if (shown != no_cell) {
     const accumulator_type sum = deviation(b, shown);
-    v.max_abs_mean = traits::abs(traits::mean(sum, b.visits[shown]));
+    v.statistic = traits::abs(traits::mean(sum, b.visits[shown]));
     v.sign = traits::sign(sum);
     v.x = shown / action_count();
     v.u = shown % action_count();

@@ -150,7 +150,7 @@ void conclude(const Monitor& d, detection_outcome& out) {
   out.latched = d.breached();
   out.alarm_sample = d.breached() ? d.alarm_sample() : 0;
   out.threshold = as_double(v.threshold);
-  out.max_abs_mean = as_double(v.max_abs_mean);
+  out.max_abs_mean = as_double(v.statistic);
   out.x = v.x;
   out.u = v.u;
   out.sign = v.sign;
@@ -279,7 +279,7 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     const std::uint32_t next = transition(at, attacked ? attacked_walk : *truth_walk, g);
     if (t + 1 == next_trace_at) {
       out.trace_time.push_back(t + 1);
-      out.trace_max.push_back(as_double(d.check().max_abs_mean));
+      out.trace_max.push_back(as_double(d.check().statistic));
       ++next_trace;
       next_trace_at = next_trace < trace_at.size() ? trace_at[next_trace] : ~std::uint64_t{0};
     }

@@ -36,8 +36,7 @@ bool run(const q_table& q, const std::vector<transition_record>& records, double
   for (const auto& t : records) (void)d->update(t.x, t.u, traits::from_double(t.r), t.x_next);
   out.snapshot = d->save();
   const auto v = d->check();
-  out.verdict = {
-      v.breach, v.samples, v.x, v.u, v.sign, traits::to_double(v.max_abs_mean), traits::to_double(v.threshold)};
+  out.verdict = {v.breach, v.samples, v.x, v.u, v.sign, traits::to_double(v.statistic), traits::to_double(v.threshold)};
   out.cells_kept = v.cells_kept;
   out.bound = traits::to_double(v.bound);
   for (std::uint8_t s = 1; s < bdd::status_count; ++s) {
