@@ -92,27 +92,13 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   /// borrows them (table_storage::borrowed), Q-hat and gamma * V-hat.
   template <bool D = dynamic, typename = std::enable_if_t<D>>
   static constexpr std::size_t storage_bytes(std::size_t n_states, std::size_t n_actions,
-                                             table_storage tables = table_storage::in_buffer) noexcept {
-    if (!shape::valid(n_states, n_actions)) return 0;
-    detail::storage_layout layout;
-    lay_out(layout, n_states, n_actions, tables, nullptr, nullptr);
-    return layout.used();
-  }
+                                             table_storage tables = table_storage::in_buffer) noexcept;
   /// Gives a run-time detector its shape and storage: `bytes` at `storage` (at least
   /// storage_bytes(states, actions, tables), aligned to storage_alignment), which it clears. The
   /// detector is then unconfigured, its refusal counts zero. A refusal changes nothing.
   template <bool D = dynamic, typename = std::enable_if_t<D>>
   storage_status init(std::size_t n_states, std::size_t n_actions, void* storage, std::size_t bytes,
-                      table_storage tables = table_storage::in_buffer) noexcept {
-    const storage_status s = detail::check_storage(shape::valid(n_states, n_actions), storage, bytes,
-                                                   storage_bytes(n_states, n_actions, tables));
-    if (s != storage_status::ok) return s;
-    detail::storage_layout layout{static_cast<unsigned char*>(storage)};
-    lay_out(layout, n_states, n_actions, tables, this, &bank_);
-    this->set(n_states, n_actions);
-    unconfigure();
-    return storage_status::ok;
-  }
+                      table_storage tables = table_storage::in_buffer) noexcept;
   /// Whether the detector reads Q-hat and gamma * V-hat where the caller keeps them (a run-time shape
   /// initialised with table_storage::borrowed).
   bool borrows_tables() const noexcept {
@@ -383,34 +369,15 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
     add_to_cell(b, i, r, x_next);
     if (b.clock.count_sample()) (void)test_cell(b, i);
   }
+  // ---- the latch's schedule (defined in detail/detector_warm_up_end.hpp) -------------------------
   // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
-  void restart(bank_type& b) noexcept {
-    for (std::size_t i = 0; i < cell_count(); ++i) {
-      b.sums[i] = accumulator_type{};
-      b.visits[i] = 0;
-    }
-    b.alarm = {};
-    if (&b == &bank_) clear_warm_up_end();
-    resume(b, 0);
-  }
+  void restart(bank_type& b) noexcept;
   // The t_c of the latch's first test: max(min_samples, 1).
-  std::uint64_t first_test_at() const noexcept { return min_samples_ > 1 ? min_samples_ : 1; }
-  // The first t_c of the warm-up's end: the last cells + 1 samples up to first_test_at() (from the
-  // first sample if the warm-up is shorter). The cursor's pass then ends a sample before the latch's
-  // first test, so that the call which may raise the alarm evaluates only its own cell.
-  std::uint64_t scan_from(std::uint64_t at) const noexcept { return at > cell_count() ? at - cell_count() : 1; }
-  // Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot): the
-  // latch tests from max(min_samples, 1) on, unless it has fired or the detector is unconfigured;
-  // for the detector's own bank, the warm-up's end is rebuilt from the cells.
-  void resume(bank_type& b, std::uint64_t t_c) noexcept {
-    const std::uint64_t at = first_test_at();
-    if (visit_limit_ == 0 || b.alarm.raised || at > never) {
-      b.clock.set(t_c, never, never, visit_limit_);
-    } else {
-      b.clock.set(t_c, scan_from(at), at, visit_limit_);
-    }
-    if (&b == &bank_ && at > 1) rebuild_warm_up_end(t_c);  // (at 1 there is no warm-up to end)
-  }
+  std::uint64_t first_test_at() const noexcept;
+  // The first t_c of the warm-up's end, the last cells + 1 samples up to `at` = first_test_at().
+  std::uint64_t scan_from(std::uint64_t at) const noexcept;
+  // Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot).
+  void resume(bank_type& b, std::uint64_t t_c) noexcept;
   Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept {
     if (!in_range(x, u) || b.visits[x * action_count() + u] == 0) return traits::nan();
     return traits::mean(deviation(b, x * action_count() + u), b.visits[x * action_count() + u]);

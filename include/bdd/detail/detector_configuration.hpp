@@ -212,6 +212,34 @@ inline void detector<States, Actions, Value, Threshold>::finish_configuration(Va
   reset();
 }
 
+// ---- a run-time shape's storage ---------------------------------------------------------------
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <bool D, typename>
+constexpr std::size_t detector<States, Actions, Value, Threshold>::storage_bytes(std::size_t n_states,
+                                                                                 std::size_t n_actions,
+                                                                                 table_storage tables) noexcept {
+  if (!shape::valid(n_states, n_actions)) return 0;
+  detail::storage_layout layout;
+  lay_out(layout, n_states, n_actions, tables, nullptr, nullptr);
+  return layout.used();
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <bool D, typename>
+inline storage_status detector<States, Actions, Value, Threshold>::init(std::size_t n_states, std::size_t n_actions,
+                                                                        void* storage, std::size_t bytes,
+                                                                        table_storage tables) noexcept {
+  const storage_status s = detail::check_storage(shape::valid(n_states, n_actions), storage, bytes,
+                                                 storage_bytes(n_states, n_actions, tables));
+  if (s != storage_status::ok) return s;
+  detail::storage_layout layout{static_cast<unsigned char*>(storage)};
+  lay_out(layout, n_states, n_actions, tables, this, &bank_);
+  this->set(n_states, n_actions);
+  unconfigure();
+  return storage_status::ok;
+}
+
 BDD_NAMESPACE_END
 
 #endif  // BDD_DETAIL_DETECTOR_CONFIGURATION_HPP

@@ -31,6 +31,50 @@
 
 BDD_NAMESPACE_BEGIN
 
+// ---- the latch's schedule: when the warm-up's end begins and the latch first tests ------------------
+
+// Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline void detector<States, Actions, Value, Threshold>::restart(bank_type& b) noexcept {
+  for (std::size_t i = 0; i < cell_count(); ++i) {
+    b.sums[i] = accumulator_type{};
+    b.visits[i] = 0;
+  }
+  b.alarm = {};
+  if (&b == &bank_) clear_warm_up_end();
+  resume(b, 0);
+}
+
+// The t_c of the latch's first test: max(min_samples, 1).
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline std::uint64_t detector<States, Actions, Value, Threshold>::first_test_at() const noexcept {
+  return min_samples_ > 1 ? min_samples_ : 1;
+}
+
+// The first t_c of the warm-up's end: the last cells + 1 samples up to `at` = first_test_at() (from
+// the first sample if the warm-up is shorter). The cursor's pass then ends a sample before the
+// latch's first test, so that the call which may raise the alarm evaluates only its own cell.
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline std::uint64_t detector<States, Actions, Value, Threshold>::scan_from(std::uint64_t at) const noexcept {
+  return at > cell_count() ? at - cell_count() : 1;
+}
+
+// Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot): the
+// latch tests from max(min_samples, 1) on, unless it has fired or the detector is unconfigured; for
+// the detector's own bank, the warm-up's end is rebuilt from the cells.
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline void detector<States, Actions, Value, Threshold>::resume(bank_type& b, std::uint64_t t_c) noexcept {
+  const std::uint64_t at = first_test_at();
+  if (visit_limit_ == 0 || b.alarm.raised || at > never) {
+    b.clock.set(t_c, never, never, visit_limit_);
+  } else {
+    b.clock.set(t_c, scan_from(at), at, visit_limit_);
+  }
+  if (&b == &bank_ && at > 1) rebuild_warm_up_end(t_c);  // (at 1 there is no warm-up to end)
+}
+
+// ---- the warm-up's end ---------------------------------------------------------------------------------
+
 // A sample counted from scan_from to latch_from, or one while an alarm raised at latch_from has its
 // record completed; its cell i is updated, `before` is its sum before. Per call: at most two cell
 // evaluations (this cell's and the cursor's), or two comparisons with the record's leader; no loop.
