@@ -22,7 +22,9 @@ foreach(file IN LISTS help_files)
   string(APPEND help_header "inline constexpr const char* ${name} = R\"help(${text})help\";\n")
 endforeach()
 string(APPEND help_header "}  // namespace cli::help\n#endif\n")
-file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/help_texts.hpp CONTENT "${help_header}" @ONLY)
+# Written as it is (no @VAR@ substitution), and copied over the header only when it changed.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/help_texts.hpp.new "${help_header}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/help_texts.hpp.new ${CMAKE_CURRENT_BINARY_DIR}/generated/help_texts.hpp COPYONLY)
 target_include_directories(bdd-sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 # Host generator of the firmware example's data (examples/firmware/*.hpp); a test checks that the

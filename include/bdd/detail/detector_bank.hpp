@@ -6,7 +6,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <type_traits>
 
 #include "bdd/config.hpp"
 #include "bdd/detail/sample_clock.hpp"

@@ -45,7 +45,6 @@ struct sample_clock : latch_offset<CapFolded> {
   /// A t_c the latch can never reach: t_c <= cells * max_visits < 2^63 (the detector asserts it, or
   /// for a run-time shape max_dynamic_cells keeps it).
   static constexpr std::uint64_t never = std::uint64_t{1} << 63;
-  static constexpr bool cap_folded = CapFolded;
   using latch_offset<CapFolded>::latch_after;
 
   /// t_c, the accepted transitions so far.
