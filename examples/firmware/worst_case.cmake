@@ -40,10 +40,9 @@ set(names "paper (warm-up, then armed)" "sequential" "epoch" "paper, the alarm a
           "paper, the alarm raised armed" "sequential, the alarm raised" "epoch, the alarm raised")
 set(report "| ${TARGET_NAME}, Q16.16, per update() call | table | calls | mean | max | max / mean | max / the mode's mean without an alarm |\n|---|---|---|---|---|---|---|\n")
 set(steady_mode 0 1 2 0 0 1 2)  # each scenario's mode, as its scenario without an alarm
-# The largest call over that mean, at most (hundredths): 4x, but for the alarm raised at the warm-up's
-# end, whose record is completed one comparison a call (an exact 64x32-bit cross product, and on the
-# M0+ no 32x32->64-bit multiply): 5x there (the measured ratios: docs/firmware-size.md).
-set(ratio_limit 400 400 400 500 400 400 400)
+# The largest call over that mean, at most (hundredths): 4x in every scenario, the calls that raise an
+# alarm or complete its record included (the measured ratios: docs/firmware-size.md).
+set(ratio_limit 400)
 include(${BOUNDS})
 foreach(mode 0 1 2 3 4 5 6)  # the scenarios of CMakeLists.txt's worst_scenarios, in order
   list(GET names ${mode} name)
@@ -72,9 +71,8 @@ foreach(mode 0 1 2 3 4 5 6)  # the scenarios of CMakeLists.txt's worst_scenarios
       set(failed "${failed}${TARGET_NAME} ${name} ${shape}: the largest update() call took ${max} instructions, above the bound ${bound}\n")
     endif()
     # The real-time contract (README): no call costs more than 4x the mode's mean call (see above).
-    list(GET ratio_limit ${mode} limit)
-    if(ratio_x100 GREATER limit)
-      bdd_hundredths(shown_limit ${limit})
+    if(ratio_x100 GREATER ratio_limit)
+      bdd_hundredths(shown_limit ${ratio_limit})
       set(failed "${failed}${TARGET_NAME} ${name} ${shape}: the largest update() call is ${ratio}x its mode's mean, above ${shown_limit}x\n")
     endif()
   endforeach()

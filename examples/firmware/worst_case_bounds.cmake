@@ -2,28 +2,28 @@
 # Upper bounds on the largest single update() call (worst_case.cmake), instructions, Q16.16: what was
 # measured (docs/performance.md) plus about 10%, so that a regression fails CI. No call is O(cells)
 # or transcendental: the largest are a bounded piece of work each (every one within 4x its mode's
-# mean without an alarm; 5x for the alarm raised at the warm-up's end, worst_case.cmake).
+# mean without an alarm, worst_case.cmake).
 #                                              measured  the largest call
 set(mps2-an386_worst_0_11x3_max 204)                # 185: paper: a call of the warm-up's end (two cell evaluations)
 set(mps2-an386_worst_0_32x4_max 206)                # 187: paper: a call of the warm-up's end (two cell evaluations)
-set(mps2-an386_worst_0_256x16_max 232)              # 211: paper: a call of the warm-up's end (two cell evaluations)
+set(mps2-an386_worst_0_256x16_max 226)              # 205: paper: a call of the warm-up's end (two cell evaluations)
 set(mps2-an386_worst_1_11x3_max 110)                # 100: sequential: its longest path (the test of a cell)
-set(mps2-an386_worst_1_32x4_max 110)                # 100: sequential: its longest path (the test of a cell)
-set(mps2-an386_worst_1_256x16_max 122)              # 111: sequential: its longest path (the test of a cell)
-set(mps2-an386_worst_2_11x3_max 937)                # 852: epoch: a step of the next table (one double division)
-set(mps2-an386_worst_2_32x4_max 939)                # 854: epoch: a step of the next table (one double division)
+set(mps2-an386_worst_1_32x4_max 109)                # 99: sequential: its longest path (the test of a cell)
+set(mps2-an386_worst_1_256x16_max 118)              # 107: sequential: its longest path (the test of a cell)
+set(mps2-an386_worst_2_11x3_max 939)                # 854: epoch: a step of the next table (one double division)
+set(mps2-an386_worst_2_32x4_max 942)                # 856: epoch: a step of the next table (one double division)
 set(mps2-an386_worst_2_256x16_max 957)              # 870: epoch: a step of the next table (one double division)
-set(microbit_worst_0_11x3_max 507)                  # 461: paper: a call of the warm-up's end (two cell evaluations)
-set(microbit_worst_0_32x4_max 492)                  # 447: paper: a call of the warm-up's end (two cell evaluations)
-set(microbit_worst_1_11x3_max 296)                  # 269: sequential: its longest path (the test of a cell)
+set(microbit_worst_0_11x3_max 502)                  # 456: paper: a call of the warm-up's end (two cell evaluations)
+set(microbit_worst_0_32x4_max 490)                  # 445: paper: a call of the warm-up's end (two cell evaluations)
+set(microbit_worst_1_11x3_max 292)                  # 265: sequential: its longest path (the test of a cell)
 set(microbit_worst_1_32x4_max 299)                  # 272: sequential: its longest path (the test of a cell)
 set(microbit_worst_2_11x3_max 1825)                 # 1659: epoch: a step of the next table (one double division)
 set(microbit_worst_2_32x4_max 1819)                 # 1654: epoch: a step of the next table (one double division)
 set(virt_worst_0_11x3_max 257)                      # 234: paper: a call of the warm-up's end (two cell evaluations)
 set(virt_worst_0_32x4_max 257)                      # 234: paper: a call of the warm-up's end (two cell evaluations)
-set(virt_worst_0_256x16_max 278)                    # 253: paper: a call of the warm-up's end (two cell evaluations)
-set(virt_worst_1_11x3_max 175)                      # 159: sequential: its longest path (the test of a cell)
-set(virt_worst_1_32x4_max 179)                      # 163: sequential: its longest path (the test of a cell)
+set(virt_worst_0_256x16_max 276)                    # 251: paper: a call of the warm-up's end (two cell evaluations)
+set(virt_worst_1_11x3_max 178)                      # 162: sequential: its longest path (the test of a cell)
+set(virt_worst_1_32x4_max 183)                      # 166: sequential: its longest path (the test of a cell)
 set(virt_worst_1_256x16_max 193)                    # 175: sequential: its longest path (the test of a cell)
 set(virt_worst_2_11x3_max 1304)                     # 1185: epoch: a step of the next table (one double division)
 set(virt_worst_2_32x4_max 1323)                     # 1203: epoch: a step of the next table (one double division)
@@ -31,32 +31,32 @@ set(virt_worst_2_256x16_max 1342)                   # 1220: epoch: a step of the
 # The scenarios that raise the alarm (worst_case.cpp WORST_ALARM 1 and 2).
 set(mps2-an386_worst_3_11x3_max 229)                # 208: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
 set(mps2-an386_worst_3_32x4_max 231)                # 210: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
-set(mps2-an386_worst_3_256x16_max 257)              # 234: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
+set(mps2-an386_worst_3_256x16_max 252)              # 229: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
 set(mps2-an386_worst_4_11x3_max 204)                # 185: paper: a call of the warm-up's end (the raising call is cheaper)
 set(mps2-an386_worst_4_32x4_max 206)                # 187: paper: a call of the warm-up's end (the raising call is cheaper)
-set(mps2-an386_worst_4_256x16_max 232)              # 211: paper: a call of the warm-up's end (the raising call is cheaper)
+set(mps2-an386_worst_4_256x16_max 226)              # 205: paper: a call of the warm-up's end (the raising call is cheaper)
 set(mps2-an386_worst_5_11x3_max 116)                # 105: sequential: the call that raises the alarm
-set(mps2-an386_worst_5_32x4_max 116)                # 105: sequential: the call that raises the alarm
-set(mps2-an386_worst_5_256x16_max 124)              # 113: sequential: the call that raises the alarm
-set(mps2-an386_worst_6_11x3_max 937)                # 852: epoch: a step of the next table (one double division)
-set(mps2-an386_worst_6_32x4_max 939)                # 854: epoch: a step of the next table (one double division)
+set(mps2-an386_worst_5_32x4_max 114)                # 104: sequential: the call that raises the alarm
+set(mps2-an386_worst_5_256x16_max 123)              # 112: sequential: the call that raises the alarm
+set(mps2-an386_worst_6_11x3_max 939)                # 854: epoch: a step of the next table (one double division)
+set(mps2-an386_worst_6_32x4_max 942)                # 856: epoch: a step of the next table (one double division)
 set(mps2-an386_worst_6_256x16_max 957)              # 870: epoch: a step of the next table (one double division)
-set(microbit_worst_3_11x3_max 667)                  # 606: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
-set(microbit_worst_3_32x4_max 660)                  # 600: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
-set(microbit_worst_4_11x3_max 514)                  # 467: paper: a call of the warm-up's end (the raising call is cheaper)
-set(microbit_worst_4_32x4_max 498)                  # 453: paper: a call of the warm-up's end (the raising call is cheaper)
-set(microbit_worst_5_11x3_max 377)                  # 343: sequential: the call that raises the alarm
-set(microbit_worst_5_32x4_max 387)                  # 352: sequential: the call that raises the alarm
+set(microbit_worst_3_11x3_max 563)                  # 512: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
+set(microbit_worst_3_32x4_max 556)                  # 505: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
+set(microbit_worst_4_11x3_max 508)                  # 462: paper: a call of the warm-up's end (the raising call is cheaper)
+set(microbit_worst_4_32x4_max 496)                  # 451: paper: a call of the warm-up's end (the raising call is cheaper)
+set(microbit_worst_5_11x3_max 292)                  # 265: sequential: the call that raises the alarm
+set(microbit_worst_5_32x4_max 299)                  # 272: sequential: the call that raises the alarm
 set(microbit_worst_6_11x3_max 1815)                 # 1650: epoch: a step of the next table (one double division)
 set(microbit_worst_6_32x4_max 1807)                 # 1643: epoch: a step of the next table (one double division)
-set(virt_worst_3_11x3_max 338)                      # 307: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
-set(virt_worst_3_32x4_max 350)                      # 318: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
-set(virt_worst_3_256x16_max 365)                    # 332: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
+set(virt_worst_3_11x3_max 279)                      # 254: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
+set(virt_worst_3_32x4_max 288)                      # 262: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
+set(virt_worst_3_256x16_max 307)                    # 279: paper: the raising call at the warm-up's end, or one completing its record (one comparison)
 set(virt_worst_4_11x3_max 260)                      # 236: paper: a call of the warm-up's end (the raising call is cheaper)
 set(virt_worst_4_32x4_max 260)                      # 236: paper: a call of the warm-up's end (the raising call is cheaper)
-set(virt_worst_4_256x16_max 278)                    # 253: paper: a call of the warm-up's end (the raising call is cheaper)
-set(virt_worst_5_11x3_max 314)                      # 285: sequential: the call that raises the alarm
-set(virt_worst_5_32x4_max 316)                      # 287: sequential: the call that raises the alarm
+set(virt_worst_4_256x16_max 276)                    # 251: paper: a call of the warm-up's end (the raising call is cheaper)
+set(virt_worst_5_11x3_max 205)                      # 186: sequential: the call that raises the alarm
+set(virt_worst_5_32x4_max 207)                      # 188: sequential: the call that raises the alarm
 set(virt_worst_5_256x16_max 217)                    # 197: sequential: the call that raises the alarm
 set(virt_worst_6_11x3_max 1299)                     # 1181: epoch: a step of the next table (one double division)
 set(virt_worst_6_32x4_max 1318)                     # 1198: epoch: a step of the next table (one double division)

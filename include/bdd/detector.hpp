@@ -483,7 +483,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
                       const candidate& c) const noexcept {
     a.sign = traits::sign(c.deviation);
     a.threshold = b.threshold.threshold(c.visits, bound_);
-    a.crossing = c;
+    a.crossing.copy_from(c);
   }
   // The record with every field written (the mean and the cell formed from a pending crossing).
   template <typename Record>

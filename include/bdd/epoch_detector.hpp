@@ -317,7 +317,7 @@ class epoch_detector {
     alarm_.bank = b;
     alarm_.sign = a.sign;
     alarm_.threshold = a.threshold;
-    alarm_.crossing = a.crossing;
+    alarm_.crossing.copy_from(a.crossing);
   }
 
   detector_type primary_{};  // the tables (Q-hat, gamma * V-hat, xi), a bank and the refusal counts

@@ -22,6 +22,15 @@ struct cell_evidence {
   Accumulator deviation{};
   std::uint32_t cell = 0;
   std::uint32_t visits = 0;  // 0: no cell (a crossing cell has been visited)
+
+  // `a.copy_from(b)` in place of `a = b` where it matters: GCC makes a 16-byte aggregate copy on
+  // ARMv6-M a memcpy call, which a firmware's C library may run a byte at a time -- on the calls that
+  // raise an alarm or complete its record, the largest ones a monitor makes.
+  constexpr void copy_from(const cell_evidence& other) noexcept {
+    deviation = other.deviation;
+    cell = other.cell;
+    visits = other.visits;
+  }
 };
 
 /// A latched alarm: the record (a bank's, or the epoch detector's), and the crossing it was raised

@@ -158,13 +158,12 @@ inline void detector<States, Actions, Value, Threshold>::evaluate(std::size_t i)
 // check()'s order: the larger |D/T| wins, and among equal means the lower index.
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
 inline void detector<States, Actions, Value, Threshold>::nominate(candidate& leader, const candidate& c) noexcept {
-  if (leader.visits == 0) {
-    leader = c;
-    return;
+  if (leader.visits != 0) {
+    // One exact three-way comparison of the cross products decides both the mean and the tie.
+    const int order = traits::compare_abs_means(c.deviation, c.visits, leader.deviation, leader.visits);
+    if (order < 0 || (order == 0 && c.cell > leader.cell)) return;
   }
-  // One exact three-way comparison of the cross products decides both the mean and the tie.
-  const int order = traits::compare_abs_means(c.deviation, c.visits, leader.deviation, leader.visits);
-  if (order > 0 || (order == 0 && c.cell < leader.cell)) leader = c;
+  leader.copy_from(c);
 }
 
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
