@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Bounds for the x86-64 instruction counts per call (hundredths, GCC 12 -O3): measured values
-# (docs/performance.md) plus about 8%, so that a regression of the hot path fails CI.
+# (docs/cost.md) plus about 8%, so that a regression of the hot path fails CI.
 set(q16_16_update_max_x100 2200)             # measured 20.00 per update() call (the floor is 8)
 set(float_update_max_x100 3600)              # 32.00
 set(double_update_max_x100 2600)             # 24.00

@@ -249,7 +249,7 @@ function(bdd_count_test name driver script)
     add_test(NAME "counts: ${name}"
              COMMAND ${CMAKE_COMMAND} -DVALGRIND=${BDD_VALGRIND} -DDRIVER=$<TARGET_FILE:${driver}>
                      -DBOUNDS=${PROJECT_SOURCE_DIR}/benchmarks/instruction_bounds.cmake
-                     -DDOC=${PROJECT_SOURCE_DIR}/docs/performance.md -P ${PROJECT_SOURCE_DIR}/benchmarks/${script})
+                     -DDOC=${PROJECT_SOURCE_DIR}/docs/cost.md -P ${PROJECT_SOURCE_DIR}/benchmarks/${script})
     set_tests_properties("counts: ${name}" PROPERTIES LABELS counts)
   endif()
 endfunction()

@@ -25,9 +25,8 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the firmware tests failed")
 endif()
 
-# The documents show what this build measures: every table the firmware's tests generate appears,
-# verbatim, in docs/firmware-size.md (and the per-call and instruction-count tables of the Arm cores
-# in docs/performance.md too), so that no figure there can drift from the code. The counts and sizes
+# The document shows what this build measures: every table the firmware's tests generate appears,
+# verbatim, in docs/cost.md, so that no figure there can drift from the code. The counts and sizes
 # are exact and the compilers Debian's; a change that moves one fails here until
 # `bash toolchain/size-report.sh` (or `bash benchmarks/run.sh`, which runs it) regenerates them.
 set(docs_failures "")
@@ -36,18 +35,12 @@ foreach(fragment size-report.md instruction-counts.md worst-case.md stack.md)
     continue()
   endif()
   file(READ ${WORK}/${fragment} measured)
-  set(docs docs/firmware-size.md)
-  if(TOOLCHAIN MATCHES "arm-" AND fragment MATCHES "instruction-counts|worst-case")
-    list(APPEND docs docs/performance.md)
+  file(READ ${SOURCE}/docs/cost.md text)
+  string(FIND "${text}" "${measured}" at)
+  if(at EQUAL -1)
+    string(APPEND docs_failures "  docs/cost.md does not show ${WORK}/${fragment}:\n${measured}\n")
   endif()
-  foreach(doc IN LISTS docs)
-    file(READ ${SOURCE}/${doc} text)
-    string(FIND "${text}" "${measured}" at)
-    if(at EQUAL -1)
-      string(APPEND docs_failures "  ${doc} does not show ${WORK}/${fragment}:\n${measured}\n")
-    endif()
-  endforeach()
 endforeach()
 if(docs_failures)
-  message(FATAL_ERROR "the documents disagree with the build (regenerate them: bash benchmarks/run.sh):\n${docs_failures}")
+  message(FATAL_ERROR "docs/cost.md disagrees with the build (regenerate it: bash toolchain/size-report.sh):\n${docs_failures}")
 endif()

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Bounds for the QEMU instruction counts (hundredths of an instruction): measured with Debian 12's
-# arm-none-eabi-gcc 12.2 -O2 (docs/performance.md) plus about 6%, so a hot-path regression fails CI.
+# arm-none-eabi-gcc 12.2 -O2 (docs/cost.md) plus about 6%, so a hot-path regression fails CI.
 set(mps2-an386_q16_update_max_x100 4100)            # measured 39.00 (Cortex-M4F)
 set(mps2-an386_f32_update_max_x100 4400)    # 41.00
 set(mps2-an386_q16s_update_max_x100 6800)   # 63.82: sequential, latch tested every sample

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Upper bounds for the firmware size report (size_report.cmake): what was measured with Debian 12's
-# arm-none-eabi-gcc 12.2 at -O2 (docs/firmware-size.md), plus about 10%, so that a regression of the
+# arm-none-eabi-gcc 12.2 at -O2 (docs/cost.md), plus about 10%, so that a regression of the
 # hot path or the state fails CI. Raise a bound only with a reason in the commit.
 #                                             measured
 set(mps2-an386_q16_update_max 367)                  # 334: the accumulation path and the full path
@@ -56,7 +56,7 @@ set(mps2-an386_snapshot_flash_max 3370)             # 3080: restore rebuilds the
 set(microbit_snapshot_flash_max 4400)               # 4000: restore's record checks with the cross products inline
 set(virt_snapshot_flash_max 4110)                   # 3736: GCC inlines restore_snapshot into its one caller no longer (its size limit)
 # RAM of a run-time Q16.16 detector whose tables are borrowed (in flash): the object and its buffer of
-# cells, exact (no margin), at 11x3 and 256x16 (docs/firmware-size.md has them with the tables in the
+# cells, exact (no margin), at 11x3 and 256x16 (docs/cost.md has them with the tables in the
 # buffer, and the compile-time detector's).
 set(mps2-an386_ram_tables_in_flash_11x3_max 636)
 set(mps2-an386_ram_tables_in_flash_256x16_max 49896)

@@ -41,7 +41,7 @@ set(names "paper (warm-up, then armed)" "sequential" "epoch" "paper, the alarm a
 set(report "| ${TARGET_NAME}, Q16.16, per update() call | table | calls | mean | max | max / mean | max / the mode's mean without an alarm |\n|---|---|---|---|---|---|---|\n")
 set(steady_mode 0 1 2 0 0 1 2)  # each scenario's mode, as its scenario without an alarm
 # The largest call over that mean, at most (hundredths): 4x in every scenario, the calls that raise an
-# alarm or complete its record included (the measured ratios: docs/firmware-size.md).
+# alarm or complete its record included (the measured ratios: docs/cost.md).
 set(ratio_limit 400)
 include(${BOUNDS})
 foreach(mode 0 1 2 3 4 5 6)  # the scenarios of CMakeLists.txt's worst_scenarios, in order

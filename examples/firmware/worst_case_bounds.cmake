@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Upper bounds on the largest single update() call (worst_case.cmake), instructions, Q16.16: what was
-# measured (docs/performance.md) plus about 10%, so that a regression fails CI. No call is O(cells)
+# measured (docs/cost.md) plus about 10%, so that a regression fails CI. No call is O(cells)
 # or transcendental: the largest are a bounded piece of work each (every one within 4x its mode's
 # mean without an alarm, worst_case.cmake).
 #                                              measured  the largest call

@@ -65,7 +65,7 @@
 // t_c does the cap and the latch, and a sample is its sum, its count and t_c. Default 1, except on
 // ARMv6-M: there the second, full path that it needs from the trigger on costs more than it saves
 // once the latch is armed (on the Cortex-M0+ it shortens the accumulation path but lengthens the
-// armed latch's and grows update()'s code; docs/firmware-size.md has the counts of the setting in
+// armed latch's and grows update()'s code; docs/cost.md has the counts of the setting in
 // use). Both settings give the same results; the library suite runs under each.
 #ifndef BDD_FOLD_CAP_INTO_T_C
 #if defined(__ARM_ARCH_6M__)

@@ -236,7 +236,7 @@ class epoch_detector {
   }
   // The state of a stream's first sample: three empty banks, windows 1 and 2 open, window 3's bank
   // prepared, no alarm (after a configuration, or a reset). Inlined into both: out of line, its
-  // frame would stack on configure's validation frame (the stack table of docs/firmware-size.md).
+  // frame would stack on configure's validation frame (the stack table of docs/cost.md).
   [[gnu::always_inline]] void begin_stream(std::uint64_t epoch_length) noexcept {
     for (bank_type& b : spare_) {
       b.threshold = primary_.bank_.threshold;
