@@ -101,13 +101,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
                       table_storage tables = table_storage::in_buffer) noexcept;
   /// Whether the detector reads Q-hat and gamma * V-hat where the caller keeps them (a run-time shape
   /// initialised with table_storage::borrowed).
-  bool borrows_tables() const noexcept {
-    if constexpr (dynamic) {
-      return this->writable == nullptr && cell_count() != 0;
-    } else {
-      return false;
-    }
-  }
+  bool borrows_tables() const noexcept;
 
   /// Not configured: every update() is refused with status::not_configured until configure().
   constexpr detector() noexcept = default;
@@ -152,17 +146,11 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   /// min_samples: the latched alarm (breached()) starts testing once t_c reaches it.
   /// A run-time shape before init() refuses with not_configured, a null table with bad_q_table.
   status configure(matrix<Value> q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
-                   const threshold_options& options = {}) noexcept {
-    if (const status s = unreadable(q_hat); s != status::ok) return record(s);
-    return record(configure_in_value_arithmetic(entries(q_hat), gamma, epsilon_bar, min_samples, options));
-  }
+                   const threshold_options& options = {}) noexcept;
 
   /// As from_double(), on an existing object (firmware: configure a detector in static storage).
   status configure_from_double(matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples = 0,
-                               const threshold_options& options = {}) noexcept {
-    if (const status s = unreadable(q_hat); s != status::ok) return record(s);
-    return record(configure_in_double(entries(q_hat), gamma, epsilon_bar, min_samples, options));
-  }
+                               const threshold_options& options = {}) noexcept;
 
   /// Configures from tables already rounded to Value -- Q-hat, gamma * V-hat(x) for every state and
   /// the bound xi = (1 + gamma) * epsilon_bar -- as `bdd-sim train` exports them, so that firmware
@@ -175,25 +163,12 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   /// them in place from now on -- for fixed point, only configure_from_raw's raw tables can be read
   /// so (a fixed-point Value's tables are then bad_q_table).
   status configure_from_tables(matrix<Value> q_hat, vector<Value> discounted_value, Value bound,
-                               std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept {
-    if (const status s = unreadable(q_hat, discounted_value); s != status::ok) return record(s);
-    return record(configure_in_tables(
-        entries(q_hat), [&](std::size_t k) { return discounted_value[k]; }, bound, min_samples, options,
-        any_threshold{}, borrowable(q_hat, discounted_value)));
-  }
+                               std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept;
   /// The same from the raw values of a fixed-point Value (the exported header's q_hat_q16_16,
   /// discounted_value_q16_16 and bound_q16_16 for bdd::q16_16), read in place: no copy on the stack.
   template <typename Raw, typename V = Value, typename = std::enable_if_t<is_fixed_v<V>>>
   status configure_from_raw(matrix<Raw> q_hat, vector<Raw> discounted_value, Raw bound, std::uint64_t min_samples = 0,
-                            const threshold_options& options = {}) noexcept {
-    static_assert(std::is_same_v<Raw, typename V::storage_type>, "raw values of the detector's own fixed type");
-    if (const status s = unreadable(q_hat, discounted_value); s != status::ok) return record(s);
-    const auto raw = entries(q_hat);
-    return record(configure_in_tables([&](std::size_t k, std::size_t j) { return V::from_raw(raw(k, j)); },
-                                      [&](std::size_t k) { return V::from_raw(discounted_value[k]); },
-                                      V::from_raw(bound), min_samples, options, any_threshold{},
-                                      borrowable(q_hat, discounted_value)));
-  }
+                            const threshold_options& options = {}) noexcept;
 
   /// Accumulates one transition. Tests, in this order: x, u, x_next, r (finite and in range), the
   /// cell's visit counter (an unconfigured detector refuses an otherwise valid sample there, with
@@ -322,15 +297,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   using candidate = detail::cell_evidence<accumulator_type>;
   static_assert(dynamic || cells <= 0xFFFFFFFFu, "a cell index fits 32 bits");
   static constexpr std::size_t bit_words = dynamic ? dynamic_extent : (detail::extent_or(cells, 0) + 31) / 32;
-  // The warm-up's end: a bit per cell (breaching at latch_from as last evaluated), how many are set,
-  // the cursor, and the record being completed -- while the alarm is raised and some bit is still
-  // set. All zero when idle (a static detector lands in .bss).
-  struct warm_up_end {
-    detail::table<bit_words, std::uint32_t> bits{};
-    std::uint32_t breaching = 0;
-    std::uint32_t cursor = 0;
-    candidate leader{};
-  };
+  using warm_up_end = detail::warm_up_end_state<bit_words, accumulator_type>;
 
   // D[i] += d, T[i] += 1: the one copy of the per-sample sum, for every path and both of the epoch
   // detector's banks. Inputs are validated, and t_c counted, by the caller.
@@ -431,21 +398,11 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   void read_in_place(const lent_tables& lent) noexcept;
   bool has_tables() const noexcept;
 
-  // A caller's Q-hat as entry(k, j).
-  // (By reference: an array is not copied, and a pointer is the caller's argument, which outlives
-  // the configure call that uses this.)
+  // A caller's Q-hat as entry(k, j); V-hat(k) = max_j Q-hat(k, j).
   template <typename Table>
-  auto entries(const Table& q_hat) const noexcept {
-    const std::size_t columns = action_count();
-    return [=, &q_hat](std::size_t k, std::size_t j) { return detail::entry(q_hat, k, j, columns); };
-  }
-  // V-hat(k) = max_j Q-hat(k, j).
+  auto entries(const Table& q_hat) const noexcept;
   template <typename Entry>
-  constexpr auto row_max(Entry q_hat, std::size_t k) const noexcept {
-    auto m = q_hat(k, 0);
-    for (std::size_t j = 1; j < action_count(); ++j) m = q_hat(k, j) > m ? q_hat(k, j) : m;
-    return m;
-  }
+  constexpr auto row_max(Entry q_hat, std::size_t k) const noexcept;
   // The tables' entries as Value (a run-time shape's hold the raw representation).
   Value q_entry(std::size_t i) const noexcept { return entry_traits::value(q_hat_[i]); }
   Value discounted_entry(std::size_t k) const noexcept { return entry_traits::value(discounted_value_[k]); }
@@ -485,20 +442,12 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
     a.threshold = b.threshold.threshold(c.visits, bound_);
     a.crossing.copy_from(c);
   }
-  // The record with every field written (the mean and the cell formed from a pending crossing).
+  // ---- the record read (defined in detail/detector_alarm_record.hpp) ----------------------------
   template <typename Record>
-  Record completed(const detail::latched_alarm<Record, accumulator_type>& latched) const noexcept {
-    Record a = latched;
-    if (latched.crossing.visits != 0) name_cell(a, latched.crossing);
-    return a;
-  }
-  // The fields that name the cell and its mean, from its D and T when it crossed.
+  Record completed(const detail::latched_alarm<Record, accumulator_type>& latched) const noexcept;
   template <typename Record>
-  void name_cell(Record& a, const candidate& c) const noexcept {
-    a.x = c.cell / action_count();
-    a.u = c.cell % action_count();
-    a.statistic = traits::abs(traits::mean(c.deviation, c.visits));
-  }
+  void name_cell(Record& a, const candidate& c) const noexcept;
+  alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept;
 
   // ---- the warm-up's end (defined in detail/detector_warm_up_end.hpp) ---------------------------
   // A sample counted from scan_from to latch_from, or one while an alarm raised at latch_from has
@@ -512,7 +461,6 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   static void nominate(candidate& leader, const candidate& c) noexcept;
   candidate cell_now(std::size_t i) const noexcept;
   void nominate_and_clear(std::size_t i) noexcept;
-  alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept;
   void clear_warm_up_end() noexcept;
   std::size_t bit_word_count() const noexcept { return (cell_count() + 31) / 32; }
   void rebuild_warm_up_end(std::uint64_t t_c) noexcept;
@@ -549,6 +497,7 @@ BDD_NAMESPACE_END
 // Definitions declared in the class above, none on the armed per-sample path: the configuration,
 // Algorithm 1's pass over the cells, and the warm-up's end (the samples leading up to the latch's
 // first test).
+#include "bdd/detail/detector_alarm_record.hpp"
 #include "bdd/detail/detector_check.hpp"
 #include "bdd/detail/detector_configuration.hpp"
 #include "bdd/detail/detector_warm_up_end.hpp"

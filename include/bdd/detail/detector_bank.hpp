@@ -33,6 +33,18 @@ struct cell_evidence {
   }
 };
 
+/// The warm-up's end (detail/detector_warm_up_end.hpp): a bit per cell (breaching at latch_from as
+/// last evaluated; BitWords of them, or a pointer into a run-time shape's storage), how many are set,
+/// the cursor, and the record being completed -- while the alarm is raised and some bit is still
+/// set. All zero when idle (a static detector lands in .bss).
+template <std::size_t BitWords, typename Accumulator>
+struct warm_up_end_state {
+  table<BitWords, std::uint32_t> bits{};
+  std::uint32_t breaching = 0;
+  std::uint32_t cursor = 0;
+  cell_evidence<Accumulator> leader{};
+};
+
 /// A latched alarm: the record (a bank's, or the epoch detector's), and the crossing it was raised
 /// on while the record's mean and cell are not yet written. The update that raises the alarm writes
 /// the record's sign and threshold (no division); alarm() and snapshots form the mean, a division,

@@ -18,6 +18,74 @@
 
 BDD_NAMESPACE_BEGIN
 
+// ---- the configure family (declared, with its contracts, in detector.hpp) ------------------------
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline status detector<States, Actions, Value, Threshold>::configure(matrix<Value> q_hat, Value gamma,
+                                                                     Value epsilon_bar, std::uint64_t min_samples,
+                                                                     const threshold_options& options) noexcept {
+  if (const status s = unreadable(q_hat); s != status::ok) return record(s);
+  return record(configure_in_value_arithmetic(entries(q_hat), gamma, epsilon_bar, min_samples, options));
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline status detector<States, Actions, Value, Threshold>::configure_from_double(
+    matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples,
+    const threshold_options& options) noexcept {
+  if (const status s = unreadable(q_hat); s != status::ok) return record(s);
+  return record(configure_in_double(entries(q_hat), gamma, epsilon_bar, min_samples, options));
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline status detector<States, Actions, Value, Threshold>::configure_from_tables(
+    matrix<Value> q_hat, vector<Value> discounted_value, Value bound, std::uint64_t min_samples,
+    const threshold_options& options) noexcept {
+  if (const status s = unreadable(q_hat, discounted_value); s != status::ok) return record(s);
+  return record(configure_in_tables(
+      entries(q_hat), [&](std::size_t k) { return discounted_value[k]; }, bound, min_samples, options, any_threshold{},
+      borrowable(q_hat, discounted_value)));
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <typename Raw, typename V, typename>
+inline status detector<States, Actions, Value, Threshold>::configure_from_raw(
+    matrix<Raw> q_hat, vector<Raw> discounted_value, Raw bound, std::uint64_t min_samples,
+    const threshold_options& options) noexcept {
+  static_assert(std::is_same_v<Raw, typename V::storage_type>, "raw values of the detector's own fixed type");
+  if (const status s = unreadable(q_hat, discounted_value); s != status::ok) return record(s);
+  const auto raw = entries(q_hat);
+  return record(configure_in_tables([&](std::size_t k, std::size_t j) { return V::from_raw(raw(k, j)); },
+                                    [&](std::size_t k) { return V::from_raw(discounted_value[k]); }, V::from_raw(bound),
+                                    min_samples, options, any_threshold{}, borrowable(q_hat, discounted_value)));
+}
+
+// (By reference: an array is not copied, and a pointer is the caller's argument, which outlives
+// the configure call that uses this.)
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <typename Table>
+inline auto detector<States, Actions, Value, Threshold>::entries(const Table& q_hat) const noexcept {
+  const std::size_t columns = action_count();
+  return [=, &q_hat](std::size_t k, std::size_t j) { return detail::entry(q_hat, k, j, columns); };
+}
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <typename Entry>
+constexpr auto detector<States, Actions, Value, Threshold>::row_max(Entry q_hat, std::size_t k) const noexcept {
+  auto m = q_hat(k, 0);
+  for (std::size_t j = 1; j < action_count(); ++j) m = q_hat(k, j) > m ? q_hat(k, j) : m;
+  return m;
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline bool detector<States, Actions, Value, Threshold>::borrows_tables() const noexcept {
+  if constexpr (dynamic) {
+    return this->writable == nullptr && cell_count() != 0;
+  } else {
+    return false;
+  }
+}
+
+// ---- the validation and writing they share --------------------------------------------------------
+
 // Q-hat as entry(k, j), row-major for every path: an array's rows, or a run-time shape's pointer.
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
 template <typename Entry, typename Accept>

@@ -177,21 +177,6 @@ inline void detector<States, Actions, Value, Threshold>::nominate_and_clear(std:
   set_flag(i, false);
 }
 
-// The bank's record, every field written; for the detector's own bank while it is being completed,
-// completed here (one pass over the bits).
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline alarm_record<Value> detector<States, Actions, Value, Threshold>::recorded_alarm(
-    const bank_type& b) const noexcept {
-  if (&b != &bank_ || !completing()) return completed(b.alarm);
-  candidate leader = end_.leader;
-  for (std::size_t i = 0; i < cell_count(); ++i) {
-    if (flagged(i)) nominate(leader, cell_now(i));
-  }
-  auto a = b.alarm;
-  latch_crossing(a, b, leader);
-  return completed(a);
-}
-
 // Every bit clear, nothing counted, no record begun (member by member for a run-time shape, whose
 // bits are a pointer into its storage).
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
