@@ -138,8 +138,9 @@ if(NOT BDD_QEMU_MACHINE STREQUAL "microbit")  # 16 KiB of RAM: no 256 x 16 table
   list(APPEND worst_shapes 256x16)
 endif()
 # Scenarios (worst_case.cpp): mode:alarm -- paper, sequential, epoch without an alarm; paper raising it
-# at the warm-up's end and while armed; sequential and epoch raising it (worst_case.cmake names them).
-set(worst_scenarios 0:0 1:0 2:0 0:1 0:2 1:2 2:2)
+# at the warm-up's end and while armed; sequential and epoch raising it; paper mode through the C
+# interface without an alarm and raising it at the warm-up's end (worst_case.cmake names them).
+set(worst_scenarios 0:0 1:0 2:0 0:1 0:2 1:2 2:2 3:0 3:1)
 foreach(scenario IN LISTS worst_scenarios)
   list(FIND worst_scenarios ${scenario} k)
   string(REPLACE ":" ";" parts ${scenario})
@@ -150,7 +151,11 @@ foreach(scenario IN LISTS worst_scenarios)
     list(GET dims 0 s)
     list(GET dims 1 a)
     set(t worst_${k}_${shape})
-    bdd_board_executable(${t} worst_case.cpp)
+    if(mode EQUAL 3)
+      bdd_board_executable(${t} worst_case.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c.cpp)
+    else()
+      bdd_board_executable(${t} worst_case.cpp)
+    endif()
     target_compile_options(${t} PRIVATE ${fw_options})
     target_compile_definitions(${t} PRIVATE WORST_MODE=${mode} WORST_ALARM=${alarm} WORST_STATES=${s}
                                             WORST_ACTIONS=${a})

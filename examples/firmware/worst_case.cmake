@@ -13,9 +13,10 @@ include(${CMAKE_CURRENT_LIST_DIR}/plugin_ranges.cmake)
 list(REMOVE_ITEM QEMU "-kernel")
 
 # The per-call statistics of update() in ELF: every bdd:: function, libgcc's helpers and the startup's
-# memcpy/memset count toward the call in progress; a call starts at `entry_pattern`'s first instruction.
+# memcpy/memset count toward the call in progress; a call starts at `entry_pattern`'s first
+# instruction, which is counted too when it is not a bdd:: function (the C interface's update).
 function(per_call out_mean_x100 out_max out_calls elf entry_pattern)
-  bdd_plugin_ranges(merged ${elf} "^(bdd::|__|memcpy$|memset$)" "${entry_pattern}" entry)
+  bdd_plugin_ranges(merged ${elf} "^(bdd::|__|memcpy$|memset$)|${entry_pattern}" "${entry_pattern}" entry)
   execute_process(COMMAND ${QEMU} -plugin ${merged},entry=${entry} -d plugin -kernel ${elf}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e TIMEOUT 600)
   if(NOT rc EQUAL 0)
@@ -37,24 +38,28 @@ function(per_call out_mean_x100 out_max out_calls elf entry_pattern)
 endfunction()
 
 set(names "paper (warm-up, then armed)" "sequential" "epoch" "paper, the alarm at the warm-up's end"
-          "paper, the alarm raised armed" "sequential, the alarm raised" "epoch, the alarm raised")
+          "paper, the alarm raised armed" "sequential, the alarm raised" "epoch, the alarm raised"
+          "paper through the C interface (warm-up, then armed)"
+          "paper through the C interface, the alarm at the warm-up's end")
 set(report "| ${TARGET_NAME}, Q16.16, per update() call | table | calls | mean | max | max / mean | max / the mode's mean without an alarm |\n|---|---|---|---|---|---|---|\n")
-set(steady_mode 0 1 2 0 0 1 2)  # each scenario's mode, as its scenario without an alarm
+set(steady_mode 0 1 2 0 0 1 2 7 7)  # each scenario's mode, as its scenario without an alarm
 # The largest call over that mean, at most (hundredths): 4x in every scenario, the calls that raise an
 # alarm or complete its record included (the measured ratios: docs/cost.md).
 set(ratio_limit 400)
 include(${BOUNDS})
-foreach(mode 0 1 2 3 4 5 6)  # the scenarios of CMakeLists.txt's worst_scenarios, in order
+foreach(mode 0 1 2 3 4 5 6 7 8)  # the scenarios of CMakeLists.txt's worst_scenarios, in order
   list(GET names ${mode} name)
   foreach(shape IN LISTS SHAPES)
     if(mode EQUAL 2 OR mode EQUAL 6)
       set(entry "^bdd::[a-z_]+::epoch_detector<.*>::update\\(")
+    elseif(mode GREATER 6)
+      set(entry "^bdd_q16_paper_update$")  # (the C function; the C++ update it calls is counted in it)
     else()
       set(entry "^bdd::[a-z_]+::detector<.*>::update\\(")
     endif()
     per_call(mean_x100 max calls ${BIN_DIR}/worst_${mode}_${shape}.elf "${entry}")
     list(GET steady_mode ${mode} steady)
-    if(mode LESS 3)
+    if(steady EQUAL mode)
       set(steady_mean_x100_${mode}_${shape} ${mean_x100})
     endif()
     set(steady_mean_x100 ${steady_mean_x100_${steady}_${shape}})

@@ -6,7 +6,9 @@
 //                 samples the warm-up's end), then the latch armed, testing every sample;
 //              1: sequential mode, the latch testing every sample;
 //              2: the epoch detector, with W = samples / 8 (window restarts, and the next
-//                 window's preparation, included).
+//                 window's preparation, included);
+//              3: paper mode as 0, through the C interface (bdd.h: bdd_q16_paper_update on a
+//                 run-time shape in caller storage, the call a C program makes).
 //   WORST_ALARM 0: no alarm: the bound is so large that none ends the latch's testing part way;
 //               1: the alarm raised at the warm-up's end (paper mode: a tiny bound), its record then
 //                  completed over the following calls;
@@ -15,6 +17,8 @@
 //                  clean sample can exceed: |Q-hat - r - gamma V-hat| < 5 + 4 + 2.5).
 //   WORST_STATES x WORST_ACTIONS: the table; Q16.16 throughout.
 // A synthetic stream: uniform states and actions, rewards 0..4, Q-hat in [0, 5).
+#include <bdd/bdd.h>
+
 #include "monitor_mode.hpp"
 
 extern "C" void bdd_semihost_write(const char* text);
@@ -26,9 +30,16 @@ constexpr std::size_t states = WORST_STATES, actions = WORST_ACTIONS, cells = st
 constexpr unsigned samples = 8 * cells > 20000 ? 8 * cells : 20000;
 using value = bdd::q16_16;
 
+#if WORST_MODE == 3
+std::uint64_t storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, states, actions)];
+bdd_detector* const monitor = reinterpret_cast<bdd_detector*>(storage);
+bdd_status (*volatile update_fn)(bdd_detector*, std::size_t, std::size_t, std::int32_t,
+                                 std::size_t) = &bdd_q16_paper_update;
+#else
 using monitor_type = monitor_for_mode<WORST_MODE, states, actions, value>;
 monitor_type monitor;
 bdd::status (monitor_type::*volatile update_fn)(std::size_t, std::size_t, value, std::size_t) = &monitor_type::update;
+#endif
 
 double q_hat[states][actions];
 std::uint32_t lcg = 12345;
@@ -44,8 +55,12 @@ int main() {
   for (std::size_t x = 0; x < states; ++x) {
     for (std::size_t u = 0; u < actions; ++u) q_hat[x][u] = static_cast<double>((x * 7 + u * 3) % 20) / 4.0;
   }
-  bdd::status s;
   constexpr double epsilon_bar = WORST_ALARM == 0 ? 1000.0 : WORST_ALARM == 1 ? 0.01 : 10.0;
+#if WORST_MODE == 3
+  if (bdd_q16_paper_init(monitor, sizeof storage, states, actions) != BDD_OK) return 1;
+  if (bdd_q16_paper_configure(monitor, &q_hat[0][0], 0.5, epsilon_bar, samples / 2, nullptr) != BDD_OK) return 1;
+#else
+  bdd::status s;
 #if WORST_MODE == 2
   s = monitor.configure_from_double(q_hat, 0.5, epsilon_bar, samples / 8, bdd::sequential_options{});
 #elif WORST_MODE == 1
@@ -54,15 +69,24 @@ int main() {
   s = monitor.configure_from_double(q_hat, 0.5, epsilon_bar, samples / 2);
 #endif
   if (s != bdd::status::ok) return 1;
+#endif
   unsigned bad = 0;
   constexpr unsigned spoofed_from = WORST_ALARM == 2 ? samples / 4 * 3 : samples;
   for (unsigned k = 0; k < samples; ++k) {
     const std::size_t x = below(states), u = below(actions), x_next = below(states);
     const std::int32_t r = k < spoofed_from ? static_cast<std::int32_t>(below(5)) : -100;
+#if WORST_MODE == 3
+    bad += update_fn(monitor, x, u, r * 65536, x_next) != BDD_OK;
+#else
     bad += (monitor.*update_fn)(x, u, value::from_raw(r * 65536), x_next) != bdd::status::ok;
+#endif
   }
   // The scenario is what it says: an alarm raised exactly when it should be.
+#if WORST_MODE == 3
+  const bool alarmed = bdd_q16_paper_breached(monitor);
+#else
   const bool alarmed = monitor.breached();
+#endif
   const bool as_planned = WORST_ALARM == 0 ? !alarmed : alarmed;
   bdd_semihost_write(bad == 0 && as_planned ? "worst case done\n" : "worst case FAILED\n");
   return bad == 0 && as_planned ? 0 : 1;

@@ -61,3 +61,20 @@ set(virt_worst_5_256x16_max 217)                    # 197: sequential: the call 
 set(virt_worst_6_11x3_max 1299)                     # 1181: epoch: a step of the next table (one double division)
 set(virt_worst_6_32x4_max 1318)                     # 1198: epoch: a step of the next table (one double division)
 set(virt_worst_6_256x16_max 1342)                   # 1220: epoch: a step of the next table (one double division)
+# Paper mode through the C interface (worst_case.cpp WORST_MODE 3): bdd_q16_paper_update on a run-time shape.
+set(mps2-an386_worst_7_11x3_max 222)                # 202: paper through the C interface: a call of the warm-up's end (two cell evaluations)
+set(mps2-an386_worst_7_32x4_max 222)                # 202: paper through the C interface: a call of the warm-up's end (two cell evaluations)
+set(mps2-an386_worst_7_256x16_max 222)              # 202: paper through the C interface: a call of the warm-up's end (two cell evaluations)
+set(mps2-an386_worst_8_11x3_max 249)                # 226: paper through the C interface: the raising call at the warm-up's end, or one completing its record
+set(mps2-an386_worst_8_32x4_max 249)                # 226: paper through the C interface: the raising call at the warm-up's end, or one completing its record
+set(mps2-an386_worst_8_256x16_max 249)              # 226: paper through the C interface: the raising call at the warm-up's end, or one completing its record
+set(microbit_worst_7_11x3_max 567)                  # 515: paper through the C interface: a call of the warm-up's end (two cell evaluations)
+set(microbit_worst_7_32x4_max 567)                  # 515: paper through the C interface: a call of the warm-up's end (two cell evaluations)
+set(microbit_worst_8_11x3_max 606)                  # 551: paper through the C interface: the raising call at the warm-up's end, or one completing its record
+set(microbit_worst_8_32x4_max 606)                  # 551: paper through the C interface: the raising call at the warm-up's end, or one completing its record
+set(virt_worst_7_11x3_max 283)                      # 257: paper through the C interface: a call of the warm-up's end (two cell evaluations)
+set(virt_worst_7_32x4_max 283)                      # 257: paper through the C interface: a call of the warm-up's end (two cell evaluations)
+set(virt_worst_7_256x16_max 285)                    # 259: paper through the C interface: a call of the warm-up's end (two cell evaluations)
+set(virt_worst_8_11x3_max 305)                      # 277: paper through the C interface: the raising call at the warm-up's end, or one completing its record
+set(virt_worst_8_32x4_max 305)                      # 277: paper through the C interface: the raising call at the warm-up's end, or one completing its record
+set(virt_worst_8_256x16_max 305)                    # 277: paper through the C interface: the raising call at the warm-up's end, or one completing its record
