@@ -280,6 +280,14 @@ add_test(NAME "lint: docs and comments describe the code as it is (no history)"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_history.sh)
 set_tests_properties("lint: docs and comments describe the code as it is (no history)" PROPERTIES LABELS lint)
 
+find_program(BDD_PYTHON3 python3)
+if(BDD_PYTHON3)
+  add_test(NAME "lint: docs/cost.md's generated sections are rewritten in place and a missing one is refused"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_write_section.sh)
+  set_tests_properties("lint: docs/cost.md's generated sections are rewritten in place and a missing one is refused"
+                       PROPERTIES LABELS lint)
+endif()
+
 # ---- static analysis: clang-tidy (.clang-tidy's checks) and cppcheck over the library and src/ ------
 find_program(BDD_CLANG_TIDY clang-tidy)
 find_program(BDD_CPPCHECK cppcheck)
