@@ -264,13 +264,10 @@ struct numeric_traits<fixed<F, Storage>> {
     if constexpr (stores_deviation) return stored;
     return accumulator::from_raw(static_cast<std::int64_t>(q.raw()) * static_cast<count_product>(count) - stored.raw());
   }
-  /// |sum| > bound * count exactly: bound.raw() >= 0 (< 2^31) times count (< 2^32) fits int64.
+  /// |sum| > bound * count exactly: bound.raw() >= 0 (< 2^31: Storage is int16_t or int32_t) times
+  /// count (< 2^32) fits 64 bits.
   static constexpr bool exceeds(const accumulator& a, std::uint32_t count, value_type bound) noexcept {
-    if constexpr (sizeof(Storage) <= 4) {
-      return detail::magnitude(a.raw()) > detail::wide_product(static_cast<std::uint32_t>(bound.raw()), count);
-    } else {
-      return detail::magnitude(a.raw()) > static_cast<std::uint64_t>(bound.raw()) * count;
-    }
+    return detail::magnitude(a.raw()) > detail::wide_product(static_cast<std::uint32_t>(bound.raw()), count);
   }
   static constexpr bool abs_mean_greater(const accumulator& a, std::uint32_t na, const accumulator& b,
                                          std::uint32_t nb) noexcept {
