@@ -184,8 +184,8 @@ TEST_CASE_TEMPLATE(
     float, double, bdd::q16_16) {
   // After every restart the new window's bank must hold what a restart done at once would give: no
   // visits from before (checked against counts kept here) and the table of its window n, bit for
-  // bit. W from 1 (everything in one sample) to beyond table_steps::max_steps (one step a sample),
-  // and W = max_read_steps: one step a sample, the whole budget used by a window's table.
+  // bit. W from 1 (everything in one sample) to 200, beyond the job's max_steps for its top bucket
+  // (one step a sample), and 100 (two steps a sample).
   using traits = bdd::numeric_traits<Value>;
   constexpr std::size_t states = 3, actions = 2, cells = states * actions;
   const double q[states][actions] = {{0.5, 1.0}, {0.0, 2.0}, {1.5, 0.25}};
@@ -194,9 +194,10 @@ TEST_CASE_TEMPLATE(
   o.sigma = 0.7;
   bdd::sequential_threshold<Value> reference;
   REQUIRE(reference.configure(traits::to_double(traits::from_double(0.3)), cells, o) == status::ok);
-  using table = typename bdd::sequential_threshold<Value>::table_steps;
+  using table = bdd::detail::window_table_steps<Value>;
+  static_assert(table::max_steps(8) < 200 && table::max_steps(7) > 100);  // the buckets of 400 and 200
   for (const std::uint64_t w : {std::uint64_t{1}, std::uint64_t{2}, std::uint64_t{7}, std::uint64_t{50},
-                                std::uint64_t{table::max_read_steps}, std::uint64_t{table::max_steps + 3}}) {
+                                std::uint64_t{100}, std::uint64_t{200}}) {
     CAPTURE(w);
     bdd::epoch_detector<states, actions, Value> e;
     REQUIRE(e.configure_from_double(q, 0.0, 0.3, w, o) == status::ok);
@@ -213,13 +214,14 @@ TEST_CASE_TEMPLATE(
         ++restarts;
         for (std::uint32_t& c : counts[restarted]) c = 0;
         window_of[restarted] = e.windows_started();
-        reference.begin_epoch(
-            1.0 / (static_cast<double>(window_of[restarted]) * (static_cast<double>(window_of[restarted]) + 1.0)));
+        bdd::sequential_threshold<Value> want = reference;
+        test::window_table(want, static_cast<double>(window_of[restarted]),
+                           bdd::detail::highest_bit(static_cast<std::uint32_t>(2 * w)));
         const auto& now = e.bank_threshold(restarted);
-        REQUIRE(now.first_testable_bucket() == reference.first_testable_bucket());
+        REQUIRE(now.first_testable_bucket() == want.first_testable_bucket());
         for (unsigned k = 0; k < 32; ++k) {
           const std::uint32_t visits = std::uint32_t{1} << k;
-          REQUIRE(test::same_bits(now.threshold(visits, Value{}), reference.threshold(visits, Value{})));
+          REQUIRE(test::same_bits(now.threshold(visits, Value{}), want.threshold(visits, Value{})));
         }
       }
       const unsigned older = e.bank_samples(0) >= e.bank_samples(1) ? 0u : 1u;
@@ -274,8 +276,8 @@ TEST_CASE(
     bdd::detector<1, 1, bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>> d;
     if (d.configure_from_double(q, 0.0, 0.1, 0, o) != status::ok) break;
     auto early = d.threshold_policy(), last = d.threshold_policy();
-    early.begin_epoch(1.0 / (2.0 * 3.0));
-    last.begin_epoch(1.0 / (0x1p64 * (0x1p64 + 1.0)));
+    test::window_table(early, 2.0, bdd::detail::highest_bit(2 * w));
+    test::window_table(last, 0x1p64, bdd::detail::highest_bit(2 * w));
     if (!early.alarms_within(2 * w) || last.alarms_within(2 * w)) continue;
     found = true;
     bdd::epoch_detector<1, 1, bdd::q16_16> e;

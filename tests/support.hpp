@@ -126,6 +126,23 @@ Value from_double(double v) {
   return bdd::numeric_traits<Value>::from_double(v);
 }
 
+// Window n's table of an epoch detector, built at once from a configured table, buckets `top`
+// down (as the epoch detector builds it), and the steps it took.
+template <typename Value>
+unsigned window_table(bdd::sequential_threshold<Value>& t, double n, unsigned top) {
+  using job_type = bdd::detail::window_table_steps<Value>;
+  typename job_type::terms shared;
+  job_type::fill(shared, t);
+  job_type job;
+  job.start(t, n, top);
+  unsigned steps = 0;
+  while (!job.done()) {
+    job.step(t, &shared);
+    ++steps;
+  }
+  return steps;
+}
+
 }  // namespace test
 
 #endif  // BDD_TESTS_SUPPORT_HPP

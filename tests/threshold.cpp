@@ -288,12 +288,10 @@ TEST_CASE("threshold: the ARMv6-M helpers equal the plain operations") {
   }
 }
 
-TEST_CASE_TEMPLATE("sequential threshold: the table in steps - never more than max_steps - each step a bounded piece",
-                   Value, float, double, q16_16) {
-  // begin_epoch() is table_steps run to the end; here the steps are counted. The options reach both
-  // branches of the growth term (T / rho finite, and not: rho = 1e-300) and tables that stop early.
-  using job = typename bdd::sequential_threshold<Value>::table_steps;
-  unsigned most = 0;
+TEST_CASE_TEMPLATE("sequential threshold: the table at a share of alpha against mixture_radius - up - and tight", Value,
+                   float, double, q16_16) {
+  // The options reach both branches of the growth term (T / rho finite, and not: rho = 1e-300) and
+  // tables that stop early.
   for (const double rho : {64.0, 1e-300, 1e-310}) {  // 1e-310: T / rho overflows in every bucket
     for (const double sigma : {1e-3, 1.0, 30.0}) {
       bdd::sequential_options o;
@@ -302,81 +300,19 @@ TEST_CASE_TEMPLATE("sequential threshold: the table in steps - never more than m
       bdd::sequential_threshold<Value> t;
       if (t.configure(0.25, 33, o) != status::ok) continue;
       for (const double share : {1.0, 1e-9}) {
-        bdd::sequential_threshold<Value> stepped = t;
-        job j;
-        j.start(stepped, share);
-        unsigned steps = 0;
-        while (!j.done()) {
-          j.step(stepped);
-          ++steps;
-        }
-        CHECK(steps <= job::max_steps);
-        most = steps > most ? steps : most;
         t.begin_epoch(share);
-        CHECK(stepped.first_testable_bucket() == t.first_testable_bucket());
         for (unsigned k = t.first_testable_bucket(); k < 32; ++k) {
-          const double got = test::to_double(stepped.threshold(1u << k, Value{}));
-          CHECK(got == test::to_double(t.threshold(1u << k, Value{})));
-          // against mixture_radius (radius_at_bucket), which composes log and sqrt without the job
+          const double got = test::to_double(t.threshold(1u << k, Value{}));
           const double want = 0.25 + t.radius_at_bucket(k);
           CHECK(got >= want);
           CHECK(got - want <= (bdd::is_fixed_v<Value> ? std::ldexp(1.0, -16) : 1e-6 * want) + 1e-12);
         }
-      }
-    }
-  }
-  // A full table of the two-log branch (rho = 1e-310, sigma = 1e-3: every bucket has a threshold)
-  // takes the bound exactly: it is not loose.
-  CHECK(most + 2 == job::max_steps);  // start_window's first two steps, the window's share, are the two more
-}
-
-TEST_CASE_TEMPLATE(
-    "sequential threshold: a window's table from the shared invariants - bit for bit - in far fewer steps", Value,
-    float, double, q16_16) {
-  // The epoch detector fills the invariants with its first window's table and reads them for every
-  // later one. Each read table must be the full job's, bit for bit, at any share (windows 2 to 2^64),
-  // for options that reach both growth branches and tables that stop early; and reading must skip
-  // every share-independent term: a log and a step, and per bucket a square root and three steps.
-  using threshold = bdd::sequential_threshold<Value>;
-  using job = typename threshold::table_steps;
-  constexpr unsigned read_bound = job::max_read_steps;
-  for (const double rho : {64.0, 1e-300, 1e-310}) {
-    for (const double sigma : {1e-3, 1.0, 30.0}) {
-      for (const std::size_t cells : {std::size_t{1}, std::size_t{33}, std::size_t{4096}}) {
-        CAPTURE(rho);
-        CAPTURE(sigma);
-        CAPTURE(cells);
-        bdd::sequential_options o;
-        o.rho_samples = rho;
-        o.sigma = sigma;
-        threshold first;
-        if (first.configure(0.25, cells, o) != status::ok) continue;
-        typename threshold::invariants shared;
-        first.begin_epoch(0.5, &shared);  // window 1 fills them
-        REQUIRE(shared.ready);
-        threshold plain = first;
-        plain.begin_epoch(0.5);
-        CHECK(plain.first_testable_bucket() == first.first_testable_bucket());
-        for (const double n : {2.0, 3.0, 17.0, 1000.0, 0x1p20, 0x1p40, 0x1p64}) {
-          CAPTURE(n);
-          const double share = 1.0 / (n * (n + 1.0));
-          threshold read = first, full = first;
-          job j;
-          j.start(read, share, &shared);
-          unsigned steps = 0;
-          while (!j.done()) {
-            j.step(read, &shared);
-            ++steps;
-          }
-          CHECK(steps <= read_bound);
-          full.begin_epoch(share);
-          REQUIRE(read.first_testable_bucket() == full.first_testable_bucket());
-          for (unsigned k = full.first_testable_bucket(); k < 32; ++k) {
-            CHECK(test::same_bits(read.threshold(1u << k, Value{}), full.threshold(1u << k, Value{})));
-          }
+        if (t.first_testable_bucket() > 0) {  // the bucket below has none: Value cannot hold it
+          const unsigned k = t.first_testable_bucket() - 1;
+          CHECK(0.25 + t.radius_at_bucket(k) >
+                test::to_double(bdd::numeric_traits<Value>::largest_threshold()) * 0.999);
         }
       }
     }
   }
-  CHECK(read_bound * 3 < job::max_steps);  // under a third of the full job's bound
 }

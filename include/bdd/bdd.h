@@ -172,7 +172,7 @@ typedef struct bdd_detector bdd_detector;
  * bytes a cell), gamma * V-hat (V a state), the warm-up bits (a 32-bit word per 32 cells), each
  * table at its alignment; the epoch detector adds two banks of sums and counts. V is 8 for f64, 4
  * otherwise. F_storage_bytes() is exact on the target; the macro exceeds it by the object bound's
- * slack (at most 88 bytes on 32-bit cores). */
+ * slack (at most 104 bytes on 32-bit cores). */
 #define BDD_ALIGN_UP_(n, a) ((((size_t)(n)) + (size_t)(a) - 1u) / (size_t)(a) * (size_t)(a))
 #define BDD_CELLS_(S, A) ((size_t)(S) * (size_t)(A))
 #define BDD_VALUE_BYTES_(arith) ((arith) == BDD_F64 ? 8u : 4u)
@@ -180,7 +180,7 @@ typedef struct bdd_detector bdd_detector;
 #define BDD_OBJECT_BYTES_(arith, mode)                                                                    \
   ((mode) == BDD_PAPER ? ((arith) == BDD_F64 ? 280u : 272u)                                               \
                        : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 576u : 440u)                    \
-                                                  : ((arith) == BDD_F64 ? 2264u : 1848u))
+                                                  : ((arith) == BDD_F64 ? 2248u : 1824u))
 /* The warm-up bits: a 32-bit word per 32 cells, the last table of either layout. */
 #define BDD_WARM_UP_BITS_BYTES_(S, A) (4u * ((BDD_CELLS_(S, A) + 31u) / 32u))
 /* In the buffer: the cells (12 bytes each), Q-hat and gamma * V-hat at V bytes an entry, the bits. */

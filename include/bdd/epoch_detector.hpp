@@ -17,12 +17,12 @@
 //
 // Cost: every update() is O(1), the restarts included. It validates once and accumulates into both
 // banks; a third bank is prepared meanwhile for the next window -- ceil(S*A / W) of its cells
-// cleared and at most ceil(max_read_steps / W) steps of its threshold table per sample (threshold.hpp's
-// table_steps: at most one double division a step), so that a restart only swaps it in. The
-// terms all windows share are computed once, at configuration (sequential_threshold::invariants):
-// a window's table is then the log of its share and a square root per bucket, in double. Memory:
-// one detector (its tables, a bank, the refusal counts) plus two banks on the same tables, the
-// table's job and those shared terms.
+// cleared and at most ceil(max_steps / W) steps of its threshold table per sample
+// (detail/window_table_steps.hpp: at most two double operations a step, never a division), so
+// that a restart only swaps it in. The terms all windows share are computed once, at
+// configuration: a window's table is then one log and a square root per bucket its bank can reach.
+// Memory: one detector (its tables, a bank, the refusal counts) plus two banks on the same tables,
+// the table's job and those shared terms.
 #ifndef BDD_EPOCH_DETECTOR_HPP
 #define BDD_EPOCH_DETECTOR_HPP
 
@@ -105,7 +105,8 @@ class epoch_detector {
     for (auto& slot : slot_) slot = 0;
     next_bank_ = 0;
     alarm_ = {};
-    job_ = {};  // (the shared terms wait for configure, whose first table fills them)
+    job_ = {};
+    top_ = 0;
     return storage_status::ok;
   }
 
@@ -208,7 +209,7 @@ class epoch_detector {
   friend struct detail::epoch_snapshot;
   using traits = numeric_traits<Value>;
   using bank_type = typename detector_type::bank_type;
-  using table_job = typename sequential_threshold<Value>::table_steps;
+  using table_job = detail::window_table_steps<Value>;
   // The storage of a run-time shape: the primary detector's, then the two spare banks' cells.
   static constexpr void lay_out(detail::storage_layout& layout, std::size_t n_states, std::size_t n_actions,
                                 table_storage tables, epoch_detector* e) noexcept {
@@ -226,8 +227,12 @@ class epoch_detector {
   status configure_epoch(std::uint64_t epoch_length, Configure configure) noexcept {
     if (epoch_length == 0 || epoch_length > max_epoch_length) return status::bad_epoch_length;
     const auto last_window_alarms = [epoch_length](const sequential_threshold<Value>& first) {
+      // the top bucket of window 2^64, computed as every window's is (its terms computed in place)
       sequential_threshold<Value> last_window = first;
-      last_window.begin_epoch(window_share(0x1p64));
+      table_job job;
+      const unsigned top = top_bucket(epoch_length);
+      job.start(last_window, 0x1p64, top, top);
+      while (!job.done()) job.step(last_window, nullptr);
       return last_window.alarms_within(2 * epoch_length) ? status::ok : status::bad_threshold_options;
     };
     if (const status s = configure(last_window_alarms); s != status::ok) return s;
@@ -249,13 +254,13 @@ class epoch_detector {
     alarm_ = {};
     // What a sample does for the next window: all of it within the W samples before it opens.
     clear_per_sample_ = static_cast<std::size_t>((cell_count() + epoch_length - 1) / epoch_length);  // <= cells
-    // (every job after the first window's reads the invariants that one filled)
-    steps_per_sample_ = static_cast<std::size_t>((table_job::max_read_steps + epoch_length - 1) / epoch_length);
-    invariants_ = {};  // filled by the first window's table, read by every later one
+    top_ = top_bucket(epoch_length);
+    steps_per_sample_ = static_cast<std::size_t>((table_job::max_steps(top_) + epoch_length - 1) / epoch_length);
+    table_job::fill(terms_, primary_.bank_.threshold);
     for (unsigned b = 0; b < 2; ++b) {
       ++windows_started_;
       window_of_[b] = windows_started_;
-      bank(b).threshold.begin_epoch(window_share(static_cast<double>(windows_started_)), &invariants_);
+      build_window(bank(b).threshold, windows_started_);
     }
     prepare_spare_from_scratch();
     next_bank_ = 1;
@@ -289,7 +294,7 @@ class epoch_detector {
   void start_preparing() noexcept {
     cleared_ = 0;
     preparing_ = true;
-    job_.start_window(bank(2).threshold, static_cast<double>(windows_started_ + 1), &invariants_);
+    job_.start(bank(2).threshold, static_cast<double>(windows_started_ + 1), top_);
   }
   // One sample's share of the preparation (O(1): fixed counts of cells and steps), while it lasts.
   void prepare_spare() noexcept {
@@ -298,7 +303,7 @@ class epoch_detector {
       next.sums[cleared_] = typename detector_type::accumulator_type{};
       next.visits[cleared_] = 0;
     }
-    for (std::size_t k = 0; k < steps_per_sample_ && !job_.done(); ++k) job_.step(next.threshold, &invariants_);
+    for (std::size_t k = 0; k < steps_per_sample_ && !job_.done(); ++k) job_.step(next.threshold, &terms_);
     preparing_ = cleared_ < cell_count() || !job_.done();
   }
   // The whole preparation at once (configuration, a restored snapshot).
@@ -306,8 +311,17 @@ class epoch_detector {
     start_preparing();
     while (preparing_) prepare_spare();
   }
-  /// Window n's share of alpha, 1 / (n (n + 1)): the shares sum to 1 over n = 1, 2, ...
-  static constexpr double window_share(double n) noexcept { return detail::epoch_window_share(n); }
+  // Window n's table at once (configuration, a reset, a restored snapshot): the steps a window's
+  // preparation spreads over W samples, so that the bits are the same.
+  void build_window(sequential_threshold<Value>& t, std::uint64_t n) const noexcept {
+    table_job job;
+    job.start(t, static_cast<double>(n), top_);
+    while (!job.done()) job.step(t, &terms_);
+  }
+  // The highest bucket a window's bank reaches: that of 2W, its most samples (2W <= max_visits).
+  static constexpr unsigned top_bucket(std::uint64_t epoch_length) noexcept {
+    return detail::highest_bit(static_cast<std::uint32_t>(2 * epoch_length));
+  }
   // The epoch's record from the bank's, its mean and cell left to alarm() as the bank left them.
   BDD_COLD void raise(unsigned b) noexcept {
     const auto& a = bank(b).alarm;
@@ -331,11 +345,12 @@ class epoch_detector {
   unsigned char slot_[3]{};
   bool preparing_ = false;  // the next window's bank is not ready yet (prepare_spare has work)
   unsigned next_bank_ = 0;
+  unsigned top_ = 0;  // top_bucket(W)
   detail::latched_alarm<epoch_alarm_record<Value>, typename detector_type::accumulator_type> alarm_{};
   table_job job_{};
-  // The terms every window's table shares (threshold.hpp): computed once per configuration, so
-  // that a window's table costs its own terms only.
-  typename sequential_threshold<Value>::invariants invariants_{};
+  // The terms every window's table shares: computed once per configuration, so that a window's
+  // table costs its own log and a square root per bucket.
+  typename table_job::terms terms_{};
 };
 
 /// An epoch detector whose shape is given at run time, on caller-owned storage (init()).

@@ -40,7 +40,7 @@
 #include "bdd/config.hpp"
 #include "bdd/detail/float_bits.hpp"
 #include "bdd/detail/math.hpp"
-#include "bdd/detail/threshold_table_steps.hpp"
+#include "bdd/detail/window_table_steps.hpp"
 #include "bdd/numeric.hpp"
 #include "bdd/status.hpp"
 
@@ -141,10 +141,6 @@ constexpr double mixture_radius(double t, double sigma, double rho_samples, doub
   return sigma * (detail::sqrt(t + rho_samples) * detail::sqrt(level) / t);
 }
 
-/// The share of alpha the epoch detector spends on its n-th window (n = 1, 2, ...): 1 / (n (n + 1)),
-/// which sums to 1 over all windows (epoch_detector.hpp).
-constexpr double epoch_window_share(double n) noexcept { return 1.0 / (n * (n + 1.0)); }
-
 }  // namespace detail
 
 template <typename Value>
@@ -176,31 +172,18 @@ class sequential_threshold {
     return status::ok;
   }
 
-  /// What the tables of every window share: the terms of r(2^k) that do not depend on the share of
-  /// alpha -- log alpha, log cells, and per bucket log(1 + 2^k / rho) and sqrt(2^k + rho). A job
-  /// given invariants not yet ready fills them as it computes them; a job given ready ones reads
-  /// them instead of computing them again. Either way the doubles are the ones the full job forms,
-  /// so the table is the same bit for bit, and a window's table takes its share's log and, per
-  /// bucket, one square root: under a third of the full job's steps (the epoch detector builds one
-  /// a window).
-  struct invariants {
-    double log_alpha = 0.0, log_cells = 0.0;
-    double growth[buckets]{}, root_of_count[buckets]{};
-    unsigned filled = 0;  ///< buckets 32 - filled .. 31 hold their terms (all zero: none, in .bss)
-    bool ready = false;
-  };
-
-  /// Rebuilds the table for the share alpha_share * alpha of the error budget (the epoch detector
-  /// spends alpha over its epochs this way), 0 < alpha_share <= 1: table_steps run to the end, with
-  /// `shared` (filled, or read) if given.
-  void begin_epoch(double alpha_share, invariants* shared = nullptr) noexcept {
-    table_steps job;
-    job.start(*this, alpha_share, shared);
-    while (!job.done()) job.step(*this, shared);
+  /// Rebuilds the table for the share alpha_share * alpha of the error budget, 0 < alpha_share <= 1
+  /// (configure's is 1): per bucket from 31 down, xi + r(2^k) padded and rounded up to Value, until
+  /// a bucket has none (r grows toward small T: no lower one has either). The epoch detector's
+  /// windows build theirs step by step instead (detail/window_table_steps.hpp).
+  void begin_epoch(double alpha_share) noexcept {
+    log_share_ = detail::log(alpha_share);
+    first_testable_ = buckets;
+    const double log_a = log_level();
+    for (unsigned k = buckets; k-- > 0;) {
+      if (!store(k, round_up(limit_of(conservative(radius_at(k, log_a)))))) break;
+    }
   }
-
-  /// The table, built a bounded step at a time (detail/threshold_table_steps.hpp).
-  using table_steps = detail::threshold_table_steps<Value>;
 
   /// Whether a cell of at most `visits` visits can alarm under this table: the bucket of some
   /// T <= visits has a threshold.
@@ -242,10 +225,10 @@ class sequential_threshold {
   unsigned first_testable_bucket() const noexcept { return configured() ? first_testable_ : buckets; }
 
  private:
-  friend class detail::threshold_table_steps<Value>;  // the table's steps write it
+  friend class detail::window_table_steps<Value>;  // a window's table, step by step
   // log a, the per-cell level's log.
   double log_level() const noexcept {
-    return detail::log(options_.alpha) + detail::log(alpha_share_) - detail::log(static_cast<double>(cells_));
+    return detail::log(options_.alpha) + log_share_ - detail::log(static_cast<double>(cells_));
   }
   double radius_at(unsigned k, double log_a) const noexcept {
     return detail::mixture_radius(static_cast<double>(std::uint64_t{1} << k), options_.sigma, options_.rho_samples,
@@ -293,7 +276,7 @@ class sequential_threshold {
   // (cells_ == 0), the table is never consulted (a detector accepts no sample before configure).
   Value thresholds_[buckets]{};
   unsigned first_testable_ = 0;
-  double xi_ = 0.0, alpha_share_ = 0.0;
+  double xi_ = 0.0, log_share_ = 0.0;  // log_share_: the log of the share of alpha the table spends
   options options_{0.0, 0.0, 0.0};
   std::size_t cells_ = 0;
 };

@@ -133,7 +133,7 @@ struct epoch_snapshot : detector_snapshot {
       bank_reading<V> banks[2] = {};
       bool fine = true;
       for (unsigned b = 0; b < 2; ++b) {
-        policy.begin_epoch(e.window_share(static_cast<double>(p.window_of[b])));
+        e.build_window(policy, p.window_of[b]);
         banks[b] = get_bank(r, e.primary_, policy, commit ? &e.bank(b) : nullptr);
         fine = fine && banks[b].fine && banks[b].samples == samples - p.bank_start[b];
         if (commit) e.bank(b).threshold = policy;
