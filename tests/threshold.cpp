@@ -46,7 +46,7 @@ TEST_CASE("math: freestanding log and sqrt against <cmath>") {
   }
 }
 
-// A reference with three iterations more than sqrt_steps takes: eight from the same first guess, and
+// A reference with three iterations more than detail::sqrt takes: eight from the same first guess, and
 // the same two corrections.
 static double sqrt_of_eight_iterations(double x) {
   using bdd::detail::bits_of;

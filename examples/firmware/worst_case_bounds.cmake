@@ -68,10 +68,10 @@ set(mps2-an386_worst_7_256x16_max 222)              # 202: paper through the C i
 set(mps2-an386_worst_8_11x3_max 249)                # 226: paper through the C interface: the raising call at the warm-up's end, or one completing its record
 set(mps2-an386_worst_8_32x4_max 249)                # 226: paper through the C interface: the raising call at the warm-up's end, or one completing its record
 set(mps2-an386_worst_8_256x16_max 249)              # 226: paper through the C interface: the raising call at the warm-up's end, or one completing its record
-set(microbit_worst_7_11x3_max 586)                  # 533: paper through the C interface: a call of the warm-up's end (two cell evaluations)
-set(microbit_worst_7_32x4_max 586)                  # 533: paper through the C interface: a call of the warm-up's end (two cell evaluations)
-set(microbit_worst_8_11x3_max 635)                  # 577: paper through the C interface: the raising call at the warm-up's end, or one completing its record
-set(microbit_worst_8_32x4_max 635)                  # 577: paper through the C interface: the raising call at the warm-up's end, or one completing its record
+set(microbit_worst_7_11x3_max 615)                  # 559: paper through the C interface: a call of the warm-up's end (two cell evaluations)
+set(microbit_worst_7_32x4_max 615)                  # 559: paper through the C interface: a call of the warm-up's end (two cell evaluations)
+set(microbit_worst_8_11x3_max 663)                  # 603: paper through the C interface: the raising call at the warm-up's end, or one completing its record
+set(microbit_worst_8_32x4_max 663)                  # 603: paper through the C interface: the raising call at the warm-up's end, or one completing its record
 set(virt_worst_7_11x3_max 283)                      # 257: paper through the C interface: a call of the warm-up's end (two cell evaluations)
 set(virt_worst_7_32x4_max 283)                      # 257: paper through the C interface: a call of the warm-up's end (two cell evaluations)
 set(virt_worst_7_256x16_max 285)                    # 259: paper through the C interface: a call of the warm-up's end (two cell evaluations)

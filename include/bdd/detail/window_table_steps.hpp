@@ -46,7 +46,7 @@ class sequential_threshold;  // threshold.hpp
 
 namespace detail {
 
-/// log x for a finite x >= 2 without a division (the method above), as log_steps: construct (the
+/// log x for a finite x >= 2 without a division (the method above): construct (the
 /// reduction and u), step() until done() (one step a Horner term, two to join the parts), result().
 class division_free_log {
  public:
@@ -260,7 +260,8 @@ class window_table_steps {
   };
   // Bucket k's terms (as threshold.hpp's mixture_radius forms growth: log(1 + T/rho) while T/rho is
   // finite, else log T - log rho).
-  static void bucket_terms(const threshold& t, unsigned k, double& growth, double& scale) noexcept {
+  // (Out of line: configuration's work, kept out of the per-sample step's frame.)
+  [[gnu::noinline]] static void bucket_terms(const threshold& t, unsigned k, double& growth, double& scale) noexcept {
     const double count = static_cast<double>(std::uint64_t{1} << k);
     const double ratio = count / t.options_.rho_samples;
     growth =
@@ -270,7 +271,9 @@ class window_table_steps {
             (detail::sqrt(count + t.options_.rho_samples) * detail::double_of(std::uint64_t{1023u - k} << 52));
   }
   static double base(const threshold& t, const terms* shared) noexcept {
-    if (shared != nullptr) return shared->base;
+    return shared != nullptr ? shared->base : configured_base(t);
+  }
+  [[gnu::noinline]] static double configured_base(const threshold& t) noexcept {
     return detail::log(static_cast<double>(t.cells_)) - detail::log(t.options_.alpha);
   }
 
