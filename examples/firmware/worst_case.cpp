@@ -30,18 +30,51 @@ constexpr std::size_t states = WORST_STATES, actions = WORST_ACTIONS, cells = st
 constexpr unsigned samples = 8 * cells > 20000 ? 8 * cells : 20000;
 using value = bdd::q16_16;
 
+double q_hat[states][actions];
+
+// The monitor under measurement, behind one interface: configure(), update() on a raw Q16.16 reward
+// (true: accepted) and breached(). update() calls through a volatile pointer, so that the measured
+// function is the library's own, never inlined into the loop: the plugin counts from its entry. (A
+// pointer outside the adapters: a volatile member-function pointer inside one is read with memcpy
+// on the M0+, in the plugin's ranges between two calls.)
 #if WORST_MODE == 3
-std::uint64_t storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, states, actions)];
-bdd_detector* const monitor = reinterpret_cast<bdd_detector*>(storage);
+// Paper mode through the C interface (bdd.h), on a run-time shape in caller storage.
 bdd_status (*volatile update_fn)(bdd_detector*, std::size_t, std::size_t, std::int32_t,
                                  std::size_t) = &bdd_q16_paper_update;
+struct c_monitor {
+  std::uint64_t storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, states, actions)];
+  bdd_detector* detector() { return reinterpret_cast<bdd_detector*>(storage); }
+  bool configure(double epsilon_bar) {
+    return bdd_q16_paper_init(detector(), sizeof storage, states, actions) == BDD_OK &&
+           bdd_q16_paper_configure(detector(), &q_hat[0][0], 0.5, epsilon_bar, samples / 2, nullptr) == BDD_OK;
+  }
+  bool update(std::size_t x, std::size_t u, std::int32_t raw, std::size_t x_next) {
+    return update_fn(detector(), x, u, raw, x_next) == BDD_OK;
+  }
+  bool breached() { return bdd_q16_paper_breached(detector()); }
+} monitor;
 #else
 using monitor_type = monitor_for_mode<WORST_MODE, states, actions, value>;
-monitor_type monitor;
 bdd::status (monitor_type::*volatile update_fn)(std::size_t, std::size_t, value, std::size_t) = &monitor_type::update;
+struct cpp_monitor {
+  monitor_type detector;
+  bool configure(double epsilon_bar) {
+#if WORST_MODE == 2
+    return detector.configure_from_double(q_hat, 0.5, epsilon_bar, samples / 8, bdd::sequential_options{}) ==
+           bdd::status::ok;
+#elif WORST_MODE == 1
+    return detector.configure_from_double(q_hat, 0.5, epsilon_bar, 0, bdd::sequential_options{}) == bdd::status::ok;
+#else
+    return detector.configure_from_double(q_hat, 0.5, epsilon_bar, samples / 2) == bdd::status::ok;
+#endif
+  }
+  bool update(std::size_t x, std::size_t u, std::int32_t raw, std::size_t x_next) {
+    return (detector.*update_fn)(x, u, value::from_raw(raw), x_next) == bdd::status::ok;
+  }
+  bool breached() const { return detector.breached(); }
+} monitor;
 #endif
 
-double q_hat[states][actions];
 std::uint32_t lcg = 12345;
 // A uniform number below n <= 2^16, with no division: on ARMv6-M a modulo is a libgcc call, which
 // the plugin would count toward the update() in progress.
@@ -56,37 +89,16 @@ int main() {
     for (std::size_t u = 0; u < actions; ++u) q_hat[x][u] = static_cast<double>((x * 7 + u * 3) % 20) / 4.0;
   }
   constexpr double epsilon_bar = WORST_ALARM == 0 ? 1000.0 : WORST_ALARM == 1 ? 0.01 : 10.0;
-#if WORST_MODE == 3
-  if (bdd_q16_paper_init(monitor, sizeof storage, states, actions) != BDD_OK) return 1;
-  if (bdd_q16_paper_configure(monitor, &q_hat[0][0], 0.5, epsilon_bar, samples / 2, nullptr) != BDD_OK) return 1;
-#else
-  bdd::status s;
-#if WORST_MODE == 2
-  s = monitor.configure_from_double(q_hat, 0.5, epsilon_bar, samples / 8, bdd::sequential_options{});
-#elif WORST_MODE == 1
-  s = monitor.configure_from_double(q_hat, 0.5, epsilon_bar, 0, bdd::sequential_options{});
-#else
-  s = monitor.configure_from_double(q_hat, 0.5, epsilon_bar, samples / 2);
-#endif
-  if (s != bdd::status::ok) return 1;
-#endif
+  if (!monitor.configure(epsilon_bar)) return 1;
   unsigned bad = 0;
   constexpr unsigned spoofed_from = WORST_ALARM == 2 ? samples / 4 * 3 : samples;
   for (unsigned k = 0; k < samples; ++k) {
     const std::size_t x = below(states), u = below(actions), x_next = below(states);
     const std::int32_t r = k < spoofed_from ? static_cast<std::int32_t>(below(5)) : -100;
-#if WORST_MODE == 3
-    bad += update_fn(monitor, x, u, r * 65536, x_next) != BDD_OK;
-#else
-    bad += (monitor.*update_fn)(x, u, value::from_raw(r * 65536), x_next) != bdd::status::ok;
-#endif
+    bad += monitor.update(x, u, r * 65536, x_next) ? 0u : 1u;
   }
   // The scenario is what it says: an alarm raised exactly when it should be.
-#if WORST_MODE == 3
-  const bool alarmed = bdd_q16_paper_breached(monitor);
-#else
   const bool alarmed = monitor.breached();
-#endif
   const bool as_planned = WORST_ALARM == 0 ? !alarmed : alarmed;
   bdd_semihost_write(bad == 0 && as_planned ? "worst case done\n" : "worst case FAILED\n");
   return bad == 0 && as_planned ? 0 : 1;

@@ -71,14 +71,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   /// A cell's visit counter stops here (status::count_saturated); see numeric.hpp for why.
   static constexpr count_type max_visits = traits::max_visits;
 
-  static_assert(dynamic || States <= std::numeric_limits<std::size_t>::max() / Actions, "States * Actions overflows");
-  static_assert(dynamic || detail::extent_or(cells, 1) <= std::numeric_limits<std::uint64_t>::max() / 2u / max_visits,
-                "prune_factor() * max_visits (and t_c = sum of all visits) must fit in 64 bits");
-  static_assert(dynamic ||
-                    static_cast<std::uint64_t>(detail::extent_or(cells, 1)) * max_visits < (std::uint64_t{1} << 63),
-                "t_c (the sum of all visits) stays below 2^63, where the latch's 'never' lies");
-  static_assert(static_cast<std::uint64_t>(max_dynamic_cells) * max_visits < (std::uint64_t{1} << 63),
-                "a run-time shape's t_c stays below 2^63 too");
+  // (The shape asserts that t_c, the sum of every cell's visits, stays below 2^63: extents.hpp.)
   /// Pruning factor: a cell is kept iff prune_factor() * T > t_c, i.e. T > t_c / (2*States*Actions)
   /// exactly as Algorithm 1's PRUNE, in integers, so T == t_c / (2*States*Actions) is pruned.
   using shape::prune_factor;
@@ -118,9 +111,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   /// A refused configuration leaves an unconfigured detector; configuration() says why.
   template <bool D = dynamic, typename = std::enable_if_t<!D>>
   detector(matrix<Value> q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
-           const threshold_options& options = {}) noexcept {
-    (void)configure(q_hat, gamma, epsilon_bar, min_samples, options);  // configuration() keeps the status
-  }
+           const threshold_options& options = {}) noexcept;
 
   /// Builds a detector of any Value type from double-precision Q-hat, gamma and epsilon_bar:
   /// V-hat, gamma * V-hat and xi = (1 + gamma) * epsilon_bar are computed in double and each
@@ -128,11 +119,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   /// (0.4 in Q16.16 is off by 6e-6, and that error is multiplied by V-hat).
   template <bool D = dynamic, typename = std::enable_if_t<!D>>
   static detector from_double(matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples = 0,
-                              const threshold_options& options = {}) noexcept {
-    detector d;
-    (void)d.configure_from_double(q_hat, gamma, epsilon_bar, min_samples, options);  // d.configuration() keeps it
-    return d;
-  }
+                              const threshold_options& options = {}) noexcept;
 
   /// (Re)configures and resets. Validates everything before writing: a refused call returns the
   /// reason and changes nothing. The threshold options are checked too (bad_threshold_options).
@@ -233,47 +220,29 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
     for (std::size_t s = 0; s < refusal_counters; ++s) rejections_[s] = 0;
   }
 
-  // ---- observers -------------------------------------------------------------------------------
-  status configuration() const noexcept {
-    return configured() ? status::ok : (refusal_ == status::ok ? status::not_configured : refusal_);
-  }
+  // ---- observers (the longer ones defined in detail/detector_observers.hpp) ----------------------
+  /// ok once configured; before, not_configured, or why the last configure was refused.
+  status configuration() const noexcept;
   bool configured() const noexcept { return visit_limit_ != 0; }
   std::uint64_t samples() const noexcept { return bank_.samples(); }
   std::uint64_t min_samples() const noexcept { return min_samples_; }
   Value bound() const noexcept { return bound_; }
   /// Q-hat(x,u) as stored (rounded to Value); 0 for an index out of range (or no table yet: a
   /// detector that borrows its tables before its first configuration).
-  Value q_hat(std::size_t x, std::size_t u) const noexcept {
-    return in_range(x, u) && has_tables() ? q_entry(x * action_count() + u) : traits::zero();
-  }
+  Value q_hat(std::size_t x, std::size_t u) const noexcept;
   /// gamma * V-hat(x) as stored; 0 for an index out of range (or no table yet).
-  Value discounted_value(std::size_t x) const noexcept {
-    return x < state_count() && has_tables() ? discounted_entry(x) : traits::zero();
-  }
-  count_type visits(std::size_t x, std::size_t u) const noexcept {
-    return in_range(x, u) ? bank_.visits[x * action_count() + u] : 0;
-  }
+  Value discounted_value(std::size_t x) const noexcept;
+  /// T of the cell; 0 for a bad index.
+  count_type visits(std::size_t x, std::size_t u) const noexcept;
   /// D/T rounded to Value; NaN (the NaN marker for fixed) for an unvisited cell or a bad index.
   Value mean(std::size_t x, std::size_t u) const noexcept { return mean_in(bank_, x, u); }
   /// D as a double (exact for fixed while |raw| < 2^53); NaN for a bad index.
-  double sum_as_double(std::size_t x, std::size_t u) const noexcept {
-    if (!in_range(x, u)) return std::numeric_limits<double>::quiet_NaN();
-    if (!has_tables()) return 0.0;  // (no sample yet: an unconfigured detector refuses every one)
-    return traits::sum_as_double(deviation(bank_, x * action_count() + u));
-  }
+  double sum_as_double(std::size_t x, std::size_t u) const noexcept;
   /// Whether Algorithm 1 would prune the cell now (true for a bad index: it is not tested).
-  bool pruned(std::size_t x, std::size_t u) const noexcept {
-    return !in_range(x, u) || !kept(bank_, x * action_count() + u);
-  }
-  std::uint32_t rejections(status reason) const noexcept {
-    const auto s = static_cast<std::size_t>(reason);
-    return s < refusal_counters ? rejections_[s] : 0;
-  }
-  std::uint64_t rejected() const noexcept {
-    std::uint64_t n = 0;
-    for (std::size_t s = 0; s < refusal_counters; ++s) n += rejections_[s];
-    return n;
-  }
+  bool pruned(std::size_t x, std::size_t u) const noexcept;
+  /// The refused samples of one reason (saturating), and of all.
+  std::uint32_t rejections(status reason) const noexcept;
+  std::uint64_t rejected() const noexcept;
 
  private:
   friend struct detail::detector_test_access;
@@ -495,11 +464,12 @@ using dynamic_detector = detector<dynamic_extent, dynamic_extent, Value, Thresho
 BDD_NAMESPACE_END
 
 // Definitions declared in the class above, none on the armed per-sample path: the configuration,
-// Algorithm 1's pass over the cells, and the warm-up's end (the samples leading up to the latch's
-// first test).
+// Algorithm 1's pass over the cells, the observers, the alarm's record, and the warm-up's end (the
+// samples leading up to the latch's first test).
 #include "bdd/detail/detector_alarm_record.hpp"
 #include "bdd/detail/detector_check.hpp"
 #include "bdd/detail/detector_configuration.hpp"
+#include "bdd/detail/detector_observers.hpp"
 #include "bdd/detail/detector_warm_up_end.hpp"
 
 #endif  // BDD_DETECTOR_HPP

@@ -162,6 +162,11 @@ constexpr std::size_t extent_or(std::size_t n, std::size_t dynamic) noexcept {
 /// an object that keeps no such count).
 template <std::size_t States, std::size_t Actions, std::uint64_t VisitLimit = 0>
 struct extents {
+  static_assert(States <= static_cast<std::size_t>(-1) / Actions, "States * Actions overflows");
+  static_assert(VisitLimit == 0 || static_cast<std::uint64_t>(States) * Actions <= ~std::uint64_t{0} / 2u / VisitLimit,
+                "prune_factor() * the visit limit (and t_c = sum of all visits) must fit in 64 bits");
+  static_assert(static_cast<std::uint64_t>(States) * Actions * VisitLimit < (std::uint64_t{1} << 63),
+                "t_c (the sum of all visits) stays below 2^63, where the latch's 'never' lies");
   static constexpr std::size_t state_count() noexcept { return States; }
   static constexpr std::size_t action_count() noexcept { return Actions; }
   static constexpr std::size_t cell_count() noexcept { return States * Actions; }
@@ -174,6 +179,8 @@ struct extents {
 /// buffer it does not own.
 template <std::uint64_t VisitLimit>
 struct extents<dynamic_extent, dynamic_extent, VisitLimit> {
+  static_assert(static_cast<std::uint64_t>(max_dynamic_cells) * VisitLimit < (std::uint64_t{1} << 63),
+                "a run-time shape's t_c stays below 2^63 too");
   constexpr extents() noexcept = default;
   extents(const extents&) = delete;
   extents& operator=(const extents&) = delete;

@@ -18,7 +18,43 @@
 
 BDD_NAMESPACE_BEGIN
 
+// ---- a caller's Q-hat as entry(k, j), and V-hat(k) = max_j Q-hat(k, j) ------------------------
+
+// (By reference: an array is not copied, and a pointer is the caller's argument, which outlives
+// the configure call that uses this.)
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <typename Table>
+inline auto detector<States, Actions, Value, Threshold>::entries(const Table& q_hat) const noexcept {
+  const std::size_t columns = action_count();
+  return [=, &q_hat](std::size_t k, std::size_t j) { return detail::entry(q_hat, k, j, columns); };
+}
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <typename Entry>
+constexpr auto detector<States, Actions, Value, Threshold>::row_max(Entry q_hat, std::size_t k) const noexcept {
+  auto m = q_hat(k, 0);
+  for (std::size_t j = 1; j < action_count(); ++j) m = q_hat(k, j) > m ? q_hat(k, j) : m;
+  return m;
+}
+
 // ---- the configure family (declared, with its contracts, in detector.hpp) ------------------------
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <bool D, typename>
+inline detector<States, Actions, Value, Threshold>::detector(matrix<Value> q_hat, Value gamma, Value epsilon_bar,
+                                                             std::uint64_t min_samples,
+                                                             const threshold_options& options) noexcept {
+  (void)configure(q_hat, gamma, epsilon_bar, min_samples, options);  // configuration() keeps the status
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <bool D, typename>
+inline detector<States, Actions, Value, Threshold> detector<States, Actions, Value, Threshold>::from_double(
+    matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples,
+    const threshold_options& options) noexcept {
+  detector d;
+  (void)d.configure_from_double(q_hat, gamma, epsilon_bar, min_samples, options);  // d.configuration() keeps it
+  return d;
+}
 
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
 inline status detector<States, Actions, Value, Threshold>::configure(matrix<Value> q_hat, Value gamma,
@@ -57,22 +93,6 @@ inline status detector<States, Actions, Value, Threshold>::configure_from_raw(
   return record(configure_in_tables([&](std::size_t k, std::size_t j) { return V::from_raw(raw(k, j)); },
                                     [&](std::size_t k) { return V::from_raw(discounted_value[k]); }, V::from_raw(bound),
                                     min_samples, options, any_threshold{}, borrowable(q_hat, discounted_value)));
-}
-
-// (By reference: an array is not copied, and a pointer is the caller's argument, which outlives
-// the configure call that uses this.)
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-template <typename Table>
-inline auto detector<States, Actions, Value, Threshold>::entries(const Table& q_hat) const noexcept {
-  const std::size_t columns = action_count();
-  return [=, &q_hat](std::size_t k, std::size_t j) { return detail::entry(q_hat, k, j, columns); };
-}
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-template <typename Entry>
-constexpr auto detector<States, Actions, Value, Threshold>::row_max(Entry q_hat, std::size_t k) const noexcept {
-  auto m = q_hat(k, 0);
-  for (std::size_t j = 1; j < action_count(); ++j) m = q_hat(k, j) > m ? q_hat(k, j) : m;
-  return m;
 }
 
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
