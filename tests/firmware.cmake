@@ -30,12 +30,12 @@ endif()
 # are exact and the compilers Debian's; a change that moves one fails here until
 # `bash toolchain/size-report.sh` (or `bash benchmarks/run.sh`, which runs it) regenerates them.
 set(docs_failures "")
+file(READ ${SOURCE}/docs/cost.md text)
 foreach(fragment size-report.md instruction-counts.md worst-case.md stack.md)
   if(NOT EXISTS ${WORK}/${fragment})
     continue()
   endif()
   file(READ ${WORK}/${fragment} measured)
-  file(READ ${SOURCE}/docs/cost.md text)
   string(FIND "${text}" "${measured}" at)
   if(at EQUAL -1)
     string(APPEND docs_failures "  docs/cost.md does not show ${WORK}/${fragment}:\n${measured}\n")

@@ -21,6 +21,8 @@ quiet() {
 quiet cmake --preset default
 quiet cmake --build --preset default --target bdd_qemu_icount
 plugin="$PWD/build/default/tests/libbdd_qemu_icount.so"
+section=$(mktemp)
+trap 'rm -f "$section"' EXIT
 {
   echo "## Firmware: code, RAM, instructions per call, stack"
   echo
@@ -48,6 +50,6 @@ plugin="$PWD/build/default/tests/libbdd_qemu_icount.so"
     echo
     cat "$dir/stack.md"
   done
-} > "build/firmware-section.md"
-python3 toolchain/write_section.py "$out" firmware build/firmware-section.md  # the old section stays until the new one is complete
+} > "$section"
+python3 toolchain/write_section.py "$out" firmware "$section"  # the old section stays until the new one is complete
 echo "wrote $out"
