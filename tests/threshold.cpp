@@ -316,3 +316,21 @@ TEST_CASE_TEMPLATE("sequential threshold: the table at a share of alpha against 
     }
   }
 }
+
+TEST_CASE("paper threshold: kept() at the pruning boundary exactly - both products (a factor below and above 2^32)") {
+  // Algorithm 1 keeps a cell iff 2SA * T > t_c: T == t_c / (2SA) is pruned. The factor fits 32 bits
+  // for every shape a detector can hold in memory (the wide product of halves on ARMv6-M); above
+  // 2^32 (a compile-time shape of more than 2^31 cells) the plain 64-bit product decides.
+  using paper = bdd::paper_threshold<double>;
+  for (const std::uint64_t factor : {std::uint64_t{2}, std::uint64_t{66}, std::uint64_t{0xFFFFFFFFu},
+                                     std::uint64_t{0x100000000u}, std::uint64_t{0x1FFFFFFFEu}}) {
+    for (const std::uint32_t visits : {1u, 7u, 0x7FFFFFFFu}) {
+      CAPTURE(factor);
+      CAPTURE(visits);
+      const std::uint64_t boundary = factor * visits;  // t_c at which the cell is exactly on it
+      CHECK_FALSE(paper::kept(visits, boundary, factor));
+      CHECK(paper::kept(visits, boundary - 1, factor));
+      CHECK_FALSE(paper::kept(visits, boundary + 1, factor));
+    }
+  }
+}
