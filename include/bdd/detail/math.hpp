@@ -41,7 +41,7 @@ inline constexpr int log_terms = 21;              // of log's series
 inline constexpr int sqrt_newton_iterations = 5;  // of sqrt
 
 /// Natural logarithm: x = m * 2^e with m in [sqrt(1/2), sqrt(2)); log x = e ln 2 + 2 atanh(z),
-/// z = (m - 1)/(m + 1), |z| < 0.172, whose odd series converges to double precision in 21 terms.
+/// z = (m - 1)/(m + 1), |z| < 0.172, whose odd series is within an ulp by its 12th term; 21 are summed.
 /// Subnormal arguments are scaled into the normal range first (exact); log(0) = -infinity,
 /// log(+infinity) = +infinity, NaN for negative arguments and NaN.
 [[gnu::noinline]] constexpr double log(double x) noexcept {
