@@ -146,6 +146,10 @@ TEST_CASE_TEMPLATE("window table: never below xi plus the exact radius - windows
                 REQUIRE(got >= want);
                 CHECK(got - want <= want * relative_slack + slack_of_value);
               }
+              if (first > 0) {  // the table stops only where Value cannot hold a threshold
+                const long double below = exact_threshold(0.25, o, cells, n, first - 1);
+                CHECK(below > 0.999L * test::to_double(bdd::numeric_traits<Value>::largest_threshold()));
+              }
               for (unsigned k = top + 1; k < 32; ++k) {  // unreachable: the top's threshold, an upper bound
                 CHECK(test::same_bits(t.threshold(1u << k, Value{}), t.threshold(1u << top, Value{})));
               }
