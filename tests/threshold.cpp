@@ -305,6 +305,12 @@ TEST_CASE_TEMPLATE("sequential threshold: the table at a share of alpha against 
           const double got = test::to_double(t.threshold(1u << k, Value{}));
           const double want = 0.25 + t.radius_at_bucket(k);
           CHECK(got >= want);
+          // and the radius at this share from the formula in long double, not from the table's terms
+          const long double count = std::ldexp(1.0L, static_cast<int>(k)), rho_l = rho;
+          const long double level =
+              std::log1p(count / rho_l) - 2.0L * std::log(static_cast<long double>(o.alpha) * share / 33.0L);
+          const long double exact = sigma * std::sqrt(count + rho_l) * std::sqrt(level) / count;
+          CHECK(std::fabs(t.radius_at_bucket(k) - exact) <= 1e-12L * exact);
           CHECK(got - want <= (bdd::is_fixed_v<Value> ? std::ldexp(1.0, -16) : 1e-6 * want) + 1e-12);
         }
         if (t.first_testable_bucket() > 0) {  // the bucket below has none: Value cannot hold it
