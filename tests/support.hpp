@@ -134,10 +134,10 @@ unsigned window_table(bdd::sequential_threshold<Value>& t, double n, unsigned to
   typename job_type::terms shared;
   job_type::fill(shared, t);
   job_type job;
-  job.start(t, n, top);
+  job.start(t, n, top, 0, shared.base);
   unsigned steps = 0;
   while (!job.done()) {
-    job.step(t, &shared);
+    job.step(t, shared.growth, shared.scale);
     ++steps;
   }
   return steps;

@@ -182,9 +182,7 @@ TEST_CASE_TEMPLATE("window table: a bucket computed alone gives the full table's
         CAPTURE(top);
         bdd::sequential_threshold<Value> full = configured, alone = configured;
         test::window_table(full, n, top);
-        job_type job;
-        job.start(alone, n, top, top);
-        while (!job.done()) job.step(alone, nullptr);
+        job_type::build_bucket(alone, n, top);
         CHECK((alone.first_testable_bucket() == top) == (full.first_testable_bucket() <= top));
         CHECK(test::same_bits(alone.threshold(1u << top, Value{}), full.threshold(1u << top, Value{})));
       }

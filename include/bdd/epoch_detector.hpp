@@ -106,7 +106,6 @@ class epoch_detector {
     next_bank_ = 0;
     alarm_ = {};
     job_ = {};
-    top_ = 0;
     return storage_status::ok;
   }
 
@@ -227,12 +226,9 @@ class epoch_detector {
   status configure_epoch(std::uint64_t epoch_length, Configure configure) noexcept {
     if (epoch_length == 0 || epoch_length > max_epoch_length) return status::bad_epoch_length;
     const auto last_window_alarms = [epoch_length](const sequential_threshold<Value>& first) {
-      // the top bucket of window 2^64, computed as every window's is (its terms computed in place)
+      // the top bucket of window 2^64, computed as every window's is
       sequential_threshold<Value> last_window = first;
-      table_job job;
-      const unsigned top = top_bucket(epoch_length);
-      job.start(last_window, 0x1p64, top, top);
-      while (!job.done()) job.step(last_window, nullptr);
+      table_job::build_bucket(last_window, 0x1p64, top_bucket(epoch_length));
       return last_window.alarms_within(2 * epoch_length) ? status::ok : status::bad_threshold_options;
     };
     if (const status s = configure(last_window_alarms); s != status::ok) return s;
@@ -254,8 +250,8 @@ class epoch_detector {
     alarm_ = {};
     // What a sample does for the next window: all of it within the W samples before it opens.
     clear_per_sample_ = static_cast<std::size_t>((cell_count() + epoch_length - 1) / epoch_length);  // <= cells
-    top_ = top_bucket(epoch_length);
-    steps_per_sample_ = static_cast<std::size_t>((table_job::max_steps(top_) + epoch_length - 1) / epoch_length);
+    const unsigned top = top_bucket(epoch_length);
+    steps_per_sample_ = static_cast<std::size_t>((table_job::max_steps(top) + epoch_length - 1) / epoch_length);
     table_job::fill(terms_, primary_.bank_.threshold);
     for (unsigned b = 0; b < 2; ++b) {
       ++windows_started_;
@@ -294,7 +290,7 @@ class epoch_detector {
   void start_preparing() noexcept {
     cleared_ = 0;
     preparing_ = true;
-    job_.start(bank(2).threshold, static_cast<double>(windows_started_ + 1), top_);
+    job_.start(bank(2).threshold, static_cast<double>(windows_started_ + 1), top_bucket(epoch_length_), 0, terms_.base);
   }
   // One sample's share of the preparation (O(1): fixed counts of cells and steps), while it lasts.
   void prepare_spare() noexcept {
@@ -303,7 +299,9 @@ class epoch_detector {
       next.sums[cleared_] = typename detector_type::accumulator_type{};
       next.visits[cleared_] = 0;
     }
-    for (std::size_t k = 0; k < steps_per_sample_ && !job_.done(); ++k) job_.step(next.threshold, &terms_);
+    for (std::size_t k = 0; k < steps_per_sample_ && !job_.done(); ++k) {
+      job_.step(next.threshold, terms_.growth, terms_.scale);
+    }
     preparing_ = cleared_ < cell_count() || !job_.done();
   }
   // The whole preparation at once (configuration, a restored snapshot).
@@ -314,9 +312,7 @@ class epoch_detector {
   // Window n's table at once (configuration, a reset, a restored snapshot): the steps a window's
   // preparation spreads over W samples, so that the bits are the same.
   void build_window(sequential_threshold<Value>& t, std::uint64_t n) const noexcept {
-    table_job job;
-    job.start(t, static_cast<double>(n), top_);
-    while (!job.done()) job.step(t, &terms_);
+    table_job::build(t, static_cast<double>(n), top_bucket(epoch_length_), 0, table_job::view(terms_));
   }
   // The highest bucket a window's bank reaches: that of 2W, its most samples (2W <= max_visits).
   static constexpr unsigned top_bucket(std::uint64_t epoch_length) noexcept {
@@ -345,7 +341,6 @@ class epoch_detector {
   unsigned char slot_[3]{};
   bool preparing_ = false;  // the next window's bank is not ready yet (prepare_spare has work)
   unsigned next_bank_ = 0;
-  unsigned top_ = 0;  // top_bucket(W)
   detail::latched_alarm<epoch_alarm_record<Value>, typename detector_type::accumulator_type> alarm_{};
   table_job job_{};
   // The terms every window's table shares: computed once per configuration, so that a window's

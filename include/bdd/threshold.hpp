@@ -71,6 +71,7 @@ class paper_threshold {
   static constexpr bool prunes = true;
 
   constexpr status configure(double /*xi*/, std::size_t /*cells*/, const options& /*o*/) noexcept { return status::ok; }
+  constexpr status build(double /*xi*/, std::size_t /*cells*/, const options& /*o*/) noexcept { return status::ok; }
   constexpr void begin_epoch(double /*alpha_share*/) noexcept {}
   /// Kept iff prune_factor * T > t_c (an exact integer comparison).
   static constexpr bool kept(std::uint32_t visits, std::uint64_t samples, std::uint64_t prune_factor) noexcept {
@@ -157,19 +158,25 @@ class sequential_threshold {
   /// threshold, so that an accepted configuration can always alarm. (A radius too large for double
   /// is infinite; its bucket, like any whose threshold Value cannot hold, is disabled.)
   status configure(double xi, std::size_t cells, const options& o) noexcept {
+    sequential_threshold trial;
+    if (const status s = trial.build(xi, cells, o); s != status::ok) return s;
+    *this = trial;
+    return status::ok;
+  }
+  /// configure() without the copy that makes a refusal change nothing: for a table nothing reads
+  /// unless this succeeds (a detector's configure builds its table in a local of its own, and a
+  /// second table on its stack would cost a table's size), which a refusal may leave half built.
+  status build(double xi, std::size_t cells, const options& o) noexcept {
     if (!(o.alpha > 0.0 && o.alpha < 1.0) || !(o.sigma > 0.0) || !detail::is_finite(o.sigma) ||
         !(o.rho_samples > 0.0) || !detail::is_finite(o.rho_samples) || cells == 0 || !(xi >= 0.0) ||
         !detail::is_finite(xi)) {
       return status::bad_threshold_options;
     }
-    sequential_threshold trial;
-    trial.xi_ = xi;
-    trial.options_ = o;
-    trial.cells_ = cells;
-    trial.begin_epoch(1.0);
-    if (!trial.alarms_within(traits::max_visits)) return status::bad_threshold_options;
-    *this = trial;
-    return status::ok;
+    xi_ = xi;
+    options_ = o;
+    cells_ = cells;
+    begin_epoch(1.0);
+    return alarms_within(traits::max_visits) ? status::ok : status::bad_threshold_options;
   }
 
   /// Rebuilds the table for the share alpha_share * alpha of the error budget, 0 < alpha_share <= 1
@@ -241,19 +248,43 @@ class sequential_threshold {
     const double padded = radius * (1.0 + 0x1p-40);
     return padded > 0x1p-1000 ? padded : 0x1p-1000;
   }
-  // The smallest Value >= x (conservative: a threshold never rounds below the boundary).
-  static Value round_up(double x) noexcept { return round_up_from(traits::from_double(x), x); }
-  // The same from v = from_double(x) (the table's job forms the two in separate steps).
-  static Value round_up_from(Value v, double x) noexcept {
-    if (!traits::accepts(v)) return v;
-    if (traits::to_double(v) < x) {
-      if constexpr (is_fixed_v<Value>) {
-        v = Value::from_raw(static_cast<typename Value::storage_type>(v.raw() + 1));
-      } else {
-        v = detail::next_up(v);  // x > 0 here: thresholds are xi + r with r > 0
-      }
+  // The smallest Value >= x, for x >= 0 (conservative: a threshold never rounds below the
+  // boundary), or a Value the detector does not accept if it has none; in two halves, which the
+  // window tables' job runs as separate steps (detail/window_table_steps.hpp). A fixed Value takes
+  // the ceiling of its scaled raw value directly, two double operations a half (from_double's
+  // rounding to nearest and a check after it take eight); x >= 0, so the truncation is the floor.
+  struct rounding {
+    double x = 0.0;  // x (a fixed Value's scaled: x * 2^F)
+    Value v{};       // x rounded to nearest (floating), then the result
+    bool fits = false;
+  };
+  static void round_up_begin(rounding& r, double x) noexcept {
+    if constexpr (is_fixed_v<Value>) {
+      r.x = x * static_cast<double>(std::uint64_t{1} << Value::frac_bits);  // exact: a power of two
+      r.fits = r.x < static_cast<double>(Value::raw_max);                   // (false for infinity)
+    } else {
+      r.x = x;
+      r.v = traits::from_double(x);
     }
-    return v;
+  }
+  static void round_up_end(rounding& r) noexcept {
+    if constexpr (is_fixed_v<Value>) {
+      if (!r.fits) {
+        r.v = traits::nan();
+        return;
+      }
+      const auto floor = static_cast<std::int32_t>(r.x);
+      const std::int32_t ceiling = static_cast<double>(floor) < r.x ? floor + 1 : floor;  // <= raw_max
+      r.v = Value::from_raw(static_cast<typename Value::storage_type>(ceiling));
+    } else if (traits::accepts(r.v) && traits::to_double(r.v) < r.x) {
+      r.v = detail::next_up(r.v);  // rounded down (x > 0 here: thresholds are xi + r with r > 0)
+    }
+  }
+  static Value round_up(double x) noexcept {
+    rounding r;
+    round_up_begin(r, x);
+    round_up_end(r);
+    return r.v;
   }
 
   bool configured() const noexcept { return cells_ != 0; }

@@ -160,7 +160,7 @@ inline status detector<States, Actions, Value, Threshold>::configure_in_tables(E
   Threshold threshold{};
   // Paper mode takes no xi in double: no double arithmetic on this path at all.
   const double xi_in_double = Threshold::prunes ? 0.0 : traits::to_double(xi);
-  if (const status s = threshold.configure(xi_in_double, cell_count(), options); s != status::ok) return s;
+  if (const status s = threshold.build(xi_in_double, cell_count(), options); s != status::ok) return s;
   if (const status s = accept(threshold); s != status::ok) return s;
   if (borrows_tables()) {
     read_in_place(lent);

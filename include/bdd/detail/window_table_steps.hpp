@@ -127,7 +127,6 @@ class division_free_sqrt {
 template <typename Value>
 class window_table_steps {
   using threshold = sequential_threshold<Value>;
-  using traits = numeric_traits<Value>;
   static constexpr unsigned buckets = 32;
   // the product, the log's start, its steps, its result, the level
   static constexpr unsigned log_steps = 2 + division_free_log::steps + 2;
@@ -140,26 +139,52 @@ class window_table_steps {
     double base = 0.0;  ///< log cells - log alpha (> 0)
     double growth[buckets]{}, scale[buckets]{};
   };
+  /// What one table reads: the base and the terms of the buckets it computes, from its lowest (all
+  /// of a `terms`, or the one bucket configure's check computes in place).
+  struct terms_view {
+    double base;
+    const double* growth;  ///< growth[k - lowest] is bucket k's
+    const double* scale;
+  };
   /// Fills `s` from a configured table's options and cells (exact functions, with divisions: not per sample).
   static void fill(terms& s, const threshold& t) noexcept {
-    s.base = base(t, nullptr);
+    s.base = base(t);
     for (unsigned k = 0; k < buckets; ++k) bucket_terms(t, k, s.growth[k], s.scale[k]);
   }
+  static constexpr terms_view view(const terms& s) noexcept { return {s.base, s.growth, s.scale}; }
   /// step() calls from start() to done(), at most, for a table up to bucket `top`.
   static constexpr unsigned max_steps(unsigned top) noexcept { return log_steps + (top + 1) * bucket_steps; }
 
+  /// Window n's table at once, by the same steps: buckets `top` down to `lowest` (or to the first
+  /// without a threshold). (Out of line: inlined, its job would widen configure's frame, the
+  /// library's deepest stack, by a job's size below the check.)
+  [[gnu::noinline]] static void build(threshold& t, double n, unsigned top, unsigned lowest,
+                                      const terms_view& shared) noexcept {
+    window_table_steps job;
+    job.start(t, n, top, lowest, shared.base);
+    while (!job.done()) job.step(t, shared.growth, shared.scale);
+  }
+  /// Bucket k of window n's table alone, its terms computed in place: configure's check of the
+  /// last window, which runs before anything (a `terms` included) is written.
+  static void build_bucket(threshold& t, double n, unsigned k) noexcept {
+    double growth = 0.0, scale = 0.0;
+    bucket_terms(t, k, growth, scale);
+    build(t, n, k, k, terms_view{base(t), &growth, &scale});
+  }
+
   /// Window n's table into t (its options, cells and xi as configured), buckets `top` down to
-  /// `lowest` (or to the first without a threshold). `shared`: the terms, or nullptr for a job that
-  /// computes each bucket's (configure's check of a single bucket); every step() gets the same.
-  void start(threshold& t, double n, unsigned top, unsigned lowest = 0) noexcept {
+  /// `lowest` (or to the first without a threshold), from a terms_view's: its base here, its growth
+  /// and scale every step(). (Two pointers a step, not the view: one built per sample takes stack.)
+  void start(threshold& t, double n, unsigned top, unsigned lowest, double base) noexcept {
     t.first_testable_ = buckets;
+    base_ = base;
     argument_ = n;
     top_ = top;
     lowest_ = lowest;
     phase_ = phase::product;
   }
   bool done() const noexcept { return phase_ == phase::done; }
-  void step(threshold& t, const terms* shared) noexcept {
+  void step(threshold& t, const double* growth, const double* scale) noexcept {
     if (phase_ == phase::log && !log_.done()) return log_.step();
     if (phase_ == phase::root && !root_.done()) return root_.step();
     switch (phase_) {
@@ -172,25 +197,19 @@ class window_table_steps {
         phase_ = phase::log;
         return;
       case phase::log:
-        log_of_product_ = log_.result();
-        t.log_share_ = -log_of_product_;
+        level_ = log_.result();  // log(n (n + 1)), until the next step
+        t.log_share_ = -level_;
         phase_ = phase::level;
         return;
       case phase::level:  // c_n = -2 log a, a sum of non-negative terms: no cancellation
-        level_ = 2.0 * (log_of_product_ + base(t, shared));
+        level_ = 2.0 * (level_ + base_);
         bucket_ = top_ + 1;
         phase_ = phase::bucket;
         return;
       case phase::bucket: {
         --bucket_;
-        double growth = 0.0;
-        if (shared != nullptr) {
-          growth = shared->growth[bucket_];
-          scale_ = shared->scale[bucket_];
-        } else {
-          bucket_terms(t, bucket_, growth, scale_);
-        }
-        root_ = division_free_sqrt(growth + level_);  // of at least 2 log 2
+        scale_ = scale[bucket_ - lowest_];
+        root_ = division_free_sqrt(growth[bucket_ - lowest_] + level_);  // of at least 2 log 2
         phase_ = phase::root;
         return;
       }
@@ -206,33 +225,18 @@ class window_table_steps {
         radius_ = t.limit_of(radius_);
         phase_ = phase::round;
         return;
-      // The smallest Value >= the limit, in two steps. A fixed Value takes the ceiling of its scaled
-      // raw value directly (two double operations a step; from_double's rounding to nearest and the
-      // check after it take eight, a long step on a core without an FPU); the limit is >= 0, so
-      // the truncation is the floor.
-      case phase::round:
-        if constexpr (is_fixed_v<Value>) {
-          radius_ = radius_ * static_cast<double>(std::uint64_t{1} << Value::frac_bits);  // exact
-          scaled_fits_ = radius_ < static_cast<double>(Value::raw_max);                   // (false for infinity)
-        } else {
-          rounded_ = traits::from_double(radius_);
-        }
+      case phase::round:  // the smallest Value >= the limit, in two steps
+        threshold::round_up_begin(rounding_, radius_);
         phase_ = phase::round_check;
         return;
       case phase::round_check:
-        if constexpr (is_fixed_v<Value>) {
-          const auto floor = static_cast<std::int32_t>(scaled_fits_ ? radius_ : 0.0);
-          const std::int32_t ceiling = static_cast<double>(floor) < radius_ ? floor + 1 : floor;  // <= raw_max
-          rounded_ = scaled_fits_ ? Value::from_raw(static_cast<typename Value::storage_type>(ceiling)) : traits::nan();
-        } else {
-          rounded_ = threshold::round_up_from(rounded_, radius_);
-        }
+        threshold::round_up_end(rounding_);
         phase_ = phase::store;
         return;
       case phase::store: {
-        const bool stored = t.store(bucket_, rounded_);
+        const bool stored = t.store(bucket_, rounding_.v);
         if (stored && bucket_ == top_) {
-          for (unsigned k = top_ + 1; k < buckets; ++k) t.thresholds_[k] = rounded_;
+          for (unsigned k = top_ + 1; k < buckets; ++k) t.thresholds_[k] = rounding_.v;
         }
         // r grows toward small T: once a bucket has no threshold, no lower one has
         phase_ = stored && bucket_ > lowest_ ? phase::bucket : phase::done;
@@ -260,7 +264,7 @@ class window_table_steps {
   };
   // Bucket k's terms (as threshold.hpp's mixture_radius forms growth: log(1 + T/rho) while T/rho is
   // finite, else log T - log rho).
-  // (Out of line: configuration's work, kept out of the per-sample step's frame.)
+  // (Out of line, as base(): configuration's work, kept out of its callers' frames.)
   [[gnu::noinline]] static void bucket_terms(const threshold& t, unsigned k, double& growth, double& scale) noexcept {
     const double count = static_cast<double>(std::uint64_t{1} << k);
     const double ratio = count / t.options_.rho_samples;
@@ -270,18 +274,14 @@ class window_table_steps {
     scale = t.options_.sigma *
             (detail::sqrt(count + t.options_.rho_samples) * detail::double_of(std::uint64_t{1023u - k} << 52));
   }
-  static double base(const threshold& t, const terms* shared) noexcept {
-    return shared != nullptr ? shared->base : configured_base(t);
-  }
-  [[gnu::noinline]] static double configured_base(const threshold& t) noexcept {
+  [[gnu::noinline]] static double base(const threshold& t) noexcept {
     return detail::log(static_cast<double>(t.cells_)) - detail::log(t.options_.alpha);
   }
 
   division_free_log log_{};
   division_free_sqrt root_{};
-  double argument_ = 0.0, log_of_product_ = 0.0, level_ = 0.0, scale_ = 0.0, radius_ = 0.0;
-  Value rounded_{};
-  bool scaled_fits_ = false;  // a fixed Value: the scaled limit is below raw_max
+  double base_ = 0.0, argument_ = 0.0, level_ = 0.0, scale_ = 0.0, radius_ = 0.0;
+  typename threshold::rounding rounding_{};  // the bucket's threshold, rounded up (its v)
   unsigned bucket_ = 0, top_ = 0, lowest_ = 0;
   phase phase_ = phase::done;
 };
