@@ -47,9 +47,6 @@ class epoch_detector;
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold = paper_threshold<Value>>
 class detector : detail::extents<States, Actions, numeric_traits<Value>::max_visits>,
                  detail::table_home<States == dynamic_extent, typename detail::raw_entry<Value>::type> {
-  static_assert((States == dynamic_extent) == (Actions == dynamic_extent),
-                "both extents are given at compile time, or both at run time");
-  static_assert(States >= 1 && Actions >= 1, "a detector needs at least one state and one action");
   using traits = numeric_traits<Value>;
   using shape = detail::extents<States, Actions, numeric_traits<Value>::max_visits>;
 
@@ -140,15 +137,13 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
                                const threshold_options& options = {}) noexcept;
 
   /// Configures from tables already rounded to Value -- Q-hat, gamma * V-hat(x) for every state and
-  /// the bound xi = (1 + gamma) * epsilon_bar -- as `bdd-sim train` exports them, so that firmware
-  /// needs no double arithmetic: none at all in paper mode (the sequential threshold still computes
-  /// its radius table in double, once). From the exported tables it gives the very detector that
-  /// configure_from_double() gives from the same Q-hat, gamma and epsilon_bar. Validated as the
-  /// others: every entry accepted by Value (bad_q_table), xi at most largest_threshold()
-  /// (bad_epsilon_bar), min_samples at most max_samples() (bad_min_samples); a refusal changes nothing.
-  /// A detector that borrows its tables (table_storage::borrowed) keeps these very tables and reads
-  /// them in place from now on -- for fixed point, only configure_from_raw's raw tables can be read
-  /// so (a fixed-point Value's tables are then bad_q_table).
+  /// the bound xi = (1 + gamma) * epsilon_bar -- as `bdd-sim train` exports them: the very detector
+  /// configure_from_double() gives from the same Q-hat, gamma and epsilon_bar, with no double
+  /// arithmetic in paper mode (the sequential threshold computes its radius table in double, once).
+  /// Validated as configure() (bad_q_table, bad_epsilon_bar, bad_min_samples); a refusal changes
+  /// nothing. A detector that borrows its tables (table_storage::borrowed) keeps these very tables
+  /// and reads them in place from now on (for fixed point, only configure_from_raw's raw tables: a
+  /// fixed-point Value's are then bad_q_table).
   status configure_from_tables(matrix<Value> q_hat, vector<Value> discounted_value, Value bound,
                                std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept;
   /// The same from the raw values of a fixed-point Value (the exported header's q_hat_q16_16,
@@ -200,10 +195,9 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   /// last visit before the warm-up ended (t_k < min_samples <= t), which the test at t_c =
   /// min_samples must cover: it decides for every cell, not only the updated one.
   ///
-  /// That decision is spread over the warm-up's last cells + 1 samples, one cell's bit and a cursor's
-  /// a sample, so that no call scans the table, and fires exactly when check() at t_c = min_samples
-  /// would say breach, on check()'s cell (detail/detector_warm_up_end.hpp gives the argument;
-  /// tests/detector.cpp checks the equivalence, and the record, on random streams).
+  /// That test is spread over the warm-up's last cells + 1 samples, so that no call scans the table,
+  /// and fires exactly when check() at t_c = min_samples would, on check()'s cell (the argument:
+  /// detail/detector_warm_up_end.hpp; tests/detector.cpp checks it, and the record, on random streams).
   ///
   /// In sequential mode the argument is simpler still: no cell is ever pruned, and a cell's
   /// statistic and threshold (which depends on T only) are constant between its visits.
@@ -257,10 +251,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   // shape's (detail::raw_entry).
   using entry_traits = std::conditional_t<dynamic, detail::raw_entry<Value>, detail::raw_entry<Value, false>>;
   using entry_type = typename entry_traits::type;
-  struct lent_tables {
-    const entry_type* q_hat = nullptr;
-    const entry_type* discounted_value = nullptr;
-  };
+  using lent_tables = detail::lent_tables<entry_type>;
 
   // A cell, its D and its T: the alarm's record is described from these.
   using candidate = detail::cell_evidence<accumulator_type>;
@@ -314,10 +305,8 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   std::uint64_t scan_from(std::uint64_t at) const noexcept;
   // Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot).
   void resume(bank_type& b, std::uint64_t t_c) noexcept;
-  Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept {
-    if (!in_range(x, u) || b.visits[x * action_count() + u] == 0) return traits::nan();
-    return traits::mean(deviation(b, x * action_count() + u), b.visits[x * action_count() + u]);
-  }
+  // D/T of a cell of bank b (detail/detector_observers.hpp).
+  Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept;
   // D of cell i. Floating cells store D; fixed-point cells store, by default, the sum of the returns
   // and D is formed here, exactly (numeric.hpp and BDD_FIXED_SUMS_RETURNS in config.hpp say why).
   accumulator_type deviation(const bank_type& b, std::size_t i) const noexcept {
@@ -326,24 +315,13 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   // Algorithm 1 at the bank's t_c (defined in detail/detector_check.hpp).
   verdict<Value> check_bank(const bank_type& b) const noexcept;
 
-  // Records the outcome of a configure call. A refusal keeps an earlier configuration, and with it
-  // configuration() == ok (which then does not read refusal_); on an unconfigured detector
-  // configuration() tells why.
-  status record(status s) noexcept {
-    refusal_ = s;
-    return s;
-  }
-
-  // What configuring checks of the threshold policy beyond its own configure(): nothing, for a
-  // detector; the epoch detector checks its last window's table (epoch_detector.hpp).
-  struct any_threshold {
-    constexpr status operator()(const Threshold&) const noexcept { return status::ok; }
-  };
-
   // ---- configuration and storage (defined in detail/detector_configuration.hpp) ------------------
+  // Records the outcome of a configure call (configuration() reads it).
+  status record(status s) noexcept;
   // The validation and writing every configure path shares, Q-hat as entry(k, j) row-major (an
   // array's rows, or a run-time shape's pointer); `accept` is the policy check beyond its own
-  // configure(), `lent` the caller's tables a detector that borrows them keeps.
+  // configure() (detail::any_threshold), `lent` the caller's tables a detector that borrows them keeps.
+  using any_threshold = detail::any_threshold;
   template <typename Entry, typename Accept = any_threshold>
   status configure_in_value_arithmetic(Entry q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples,
                                        const threshold_options& options, Accept accept = {}) noexcept;

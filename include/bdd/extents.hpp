@@ -162,6 +162,9 @@ constexpr std::size_t extent_or(std::size_t n, std::size_t dynamic) noexcept {
 /// an object that keeps no such count).
 template <std::size_t States, std::size_t Actions, std::uint64_t VisitLimit = 0>
 struct extents {
+  static_assert((States == dynamic_extent) == (Actions == dynamic_extent),
+                "both extents are given at compile time, or both at run time (dynamic_extent)");
+  static_assert(States >= 1 && Actions >= 1, "a shape needs at least one state and one action");
   static_assert(States <= static_cast<std::size_t>(-1) / Actions, "States * Actions overflows");
   static_assert(VisitLimit == 0 || static_cast<std::uint64_t>(States) * Actions <= ~std::uint64_t{0} / 2u / VisitLimit,
                 "prune_factor() * the visit limit (and t_c = sum of all visits) must fit in 64 bits");

@@ -35,9 +35,7 @@ template <std::size_t States, std::size_t Actions, typename Count = std::uint32_
 class sample_distribution : private detail::extents<States, Actions> {
   using shape = detail::extents<States, Actions>;
   static constexpr bool dynamic = States == dynamic_extent;
-  static_assert((States == dynamic_extent) == (Actions == dynamic_extent),
-                "both extents are compile-time, or both dynamic_extent");
-  static_assert(dynamic || (States >= 1 && Actions >= 1), "needs at least one state and one action");
+  // (extents.hpp asserts that both extents are given at compile time or both at run time, and >= 1)
   static_assert(std::is_integral_v<Count> && std::is_unsigned_v<Count>, "Count must be an unsigned integer");
   static_assert(dynamic || States <= std::numeric_limits<std::size_t>::max() / Actions / States,
                 "table size overflows");

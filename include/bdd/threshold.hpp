@@ -56,6 +56,14 @@ constexpr bool same_bits(Value a, Value b) noexcept {
     return bits_of(a) == bits_of(b);
   }
 }
+// What configuring checks of a threshold policy beyond its own configure(): nothing, for a
+// detector; the epoch detector checks its last window's table (epoch_detector.hpp).
+struct any_threshold {
+  template <typename Threshold>
+  constexpr status operator()(const Threshold&) const noexcept {
+    return status::ok;
+  }
+};
 }  // namespace detail
 
 /// Algorithm 1 takes no options.

@@ -56,6 +56,14 @@ inline detector<States, Actions, Value, Threshold> detector<States, Actions, Val
   return d;
 }
 
+// A refusal keeps an earlier configuration, and with it configuration() == ok (which then does not
+// read refusal_); on an unconfigured detector configuration() tells why.
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline status detector<States, Actions, Value, Threshold>::record(status s) noexcept {
+  refusal_ = s;
+  return s;
+}
+
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
 inline status detector<States, Actions, Value, Threshold>::configure(matrix<Value> q_hat, Value gamma,
                                                                      Value epsilon_bar, std::uint64_t min_samples,

@@ -30,6 +30,13 @@ inline Value detector<States, Actions, Value, Threshold>::discounted_value(std::
 }
 
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline Value detector<States, Actions, Value, Threshold>::mean_in(const bank_type& b, std::size_t x,
+                                                                  std::size_t u) const noexcept {
+  if (!in_range(x, u) || b.visits[x * action_count() + u] == 0) return traits::nan();
+  return traits::mean(deviation(b, x * action_count() + u), b.visits[x * action_count() + u]);
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
 inline typename detector<States, Actions, Value, Threshold>::count_type
 detector<States, Actions, Value, Threshold>::visits(std::size_t x, std::size_t u) const noexcept {
   return in_range(x, u) ? bank_.visits[x * action_count() + u] : 0;

@@ -37,6 +37,14 @@ struct table_home<true, Entry> {
   Entry* writable = nullptr;
 };
 
+// A caller's tables themselves, which a detector that borrows its tables keeps (null where a
+// configure call computes or converts them).
+template <typename Entry>
+struct lent_tables {
+  const Entry* q_hat = nullptr;
+  const Entry* discounted_value = nullptr;
+};
+
 }  // namespace detail
 BDD_NAMESPACE_END
 
