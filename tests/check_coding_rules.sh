@@ -19,6 +19,8 @@ rules=(
   '(^|[^_[:alnum:]])union([^_[:alnum:]]|$)@a union@'
   '(^|[^_[:alnum:]])(__asm__|asm)([^_[:alnum:]]|$)@inline assembly@config.hpp'
   '(^|[^_[:alnum:]])(setjmp|longjmp)([^_[:alnum:]]|$)@setjmp/longjmp@'
+  '(^|[^_[:alnum:]])while[[:space:]]*\(([^0]|0[^)])@a loop without a stated bound (a while loop; every loop is a for with its bound)@'
+  '(^|[^_[:alnum:]])for[[:space:]]*\([^;]*;[[:space:]]*;@a loop without a stated bound (a for without a condition)@'
   '#[[:space:]]*include[[:space:]]*<(cstdio|cstdlib|cmath|cstring|iostream|string|vector|array|algorithm|memory|new|functional|thread|mutex|atomic)>@a hosted header@'
 )
 status=0

@@ -135,11 +135,8 @@ unsigned window_table(bdd::sequential_threshold<Value>& t, double n, unsigned to
   job_type::fill(shared, t);
   job_type job;
   job.start(t, n, top, 0, shared.base);
-  unsigned steps = 0;
-  while (!job.done()) {
-    job.step(t, shared.growth, shared.scale);
-    ++steps;
-  }
+  unsigned steps = 0;  // one past the bound at most: a job that never ends fails the bound's check
+  for (; !job.done() && steps <= job_type::max_steps(top); ++steps) job.step(t, shared.growth, shared.scale);
   return steps;
 }
 

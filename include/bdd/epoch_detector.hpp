@@ -304,10 +304,13 @@ class epoch_detector {
     }
     preparing_ = cleared_ < cell_count() || !job_.done();
   }
-  // The whole preparation at once (configuration, a restored snapshot).
+  // The whole preparation at once (configuration, a restored snapshot): the W samples' shares a
+  // window has for it, and no more. begin_stream's two ceilings make W shares enough (W *
+  // clear_per_sample_ >= cells, W * steps_per_sample_ >= max_steps); the bound keeps the loop
+  // finite even if they did not, so that an unfinished table shows as a wrong one, not as a hang.
   void prepare_spare_from_scratch() noexcept {
     start_preparing();
-    while (preparing_) prepare_spare();
+    for (std::uint64_t share = 0; share < epoch_length_ && preparing_; ++share) prepare_spare();
   }
   // Window n's table at once (configuration, a reset, a restored snapshot): the steps a window's
   // preparation spreads over W samples, so that the bits are the same.

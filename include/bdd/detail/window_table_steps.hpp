@@ -155,14 +155,14 @@ class window_table_steps {
   /// step() calls from start() to done(), at most, for a table up to bucket `top`.
   static constexpr unsigned max_steps(unsigned top) noexcept { return log_steps + (top + 1) * bucket_steps; }
 
-  /// Window n's table at once, by the same steps: buckets `top` down to `lowest` (or to the first
-  /// without a threshold). (Out of line: inlined, its job would widen configure's frame, the
+  /// Window n's table at once, by the same steps (max_steps(top) at most): buckets `top` down to
+  /// `lowest` (or to the first without a threshold). (Out of line: inlined, its job would widen configure's frame, the
   /// library's deepest stack, by a job's size below the check.)
   [[gnu::noinline]] static void build(threshold& t, double n, unsigned top, unsigned lowest,
                                       const terms_view& shared) noexcept {
     window_table_steps job;
     job.start(t, n, top, lowest, shared.base);
-    while (!job.done()) job.step(t, shared.growth, shared.scale);
+    for (unsigned s = 0; s < max_steps(top) && !job.done(); ++s) job.step(t, shared.growth, shared.scale);
   }
   /// Bucket k of window n's table alone, its terms computed in place: configure's check of the
   /// last window, which runs before anything (a `terms` included) is written.
