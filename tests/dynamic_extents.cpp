@@ -58,29 +58,6 @@ bytes snapshot_of(const Monitor& m) {
   return b;
 }
 
-template <typename A, typename B>
-void require_same_verdict(const A& a, const B& b) {
-  REQUIRE(a.breach == b.breach);
-  REQUIRE(a.x == b.x);
-  REQUIRE(a.u == b.u);
-  REQUIRE(a.sign == b.sign);
-  REQUIRE(a.cells_kept == b.cells_kept);
-  REQUIRE(a.samples == b.samples);
-  REQUIRE(test::same_bits(a.statistic, b.statistic));
-  REQUIRE(test::same_bits(a.bound, b.bound));
-  REQUIRE(test::same_bits(a.threshold, b.threshold));
-}
-template <typename A, typename B>
-void require_same_alarm(const A& a, const B& b) {
-  REQUIRE(a.raised == b.raised);
-  REQUIRE(a.sample == b.sample);
-  REQUIRE(a.x == b.x);
-  REQUIRE(a.u == b.u);
-  REQUIRE(a.sign == b.sign);
-  REQUIRE(test::same_bits(a.statistic, b.statistic));
-  REQUIRE(test::same_bits(a.threshold, b.threshold));
-}
-
 // A random Q-hat, and a stream that is clean (mean deviation 0) until `attack_at`, then drifts in one
 // cell; about one sample in 40 is invalid in one of the ways update() tests.
 struct world {
@@ -216,10 +193,10 @@ bool agree_on_random_streams(std::uint64_t seed) {
     REQUIRE(c->breached() == d->breached());
     REQUIRE(c->breached() == b->breached());
     if (t % 7 == 0 || c->breached()) {
-      require_same_verdict(c->check(), d->check());
-      require_same_alarm(c->alarm(), d->alarm());
-      require_same_verdict(c->check(), b->check());
-      require_same_alarm(c->alarm(), b->alarm());
+      test::require_same_verdict(c->check(), d->check());
+      test::require_same_alarm(c->alarm(), d->alarm());
+      test::require_same_verdict(c->check(), b->check());
+      test::require_same_alarm(c->alarm(), b->alarm());
     }
     if (t % 97 == 0) {
       const bytes a = snapshot_of(*c);
@@ -297,12 +274,12 @@ void epochs_agree_on_random_streams(std::uint64_t seed) {
     REQUIRE(c->breached() == d->breached());
     REQUIRE(c->breached() == b->breached());
     if (t % 11 == 0 || c->breached()) {
-      require_same_verdict(c->check(), b->check());
-      require_same_alarm(c->alarm(), b->alarm());
-      require_same_verdict(c->check(), d->check());
+      test::require_same_verdict(c->check(), b->check());
+      test::require_same_alarm(c->alarm(), b->alarm());
+      test::require_same_verdict(c->check(), d->check());
       REQUIRE(c->alarm().window == d->alarm().window);
       REQUIRE(c->alarm().bank == d->alarm().bank);
-      require_same_alarm(c->alarm(), d->alarm());
+      test::require_same_alarm(c->alarm(), d->alarm());
       REQUIRE(c->windows_started() == d->windows_started());
     }
     if (t % 131 == 0) {

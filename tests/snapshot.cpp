@@ -136,18 +136,9 @@ void run_interrupted(std::uint64_t seed) {
     }
     const stream::sample s = source.next(t);
     REQUIRE(feed<monitor, Value>(steady, s) == feed<monitor, Value>(*running, s));
-    const auto a = steady.check(), b = running->check();
-    REQUIRE(a.breach == b.breach);
-    REQUIRE(a.x == b.x);
-    REQUIRE(a.u == b.u);
-    REQUIRE(a.sign == b.sign);
-    REQUIRE(a.cells_kept == b.cells_kept);
-    REQUIRE(a.samples == b.samples);
-    REQUIRE(test::same_bits(a.statistic, b.statistic));
-    REQUIRE(test::same_bits(a.threshold, b.threshold));
+    test::require_same_verdict(steady.check(), running->check());
     REQUIRE(steady.breached() == running->breached());
-    REQUIRE(steady.alarm().sample == running->alarm().sample);
-    REQUIRE(test::same_bits(steady.alarm().statistic, running->alarm().statistic));
+    test::require_same_alarm(steady.alarm(), running->alarm());
     REQUIRE(steady.rejections(status::bad_state) == running->rejections(status::bad_state));
     REQUIRE(snapshot_of(steady) == snapshot_of(*running));  // the whole state, byte for byte
   }

@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: MIT
-// tests/support.hpp -- what several suites share: a seeded generator and a plain reference of
-// Algorithm 1 in double precision, written as directly from the paper as possible.
+// tests/support.hpp -- what several suites share: a seeded generator, a plain reference of
+// Algorithm 1 in double precision written as directly from the paper as possible, and the checks
+// that two monitors' verdicts and alarms agree bit for bit.
 #ifndef BDD_TESTS_SUPPORT_HPP
 #define BDD_TESTS_SUPPORT_HPP
+
+#include <doctest/doctest.h>
 
 #include <bdd/detector.hpp>
 #include <cmath>
@@ -47,6 +50,31 @@ bool same_bits(Value a, Value b) {
   } else {
     return std::memcmp(&a, &b, sizeof a) == 0;
   }
+}
+
+/// Two verdicts (of any two monitors, any shapes) that agree field for field, values bit for bit.
+template <typename A, typename B>
+void require_same_verdict(const A& a, const B& b) {
+  REQUIRE(a.breach == b.breach);
+  REQUIRE(a.x == b.x);
+  REQUIRE(a.u == b.u);
+  REQUIRE(a.sign == b.sign);
+  REQUIRE(a.cells_kept == b.cells_kept);
+  REQUIRE(a.samples == b.samples);
+  REQUIRE(test::same_bits(a.statistic, b.statistic));
+  REQUIRE(test::same_bits(a.bound, b.bound));
+  REQUIRE(test::same_bits(a.threshold, b.threshold));
+}
+/// Two latched alarm records that agree field for field, values bit for bit.
+template <typename A, typename B>
+void require_same_alarm(const A& a, const B& b) {
+  REQUIRE(a.raised == b.raised);
+  REQUIRE(a.sample == b.sample);
+  REQUIRE(a.x == b.x);
+  REQUIRE(a.u == b.u);
+  REQUIRE(a.sign == b.sign);
+  REQUIRE(test::same_bits(a.statistic, b.statistic));
+  REQUIRE(test::same_bits(a.threshold, b.threshold));
 }
 
 /// splitmix64: tiny, seedable, good enough for test streams.
