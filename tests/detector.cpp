@@ -6,9 +6,11 @@
 
 #include <bdd/detector.hpp>
 #include <bdd/epoch_detector.hpp>
+#include <bdd/snapshot.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <new>
 #include <vector>
 
@@ -596,6 +598,97 @@ TEST_CASE_TEMPLATE("detector: the alarm record is frozen at the first alarm - th
   REQUIRE(d.update(0, 0, v<Value>(-1.0), 0) == status::ok);
   CHECK(d.breached());
   CHECK(d.alarm().sample == 4);
+}
+
+// The end of the count: t_c runs up to and past max_visits (paper mode folds the cells' cap into the
+// clock there, so from then on every sample takes the full path) while an alarm raised long before is
+// latched. The record must stay the first alarm's, every sample must still be taken (or refused, and
+// counted, once its cell is full), and the monitor's own snapshot must restore.
+template <typename D>
+void keep_the_first_alarm_past_the_count(D& d, std::uint64_t min_samples) {
+  using Value = typename D::value_type;
+  // Q-hat = {1, 2}, gamma = 0.5: a sample (x, 0, r, 1) has d = Q-hat(x) - r - 1.
+  const Value hostile = v<Value>(-40.0), calm_0 = v<Value>(0.0), calm_1 = v<Value>(1.0);
+  for (int k = 0; k < 400 && !d.breached(); ++k) REQUIRE(d.update(0, 0, hostile, 1) == status::ok);
+  REQUIRE(d.breached());
+  REQUIRE(d.alarm().sample >= (min_samples > 1 ? min_samples : 1));
+  // Samples enough to complete a record raised by the warm-up's end (2 * cells).
+  for (int k = 0; k < 8; ++k) REQUIRE(d.update(1, 0, calm_1, 1) == status::ok);
+  const auto first = d.alarm();
+  // Cell (1,0) jumps to within three samples of t_c = max_visits.
+  const std::uint32_t others = d.visits(0, 0);
+  access::set_cell(d, 1, 0, typename D::accumulator_type{}, D::max_visits - 3 - others);
+  REQUIRE(d.samples() == D::max_visits - 3);
+  test::require_same_alarm(d.alarm(), first);
+  // Across the boundary: the breaching cell again and again, and the other cell until it is full.
+  for (int k = 0; k < 6; ++k) {
+    REQUIRE(d.update(0, 0, hostile, 1) == status::ok);
+    test::require_same_alarm(d.alarm(), first);
+  }
+  REQUIRE(d.samples() == static_cast<std::uint64_t>(D::max_visits) + 3);
+  while (d.visits(1, 0) < D::max_visits) REQUIRE(d.update(1, 0, calm_0, 1) == status::ok);
+  CHECK(d.update(1, 0, calm_0, 1) == status::count_saturated);
+  CHECK(d.rejections(status::count_saturated) == 1);
+  for (int k = 0; k < 3; ++k) REQUIRE(d.update(0, 0, hostile, 1) == status::ok);
+  CHECK(d.breached());
+  test::require_same_alarm(d.alarm(), first);
+  // The monitor saves itself and a detector configured alike restores it, the record unchanged.
+  std::vector<std::uint8_t> saved(bdd::snapshot_bytes(d));
+  REQUIRE(bdd::save_snapshot(d, saved.data(), saved.size()) == bdd::snapshot_status::ok);
+  d.reset();
+  CHECK_FALSE(d.breached());
+  REQUIRE(bdd::restore_snapshot(d, saved.data(), saved.size()) == bdd::snapshot_status::ok);
+  CHECK(d.breached());
+  test::require_same_alarm(d.alarm(), first);
+  CHECK(d.update(0, 0, hostile, 1) == status::ok);
+  test::require_same_alarm(d.alarm(), first);
+}
+
+template <typename Threshold>
+typename Threshold::options end_of_count_options() {
+  typename Threshold::options options{};
+  if constexpr (!Threshold::prunes) {
+    options.sigma = 2.0;
+    options.alpha = 0.05;
+  }
+  return options;
+}
+
+TEST_CASE_TEMPLATE("detector: the first alarm's record survives the end of the count - compile-time shape", Value,
+                   float, double, q16_16) {
+  const double q[2][1] = {{1.0}, {2.0}};
+  for (const std::uint64_t min_samples : {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{5}}) {
+    CAPTURE(min_samples);
+    auto paper = std::make_unique<bdd::detector<2, 1, Value>>();
+    REQUIRE(paper->configure_from_double(q, 0.5, 0.1, min_samples) == status::ok);
+    keep_the_first_alarm_past_the_count(*paper, min_samples);
+    using sequential = bdd::sequential_threshold<Value>;
+    auto anytime = std::make_unique<bdd::detector<2, 1, Value, sequential>>();
+    REQUIRE(anytime->configure_from_double(q, 0.5, 0.1, min_samples, end_of_count_options<sequential>()) ==
+            status::ok);
+    keep_the_first_alarm_past_the_count(*anytime, min_samples);
+  }
+}
+
+TEST_CASE_TEMPLATE("detector: the first alarm's record survives the end of the count - run-time shape", Value, float,
+                   double, q16_16) {
+  const double q[2] = {1.0, 2.0};
+  for (const std::uint64_t min_samples : {std::uint64_t{0}, std::uint64_t{5}}) {
+    CAPTURE(min_samples);
+    using paper = bdd::dynamic_detector<Value>;
+    std::vector<std::uint64_t> storage(paper::storage_bytes(2, 1) / 8 + 1);
+    paper p;
+    REQUIRE(p.init(2, 1, storage.data(), storage.size() * 8) == bdd::storage_status::ok);
+    REQUIRE(p.configure_from_double(q, 0.5, 0.1, min_samples) == status::ok);
+    keep_the_first_alarm_past_the_count(p, min_samples);
+    using sequential = bdd::dynamic_detector<Value, bdd::sequential_threshold<Value>>;
+    std::vector<std::uint64_t> storage_s(sequential::storage_bytes(2, 1) / 8 + 1);
+    sequential s;
+    REQUIRE(s.init(2, 1, storage_s.data(), storage_s.size() * 8) == bdd::storage_status::ok);
+    REQUIRE(s.configure_from_double(q, 0.5, 0.1, min_samples,
+                                    end_of_count_options<bdd::sequential_threshold<Value>>()) == status::ok);
+    keep_the_first_alarm_past_the_count(s, min_samples);
+  }
 }
 
 TEST_CASE("detector: refusal counters stop at 2^32 - 1 - other reasons count on - reset clears them all") {

@@ -25,7 +25,7 @@ struct detector_test_access {
     const std::size_t i = x * d.action_count() + u;
     const std::uint64_t t_c = d.bank_.samples() - d.bank_.visits[i] + visits;
     // deviation() is its own inverse: applied to D it gives what the cell stores (numeric.hpp)
-    d.bank_.sums[i] = numeric_traits<typename Detector::value_type>::deviation(sum, visits, d.q_hat_[i]);
+    d.bank_.sums[i] = numeric_traits<typename Detector::value_type>::deviation(sum, visits, d.q_entry(i));
     d.bank_.visits[i] = visits;
     d.resume(d.bank_, t_c);  // as a restored snapshot would continue
   }

@@ -101,6 +101,11 @@ status detector<States, Actions, Value, Threshold>::end_warm_up(std::size_t i, a
     }
     return status::ok;
   }
+  // A latched alarm whose record is complete: the latch is disarmed, and the sum is all a sample
+  // does. A sample comes here so only past the cells' cap, where paper mode's folded clock sends
+  // every sample to the full path (sample_clock.hpp); testing it would raise the alarm again and
+  // overwrite the first alarm's record.
+  if (bank_.alarm.raised) return status::ok;
   const std::uint64_t t_c = bank_.samples(), at = first_test_at();
   // No warm-up (or a bank of the epoch detector just restarted): the one sample so far is this
   // cell's, and testing it is the whole test.
