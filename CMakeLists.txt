@@ -4,9 +4,9 @@ project(bdd VERSION 0.2.0 DESCRIPTION "Bellman Deviation Detection: MITM attack 
         LANGUAGES CXX)
 include(GNUInstallDirs)
 # One version: the header's macros must say what the project says.
-file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/bdd/config.hpp bdd_header_version REGEX "^#define BDD_VERSION_STRING ")
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/bdd/version.h bdd_header_version REGEX "^#define BDD_VERSION_STRING ")
 if(NOT bdd_header_version MATCHES "\"${PROJECT_VERSION}\"")
-  message(FATAL_ERROR "include/bdd/config.hpp says ${bdd_header_version}, CMakeLists.txt ${PROJECT_VERSION}")
+  message(FATAL_ERROR "include/bdd/version.h says ${bdd_header_version}, CMakeLists.txt ${PROJECT_VERSION}")
 endif()
 
 # ---- the library: header-only, freestanding -------------------------------------------------------
@@ -16,6 +16,22 @@ target_include_directories(bdd INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(bdd INTERFACE cxx_std_17)
+
+# ---- bdd::c: the C interface as a static library, for projects in C --------------------------------
+# The C++ side of bdd.h (c_api.hpp) compiled once, with this build's toolchain (a cross build gets a
+# cross-compiled archive), freestanding and without exceptions or RTTI: the archive needs no C++
+# runtime, so a C-only project links it with its C linker. A C++ compiler is needed at build time only.
+# Built only when something links it. Not installed: an archive is per toolchain (find_package users
+# compile examples/c/bdd_c.cpp, one line, in their own project).
+add_library(bdd_c STATIC EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/examples/c/bdd_c.cpp)
+add_library(bdd::c ALIAS bdd_c)
+# The headers' directory for the consumer, and C++17 for this file only: a C consumer must not inherit
+# bdd::bdd's cxx_std_17 (CMake refuses a C++ feature in a directory without C++).
+target_link_libraries(bdd_c PRIVATE bdd)
+target_include_directories(bdd_c PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_options(bdd_c PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-exceptions -fno-rtti -ffreestanding>)
+# A C-only consumer links it with its C compiler driver: its objects call nothing of the C++ runtime
+# (tests/consumer/c checks the link line, and the link fails if they do).
 
 option(BDD_BUILD_TESTS "Build the bdd test suite" ${PROJECT_IS_TOP_LEVEL})
 option(BDD_BUILD_EXAMPLES "Build the bdd examples and the bdd-sim harness" ${PROJECT_IS_TOP_LEVEL})

@@ -103,7 +103,8 @@ endif()
 if(TARGET bdd-sim)
   add_test(NAME "cli: bdd-sim end to end"
            COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:bdd-sim> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli
-                   -DSOURCE=${PROJECT_SOURCE_DIR} -DCC=${CMAKE_C_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli.cmake)
+                   -DSOURCE=${PROJECT_SOURCE_DIR} -DCC=${CMAKE_C_COMPILER} -DCXX=${CMAKE_CXX_COMPILER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/sim/cli.cmake)
   set_tests_properties("cli: bdd-sim end to end" PROPERTIES LABELS sim)
   find_program(BDD_PYTHON3 python3)
   set(python_arg "")
@@ -178,6 +179,15 @@ add_test(NAME "freestanding: units built with different layout macros fail to li
                  -DINCLUDE=${PROJECT_SOURCE_DIR}/include -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layout_link
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layout_link.cmake)
 set_tests_properties("freestanding: units built with different layout macros fail to link" PROPERTIES LABELS freestanding)
+
+# ---- a C-only project: bdd::c through add_subdirectory and FetchContent ------------------------------
+foreach(mode add_subdirectory fetchcontent)
+  add_test(NAME "consumer: a C-only project links bdd::c, ${mode}"
+           COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DBDD_SOURCE=${PROJECT_SOURCE_DIR} -DCC=${CMAKE_C_COMPILER}
+                   -DCXX=${CMAKE_CXX_COMPILER} -DGENERATOR=${CMAKE_GENERATOR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/c-consumer-${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/c/run.cmake)
+  set_tests_properties("consumer: a C-only project links bdd::c, ${mode}" PROPERTIES LABELS consumer)
+endforeach()
 
 # ---- CMake consumers: find_package from an install prefix, add_subdirectory, FetchContent ----------
 foreach(mode find_package add_subdirectory fetchcontent)
@@ -296,6 +306,14 @@ if(BDD_CLANG_TIDY AND BDD_CPPCHECK AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_test(NAME "lint: clang-tidy and cppcheck find nothing"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/static-analysis.sh)
   set_tests_properties("lint: clang-tidy and cppcheck find nothing" PROPERTIES LABELS lint COST 200)
+endif()
+
+# ---- MISRA C:2012 over the C interface: every finding a documented deviation ------------------------
+if(BDD_CPPCHECK)
+  add_test(NAME "lint: MISRA C:2012 over bdd.h and the C example, every finding a documented deviation"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_misra.sh ${BDD_CPPCHECK})
+  set_tests_properties("lint: MISRA C:2012 over bdd.h and the C example, every finding a documented deviation"
+                       PROPERTIES LABELS lint)
 endif()
 
 # ---- formatting: the committed .clang-format holds for every hand-written source -------------------

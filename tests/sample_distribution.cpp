@@ -174,6 +174,12 @@ TEST_CASE("dynamic_sample_distribution: before init nothing is counted - a refus
   CHECK(dyn::storage_bytes(3, 0) == 0);
   CHECK(dyn::storage_bytes(1 << 15, 1 << 4) == 0);            // 2^34 counts: beyond max_dynamic_transition_counts
   CHECK(dyn::storage_bytes(500, 6) == 4 * (3000 + 1500000));  // Taxi
+  // Exactly max_dynamic_transition_counts counts is a shape it takes; one state more is not.
+  static_assert(std::size_t{8192} * 8192 * 4 == bdd::max_dynamic_transition_counts);
+  CHECK(dyn::shape_valid(8192, 4));
+  CHECK(dyn::storage_bytes(8192, 4) == 4 * (8192 * 4 + bdd::max_dynamic_transition_counts));
+  CHECK_FALSE(dyn::shape_valid(8193, 4));
+  CHECK(dyn::storage_bytes(8193, 4) == 0);
   alignas(bdd::storage_alignment) unsigned char storage[4 * (6 + 18) + 8];
   REQUIRE(d.init(3, 2, storage, sizeof storage) == bdd::storage_status::ok);
   REQUIRE(d.observe(2, 1, 0) == status::ok);

@@ -164,6 +164,53 @@ TEST_CASE("snapshot: the CRC-32 is the standard one") {
   CHECK(bdd::detail::crc32(zero, 4) == 0x2144DF1Cu);
 }
 
+TEST_CASE("snapshot: a declared length with no room for a checksum after the header is refused") {
+  // Lengths 32 to 35 would put the CRC-32 inside the header (bytes length - 4 ...): a frame sealed
+  // that way over its own header bytes is still no snapshot.
+  bdd::detector<3, 2, double> m;
+  REQUIRE(m.configure_from_double(q3x2, 0.5, 0.3) == status::ok);
+  const bytes good = snapshot_of(m);
+  bdd::snapshot_header h;
+  REQUIRE(bdd::read_snapshot_header(good.data(), good.size(), h) == snapshot_status::ok);
+  for (std::uint32_t length = 32; length < 36; ++length) {
+    CAPTURE(length);
+    bytes b = good;
+    put_u32(b, 20, length);
+    put_u32(b, length - 4, bdd::detail::crc32(b.data(), length - 4));
+    CHECK(bdd::read_snapshot_header(b.data(), b.size(), h) == snapshot_status::bad_checksum);
+    CHECK(bdd::restore_snapshot(m, b.data(), b.size()) == snapshot_status::bad_checksum);
+  }
+}
+
+TEST_CASE("snapshot: a float cell's compensation must be a stream's too - finite and bounded as its sum") {
+  // 3x2 float: the bank from 32 (t_c 8, the alarm 26), cells from 66: T (4), sum (4), compensation (4).
+  using monitor = bdd::detector<3, 2, float>;
+  static_assert(bdd::detail::snapshot_bank_bytes<float>(6) == 8 + 26 + 6 * 12);
+  monitor m;
+  REQUIRE(m.configure_from_double(q3x2, 0.5, 0.3) == status::ok);
+  for (unsigned t = 0; t < 30; ++t)
+    REQUIRE(m.update(t % 3, t % 2, static_cast<float>(q3x2[t % 3][t % 2]) - 2.0f, 0) == status::ok);
+  const bytes good = snapshot_of(m);
+  const std::size_t compensation = 66 + 8;
+  REQUIRE(get_u32(good, 66) == m.visits(0, 0));
+  const auto restore = [&](bytes b) {
+    monitor t;
+    REQUIRE(t.configure_from_double(q3x2, 0.5, 0.3) == status::ok);
+    return restore_resealed(t, std::move(b));
+  };
+  REQUIRE(restore(good) == snapshot_status::ok);
+  for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                          -std::numeric_limits<float>::infinity(), 0x1p100f}) {
+    CAPTURE(bad);
+    bytes b = good;
+    put_u32(b, compensation, bdd::detail::bits_of(bad));
+    CHECK(restore(b) == snapshot_status::bad_contents);
+  }
+  bytes b = good;
+  put_u32(b, compensation, bdd::detail::bits_of(0x1p-30f));  // a compensation a sum can carry
+  CHECK(restore(b) == snapshot_status::ok);
+}
+
 TEST_CASE("snapshot: the header says what was saved") {
   paper<bdd::q16_16>::monitor d;
   paper<bdd::q16_16>::configure(d);
@@ -695,6 +742,29 @@ TEST_CASE("snapshot: an alarm record no update can write is refused") {
     paper_3x2::set_alarm(q, 5, 55, std::numeric_limits<double>::infinity(), xi);
     CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
   }
+  SUBCASE("a sign other than +1 or -1") {
+    for (const std::uint8_t sign : {std::uint8_t{2}, std::uint8_t{0xFB}, std::uint8_t{0}}) {
+      CAPTURE(int(sign));
+      bytes q = armed;
+      paper_3x2::set_alarm(q, 5, 55, 2.0, xi);
+      q[paper_3x2::sign] = sign;
+      CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
+    }
+    bytes q = armed;
+    paper_3x2::set_mean(q, 5, -2.0);
+    paper_3x2::set_alarm(q, 5, 55, 2.0, xi);
+    q[paper_3x2::sign] = 0xFF;  // -1, the control
+    CHECK(paper_3x2::restore(q) == snapshot_status::ok);
+  }
+  SUBCASE("a cell named by u == Actions (an alias of the next state's first cell)") {
+    bytes q = armed;
+    paper_3x2::set_mean(q, 4, 2.0);
+    paper_3x2::set_alarm(q, 4, 55, 2.0, xi);  // cell (2,0): the control
+    REQUIRE(paper_3x2::restore(q) == snapshot_status::ok);
+    put_u32(q, paper_3x2::x, 1);
+    put_u32(q, paper_3x2::u, 2);  // 1 * 2 + 2 = 4 as well
+    CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
+  }
   SUBCASE("raised before the latch's first test") {
     bytes q = armed;
     paper_3x2::set_alarm(q, 5, 39, 2.0, xi);
@@ -916,6 +986,15 @@ TEST_CASE("snapshot: an epoch record of a window that has closed must lie within
   reseal(b);
   CHECK(bdd::restore_snapshot(t, b.data(), b.size()) == snapshot_status::ok);
   put_u64(b, 32 + 2 * 66 + 52 + 8 + 1, e.alarm().window == 2 ? 11 : 21);  // past it
+  reseal(b);
+  CHECK(bdd::restore_snapshot(t, b.data(), b.size()) == snapshot_status::bad_contents);
+  // Its threshold: at least xi (0.1), as every bucket's is; only the closed window's own fields say so.
+  const std::size_t threshold_at = 32 + 2 * 66 + 52 + 8 + 35;
+  b = good;
+  put_u64(b, threshold_at, bdd::detail::bits_of(0.1));
+  reseal(b);
+  CHECK(bdd::restore_snapshot(t, b.data(), b.size()) == snapshot_status::ok);
+  put_u64(b, threshold_at, bdd::detail::bits_of(0.05));  // below xi, the statistic still above it
   reseal(b);
   CHECK(bdd::restore_snapshot(t, b.data(), b.size()) == snapshot_status::bad_contents);
 }

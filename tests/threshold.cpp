@@ -37,6 +37,12 @@ TEST_CASE("math: freestanding log and sqrt against <cmath>") {
   CHECK(worst_log <= 4.0);  // ulps
   CHECK(worst_sqrt <= 1.0);
   CHECK(bdd::detail::log(0x1p-1070) == doctest::Approx(std::log(0x1p-1070)));  // subnormal
+  // The subnormals just below the smallest normal, 2^-1022: without the scaling their biased exponent
+  // (0) would be decoded as if they had the implicit 1.
+  for (const double x : {0x1.fffffffffffffp-1023, 0x1.8p-1023, 0x1p-1023, 0x1.0000000000001p-1023, 0x1p-1022}) {
+    CAPTURE(x);
+    CHECK(bdd::detail::log(x) == doctest::Approx(std::log(x)).epsilon(1e-15));
+  }
   CHECK(std::isnan(bdd::detail::log(-1.0)));
   CHECK(std::isnan(bdd::detail::sqrt(-1.0)));
   CHECK(std::isinf(bdd::detail::log(0.0)));

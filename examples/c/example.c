@@ -46,7 +46,9 @@ int run_readme_example(void) {
   for (k = 0; k < 300; ++k) {
     const size_t x = k % 3, x_next = (k + 1) % 3;
     if (bdd_q16_paper_update(monitor, x, 1, 3 * 65536, x_next) != BDD_OK) return 4; /* reward 3.0 in Q16.16 */
-    if (bdd_q16_paper_breached(monitor)) break;
+    if (bdd_q16_paper_breached(monitor)) {
+      break;
+    }
   }
   if (bdd_q16_paper_alarm(monitor, &a) != BDD_OK) return 5;
   if (!a.raised || a.sample != README_ALARM_SAMPLE || a.x != README_CELL_X || a.u != README_CELL_U) return 5;
@@ -89,12 +91,18 @@ int run_readme_example(void) {
   if (!bdd_f32_sequential_breached(sequential)) return 14;
   /* the same from the raw Q16.16 tables bdd-sim train exports: no double arithmetic */
   {
-    int32_t q_raw[3][2], discounted_raw[3];
-    size_t x, u;
+    int32_t q_raw[3][2];
+    int32_t discounted_raw[3];
+    size_t x;
+    size_t u;
     for (x = 0; x < 3; ++x) {
       const double v_hat = q_hat[x][0] > q_hat[x][1] ? q_hat[x][0] : q_hat[x][1];
-      for (u = 0; u < 2; ++u) q_raw[x][u] = (int32_t)(q_hat[x][u] * 65536.0); /* exact here */
-      discounted_raw[x] = (int32_t)(0.4 * v_hat * 65536.0 + 0.5);             /* rounded, > 0 */
+      const double discounted = 0.4 * v_hat * 65536.0 + 0.5; /* rounded below, > 0 */
+      for (u = 0; u < 2; ++u) {
+        const double scaled = q_hat[x][u] * 65536.0; /* exact here */
+        q_raw[x][u] = (int32_t)scaled;
+      }
+      discounted_raw[x] = (int32_t)discounted;
     }
     return raw_tables_and_epoch(q_raw, discounted_raw);
   }

@@ -21,7 +21,10 @@
  * F_storage_bytes(states, actions) bytes: BDD_STORAGE_BYTES is that or more) and writes all of it.
  * A buffer init has not accepted -- never initialised, another family's, or copied to another
  * address -- is refused by every function: BDD_NOT_INITIALISED (snapshots: BDD_SNAPSHOT_NOT_CONFIGURED;
- * F_breached reads true: fail closed; F_samples 0). Functions of a family F (q_hat and the raw
+ * F_breached reads true: fail closed; F_samples 0). A handle's alignment is checked before any of it
+ * is read, then its header (its first BDD_HANDLE_BYTES bytes) is compared with the family and the
+ * whole address: a handle must point to at least BDD_HANDLE_BYTES readable bytes, which no function
+ * can check without reading them. Functions of a family F (q_hat and the raw
  * tables row-major):
  *   size_t     F_storage_bytes(size_t states, size_t actions);   exact; 0 for a shape init refuses
  *   bdd_status F_init(bdd_detector*, size_t bytes, size_t states, size_t actions);   unconfigured
@@ -61,6 +64,8 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+
+#include "bdd/version.h" /* BDD_VERSION_MAJOR, _MINOR, _PATCH, _STRING: config.hpp's own */
 
 #ifdef __cplusplus
 extern "C" {
@@ -123,7 +128,8 @@ typedef struct bdd_sequential_options {
 typedef struct bdd_verdict {
   bool breach;
   double statistic;    /* |D/T| of the reported cell (0 if none kept), as in bdd_alarm */
-  size_t x, u;         /* the reported cell; SIZE_MAX if none kept */
+  size_t x;            /* the reported cell; SIZE_MAX if none kept */
+  size_t u;
   int sign;
   size_t cells_kept;
   uint64_t samples;
@@ -136,20 +142,24 @@ typedef struct bdd_alarm {
   uint64_t sample;
   uint64_t window; /* epoch mode: the window that crossed (0 otherwise) */
   unsigned bank;   /* epoch mode: its bank */
-  size_t x, u;
+  size_t x;
+  size_t u;
   int sign;
-  double statistic, threshold;
+  double statistic;
+  double threshold;
 } bdd_alarm;
 
 /* The same with Q16.16 values as raw int32_t (value * 65536). */
 typedef struct bdd_verdict_q16 {
   bool breach;
   int32_t statistic;
-  size_t x, u;
+  size_t x;
+  size_t u;
   int sign;
   size_t cells_kept;
   uint64_t samples;
-  int32_t bound, threshold;
+  int32_t bound;
+  int32_t threshold;
 } bdd_verdict_q16;
 
 typedef struct bdd_alarm_q16 {
@@ -157,13 +167,18 @@ typedef struct bdd_alarm_q16 {
   uint64_t sample;
   uint64_t window;
   unsigned bank;
-  size_t x, u;
+  size_t x;
+  size_t u;
   int sign;
-  int32_t statistic, threshold;
+  int32_t statistic;
+  int32_t threshold;
 } bdd_alarm_q16;
 
 /* A detector: the caller's buffer, seen through this type (never complete: only pointers to it). */
 typedef struct bdd_detector bdd_detector;
+/* The least bytes a handle must point to: the header every function reads once the handle's
+ * alignment has been checked. */
+#define BDD_HANDLE_BYTES 16u
 
 /* ---- storage --------------------------------------------------------------------------------------
  * What a detector's buffer holds: a 16-byte tag, the C++ object (at most BDD_OBJECT_BYTES_, which

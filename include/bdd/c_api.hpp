@@ -70,25 +70,33 @@ template <typename Detector, std::uint32_t Family, std::size_t ObjectBound>
 struct c_family {
   using value_type = typename Detector::value_type;
   static constexpr std::uint32_t tag_seed = 0xBDDC0DE0u ^ (Family << 24);
-  static constexpr std::size_t object_at = 16;  // after the header
+  static constexpr std::size_t object_at = BDD_HANDLE_BYTES;  // after the header
   static constexpr std::size_t tables_at = object_at + (sizeof(Detector) + 7) / 8 * 8;
   static_assert(sizeof(Detector) <= ObjectBound, "bdd.h's BDD_OBJECT_BYTES_ is too small for this target");
   static_assert(alignof(Detector) <= 8 && storage_alignment <= 8, "the buffer is aligned to 8");
 
-  // The tag of a buffer at this address: the family and the address itself (a copy elsewhere fails).
-  static std::uint32_t tag_for(const void* d) noexcept {
-    const auto a = static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(d));
-    return tag_seed ^ static_cast<std::uint32_t>(a) ^ static_cast<std::uint32_t>(a >> 32);
+  // The header a buffer at this address holds: the family with the address's low half, the family,
+  // the address's high half (0 on a 32-bit target), 0. The whole address is compared, so that a copy
+  // elsewhere is refused wherever it lies (a tag of folded halves admits copies whose halves XOR alike).
+  static std::uint64_t address_of(const void* d) noexcept {
+    return static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(d));
   }
-  static const std::uint32_t* header(const bdd_detector* d) noexcept {
-    return reinterpret_cast<const std::uint32_t*>(d);
+  static std::uint32_t tag_for(const void* d) noexcept { return tag_seed ^ static_cast<std::uint32_t>(address_of(d)); }
+  static std::uint32_t high_half(const void* d) noexcept { return static_cast<std::uint32_t>(address_of(d) >> 32); }
+  // Whether d is a buffer init accepted for this family. Its alignment is checked before anything is
+  // read (a misaligned load faults on ARMv6-M); then the header's first 12 bytes are read, so a
+  // handle must point to at least BDD_HANDLE_BYTES (bdd.h) readable bytes, which nothing can check.
+  static bool ours(const bdd_detector* d) noexcept {
+    if (d == nullptr || reinterpret_cast<std::uintptr_t>(d) % 8 != 0) return false;
+    const auto* h = reinterpret_cast<const std::uint32_t*>(d);
+    return h[0] == tag_for(d) && h[1] == Family && h[2] == high_half(d);
   }
   static Detector* object(bdd_detector* d) noexcept {
-    if (d == nullptr || header(d)[0] != tag_for(d) || header(d)[1] != Family) return nullptr;
+    if (!ours(d)) return nullptr;
     return reinterpret_cast<Detector*>(reinterpret_cast<unsigned char*>(d) + object_at);
   }
   static const Detector* object(const bdd_detector* d) noexcept {
-    if (d == nullptr || header(d)[0] != tag_for(d) || header(d)[1] != Family) return nullptr;
+    if (!ours(d)) return nullptr;
     return reinterpret_cast<const Detector*>(reinterpret_cast<const unsigned char*>(d) + object_at);
   }
 
@@ -109,7 +117,7 @@ struct c_family {
     auto* o = new (placement_tag{}, base + object_at) Detector();
     if (o->init(states, actions, base + tables_at, bytes - tables_at, tables) != storage_status::ok)
       return BDD_BAD_SHAPE;
-    const std::uint32_t words[4] = {tag_for(d), Family, 0, 0};
+    const std::uint32_t words[4] = {tag_for(d), Family, high_half(d), 0};
     for (std::size_t k = 0; k < 4; ++k) new (placement_tag{}, base + 4 * k) std::uint32_t{words[k]};
     return BDD_OK;
   }

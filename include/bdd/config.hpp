@@ -7,10 +7,7 @@
 #ifndef BDD_CONFIG_HPP
 #define BDD_CONFIG_HPP
 
-#define BDD_VERSION_MAJOR 0
-#define BDD_VERSION_MINOR 2
-#define BDD_VERSION_PATCH 0
-#define BDD_VERSION_STRING "0.2.0"
+#include "bdd/version.h"  // BDD_VERSION_MAJOR, _MINOR, _PATCH, _STRING
 
 #if __cplusplus < 201703L && !(defined(_MSVC_LANG) && _MSVC_LANG >= 201703L)
 #error "bdd needs C++17 or later"

@@ -10,6 +10,10 @@
 #include <bdd/fixed.hpp>
 #include <bdd/snapshot.hpp>
 #include <cstring>
+#include <string_view>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 #include <type_traits>
 #include <vector>
 
@@ -18,6 +22,15 @@
 extern "C" {
 #include "example.h"
 }
+
+// bdd.h and config.hpp in one translation unit: the version macros are one definition (bdd/version.h),
+// and the string spells the numbers.
+#define BDD_TEST_SPELL_(x) #x
+#define BDD_TEST_SPELL(x) BDD_TEST_SPELL_(x)
+static_assert(std::string_view(BDD_VERSION_STRING) == BDD_TEST_SPELL(BDD_VERSION_MAJOR) "." BDD_TEST_SPELL(
+                                                          BDD_VERSION_MINOR) "." BDD_TEST_SPELL(BDD_VERSION_PATCH));
+#undef BDD_TEST_SPELL
+#undef BDD_TEST_SPELL_
 
 namespace {
 
@@ -177,7 +190,10 @@ TEST_CASE_TEMPLATE("C API: every family gives the C++ detector's statuses - alar
   CHECK(a.x == c.alarm().x);
   CHECK(a.u == c.alarm().u);
   CHECK(a.statistic == bdd::numeric_traits<value>::to_double(c.alarm().statistic));
-  if constexpr (epoch) CHECK(a.window == c.alarm().window);
+  if constexpr (epoch) {
+    CHECK(a.window == c.alarm().window);
+    CHECK(a.bank == c.alarm().bank);
+  }
   bdd_verdict v;
   REQUIRE(Api::check(d, &v) == BDD_OK);
   CHECK(v.breach == c.check().breach);
@@ -185,6 +201,11 @@ TEST_CASE_TEMPLATE("C API: every family gives the C++ detector's statuses - alar
   CHECK(Api::samples(d) == c.samples());
   CHECK(Api::rejections(d, BDD_BAD_STATE) == c.rejections(bdd::status::bad_state));
   CHECK(Api::rejections(d, BDD_BAD_STATE) > 0);
+  // A reason that names no status counts nothing, whatever it wraps to as a byte (-255 to bad_state).
+  for (const int reason : {BDD_BAD_STATE - 256, -1, -255, static_cast<int>(bdd::status_count), 256 + BDD_BAD_STATE}) {
+    CAPTURE(reason);
+    CHECK(Api::rejections(d, reason) == 0);
+  }
   REQUIRE(Api::snapshot_size(d) == bdd::snapshot_size<cpp>);
   bytes from_c(Api::snapshot_size(d)), from_cpp(bdd::snapshot_size<cpp>);
   REQUIRE(Api::save(d, from_c.data(), from_c.size()) == BDD_SNAPSHOT_OK);
@@ -229,6 +250,137 @@ TEST_CASE_TEMPLATE("C API: a buffer init has not accepted is refused by every fu
   }
   CHECK(Api::init(one.get(), one.size(), 0, 2) == BDD_BAD_SHAPE);
   CHECK(Api::update(one.get(), 0, 0, typename Api::reward{}, 0) == BDD_OK);  // a refused init changed nothing
+}
+
+TEST_CASE_TEMPLATE("C API: a handle off by a byte is refused before anything is read", Api, bdd_q16_paper_api,
+                   bdd_q16_epoch_api, bdd_f32_sequential_api, bdd_f64_paper_api) {
+  // One word more than the detector needs, so that a handle one to seven bytes in still has its 16
+  // header bytes inside the buffer: the refusal must come from the alignment, not from the tag (a
+  // 4-byte load at an odd address is a HardFault on ARMv6-M; UBSan's alignment check watches here).
+  buffer storage(Api::storage_bytes(3, 2) + 8);
+  REQUIRE(Api::init(storage.get(), storage.size(), 3, 2) == BDD_OK);
+  REQUIRE(Api::configure(storage.get(), &q3x2[0][0], 0.4, 0.2, 100, nullptr) == BDD_OK);
+  const std::vector<std::uint64_t> before = storage.words;
+  for (std::size_t offset = 1; offset < 8; ++offset) {
+    CAPTURE(offset);
+    auto* shifted = reinterpret_cast<bdd_detector*>(reinterpret_cast<unsigned char*>(storage.get()) + offset);
+    CHECK(Api::update(shifted, 0, 0, typename Api::reward{}, 0) == BDD_NOT_INITIALISED);
+    CHECK(Api::breached(shifted));
+    CHECK(Api::samples(shifted) == 0);
+    CHECK(Api::snapshot_size(shifted) == 0);
+  }
+  CHECK(storage.words == before);
+  CHECK(Api::update(storage.get(), 0, 0, typename Api::reward{}, 0) == BDD_OK);
+}
+
+TEST_CASE("C API: a misaligned handle is refused even where its bytes forge a valid header") {
+  // The header bdd::detail::c_family writes (c_api.hpp), forged at an address aligned to 4 but not 8:
+  // only the alignment check can refuse it, so this holds on a core that loads misaligned words too.
+  std::vector<std::uint64_t> words(bdd_q16_paper_storage_bytes(3, 2) / 8 + 2, 0);
+  auto* at = reinterpret_cast<unsigned char*>(words.data()) + 4;
+  const auto address = static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(at));
+  const std::uint32_t family = 1;  // bdd_q16_paper
+  const std::uint32_t forged[4] = {0xBDDC0DE0u ^ (family << 24) ^ static_cast<std::uint32_t>(address), family,
+                                   static_cast<std::uint32_t>(address >> 32), 0};
+  std::memcpy(at, forged, sizeof forged);
+  auto* handle = reinterpret_cast<bdd_detector*>(at);
+  CHECK(bdd_q16_paper_update(handle, 0, 0, 0, 0) == BDD_NOT_INITIALISED);
+  CHECK(bdd_q16_paper_breached(handle));
+  CHECK(bdd_q16_paper_samples(handle) == 0);
+  CHECK(bdd_q16_paper_snapshot_size(handle) == 0);
+  // The same header at an aligned address is taken for a detector (the forgery is faithful): its
+  // zero object is a detector of no shape, which refuses state 0 as out of range.
+  auto* aligned = reinterpret_cast<unsigned char*>(words.data());
+  const auto aligned_address = static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(aligned));
+  std::memset(words.data(), 0, words.size() * 8);
+  const std::uint32_t faithful[4] = {0xBDDC0DE0u ^ (family << 24) ^ static_cast<std::uint32_t>(aligned_address), family,
+                                     static_cast<std::uint32_t>(aligned_address >> 32), 0};
+  std::memcpy(aligned, faithful, sizeof faithful);
+  CHECK(bdd_q16_paper_update(reinterpret_cast<bdd_detector*>(aligned), 0, 0, 0, 0) == BDD_BAD_STATE);
+}
+
+#if defined(__linux__) && UINTPTR_MAX > 0xFFFFFFFFu
+namespace {
+// Page-aligned anonymous memory at exactly `at` (nullptr if that place cannot be had).
+void* map_at(std::uintptr_t at, std::size_t length) {
+  void* p = mmap(reinterpret_cast<void*>(at), length, PROT_READ | PROT_WRITE,
+                 MAP_PRIVATE | MAP_ANONYMOUS | MAP_FIXED_NOREPLACE, -1, 0);
+  if (p == MAP_FAILED) return nullptr;
+  if (p != reinterpret_cast<void*>(at)) {
+    munmap(p, length);
+    return nullptr;
+  }
+  return p;
+}
+}  // namespace
+
+TEST_CASE("C API: a copy is refused wherever it lies - the whole address is compared and not its folded halves") {
+  // From a detector at 0x3X00'0000'0000, copies to two places: one whose address halves XOR to the
+  // same 32 bits (0x4X00 ^ 0x7000 == 0x3X00 ^ 0), which a tag of the folded address would take for the
+  // original, and one with the same low half and another high half. In the user half, clear of ASan's
+  // shadow memory (below 0x10007fff8000) and its heap (from 0x600000000000).
+  const std::size_t length = 8192;
+  REQUIRE(bdd_q16_paper_storage_bytes(3, 2) <= length);
+  void* place[3] = {nullptr, nullptr, nullptr};
+  for (std::uintptr_t k = 0; k < 8 && place[2] == nullptr; ++k) {
+    const std::uintptr_t high = k << 40;
+    const std::uintptr_t at[3] = {0x300000000000u + high, 0x400000007000u + high, 0x400000000000u + high};
+    for (int j = 0; j < 3; ++j) place[j] = map_at(at[j], length);
+    if (place[0] != nullptr && place[1] != nullptr && place[2] != nullptr) break;
+    for (void*& p : place) {
+      if (p != nullptr) munmap(p, length);
+      p = nullptr;
+    }
+  }
+  REQUIRE(place[2] != nullptr);  // some three places could be mapped
+  auto* one = static_cast<bdd_detector*>(place[0]);
+  REQUIRE(bdd_q16_paper_init(one, length, 3, 2) == BDD_OK);
+  REQUIRE(bdd_q16_paper_configure(one, &q3x2[0][0], 0.4, 0.2, 100, nullptr) == BDD_OK);
+  for (int j = 1; j < 3; ++j) {
+    CAPTURE(j);
+    std::memcpy(place[j], place[0], length);
+    auto* copy = static_cast<bdd_detector*>(place[j]);
+    CHECK(bdd_q16_paper_update(copy, 0, 0, 0, 0) == BDD_NOT_INITIALISED);
+    CHECK(bdd_q16_paper_breached(copy));
+    CHECK(bdd_q16_paper_samples(copy) == 0);
+  }
+  CHECK(bdd_q16_paper_update(one, 0, 0, 0, 0) == BDD_OK);
+  CHECK(bdd_q16_paper_samples(one) == 1);
+  for (void* p : place) munmap(p, length);
+}
+#endif
+
+TEST_CASE("C API: the epoch families report the alarm's bank - both banks raise it in turn") {
+  // Q-hat = 0, gamma = 0: d = -r, xi = 0.2. W = 20; clean samples (d = 0), then from `start` on a
+  // drift of 1 in cell (0,0): depending on where it starts, the younger or the older bank crosses first.
+  const double zeros[3][2] = {};
+  bool seen[2] = {false, false};
+  for (std::uint64_t start = 0; start < 60; start += 3) {
+    CAPTURE(start);
+    buffer storage(bdd_f64_epoch_storage_bytes(3, 2));
+    bdd_detector* d = storage.get();
+    REQUIRE(bdd_f64_epoch_init(d, storage.size(), 3, 2) == BDD_OK);
+    const bdd_sequential_options o = {0.05, 0.5, 64.0};
+    REQUIRE(bdd_f64_epoch_configure(d, &zeros[0][0], 0.0, 0.2, 20, &o) == BDD_OK);
+    bdd::epoch_detector<3, 2, double> c;
+    REQUIRE(c.configure_from_double(zeros, 0.0, 0.2, 20, bdd::sequential_options{0.05, 0.5, 64.0}) == bdd::status::ok);
+    for (std::uint64_t t = 0; t < start + 400 && !c.breached(); ++t) {
+      const double r = t < start ? 0.0 : -1.0;
+      const std::size_t x = t < start ? t % 3 : 0;
+      REQUIRE(bdd_f64_epoch_update(d, x, 0, r, 1) == BDD_OK);
+      REQUIRE(c.update(x, 0, r, 1) == bdd::status::ok);
+    }
+    REQUIRE(c.breached());
+    bdd_alarm a;
+    REQUIRE(bdd_f64_epoch_alarm(d, &a) == BDD_OK);
+    CHECK(a.raised);
+    CHECK(a.sample == c.alarm().sample);
+    CHECK(a.window == c.alarm().window);
+    CHECK(a.bank == c.alarm().bank);
+    seen[c.alarm().bank & 1] = true;
+  }
+  CHECK(seen[0]);
+  CHECK(seen[1]);
 }
 
 TEST_CASE("C API: raw Q16.16 observers report the C++ detector's raw values") {

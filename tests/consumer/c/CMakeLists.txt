@@ -1,0 +1,17 @@
+# SPDX-License-Identifier: MIT
+# A project in C alone: it links the C interface with one line, bdd::c (bdd enables C++ for itself).
+cmake_minimum_required(VERSION 3.21)
+project(bdd_c_consumer LANGUAGES C)
+if(MODE STREQUAL "add_subdirectory")
+  add_subdirectory(${BDD_SOURCE} bdd)
+elseif(MODE STREQUAL "fetchcontent")
+  include(FetchContent)
+  FetchContent_Declare(bdd SOURCE_DIR ${BDD_SOURCE})
+  FetchContent_MakeAvailable(bdd)
+else()
+  message(FATAL_ERROR "MODE must be add_subdirectory or fetchcontent")
+endif()
+add_executable(c_consumer main.c)
+set_target_properties(c_consumer PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(c_consumer PRIVATE -Wall -Wextra -Wpedantic -Werror)
+target_link_libraries(c_consumer PRIVATE bdd::c)
