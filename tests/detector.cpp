@@ -664,8 +664,7 @@ TEST_CASE_TEMPLATE("detector: the first alarm's record survives the end of the c
     keep_the_first_alarm_past_the_count(*paper, min_samples);
     using sequential = bdd::sequential_threshold<Value>;
     auto anytime = std::make_unique<bdd::detector<2, 1, Value, sequential>>();
-    REQUIRE(anytime->configure_from_double(q, 0.5, 0.1, min_samples, end_of_count_options<sequential>()) ==
-            status::ok);
+    REQUIRE(anytime->configure_from_double(q, 0.5, 0.1, min_samples, end_of_count_options<sequential>()) == status::ok);
     keep_the_first_alarm_past_the_count(*anytime, min_samples);
   }
 }

@@ -119,6 +119,12 @@ double args::real(const std::string& flag, double fallback, double min, double m
   if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v)) {
     throw usage_error{"--" + flag + " '" + shown(s) + "': expected a number"};
   }
+  // strtod rounds a magnitude below the smallest normal double to a subnormal or to 0 and says so:
+  // 1e-400 would be taken as 0, a value the user did not write.
+  if (errno == ERANGE) {
+    throw usage_error{"--" + flag + " '" + shown(s) + "': too small in magnitude for a double (it would round to " +
+                      (v == 0 ? std::string("0") : std::string("a subnormal")) + ")"};
+  }
   if (v < min || v > max) {
     char range[64];  // %g: "between 0 and 0.5", not std::to_string's "0.000000 and 0.500000"
     std::snprintf(range, sizeof range, "%g and %g", min, max);

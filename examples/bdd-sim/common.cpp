@@ -85,6 +85,7 @@ const std::vector<std::string> experiment_flags = {
     "mode",           "alpha",         "sigma",          "epoch-length",   "mdp"};
 
 std::string unsolved(const std::string& path, const finite_mdp& m, const optimal_values& opt) {
+  if (!opt.refusal.empty()) return shown(path) + ": " + opt.refusal;
   return shown(path) + ": value iteration did not converge for gamma = " + num(m.gamma, "%.17g") + " (after " +
          std::to_string(opt.iterations) + " iterations max |V - V*| <= " + num(opt.error_bound, "%.3g") +
          ", not yet within " + num(value_iteration_accuracy, "%g") + "): a gamma this close to 1 is not supported";
@@ -130,6 +131,11 @@ std::optional<args> point_study_command(int argc, char** argv, std::initializer_
   if (parsed) {
     out.base = read_config_at(*parsed, {10, 2});
     out.trials = parsed->count("trials", 200, min_trials, 1000000);
+    if (out.base.detect_steps > bdd::sim::max_recorded_steps) {
+      throw usage_error{"--detect-steps " + std::to_string(out.base.detect_steps) +
+                        ": this study records each trial's two streams (64 bytes a step, per thread); at most " +
+                        std::to_string(bdd::sim::max_recorded_steps)};
+    }
   }
   return parsed;
 }

@@ -60,14 +60,29 @@ int cmd_replay(int argc, char** argv) {
   }
   if (a.has("resume") && mode.resume_from.empty())
     throw usage_error{"--resume " + a.text("resume", "") + ": empty file"};
+  // Paper mode's default warm-up is the whole trajectory: the latch then tests once, at its end, and the
+  // verdict is Algorithm 1's at t_c -- the paper's own procedure. A latch testing from the first sample
+  // compares single early samples with a bound meant for long-run means and calls almost every clean log
+  // attacked (docs/firmware.md, "Choosing min_samples"). Sequential mode's threshold holds at every T:
+  // its default is 0. A resumed stream must name the warm-up its snapshot was taken under.
+  std::uint64_t min_samples = 0;
+  if (a.has("min-samples")) {
+    min_samples = a.count("min-samples", 0);
+  } else if (!mode.sequential) {
+    if (a.has("resume")) {
+      throw usage_error{"--resume in paper mode needs --min-samples: the one the snapshot was taken under"};
+    }
+    min_samples = records.size();
+  }
   replay_result r;
-  if (!replay(q, records, gamma, eps, arith, a.count("min-samples", 0), r, error, mode)) {
+  if (!replay(q, records, gamma, eps, arith, min_samples, r, error, mode)) {
     throw usage_error{(a.has("resume") ? a.text("resume", "") + ": " : std::string()) + error};
   }
   if (a.has("snapshot-out")) {
     write_or_throw(a.text("snapshot-out", ""), std::string(r.snapshot.begin(), r.snapshot.end()));
   }
   std::fputs(format_replay(r).c_str(), stdout);
+  std::printf("min_samples=%llu\n", static_cast<unsigned long long>(min_samples));
   // A latched alarm is a breach that was declared, even if the stream's end no longer shows it.
   return r.verdict.raised || r.alarm.raised ? 1 : 0;
 }

@@ -103,11 +103,8 @@ int cmd_theory(int argc, char** argv) {
       rq.schedule.type = attack_schedule::kind::synchronous;
       const auto attacked = run_detection(rq, q_hat, s2);
       // the largest error over the cells Algorithm 1 keeps (pruned cells are not tested)
-      double ec = 0, ea = 0;
+      const double ec = max_error_over_kept(clean, lim.secure), ea = max_error_over_kept(attacked, lim.attacked);
       for (std::size_t i = 0; i < lim.secure.size(); ++i) {
-        if (clean.visits[i] * 66ull > clean.samples) ec = std::max(ec, std::fabs(clean.means[i] - lim.secure[i]));
-        if (attacked.visits[i] * 66ull > attacked.samples)
-          ea = std::max(ea, std::fabs(attacked.means[i] - lim.attacked[i]));
         if (k + 1 == tc_list.size() && t == 0) {
           cells << t << ',' << tc_list[k] << ',' << i / mdp.actions << ',' << i % mdp.actions << ',' << clean.visits[i]
                 << ',' << num(clean.means[i]) << ',' << num(lim.secure[i]) << ',' << attacked.visits[i] << ','

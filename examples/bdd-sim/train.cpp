@@ -5,6 +5,7 @@
 #include <bdd/sim/experiment.hpp>
 #include <bdd/sim/io.hpp>
 #include <bdd/sim/mdp.hpp>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -31,6 +32,29 @@ bool is_cpp_keyword(const std::string& s) {
       " static_cast struct switch template this thread_local throw true try typedef typeid typename union"
       " unsigned using virtual void volatile wchar_t while xor xor_eq std bdd ";
   return keywords.find(" " + s + " ") != std::string::npos;
+}
+
+// C's keywords beyond C++'s, and the standard library's macros and functions a header of tables may
+// meet (a namespace or macro prefix of those names breaks the translation unit that includes both).
+bool is_c_name(const std::string& s) {
+  static const std::string names =
+      " restrict assert errno offsetof setjmp longjmp va_arg va_copy va_end va_start main printf malloc free"
+      " memcpy memset abs exit NULL EOF stdin stdout stderr ";
+  return names.find(" " + s + " ") != std::string::npos;
+}
+
+std::string upper(const std::string& s) {
+  std::string o;
+  for (const char c : s) o += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return o;
+}
+
+// bdd.h's identifiers all begin with bdd_ or BDD_; q_hat.h's macros begin with the name in capitals.
+// Any name under that prefix could collide (bdd_bad gives BDD_BAD_GAMMA, a bdd_status enumerator),
+// but for the default's BDD_EXPORT_, which bdd.h never uses (tests/sim/cli.cmake checks it).
+bool collides_with_bdd_h(const std::string& ns) {
+  const std::string p = upper(ns);
+  return p.compare(0, 4, "BDD_") == 0 && p != "BDD_EXPORT";
 }
 
 // What bdd::detector's configure_from_double and configure_from_raw refuse, for the exported tables.
@@ -71,9 +95,16 @@ int cmd_train(int argc, char** argv) {
       ns.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos) {
     throw usage_error{"--namespace '" + cli::shown(ns) + "': expected a C++ identifier"};
   }
-  if (is_cpp_keyword(ns) || ns.find("__") != std::string::npos ||
-      (ns[0] == '_' && std::isupper(static_cast<unsigned char>(ns[1])))) {
+  if (is_cpp_keyword(ns) || ns.find("__") != std::string::npos || ns[0] == '_') {
     throw usage_error{"--namespace '" + ns + "': a C++ keyword or a name reserved to the implementation"};
+  }
+  if (is_c_name(ns) || (ns.size() >= 2 && ns.compare(ns.size() - 2, 2, "_t") == 0)) {
+    throw usage_error{"--namespace '" + ns +
+                      "': a name of C's (a keyword, a standard macro or function, or a type: *_t is reserved)"};
+  }
+  if (collides_with_bdd_h(ns)) {
+    throw usage_error{"--namespace '" + ns + "': bdd.h reserves the prefix bdd_ (its macros BDD_...): " + "q_hat.h's " +
+                      upper(ns) + "_* names could collide with them (bdd_export is the one such name train takes)"};
   }
   const finite_mdp mdp = make_mdp(c);
   const optimal_values opt = value_iteration(mdp);

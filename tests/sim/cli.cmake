@@ -24,6 +24,9 @@ expect(2 "--agent-episodes '3..1'" heatmap --agent-episodes 3..1)
 expect(2 "--arith 'int8'" single --arith int8)
 expect(2 "--attack 'intermittent:2'" single --attack intermittent:2)
 expect(2 "--detect-explore 1.5: must be between" single --detect-explore 1.5)
+expect(2 "--false-alarm '1e-400': too small in magnitude for a double" roc --false-alarm 1e-400)
+expect(2 "--detect-steps 60000000: this study records each trial's two streams" roc --detect-steps 60000000 --trials 2)
+expect(2 "--detect-steps 8000001: this study records" min-samples --detect-steps 8000001 --trials 2)
 expect(2 "replay needs --q" replay --trajectory t.csv --gamma 0.4 --epsilon-bar 0.1)
 expect(0 "" single --help)
 
@@ -39,6 +42,17 @@ expect(2 "unexpected argument 'extra'" single extra)
 expect(2 "unexpected argument 'x.csv'" replay x.csv)
 expect(2 "--namespace 'int': a C\\+\\+ keyword" train --namespace int)
 expect(2 "--namespace '__x': a C\\+\\+ keyword or a name reserved" train --namespace __x)
+expect(2 "--namespace '_x': a C\\+\\+ keyword or a name reserved" train --namespace _x)
+foreach(name size_t int32_t restrict errno)
+  expect(2 "--namespace '${name}': a name of C's" train --namespace ${name})
+endforeach()
+expect(2 "--namespace 'bdd_bad': bdd.h reserves the prefix bdd_" train --namespace bdd_bad)
+expect(2 "--namespace 'BDD_Q16': bdd.h reserves the prefix bdd_" train --namespace BDD_Q16)
+# the default's BDD_EXPORT_ prefix is one bdd.h never uses
+file(READ ${SOURCE}/include/bdd/bdd.h bdd_h)
+if(bdd_h MATCHES "BDD_EXPORT")
+  message(FATAL_ERROR "bdd.h uses the prefix BDD_EXPORT, which train's default C header takes")
+endif()
 expect(2 "cannot be exported \\(--epsilon-bar fixed:1e9\\): the bound" train --agent-episodes 1 --epsilon-bar fixed:1e9 --out-dir bad-export)
 if(EXISTS ${WORK}/bad-export/q_hat.hpp)
   message(FATAL_ERROR "train wrote a header it refused")
@@ -155,14 +169,39 @@ foreach(k RANGE 1 20)
   string(APPEND latch_rows "0,0,0,0\n")
 endforeach()
 file(WRITE ${WORK}/latch-t.csv "${latch_rows}")
-expect(1 "" replay --q latch-q.csv --trajectory latch-t.csv --gamma 0 --epsilon-bar 0.1)
+expect(1 "" replay --q latch-q.csv --trajectory latch-t.csv --gamma 0 --epsilon-bar 0.1 --min-samples 1)
 if(NOT last_out MATCHES "(^|\n)breach=0\n" OR NOT last_out MATCHES "(^|\n)alarm=1\n")
   message(FATAL_ERROR "replay of a breach that ran clean again printed: ${last_out}")
 endif()
-# value iteration that does not converge (gamma too close to 1) is refused, not printed
-file(WRITE ${WORK}/near-one.mdp "# bdd MDP v1\nstates 2\nactions 1\ngamma 0.9999999\nabsorbing 1\n0,0,0,1,1\n")
-expect(2 "near-one.mdp: value iteration did not converge for gamma = 0.99999990000000005" mdp near-one.mdp)
-expect(2 "near-one.mdp: value iteration did not converge" single --mdp near-one.mdp --detect-steps 10)
+# ... and by default paper mode tests once, at the end (min_samples = the trajectory's 21 lines): the
+# single early excursion is no breach of Algorithm 1 at t_c
+expect(0 "" replay --q latch-q.csv --trajectory latch-t.csv --gamma 0 --epsilon-bar 0.1)
+if(NOT last_out MATCHES "(^|\n)breach=0\n" OR NOT last_out MATCHES "(^|\n)alarm=0\n" OR
+   NOT last_out MATCHES "(^|\n)min_samples=21\n")
+  message(FATAL_ERROR "default replay of a clean log with one early excursion printed: ${last_out}")
+endif()
+expect(0 "" replay --q latch-q.csv --trajectory latch-t.csv --gamma 0 --epsilon-bar 0.1 --mode sequential --sigma 1)
+if(NOT last_out MATCHES "(^|\n)min_samples=0\n")
+  message(FATAL_ERROR "sequential replay's default warm-up is not 0: ${last_out}")
+endif()
+# value iteration whose contraction bound needs more work than a run may spend is refused before
+# it starts, with the reason: a 200-state chain at gamma = 0.9999999 (2.3e8 sweeps of 40,000 entries)
+set(chain "# bdd MDP v1\nstates 200\nactions 1\ngamma 0.9999999\nabsorbing 199\n")
+foreach(x RANGE 0 198)
+  math(EXPR next "${x} + 1")
+  string(APPEND chain "${x},0,${next},1,1\n")
+endforeach()
+file(WRITE ${WORK}/near-one.mdp "${chain}")
+expect(2 "near-one.mdp: value iteration would need about 2.28e\\+08 sweeps \\(the contraction bound at gamma = 0.99999990000000005\\) of 200 x 1 x 200 entries, 9.12e\\+12 multiply-adds: more than the 1e\\+11"
+       mdp near-one.mdp)
+expect(2 "near-one.mdp: value iteration would need" single --mdp near-one.mdp --detect-steps 10)
+# the tests are relative to the rewards' scale R / (1 - gamma), not to max V: rewards of -10^6 whose
+# values are all negative converge (V* = -10^7), as they did not when the scale was max(1, max V)
+file(WRITE ${WORK}/large-rewards.mdp "# bdd MDP v1\nstates 2\nactions 1\ngamma 0.9\nabsorbing 1\n0,0,0,1,-1000000\n")
+expect(0 "" mdp large-rewards.mdp)
+if(NOT last_out MATCHES "v_star=-10000000,0\n")
+  message(FATAL_ERROR "mdp large-rewards.mdp (V* = -10^6 / (1 - 0.9)) printed: ${last_out}")
+endif()
 file(WRITE ${WORK}/close-to-one.mdp "# bdd MDP v1\nstates 2\nactions 1\ngamma 0.99999\nabsorbing 1\n0,0,0,1,1\n")
 expect(0 "" mdp close-to-one.mdp)
 if(NOT last_out MATCHES "v_star=100000,0\n")
@@ -233,6 +272,8 @@ expect(2 "first.snap: the detector refused the snapshot: other_configuration" re
        --epsilon-bar 0.6 --arith q16_16 --min-samples 3 --trajectory second.csv --resume first.snap)
 expect(2 "refused the snapshot: other_value_type" replay --q out/q_hat.csv --gamma 0.4 --epsilon-bar 0.5
        --min-samples 3 --trajectory second.csv --resume first.snap)
+expect(2 "--resume in paper mode needs --min-samples" replay --q out/q_hat.csv --gamma 0.4 --epsilon-bar 0.5
+       --arith q16_16 --trajectory second.csv --resume first.snap)
 expect(2 "refused the snapshot: other_mode" replay --q out/q_hat.csv --gamma 0.4 --epsilon-bar 0.5 --arith q16_16
        --mode sequential --sigma 1 --trajectory second.csv --resume first.snap)
 # damaged files (coreutils' head and dd write the bytes)
@@ -400,6 +441,36 @@ expect(0 "wrote" train --mdp ${mdps}/gridworld-5x5.mdp --agent-episodes 10 --out
 file(READ ${WORK}/grid-train/q_hat.hpp grid_header)
 if(NOT grid_header MATCHES "q_hat_q16_16.25..4. = ")
   message(FATAL_ERROR "train --mdp gridworld: the header does not hold a 25x4 table")
+endif()
+# an --mdp path is comment text in both headers, whatever bytes it holds: a "*/" (across a directory)
+# cannot end the C header's comment, a newline or a final backslash cannot end or continue the C++
+# header's // line, a ??/ trigraph cannot splice either
+# (the path's slashes make directories of its parts: "evil *", " int injected_c = 1 ", "* ", " ??";
+# CMake's path commands take a backslash for a separator and a semicolon for a list's, so those two
+# are tested in the unit tests, tests/sim/io.cpp)
+set(evil_path "${WORK}/evil */ int injected_c = 1 /* / ??/\nint injected_cpp = 2\n.mdp")
+get_filename_component(evil_dir "${evil_path}" DIRECTORY)
+file(MAKE_DIRECTORY "${evil_dir}")
+file(COPY_FILE ${mdps}/gridworld-5x5.mdp "${evil_path}")
+expect(0 "wrote" train --mdp "${evil_path}" --agent-episodes 2 --out-dir evil-train)
+file(WRITE ${WORK}/evil-train/use.c "#include \"q_hat.h\"\nint injected_c;\nint injected_c = 3;\n"
+     "static const double q[BDD_EXPORT_STATES][BDD_EXPORT_ACTIONS] = BDD_EXPORT_Q_HAT;\n"
+     "double first(void) { return q[0][0]; }\n")
+file(WRITE ${WORK}/evil-train/use.cpp "#include \"q_hat.hpp\"\nint injected_cpp = 4;\n"
+     "double first() { return bdd_export::q_hat[0][0]; }\n")
+execute_process(COMMAND ${CC} -std=c99 -trigraphs -Wall -Wextra -Wpedantic -Werror -fsyntax-only
+                        -I${WORK}/evil-train ${WORK}/evil-train/use.c RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "train --mdp with a hostile path: q_hat.h does not compile as one comment and tables: ${err}")
+endif()
+execute_process(COMMAND ${CXX} -std=c++17 -trigraphs -Wall -Wextra -Wpedantic -Werror -fsyntax-only
+                        -I${WORK}/evil-train ${WORK}/evil-train/use.cpp RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "train --mdp with a hostile path: q_hat.hpp does not compile as one comment and tables: ${err}")
+endif()
+file(READ ${WORK}/evil-train/q_hat.hpp evil_header)
+if(NOT evil_header MATCHES "evil %2A/ int injected_c = 1 /%2A / %3F%3F/%0Aint injected_cpp = 2%0A.mdp")
+  message(FATAL_ERROR "train --mdp with a hostile path: the header's provenance is not the path %-encoded:\n${evil_header}")
 endif()
 # the C header: C99 with warnings as errors takes it, and it configures the C interface's detector
 file(WRITE ${WORK}/grid-train/use.c "#include <bdd/bdd.h>\n#include \"q_hat.h\"\n"

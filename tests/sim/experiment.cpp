@@ -134,6 +134,37 @@ TEST_CASE("under no attack and long runs the BDPM sits at the Theorem 1 limit - 
   CHECK(largest_gap > 0.05);
 }
 
+TEST_CASE("theory's error is taken over the cells Algorithm 1 keeps for the run's own shape - FrozenLake 4x4") {
+  // 16 x 4 cells, t_c = 1024: kept iff 2 * 64 * T > 1024, i.e. T >= 9 (T = 8 is the boundary, pruned).
+  // The random walk's 2 * 11 * 3 = 66 would keep only T >= 16 here and report 0.1.
+  detection_outcome run;
+  run.samples = 1024;
+  run.visits.assign(64, 0);
+  run.means.assign(64, std::nan(""));
+  std::vector<double> limit(64, 1.0);
+  const auto set = [&](std::size_t i, std::uint32_t visits, double error) {
+    run.visits[i] = visits;
+    run.means[i] = limit[i] + error;
+  };
+  set(3, 8, 7.0);     // on the boundary: pruned
+  set(17, 9, -0.3);   // just kept
+  set(40, 100, 0.1);  // kept by either rule
+  set(63, 2, 50.0);   // pruned
+  CHECK(max_error_over_kept(run, limit) == doctest::Approx(0.3));
+  set(17, 8, -0.3);
+  CHECK(max_error_over_kept(run, limit) == doctest::Approx(0.1));
+  // the random walk's own shape: 33 cells, 66 T > t_c
+  detection_outcome walk;
+  walk.samples = 660;
+  walk.visits.assign(33, 0);
+  walk.means.assign(33, 0.0);
+  walk.visits[5] = 10;  // 660: the boundary
+  walk.means[5] = 2.0;
+  walk.visits[6] = 11;
+  walk.means[6] = 0.5;
+  CHECK(max_error_over_kept(walk, std::vector<double>(33, 0.0)) == doctest::Approx(0.5));
+}
+
 TEST_CASE("the detection run uses the same verdict in every arithmetic on a clear case") {
   experiment_config c;
   c.agent_episodes = 10;

@@ -2,6 +2,7 @@
 // tests/sim/mdp_file.cpp -- MDP files, the shaped monitors, and the simulation on an MDP of any shape.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <bdd/fixed.hpp>
 #include <bdd/sim/experiment.hpp>
 #include <bdd/sim/io.hpp>
@@ -339,14 +340,16 @@ TEST_CASE("MDP files: a refusal quotes no more than 40 printable characters of t
   CHECK(e2.size() < 120);
 }
 
-TEST_CASE("value iteration: converged within its accuracy or says it did not") {
+TEST_CASE("value iteration: converged within its accuracy - its work bounded before it starts") {
   random_walk_options o;
   o.gamma = 0.4;
   const optimal_values quick = value_iteration(make_random_walk(o));
   CHECK(quick.converged);
-  CHECK(quick.error_bound <= value_iteration_accuracy);
-  // gamma = 0.99999 on a one-state chain with reward 1: V* = 1 / (1 - gamma) = 100000 (the default
-  // cap reaches it; 100000 iterations do not, and say so)
+  CHECK(quick.refusal.empty());
+  CHECK(quick.error_bound <= value_iteration_accuracy * 5.0 / 0.6);  // the scale: max |r| / (1 - gamma)
+  CHECK(quick.iterations <= value_iteration_sweeps(0.4));
+  // gamma = 0.99999 on a one-state chain with reward 1: V* = 1 / (1 - gamma) = 100000, within the
+  // sweeps the contraction bound gives
   finite_mdp m;
   m.states = 2;
   m.actions = 1;
@@ -354,11 +357,51 @@ TEST_CASE("value iteration: converged within its accuracy or says it did not") {
   m.transition = {1.0, 0.0, 0.0, 1.0};
   m.reward = {1.0, 0.0, 0.0, 0.0};
   m.absorbing = {false, true};
-  const optimal_values cut = value_iteration(m, 1e-15, 100000);
-  CHECK_FALSE(cut.converged);
-  CHECK(cut.v[0] < 0.7 * 100000);
   const optimal_values full = value_iteration(m);
   REQUIRE(full.converged);
+  CHECK(full.iterations <= value_iteration_sweeps(m.gamma));
   CHECK(full.v[0] == doctest::Approx(100000.0).epsilon(1e-9));
   CHECK(std::fabs(full.v[0] - 100000.0) <= full.error_bound + 1e-6);
+  // the bound: gamma^k <= accuracy and gamma^(k-1) <= tolerance / (1 - gamma), 10% and 10 more
+  const double g = 0.99999;
+  const double k =
+      std::max(std::log(value_iteration_accuracy) / std::log(g), 1 + std::log(1e-15 / (1 - g)) / std::log(g));
+  CHECK(value_iteration_sweeps(g) == std::ceil(1.1 * k) + 10);
+  CHECK(value_iteration_sweeps(0.0) == 1.0);
+  // rewards of -10^6 whose values are all at most 0: judged at their own scale, 10^7
+  m.gamma = 0.9;
+  m.reward = {-1e6, 0.0, 0.0, 0.0};
+  const optimal_values large = value_iteration(m);
+  REQUIRE(large.converged);
+  CHECK(large.v[0] == doctest::Approx(-1e7).epsilon(1e-12));
+  // more work than the budget: refused before the first sweep, with the figures
+  finite_mdp chain;
+  chain.states = 200;
+  chain.actions = 1;
+  chain.gamma = 0.9999999;
+  chain.transition.assign(200 * 200, 0.0);
+  chain.reward.assign(200 * 200, 0.0);
+  chain.absorbing.assign(200, false);
+  for (std::size_t x = 0; x < 200; ++x) chain.transition[x * 200 + (x + 1 < 200 ? x + 1 : x)] = 1.0;
+  const optimal_values refused = value_iteration(chain);
+  CHECK_FALSE(refused.converged);
+  CHECK(refused.iterations == 0);
+  CHECK(refused.refusal.find("more than the 1e+11") != std::string::npos);
+  CHECK(value_iteration_sweeps(chain.gamma) * 200 * 200 > value_iteration_budget);
+}
+
+TEST_CASE("MDP reader's size check: no wrap in 32-bit arithmetic - the limit exactly") {
+  using bdd::sim::model_entries_fit;
+  // 4096 x 256 x 4096 = 2^32 is 0 in 32 bits, which a plain product would pass.
+  static_assert(std::uint32_t{4096} * 256u * 4096u == 0u);
+  CHECK_FALSE(model_entries_fit<std::uint32_t>(4096, 256, 1u << 24));
+  CHECK_FALSE(model_entries_fit<std::uint64_t>(4096, 256, 1u << 24));
+  CHECK_FALSE(model_entries_fit<std::uint32_t>(65536, 1, 1u << 24));  // states^2 = 2^32 wraps too
+  // exactly the limit fits, one state or action more does not
+  CHECK(model_entries_fit<std::uint32_t>(4096, 1, 1u << 24));
+  CHECK(model_entries_fit<std::uint32_t>(1024, 16, 1u << 24));
+  CHECK_FALSE(model_entries_fit<std::uint32_t>(1025, 16, 1u << 24));
+  CHECK_FALSE(model_entries_fit<std::uint32_t>(1024, 17, 1u << 24));
+  CHECK(model_entries_fit<std::size_t>(500, 6, bdd::sim::max_mdp_entries));  // Taxi
+  CHECK(model_entries_fit<std::uint32_t>(1, 1, 1));
 }

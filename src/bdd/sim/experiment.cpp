@@ -71,6 +71,18 @@ theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_ha
   return out;
 }
 
+double max_error_over_kept(const detection_outcome& run, const std::vector<double>& limit) {
+  // Algorithm 1's PRUNE in integers: kept iff 2 N M T > t_c (cells = N M: the run's own shape).
+  const std::uint64_t prune_factor = 2u * static_cast<std::uint64_t>(run.visits.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < run.visits.size() && i < limit.size(); ++i) {
+    if (static_cast<std::uint64_t>(run.visits[i]) * prune_factor > run.samples) {
+      worst = std::max(worst, std::fabs(run.means[i] - limit[i]));
+    }
+  }
+  return worst;
+}
+
 std::uint64_t agent_stream(std::uint64_t seed, std::uint64_t trial) { return derive_seed(seed, 0xA9E47u, trial); }
 std::uint64_t adversary_stream(std::uint64_t seed, std::size_t agent_episodes, std::uint64_t trial) {
   return derive_seed(seed, 0xADu, agent_episodes, trial);

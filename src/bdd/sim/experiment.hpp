@@ -292,6 +292,9 @@ struct theory_limits {
 };
 theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_hat, const std::vector<double>& p_hat,
                           double nu);
+/// The largest |BDPM - limit| over the cells Algorithm 1 keeps at the run's t_c: T > t_c / (2 N M)
+/// for the run's own N x M cells (pruned cells are not tested, so their error is no error of the test).
+double max_error_over_kept(const detection_outcome& run, const std::vector<double>& limit);
 
 /// One trial of the experiment: train, eavesdrop, a clean and an attacked detection run.
 struct trial_result {

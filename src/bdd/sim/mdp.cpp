@@ -3,12 +3,38 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace bdd::sim {
 
-optimal_values value_iteration(const finite_mdp& mdp, double tolerance, int max_iterations) {
+double value_iteration_sweeps(double gamma, double tolerance) {
+  if (!(gamma > 0.0)) return 1.0;
+  const double log_gamma = std::log(gamma);  // < 0
+  const double for_accuracy = std::log(value_iteration_accuracy) / log_gamma;
+  const double for_change = 1.0 + std::log(tolerance / (1.0 - gamma)) / log_gamma;
+  return std::ceil(1.1 * std::max(for_accuracy, for_change)) + 10.0;
+}
+
+optimal_values value_iteration(const finite_mdp& mdp, double tolerance) {
   const std::size_t n = mdp.states, m = mdp.actions;
   optimal_values out;
+  const double sweeps = value_iteration_sweeps(mdp.gamma, tolerance);
+  const double work = sweeps * static_cast<double>(n) * static_cast<double>(m) * static_cast<double>(n);
+  if (!(mdp.gamma < 1.0) || !(work <= value_iteration_budget)) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "value iteration would need about %.3g sweeps (the contraction bound at gamma = %.17g) of %zu x "
+                  "%zu x %zu entries, %.3g multiply-adds: more than the %.3g a run may spend",
+                  sweeps, mdp.gamma, n, m, n, work, value_iteration_budget);
+    out.refusal = text;
+    return out;
+  }
+  double largest_reward = 0.0;
+  for (const double r : mdp.reward) largest_reward = std::max(largest_reward, std::fabs(r));
+  // The values' scale: |V*| <= R / (1 - gamma). Both tests are relative to it, so that rewards of
+  // 10^6 whose values cancel to about 0 are judged at their own rounding level, not at 1.
+  const double scale = std::max(1.0, largest_reward / (1.0 - mdp.gamma));
+  const int max_iterations = static_cast<int>(std::min(sweeps, 2147483647.0));
   out.q.assign(n * m, 0.0);
   out.v.assign(n, 0.0);
   std::vector<double> next(n * m);
@@ -31,10 +57,8 @@ optimal_values value_iteration(const finite_mdp& mdp, double tolerance, int max_
     out.residual = change;
     // A contraction by gamma: max |V_k - V*| <= gamma / (1 - gamma) * (the last change). Stop once
     // the change is at rounding level (it then stays there) and that bound is within
-    // value_iteration_accuracy; with gamma near 1 the second takes (log accuracy) / (log gamma)
-    // iterations, which max_iterations must allow.
-    const double scale = std::max(1.0, *std::max_element(out.v.begin(), out.v.end()));
-    out.error_bound = mdp.gamma < 1.0 ? mdp.gamma / (1.0 - mdp.gamma) * change : HUGE_VAL;
+    // value_iteration_accuracy of the scale.
+    out.error_bound = mdp.gamma / (1.0 - mdp.gamma) * change;
     if (change <= tolerance * scale && out.error_bound <= value_iteration_accuracy * scale) {
       out.converged = true;
       break;

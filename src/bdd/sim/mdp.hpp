@@ -23,13 +23,26 @@ struct finite_mdp {
   const double* row(std::size_t x, std::size_t u) const { return &transition[(x * actions + u) * states]; }
 };
 
-/// The accuracy value iteration guarantees, relative to max(1, max V*): max |V - V*| at most this.
+/// The accuracy value iteration guarantees, relative to the values' scale S = max(1, R / (1 - gamma)),
+/// R = max |r| (|V*| <= R / (1 - gamma)): max |V - V*| at most this times S.
 inline constexpr double value_iteration_accuracy = 1e-9;
+/// The most multiply-adds value iteration may spend (about a minute on one core): a model whose
+/// contraction bound needs more is refused before the first sweep.
+inline constexpr double value_iteration_budget = 1e11;
+
+/// The sweeps value iteration needs from V = 0 at discount gamma: the contraction gives
+/// |Q_k - Q_{k-1}| <= gamma^(k-1) R and |V_k - V*| <= gamma / (1 - gamma) |Q_k - Q_{k-1}|, so the
+/// stopping test (below) holds once gamma^k <= value_iteration_accuracy and gamma^(k-1) <=
+/// tolerance / (1 - gamma); 10% and 10 sweeps more for rounding. Independent of R: both tests are
+/// relative to S. 1 for gamma = 0.
+double value_iteration_sweeps(double gamma, double tolerance = 1e-15);
 
 /// Q* and V* of an MDP, by value iteration to machine precision: until the last change is at most
-/// `tolerance` (relative) and the contraction bound gamma / (1 - gamma) * change puts V within
-/// value_iteration_accuracy of V*. `converged` says whether that happened within max_iterations
-/// (the default allows gamma up to about 1 - 3e-6); a caller uses the values only if it did.
+/// `tolerance` times S and the contraction bound gamma / (1 - gamma) * change puts V within
+/// value_iteration_accuracy * S of V*. Refused before it starts (`refusal` says why, nothing is
+/// computed) if value_iteration_sweeps(gamma) sweeps of states x actions x states entries exceed
+/// value_iteration_budget; stopped after that many sweeps. `converged` says whether the test held; a
+/// caller uses the values only if it did.
 struct optimal_values {
   std::vector<double> q;  // x*M + u
   std::vector<double> v;  // x
@@ -37,8 +50,9 @@ struct optimal_values {
   double residual = 0.0;     // max |Q - T Q| at the end
   double error_bound = 0.0;  // gamma / (1 - gamma) * residual: max |V - V*| at most this
   bool converged = false;
+  std::string refusal;  // why it did not start ("" if it did)
 };
-optimal_values value_iteration(const finite_mdp& mdp, double tolerance = 1e-15, int max_iterations = 10000000);
+optimal_values value_iteration(const finite_mdp& mdp, double tolerance = 1e-15);
 
 /// Where the paper's experiment section is silent, the harness reads it one way by default and
 /// offers the other as an option. All readings live here.

@@ -58,10 +58,10 @@ struct mdp_parser {
         return fail(shown(k) + " needs one integer from 1 to " + std::to_string(limit));
       }
       target = static_cast<std::size_t>(v);
-      if (m.states != 0 && m.actions != 0 && m.states * m.actions * m.states > max_mdp_entries) {
-        return fail("states x actions x states = " + std::to_string(m.states * m.actions * m.states) +
-                    " is more than the " + std::to_string(max_mdp_entries) +
-                    " entries a model may have (P and R are dense)");
+      if (m.states != 0 && m.actions != 0 && !model_entries_fit(m.states, m.actions, max_mdp_entries)) {
+        const std::uint64_t entries = std::uint64_t{m.states} * m.actions * m.states;  // < 2^44: exact
+        return fail("states x actions x states = " + std::to_string(entries) + " is more than the " +
+                    std::to_string(max_mdp_entries) + " entries a model may have (P and R are dense)");
       }
       return true;
     }

@@ -32,6 +32,14 @@ namespace bdd::sim {
 /// tables (Taxi's 500 x 6 x 500 is 1.5 million).
 inline constexpr std::size_t max_mdp_states = 4096, max_mdp_actions = 256;
 inline constexpr std::size_t max_mdp_entries = std::size_t{1} << 24;
+/// Whether states x actions x states entries fit within `limit`, computed without wrapping in Size
+/// (with a 32-bit size_t, 4096 x 256 x 4096 = 2^32 wraps to 0): two divisions, no product beyond
+/// the limit. states and actions are at least 1.
+template <typename Size>
+constexpr bool model_entries_fit(Size states, Size actions, Size limit) noexcept {
+  return states <= limit / actions && states * actions <= limit / states;
+}
+
 /// The largest |reward| a file may give: far beyond what a Q16.16 detector holds, small enough
 /// that value iteration cannot overflow.
 inline constexpr double max_mdp_reward = 1e6;

@@ -86,6 +86,11 @@ inline constexpr int roc_bisection_steps = 14;
 
 /// The streams the ROC and min_samples studies score: the heatmap's trials at one grid point, each
 /// trial's clean and attacked run recorded once and read in double.
+/// The most steps a recorded stream of the ROC and min_samples studies may have: a trial in flight
+/// holds its clean and attacked streams (24 bytes a transition) and their TD errors (8 bytes), 64
+/// bytes a step, so each thread holds up to 512 MiB (1 GiB while a vector grows) at this limit.
+inline constexpr std::uint64_t max_recorded_steps = 8000000;
+
 struct point_streams {
   experiment_config base;  ///< one grid point: agent and adversary episodes, t_c, the attack
   std::uint64_t trials = 200;
