@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # The whole test suite: installs what is missing, builds, and runs every test in the release build,
 # again under the address and undefined-behaviour sanitizers (GCC), and under clang's with the
-# libFuzzer targets, each run for a short fixed time.
+# libFuzzer targets, each run for a short fixed time; then the Slurm job array for real on a one-node
+# Slurm of this machine's own (examples/cluster/test-slurm.sh).
 #   bash tests/run-all.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,3 +16,5 @@ for preset in default asan asan-clang; do
   cmake --build --preset "$preset" -j "$jobs"
   ctest --preset "$preset"
 done
+echo "== the Slurm job array and its merge, on a one-node Slurm" >&2
+bash examples/cluster/test-slurm.sh build/default/examples/bdd-sim
