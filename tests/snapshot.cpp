@@ -211,6 +211,93 @@ TEST_CASE("snapshot: a float cell's compensation must be a stream's too - finite
   CHECK(restore(b) == snapshot_status::ok);
 }
 
+TEST_CASE("snapshot: a Q16.16 cell's D must be one its own samples reach - T * Q-hat - D cannot overflow") {
+  using bdd::q16_16;
+  // 2x1 Q16.16, Q-hat(0) = -(max - 1), the latch far off (min_samples = max_samples: no hidden-breach
+  // test). The bank from 32: t_c (8), the alarm (26), then per cell T (4) and D (8) from 66.
+  using monitor = bdd::detector<2, 1, q16_16>;
+  constexpr std::int64_t max = q16_16::raw_max;
+  const q16_16 q[2][1] = {{q16_16::from_raw(static_cast<std::int32_t>(-(max - 1)))}, {q16_16(1.0)}};
+  const auto configure = [&](monitor& m) {
+    REQUIRE(m.configure(q, q16_16(0.5), q16_16(0.25), monitor::max_samples()) == status::ok);
+  };
+  monitor m;
+  configure(m);
+  REQUIRE(m.update(1, 0, q16_16(1.0), 1) == status::ok);
+  const bytes good = snapshot_of(m);
+  const auto restore = [&](bytes b) {
+    monitor t;
+    configure(t);
+    return restore_resealed(t, std::move(b));
+  };
+  REQUIRE(restore(good) == snapshot_status::ok);
+  const auto with_cell0 = [&](std::uint32_t visits, std::int64_t d) {
+    bytes b = good;
+    put_u64(b, 32, visits + 1u);  // t_c: cell 0's visits and cell 1's one
+    put_u32(b, 66, visits);
+    put_u64(b, 70, static_cast<std::uint64_t>(d));
+    return b;
+  };
+  // R = T * Q-hat - D must lie within +-2 (max - 1) T
+  const std::uint32_t t = 1000;
+  const std::int64_t t_q = -(max - 1) * t, spread = 2 * (max - 1) * t;
+  CHECK(restore(with_cell0(t, t_q + spread)) == snapshot_status::ok);
+  CHECK(restore(with_cell0(t, t_q + spread + 1)) == snapshot_status::bad_contents);
+  CHECK(restore(with_cell0(t, t_q - spread)) == snapshot_status::ok);
+  // |D| = 3 max T passes the bound on |D| alone; at T = max_visits T * Q-hat - D would pass -2^63
+  const std::uint32_t full = monitor::max_visits;
+  const std::int64_t extreme = static_cast<std::int64_t>(bdd::numeric_traits<q16_16>::max_deviation_raw) * full;
+  CHECK(restore(with_cell0(full, extreme)) == snapshot_status::bad_contents);
+  CHECK(restore(with_cell0(full, -(max - 1) * static_cast<std::int64_t>(full) + 2 * (max - 1) * full)) ==
+        snapshot_status::ok);
+}
+
+TEST_CASE("snapshot: an unvisited cell holds +0 - not -0 - in float and double") {
+  const auto check = [](auto monitor_tag, std::size_t sum_at, unsigned sum_bytes) {
+    using monitor = decltype(monitor_tag);
+    monitor m;
+    REQUIRE(m.configure_from_double(q3x2, 0.5, 0.3) == status::ok);
+    REQUIRE(m.update(0, 0, 1.0f, 0) == status::ok);  // cell (0,0) visited, the rest not
+    const bytes good = snapshot_of(m);
+    const auto restore = [&](bytes b) {
+      monitor t;
+      REQUIRE(t.configure_from_double(q3x2, 0.5, 0.3) == status::ok);
+      return restore_resealed(t, std::move(b));
+    };
+    REQUIRE(restore(good) == snapshot_status::ok);
+    bytes b = good;
+    b[sum_at + sum_bytes - 1] = 0x80;  // the sign bit of cell (2,1)'s sum: -0.0
+    CHECK(restore(b) == snapshot_status::bad_contents);
+  };
+  // float: cells from 66, 12 bytes (T, sum, compensation); double: from 74, 12 bytes (T, D)
+  check(bdd::detector<3, 2, float>{}, 66 + 5 * 12 + 4, 4);
+  check(bdd::detector<3, 2, double>{}, 74 + 5 * 12 + 4, 8);
+}
+
+TEST_CASE("snapshot: a float sum and its compensation together within what T samples reach") {
+  using monitor = bdd::detector<3, 2, float>;
+  monitor m;
+  REQUIRE(m.configure_from_double(q3x2, 0.5, 0.3) == status::ok);
+  for (unsigned t = 0; t < 12; ++t) REQUIRE(m.update(t % 3, t % 2, 1.0f, 0) == status::ok);
+  const bytes good = snapshot_of(m);
+  const std::uint32_t visits = get_u32(good, 66);
+  const auto restore = [&](bytes b) {
+    monitor t;
+    REQUIRE(t.configure_from_double(q3x2, 0.5, 0.3) == status::ok);
+    return restore_resealed(t, std::move(b));
+  };
+  const float limit = 0x1.8p65f * static_cast<float>(visits);
+  bytes b = good;
+  put_u32(b, 70, bdd::detail::bits_of(limit));   // the sum at the limit ...
+  put_u32(b, 74, bdd::detail::bits_of(-limit));  // ... and the compensation too: the total is twice it
+  CHECK(restore(b) == snapshot_status::bad_contents);
+  put_u32(b, 74, bdd::detail::bits_of(0.0f));  // the sum alone at the limit: a stream's
+  CHECK(restore(b) == snapshot_status::ok);
+  put_u32(b, 70, bdd::detail::bits_of(1.0f));
+  put_u32(b, 74, bdd::detail::bits_of(2.0f));  // a compensation larger than its sum
+  CHECK(restore(b) == snapshot_status::bad_contents);
+}
+
 TEST_CASE("snapshot: the header says what was saved") {
   paper<bdd::q16_16>::monitor d;
   paper<bdd::q16_16>::configure(d);
@@ -490,9 +577,11 @@ TEST_CASE("snapshot: a count above the cap is refused") {
   }
   CHECK(fresh.visits(0, 0) == q16_detector::max_visits);
   CHECK(fresh.update(0, 0, bdd::q16_16(0.5), 0) == status::count_saturated);  // restored at the cap
-  // |D| at most what T samples can sum to: T * max_deviation_raw (then every later sum stays exact)
+  // |D| at most what T samples of this cell can sum to: with Q-hat = 0, D = -R and |R| <= 2 (max - 1) T
+  // (r and gamma V-hat each at most max - 1); beyond T * max_deviation_raw any Q-hat is refused
+  constexpr std::uint64_t reach = 2 * (static_cast<std::uint64_t>(bdd::q16_16::raw_max) - 1);
   constexpr std::uint64_t most = bdd::numeric_traits<bdd::q16_16>::max_deviation_raw;
-  for (const std::uint64_t sum : {most, most + 1}) {
+  for (const std::uint64_t sum : {reach, reach + 1, most, most + 1}) {
     for (const bool negative : {false, true}) {
       bytes b = good;
       put_u64(b, 32, 1);
@@ -500,7 +589,7 @@ TEST_CASE("snapshot: a count above the cap is refused") {
       put_u64(b, cell + 4, negative ? 0 - sum : sum);
       reseal(b);
       CHECK(bdd::restore_snapshot(fresh, b.data(), b.size()) ==
-            (sum == most ? snapshot_status::ok : snapshot_status::bad_contents));
+            (sum == reach ? snapshot_status::ok : snapshot_status::bad_contents));
     }
   }
 }
@@ -742,6 +831,22 @@ TEST_CASE("snapshot: an alarm record no update can write is refused") {
     paper_3x2::set_alarm(q, 5, 55, std::numeric_limits<double>::infinity(), xi);
     CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
   }
+  SUBCASE("raised by the last sample on a cell that does not stand over its threshold now") {
+    bytes q = paper_3x2::after(60);          // cell (2,1): mean +-0.01, T = 10, kept at 60
+    paper_3x2::set_alarm(q, 5, 60, xi, xi);  // the issue's forgery: a statistic of xi, the cell's mean near 0
+    CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
+    paper_3x2::set_mean(q, 5, 0.1);  // of the record's sign, but below xi
+    CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
+    paper_3x2::set_mean(q, 5, -2.0);  // over it, of the other sign
+    paper_3x2::set_alarm(q, 5, 60, 2.0, xi);
+    CHECK(paper_3x2::restore(q) == snapshot_status::bad_contents);
+    paper_3x2::set_mean(q, 5, 2.0);  // the control: as the last sample left it
+    CHECK(paper_3x2::restore(q) == snapshot_status::ok);
+    // an earlier record says nothing of the cell now (later samples may have moved it)
+    paper_3x2::set_mean(q, 5, 0.0);
+    paper_3x2::set_alarm(q, 5, 59, xi, xi);
+    CHECK(paper_3x2::restore(q) == snapshot_status::ok);
+  }
   SUBCASE("a sign other than +1 or -1") {
     for (const std::uint8_t sign : {std::uint8_t{2}, std::uint8_t{0xFB}, std::uint8_t{0}}) {
       CAPTURE(int(sign));
@@ -957,6 +1062,38 @@ TEST_CASE_TEMPLATE("snapshot: a warm-up of 2 restored at t_c = 1 keeps its breac
   CHECK(after.breached());
   CHECK(after.alarm().sample == 2);
   CHECK(snapshot_of(after) == snapshot_of(before));
+}
+
+TEST_CASE("snapshot: the epoch record is the one update() keeps - bank 1's where both banks rose on one sample") {
+  // 2x1 double, W = 10, an attack from the first sample far over every threshold: both banks (windows 1
+  // and 2, both from sample 0) raise on sample 1, and update() names bank 1. The epoch record made of
+  // bank 0's own record instead (its window 1, its threshold) is no stream's. Bank 0's record at 40:
+  // raised, sample 41, x 49, u 53, sign 57, statistic 58, threshold 66; bank 1's at 106; the epoch
+  // record at 224: raised, sample 225, window 233, bank 241, x 242, u 246, sign 250, statistic 251,
+  // threshold 259.
+  using monitor = bdd::epoch_detector<2, 1, double>;
+  const double q[2][1] = {{0.0}, {0.0}};
+  bdd::sequential_options o;
+  o.sigma = 0.05;
+  monitor e, t;
+  REQUIRE(e.configure_from_double(q, 0.0, 0.1, 10, o) == status::ok);
+  REQUIRE(t.configure_from_double(q, 0.0, 0.1, 10, o) == status::ok);
+  for (unsigned k = 0; k < 5 && !e.breached(); ++k) REQUIRE(e.update(0, 0, -3.0, 0) == status::ok);
+  REQUIRE(e.breached());
+  REQUIRE(e.alarm().bank == 1);
+  REQUIRE(e.alarm().window == 2);
+  const bytes good = snapshot_of(e);
+  REQUIRE(bdd::restore_snapshot(t, good.data(), good.size()) == snapshot_status::ok);
+  REQUIRE(good[40] == 1);  // bank 0's own record is raised ...
+  REQUIRE(good[106] == 1);
+  REQUIRE(get_u32(good, 41) == get_u32(good, 107));  // ... on the same sample as bank 1's
+  bytes b = good;
+  b[241] = 0;
+  put_u64(b, 233, 1);
+  std::memcpy(&b[225], &good[41], 8);                  // sample
+  std::memcpy(&b[242], &good[49], 4 + 4 + 1 + 8 + 8);  // x, u, sign, statistic, threshold
+  reseal(b);
+  CHECK(bdd::restore_snapshot(t, b.data(), b.size()) == snapshot_status::bad_contents);
 }
 
 TEST_CASE("snapshot: an epoch record of a window that has closed must lie within that window") {

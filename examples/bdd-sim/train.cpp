@@ -49,12 +49,27 @@ std::string upper(const std::string& s) {
   return o;
 }
 
-// bdd.h's identifiers all begin with bdd_ or BDD_; q_hat.h's macros begin with the name in capitals.
-// Any name under that prefix could collide (bdd_bad gives BDD_BAD_GAMMA, a bdd_status enumerator),
-// but for the default's BDD_EXPORT_, which bdd.h never uses (tests/sim/cli.cmake checks it).
+// bdd.h's names are bdd_ or BDD_ and one of these words, then more: a name under one of them could
+// collide with it (bdd_bad: q_hat.h's BDD_BAD_GAMMA is a bdd.h enumerator; bdd_status: a namespace of a
+// bdd.h type's name). Other names under bdd_ cannot (bdd_export, the default; bdd_firmware_q):
+// tests/sim/cli.cmake derives every colliding name from bdd.h itself and checks that train refuses it.
 bool collides_with_bdd_h(const std::string& ns) {
-  const std::string p = upper(ns);
-  return p.compare(0, 4, "BDD_") == 0 && p != "BDD_EXPORT";
+  static const char* const words[] = {
+      "alarm",  "arithmetic", "bad",      "c",      "count",   "detector", "epoch",  "f32",   "f64",
+      "handle", "misaligned", "mode",     "no",     "not",     "object",   "ok",     "paper", "q16",
+      "reward", "sequential", "snapshot", "status", "storage", "verdict",  "version"};
+  std::string lower;
+  for (const char c : ns) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower == "bdd") return true;
+  if (lower.compare(0, 4, "bdd_") != 0) return false;
+  for (const char* w : words) {
+    const std::string word = w;
+    if (lower.compare(4, word.size(), word) == 0 &&
+        (lower.size() == 4 + word.size() || lower[4 + word.size()] == '_')) {
+      return true;
+    }
+  }
+  return false;
 }
 
 // What bdd::detector's configure_from_double and configure_from_raw refuse, for the exported tables.
@@ -103,8 +118,8 @@ int cmd_train(int argc, char** argv) {
                       "': a name of C's (a keyword, a standard macro or function, or a type: *_t is reserved)"};
   }
   if (collides_with_bdd_h(ns)) {
-    throw usage_error{"--namespace '" + ns + "': bdd.h reserves the prefix bdd_ (its macros BDD_...): " + "q_hat.h's " +
-                      upper(ns) + "_* names could collide with them (bdd_export is the one such name train takes)"};
+    throw usage_error{"--namespace '" + ns + "': a name under one of bdd.h's own (bdd_<word>_..., BDD_<WORD>_...): " +
+                      "q_hat.h's " + upper(ns) + "_* names or the namespace could collide with them"};
   }
   const finite_mdp mdp = make_mdp(c);
   const optimal_values opt = value_iteration(mdp);

@@ -76,6 +76,12 @@ struct floating_traits_base {
   static constexpr Real nan() noexcept { return std::numeric_limits<Real>::quiet_NaN(); }
   static constexpr bool is_nan(Real v) noexcept { return detail::is_nan(v); }
   static constexpr Real abs(Real v) noexcept { return detail::abs(v); }
+  /// Floating sums cannot overflow an integer: what a restored D may be is the snapshot codec's
+  /// question alone (detail/snapshot_codec.hpp).
+  template <typename Accumulator>
+  static constexpr bool reachable(const Accumulator& /*d*/, std::uint32_t /*count*/, Real /*q*/) noexcept {
+    return true;
+  }
   /// A floating cell stores its D itself (see accumulate), whatever its count and Q-hat.
   template <typename Accumulator>
   static constexpr Accumulator deviation(const Accumulator& stored, std::uint32_t /*count*/, Real /*q*/) noexcept {
@@ -263,6 +269,16 @@ struct numeric_traits<fixed<F, Storage>> {
   static constexpr accumulator deviation(const accumulator& stored, std::uint32_t count, value_type q) noexcept {
     if constexpr (stores_deviation) return stored;
     return accumulator::from_raw(static_cast<std::int64_t>(q.raw()) * static_cast<count_product>(count) - stored.raw());
+  }
+  /// Whether D can be the deviation sum of `count` accepted samples of a cell whose Q-hat is q: the
+  /// returns' sum R = T*Q-hat - D of such samples lies within +-2*(max - 1)*T (r and gamma*V-hat
+  /// each |raw| <= max - 1). A restored D is checked so (after |D| <= max_deviation_raw * T and T <=
+  /// max_visits), which also keeps deviation()'s T*Q-hat - D within int64: each bound below is at
+  /// most 3*max*T < 2^63 in magnitude.
+  static constexpr bool reachable(const accumulator& d, std::uint32_t count, value_type q) noexcept {
+    const std::int64_t t_q = static_cast<std::int64_t>(q.raw()) * static_cast<std::int64_t>(count);
+    const std::int64_t spread = 2 * (static_cast<std::int64_t>(value_type::raw_max) - 1) * count;
+    return d.raw() >= t_q - spread && d.raw() <= t_q + spread;
   }
   /// |sum| > bound * count exactly: bound.raw() >= 0 (< 2^31: Storage is int16_t or int32_t) times
   /// count (< 2^32) fits 64 bits.

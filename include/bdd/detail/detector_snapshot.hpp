@@ -155,6 +155,7 @@ struct detector_snapshot {
     }
     const std::size_t alarm_cell = a.raised && fine ? std::size_t{x} * actions + u : no_cell;
     std::uint32_t alarm_cell_visits = 0;
+    typename traits::accumulator alarm_cell_sum{};
     bool breaching = false;  // some kept cell over its threshold at t_c
     std::uint64_t total = 0;
     for (std::size_t i = 0; i < cells; ++i) {
@@ -162,10 +163,16 @@ struct detector_snapshot {
       typename traits::accumulator sum{};
       // T first, so that D is checked against what T samples can sum to (and T against the cap
       // first: the fixed-point bound's product fits 64 bits only for T <= max_visits).
-      fine = visits <= d.visit_limit_ && codec::get_sum(r, visits, sum) && fine;
+      // Then D against the cell's Q-hat: a sum of T samples of this cell (fixed point: T*Q-hat - D
+      // then cannot overflow).
+      fine = visits <= d.visit_limit_ && codec::get_sum(r, visits, sum) &&
+             traits::reachable(sum, visits, d.q_entry(i)) && fine;
       total += visits;  // cells * max_visits < 2^63: no overflow
       if (!fine) continue;
-      if (i == alarm_cell) alarm_cell_visits = visits;
+      if (i == alarm_cell) {
+        alarm_cell_visits = visits;
+        alarm_cell_sum = sum;
+      }
       breaching = breaching || (T::kept(visits, t_c, prune) && policy.exceeds(sum, visits, d.bound_));
       if (into != nullptr) {
         into->sums[i] = traits::deviation(sum, visits, d.q_entry(i));  // D -> what the build stores
@@ -177,6 +184,12 @@ struct detector_snapshot {
       // The cell was kept when it crossed: prune_factor * T > sample then, and T only grew since.
       fine = fine && T::kept(alarm_cell_visits, a.sample, prune) &&
              policy.recordable(a.threshold, alarm_cell_visits, d.bound_);
+      // Raised by the last sample: the cell stands as that sample left it -- kept at t_c, over its
+      // threshold, of the record's sign (no later sample can have moved it).
+      if (a.sample == t_c) {
+        fine = fine && T::kept(alarm_cell_visits, t_c, prune) &&
+               policy.exceeds(alarm_cell_sum, alarm_cell_visits, d.bound_) && traits::sign(alarm_cell_sum) == a.sign;
+      }
     } else {
       fine = fine && !(t_c >= from && breaching);
     }

@@ -161,6 +161,14 @@ struct epoch_snapshot : detector_snapshot {
                e.primary_.in_range(a.x, a.u) && (a.sign == 1 || a.sign == -1) &&
                e.primary_.usable_threshold(a.threshold) && !(a.threshold < e.primary_.bound_) &&
                reaches(a.statistic, a.threshold);
+        // The record update() keeps: the first bank raised, and bank 1's where both rose on one
+        // sample. The other bank's own record, if raised, must not be earlier (nor as early, for
+        // bank 1). (A bank restarted since has no record left to compare.)
+        const unsigned other = 1u - (bank & 1u);
+        if (fine && banks[other].alarm.raised) {
+          const std::uint64_t other_at = banks[other].alarm.sample + p.bank_start[other];
+          fine = other_at > a.sample || (other_at == a.sample && other == 0);
+        }
         if (fine && n == p.window_of[bank]) {
           const alarm_record<V>& own = banks[bank].alarm;
           fine = own.raised && own.sample + p.bank_start[bank] == a.sample && own.x == a.x && own.u == a.u &&

@@ -80,10 +80,19 @@ struct snapshot_codec<float> : floating_snapshot_codec<float> {
     put(w, d.sum);
     put(w, d.compensation);
   }
+  // A compensated sum as a stream leaves it: a cell never visited holds +0 twice (what a reset
+  // writes); else the sum and the compensation are finite, the total sum - compensation within what T
+  // samples reach, and the compensation -- the rounding error of the addition that produced the sum
+  // -- no larger than the sum. A restored state must be one the detector can go on from and save.
   static bool get_sum(snapshot_reader& r, std::uint32_t visits, accumulator& d) noexcept {
     d.sum = get(r);
     d.compensation = get(r);
-    return plausible_sum(d.sum, visits) && plausible_sum(d.compensation, visits);
+    if (visits == 0) return bits_of(d.sum) == 0 && bits_of(d.compensation) == 0;
+    return plausible_sum(d.sum, visits) && is_finite(d.compensation) && !(abs(d.sum) < abs(d.compensation)) &&
+           plausible_total(static_cast<double>(d.sum) - static_cast<double>(d.compensation), visits);
+  }
+  static bool plausible_total(double total, std::uint32_t visits) noexcept {
+    return abs(total) <= 0x1.8p65 * static_cast<double>(visits);
   }
 };
 
@@ -94,6 +103,7 @@ struct snapshot_codec<double> : floating_snapshot_codec<double> {
   static void put_sum(snapshot_writer& w, const accumulator& d) noexcept { put(w, d); }
   static bool get_sum(snapshot_reader& r, std::uint32_t visits, accumulator& d) noexcept {
     d = get(r);
+    if (visits == 0) return bits_of(d) == 0;  // +0, what a reset writes (not -0)
     return plausible_sum(d, visits);
   }
 };
