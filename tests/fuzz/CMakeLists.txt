@@ -3,8 +3,8 @@
 # crashes. CTest runs each for a short fixed time from its committed seed corpus (corpus/NAME/), under
 # the sanitizers the build was configured with (the asan-clang preset: address, undefined and
 # float-cast-overflow). tests/fuzz/run.sh runs them for longer.
-set(BDD_FUZZ_SECONDS 15 CACHE STRING "How long CTest runs each fuzz target")
-foreach(target IN ITEMS detector fixed epoch readers snapshot args c_api output)
+set(BDD_FUZZ_SECONDS 12 CACHE STRING "How long CTest runs each fuzz target")
+foreach(target IN ITEMS detector fixed epoch readers snapshot args c_api output c_families restore)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE bdd::bdd bdd_warnings)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
@@ -16,9 +16,9 @@ foreach(target IN ITEMS detector fixed epoch readers snapshot args c_api output)
     target_sources(fuzz_args PRIVATE ${PROJECT_SOURCE_DIR}/examples/bdd-sim/args.cpp)
     target_include_directories(fuzz_args PRIVATE ${PROJECT_SOURCE_DIR}/examples/bdd-sim)
   endif()
-  if(target STREQUAL "c_api")  # the C example's two detector types, defined in C++
-    target_sources(fuzz_c_api PRIVATE ${PROJECT_SOURCE_DIR}/examples/c/bdd_c.cpp)
-    target_include_directories(fuzz_c_api PRIVATE ${PROJECT_SOURCE_DIR}/examples/c)
+  if(target STREQUAL "c_api" OR target STREQUAL "c_families")  # the C interface's functions, defined in C++
+    target_sources(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples/c/bdd_c.cpp)
+    target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples/c)
   endif()
   # New inputs go to a scratch folder; the committed corpus is only read.
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/new-${target})

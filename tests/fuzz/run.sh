@@ -10,7 +10,7 @@ cd "$root"
 seconds="${1:-600}"
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(detector fixed epoch readers snapshot args c_api output)
+((${#targets[@]})) || targets=(detector fixed epoch readers snapshot args c_api output c_families restore)
 bash toolchain/install-deps.sh cross
 cmake --preset asan-clang >/dev/null
 cmake --build --preset asan-clang -j "$(nproc 2>/dev/null || echo 2)" --target "${targets[@]/#/fuzz_}"
