@@ -121,7 +121,7 @@ std::vector<entry> folder_entries() {
   FUZZ_CHECK(dir != nullptr);
   while (const dirent* e = ::readdir(dir)) {
     std::string n = e->d_name;
-    if (n == "." || n == "..") continue;
+    if (n == "." || n == ".." || n == ".bdd-sim.lock") continue;  // the writers' lock file stays by design
     unsigned char type = e->d_type;
     if (type == DT_UNKNOWN) {
       struct stat st {};

@@ -140,6 +140,7 @@ file(MAKE_DIRECTORY ${WORK}/limited)
 execute_process(COMMAND sh -c "ulimit -f 2 && exec \"$0\" mdp --random-walk --out limited/walk.mdp" ${SIM}
                 WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc ERROR_VARIABLE err)
 file(GLOB limited_left ${WORK}/limited/*)
+list(FILTER limited_left EXCLUDE REGEX "/\\.bdd-sim\\.lock$")  # the writers' lock file stays by design
 if(NOT rc EQUAL 2 OR NOT err MATCHES "limited/walk.mdp: write failed \\(File too large\\)" OR limited_left)
   message(FATAL_ERROR "a write past the file-size limit: exit ${rc}, left ${limited_left}: ${err}")
 endif()

@@ -30,9 +30,12 @@ void expect(bool ok, const std::string& scenario, const std::string& what) {
   std::fprintf(stderr, "FAILED %s: %s\n", scenario.c_str(), what.c_str());
 }
 
+// The folder's files but the writers' lock file (output_files.hpp), which stays by design.
 std::set<std::string> files_in(const std::string& dir) {
   std::set<std::string> names;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) names.insert(entry.path().filename().string());
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().filename() != ".bdd-sim.lock") names.insert(entry.path().filename().string());
+  }
   return names;
 }
 
@@ -177,6 +180,44 @@ int main(int argc, char** argv) {
                std::none_of(left.begin(), left.end(),
                             [&](const std::string& n) { return n.rfind(last_name + ".tmp-", 0) == 0; }),
            scenario, "the later run should replace its stale temporary by its file");
+  }
+
+  // Two writers of the same file: the second is refused before it writes anything, while the first
+  // holds its batch; a writer of another file of the folder (a shard) is not; once the first has
+  // committed, the file is free again.
+  {
+    const std::string scenario = "a second writer of the same file";
+    const std::string dir = fresh_folder(work, scenario);
+    output_batch first;
+    std::string error;
+    expect(first.add(dir + "/q_hat.csv", "first\n", error), scenario, "the first writer's add: " + error);
+    const int refused = in_child([&] {
+      output_batch second;
+      std::string why;
+      if (second.add(dir + "/q_hat.csv", "second\n", why)) return 3;
+      if (why.find("another run is writing it now") == std::string::npos) return 4;
+      if (!second.add(dir + "/shard-1.csv", "1\n", why)) return 5;  // another file of the folder
+      if (!second.commit(why)) return 6;
+      return 0;
+    });
+    expect(WIFEXITED(refused) && WEXITSTATUS(refused) == 0, scenario,
+           "the second writer should be refused the same file and take another (child status " +
+               std::to_string(refused) + ")");
+    expect(first.commit(error), scenario, "the first writer's commit: " + error);
+    expect(contents(dir + "/q_hat.csv") == "first\n", scenario, "q_hat.csv should hold the first writer's text");
+    const int after = in_child([&] {
+      output_batch later;
+      std::string why;
+      return later.add(dir + "/q_hat.csv", "later\n", why) && later.commit(why) ? 0 : 3;
+    });
+    expect(WIFEXITED(after) && WEXITSTATUS(after) == 0, scenario, "after the commit the file is free again");
+    expect(contents(dir + "/q_hat.csv") == "later\n", scenario, "q_hat.csv should hold the later text");
+    // within one process too (the lock is the batch's, not the process's)
+    output_batch one, two;
+    expect(one.add(dir + "/same.csv", "1\n", error), scenario, "one.add: " + error);
+    expect(!two.add(dir + "/same.csv", "2\n", error), scenario, "a second batch of this process should be refused");
+    one.discard();
+    expect(two.add(dir + "/same.csv", "2\n", error), scenario, "after discard() the file is free: " + error);
   }
 
   if (failures == 0) std::printf("output signals: every scenario ok\n");

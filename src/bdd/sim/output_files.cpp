@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
@@ -181,7 +182,63 @@ bool write_text_file(const std::string& path, const std::string& text, std::stri
   return one.add(path, text, error) && one.commit(error);
 }
 
+namespace {
+// FNV-1a over the target's file name: a stable offset, whatever the build (std::hash may differ
+// between two bdd-sim binaries writing one folder), within off_t's positive range.
+off_t lock_offset(const std::string& name) {
+  std::uint64_t h = 0xCBF29CE484222325ull;
+  for (const char c : name) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001B3ull;
+  return static_cast<off_t>(h >> 2);
+}
+}  // namespace
+
+// A one-byte write lock at the target's offset in its folder's lock file, for this batch's life.
+bool output_batch::lock(const std::string& path, std::string& error) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  int fd = -1;
+  for (const auto& l : locks_) {
+    if (l.folder == folder) fd = l.fd;
+  }
+  if (fd < 0) {
+    fd = ::open((folder + "/.bdd-sim.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd < 0) {
+      error = path + ": cannot open its folder's lock file .bdd-sim.lock (" + std::strerror(errno) + ")";
+      return false;
+    }
+    locks_.push_back({folder, fd});
+  }
+  struct flock record {};
+  record.l_type = F_WRLCK;
+  record.l_whence = SEEK_SET;
+  record.l_start = lock_offset(name);
+  record.l_len = 1;
+  // An open file description's lock (Linux): held by this batch's descriptor alone, so that it
+  // conflicts with another batch of this process too, and closing another descriptor of the file
+  // (another batch's) does not release it. Elsewhere a process's POSIX record lock.
+#ifdef F_OFD_SETLK
+  constexpr int set_lock = F_OFD_SETLK;
+#else
+  constexpr int set_lock = F_SETLK;
+#endif
+  if (::fcntl(fd, set_lock, &record) != 0) {
+    error = path + ((errno == EACCES || errno == EAGAIN)
+                        ? ": another run is writing it now (two writers of one set of files would mix them)"
+                        : ": cannot lock it (" + std::string(std::strerror(errno)) + ")");
+    return false;
+  }
+  return true;
+}
+
+// Closing a lock file releases every record this process holds in it.
+void output_batch::unlock() {
+  for (const auto& l : locks_) ::close(l.fd);
+  locks_.clear();
+}
+
 bool output_batch::add(const std::string& path, const std::string& text, std::string& error) {
+  if (!lock(path, error)) return false;
   std::string temporary;
   std::size_t slot = no_slot;
   if (!write_temporary(path, text, temporary, slot, error)) return false;
@@ -207,6 +264,7 @@ bool output_batch::commit(std::string& error) {
     committed_.push_back(pending_[i].path);
   }
   pending_.clear();
+  unlock();
   return true;
 }
 
@@ -216,6 +274,7 @@ void output_batch::discard() {
     release_temporary(p.signal_slot);
   }
   pending_.clear();
+  unlock();
 }
 
 }  // namespace bdd::sim

@@ -10,6 +10,13 @@
 //   - a file-size limit: SIGXFSZ is ignored, so the write fails with EFBIG and the batch discards;
 //   - SIGKILL, a power cut: nothing runs; the next run that writes the same target removes the
 //     temporaries of processes that no longer exist.
+// Two runs never write the same target at once: a batch holds a lock on each target from its add()
+// to its commit() or discard() -- a one-byte record lock (Linux: an open file description's), at an
+// offset hashed from the target's name, on the file ".bdd-sim.lock" in the target's folder -- and an
+// add() whose target another batch holds is refused (so a second writer fails before it writes,
+// instead of mixing its files with the first's). Runs that write different files into one folder
+// (shards) do not meet. The kernel releases the locks when the process ends, however it ends. What remains: commit()
+// renames the targets one after another, so a crash between two renames leaves the set part old, part new.
 #ifndef BDD_SIM_OUTPUT_FILES_HPP
 #define BDD_SIM_OUTPUT_FILES_HPP
 
@@ -33,7 +40,10 @@ class output_batch {
   output_batch() = default;
   output_batch(const output_batch&) = delete;
   output_batch& operator=(const output_batch&) = delete;
-  ~output_batch() { discard(); }
+  ~output_batch() {
+    discard();
+    unlock();
+  }
   bool add(const std::string& path, const std::string& text, std::string& error);
   bool commit(std::string& error);
   void discard();
@@ -45,8 +55,15 @@ class output_batch {
     std::string path, temporary;
     std::size_t signal_slot;  ///< where the signal handler finds the temporary (none if the table was full)
   };
+  bool lock(const std::string& path, std::string& error);
+  void unlock();
   std::vector<pending> pending_;
   std::vector<std::string> committed_;
+  struct folder_lock {
+    std::string folder;
+    int fd;  ///< ".bdd-sim.lock" in the folder, open while this batch holds records in it
+  };
+  std::vector<folder_lock> locks_;
 };
 
 /// How many temporaries the signal handler can remove at once (more are left to the next run's sweep).
