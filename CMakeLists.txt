@@ -100,4 +100,11 @@ if(BDD_INSTALL)
                                    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)  # 0.x: a minor may break
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bddConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/bddConfigVersion.cmake
           DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/bdd)
+  # pkg-config: header-only, so one architecture-independent file under share/, relocatable (the
+  # prefix is found from the file's own place).
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bdd.pc
+       "prefix=\${pcfiledir}/../..\nincludedir=\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}\n\nName: bdd\n"
+       "Description: ${PROJECT_DESCRIPTION}\nVersion: ${PROJECT_VERSION}\n"
+       "Cflags: -I\${includedir}\n")
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bdd.pc DESTINATION ${CMAKE_INSTALL_DATADIR}/pkgconfig)
 endif()

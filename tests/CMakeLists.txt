@@ -189,6 +189,33 @@ foreach(mode add_subdirectory fetchcontent)
   set_tests_properties("consumer: a C-only project links bdd::c, ${mode}" PROPERTIES LABELS consumer)
 endforeach()
 
+# ---- pkg-config from an install prefix, and Meson projects with bdd as a subproject -------------------
+find_program(BDD_PKGCONF NAMES pkgconf pkg-config)
+if(BDD_PKGCONF)
+  add_test(NAME "consumer: pkg-config from an installed prefix"
+           COMMAND ${CMAKE_COMMAND} -DBDD_BUILD=${PROJECT_BINARY_DIR} -DPKGCONF=${BDD_PKGCONF} -DCXX=${CMAKE_CXX_COMPILER}
+                   -DVERSION=${PROJECT_VERSION} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-pkgconfig
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/pkgconfig.cmake)
+  set_tests_properties("consumer: pkg-config from an installed prefix" PROPERTIES LABELS consumer)
+else()
+  message(WARNING "pkgconf not found (toolchain/install-deps.sh installs it): the pkg-config test is off")
+endif()
+find_program(BDD_MESON meson)
+if(BDD_MESON)
+  add_test(NAME "consumer: Meson projects in C++ and in C with bdd as a subproject"
+           COMMAND ${CMAKE_COMMAND} -E env CXX=${CMAKE_CXX_COMPILER} CC=${CMAKE_C_COMPILER}
+                   ${CMAKE_COMMAND} -DMESON=${BDD_MESON} -DBDD_SOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-meson -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/meson.cmake)
+  set_tests_properties("consumer: Meson projects in C++ and in C with bdd as a subproject" PROPERTIES LABELS consumer)
+else()
+  message(WARNING "meson not found (toolchain/install-deps.sh installs it): the Meson test is off")
+endif()
+# The packaging files name the release's version
+add_test(NAME "lint: meson.build names the project's version"
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_packaging.cmake)
+set_tests_properties("lint: meson.build names the project's version" PROPERTIES LABELS lint)
+
 # ---- CMake consumers: find_package from an install prefix, add_subdirectory, FetchContent ----------
 foreach(mode find_package add_subdirectory fetchcontent)
   add_test(NAME "consumer: ${mode}"
