@@ -497,7 +497,9 @@ TEST_CASE_TEMPLATE("detector: configuration is validated before anything is writ
   CHECK(unconfigured.update(0, 0, v<Value>(1), 0) == status::not_configured);
   CHECK(unconfigured.rejections(status::not_configured) == 1);
   CHECK(unconfigured.samples() == 0);
-  CHECK_FALSE(unconfigured.check().breach);
+  CHECK(unconfigured.check().breach);  // fail closed: it watches nothing
+  CHECK(unconfigured.breached());
+  CHECK_FALSE(unconfigured.alarm().raised);  // the latch itself never fired
 
   D d(vq, v<Value>(0.5), v<Value>(0.1));
   REQUIRE(d.update(0, 1, v<Value>(1), 1) == status::ok);
@@ -795,9 +797,13 @@ TEST_CASE("detector: an unconfigured detector of every kind is all zero bytes (s
   CHECK(d.samples() == 0);
   CHECK(d.threshold_policy().first_testable_bucket() == 32);
   CHECK(d.threshold_policy().threshold(1, q16_16{}).is_nan());
-  CHECK_FALSE(d.breached());
+  CHECK(d.breached());  // fail closed: a zero-initialised detector reads as breached
+  CHECK_FALSE(d.alarm().raised);
   bdd::epoch_detector<2, 2, double> e;
   CHECK(e.update(0, 0, 0.0, 0) == status::not_configured);
+  CHECK(e.breached());
+  CHECK(e.check().breach);
+  CHECK_FALSE(e.alarm().raised);
   CHECK(e.samples() == 0);
 }
 

@@ -370,7 +370,7 @@ TEST_CASE("dynamic extents: a detector on borrowed tables reads them in place an
   CHECK(d.q_hat(1, 1).raw() == 0);
   CHECK(d.discounted_value(1).raw() == 0);
   CHECK(d.sum_as_double(1, 1) == 0.0);
-  CHECK_FALSE(d.check().breach);
+  CHECK(d.check().breach);  // fail closed while unconfigured
   CHECK(d.update(0, 0, bdd::q16_16(0.0), 1) == status::not_configured);
   const std::int32_t q[4] = {65536, 2 * 65536, 3 * 65536, 4 * 65536};
   const std::int32_t v[2] = {65536, 2 * 65536};
@@ -464,7 +464,7 @@ TEST_CASE_TEMPLATE("dynamic extents: init refuses a bad shape or buffer and chan
   CHECK(d.configuration() == status::not_configured);
   CHECK(d.update(0, 0, Value(0), 0) == status::not_configured);
   CHECK(d.rejections(status::not_configured) == 1);
-  CHECK_FALSE(d.breached());
+  CHECK(d.breached());  // fail closed while unconfigured
   CHECK(storage.guards_intact());
 }
 

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
+#include <vector>
 
 #include "support.hpp"
 
@@ -294,4 +296,78 @@ TEST_CASE_TEMPLATE("fail closed: xi above half the reward range and an unreachab
   CHECK(d.configure_from_double(q, 0.0, 0.1, std::numeric_limits<std::uint64_t>::max()) == status::bad_min_samples);
   CHECK(d.min_samples() == 5);
   CHECK(d.samples() == 1);
+}
+
+namespace {
+
+// An unconfigured monitor reads as breached: never configured, zero-initialised in static storage,
+// initialised but not configured (a run-time shape), or its configuration refused. alarm() reports the
+// latch alone (not raised); a refused reconfiguration keeps the configuration it had, so then the
+// detector reads as before.
+template <typename Monitor>
+void fails_closed_until_configured(Monitor& m) {
+  const double q[2][2] = {{1.0, 0.5}, {0.25, 2.0}};
+  bdd::sequential_options o;
+  o.sigma = 0.5;
+  const auto configure = [&](double gamma) {
+    if constexpr (std::is_same_v<Monitor, bdd::epoch_detector<2, 2, typename Monitor::value_type>>) {
+      return m.configure_from_double(q, gamma, 0.1, 10, o);
+    } else if constexpr (Monitor::threshold_type::prunes) {
+      return m.configure_from_double(q, gamma, 0.1);
+    } else {
+      return m.configure_from_double(q, gamma, 0.1, 0, o);
+    }
+  };
+  CHECK_FALSE(m.configured());
+  CHECK(m.breached());
+  CHECK(m.check().breach);
+  CHECK_FALSE(m.alarm().raised);
+  CHECK(configure(1.5) == status::bad_gamma);  // refused: still unconfigured
+  CHECK(m.breached());
+  CHECK(m.check().breach);
+  REQUIRE(configure(0.5) == status::ok);
+  CHECK_FALSE(m.breached());
+  CHECK_FALSE(m.check().breach);
+  CHECK(configure(-1.0) == status::bad_gamma);  // a refused reconfiguration keeps the old one
+  CHECK(m.configured());
+  CHECK_FALSE(m.breached());
+}
+
+bdd::detector<2, 2, q16_16> static_paper;  // zero-initialised, in .bss
+bdd::epoch_detector<2, 2, float> static_epoch;
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("fail closed: an unconfigured monitor reads as breached - every kind and a refused configuration",
+                   Value, float, double, q16_16) {
+  bdd::detector<2, 2, Value> paper;
+  fails_closed_until_configured(paper);
+  bdd::detector<2, 2, Value, bdd::sequential_threshold<Value>> sequential;
+  fails_closed_until_configured(sequential);
+  bdd::epoch_detector<2, 2, Value> epoch;
+  fails_closed_until_configured(epoch);
+}
+
+TEST_CASE("fail closed: a zero-initialised monitor in static storage reads as breached") {
+  CHECK(static_paper.breached());
+  CHECK(static_paper.check().breach);
+  CHECK(static_epoch.breached());
+  CHECK(static_epoch.check().breach);
+}
+
+TEST_CASE_TEMPLATE("fail closed: a run-time shape initialised but not configured reads as breached", Value, float,
+                   double, q16_16) {
+  using paper = bdd::dynamic_detector<Value>;
+  std::vector<std::uint64_t> words(paper::storage_bytes(2, 2) / 8 + 1);
+  paper d;
+  CHECK(d.breached());  // before init too
+  REQUIRE(d.init(2, 2, words.data(), words.size() * 8) == bdd::storage_status::ok);
+  CHECK(d.breached());
+  CHECK(d.check().breach);
+  using epoch = bdd::dynamic_epoch_detector<Value>;
+  std::vector<std::uint64_t> more(epoch::storage_bytes(2, 2) / 8 + 1);
+  epoch e;
+  REQUIRE(e.init(2, 2, more.data(), more.size() * 8) == bdd::storage_status::ok);
+  CHECK(e.breached());
+  CHECK(e.check().breach);
 }

@@ -41,7 +41,14 @@ int run_readme_example(void) {
   /* another family's functions do not take it */
   if (bdd_q16_sequential_update(monitor, 0, 0, 0, 0) != BDD_NOT_INITIALISED) return 34;
   if (bdd_q16_paper_update(monitor, 0, 0, 0, 0) != BDD_NOT_CONFIGURED) return 35;
+  /* initialised but not configured: it watches nothing, so it reads as breached (fail closed), and
+   * there is no alarm record or verdict to report */
+  if (!bdd_q16_paper_breached(monitor)) return 43;
+  if (bdd_q16_paper_alarm(monitor, &a) != BDD_NOT_CONFIGURED || bdd_q16_paper_check(monitor, &v) != BDD_NOT_CONFIGURED) {
+    return 44;
+  }
   if (bdd_q16_paper_configure(monitor, &q_hat[0][0], 1.5, 0.2, 30, NULL) != BDD_BAD_GAMMA) return 2;
+  if (!bdd_q16_paper_breached(monitor)) return 45; /* a refused configuration leaves it unconfigured */
   if (bdd_q16_paper_configure(monitor, &q_hat[0][0], 0.4, 0.2, 30, NULL) != BDD_OK) return 3;
   for (k = 0; k < 300; ++k) {
     const size_t x = k % 3, x_next = (k + 1) % 3;

@@ -45,6 +45,8 @@
  *   bool       F_breached(const bdd_detector*);
  *   bdd_status F_alarm(const bdd_detector*, bdd_alarm* out);       values in double
  *   bdd_status F_check(const bdd_detector*, bdd_verdict* out);     values in double
+ *              (F_breached is true also for a detector not configured, or whose configuration was
+ *              refused: fail closed; F_alarm and F_check then return BDD_NOT_CONFIGURED)
  *   bdd_status F_alarm_raw / F_check_raw(..., bdd_alarm_q16* / bdd_verdict_q16*)   q16 only: raw
  *              Q16.16 values, so that a Q16.16 monitor links no soft double
  *   bdd_status F_reset(bdd_detector*);                               keeps the configuration

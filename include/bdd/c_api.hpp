@@ -152,7 +152,8 @@ struct c_family {
     if (BDD_UNLIKELY(m == nullptr)) return BDD_NOT_INITIALISED;
     return static_cast<bdd_status>(m->update(x, u, c_reward<value_type>::to_value(r), x_next));
   }
-  // Fail closed: a buffer that is not a detector of this family reads as breached.
+  // Fail closed: a buffer that is not a detector of this family, and a detector not configured, read
+  // as breached.
   static bool breached(const bdd_detector* d) noexcept {
     const Detector* m = object(d);
     return m == nullptr || m->breached();
@@ -161,6 +162,7 @@ struct c_family {
   static bdd_status alarm(const bdd_detector* d, Out* out, Convert convert) noexcept {
     const Detector* m = object(d);
     if (m == nullptr) return BDD_NOT_INITIALISED;
+    if (!m->configured()) return BDD_NOT_CONFIGURED;  // no record to report (breached() reads true)
     if (out == nullptr) return BDD_NO_STORAGE;
     const auto& a = m->alarm();
     Out r{};
@@ -182,6 +184,7 @@ struct c_family {
   static bdd_status check(const bdd_detector* d, Out* out, Convert convert) noexcept {
     const Detector* m = object(d);
     if (m == nullptr) return BDD_NOT_INITIALISED;
+    if (!m->configured()) return BDD_NOT_CONFIGURED;  // no verdict to report (breached() reads true)
     if (out == nullptr) return BDD_NO_STORAGE;
     const auto v = m->check();
     Out r{};

@@ -201,7 +201,12 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   ///
   /// In sequential mode the argument is simpler still: no cell is ever pruned, and a cell's
   /// statistic and threshold (which depends on T only) are constant between its visits.
-  bool breached() const noexcept { return bank_.alarm.raised; }
+  ///
+  /// Fail closed: true too while the detector is not configured (never configured, zero-initialised
+  /// in .bss, or its configuration refused), so that a caller polling breached() is never told all is
+  /// well by a monitor that watches nothing. alarm() reports the latch alone (raised false before
+  /// configuration), and configured() tells the two apart.
+  bool breached() const noexcept { return bank_.alarm.raised || visit_limit_ == 0; }
   /// What the latch recorded. O(1) (one division forms the mean), except in the first 2 * cells
   /// samples at most after an alarm raised by the warm-up's end, while its record is being
   /// completed: then O(cells) (one pass over the bits).

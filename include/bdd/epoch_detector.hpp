@@ -187,11 +187,16 @@ class epoch_detector {
   }
 
   bool configured() const noexcept { return epoch_length_ != 0; }
-  bool breached() const noexcept { return alarm_.raised; }
+  /// The latched alarm; true too while not configured (fail closed, as detector::breached()).
+  bool breached() const noexcept { return alarm_.raised || epoch_length_ == 0; }
   /// What the latch recorded (O(1): the update that raised it left the mean, one division, to here).
   epoch_alarm_record<Value> alarm() const noexcept { return primary_.completed(alarm_); }
   /// The verdict of the bank that has run longer (it covers between W and 2W samples once t >= W).
-  verdict<Value> check() const noexcept { return primary_.check_bank(bank(older())); }
+  verdict<Value> check() const noexcept {
+    verdict<Value> v = primary_.check_bank(bank(older()));
+    v.breach = v.breach || !configured();  // fail closed, as breached()
+    return v;
+  }
   /// D/T and T of a cell in that bank.
   Value mean(std::size_t x, std::size_t u) const noexcept { return primary_.mean_in(bank(older()), x, u); }
   std::uint32_t visits(std::size_t x, std::size_t u) const noexcept {

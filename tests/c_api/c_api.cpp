@@ -249,6 +249,20 @@ TEST_CASE_TEMPLATE("C API: a buffer init has not accepted is refused by every fu
     CHECK(bdd_f64_paper_update(one.get(), 0, 0, 0.0, 0) == BDD_NOT_INITIALISED);
   }
   CHECK(Api::init(one.get(), one.size(), 0, 2) == BDD_BAD_SHAPE);
+  // Initialised, not configured (or its configuration refused): it reads as breached, and has no
+  // alarm record or verdict to report.
+  buffer fresh(Api::storage_bytes(3, 2));
+  REQUIRE(Api::init(fresh.get(), fresh.size(), 3, 2) == BDD_OK);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    CHECK(Api::breached(fresh.get()));
+    bdd_alarm fa;
+    bdd_verdict fv;
+    CHECK(Api::alarm(fresh.get(), &fa) == BDD_NOT_CONFIGURED);
+    CHECK(Api::check(fresh.get(), &fv) == BDD_NOT_CONFIGURED);
+    CHECK(Api::configure(fresh.get(), &q3x2[0][0], 1.5, 0.2, 100, nullptr) == BDD_BAD_GAMMA);
+  }
+  REQUIRE(Api::configure(fresh.get(), &q3x2[0][0], 0.4, 0.2, 100, nullptr) == BDD_OK);
+  CHECK_FALSE(Api::breached(fresh.get()));
   CHECK(Api::update(one.get(), 0, 0, typename Api::reward{}, 0) == BDD_OK);  // a refused init changed nothing
 }
 

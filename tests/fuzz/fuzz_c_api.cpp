@@ -168,7 +168,7 @@ void drive(fuzz::input& in, const family<Reward>& api) {
         bdd_verdict v;
         bdd_alarm a;
         const bdd_status sv = api.check(d, &v), sa = api.alarm(d, &a);
-        FUZZ_CHECK(sv == sa && (sv == BDD_OK || sv == BDD_NOT_INITIALISED));
+        FUZZ_CHECK(sv == sa && (sv == BDD_OK || sv == BDD_NOT_INITIALISED || sv == BDD_NOT_CONFIGURED));
         if (sv == BDD_OK) {
           FUZZ_CHECK(a.raised == api.breached(d));
           const std::uint64_t from = min_samples > 1 ? min_samples : 1;

@@ -95,7 +95,8 @@ class harness {
     if (s != status::ok) {
       // an unconfigured detector refuses every sample, and that changes nothing but the count
       FUZZ_CHECK(d_.update(0, 0, Value(0), 0) == status::not_configured);
-      FUZZ_CHECK(d_.samples() == 0 && d_.rejections(status::not_configured) == 1 && !d_.check().breach);
+      FUZZ_CHECK(d_.samples() == 0 && d_.rejections(status::not_configured) == 1 && d_.check().breach &&
+                 d_.breached());  // fail closed
     }
     // A second, refused configuration changes nothing.
     if (s == status::ok && in.byte() % 8 == 0) {

@@ -31,7 +31,7 @@ void run(fuzz::input& in) {
   const status s = d.configure_from_double(q, gamma, epsilon_bar, window, options);
   if (s != status::ok) {
     FUZZ_CHECK(d.update(0, 0, Value(0), 0) == status::not_configured);
-    FUZZ_CHECK(d.samples() == 0 && !d.breached());
+    FUZZ_CHECK(d.samples() == 0 && d.breached());  // fail closed while unconfigured
     return;
   }
   FUZZ_CHECK(d.windows_started() == 2 && d.epoch_length() == window);

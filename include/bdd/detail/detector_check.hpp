@@ -51,6 +51,7 @@ inline verdict<Value> detector<States, Actions, Value, Threshold>::check_bank(co
     v.u = shown % action_count();
     v.threshold = b.threshold.threshold(b.visits[shown], bound_);
   }
+  v.breach = v.breach || visit_limit_ == 0;  // fail closed: an unconfigured detector watches nothing
   return v;
 }
 
