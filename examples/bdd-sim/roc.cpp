@@ -6,6 +6,7 @@
 #include <bdd/sim/roc.hpp>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -55,7 +56,9 @@ int cmd_roc(int argc, char** argv) {
                 ", " + std::to_string(rq.trials) + " trials";
   chart.x_label = "P(false alarm) on the clean streams";
   chart.y_label = "P(detect) on the attacked streams";
-  const char* colours[] = {"#2ca02c", "#1f77b4", "#d62728", "#9467bd", "#ff7f0e"};
+  const char* colours[] = {"#2ca02c", "#1f77b4", "#d62728", "#c5b0d5", "#a55194",
+                           "#9467bd", "#ffbb78", "#e6550d", "#ff7f0e"};  // CUSUMs: k = 0, xi / 2, xi, lighter to darker
+  static_assert(std::size(colours) == std::size(roc_detectors));
   std::size_t colour = 0;
   for (const roc_result& r : study.detectors) {
     series line{std::string(to_string(r.detector)) + " (AUC " + num(r.auc, "%.3f") + ")", {}, {}, colours[colour++]};

@@ -2,6 +2,7 @@
 // tests/sim/roc.cpp -- recorded streams, the CUSUM baselines, ROC curves and the ROC study.
 #include <doctest/doctest.h>
 
+#include <array>
 #include <bdd/sim/experiment.hpp>
 #include <bdd/sim/roc.hpp>
 #include <cmath>
@@ -144,6 +145,31 @@ TEST_CASE("roc: the study - the heatmap's verdicts - operating points within the
     CHECK(a.auc >= 0.0);
     CHECK(a.auc <= 1.0);
     REQUIRE(a.clean.size() == rq.trials);
+  }
+  // The CUSUMs at k = 0, xi / 2 and xi on the same streams: a smaller reference value never lowers a
+  // peak (S+ and S- only grow as k falls), stream by stream, pooled and per cell.
+  const auto scores_of = [&](roc_detector d) -> const roc_result& {
+    for (const roc_result& r : one.detectors) {
+      if (r.detector == d) return r;
+    }
+    FAIL("no detector " << to_string(d));
+    return one.detectors.front();
+  };
+  for (const auto& family : {std::array<roc_detector, 3>{roc_detector::pooled_cusum_k0,
+                                                         roc_detector::pooled_cusum_k_half, roc_detector::pooled_cusum},
+                             std::array<roc_detector, 3>{roc_detector::cell_cusum_k0, roc_detector::cell_cusum_k_half,
+                                                         roc_detector::cell_cusum}}) {
+    const roc_result &zero = scores_of(family[0]), &half = scores_of(family[1]), &full = scores_of(family[2]);
+    CHECK(cusum_reference_in_xi(family[0]) == 0.0);
+    CHECK(cusum_reference_in_xi(family[1]) == 0.5);
+    CHECK(cusum_reference_in_xi(family[2]) == 1.0);
+    for (std::size_t t = 0; t < rq.trials; ++t) {
+      CHECK(zero.clean[t] >= half.clean[t]);
+      CHECK(half.clean[t] >= full.clean[t]);
+      CHECK(zero.attacked[t] >= half.attacked[t]);
+      CHECK(half.attacked[t] >= full.attacked[t]);
+    }
+    CHECK(zero.clean != full.clean);  // k matters on these streams
   }
   // Paper mode's score above 1 is the heatmap's verdict at the design threshold, trial by trial.
   const roc_result& paper = one.detectors[0];

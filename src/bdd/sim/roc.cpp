@@ -94,8 +94,24 @@ constexpr enum_name<roc_detector> roc_detector_names[] = {{roc_detector::paper, 
                                                           {roc_detector::sequential, "bdd_sequential"},
                                                           {roc_detector::epoch, "bdd_epoch"},
                                                           {roc_detector::pooled_cusum, "cusum_pooled"},
-                                                          {roc_detector::cell_cusum, "cusum_per_cell"}};
+                                                          {roc_detector::cell_cusum, "cusum_per_cell"},
+                                                          {roc_detector::pooled_cusum_k0, "cusum_pooled_k0"},
+                                                          {roc_detector::pooled_cusum_k_half, "cusum_pooled_k_half"},
+                                                          {roc_detector::cell_cusum_k0, "cusum_per_cell_k0"},
+                                                          {roc_detector::cell_cusum_k_half, "cusum_per_cell_k_half"}};
 const char* to_string(roc_detector d) { return name_in(roc_detector_names, d); }
+bool is_cell_cusum(roc_detector d) {
+  return d == roc_detector::cell_cusum || d == roc_detector::cell_cusum_k0 || d == roc_detector::cell_cusum_k_half;
+}
+bool is_cusum(roc_detector d) {
+  return is_cell_cusum(d) || d == roc_detector::pooled_cusum || d == roc_detector::pooled_cusum_k0 ||
+         d == roc_detector::pooled_cusum_k_half;
+}
+double cusum_reference_in_xi(roc_detector d) {
+  if (d == roc_detector::pooled_cusum_k0 || d == roc_detector::cell_cusum_k0) return 0.0;
+  if (d == roc_detector::pooled_cusum_k_half || d == roc_detector::cell_cusum_k_half) return 0.5;
+  return 1.0;
+}
 
 recorded_trial record_trial(const experiment_config& c, const plant& truth, const optimal_values& opt,
                             std::uint64_t t) {
@@ -169,22 +185,20 @@ double score(roc_detector d, const recorded_trial& s, bool attacked) {
     case roc_detector::sequential:
     case roc_detector::epoch:
       return bdd_scale_score(s, mode_of(d), stream);
-    case roc_detector::pooled_cusum:
-    case roc_detector::cell_cusum:
-      return run_cusum(stream, td, cells, actions, d == roc_detector::cell_cusum, s.xi,
+    default:
+      return run_cusum(stream, td, cells, actions, is_cell_cusum(d), cusum_reference_in_xi(d) * s.xi,
                        std::numeric_limits<double>::infinity())
           .peak;
   }
-  return 0.0;
 }
 
 stream_verdict verdict_at(roc_detector d, const recorded_trial& s, bool attacked, double threshold) {
   const recorded_stream& stream = attacked ? s.attacked : s.clean;
   stream_verdict v;
-  if (d == roc_detector::pooled_cusum || d == roc_detector::cell_cusum) {
+  if (is_cusum(d)) {
     const std::vector<double>& td = attacked ? s.attacked_td : s.clean_td;
-    const cusum_run r = run_cusum(stream, td, s.q_hat.size(), s.request.truth->mdp->actions,
-                                  d == roc_detector::cell_cusum, s.xi, threshold);
+    const cusum_run r = run_cusum(stream, td, s.q_hat.size(), s.request.truth->mdp->actions, is_cell_cusum(d),
+                                  cusum_reference_in_xi(d) * s.xi, threshold);
     v.alarm = r.alarm_sample != 0;
     v.alarm_sample = r.alarm_sample;
     return v;

@@ -12,8 +12,8 @@
 //                     bisection over library runs (an alarm at one scale implies one at every
 //                     smaller scale).
 //   CUSUM, pooled:    the peak of the two-sided CUSUM of the TD error d = Q-hat(x,u) - r -
-//                     gamma V-hat(x') over all cells, with reference value (1 + gamma) epsilon_bar:
-//                     the drift a secure plant may show, as BDD tolerates it.
+//                     gamma V-hat(x') over all cells, with reference value k = 0, xi / 2 or xi =
+//                     (1 + gamma) epsilon_bar (the drift a secure plant may show, as BDD tolerates it).
 //   CUSUM, per cell:  the same test kept per cell; the score is the largest peak of any cell.
 // The baselines live here, in the harness: they are the comparison, not the product.
 #ifndef BDD_SIM_ROC_HPP
@@ -74,10 +74,29 @@ struct recorded_trial {
 recorded_trial record_trial(const experiment_config& config, const plant& truth, const optimal_values& optimum,
                             std::uint64_t trial);
 
-enum class roc_detector { paper, sequential, epoch, pooled_cusum, cell_cusum };
-inline constexpr roc_detector roc_detectors[] = {roc_detector::paper, roc_detector::sequential, roc_detector::epoch,
-                                                 roc_detector::pooled_cusum, roc_detector::cell_cusum};
+/// The CUSUMs at three reference values k: 0, xi / 2 and xi (pooled_cusum and cell_cusum are k = xi).
+/// k = xi tolerates the drift a secure plant may show, as BDD does; it also handicaps the pooled test
+/// (xi is about a third of the TD error's spread), which k = 0 and xi / 2 do not.
+enum class roc_detector {
+  paper,
+  sequential,
+  epoch,
+  pooled_cusum,
+  cell_cusum,
+  pooled_cusum_k0,
+  pooled_cusum_k_half,
+  cell_cusum_k0,
+  cell_cusum_k_half
+};
+inline constexpr roc_detector roc_detectors[] = {
+    roc_detector::paper,           roc_detector::sequential,          roc_detector::epoch,
+    roc_detector::pooled_cusum_k0, roc_detector::pooled_cusum_k_half, roc_detector::pooled_cusum,
+    roc_detector::cell_cusum_k0,   roc_detector::cell_cusum_k_half,   roc_detector::cell_cusum};
 const char* to_string(roc_detector d);
+/// Whether d is a CUSUM, whether it keeps one per cell, and its reference value as a multiple of xi.
+bool is_cusum(roc_detector d);
+bool is_cell_cusum(roc_detector d);
+double cusum_reference_in_xi(roc_detector d);
 
 /// The range a BDD scale is searched in, and the bisection's steps (its resolution: 2^(-steps) of
 /// the range's log2 width, 20 / 2^14 = 0.0012 in log2 at these values).
