@@ -19,6 +19,10 @@ inline verdict<Value> detector<States, Actions, Value, Threshold>::check_bank(co
   verdict<Value> v;
   v.samples = b.samples();
   v.bound = bound_;
+  if (BDD_UNLIKELY(visit_limit_ == 0)) {  // fail closed: an unconfigured detector watches nothing
+    v.breach = true;
+    return v;
+  }
   std::size_t best = no_cell, best_breach = no_cell;
   accumulator_type best_sum{}, best_breach_sum{};  // their D (see larger_mean)
   for (std::size_t i = 0; i < cell_count(); ++i) {
@@ -51,7 +55,6 @@ inline verdict<Value> detector<States, Actions, Value, Threshold>::check_bank(co
     v.u = shown % action_count();
     v.threshold = b.threshold.threshold(b.visits[shown], bound_);
   }
-  v.breach = v.breach || visit_limit_ == 0;  // fail closed: an unconfigured detector watches nothing
   return v;
 }
 
