@@ -54,7 +54,7 @@ set(virt_config_raw_flash_max 5900)                 # 5360 (from double: 9960)
 # save_snapshot + restore_snapshot for detector<11, 3, q16_16>: flash they add to the minimal monitor
 set(mps2-an386_snapshot_flash_max 3370)             # 3080: restore rebuilds the warm-up's end and checks the latch and the record, save completes the record
 set(microbit_snapshot_flash_max 4400)               # 4000: restore's record checks with the cross products inline
-set(virt_snapshot_flash_max 4110)                   # 3736: GCC inlines restore_snapshot into its one caller no longer (its size limit)
+set(virt_snapshot_flash_max 4530)                   # 4120: GCC inlines restore_snapshot into its one caller no longer (its size limit); the restore checks of states no stream writes (a D its cell reaches, the last sample's record, the epoch order, +0 and the compensation) add 208
 # RAM of a run-time Q16.16 detector whose tables are borrowed (in flash): the object and its buffer of
 # cells, exact (no margin), at 11x3 and 256x16 (docs/cost.md has them with the tables in the
 # buffer, and the compile-time detector's).
