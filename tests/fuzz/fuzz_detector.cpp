@@ -50,7 +50,7 @@ class harness {
         check_against_reference();
       } else {
         d_.reset();
-        FUZZ_CHECK(d_.samples() == 0 && d_.rejected() == 0 && !d_.breached());
+        FUZZ_CHECK(d_.samples() == 0 && d_.rejected() == 0 && d_.breached() == !d_.configured());  // fail closed
         clear_references();
       }
     }
@@ -212,7 +212,7 @@ class harness {
       }
     }
     FUZZ_CHECK(v.cells_kept == kept);
-    if constexpr (bdd::is_fixed_v<Value>) FUZZ_CHECK(v.breach == breach);
+    if constexpr (bdd::is_fixed_v<Value>) FUZZ_CHECK(v.breach == (breach || !d_.configured()));  // fail closed
   }
 
   void clear_references() {

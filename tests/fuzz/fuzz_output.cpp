@@ -5,7 +5,8 @@
 // Asserted after every operation: a target holds what the model says (its old text until a commit,
 // then the last text added for it; a symbolic link is replaced, never followed, so the file it
 // points to never changes); an add() or commit() refuses exactly the targets that are not regular
-// files, links or absent, naming the path, and a refused commit moves nothing; the temporaries on
+// files, links or absent, naming the path, and a refused commit moves nothing; a write of a target the
+// live batch holds (from its add() to its commit or discard) is refused; the temporaries on
 // disk are exactly the pending ones; a stale temporary of a dead process goes when its target is
 // next written, and a file that only looks like one stays. After the input, none is left.
 //   The folder: $BDD_FUZZ_OUTPUT_DIR, else /dev/shm (memory, fast), else /tmp; one per process.
@@ -209,6 +210,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::string text;
   };
   std::vector<added> pending;
+  // The targets the live batch holds locked: from its add() to its commit() or discard(). Another
+  // writer of one of them (write_text_file, a batch of its own) is refused, before it sweeps or writes.
+  std::array<bool, targets> held{};
   for (int step = 0; step < 24 && !in.empty(); ++step) {
     const std::uint8_t op = in.byte() % 6;
     const std::size_t t = in.byte() % targets;
@@ -218,11 +222,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (char& c : text) c = static_cast<char>(in.byte());
       const bool ok =
           op == 0 ? batch->add(path_of(t), text, error) : bdd::sim::write_text_file(path_of(t), text, error);
-      const bool can = t != unreachable && replaceable(model[t].is);
+      const bool can = t != unreachable && replaceable(model[t].is) && !(op == 1 && held[t]);
       FUZZ_CHECK(ok == can);
       if (!ok) FUZZ_CHECK(starts_with(error, path_of(t)) && error.size() < path_of(t).size() + 80);
-      if (t != unreachable && replaceable(model[t].is)) model[t].stale = false;  // swept before writing
-      if (ok && op == 0) pending.push_back({t, text});
+      if (can) model[t].stale = false;  // swept before writing
+      if (ok && op == 0) {
+        pending.push_back({t, text});
+        held[t] = true;
+      }
       if (ok && op == 1) model[t] = {kind::regular, text, false};
     } else if (op == 2) {  // commit(): every pending target checked, then every rename, or none
       const bool can = [&] {
@@ -239,9 +246,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         FUZZ_CHECK(!error.empty() && starts_with(error, folder()));
       }
       pending.clear();
+      held = {};
     } else if (op == 3) {  // discard()
       batch->discard();
       pending.clear();
+      held = {};
     } else if (op == 4 && t != unreachable) {  // another program turns a target into something else
       const kind k = static_cast<kind>(in.byte() % kinds);
       model[t].is = k;

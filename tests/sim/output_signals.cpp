@@ -195,7 +195,7 @@ int main(int argc, char** argv) {
       output_batch second;
       std::string why;
       if (second.add(dir + "/q_hat.csv", "second\n", why)) return 3;
-      if (why.find("another run is writing it now") == std::string::npos) return 4;
+      if (why.find("another run is writing it") == std::string::npos) return 4;
       if (!second.add(dir + "/shard-1.csv", "1\n", why)) return 5;  // another file of the folder
       if (!second.commit(why)) return 6;
       return 0;

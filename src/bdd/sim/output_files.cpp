@@ -204,7 +204,7 @@ bool output_batch::lock(const std::string& path, std::string& error) {
   if (fd < 0) {
     fd = ::open((folder + "/.bdd-sim.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
     if (fd < 0) {
-      error = path + ": cannot open its folder's lock file .bdd-sim.lock (" + std::strerror(errno) + ")";
+      error = path + ": cannot open its folder's .bdd-sim.lock (" + std::strerror(errno) + ")";
       return false;
     }
     locks_.push_back({folder, fd});
@@ -223,12 +223,32 @@ bool output_batch::lock(const std::string& path, std::string& error) {
   constexpr int set_lock = F_SETLK;
 #endif
   if (::fcntl(fd, set_lock, &record) != 0) {
-    error = path + ((errno == EACCES || errno == EAGAIN)
-                        ? ": another run is writing it now (two writers of one set of files would mix them)"
-                        : ": cannot lock it (" + std::string(std::strerror(errno)) + ")");
+    error =
+        path + ((errno == EACCES || errno == EAGAIN) ? ": another run is writing it (two writers would mix their files)"
+                                                     : ": cannot lock it (" + std::string(std::strerror(errno)) + ")");
     return false;
   }
   return true;
+}
+
+// Lets go of one target's record (its folder's lock file stays open for the batch's other targets).
+void output_batch::unlock_one(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::string folder = slash == std::string::npos ? "." : path.substr(0, slash + 1);
+  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  for (const auto& l : locks_) {
+    if (l.folder != folder) continue;
+    struct flock record {};
+    record.l_type = F_UNLCK;
+    record.l_whence = SEEK_SET;
+    record.l_start = lock_offset(name);
+    record.l_len = 1;
+#ifdef F_OFD_SETLK
+    (void)::fcntl(l.fd, F_OFD_SETLK, &record);
+#else
+    (void)::fcntl(l.fd, F_SETLK, &record);
+#endif
+  }
 }
 
 // Closing a lock file releases every record this process holds in it.
@@ -238,10 +258,18 @@ void output_batch::unlock() {
 }
 
 bool output_batch::add(const std::string& path, const std::string& text, std::string& error) {
+  // A target this batch already holds (a second add() of it) stays held whatever this one does; one
+  // newly locked is let go again if its temporary cannot be written, so that a refused add() holds
+  // nothing.
+  bool held_before = false;
+  for (const auto& p : pending_) held_before = held_before || p.path == path;
   if (!lock(path, error)) return false;
   std::string temporary;
   std::size_t slot = no_slot;
-  if (!write_temporary(path, text, temporary, slot, error)) return false;
+  if (!write_temporary(path, text, temporary, slot, error)) {
+    if (!held_before) unlock_one(path);
+    return false;
+  }
   pending_.push_back({path, temporary, slot});
   return true;
 }

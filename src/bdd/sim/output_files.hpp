@@ -56,6 +56,7 @@ class output_batch {
     std::size_t signal_slot;  ///< where the signal handler finds the temporary (none if the table was full)
   };
   bool lock(const std::string& path, std::string& error);
+  void unlock_one(const std::string& path);
   void unlock();
   std::vector<pending> pending_;
   std::vector<std::string> committed_;
