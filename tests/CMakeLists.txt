@@ -7,7 +7,7 @@ include(doctest)
 add_library(bdd_doctest_main OBJECT main.cpp)
 target_link_libraries(bdd_doctest_main PRIVATE doctest::doctest)
 target_compile_definitions(bdd_doctest_main PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
-set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp window_table.cpp epoch_detector.cpp
+set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp deviation_detector.cpp sample_distribution.cpp threshold.cpp window_table.cpp epoch_detector.cpp
                      fail_closed.cpp snapshot.cpp)
 # The run-time shapes against the compile-time ones: in the two layouts targets build (the default, and
 # ARMv6-M's below), not in the two mixed ones. It instantiates both detectors at three shapes in every
@@ -151,7 +151,18 @@ foreach(header IN LISTS public_headers)
                    -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror
                    -I${PROJECT_SOURCE_DIR}/include -x c++ ${PROJECT_SOURCE_DIR}/include/${header})
   set_tests_properties("freestanding: ${header}" PROPERTIES LABELS freestanding)
+  # A part of a header (its definitions, included once at its end) refuses to be included alone,
+  # naming the header to include instead.
+  file(STRINGS ${PROJECT_SOURCE_DIR}/include/${header} part_of REGEX "^#error \"bdd/.* is part of bdd/")
+  if(part_of)
+    string(REGEX REPLACE ".* is part of (bdd/[^:]+):.*" "\\1" parent "${part_of}")
+    set_tests_properties("freestanding: ${header}" PROPERTIES PASS_REGULAR_EXPRESSION "is part of ${parent}: include that")
+  endif()
 endforeach()
+add_test(NAME "freestanding: the includes of include/bdd form a DAG, and bdd/detector.hpp parses no epoch machinery"
+         COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/include -P ${CMAKE_CURRENT_SOURCE_DIR}/check_include_graph.cmake)
+set_tests_properties("freestanding: the includes of include/bdd form a DAG, and bdd/detector.hpp parses no epoch machinery"
+                     PROPERTIES LABELS freestanding)
 add_test(NAME "freestanding: no hosted header is included"
          COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/include -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 set_tests_properties("freestanding: no hosted header is included" PROPERTIES LABELS freestanding)

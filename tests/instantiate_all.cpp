@@ -9,14 +9,19 @@
   template bdd::snapshot_status bdd::save_snapshot<M>(const M&, std::uint8_t*, std::size_t) noexcept;    \
   template bdd::snapshot_status bdd::restore_snapshot<M>(M&, const std::uint8_t*, std::size_t) noexcept; \
   template std::uint32_t bdd::snapshot_fingerprint<M>(const M&) noexcept;
-#define BDD_SHAPES(V, T)                                                        \
-  template class bdd::detector<1, 1, V, T>;                                     \
-  template class bdd::detector<11, 3, V, T>;                                    \
-  template class bdd::detector<32, 4, V, T>;                                    \
-  BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::detector<1, 1, V, T>))                    \
-  BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::detector<11, 3, V, T>))                   \
-  template class bdd::detector<bdd::dynamic_extent, bdd::dynamic_extent, V, T>; \
-  BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::detector<bdd::dynamic_extent, bdd::dynamic_extent, V, T>))
+#define BDD_SHAPES(V, T)                                                                         \
+  template class bdd::detector<1, 1, V, T>;                                                      \
+  template class bdd::detector<11, 3, V, T>;                                                     \
+  template class bdd::detector<32, 4, V, T>;                                                     \
+  BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::detector<1, 1, V, T>))                                     \
+  BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::detector<11, 3, V, T>))                                    \
+  template class bdd::detector<bdd::dynamic_extent, bdd::dynamic_extent, V, T>;                  \
+  BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::detector<bdd::dynamic_extent, bdd::dynamic_extent, V, T>)) \
+  template class bdd::deviation_detector<1, V, T>;                                               \
+  template class bdd::deviation_detector<33, V, T>;                                              \
+  template class bdd::deviation_detector<bdd::dynamic_extent, V, T>;                             \
+  BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::deviation_detector<33, V, T>))                             \
+  BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::deviation_detector<bdd::dynamic_extent, V, T>))
 BDD_SHAPES(float, bdd::paper_threshold<float>)
 BDD_SHAPES(double, bdd::paper_threshold<double>)
 BDD_SHAPES(bdd::q16_16, bdd::paper_threshold<bdd::q16_16>)

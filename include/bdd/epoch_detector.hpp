@@ -30,6 +30,7 @@
 #include <cstdint>
 
 #include "bdd/config.hpp"
+#include "bdd/detail/window_table_steps.hpp"
 #include "bdd/detector.hpp"
 #include "bdd/extents.hpp"
 #include "bdd/status.hpp"

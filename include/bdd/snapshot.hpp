@@ -22,12 +22,13 @@
 
 #include "bdd/config.hpp"
 #include "bdd/detail/detector_snapshot.hpp"
+#include "bdd/detail/deviation_snapshot.hpp"
 #include "bdd/detail/epoch_snapshot.hpp"
 #include "bdd/snapshot_format.hpp"
 
 BDD_NAMESPACE_BEGIN
 
-/// Writes the whole state of a configured monitor (bdd::detector or bdd::epoch_detector) to
+/// Writes the whole state of a configured monitor (bdd::detector, bdd::deviation_detector or bdd::epoch_detector) to
 /// `buffer`, snapshot_size<Monitor> bytes. Refuses an unconfigured monitor (not_configured) and a
 /// buffer of fewer bytes (buffer_too_small), writing nothing.
 template <typename Monitor>

@@ -147,8 +147,9 @@ struct snapshot_header {
 
 namespace detail {
 
-struct detector_snapshot;  // bdd/detail/detector_snapshot.hpp
-struct epoch_snapshot;     // bdd/detail/epoch_snapshot.hpp
+struct detector_snapshot;   // bdd/detail/detector_snapshot.hpp
+struct epoch_snapshot;      // bdd/detail/epoch_snapshot.hpp
+struct deviation_snapshot;  // bdd/detail/deviation_snapshot.hpp
 
 // A monitor type's snapshot: its kind byte, its length for `cells` cells, and what writes and reads it.
 template <typename Monitor>
@@ -170,6 +171,16 @@ struct snapshot_traits<epoch_detector<S, A, V>> {
   static constexpr std::size_t size(std::size_t cells) noexcept {
     return snapshot_header_size + 2 * snapshot_bank_bytes<V>(cells) + snapshot_counter_bytes +
            snapshot_epoch_tail_bytes<V> + 4;
+  }
+};
+
+// A deviation detector's snapshot is the tabular detector's underneath it (one state, Cells actions).
+template <std::size_t C, typename V, typename T>
+struct snapshot_traits<deviation_detector<C, V, T>> {
+  using access = deviation_snapshot;
+  static constexpr std::uint8_t kind = 1;
+  static constexpr std::size_t size(std::size_t cells) noexcept {
+    return snapshot_traits<detector<C == dynamic_extent ? dynamic_extent : 1, C, V, T>>::size(cells);
   }
 };
 

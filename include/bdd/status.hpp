@@ -35,6 +35,13 @@ enum class [[nodiscard]] status : std::uint8_t {
                           ///< or give thresholds with which no cell could ever alarm
   bad_min_samples,        ///< the latch's warm-up is longer than any stream the table can count
   bad_epoch_length,       ///< the epoch detector's window W is 0 or longer than max_visits / 2
+  // The same reasons under the names a deviation stream gives them (bdd::deviation_detector): one
+  // value each, counted, saved and printed (to_string) as the tabular name it shares.
+  bad_cell = bad_action,                        ///< the cell is not below Cells
+  deviation_not_finite = reward_not_finite,     ///< d is NaN or infinite (fixed: the NaN marker)
+  deviation_out_of_range = reward_out_of_range, ///< d is finite but outside what Value accepts
+  bad_bound = bad_epsilon_bar,                  ///< xi is negative, non-finite, or above largest_threshold()
+  bad_reference = bad_q_table,                  ///< a reference mean is non-finite or out of range
 };
 // clang-format on
 

@@ -40,11 +40,18 @@
 #include "bdd/config.hpp"
 #include "bdd/detail/float_bits.hpp"
 #include "bdd/detail/math.hpp"
-#include "bdd/detail/window_table_steps.hpp"
 #include "bdd/numeric.hpp"
 #include "bdd/status.hpp"
 
 BDD_NAMESPACE_BEGIN
+
+namespace detail {
+// An epoch window's threshold table, built step by step (detail/window_table_steps.hpp, which
+// epoch_detector.hpp includes): a friend here, declared only, so that paper and sequential builds
+// do not parse the epoch machinery.
+template <typename Value>
+class window_table_steps;
+}  // namespace detail
 namespace detail {
 /// Whether two Values are the same bits (a NaN equals itself, +0 differs from -0): what a restored
 /// snapshot's field is compared with.
