@@ -18,12 +18,14 @@ target_include_directories(bdd INTERFACE
 target_compile_features(bdd INTERFACE cxx_std_17)
 
 # ---- bdd::c: the C interface as a static library, for projects in C --------------------------------
-# The C++ side of bdd.h (c_api.hpp) compiled once, with this build's toolchain (a cross build gets a
+# The C++ side of bdd.h (c_api.hpp for the tabular families, c_deviation_api.hpp for the deviation
+# ones, each in a translation unit of its own) compiled once, with this build's toolchain (a cross build gets a
 # cross-compiled archive), freestanding and without exceptions or RTTI: the archive needs no C++
 # runtime, so a C-only project links it with its C linker. A C++ compiler is needed at build time only.
 # Built only when something links it. Not installed: an archive is per toolchain (find_package users
-# compile examples/c/bdd_c.cpp, one line, in their own project).
-add_library(bdd_c STATIC EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/examples/c/bdd_c.cpp)
+# compile examples/c/bdd_c.cpp and bdd_c_deviation.cpp, one line each, in their own project).
+add_library(bdd_c STATIC EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/examples/c/bdd_c.cpp
+                                          ${CMAKE_CURRENT_SOURCE_DIR}/examples/c/bdd_c_deviation.cpp)
 add_library(bdd::c ALIAS bdd_c)
 # The headers' directory for the consumer, and C++17 for this file only: a C consumer must not inherit
 # bdd::bdd's cxx_std_17 (CMake refuses a C++ feature in a directory without C++).

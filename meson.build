@@ -11,7 +11,8 @@ bdd_dep = declare_dependency(include_directories : bdd_inc, version : meson.proj
 
 # The C++ side of bdd.h compiled once with the consumer's toolchain: freestanding, no exceptions, no
 # RTTI, so the archive needs no C++ runtime at run time.
-bdd_c_lib = static_library('bdd_c', 'examples/c/bdd_c.cpp', include_directories : bdd_inc,
+bdd_c_lib = static_library('bdd_c', 'examples/c/bdd_c.cpp', 'examples/c/bdd_c_deviation.cpp',
+                           include_directories : bdd_inc,
                            cpp_args : ['-fno-exceptions', '-fno-rtti', '-ffreestanding'])
 bdd_c_dep = declare_dependency(include_directories : bdd_inc, link_with : bdd_c_lib,
                                version : meson.project_version())

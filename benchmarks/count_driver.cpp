@@ -3,8 +3,11 @@
 // stream, for instruction counting under callgrind: the difference between two runs with different
 // counts is the exact cost of the extra calls, setup cancelled out.
 //   bdd_count_driver q16_16|float|double|q16_16_armed|q16_16_sequential|floor update|check N
-//   (floor: update only)
+//   bdd_count_driver deviation_q16_16|deviation_float|deviation_double|deviation_q16_16_armed|
+//                    deviation_q16_16_sequential update N
+//   (floor and the deviation detector: update only)
 #include <bdd/detector.hpp>
+#include <bdd/deviation_detector.hpp>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -68,6 +71,46 @@ int run(bool check, unsigned long n, bool armed = false) {
   return 0;
 }
 
+// deviation_detector::update(cell, d) on the same stream: the tabular detector's own deviations
+// d = Q-hat(x,u) - r - gamma * V-hat(x') at cell x * 3 + u, formed once before the loop, so that the
+// count is the deviation detector's alone (what a controller that forms d itself pays on top).
+template <typename Value, typename Threshold>
+int run_deviation(unsigned long n, bool armed = false) {
+  double q[11][3];
+  for (int x = 0; x < 11; ++x) {
+    for (int u = 0; u < 3; ++u) q[x][u] = 4.0 + 0.01 * ((x * 7 + u * 3) % 17);
+  }
+  using tabular_type = bdd::detector<11, 3, Value, Threshold>;
+  using detector_type = bdd::deviation_detector<33, Value, Threshold>;
+  static tabular_type tabular;
+  static detector_type d;
+  const bool latch_every_sample = !Threshold::prunes || armed;
+  if (tabular.configure_from_double(q, 0.4, 1e3) != bdd::status::ok ||
+      d.configure(tabular.bound(), latch_every_sample ? 0 : d.max_samples()) != bdd::status::ok) {
+    std::fprintf(stderr, "the deviation detector refused the driver's configuration\n");
+    return 1;
+  }
+  static bdd::status (detector_type::*volatile update_fn)(std::size_t, Value) = &detector_type::update;
+  using traits = bdd::numeric_traits<Value>;
+  static Value deviations[4096];
+  for (std::size_t i = 0; i < 4096; ++i) {
+    const sample& s = stream[i];
+    const Value r = traits::from_double(s.r);
+    deviations[i] = tabular.q_hat(s.x, s.u) - r - tabular.discounted_value(s.xn);
+  }
+  unsigned long long acc = 0;
+  for (unsigned long i = 0; i < n; ++i) {
+    const sample& s = stream[i & 4095];
+    acc += static_cast<unsigned>((d.*update_fn)(static_cast<std::size_t>(s.x) * 3 + s.u, deviations[i & 4095]));
+  }
+  std::printf("%llu\n", acc);
+  if (acc != 0) {
+    std::fprintf(stderr, "update() refused samples\n");
+    return 1;
+  }
+  return 0;
+}
+
 // The same loop around the floor (floor_model.hpp), called the same way: the difference between
 // update() and floor_loop::update() is what the detector adds to the unavoidable work.
 int run_floor(unsigned long n) {
@@ -107,6 +150,16 @@ int main(int argc, char** argv) {
     return run<bdd::q16_16, bdd::paper_threshold<bdd::q16_16>>(check, n, true);
   if (std::strcmp(argv[1], "q16_16_sequential") == 0) {
     return run<bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>>(check, n);
+  }
+  if (std::strcmp(argv[1], "deviation_q16_16") == 0)
+    return run_deviation<bdd::q16_16, bdd::paper_threshold<bdd::q16_16>>(n);
+  if (std::strcmp(argv[1], "deviation_float") == 0) return run_deviation<float, bdd::paper_threshold<float>>(n);
+  if (std::strcmp(argv[1], "deviation_double") == 0) return run_deviation<double, bdd::paper_threshold<double>>(n);
+  if (std::strcmp(argv[1], "deviation_q16_16_armed") == 0) {
+    return run_deviation<bdd::q16_16, bdd::paper_threshold<bdd::q16_16>>(n, true);
+  }
+  if (std::strcmp(argv[1], "deviation_q16_16_sequential") == 0) {
+    return run_deviation<bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>>(n);
   }
   std::fprintf(stderr, "unknown arithmetic %s\n", argv[1]);
   return 2;

@@ -10,6 +10,12 @@ set(float_cell_max_x100 4800)                # 44.42
 set(double_cell_max_x100 4750)               # 43.75
 set(q16_16_sequential_cell_max_x100 6450)    # 59.84
 set(q16_16_armed_update_max_x100 5400)      # 49.99 (paper mode after its warm-up: latch tested every sample)
+# deviation_detector::update(cell, d) on the same samples (d formed before the loop).
+set(deviation_q16_16_update_max_x100 1520)             # 14.00
+set(deviation_float_update_max_x100 2810)              # 26.00
+set(deviation_double_update_max_x100 1950)             # 18.00
+set(deviation_q16_16_sequential_update_max_x100 3890)  # 35.99
+set(deviation_q16_16_armed_update_max_x100 4650)       # 42.99
 # The harness (sim_instruction_counts.cmake), per simulated step.
 set(training_step_max_x100 7900)          # 73.25 (Q-learning, uniform exploration)
 set(eavesdropping_step_max_x100 7650)     # 70.61 (Algorithm 2)

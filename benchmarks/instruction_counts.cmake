@@ -66,5 +66,20 @@ string(APPEND check_row " |")
 string(APPEND report "${update_row}\n${check_row}\n\nupdate() in paper mode is the accumulation path (the latch waits for min_samples); in sequential mode the\n")
 string(APPEND report "latch is tested after every sample (min_samples = 0), the path of an always-on monitor; \"latch armed\" is paper\n")
 string(APPEND report "mode after its warm-up (t_c >= min_samples), where the latch tests the updated cell after every sample.\n")
-bdd_report_counts("${report}" q16_16_update float_update double_update q16_16_sequential_update q16_16_cell
-                  float_cell double_cell q16_16_sequential_cell q16_16_armed_update)
+set(tabular_report "${report}")
+set(tabular_names q16_16_update float_update double_update q16_16_sequential_update q16_16_cell float_cell double_cell
+                  q16_16_sequential_cell q16_16_armed_update)
+
+# The deviation detector (deviation_detector.hpp) fed the same stream's tabular deviations: what a
+# controller that forms d itself pays per update(cell, d), next to the tabular update() above.
+set(report "| x86-64 instructions per deviation_detector::update(cell, d) (callgrind, exact) | q16_16 | float | double | q16_16 sequential | q16_16, latch armed |\n|---|---|---|---|---|---|\n| update(cell, d), incl. validation |")
+set(names "")
+foreach(arith q16_16 float double q16_16_sequential q16_16_armed)
+  count_in(u deviation_${arith} update ${calls} "bdd::[a-z_]+::(deviation_)?detector<.*>::(update|test_for_alarm)\\(")
+  math(EXPR deviation_${arith}_update_x100 "${u} * 100 / ${calls}")
+  bdd_hundredths(ab ${deviation_${arith}_update_x100})
+  string(APPEND report " ${ab} |")
+  list(APPEND names deviation_${arith}_update)
+endforeach()
+string(APPEND report "\n\nThe same modes as above, on the same samples (d formed before the loop, cell = x * 3 + u).\n")
+bdd_report_counts("${tabular_report}\n${report}" ${tabular_names} ${names})

@@ -7,7 +7,7 @@ include(doctest)
 add_library(bdd_doctest_main OBJECT main.cpp)
 target_link_libraries(bdd_doctest_main PRIVATE doctest::doctest)
 target_compile_definitions(bdd_doctest_main PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
-set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp deviation_detector.cpp sample_distribution.cpp threshold.cpp window_table.cpp epoch_detector.cpp
+set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp deviation_detector.cpp calibration.cpp sample_distribution.cpp threshold.cpp window_table.cpp epoch_detector.cpp
                      fail_closed.cpp snapshot.cpp)
 # The run-time shapes against the compile-time ones: in the two layouts targets build (the default, and
 # ARMv6-M's below), not in the two mixed ones. It instantiates both detectors at three shapes in every
@@ -68,11 +68,12 @@ endif()
 
 # ---- the C interface: a C99 program (warnings as errors) against the C++ API -------------------------
 enable_language(C)
-add_library(bdd_c_example OBJECT ${PROJECT_SOURCE_DIR}/examples/c/example.c)
+add_library(bdd_c_example OBJECT ${PROJECT_SOURCE_DIR}/examples/c/example.c ${PROJECT_SOURCE_DIR}/examples/c/deviation_example.c)
 target_link_libraries(bdd_c_example PRIVATE bdd::bdd)
 set_target_properties(bdd_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(bdd_c_example PRIVATE -Wall -Wextra -Wpedantic -Werror)
-add_executable(bdd_c_api_tests $<TARGET_OBJECTS:bdd_doctest_main> c_api/c_api.cpp ${PROJECT_SOURCE_DIR}/examples/c/bdd_c.cpp
+add_executable(bdd_c_api_tests $<TARGET_OBJECTS:bdd_doctest_main> c_api/c_api.cpp c_api/deviation_c_api.cpp
+                               ${PROJECT_SOURCE_DIR}/examples/c/bdd_c.cpp ${PROJECT_SOURCE_DIR}/examples/c/bdd_c_deviation.cpp
                                $<TARGET_OBJECTS:bdd_c_example>)
 target_include_directories(bdd_c_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/examples/c)
 target_link_libraries(bdd_c_api_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)

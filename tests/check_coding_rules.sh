@@ -8,13 +8,13 @@ root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
 # construct (an extended regex on code) @ what it is @ the headers allowed to use it (space-separated, or nothing)
 rules=(
   '(^|[^_[:alnum:]])goto([^_[:alnum:]]|$)@goto@'
-  '(^|[^_[:alnum:]:])new([[:space:]]+[_[:alpha:]:(]|\()@dynamic memory or placement new@extents.hpp c_api.hpp'
+  '(^|[^_[:alnum:]:])new([[:space:]]+[_[:alpha:]:(]|\()@dynamic memory or placement new@extents.hpp c_handle.hpp'
   '(^|[{};])[[:space:]]*delete([[:space:]]|\[|\()@dynamic memory@'
   '(^|[^_[:alnum:]])(malloc|calloc|realloc|free)[[:space:]]*\(@the C heap@'
   '(^|[^_[:alnum:]])(throw|try|catch)([^_[:alnum:]]|$)@exceptions@'
   '(^|[^_[:alnum:]])(dynamic_cast|typeid)([^_[:alnum:]]|$)@RTTI@'
   '(^|[^_[:alnum:]])virtual([^_[:alnum:]]|$)@virtual functions@'
-  '(^|[^_[:alnum:]])reinterpret_cast([^_[:alnum:]]|$)@reinterpret_cast@extents.hpp c_api.hpp'
+  '(^|[^_[:alnum:]])reinterpret_cast([^_[:alnum:]]|$)@reinterpret_cast@extents.hpp c_handle.hpp'
   '(^|[^_[:alnum:]])const_cast([^_[:alnum:]]|$)@const_cast@'
   '(^|[^_[:alnum:]])union([^_[:alnum:]]|$)@a union@'
   '(^|[^_[:alnum:]])(__asm__|asm)([^_[:alnum:]]|$)@inline assembly@config.hpp'

@@ -36,8 +36,15 @@ BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::epoch_detector<11, 3, bdd::q16_16>))
 template class bdd::epoch_detector<bdd::dynamic_extent, bdd::dynamic_extent, float>;
 template class bdd::epoch_detector<bdd::dynamic_extent, bdd::dynamic_extent, bdd::q16_16>;
 BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::dynamic_epoch_detector<double>))
+template bdd::status bdd::calibrate(const bdd::deviation_detector<33, float>&, const bdd::calibration_options&, float*,
+                                    float&) noexcept;
+template bdd::status bdd::calibrate(const bdd::deviation_detector<33, double>&, const bdd::calibration_options&,
+                                    double*, double&) noexcept;
+template bdd::status bdd::calibrate(const bdd::deviation_detector<bdd::dynamic_extent, bdd::q16_16>&,
+                                    const bdd::calibration_options&, bdd::q16_16*, bdd::q16_16&) noexcept;
 template class bdd::sample_distribution<11, 3>;
 template class bdd::fixed<16, std::int32_t>;
 template class bdd::fixed<15, std::int16_t>;
 // the C interface: every function of every family (bdd/c_api.hpp defines them)
 #include <bdd/c_api.hpp>
+#include <bdd/c_deviation_api.hpp>

@@ -54,10 +54,11 @@ std::string upper(const std::string& s) {
 // bdd.h type's name). Other names under bdd_ cannot (bdd_export, the default; bdd_firmware_q):
 // tests/sim/cli.cmake derives every colliding name from bdd.h itself and checks that train refuses it.
 bool collides_with_bdd_h(const std::string& ns) {
-  static const char* const words[] = {
-      "alarm",  "arithmetic", "bad",      "c",      "count",   "detector", "epoch",  "f32",   "f64",
-      "handle", "misaligned", "mode",     "no",     "not",     "object",   "ok",     "paper", "q16",
-      "reward", "sequential", "snapshot", "status", "storage", "verdict",  "version"};
+  static const char* const words[] = {"alarm",    "arithmetic", "bad",       "calibration", "c",          "count",
+                                      "detector", "dev",        "deviation", "epoch",       "f32",        "f64",
+                                      "handle",   "misaligned", "mode",      "no",          "not",        "object",
+                                      "ok",       "paper",      "q16",       "reward",      "sequential", "snapshot",
+                                      "status",   "storage",    "verdict",   "version"};
   std::string lower;
   for (const char c : ns) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (lower == "bdd") return true;

@@ -12,4 +12,8 @@
 
 int run_readme_example(void); /* 0 when the C API reaches the expected verdicts, else the failed check */
 
+/* deviation_example.c: the Q16.16 paper monitor's alarm (t_c), on cell 2 */
+#define DEVIATION_ALARM_SAMPLE 107u
+int run_deviation_example(void); /* 0, or the failed check (from 101) */
+
 #endif

@@ -53,9 +53,11 @@ bdd_board_executable(bdd_firmware main.cpp)
 target_compile_options(bdd_firmware PRIVATE ${fw_options})
 target_compile_features(bdd_firmware PRIVATE cxx_std_17)
 
-# The C interface on the device: examples/c's C99 program (the README example through bdd.h).
+# The C interface on the device: examples/c's C99 programs (the README example and the deviation
+# detector through bdd.h).
 bdd_board_executable(bdd_c_example ${CMAKE_CURRENT_SOURCE_DIR}/../c/c_main.c ${CMAKE_CURRENT_SOURCE_DIR}/../c/example.c
-                     ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c.cpp)
+                     ${CMAKE_CURRENT_SOURCE_DIR}/../c/deviation_example.c ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c.cpp
+                     ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c_deviation.cpp)
 target_compile_options(bdd_c_example PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${fw_options}>
                                              $<$<COMPILE_LANGUAGE:C>:-O2 -ffreestanding -Wall -Wextra -Wpedantic -Werror>)
 set_target_properties(bdd_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
@@ -92,6 +94,12 @@ foreach(h IN LISTS bdd_headers)
            COMMAND ${CMAKE_CXX_COMPILER} ${cpu_flags} -std=c++17 -ffreestanding -fno-exceptions -fno-rtti -fsyntax-only
                    -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror
                    -I${CMAKE_CURRENT_SOURCE_DIR}/../../include -x c++ ${h})
+  # A part of a header (bdd/detail/ definitions it includes at its end) refuses to compile alone.
+  file(STRINGS ${h} part_of REGEX "^#error \"bdd/.* is part of bdd/")
+  if(part_of)
+    string(REGEX REPLACE ".* is part of (bdd/[^:]+):.*" "\\1" parent "${part_of}")
+    set_tests_properties("cross_header_${name}" PROPERTIES PASS_REGULAR_EXPRESSION "is part of ${parent}: include that")
+  endif()
 endforeach()
 
 add_test(NAME firmware_size_report

@@ -87,13 +87,14 @@ typedef enum bdd_status {
   BDD_BAD_Q_TABLE,
   BDD_BAD_THRESHOLD_OPTIONS,
   BDD_BAD_MIN_SAMPLES,
-  BDD_BAD_EPOCH_LENGTH,    /* the epoch detector's window W is 0 or longer than max_visits / 2 */
+  BDD_BAD_EPOCH_LENGTH, /* the epoch detector's window W is 0 or longer than max_visits / 2 */
+  BDD_TOO_FEW_SAMPLES,  /* calibration: a cell of the clean run has too few samples */
   /* The C interface's own (init and the buffer): */
-  BDD_BAD_SHAPE = 32,      /* no states or no actions, or more than 2^24 cells */
-  BDD_NO_STORAGE,          /* a null buffer */
-  BDD_MISALIGNED_STORAGE,  /* not aligned to 8 */
-  BDD_STORAGE_TOO_SMALL,   /* fewer bytes than F_storage_bytes(states, actions) */
-  BDD_NOT_INITIALISED,     /* a buffer this family's init has not accepted at this address */
+  BDD_BAD_SHAPE = 32,     /* no states or no actions, or more than 2^24 cells */
+  BDD_NO_STORAGE,         /* a null buffer */
+  BDD_MISALIGNED_STORAGE, /* not aligned to 8 */
+  BDD_STORAGE_TOO_SMALL,  /* fewer bytes than F_storage_bytes(states, actions) */
+  BDD_NOT_INITIALISED,    /* a buffer this family's init has not accepted at this address */
   /* Not statuses: they give the type the range of int in C++ too, so that any integer a C caller
    * passes where a bdd_status goes is a value of the type there, not undefined behaviour. */
   BDD_STATUS_RANGE_MIN_ = -0x7FFFFFFF - 1,
@@ -129,8 +130,8 @@ typedef struct bdd_sequential_options {
 
 typedef struct bdd_verdict {
   bool breach;
-  double statistic;    /* |D/T| of the reported cell (0 if none kept), as in bdd_alarm */
-  size_t x;            /* the reported cell; SIZE_MAX if none kept */
+  double statistic; /* |D/T| of the reported cell (0 if none kept), as in bdd_alarm */
+  size_t x;         /* the reported cell; SIZE_MAX if none kept */
   size_t u;
   int sign;
   size_t cells_kept;
@@ -190,34 +191,33 @@ typedef struct bdd_detector bdd_detector;
  * table at its alignment; the epoch detector adds two banks of sums and counts. V is 8 for f64, 4
  * otherwise. F_storage_bytes() is exact on the target; the macro exceeds it by the object bound's
  * slack (at most 104 bytes on 32-bit cores). */
-#define BDD_ALIGN_UP_(n, a) ((((size_t)(n)) + (size_t)(a) - 1u) / (size_t)(a) * (size_t)(a))
+#define BDD_ALIGN_UP_(n, a) ((((size_t)(n)) + (size_t)(a)-1u) / (size_t)(a) * (size_t)(a))
 #define BDD_CELLS_(S, A) ((size_t)(S) * (size_t)(A))
 #define BDD_VALUE_BYTES_(arith) ((arith) == BDD_F64 ? 8u : 4u)
 #define BDD_SUM_ALIGN_(arith) ((arith) == BDD_F32 ? 4u : 8u)
-#define BDD_OBJECT_BYTES_(arith, mode)                                                                    \
-  ((mode) == BDD_PAPER ? ((arith) == BDD_F64 ? 280u : 272u)                                               \
-                       : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 576u : 440u)                    \
-                                                  : ((arith) == BDD_F64 ? 2248u : 1824u))
+#define BDD_OBJECT_BYTES_(arith, mode)                             \
+  ((mode) == BDD_PAPER        ? ((arith) == BDD_F64 ? 280u : 272u) \
+   : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 576u : 440u) \
+                              : ((arith) == BDD_F64 ? 2248u : 1824u))
 /* The warm-up bits: a 32-bit word per 32 cells, the last table of either layout. */
 #define BDD_WARM_UP_BITS_BYTES_(S, A) (4u * ((BDD_CELLS_(S, A) + 31u) / 32u))
 /* In the buffer: the cells (12 bytes each), Q-hat and gamma * V-hat at V bytes an entry, the bits. */
-#define BDD_TABLE_BYTES_(arith, S, A)                                                                     \
-  (BDD_ALIGN_UP_(BDD_ALIGN_UP_(12u * BDD_CELLS_(S, A), BDD_VALUE_BYTES_(arith)) +                          \
-                     BDD_VALUE_BYTES_(arith) * (BDD_CELLS_(S, A) + (size_t)(S)),                          \
-                 4u) +                                                                                    \
+#define BDD_TABLE_BYTES_(arith, S, A)                                             \
+  (BDD_ALIGN_UP_(BDD_ALIGN_UP_(12u * BDD_CELLS_(S, A), BDD_VALUE_BYTES_(arith)) + \
+                     BDD_VALUE_BYTES_(arith) * (BDD_CELLS_(S, A) + (size_t)(S)),  \
+                 4u) +                                                            \
    BDD_WARM_UP_BITS_BYTES_(S, A))
 #define BDD_BANK_BYTES_(arith, S, A, at) (BDD_ALIGN_UP_(at, BDD_SUM_ALIGN_(arith)) + 12u * BDD_CELLS_(S, A))
-#define BDD_TABLES_BYTES_(arith, mode, S, A)                                                              \
-  ((mode) == BDD_EPOCH                                                                                    \
-       ? BDD_BANK_BYTES_(arith, S, A, BDD_BANK_BYTES_(arith, S, A, BDD_TABLE_BYTES_(arith, S, A)))        \
-       : BDD_TABLE_BYTES_(arith, S, A))
+#define BDD_TABLES_BYTES_(arith, mode, S, A)                                                                       \
+  ((mode) == BDD_EPOCH ? BDD_BANK_BYTES_(arith, S, A, BDD_BANK_BYTES_(arith, S, A, BDD_TABLE_BYTES_(arith, S, A))) \
+                       : BDD_TABLE_BYTES_(arith, S, A))
 /* Bytes of a detector's buffer (a compile-time constant: static storage can be sized with it). */
 #define BDD_STORAGE_BYTES(arith, mode, S, A) \
   (16u + BDD_ALIGN_UP_(BDD_OBJECT_BYTES_(arith, mode), 8u) + BDD_TABLES_BYTES_(arith, mode, S, A))
 /* Bytes of a Q16.16 detector's buffer when F_init_borrowed leaves its tables with the caller: the
  * tag, the object and the cells only (sums, counts and the warm-up bits; the epoch detector's two
  * more banks). */
-#define BDD_BORROWED_TABLES_BYTES_(mode, S, A)                                                            \
+#define BDD_BORROWED_TABLES_BYTES_(mode, S, A)                                                                       \
   ((mode) == BDD_EPOCH ? BDD_BANK_BYTES_(BDD_Q16_16, S, A, BDD_BANK_BYTES_(BDD_Q16_16, S, A, BDD_CELL_BYTES_(S, A))) \
                        : BDD_CELL_BYTES_(S, A))
 /* Borrowed: the cells and the bits only. */
@@ -233,27 +233,27 @@ typedef struct bdd_detector bdd_detector;
 #define BDD_SNAPSHOT_BYTES(S, A) (24u * BDD_CELLS_(S, A) + 256u)
 
 /* ---- the families ------------------------------------------------------------------------------- */
-#define BDD_C_FAMILY_(F, REWARD)                                                                          \
-  size_t F##_storage_bytes(size_t states, size_t actions);                                                \
-  bdd_status F##_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);                      \
-  bdd_status F##_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,        \
-                           uint64_t samples, const bdd_sequential_options* options);                      \
-  bdd_status F##_update(bdd_detector* d, size_t x, size_t u, REWARD r, size_t x_next);                    \
-  bool F##_breached(const bdd_detector* d);                                                               \
-  bdd_status F##_alarm(const bdd_detector* d, bdd_alarm* out);                                            \
-  bdd_status F##_check(const bdd_detector* d, bdd_verdict* out);                                          \
-  uint64_t F##_samples(const bdd_detector* d);                                                            \
-  uint32_t F##_rejections(const bdd_detector* d, int reason);                                             \
-  size_t F##_snapshot_size(const bdd_detector* d);                                                        \
-  bdd_snapshot_status F##_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);                  \
+#define BDD_C_FAMILY_(F, REWARD)                                                                                     \
+  size_t F##_storage_bytes(size_t states, size_t actions);                                                           \
+  bdd_status F##_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);                                 \
+  bdd_status F##_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar, uint64_t samples, \
+                           const bdd_sequential_options* options);                                                   \
+  bdd_status F##_update(bdd_detector* d, size_t x, size_t u, REWARD r, size_t x_next);                               \
+  bool F##_breached(const bdd_detector* d);                                                                          \
+  bdd_status F##_alarm(const bdd_detector* d, bdd_alarm* out);                                                       \
+  bdd_status F##_check(const bdd_detector* d, bdd_verdict* out);                                                     \
+  uint64_t F##_samples(const bdd_detector* d);                                                                       \
+  uint32_t F##_rejections(const bdd_detector* d, int reason);                                                        \
+  size_t F##_snapshot_size(const bdd_detector* d);                                                                   \
+  bdd_snapshot_status F##_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);                             \
   bdd_snapshot_status F##_restore(bdd_detector* d, const uint8_t* data, size_t size)
 #define BDD_C_RESET_(F) bdd_status F##_reset(bdd_detector* d)
-#define BDD_C_RAW_(F)                                                                                     \
-  size_t F##_storage_bytes_borrowed(size_t states, size_t actions);                                       \
-  bdd_status F##_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions);             \
-  bdd_status F##_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,  \
+#define BDD_C_RAW_(F)                                                                                       \
+  size_t F##_storage_bytes_borrowed(size_t states, size_t actions);                                         \
+  bdd_status F##_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions);               \
+  bdd_status F##_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,    \
                                int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options); \
-  bdd_status F##_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out);                                    \
+  bdd_status F##_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out);                                      \
   bdd_status F##_check_raw(const bdd_detector* d, bdd_verdict_q16* out)
 
 BDD_C_FAMILY_(bdd_q16_paper, int32_t);
@@ -277,6 +277,225 @@ BDD_C_RESET_(bdd_f64_sequential);
 BDD_C_RESET_(bdd_q16_epoch);
 BDD_C_RESET_(bdd_f32_epoch);
 BDD_C_RESET_(bdd_f64_epoch);
+
+/* ---- the deviation detector (bdd/deviation_detector.hpp) -----------------------------------------
+ * For a controller that forms its own TD error d and a cell for it (a DQN, tile-coded or linear
+ * Q-learning, a model-free LQR): per cell the running mean of d, against the bound xi and, if
+ * configured, a reference mean mu per cell (the statistic is then |D/T - mu|). Families
+ * bdd_dev_<arith>_<mode>, arith q16 (deviations as raw int32_t Q16.16), f32 or f64, mode paper or
+ * sequential. A handle is a bdd_deviation_detector: a tabular handle passed here does not compile
+ * without a cast, and with one it is refused (BDD_NOT_INITIALISED). Storage, handles, fail closed,
+ * snapshots and the numeric contract as above; a cell index out of range is BDD_BAD_ACTION (C++
+ * bdd::status::bad_cell, one value), a d that is NaN (q16: INT32_MIN) BDD_REWARD_NOT_FINITE, a d
+ * outside Value's range (q16: +-INT32_MAX; float/double: |d| >= 2^64) BDD_REWARD_OUT_OF_RANGE.
+ *   F_configure(d, bound, min_samples, options): every mu 0 (the paper's case); bound in double,
+ *              rounded once; options NULL for the defaults, ignored in paper mode
+ *   F_configure_reference(d, reference, bound, ...): reference = cell_count() doubles (NULL, or one
+ *              not finite or out of range: BDD_BAD_Q_TABLE, C++ bad_reference)
+ *   q16 only: F_configure_raw(d, bound_raw, ...) and F_configure_reference_raw(d, reference_raw,
+ *              bound_raw, ...) from raw Q16.16, with no double arithmetic in paper mode
+ *   F_alarm / F_check: the cell and its mu, values in double (q16: F_alarm_raw / F_check_raw, raw)
+ *   F_calibrate(clean, options, reference, bound): from a clean run (a detector of the family fed the
+ *              unattacked stream), each cell's mean into reference[cell_count()] and the bound xi
+ *              (bdd/calibration.hpp: P(some mean off by more than xi) <= alpha); options NULL for
+ *              alpha 0.05, sigma 1, min_samples 2. BDD_TOO_FEW_SAMPLES if a cell has fewer samples,
+ *              BDD_BAD_THRESHOLD_OPTIONS for bad options or a null output, BDD_BAD_EPSILON_BAR if xi
+ *              does not fit; a refusal writes nothing. q16 also F_calibrate_raw (raw Q16.16 outputs).
+ *   bdd_paper_bound(xi, cells, sigma, t_c, alpha): the bound for a paper-mode monitor testing at t_c
+ *              with calibrated references (NaN for arguments out of range) */
+typedef struct bdd_deviation_detector bdd_deviation_detector;
+
+typedef struct bdd_calibration_options {
+  double alpha;         /* P(some reference mean is off by more than the bound) */
+  double sigma;         /* sub-Gaussian scale of a cell's clean d about its mean */
+  uint32_t min_samples; /* a cell with fewer clean samples is refused (0 counts as 1) */
+} bdd_calibration_options;
+
+double bdd_paper_bound(double calibrated_bound, size_t cells, double sigma, uint64_t samples, double alpha);
+
+typedef struct bdd_deviation_verdict {
+  bool breach;
+  double statistic; /* |D/T - mu| of the reported cell (0 if none kept) */
+  size_t cell;      /* the reported cell; SIZE_MAX if none kept */
+  int sign;         /* of D/T - mu */
+  double reference; /* mu of that cell */
+  size_t cells_kept;
+  uint64_t samples;
+  double bound;     /* xi */
+  double threshold; /* the reported cell's threshold: xi, or xi + r(T) */
+} bdd_deviation_verdict;
+
+typedef struct bdd_deviation_alarm {
+  bool raised; /* the other fields are meaningful only when raised */
+  uint64_t sample;
+  size_t cell;
+  int sign;
+  double statistic;
+  double threshold;
+  double reference;
+} bdd_deviation_alarm;
+
+typedef struct bdd_deviation_verdict_q16 {
+  bool breach;
+  int32_t statistic;
+  size_t cell;
+  int sign;
+  int32_t reference;
+  size_t cells_kept;
+  uint64_t samples;
+  int32_t bound;
+  int32_t threshold;
+} bdd_deviation_verdict_q16;
+
+typedef struct bdd_deviation_alarm_q16 {
+  bool raised;
+  uint64_t sample;
+  size_t cell;
+  int sign;
+  int32_t statistic;
+  int32_t threshold;
+  int32_t reference;
+} bdd_deviation_alarm_q16;
+
+/* A deviation detector is the tabular one over one state and `cells` actions (Q-hat holding the
+ * references): its buffer and snapshot are that shape's. */
+#define BDD_DEVIATION_STORAGE_BYTES(arith, mode, cells) BDD_STORAGE_BYTES(arith, mode, 1u, cells)
+#define BDD_DEVIATION_STORAGE_WORDS(arith, mode, cells) BDD_STORAGE_WORDS(arith, mode, 1u, cells)
+#define BDD_DEVIATION_SNAPSHOT_BYTES(cells) BDD_SNAPSHOT_BYTES(1u, cells)
+
+/* bdd_dev_q16_paper */
+size_t bdd_dev_q16_paper_storage_bytes(size_t cells);
+bdd_status bdd_dev_q16_paper_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
+bdd_status bdd_dev_q16_paper_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                       const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_paper_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
+                                                 uint64_t min_samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_paper_configure_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t min_samples,
+                                           const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_paper_configure_reference_raw(bdd_deviation_detector* d, const int32_t* reference_raw,
+                                                     int32_t bound_raw, uint64_t min_samples,
+                                                     const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_paper_update(bdd_deviation_detector* d, size_t cell, int32_t deviation);
+bool bdd_dev_q16_paper_breached(const bdd_deviation_detector* d);
+bdd_status bdd_dev_q16_paper_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
+bdd_status bdd_dev_q16_paper_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
+bdd_status bdd_dev_q16_paper_alarm_raw(const bdd_deviation_detector* d, bdd_deviation_alarm_q16* out);
+bdd_status bdd_dev_q16_paper_check_raw(const bdd_deviation_detector* d, bdd_deviation_verdict_q16* out);
+bdd_status bdd_dev_q16_paper_reset(bdd_deviation_detector* d);
+uint64_t bdd_dev_q16_paper_samples(const bdd_deviation_detector* d);
+uint32_t bdd_dev_q16_paper_rejections(const bdd_deviation_detector* d, int reason);
+size_t bdd_dev_q16_paper_snapshot_size(const bdd_deviation_detector* d);
+bdd_snapshot_status bdd_dev_q16_paper_save(const bdd_deviation_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_dev_q16_paper_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_dev_q16_paper_calibrate(const bdd_deviation_detector* clean, const bdd_calibration_options* options,
+                                       double* reference, double* bound);
+bdd_status bdd_dev_q16_paper_calibrate_raw(const bdd_deviation_detector* clean, const bdd_calibration_options* options,
+                                           int32_t* reference_raw, int32_t* bound_raw);
+/* bdd_dev_q16_sequential */
+size_t bdd_dev_q16_sequential_storage_bytes(size_t cells);
+bdd_status bdd_dev_q16_sequential_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
+bdd_status bdd_dev_q16_sequential_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                            const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_sequential_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
+                                                      uint64_t min_samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_sequential_configure_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t min_samples,
+                                                const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_sequential_configure_reference_raw(bdd_deviation_detector* d, const int32_t* reference_raw,
+                                                          int32_t bound_raw, uint64_t min_samples,
+                                                          const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_sequential_update(bdd_deviation_detector* d, size_t cell, int32_t deviation);
+bool bdd_dev_q16_sequential_breached(const bdd_deviation_detector* d);
+bdd_status bdd_dev_q16_sequential_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
+bdd_status bdd_dev_q16_sequential_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
+bdd_status bdd_dev_q16_sequential_alarm_raw(const bdd_deviation_detector* d, bdd_deviation_alarm_q16* out);
+bdd_status bdd_dev_q16_sequential_check_raw(const bdd_deviation_detector* d, bdd_deviation_verdict_q16* out);
+bdd_status bdd_dev_q16_sequential_reset(bdd_deviation_detector* d);
+uint64_t bdd_dev_q16_sequential_samples(const bdd_deviation_detector* d);
+uint32_t bdd_dev_q16_sequential_rejections(const bdd_deviation_detector* d, int reason);
+size_t bdd_dev_q16_sequential_snapshot_size(const bdd_deviation_detector* d);
+bdd_snapshot_status bdd_dev_q16_sequential_save(const bdd_deviation_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_dev_q16_sequential_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_dev_q16_sequential_calibrate(const bdd_deviation_detector* clean, const bdd_calibration_options* options,
+                                            double* reference, double* bound);
+bdd_status bdd_dev_q16_sequential_calibrate_raw(const bdd_deviation_detector* clean,
+                                                const bdd_calibration_options* options, int32_t* reference_raw,
+                                                int32_t* bound_raw);
+/* bdd_dev_f32_paper */
+size_t bdd_dev_f32_paper_storage_bytes(size_t cells);
+bdd_status bdd_dev_f32_paper_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
+bdd_status bdd_dev_f32_paper_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                       const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_paper_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
+                                                 uint64_t min_samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_paper_update(bdd_deviation_detector* d, size_t cell, float deviation);
+bool bdd_dev_f32_paper_breached(const bdd_deviation_detector* d);
+bdd_status bdd_dev_f32_paper_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
+bdd_status bdd_dev_f32_paper_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
+bdd_status bdd_dev_f32_paper_reset(bdd_deviation_detector* d);
+uint64_t bdd_dev_f32_paper_samples(const bdd_deviation_detector* d);
+uint32_t bdd_dev_f32_paper_rejections(const bdd_deviation_detector* d, int reason);
+size_t bdd_dev_f32_paper_snapshot_size(const bdd_deviation_detector* d);
+bdd_snapshot_status bdd_dev_f32_paper_save(const bdd_deviation_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_dev_f32_paper_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_dev_f32_paper_calibrate(const bdd_deviation_detector* clean, const bdd_calibration_options* options,
+                                       double* reference, double* bound);
+/* bdd_dev_f32_sequential */
+size_t bdd_dev_f32_sequential_storage_bytes(size_t cells);
+bdd_status bdd_dev_f32_sequential_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
+bdd_status bdd_dev_f32_sequential_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                            const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_sequential_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
+                                                      uint64_t min_samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_sequential_update(bdd_deviation_detector* d, size_t cell, float deviation);
+bool bdd_dev_f32_sequential_breached(const bdd_deviation_detector* d);
+bdd_status bdd_dev_f32_sequential_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
+bdd_status bdd_dev_f32_sequential_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
+bdd_status bdd_dev_f32_sequential_reset(bdd_deviation_detector* d);
+uint64_t bdd_dev_f32_sequential_samples(const bdd_deviation_detector* d);
+uint32_t bdd_dev_f32_sequential_rejections(const bdd_deviation_detector* d, int reason);
+size_t bdd_dev_f32_sequential_snapshot_size(const bdd_deviation_detector* d);
+bdd_snapshot_status bdd_dev_f32_sequential_save(const bdd_deviation_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_dev_f32_sequential_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_dev_f32_sequential_calibrate(const bdd_deviation_detector* clean, const bdd_calibration_options* options,
+                                            double* reference, double* bound);
+/* bdd_dev_f64_paper */
+size_t bdd_dev_f64_paper_storage_bytes(size_t cells);
+bdd_status bdd_dev_f64_paper_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
+bdd_status bdd_dev_f64_paper_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                       const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_paper_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
+                                                 uint64_t min_samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_paper_update(bdd_deviation_detector* d, size_t cell, double deviation);
+bool bdd_dev_f64_paper_breached(const bdd_deviation_detector* d);
+bdd_status bdd_dev_f64_paper_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
+bdd_status bdd_dev_f64_paper_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
+bdd_status bdd_dev_f64_paper_reset(bdd_deviation_detector* d);
+uint64_t bdd_dev_f64_paper_samples(const bdd_deviation_detector* d);
+uint32_t bdd_dev_f64_paper_rejections(const bdd_deviation_detector* d, int reason);
+size_t bdd_dev_f64_paper_snapshot_size(const bdd_deviation_detector* d);
+bdd_snapshot_status bdd_dev_f64_paper_save(const bdd_deviation_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_dev_f64_paper_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_dev_f64_paper_calibrate(const bdd_deviation_detector* clean, const bdd_calibration_options* options,
+                                       double* reference, double* bound);
+/* bdd_dev_f64_sequential */
+size_t bdd_dev_f64_sequential_storage_bytes(size_t cells);
+bdd_status bdd_dev_f64_sequential_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
+bdd_status bdd_dev_f64_sequential_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                            const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_sequential_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
+                                                      uint64_t min_samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_sequential_update(bdd_deviation_detector* d, size_t cell, double deviation);
+bool bdd_dev_f64_sequential_breached(const bdd_deviation_detector* d);
+bdd_status bdd_dev_f64_sequential_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
+bdd_status bdd_dev_f64_sequential_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
+bdd_status bdd_dev_f64_sequential_reset(bdd_deviation_detector* d);
+uint64_t bdd_dev_f64_sequential_samples(const bdd_deviation_detector* d);
+uint32_t bdd_dev_f64_sequential_rejections(const bdd_deviation_detector* d, int reason);
+size_t bdd_dev_f64_sequential_snapshot_size(const bdd_deviation_detector* d);
+bdd_snapshot_status bdd_dev_f64_sequential_save(const bdd_deviation_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_dev_f64_sequential_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_dev_f64_sequential_calibrate(const bdd_deviation_detector* clean, const bdd_calibration_options* options,
+                                            double* reference, double* bound);
 
 #ifdef __cplusplus
 }

@@ -3,6 +3,7 @@
 #ifndef BDD_BDD_HPP
 #define BDD_BDD_HPP
 
+#include "bdd/calibration.hpp"
 #include "bdd/config.hpp"
 #include "bdd/detector.hpp"
 #include "bdd/deviation_detector.hpp"

@@ -39,10 +39,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "bdd/config.hpp"
 #include "bdd/detector.hpp"
 #include "bdd/extents.hpp"
+#include "bdd/fixed.hpp"
 #include "bdd/numeric.hpp"
 #include "bdd/status.hpp"
 #include "bdd/threshold.hpp"
@@ -158,6 +160,18 @@ class deviation_detector {
     if (!detail::is_finite(bound) || bound < 0.0) return engine_.record(status::bad_bound);
     return engine_.record(configure_engine([&](std::size_t i) { return traits::from_double(reference[i]); },
                                            traits::from_double(bound), min_samples, options));
+  }
+
+  /// The same from the raw values of a fixed-point Value (references and bound as `bdd-sim train`
+  /// would export them for bdd::q16_16): no double arithmetic. A reference at the NaN marker or +-max
+  /// is bad_reference.
+  template <typename Raw, typename V = Value, typename = std::enable_if_t<is_fixed_v<V>>>
+  status configure_with_reference_from_raw(reference_table<Raw> reference, Raw bound, std::uint64_t min_samples = 0,
+                                           const threshold_options& options = {}) noexcept {
+    static_assert(std::is_same_v<Raw, typename V::storage_type>, "raw values of the detector's own fixed type");
+    if (const status s = engine_.unreadable(reference); s != status::ok) return engine_.record(s);
+    return engine_.record(configure_engine([&](std::size_t i) { return V::from_raw(reference[i]); }, V::from_raw(bound),
+                                           min_samples, options));
   }
 
   // ---- the stream ---------------------------------------------------------------------------------

@@ -35,6 +35,8 @@ enum class [[nodiscard]] status : std::uint8_t {
                           ///< or give thresholds with which no cell could ever alarm
   bad_min_samples,        ///< the latch's warm-up is longer than any stream the table can count
   bad_epoch_length,       ///< the epoch detector's window W is 0 or longer than max_visits / 2
+  // Calibration (bdd::calibrate):
+  too_few_samples,  ///< a cell of the clean run has fewer samples than calibration needs
   // The same reasons under the names a deviation stream gives them (bdd::deviation_detector): one
   // value each, counted, saved and printed (to_string) as the tabular name it shares.
   bad_cell = bad_action,                        ///< the cell is not below Cells
@@ -46,7 +48,7 @@ enum class [[nodiscard]] status : std::uint8_t {
 // clang-format on
 
 /// Number of enumerators.
-inline constexpr std::uint8_t status_count = 14;
+inline constexpr std::uint8_t status_count = 15;
 /// The refusal counters an object keeps (rejections()), indexed by status: one for each of the first
 /// 13 statuses, ok .. bad_min_samples -- the number a snapshot holds (snapshot_format.hpp). Only the
 /// reasons update() and observe() give are ever counted; a status added later refuses a
@@ -85,6 +87,8 @@ constexpr const char* to_string(status s) noexcept {
       return "bad_min_samples";
     case status::bad_epoch_length:
       return "bad_epoch_length";
+    case status::too_few_samples:
+      return "too_few_samples";
   }
   return "unknown";
 }
