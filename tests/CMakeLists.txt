@@ -7,7 +7,7 @@ include(doctest)
 add_library(bdd_doctest_main OBJECT main.cpp)
 target_link_libraries(bdd_doctest_main PRIVATE doctest::doctest)
 target_compile_definitions(bdd_doctest_main PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
-set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp deviation_detector.cpp calibration.cpp sample_distribution.cpp threshold.cpp window_table.cpp epoch_detector.cpp
+set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp deviation_detector.cpp deviation_epoch_detector.cpp calibration.cpp sample_distribution.cpp threshold.cpp window_table.cpp epoch_detector.cpp
                      fail_closed.cpp snapshot.cpp)
 # The run-time shapes against the compile-time ones: in the two layouts targets build (the default, and
 # ARMv6-M's below), not in the two mixed ones. It instantiates both detectors at three shapes in every

@@ -42,6 +42,11 @@ template bdd::status bdd::calibrate(const bdd::deviation_detector<33, double>&, 
                                     double*, double&) noexcept;
 template bdd::status bdd::calibrate(const bdd::deviation_detector<bdd::dynamic_extent, bdd::q16_16>&,
                                     const bdd::calibration_options&, bdd::q16_16*, bdd::q16_16&) noexcept;
+template class bdd::deviation_epoch_detector<33, float>;
+template class bdd::deviation_epoch_detector<33, bdd::q16_16>;
+template class bdd::deviation_epoch_detector<bdd::dynamic_extent, double>;
+BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::deviation_epoch_detector<33, bdd::q16_16>))
+BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::dynamic_deviation_epoch_detector<double>))
 template class bdd::sample_distribution<11, 3>;
 template class bdd::fixed<16, std::int32_t>;
 template class bdd::fixed<15, std::int16_t>;

@@ -13,6 +13,7 @@ static uint64_t resumed_storage[BDD_DEVIATION_STORAGE_WORDS(BDD_Q16_16, BDD_PAPE
 static uint64_t sequential_storage[BDD_DEVIATION_STORAGE_WORDS(BDD_F32, BDD_SEQUENTIAL, CELLS)];
 static uint64_t tabular_storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, 1, CELLS)];
 static uint64_t clean_storage[BDD_DEVIATION_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, CELLS)];
+static uint64_t epoch_storage[BDD_DEVIATION_STORAGE_WORDS(BDD_Q16_16, BDD_EPOCH, CELLS)];
 static uint8_t saved[BDD_DEVIATION_SNAPSHOT_BYTES(CELLS)];
 
 /* The clean means, in Q16.16 raw (value * 65536): 0.5, -0.25, 0, 1. */
@@ -32,6 +33,7 @@ static int32_t deviation_raw(unsigned k, unsigned attack_from) {
 
 static int sequential_float(void);
 static int calibrated(void);
+static int epoch(void);
 
 int run_deviation_example(void) {
   bdd_deviation_detector* monitor = (bdd_deviation_detector*)monitor_storage;
@@ -166,5 +168,26 @@ static int calibrated(void) {
     if (bdd_dev_q16_paper_update(monitor, k % CELLS, deviation_raw(k, 64u)) != BDD_OK) return 172;
   }
   if (bdd_dev_q16_paper_breached(monitor)) return 173;
+  return epoch();
+}
+
+/* The epoch mode: windows of W = 64 samples, the references from the raw table; the attack from
+ * sample 512 on is seen by a window that opened after it. */
+static int epoch(void) {
+  bdd_deviation_detector* monitor = (bdd_deviation_detector*)epoch_storage;
+  const bdd_sequential_options options = {0.05, 0.125, 64.0};
+  bdd_deviation_alarm_q16 a;
+  unsigned k;
+  if (bdd_dev_q16_epoch_init(monitor, sizeof epoch_storage, CELLS) != BDD_OK) return 180;
+  if (bdd_dev_q16_epoch_configure_reference_raw(monitor, reference_raw, BOUND_RAW, 0, &options) !=
+      BDD_BAD_EPOCH_LENGTH) {
+    return 181;
+  }
+  if (bdd_dev_q16_epoch_configure_reference_raw(monitor, reference_raw, BOUND_RAW, 64, &options) != BDD_OK) return 182;
+  for (k = 0; k < 2048u && !bdd_dev_q16_epoch_breached(monitor); ++k) {
+    if (bdd_dev_q16_epoch_update(monitor, k % CELLS, deviation_raw(k, 512u)) != BDD_OK) return 183;
+  }
+  if (bdd_dev_q16_epoch_alarm_raw(monitor, &a) != BDD_OK) return 184;
+  if (!a.raised || a.cell != 2u || a.sample <= 512u || a.window < 2u || a.reference != 0) return 185;
   return 0;
 }

@@ -282,8 +282,9 @@ BDD_C_RESET_(bdd_f64_epoch);
  * For a controller that forms its own TD error d and a cell for it (a DQN, tile-coded or linear
  * Q-learning, a model-free LQR): per cell the running mean of d, against the bound xi and, if
  * configured, a reference mean mu per cell (the statistic is then |D/T - mu|). Families
- * bdd_dev_<arith>_<mode>, arith q16 (deviations as raw int32_t Q16.16), f32 or f64, mode paper or
- * sequential. A handle is a bdd_deviation_detector: a tabular handle passed here does not compile
+ * bdd_dev_<arith>_<mode>, arith q16 (deviations as raw int32_t Q16.16), f32 or f64, mode paper,
+ * sequential or epoch (its `samples` is the window W, and it has no F_calibrate: calibrate with a
+ * paper or sequential family's clean run). A handle is a bdd_deviation_detector: a tabular handle passed here does not compile
  * without a cast, and with one it is refused (BDD_NOT_INITIALISED). Storage, handles, fail closed,
  * snapshots and the numeric contract as above; a cell index out of range is BDD_BAD_ACTION (C++
  * bdd::status::bad_cell, one value), a d that is NaN (q16: INT32_MIN) BDD_REWARD_NOT_FINITE, a d
@@ -328,6 +329,8 @@ typedef struct bdd_deviation_verdict {
 typedef struct bdd_deviation_alarm {
   bool raised; /* the other fields are meaningful only when raised */
   uint64_t sample;
+  uint64_t window; /* epoch mode: the window that crossed (0 otherwise) */
+  unsigned bank;   /* epoch mode: its bank */
   size_t cell;
   int sign;
   double statistic;
@@ -350,6 +353,8 @@ typedef struct bdd_deviation_verdict_q16 {
 typedef struct bdd_deviation_alarm_q16 {
   bool raised;
   uint64_t sample;
+  uint64_t window;
+  unsigned bank;
   size_t cell;
   int sign;
   int32_t statistic;
@@ -496,6 +501,60 @@ bdd_snapshot_status bdd_dev_f64_sequential_save(const bdd_deviation_detector* d,
 bdd_snapshot_status bdd_dev_f64_sequential_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
 bdd_status bdd_dev_f64_sequential_calibrate(const bdd_deviation_detector* clean, const bdd_calibration_options* options,
                                             double* reference, double* bound);
+
+/* bdd_dev_q16_epoch: samples is the window W */
+size_t bdd_dev_q16_epoch_storage_bytes(size_t cells);
+bdd_status bdd_dev_q16_epoch_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
+bdd_status bdd_dev_q16_epoch_configure(bdd_deviation_detector* d, double bound, uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_epoch_configure_reference(bdd_deviation_detector* d, const double* reference, double bound, uint64_t samples,
+                                       const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_epoch_configure_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_epoch_configure_reference_raw(bdd_deviation_detector* d, const int32_t* reference_raw, int32_t bound_raw,
+                                           uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_epoch_update(bdd_deviation_detector* d, size_t cell, int32_t deviation);
+bool bdd_dev_q16_epoch_breached(const bdd_deviation_detector* d);
+bdd_status bdd_dev_q16_epoch_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
+bdd_status bdd_dev_q16_epoch_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
+bdd_status bdd_dev_q16_epoch_alarm_raw(const bdd_deviation_detector* d, bdd_deviation_alarm_q16* out);
+bdd_status bdd_dev_q16_epoch_check_raw(const bdd_deviation_detector* d, bdd_deviation_verdict_q16* out);
+bdd_status bdd_dev_q16_epoch_reset(bdd_deviation_detector* d);
+uint64_t bdd_dev_q16_epoch_samples(const bdd_deviation_detector* d);
+uint32_t bdd_dev_q16_epoch_rejections(const bdd_deviation_detector* d, int reason);
+size_t bdd_dev_q16_epoch_snapshot_size(const bdd_deviation_detector* d);
+bdd_snapshot_status bdd_dev_q16_epoch_save(const bdd_deviation_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_dev_q16_epoch_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
+/* bdd_dev_f32_epoch: samples is the window W */
+size_t bdd_dev_f32_epoch_storage_bytes(size_t cells);
+bdd_status bdd_dev_f32_epoch_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
+bdd_status bdd_dev_f32_epoch_configure(bdd_deviation_detector* d, double bound, uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_epoch_configure_reference(bdd_deviation_detector* d, const double* reference, double bound, uint64_t samples,
+                                       const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_epoch_update(bdd_deviation_detector* d, size_t cell, float deviation);
+bool bdd_dev_f32_epoch_breached(const bdd_deviation_detector* d);
+bdd_status bdd_dev_f32_epoch_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
+bdd_status bdd_dev_f32_epoch_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
+bdd_status bdd_dev_f32_epoch_reset(bdd_deviation_detector* d);
+uint64_t bdd_dev_f32_epoch_samples(const bdd_deviation_detector* d);
+uint32_t bdd_dev_f32_epoch_rejections(const bdd_deviation_detector* d, int reason);
+size_t bdd_dev_f32_epoch_snapshot_size(const bdd_deviation_detector* d);
+bdd_snapshot_status bdd_dev_f32_epoch_save(const bdd_deviation_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_dev_f32_epoch_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
+/* bdd_dev_f64_epoch: samples is the window W */
+size_t bdd_dev_f64_epoch_storage_bytes(size_t cells);
+bdd_status bdd_dev_f64_epoch_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
+bdd_status bdd_dev_f64_epoch_configure(bdd_deviation_detector* d, double bound, uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_epoch_configure_reference(bdd_deviation_detector* d, const double* reference, double bound, uint64_t samples,
+                                       const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_epoch_update(bdd_deviation_detector* d, size_t cell, double deviation);
+bool bdd_dev_f64_epoch_breached(const bdd_deviation_detector* d);
+bdd_status bdd_dev_f64_epoch_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
+bdd_status bdd_dev_f64_epoch_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
+bdd_status bdd_dev_f64_epoch_reset(bdd_deviation_detector* d);
+uint64_t bdd_dev_f64_epoch_samples(const bdd_deviation_detector* d);
+uint32_t bdd_dev_f64_epoch_rejections(const bdd_deviation_detector* d, int reason);
+size_t bdd_dev_f64_epoch_snapshot_size(const bdd_deviation_detector* d);
+bdd_snapshot_status bdd_dev_f64_epoch_save(const bdd_deviation_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_dev_f64_epoch_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
 
 #ifdef __cplusplus
 }

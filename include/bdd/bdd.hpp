@@ -7,6 +7,7 @@
 #include "bdd/config.hpp"
 #include "bdd/detector.hpp"
 #include "bdd/deviation_detector.hpp"
+#include "bdd/deviation_epoch_detector.hpp"
 #include "bdd/epoch_detector.hpp"
 #include "bdd/fixed.hpp"
 #include "bdd/numeric.hpp"

@@ -1,20 +1,22 @@
 // SPDX-License-Identifier: MIT
 // bdd/c_deviation_api.hpp -- the C++ side of bdd.h's deviation families (q16, f32, f64 x paper,
-// sequential) on bdd::dynamic_deviation_detector: each function bdd.h writes out. Compile exactly one
-// C++ file that includes it (examples/c/bdd_c_deviation.cpp), beside the one that includes
-// bdd/c_api.hpp for the tabular families: kept apart so that each is compiled as if alone (see there).
-// The buffer is laid out as a tabular family's (detail/c_handle.hpp), the object a deviation detector.
+// sequential, epoch) on bdd::dynamic_deviation_detector and bdd::dynamic_deviation_epoch_detector: each function bdd.h
+// writes out. Compile exactly one C++ file that includes it (examples/c/bdd_c_deviation.cpp), beside the one that
+// includes bdd/c_api.hpp for the tabular families: kept apart so that each is compiled as if alone (see there). The
+// buffer is laid out as a tabular family's (detail/c_handle.hpp), the object a deviation detector.
 #ifndef BDD_C_DEVIATION_API_HPP
 #define BDD_C_DEVIATION_API_HPP
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "bdd/bdd.h"
 #include "bdd/calibration.hpp"
 #include "bdd/config.hpp"
 #include "bdd/detail/c_handle.hpp"
 #include "bdd/deviation_detector.hpp"
+#include "bdd/deviation_epoch_detector.hpp"
 #include "bdd/status.hpp"
 #include "bdd/threshold.hpp"
 
@@ -85,6 +87,10 @@ struct c_deviation_family : c_handle<Detector, Family, ObjectBound, bdd_deviatio
     r.statistic = convert(a.statistic);
     r.threshold = convert(a.threshold);
     r.reference = convert(a.reference);
+    if constexpr (std::is_same_v<Detector, dynamic_deviation_epoch_detector<value_type>>) {
+      r.window = a.window;
+      r.bank = a.bank;
+    }
     *out = r;
     return BDD_OK;
   }
@@ -164,28 +170,32 @@ BDD_NAMESPACE_END
   }                                                                                                               \
   extern "C" bdd_snapshot_status F##_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size) {       \
     return Impl::restore(d, data, size);                                                                          \
-  }                                                                                                               \
-  extern "C" bdd_status F##_calibrate(const bdd_deviation_detector* d, const bdd_calibration_options* options,    \
-                                      double* reference, double* bound) {                                         \
-    return Impl::calibrate(d, options, reference, bound,                                                          \
-                           [](Impl::value_type v) { return ::bdd::detail::c_double(v); });                        \
   }
-#define BDD_C_DEFINE_DEVIATION_RAW_(F, Impl)                                                                       \
-  extern "C" bdd_status F##_configure_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t min_samples,      \
-                                          const bdd_sequential_options* options) {                                 \
-    return Impl::configure_raw(d, bound_raw, min_samples, options);                                                \
-  }                                                                                                                \
-  extern "C" bdd_status F##_configure_reference_raw(bdd_deviation_detector* d, const int32_t* reference_raw,       \
-                                                    int32_t bound_raw, uint64_t min_samples,                       \
-                                                    const bdd_sequential_options* options) {                       \
-    return Impl::configure_reference_raw(d, reference_raw, bound_raw, min_samples, options);                       \
-  }                                                                                                                \
-  extern "C" bdd_status F##_alarm_raw(const bdd_deviation_detector* d, bdd_deviation_alarm_q16* out) {             \
-    return Impl::alarm(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                        \
-  }                                                                                                                \
-  extern "C" bdd_status F##_check_raw(const bdd_deviation_detector* d, bdd_deviation_verdict_q16* out) {           \
-    return Impl::check(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                        \
-  }                                                                                                                \
+#define BDD_C_DEFINE_DEVIATION_RAW_(F, Impl)                                                                  \
+  extern "C" bdd_status F##_configure_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t min_samples, \
+                                          const bdd_sequential_options* options) {                            \
+    return Impl::configure_raw(d, bound_raw, min_samples, options);                                           \
+  }                                                                                                           \
+  extern "C" bdd_status F##_configure_reference_raw(bdd_deviation_detector* d, const int32_t* reference_raw,  \
+                                                    int32_t bound_raw, uint64_t min_samples,                  \
+                                                    const bdd_sequential_options* options) {                  \
+    return Impl::configure_reference_raw(d, reference_raw, bound_raw, min_samples, options);                  \
+  }                                                                                                           \
+  extern "C" bdd_status F##_alarm_raw(const bdd_deviation_detector* d, bdd_deviation_alarm_q16* out) {        \
+    return Impl::alarm(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                   \
+  }                                                                                                           \
+  extern "C" bdd_status F##_check_raw(const bdd_deviation_detector* d, bdd_deviation_verdict_q16* out) {      \
+    return Impl::check(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                   \
+  }
+
+// Calibration, for the families whose detector keeps a clean run's sums (paper and sequential).
+#define BDD_C_DEFINE_DEVIATION_CALIBRATE_(F, Impl)                                                             \
+  extern "C" bdd_status F##_calibrate(const bdd_deviation_detector* d, const bdd_calibration_options* options, \
+                                      double* reference, double* bound) {                                      \
+    return Impl::calibrate(d, options, reference, bound,                                                       \
+                           [](Impl::value_type v) { return ::bdd::detail::c_double(v); });                     \
+  }
+#define BDD_C_DEFINE_DEVIATION_CALIBRATE_RAW_(F, Impl)                                                             \
   extern "C" bdd_status F##_calibrate_raw(const bdd_deviation_detector* d, const bdd_calibration_options* options, \
                                           int32_t* reference_raw, int32_t* bound_raw) {                            \
     return Impl::calibrate(d, options, reference_raw, bound_raw,                                                   \
@@ -208,17 +218,35 @@ using c_dev_f32_sequential =
 using c_dev_f64_paper = c_deviation_family<c_deviation_paper<double>, 14, BDD_OBJECT_BYTES_(BDD_F64, BDD_PAPER)>;
 using c_dev_f64_sequential =
     c_deviation_family<c_deviation_sequential<double>, 15, BDD_OBJECT_BYTES_(BDD_F64, BDD_SEQUENTIAL)>;
+using c_dev_q16_epoch =
+    c_deviation_family<dynamic_deviation_epoch_detector<q16_16>, 16, BDD_OBJECT_BYTES_(BDD_Q16_16, BDD_EPOCH)>;
+using c_dev_f32_epoch =
+    c_deviation_family<dynamic_deviation_epoch_detector<float>, 17, BDD_OBJECT_BYTES_(BDD_F32, BDD_EPOCH)>;
+using c_dev_f64_epoch =
+    c_deviation_family<dynamic_deviation_epoch_detector<double>, 18, BDD_OBJECT_BYTES_(BDD_F64, BDD_EPOCH)>;
 }  // namespace detail
 BDD_NAMESPACE_END
 
 BDD_C_DEFINE_DEVIATION_FAMILY_(bdd_dev_q16_paper, ::bdd::detail::c_dev_q16_paper)
 BDD_C_DEFINE_DEVIATION_FAMILY_(bdd_dev_q16_sequential, ::bdd::detail::c_dev_q16_sequential)
+BDD_C_DEFINE_DEVIATION_FAMILY_(bdd_dev_q16_epoch, ::bdd::detail::c_dev_q16_epoch)
 BDD_C_DEFINE_DEVIATION_FAMILY_(bdd_dev_f32_paper, ::bdd::detail::c_dev_f32_paper)
 BDD_C_DEFINE_DEVIATION_FAMILY_(bdd_dev_f32_sequential, ::bdd::detail::c_dev_f32_sequential)
+BDD_C_DEFINE_DEVIATION_FAMILY_(bdd_dev_f32_epoch, ::bdd::detail::c_dev_f32_epoch)
 BDD_C_DEFINE_DEVIATION_FAMILY_(bdd_dev_f64_paper, ::bdd::detail::c_dev_f64_paper)
 BDD_C_DEFINE_DEVIATION_FAMILY_(bdd_dev_f64_sequential, ::bdd::detail::c_dev_f64_sequential)
+BDD_C_DEFINE_DEVIATION_FAMILY_(bdd_dev_f64_epoch, ::bdd::detail::c_dev_f64_epoch)
 BDD_C_DEFINE_DEVIATION_RAW_(bdd_dev_q16_paper, ::bdd::detail::c_dev_q16_paper)
 BDD_C_DEFINE_DEVIATION_RAW_(bdd_dev_q16_sequential, ::bdd::detail::c_dev_q16_sequential)
+BDD_C_DEFINE_DEVIATION_RAW_(bdd_dev_q16_epoch, ::bdd::detail::c_dev_q16_epoch)
+BDD_C_DEFINE_DEVIATION_CALIBRATE_(bdd_dev_q16_paper, ::bdd::detail::c_dev_q16_paper)
+BDD_C_DEFINE_DEVIATION_CALIBRATE_(bdd_dev_q16_sequential, ::bdd::detail::c_dev_q16_sequential)
+BDD_C_DEFINE_DEVIATION_CALIBRATE_(bdd_dev_f32_paper, ::bdd::detail::c_dev_f32_paper)
+BDD_C_DEFINE_DEVIATION_CALIBRATE_(bdd_dev_f32_sequential, ::bdd::detail::c_dev_f32_sequential)
+BDD_C_DEFINE_DEVIATION_CALIBRATE_(bdd_dev_f64_paper, ::bdd::detail::c_dev_f64_paper)
+BDD_C_DEFINE_DEVIATION_CALIBRATE_(bdd_dev_f64_sequential, ::bdd::detail::c_dev_f64_sequential)
+BDD_C_DEFINE_DEVIATION_CALIBRATE_RAW_(bdd_dev_q16_paper, ::bdd::detail::c_dev_q16_paper)
+BDD_C_DEFINE_DEVIATION_CALIBRATE_RAW_(bdd_dev_q16_sequential, ::bdd::detail::c_dev_q16_sequential)
 
 extern "C" double bdd_paper_bound(double calibrated_bound, size_t cells, double sigma, uint64_t samples, double alpha) {
   return ::bdd::paper_bound(calibrated_bound, cells, sigma, samples, alpha);

@@ -41,6 +41,8 @@ template <std::size_t States, std::size_t Actions, typename Value>
 class epoch_detector;
 template <std::size_t Cells, typename Value, typename Threshold>
 class deviation_detector;
+template <std::size_t Cells, typename Value>
+class deviation_epoch_detector;
 
 /// Threshold: paper_threshold<Value> (Algorithm 1, the default) or sequential_threshold<Value>
 /// (the anytime-valid test); see threshold.hpp. States and Actions: the shape, or both
@@ -253,6 +255,8 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   friend class epoch_detector;
   template <std::size_t, typename, typename>
   friend class deviation_detector;  // deviation_detector.hpp: this detector over one state, fed r = d
+  template <std::size_t, typename>
+  friend class deviation_epoch_detector;  // its epoch twin configures this one as the epoch detector's primary
 
   using bank_type = detail::detector_bank<cells, Value, Threshold>;
   static constexpr std::uint64_t never = bank_type::never;

@@ -22,7 +22,9 @@
 // the warm-up's end spread over cells + 1 samples, the visit cap, the snapshot's restore checks:
 // detector.hpp), with the same cost a sample (an update() is the tabular one with x = x' = 0).
 // Fed the tabular front end's own deviations d = Q-hat(x,u) - r - gamma * V-hat(x') at cell x*A + u,
-// it gives that detector's statuses, latch and check() bit for bit (tests/deviation_detector.cpp).
+// it gives that detector's statuses, latch and check() bit for bit (tests/deviation_detector.cpp,
+// and the fuzz target tests/fuzz/fuzz_detector.cpp), but for the sign of a zero statistic: where
+// Q-hat(x,u) - r is -0 the tabular D is -0 and its |D/T| reads -0, mu - d here is +0.
 //
 // Numerics, per Value (numeric.hpp for the accumulators):
 //   float, double  d finite with |d| < 2^64, else deviation_not_finite / deviation_out_of_range.

@@ -38,6 +38,9 @@
 
 BDD_NAMESPACE_BEGIN
 
+template <std::size_t Cells, typename Value>
+class deviation_epoch_detector;
+
 template <typename Value>
 struct epoch_alarm_record {
   bool raised = false;
@@ -211,6 +214,8 @@ class epoch_detector {
   std::uint32_t rejections(status reason) const noexcept { return primary_.rejections(reason); }
 
  private:
+  template <std::size_t, typename>
+  friend class deviation_epoch_detector;  // deviation_epoch_detector.hpp: this detector over one state, fed r = d
   friend struct detail::epoch_snapshot;
   using traits = numeric_traits<Value>;
   using bank_type = typename detector_type::bank_type;

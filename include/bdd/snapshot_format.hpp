@@ -183,6 +183,14 @@ struct snapshot_traits<deviation_detector<C, V, T>> {
     return snapshot_traits<detector<C == dynamic_extent ? dynamic_extent : 1, C, V, T>>::size(cells);
   }
 };
+template <std::size_t C, typename V>
+struct snapshot_traits<deviation_epoch_detector<C, V>> {
+  using access = deviation_snapshot;
+  static constexpr std::uint8_t kind = 2;
+  static constexpr std::size_t size(std::size_t cells) noexcept {
+    return snapshot_traits<epoch_detector<C == dynamic_extent ? dynamic_extent : 1, C, V>>::size(cells);
+  }
+};
 
 }  // namespace detail
 

@@ -282,3 +282,78 @@ TEST_CASE("C API: a deviation handle init has not accepted for its family is ref
   std::int32_t mu_q[4], xi_q = 0;
   CHECK(bdd_dev_q16_paper_calibrate_raw(never.get(), nullptr, mu_q, &xi_q) == BDD_NOT_INITIALISED);
 }
+
+namespace {
+#define BDD_TEST_DEVIATION_EPOCH_FAMILY(F, Value, Deviation)  \
+  struct F##_api {                                            \
+    using cpp = bdd::dynamic_deviation_epoch_detector<Value>; \
+    using deviation = Deviation;                              \
+    static constexpr auto storage_bytes = &F##_storage_bytes; \
+    static constexpr auto init = &F##_init;                   \
+    static constexpr auto configure = &F##_configure;         \
+    static constexpr auto update = &F##_update;               \
+    static constexpr auto breached = &F##_breached;           \
+    static constexpr auto alarm = &F##_alarm;                 \
+    static constexpr auto check = &F##_check;                 \
+    static constexpr auto samples = &F##_samples;             \
+    static constexpr auto snapshot_size = &F##_snapshot_size; \
+    static constexpr auto save = &F##_save;                   \
+  };
+BDD_TEST_DEVIATION_EPOCH_FAMILY(bdd_dev_q16_epoch, bdd::q16_16, std::int32_t)
+BDD_TEST_DEVIATION_EPOCH_FAMILY(bdd_dev_f32_epoch, float, float)
+BDD_TEST_DEVIATION_EPOCH_FAMILY(bdd_dev_f64_epoch, double, double)
+#undef BDD_TEST_DEVIATION_EPOCH_FAMILY
+}  // namespace
+
+TEST_CASE_TEMPLATE("C API: every deviation epoch family gives the C++ deviation epoch detector's statuses and alarms",
+                   Api, bdd_dev_q16_epoch_api, bdd_dev_f32_epoch_api, bdd_dev_f64_epoch_api) {
+  using cpp = typename Api::cpp;
+  using value = typename cpp::value_type;
+  constexpr std::size_t cells = 5;
+  buffer storage(Api::storage_bytes(cells));
+  bdd_deviation_detector* d = storage.get();
+  CHECK(BDD_DEVIATION_STORAGE_BYTES(BDD_F64, BDD_EPOCH, cells) >= Api::storage_bytes(cells));
+  REQUIRE(Api::init(d, storage.size(), cells) == BDD_OK);
+  std::vector<std::uint64_t> cpp_storage(cpp::storage_bytes(cells) / 8 + 1);
+  cpp c;
+  REQUIRE(c.init(cells, cpp_storage.data(), cpp_storage.size() * 8) == bdd::storage_status::ok);
+  const bdd_sequential_options o = {0.05, 0.5, 64.0};
+  const bdd::sequential_options so{0.05, 0.5, 64.0};
+  CHECK(static_cast<int>(Api::configure(d, 0.3, 0, &o)) == static_cast<int>(c.configure_from_double(0.3, 0, so)));
+  REQUIRE(Api::configure(d, 0.3, 150, &o) == BDD_OK);
+  REQUIRE(c.configure_from_double(0.3, 150, so) == bdd::status::ok);
+  test::rng g(31);
+  for (int t = 0; t < 3000; ++t) {
+    const std::size_t cell = g.below(cells + 1);
+    const double x = g.uniform(-0.5, 0.5) + (t > 1800 && cell == 2 ? 1.5 : 0.0);
+    const value v = test::from_double<value>(x);
+    typename Api::deviation cd;
+    if constexpr (bdd::is_fixed_v<value>) {
+      cd = v.raw();
+    } else {
+      cd = v;
+    }
+    REQUIRE(static_cast<int>(Api::update(d, cell, cd)) == static_cast<int>(c.update(cell, v)));
+    REQUIRE(Api::breached(d) == c.breached());
+  }
+  CHECK(c.breached());
+  CHECK(Api::samples(d) == c.samples());
+  bdd_deviation_alarm a;
+  REQUIRE(Api::alarm(d, &a) == BDD_OK);
+  const auto ca = c.alarm();
+  CHECK(a.raised);
+  CHECK(a.sample == ca.sample);
+  CHECK(a.window == ca.window);
+  CHECK(a.bank == ca.bank);
+  CHECK(a.window > 1);
+  CHECK(a.cell == 2);
+  CHECK(a.statistic == as_double(ca.statistic));
+  bdd_deviation_verdict v;
+  REQUIRE(Api::check(d, &v) == BDD_OK);
+  CHECK(v.breach == c.check().breach);
+  CHECK(v.cell == c.check().cell);
+  std::vector<std::uint8_t> c_bytes(Api::snapshot_size(d)), cpp_bytes(bdd::snapshot_bytes(c));
+  REQUIRE(Api::save(d, c_bytes.data(), c_bytes.size()) == BDD_SNAPSHOT_OK);
+  REQUIRE(bdd::save_snapshot(c, cpp_bytes.data(), cpp_bytes.size()) == bdd::snapshot_status::ok);
+  CHECK(c_bytes == cpp_bytes);
+}

@@ -10,8 +10,13 @@
 //  * fixed point: each cell's D equals an exact int64 reference, its mean the reference rounded to
 //    nearest (ties away from zero), and check()'s breach the exact integer decision;
 //  * float and double: each cell's D is within the numeric contract's error bound of a long-double
-//    reference.
+//    reference;
+//  * a bdd::deviation_detector of S * A cells configured alike (bound, min_samples, options), fed the
+//    tabular detector's own deviations d = Q-hat - r - gamma * V-hat at cell x * A + u, gives the same
+//    status, latch and record after every sample and the same check() -- until a d does not fit
+//    Value (fixed point forms up to 3 * max), which it refuses.
 #include <bdd/detector.hpp>
+#include <bdd/deviation_detector.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -50,8 +55,10 @@ class harness {
         check_against_reference();
       } else {
         d_.reset();
+        twin_.reset();
         FUZZ_CHECK(d_.samples() == 0 && d_.rejected() == 0 && d_.breached() == !d_.configured());  // fail closed
         clear_references();
+        twin_apart_ = false;
       }
     }
     check_against_reference();
@@ -92,6 +99,8 @@ class harness {
     }
     FUZZ_CHECK(d_.configuration() == s);
     FUZZ_CHECK(d_.configured() == (s == status::ok));
+    if (s == status::ok) FUZZ_CHECK(twin_.configure(d_.bound(), min_samples, options) == status::ok);
+    FUZZ_CHECK(twin_.configured() == d_.configured() && twin_.breached() == d_.breached());
     if (s != status::ok) {
       // an unconfigured detector refuses every sample, and that changes nothing but the count
       FUZZ_CHECK(d_.update(0, 0, Value(0), 0) == status::not_configured);
@@ -133,6 +142,7 @@ class harness {
     const std::uint64_t alarm_before = record_before.sample;
     const status got = d_.update(x, u, r, x_next);
     FUZZ_CHECK(got == want);
+    feed_twin(x, u, r, x_next, got);
     if (got != status::ok) {
       FUZZ_CHECK(d_.samples() == t_before);
       FUZZ_CHECK(d_.breached() == breached_before && d_.alarm().sample == alarm_before);
@@ -170,9 +180,63 @@ class harness {
     }
   }
 
+  // The deviation detector on the same sample, as the tabular detector forms its d.
+  void feed_twin(std::size_t x, std::size_t u, Value r, std::size_t x_next, status tabular) {
+    if (twin_apart_) return;
+    if (x >= S || x_next >= S) return;  // the tabular detector's own refusals: no cell, no d
+    const std::size_t cell = u < A ? x * A + u : cells;
+    Value d = r;
+    if (u < A && !traits::is_nan(r)) {
+      if constexpr (bdd::is_fixed_v<Value>) {
+        const std::int64_t raw =
+            std::int64_t{d_.q_hat(x, u).raw()} - r.raw() - std::int64_t{d_.discounted_value(x_next).raw()};
+        if (!(raw > -std::int64_t{Value::raw_max} && raw < Value::raw_max) || tabular == status::reward_out_of_range) {
+          twin_apart_ = true;  // a d, or an r, this arithmetic's deviation detector does not take
+          return;
+        }
+        d = Value::from_raw(static_cast<typename Value::storage_type>(raw));
+      } else {
+        if (tabular == status::reward_out_of_range || tabular == status::reward_not_finite) {
+          twin_apart_ = true;  // the d of an r out of range may still be in range (or the reverse)
+          return;
+        }
+        d = (d_.q_hat(x, u) - r) - d_.discounted_value(x_next);
+        if (!(std::fabs(d) < static_cast<Value>(0x1p64))) {
+          twin_apart_ = true;
+          return;
+        }
+      }
+    }
+    FUZZ_CHECK(twin_.update(cell, d) == tabular);
+    FUZZ_CHECK(twin_.breached() == d_.breached() && twin_.samples() == d_.samples());
+    const auto a = d_.alarm();
+    const auto b = twin_.alarm();
+    FUZZ_CHECK(a.raised == b.raised);
+    if (a.raised) {
+      FUZZ_CHECK(a.sample == b.sample && a.x * A + a.u == b.cell && a.sign == b.sign);
+      FUZZ_CHECK(same(a.statistic, b.statistic) && same(a.threshold, b.threshold));
+    }
+  }
+  // The same value: fixed point bit for bit; floating point equal, or both NaN (a NaN threshold: no
+  // alarm possible at that count). A zero statistic may differ in its sign: the tabular detector's D
+  // is -0 where Q-hat(x,u) - r is -0 (Q-hat -0), the deviation detector's mu - d is +0 there.
+  static bool same(Value a, Value b) {
+    if constexpr (bdd::is_fixed_v<Value>) {
+      return a.raw() == b.raw();
+    } else {
+      return a == b || (std::isnan(a) && std::isnan(b));
+    }
+  }
+
   void check_against_reference() const {
     FUZZ_CHECK(d_.samples() == samples_);
     const auto v = d_.check();
+    if (!twin_apart_) {
+      const auto w = twin_.check();
+      FUZZ_CHECK(v.breach == w.breach && v.cells_kept == w.cells_kept && v.sign == w.sign);
+      FUZZ_CHECK((v.x == bdd::no_cell ? bdd::no_cell : v.x * A + v.u) == w.cell);
+      FUZZ_CHECK(same(v.statistic, w.statistic) && same(v.threshold, w.threshold));
+    }
     FUZZ_CHECK(v.samples == samples_);
     bool breach = false;
     std::size_t kept = 0;
@@ -226,6 +290,8 @@ class harness {
   }
 
   D d_;
+  bdd::deviation_detector<cells, Value, Threshold> twin_;
+  bool twin_apart_ = false;            // a sample the twin could not be given: the comparison stops
   std::int64_t exact_[cells] = {};     // fixed point: the sum of d in raw units, exactly
   long double approx_[cells] = {};     // floating: the sum of d
   long double magnitude_[cells] = {};  // floating: the sum of |q| + |r| + |gamma V|, for the error bound

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // bdd/detail/deviation_snapshot.hpp -- a deviation detector's snapshot: the one of the tabular
 // detector it runs on (one state, Cells actions, Q-hat = the reference means, gamma * V-hat = 0), so
-// the same bytes, the same fingerprint over the references and the bound, and the same restore checks.
+// the same bytes, the same fingerprint over the references and the bound, and the same restore checks;
+// a deviation epoch detector's likewise, its epoch detector's.
 #ifndef BDD_DETAIL_DEVIATION_SNAPSHOT_HPP
 #define BDD_DETAIL_DEVIATION_SNAPSHOT_HPP
 
@@ -10,7 +11,9 @@
 
 #include "bdd/config.hpp"
 #include "bdd/detail/detector_snapshot.hpp"
+#include "bdd/detail/epoch_snapshot.hpp"
 #include "bdd/deviation_detector.hpp"
+#include "bdd/deviation_epoch_detector.hpp"
 #include "bdd/snapshot_format.hpp"
 
 BDD_NAMESPACE_BEGIN
@@ -29,6 +32,20 @@ struct deviation_snapshot {
   template <std::size_t C, typename V, typename T>
   static snapshot_status restore(deviation_detector<C, V, T>& d, const std::uint8_t* data, std::size_t size) noexcept {
     return detector_snapshot::restore(d.engine_, data, size);
+  }
+  template <std::size_t C, typename V>
+  static std::uint32_t fingerprint(const deviation_epoch_detector<C, V>& d) noexcept {
+    return epoch_snapshot::fingerprint(d.engine_);
+  }
+  template <std::size_t C, typename V>
+  static snapshot_status save(const deviation_epoch_detector<C, V>& d, std::uint8_t* buffer,
+                              std::size_t capacity) noexcept {
+    return epoch_snapshot::save(d.engine_, buffer, capacity);
+  }
+  template <std::size_t C, typename V>
+  static snapshot_status restore(deviation_epoch_detector<C, V>& d, const std::uint8_t* data,
+                                 std::size_t size) noexcept {
+    return epoch_snapshot::restore(d.engine_, data, size);
   }
 };
 
