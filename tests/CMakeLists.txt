@@ -7,7 +7,7 @@ include(doctest)
 add_library(bdd_doctest_main OBJECT main.cpp)
 target_link_libraries(bdd_doctest_main PRIVATE doctest::doctest)
 target_compile_definitions(bdd_doctest_main PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
-set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp deviation_detector.cpp deviation_epoch_detector.cpp calibration.cpp sample_distribution.cpp threshold.cpp window_table.cpp epoch_detector.cpp
+set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp deviation_detector.cpp deviation_epoch_detector.cpp sample_distribution.cpp threshold.cpp window_table.cpp epoch_detector.cpp
                      fail_closed.cpp snapshot.cpp)
 # The run-time shapes against the compile-time ones: in the two layouts targets build (the default, and
 # ARMv6-M's below), not in the two mixed ones. It instantiates both detectors at three shapes in every
@@ -18,6 +18,8 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set_source_files_properties(dynamic_extents.cpp PROPERTIES COMPILE_OPTIONS "-O1")
 endif()
 add_executable(bdd_tests ${bdd_unit_sources} ${bdd_dynamic_sources})
+# Calibration reads a detector through its public observers only, exact in every layout: built once.
+target_sources(bdd_tests PRIVATE calibration.cpp)
 target_link_libraries(bdd_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
 target_compile_definitions(bdd_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
 doctest_discover_tests(bdd_tests TEST_PREFIX "unit: " PROPERTIES LABELS unit)

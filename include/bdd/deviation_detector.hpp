@@ -88,6 +88,36 @@ struct deviation_alarm {
   Value reference{};         ///< mu of the cell
 };
 
+namespace detail {
+// The tabular engine's report as the deviation stream's: the one state's action is the cell, the sign
+// of mu - d turned back to d - mu's, and the reported cell's reference added (its Q-hat entry).
+template <typename Value, typename Engine>
+deviation_verdict<Value> deviation_report(const verdict<Value>& v, const Engine& engine) noexcept {
+  deviation_verdict<Value> out;
+  out.breach = v.breach;
+  out.statistic = v.statistic;
+  out.cell = v.u;
+  out.sign = -v.sign;
+  out.reference = v.u == no_cell ? numeric_traits<Value>::zero() : engine.q_hat(0, v.u);
+  out.cells_kept = v.cells_kept;
+  out.samples = v.samples;
+  out.bound = v.bound;
+  out.threshold = v.threshold;
+  return out;
+}
+// The same for a latched record (alarm_record, or the epoch detector's epoch_alarm_record).
+template <typename Out, typename Record, typename Engine>
+void deviation_record(Out& out, const Record& a, const Engine& engine) noexcept {
+  out.raised = a.raised;
+  out.sample = a.sample;
+  out.cell = a.u;
+  out.sign = -a.sign;
+  out.statistic = a.statistic;
+  out.threshold = a.threshold;
+  out.reference = a.raised ? engine.q_hat(0, a.u) : numeric_traits<decltype(a.statistic)>::zero();
+}
+}  // namespace detail
+
 /// Cells: the number of cells, or dynamic_extent for a count given at run time with caller-owned
 /// storage (the alias dynamic_deviation_detector below). Threshold: paper_threshold<Value> (the
 /// default) or sequential_threshold<Value>, as for bdd::detector.
@@ -191,35 +221,15 @@ class deviation_detector {
   }
 
   /// Algorithm 1 (or the sequential test) at the current t_c.
-  deviation_verdict<Value> check() const noexcept {
-    const verdict<Value> v = engine_.check();
-    deviation_verdict<Value> out;
-    out.breach = v.breach;
-    out.statistic = v.statistic;
-    out.cell = v.u;
-    out.sign = -v.sign;
-    out.reference = v.u == no_cell ? traits::zero() : reference(v.u);
-    out.cells_kept = v.cells_kept;
-    out.samples = v.samples;
-    out.bound = v.bound;
-    out.threshold = v.threshold;
-    return out;
-  }
+  deviation_verdict<Value> check() const noexcept { return detail::deviation_report(engine_.check(), engine_); }
   /// The latched alarm; fail closed: true too while the detector is not configured (detector.hpp's
   /// breached() gives the latch's proof).
   bool breached() const noexcept { return engine_.breached(); }
   /// What the latch recorded (raised false before configuration). O(1) but for the samples after an
   /// alarm raised at the warm-up's end, as detector::alarm().
   deviation_alarm<Value> alarm() const noexcept {
-    const alarm_record<Value> a = engine_.alarm();
     deviation_alarm<Value> out;
-    out.raised = a.raised;
-    out.sample = a.sample;
-    out.cell = a.u;
-    out.sign = -a.sign;
-    out.statistic = a.statistic;
-    out.threshold = a.threshold;
-    out.reference = a.raised ? reference(a.u) : traits::zero();
+    detail::deviation_record(out, engine_.alarm(), engine_);
     return out;
   }
   /// Clears D, T, t_c, the alarm and the refusal counts; keeps the configuration.

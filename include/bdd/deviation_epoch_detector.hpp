@@ -114,30 +114,13 @@ class deviation_epoch_detector {
 
   /// The verdict of the bank that has run longer; fail closed before configuration.
   deviation_verdict<Value> check() const noexcept {
-    const verdict<Value> v = engine_.check();
-    deviation_verdict<Value> out;
-    out.breach = v.breach;
-    out.statistic = v.statistic;
-    out.cell = v.u;
-    out.sign = -v.sign;
-    out.reference = v.u == no_cell ? traits::zero() : reference(v.u);
-    out.cells_kept = v.cells_kept;
-    out.samples = v.samples;
-    out.bound = v.bound;
-    out.threshold = v.threshold;
-    return out;
+    return detail::deviation_report(engine_.check(), engine_.primary_);
   }
   bool breached() const noexcept { return engine_.breached(); }
   deviation_epoch_alarm<Value> alarm() const noexcept {
     const epoch_alarm_record<Value> a = engine_.alarm();
     deviation_epoch_alarm<Value> out;
-    out.raised = a.raised;
-    out.sample = a.sample;
-    out.cell = a.u;
-    out.sign = -a.sign;
-    out.statistic = a.statistic;
-    out.threshold = a.threshold;
-    out.reference = a.raised ? reference(a.u) : traits::zero();
+    detail::deviation_record(out, a, engine_.primary_);
     out.window = a.window;
     out.bank = a.bank;
     return out;
