@@ -7,7 +7,7 @@ include(doctest)
 add_library(bdd_doctest_main OBJECT main.cpp)
 target_link_libraries(bdd_doctest_main PRIVATE doctest::doctest)
 target_compile_definitions(bdd_doctest_main PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
-set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp deviation_detector.cpp deviation_epoch_detector.cpp sample_distribution.cpp threshold.cpp window_table.cpp epoch_detector.cpp
+set(bdd_unit_sources $<TARGET_OBJECTS:bdd_doctest_main> fixed.cpp detector.cpp sample_distribution.cpp threshold.cpp window_table.cpp epoch_detector.cpp
                      fail_closed.cpp snapshot.cpp)
 # The run-time shapes against the compile-time ones: in the two layouts targets build (the default, and
 # ARMv6-M's below), not in the two mixed ones. It instantiates both detectors at three shapes in every
@@ -18,8 +18,11 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   set_source_files_properties(dynamic_extents.cpp PROPERTIES COMPILE_OPTIONS "-O1")
 endif()
 add_executable(bdd_tests ${bdd_unit_sources} ${bdd_dynamic_sources})
-# Calibration reads a detector through its public observers only, exact in every layout: built once.
-target_sources(bdd_tests PRIVATE calibration.cpp)
+# The deviation detectors against the tabular ones, in the two layouts targets build (this one and
+# ARMv6-M's below): they add no layout-dependent code of their own. Calibration reads a detector
+# through its observers only, exact in every layout, and the epoch twin runs the epoch detector's
+# own banks: each built once, here.
+target_sources(bdd_tests PRIVATE deviation_detector.cpp deviation_epoch_detector.cpp calibration.cpp)
 target_link_libraries(bdd_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
 target_compile_definitions(bdd_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
 doctest_discover_tests(bdd_tests TEST_PREFIX "unit: " PROPERTIES LABELS unit)
@@ -47,7 +50,7 @@ foreach(layout IN LISTS bdd_layouts)
   string(SUBSTRING ${layout} 1 1 fold_cap)
   set(suite bdd_tests_sums_returns${sums_returns}_fold_cap${fold_cap})
   if(layout STREQUAL "00")
-    add_executable(${suite} ${bdd_unit_sources} ${bdd_dynamic_sources})
+    add_executable(${suite} ${bdd_unit_sources} ${bdd_dynamic_sources} deviation_detector.cpp)
   else()
     add_executable(${suite} ${bdd_unit_sources})
   endif()

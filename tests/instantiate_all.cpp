@@ -17,7 +17,6 @@
   BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::detector<11, 3, V, T>))                                    \
   template class bdd::detector<bdd::dynamic_extent, bdd::dynamic_extent, V, T>;                  \
   BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::detector<bdd::dynamic_extent, bdd::dynamic_extent, V, T>)) \
-  template class bdd::deviation_detector<1, V, T>;                                               \
   template class bdd::deviation_detector<33, V, T>;                                              \
   template class bdd::deviation_detector<bdd::dynamic_extent, V, T>;                             \
   BDD_SNAPSHOT_OF(BDD_COMMA_JOIN(bdd::deviation_detector<33, V, T>))                             \
