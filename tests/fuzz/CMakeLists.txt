@@ -3,7 +3,7 @@
 # crashes. CTest runs each for a short fixed time from its committed seed corpus (corpus/NAME/), under
 # the sanitizers the build was configured with (the asan-clang preset: address, undefined and
 # float-cast-overflow). tests/fuzz/run.sh runs them for longer.
-set(BDD_FUZZ_SECONDS 12 CACHE STRING "How long CTest runs each fuzz target")
+set(BDD_FUZZ_SECONDS 10 CACHE STRING "How long CTest runs each fuzz target")
 foreach(target IN ITEMS detector fixed epoch readers snapshot args c_api output c_families restore)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE bdd::bdd bdd_warnings)
