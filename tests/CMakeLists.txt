@@ -157,13 +157,6 @@ foreach(header IN LISTS public_headers)
                    -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror
                    -I${PROJECT_SOURCE_DIR}/include -x c++ ${PROJECT_SOURCE_DIR}/include/${header})
   set_tests_properties("freestanding: ${header}" PROPERTIES LABELS freestanding)
-  # A part of a header (its definitions, included once at its end) refuses to be included alone,
-  # naming the header to include instead.
-  file(STRINGS ${PROJECT_SOURCE_DIR}/include/${header} part_of REGEX "^#error \"bdd/.* is part of bdd/")
-  if(part_of)
-    string(REGEX REPLACE ".* is part of (bdd/[^:]+):.*" "\\1" parent "${part_of}")
-    set_tests_properties("freestanding: ${header}" PROPERTIES PASS_REGULAR_EXPRESSION "is part of ${parent}: include that")
-  endif()
 endforeach()
 add_test(NAME "freestanding: the includes of include/bdd form a DAG, and bdd/detector.hpp parses no epoch machinery"
          COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/include -P ${CMAKE_CURRENT_SOURCE_DIR}/check_include_graph.cmake)

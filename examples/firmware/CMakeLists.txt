@@ -94,12 +94,6 @@ foreach(h IN LISTS bdd_headers)
            COMMAND ${CMAKE_CXX_COMPILER} ${cpu_flags} -std=c++17 -ffreestanding -fno-exceptions -fno-rtti -fsyntax-only
                    -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror
                    -I${CMAKE_CURRENT_SOURCE_DIR}/../../include -x c++ ${h})
-  # A part of a header (bdd/detail/ definitions it includes at its end) refuses to compile alone.
-  file(STRINGS ${h} part_of REGEX "^#error \"bdd/.* is part of bdd/")
-  if(part_of)
-    string(REGEX REPLACE ".* is part of (bdd/[^:]+):.*" "\\1" parent "${part_of}")
-    set_tests_properties("cross_header_${name}" PROPERTIES PASS_REGULAR_EXPRESSION "is part of ${parent}: include that")
-  endif()
 endforeach()
 
 add_test(NAME firmware_size_report

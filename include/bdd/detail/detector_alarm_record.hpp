@@ -8,15 +8,11 @@
 #ifndef BDD_DETAIL_DETECTOR_ALARM_RECORD_HPP
 #define BDD_DETAIL_DETECTOR_ALARM_RECORD_HPP
 
-// Part of bdd/detector.hpp, which includes it once, at its end: it defines members declared there.
-#ifndef BDD_DETECTOR_HPP
-#error "bdd/detail/detector_alarm_record.hpp is part of bdd/detector.hpp: include that instead"
-#endif
-
 #include <cstddef>
 #include <cstdint>
 
 #include "bdd/config.hpp"
+#include "bdd/detail/detector_class.hpp"
 #include "bdd/verdict.hpp"
 
 BDD_NAMESPACE_BEGIN

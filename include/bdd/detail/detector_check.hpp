@@ -6,14 +6,10 @@
 #ifndef BDD_DETAIL_DETECTOR_CHECK_HPP
 #define BDD_DETAIL_DETECTOR_CHECK_HPP
 
-// Part of bdd/detector.hpp, which includes it once, at its end: it defines members declared there.
-#ifndef BDD_DETECTOR_HPP
-#error "bdd/detail/detector_check.hpp is part of bdd/detector.hpp: include that instead"
-#endif
-
 #include <cstddef>
 
 #include "bdd/config.hpp"
+#include "bdd/detail/detector_class.hpp"
 #include "bdd/verdict.hpp"
 
 BDD_NAMESPACE_BEGIN

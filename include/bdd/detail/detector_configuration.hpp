@@ -6,16 +6,12 @@
 #ifndef BDD_DETAIL_DETECTOR_CONFIGURATION_HPP
 #define BDD_DETAIL_DETECTOR_CONFIGURATION_HPP
 
-// Part of bdd/detector.hpp, which includes it once, at its end: it defines members declared there.
-#ifndef BDD_DETECTOR_HPP
-#error "bdd/detail/detector_configuration.hpp is part of bdd/detector.hpp: include that instead"
-#endif
-
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
 
 #include "bdd/config.hpp"
+#include "bdd/detail/detector_class.hpp"
 #include "bdd/detail/float_bits.hpp"
 #include "bdd/extents.hpp"
 #include "bdd/status.hpp"

@@ -5,16 +5,12 @@
 #ifndef BDD_DETAIL_DETECTOR_OBSERVERS_HPP
 #define BDD_DETAIL_DETECTOR_OBSERVERS_HPP
 
-// Part of bdd/detector.hpp, which includes it once, at its end: it defines members declared there.
-#ifndef BDD_DETECTOR_HPP
-#error "bdd/detail/detector_observers.hpp is part of bdd/detector.hpp: include that instead"
-#endif
-
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 
 #include "bdd/config.hpp"
+#include "bdd/detail/detector_class.hpp"
 
 BDD_NAMESPACE_BEGIN
 

@@ -21,15 +21,11 @@
 #ifndef BDD_DETAIL_DETECTOR_WARM_UP_END_HPP
 #define BDD_DETAIL_DETECTOR_WARM_UP_END_HPP
 
-// Part of bdd/detector.hpp, which includes it once, at its end: it defines members declared there.
-#ifndef BDD_DETECTOR_HPP
-#error "bdd/detail/detector_warm_up_end.hpp is part of bdd/detector.hpp: include that instead"
-#endif
-
 #include <cstddef>
 #include <cstdint>
 
 #include "bdd/config.hpp"
+#include "bdd/detail/detector_class.hpp"
 #include "bdd/status.hpp"
 #include "bdd/verdict.hpp"
 

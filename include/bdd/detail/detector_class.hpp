@@ -1,0 +1,460 @@
+// SPDX-License-Identifier: MIT
+// bdd/detail/detector_class.hpp -- the class bdd::detector (bdd/detector.hpp is the header to include):
+// its members, the per-sample path defined in place; the rest is defined by the parts under
+// bdd/detail/ that bdd/detector.hpp includes after it, each of which includes this file alone.
+// Algorithm 1 of the paper: the streaming Bellman Deviation Detector.
+//
+// For every observed transition (x, u, r, x') the detector adds the Bellman deviation
+//     d = Q-hat(x,u) - r - gamma * V-hat(x'),   V-hat(k) = max_u Q-hat(k,u)
+// to its cell: D[x][u] += d, T[x][u] += 1. check() is Algorithm 1 at the current t_c: cells with
+// T <= t_c / (2*States*Actions) are pruned, and a breach is declared iff the largest |D/T| of the
+// kept cells exceeds the security bound xi = (1 + gamma) * epsilon_bar.
+//
+// Cost: update() is O(1) -- no loop over cells, no division, no heap; check() is one pass over the
+// cells with no division on the decision path (one division reports the winning cell's mean).
+// State is a plain object the caller owns and places (static storage, stack, a linker section):
+// sizeof(detector) is fixed at compile time and nothing is allocated.
+#ifndef BDD_DETAIL_DETECTOR_CLASS_HPP
+#define BDD_DETAIL_DETECTOR_CLASS_HPP
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+#include "bdd/config.hpp"
+#include "bdd/detail/detector_bank.hpp"
+#include "bdd/detail/float_bits.hpp"
+#include "bdd/detail/table_entry.hpp"
+#include "bdd/extents.hpp"
+#include "bdd/numeric.hpp"
+#include "bdd/status.hpp"
+#include "bdd/threshold.hpp"
+#include "bdd/verdict.hpp"
+
+BDD_NAMESPACE_BEGIN
+
+namespace detail {
+struct detector_test_access;  // defined by the test suite only: starts counters near their limits
+struct detector_snapshot;     // detail/detector_snapshot.hpp: saves and restores the state below
+struct epoch_snapshot;        // detail/epoch_snapshot.hpp: the same for an epoch detector
+}  // namespace detail
+
+template <std::size_t States, std::size_t Actions, typename Value>
+class epoch_detector;
+template <std::size_t Cells, typename Value, typename Threshold>
+class deviation_detector;
+template <std::size_t Cells, typename Value>
+class deviation_epoch_detector;
+
+/// Threshold: paper_threshold<Value> (Algorithm 1, the default) or sequential_threshold<Value>
+/// (the anytime-valid test); see threshold.hpp. States and Actions: the shape, or both
+/// dynamic_extent for a shape given at run time with caller-owned storage (extents.hpp; the alias
+/// dynamic_detector below).
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold = paper_threshold<Value>>
+class detector : detail::extents<States, Actions, numeric_traits<Value>::max_visits>,
+                 detail::table_home<States == dynamic_extent, typename detail::raw_entry<Value>::type> {
+  using traits = numeric_traits<Value>;
+  using shape = detail::extents<States, Actions, numeric_traits<Value>::max_visits>;
+
+ public:
+  using value_type = Value;
+  using threshold_type = Threshold;
+  using threshold_options = typename Threshold::options;
+  using count_type = std::uint32_t;
+  using accumulator_type = typename traits::accumulator;
+  /// Whether the shape is given at run time (init()).
+  static constexpr bool dynamic = States == dynamic_extent;
+  static constexpr std::size_t states = States;  ///< dynamic_extent for a run-time shape
+  static constexpr std::size_t actions = Actions;
+  static constexpr std::size_t cells = dynamic ? dynamic_extent : States * Actions;
+  /// The shape, at compile time or as init() set it (0 before).
+  using shape::action_count;
+  using shape::cell_count;
+  using shape::state_count;
+  /// A cell's visit counter stops here (status::count_saturated); see numeric.hpp for why.
+  static constexpr count_type max_visits = traits::max_visits;
+
+  // (The shape asserts that t_c, the sum of every cell's visits, stays below 2^63: extents.hpp.)
+  /// Pruning factor: a cell is kept iff prune_factor() * T > t_c, i.e. T > t_c / (2*States*Actions)
+  /// exactly as Algorithm 1's PRUNE, in integers, so T == t_c / (2*States*Actions) is pruned.
+  using shape::prune_factor;
+  /// The largest t_c a detector can reach: every cell at max_visits. A min_samples beyond it would
+  /// leave the latch unable to ever test, so configure refuses it (status::bad_min_samples).
+  /// Both are static constexpr for a compile-time shape; for a run-time one, as init() set it.
+  using shape::max_samples;
+
+  /// The bytes of caller storage a run-time detector of this shape needs (0 for a shape it does not
+  /// take); see extents.hpp. The storage holds the cells, the warm-up bits and, unless the detector
+  /// borrows them (table_storage::borrowed), Q-hat and gamma * V-hat.
+  template <bool D = dynamic, typename = std::enable_if_t<D>>
+  static constexpr std::size_t storage_bytes(std::size_t n_states, std::size_t n_actions,
+                                             table_storage tables = table_storage::in_buffer) noexcept;
+  /// Gives a run-time detector its shape and storage: `bytes` at `storage` (at least
+  /// storage_bytes(states, actions, tables), aligned to storage_alignment), which it clears. The
+  /// detector is then unconfigured, its refusal counts zero. A refusal changes nothing.
+  template <bool D = dynamic, typename = std::enable_if_t<D>>
+  storage_status init(std::size_t n_states, std::size_t n_actions, void* storage, std::size_t bytes,
+                      table_storage tables = table_storage::in_buffer) noexcept;
+  /// Whether the detector reads Q-hat and gamma * V-hat where the caller keeps them (a run-time shape
+  /// initialised with table_storage::borrowed).
+  bool borrows_tables() const noexcept;
+
+  /// Not configured: every update() is refused with status::not_configured until configure().
+  constexpr detector() noexcept = default;
+
+  /// A caller's Q-hat: `const T (&)[States][Actions]`, or for a run-time shape `const T*` to
+  /// state_count() * action_count() entries, row-major; gamma * V-hat likewise, one entry a state.
+  template <typename T>
+  using matrix = detail::matrix_arg<States, Actions, T>;
+  template <typename T>
+  using vector = detail::vector_arg<States, T>;
+
+  /// Configures from Q-hat, gamma and epsilon_bar in Value arithmetic: gamma * V-hat and
+  /// xi = epsilon_bar + gamma * epsilon_bar round once per product in Value (see fixed.hpp).
+  /// A refused configuration leaves an unconfigured detector; configuration() says why.
+  template <bool D = dynamic, typename = std::enable_if_t<!D>>
+  detector(matrix<Value> q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
+           const threshold_options& options = {}) noexcept;
+
+  /// Builds a detector of any Value type from double-precision Q-hat, gamma and epsilon_bar:
+  /// V-hat, gamma * V-hat and xi = (1 + gamma) * epsilon_bar are computed in double and each
+  /// rounded once to Value. Prefer this for fixed point: rounding gamma first costs precision
+  /// (0.4 in Q16.16 is off by 6e-6, and that error is multiplied by V-hat).
+  template <bool D = dynamic, typename = std::enable_if_t<!D>>
+  static detector from_double(matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples = 0,
+                              const threshold_options& options = {}) noexcept;
+
+  /// (Re)configures and resets. Validates everything before writing: a refused call returns the
+  /// reason and changes nothing. The threshold options are checked too (bad_threshold_options).
+  ///   gamma:        in [0, 1]                       else status::bad_gamma
+  ///   epsilon_bar:  >= 0, and xi at most numeric_traits<Value>::largest_threshold() (half the
+  ///                 largest accepted reward: some sample can always exceed it)
+  ///                                                 else status::bad_epsilon_bar
+  ///   Q-hat:        every entry accepted by Value (numeric.hpp; then so is every gamma * V-hat)
+  ///                                                 else status::bad_q_table
+  ///   min_samples:  at most max_samples()            else status::bad_min_samples
+  /// min_samples: the latched alarm (breached()) starts testing once t_c reaches it.
+  /// A run-time shape before init() refuses with not_configured, a null table with bad_q_table.
+  status configure(matrix<Value> q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples = 0,
+                   const threshold_options& options = {}) noexcept;
+
+  /// As from_double(), on an existing object (firmware: configure a detector in static storage).
+  status configure_from_double(matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples = 0,
+                               const threshold_options& options = {}) noexcept;
+
+  /// Configures from tables already rounded to Value -- Q-hat, gamma * V-hat(x) for every state and
+  /// the bound xi = (1 + gamma) * epsilon_bar -- as `bdd-sim train` exports them: the very detector
+  /// configure_from_double() gives from the same Q-hat, gamma and epsilon_bar, with no double
+  /// arithmetic in paper mode (the sequential threshold computes its radius table in double, once).
+  /// Validated as configure() (bad_q_table, bad_epsilon_bar, bad_min_samples); a refusal changes
+  /// nothing. A detector that borrows its tables (table_storage::borrowed) keeps these very tables
+  /// and reads them in place from now on (for fixed point, only configure_from_raw's raw tables: a
+  /// fixed-point Value's are then bad_q_table).
+  status configure_from_tables(matrix<Value> q_hat, vector<Value> discounted_value, Value bound,
+                               std::uint64_t min_samples = 0, const threshold_options& options = {}) noexcept;
+  /// The same from the raw values of a fixed-point Value (the exported header's q_hat_q16_16,
+  /// discounted_value_q16_16 and bound_q16_16 for bdd::q16_16), read in place: no copy on the stack.
+  template <typename Raw, typename V = Value, typename = std::enable_if_t<is_fixed_v<V>>>
+  status configure_from_raw(matrix<Raw> q_hat, vector<Raw> discounted_value, Raw bound, std::uint64_t min_samples = 0,
+                            const threshold_options& options = {}) noexcept;
+
+  /// Accumulates one transition. Tests, in this order: x, u, x_next, r (finite and in range), the
+  /// cell's visit counter (an unconfigured detector refuses an otherwise valid sample there, with
+  /// status::not_configured). A refused sample changes no table, counter or alarm; only the count of
+  /// refusals for its reason goes up (saturating).
+  status update(std::size_t x, std::size_t u, Value r, std::size_t x_next) noexcept {
+    if (BDD_UNLIKELY(x >= state_count())) return reject(status::bad_state);
+    if (BDD_UNLIKELY(u >= action_count())) return reject(status::bad_action);
+    if (BDD_UNLIKELY(x_next >= state_count())) return reject(status::bad_next_state);
+    if (BDD_UNLIKELY(!traits::accepts(r))) return reject(traits::classify_rejected(r));
+    const std::size_t i = x * action_count() + u;
+    if constexpr (bank_type::cap_folded) {
+      // Below the trigger (detail/sample_clock.hpp) no cell can be full and the latch does not test: the sum,
+      // the visit and t_c are all this sample does.
+      if (BDD_UNLIKELY(bank_.clock.count_sample())) return update_in_full(i, r, x_next);
+      add_to_cell(bank_, i, r, x_next);
+      return status::ok;
+    } else {
+      // Every sample tests its cell's cap (sequential mode tests the latch from its first sample on:
+      // no accumulation path to shorten; ARMv6-M, BDD_FOLD_CAP_INTO_T_C).
+      if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) return reject_full_cell();
+      if (bank_.clock.count_sample()) {
+        if (BDD_UNLIKELY(bank_.clock.before_armed())) return add_and_end_warm_up(i, r, x_next);
+        add_to_cell(bank_, i, r, x_next);
+        return test_cell(bank_, i);
+      }
+      add_to_cell(bank_, i, r, x_next);
+      return status::ok;
+    }
+  }
+
+  /// Algorithm 1 at the current t_c.
+  verdict<Value> check() const noexcept { return check_bank(bank_); }
+
+  /// The latched alarm: true once check() would have declared a breach at some t_c >= min_samples.
+  ///
+  /// Why testing only the updated cell is enough: between two visits of a cell its mean D/T does
+  /// not change, while the pruning boundary t_c / (2*States*Actions) only rises, so a cell can go
+  /// from kept to pruned between visits but never from pruned to kept. Hence if check() at time t
+  /// finds cell k kept with |mean| > xi, then at k's last visit t_k <= t it had the same mean and was
+  /// kept too (2SA*T_k > t >= t_k), and the test after that update fired. The one exception is a
+  /// last visit before the warm-up ended (t_k < min_samples <= t), which the test at t_c =
+  /// min_samples must cover: it decides for every cell, not only the updated one.
+  ///
+  /// That test is spread over the warm-up's last cells + 1 samples, so that no call scans the table,
+  /// and fires exactly when check() at t_c = min_samples would, on check()'s cell (the argument:
+  /// detail/detector_warm_up_end.hpp; tests/detector.cpp checks it, and the record, on random streams).
+  ///
+  /// In sequential mode the argument is simpler still: no cell is ever pruned, and a cell's
+  /// statistic and threshold (which depends on T only) are constant between its visits.
+  ///
+  /// Fail closed: true too while the detector is not configured (never configured, zero-initialised
+  /// in .bss, or its configuration refused), so that a caller polling breached() is never told all is
+  /// well by a monitor that watches nothing. alarm() reports the latch alone (raised false before
+  /// configuration), and configured() tells the two apart.
+  bool breached() const noexcept { return bank_.alarm.raised || visit_limit_ == 0; }
+  /// What the latch recorded. O(1) (one division forms the mean), except in the first 2 * cells
+  /// samples at most after an alarm raised by the warm-up's end, while its record is being
+  /// completed: then O(cells) (one pass over the bits).
+  alarm_record<Value> alarm() const noexcept { return recorded_alarm(bank_); }
+  const Threshold& threshold_policy() const noexcept { return bank_.threshold; }
+
+  /// Clears D, T, t_c, the alarm and the refusal counts; keeps the configuration.
+  void reset() noexcept {
+    restart(bank_);
+    for (std::size_t s = 0; s < refusal_counters; ++s) rejections_[s] = 0;
+  }
+
+  // ---- observers (the longer ones defined in detail/detector_observers.hpp) ----------------------
+  /// ok once configured; before, not_configured, or why the last configure was refused.
+  status configuration() const noexcept;
+  bool configured() const noexcept { return visit_limit_ != 0; }
+  std::uint64_t samples() const noexcept { return bank_.samples(); }
+  std::uint64_t min_samples() const noexcept { return min_samples_; }
+  Value bound() const noexcept { return bound_; }
+  /// Q-hat(x,u) as stored (rounded to Value); 0 for an index out of range (or no table yet: a
+  /// detector that borrows its tables before its first configuration).
+  Value q_hat(std::size_t x, std::size_t u) const noexcept;
+  /// gamma * V-hat(x) as stored; 0 for an index out of range (or no table yet).
+  Value discounted_value(std::size_t x) const noexcept;
+  /// T of the cell; 0 for a bad index.
+  count_type visits(std::size_t x, std::size_t u) const noexcept;
+  /// D/T rounded to Value; NaN (the NaN marker for fixed) for an unvisited cell or a bad index.
+  Value mean(std::size_t x, std::size_t u) const noexcept { return mean_in(bank_, x, u); }
+  /// D as a double (exact for fixed while |raw| < 2^53); NaN for a bad index.
+  double sum_as_double(std::size_t x, std::size_t u) const noexcept;
+  /// Whether Algorithm 1 would prune the cell now (true for a bad index: it is not tested).
+  bool pruned(std::size_t x, std::size_t u) const noexcept;
+  /// The refused samples of one reason (saturating), and of all.
+  std::uint32_t rejections(status reason) const noexcept;
+  std::uint64_t rejected() const noexcept;
+
+ private:
+  friend struct detail::detector_test_access;
+  friend struct detail::detector_snapshot;
+  friend struct detail::epoch_snapshot;
+  template <std::size_t, std::size_t, typename>
+  friend class epoch_detector;
+  template <std::size_t, typename, typename>
+  friend class deviation_detector;  // deviation_detector.hpp: this detector over one state, fed r = d
+  template <std::size_t, typename>
+  friend class deviation_epoch_detector;  // its epoch twin configures this one as the epoch detector's primary
+
+  using bank_type = detail::detector_bank<cells, Value, Threshold>;
+  static constexpr std::uint64_t never = bank_type::never;
+  // A table entry: Value in a compile-time shape's arrays, Value's raw representation in a run-time
+  // shape's (detail::raw_entry).
+  using entry_traits = std::conditional_t<dynamic, detail::raw_entry<Value>, detail::raw_entry<Value, false>>;
+  using entry_type = typename entry_traits::type;
+  using lent_tables = detail::lent_tables<entry_type>;
+
+  // A cell, its D and its T: the alarm's record is described from these.
+  using candidate = detail::cell_evidence<accumulator_type>;
+  static_assert(dynamic || cells <= 0xFFFFFFFFu, "a cell index fits 32 bits");
+  static constexpr std::size_t bit_words = dynamic ? dynamic_extent : (detail::extent_or(cells, 0) + 31) / 32;
+  using warm_up_end = detail::warm_up_end_state<bit_words, accumulator_type>;
+
+  // D[i] += d, T[i] += 1: the one copy of the per-sample sum, for every path and both of the epoch
+  // detector's banks. Inputs are validated, and t_c counted, by the caller.
+  void add_to_cell(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
+    traits::accumulate(b.sums[i], q_entry(i), r, discounted_entry(x_next));
+    ++b.visits[i];
+  }
+  // A sample counted at or past the trigger (paper mode, the cap folded): its cell's cap, then the
+  // rest. visit_limit_ is max_visits once configured and 0 before, so the one comparison refuses
+  // both a full counter and an unconfigured detector (whose trigger is 1: every sample comes here).
+  status update_in_full(std::size_t i, Value r, std::size_t x_next) noexcept {
+    // This path reads t_c and the cell's count again and forms the cell's addresses afresh, so that
+    // the accumulation path neither keeps them in registers for it nor hoists the count's load out
+    // of it: there GCC then adds to t_c and the count in memory (x86-64; no-ops elsewhere).
+    BDD_RELOAD(bank_.clock.past_trigger);
+    BDD_OPAQUE(i);
+    if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) {
+      bank_.clock.uncount_sample();  // a refused sample changes nothing
+      return reject_full_cell();
+    }
+    // Decided before the sum, which the cold path does itself: the armed path is the sum and its
+    // test alone (x86-64: 2 instructions fewer than deciding after it).
+    if (BDD_UNLIKELY(bank_.clock.before_armed())) return add_and_end_warm_up(i, r, x_next);
+    add_to_cell(bank_, i, r, x_next);
+    return test_cell(bank_, i);
+  }
+  BDD_COLD status add_and_end_warm_up(std::size_t i, Value r, std::size_t x_next) noexcept {
+    const accumulator_type before = bank_.sums[i];
+    add_to_cell(bank_, i, r, x_next);
+    return end_warm_up(i, before);
+  }
+  // The epoch detector's second bank: a sample already validated, whose cell cannot be full there
+  // (W <= max_visits / 2). Its latch tests from the first sample (no warm-up), so testing the
+  // updated cell is the whole test.
+  void add_and_count(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
+    add_to_cell(b, i, r, x_next);
+    if (b.clock.count_sample()) (void)test_cell(b, i);
+  }
+  // ---- the latch's schedule (defined in detail/detector_warm_up_end.hpp) -------------------------
+  // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
+  void restart(bank_type& b) noexcept;
+  // The t_c of the latch's first test: max(min_samples, 1).
+  std::uint64_t first_test_at() const noexcept;
+  // The first t_c of the warm-up's end, the last cells + 1 samples up to `at` = first_test_at().
+  std::uint64_t scan_from(std::uint64_t at) const noexcept;
+  // Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot).
+  void resume(bank_type& b, std::uint64_t t_c) noexcept;
+  // D/T of a cell of bank b (detail/detector_observers.hpp).
+  Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept;
+  // D of cell i. Floating cells store D; fixed-point cells store, by default, the sum of the returns
+  // and D is formed here, exactly (numeric.hpp and BDD_FIXED_SUMS_RETURNS in config.hpp say why).
+  accumulator_type deviation(const bank_type& b, std::size_t i) const noexcept {
+    return traits::deviation(b.sums[i], b.visits[i], q_entry(i));
+  }
+  // Algorithm 1 at the bank's t_c (defined in detail/detector_check.hpp).
+  verdict<Value> check_bank(const bank_type& b) const noexcept;
+
+  // ---- configuration and storage (defined in detail/detector_configuration.hpp) ------------------
+  // Records the outcome of a configure call (configuration() reads it).
+  status record(status s) noexcept;
+  // The validation and writing every configure path shares, Q-hat as entry(k, j) row-major (an
+  // array's rows, or a run-time shape's pointer); `accept` is the policy check beyond its own
+  // configure() (detail::any_threshold), `lent` the caller's tables a detector that borrows them keeps.
+  using any_threshold = detail::any_threshold;
+  template <typename Entry, typename Accept = any_threshold>
+  status configure_in_value_arithmetic(Entry q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples,
+                                       const threshold_options& options, Accept accept = {}) noexcept;
+  template <typename Entry, typename Accept = any_threshold>
+  status configure_in_double(Entry q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples,
+                             const threshold_options& options, Accept accept = {}) noexcept;
+  template <typename Entry, typename Discounted, typename Accept = any_threshold>
+  status configure_in_tables(Entry q_hat, Discounted discounted_value, Value xi, std::uint64_t min_samples,
+                             const threshold_options& options, Accept accept = {}, lent_tables lent = {}) noexcept;
+  void finish_configuration(Value xi, std::uint64_t min_samples, const Threshold& threshold) noexcept;
+  void unconfigure() noexcept;
+  template <typename... Tables>
+  status unreadable(const Tables&... tables) const noexcept;
+  template <typename Q, typename V>
+  static lent_tables borrowable(const Q& q_hat, const V& discounted_value) noexcept;
+  static constexpr void lay_out(detail::storage_layout& layout, std::size_t n_states, std::size_t n_actions,
+                                table_storage tables, detector* d, bank_type* bank) noexcept;
+  static constexpr void lay_out_bank(detail::storage_layout& layout, std::size_t n, bank_type* bank) noexcept;
+  entry_type* writable_q_hat() noexcept;
+  entry_type* writable_discounted_value() noexcept;
+  void read_in_place(const lent_tables& lent) noexcept;
+  bool has_tables() const noexcept;
+
+  // A caller's Q-hat as entry(k, j); V-hat(k) = max_j Q-hat(k, j).
+  template <typename Table>
+  auto entries(const Table& q_hat) const noexcept;
+  template <typename Entry>
+  constexpr auto row_max(Entry q_hat, std::size_t k) const noexcept;
+  // The tables' entries as Value (a run-time shape's hold the raw representation).
+  Value q_entry(std::size_t i) const noexcept { return entry_traits::value(q_hat_[i]); }
+  Value discounted_entry(std::size_t k) const noexcept { return entry_traits::value(discounted_value_[k]); }
+  static constexpr entry_type as_entry(Value v) noexcept { return entry_traits::entry(v); }
+  constexpr bool in_range(std::size_t x, std::size_t u) const noexcept {
+    return x < state_count() && u < action_count();
+  }
+  static constexpr bool usable_threshold(Value xi) noexcept {
+    return traits::accepts(xi) && !(xi < traits::zero()) && !(traits::largest_threshold() < xi);
+  }
+  bool kept(const bank_type& b, std::size_t i) const noexcept {
+    return Threshold::kept(b.visits[i], b.samples(), prune_factor());
+  }
+  // |sum / visits| > |D_j / T_j|, exactly (detail/detector_check.hpp).
+  bool larger_mean(const bank_type& b, const accumulator_type& sum, count_type visits, std::size_t j,
+                   const accumulator_type& cached_d_j) const noexcept;
+
+  // The O(1) latch: only the cell just updated can have newly crossed the bound. Returns
+  // status::ok from the end of every path, so that the cold alarm call is a tail call.
+  status test_cell(bank_type& b, std::size_t i) noexcept {
+    if (kept(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_)) return raise_alarm(b, i);
+    return status::ok;
+  }
+  BDD_COLD status raise_alarm(bank_type& b, std::size_t i) noexcept {
+    b.alarm.raised = true;
+    b.alarm.sample = b.samples();
+    latch_crossing(b.alarm, b, {deviation(b, i), static_cast<std::uint32_t>(i), b.visits[i]});
+    b.clock.set(b.samples(), never, never, visit_limit_);
+    return status::ok;
+  }
+  // The record from the crossing cell's D and T: its sign and threshold now, the rest (a division)
+  // when the record is read (latched_alarm).
+  template <typename Record>
+  void latch_crossing(detail::latched_alarm<Record, accumulator_type>& a, const bank_type& b,
+                      const candidate& c) const noexcept {
+    a.sign = traits::sign(c.deviation);
+    a.threshold = b.threshold.threshold(c.visits, bound_);
+    a.crossing.copy_from(c);
+  }
+  // ---- the record read (defined in detail/detector_alarm_record.hpp) ----------------------------
+  template <typename Record>
+  Record completed(const detail::latched_alarm<Record, accumulator_type>& latched) const noexcept;
+  template <typename Record>
+  void name_cell(Record& a, const candidate& c) const noexcept;
+  alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept;
+
+  // ---- the warm-up's end (defined in detail/detector_warm_up_end.hpp) ---------------------------
+  // A sample counted from scan_from to latch_from, or one while an alarm raised at latch_from has
+  // its record completed; its cell i is updated, `before` is its sum before. At most two cell
+  // evaluations or two comparisons with the record's leader a call; no loop.
+  BDD_COLD status end_warm_up(std::size_t i, accumulator_type before) noexcept;
+  bool completing() const noexcept;
+  bool flagged(std::size_t i) const noexcept;
+  void set_flag(std::size_t i, bool breaching) noexcept;
+  void evaluate(std::size_t i) noexcept;
+  static void nominate(candidate& leader, const candidate& c) noexcept;
+  candidate cell_now(std::size_t i) const noexcept;
+  void nominate_and_clear(std::size_t i) noexcept;
+  void clear_warm_up_end() noexcept;
+  std::size_t bit_word_count() const noexcept { return (cell_count() + 31) / 32; }
+  void rebuild_warm_up_end(std::uint64_t t_c) noexcept;
+  // Out of line, it reads visit_limit_ again itself: the sample path then needs the limit only for
+  // its comparison, which takes it straight from memory (x86-64: one instruction fewer).
+  BDD_COLD status reject_full_cell() noexcept {
+    return reject(visit_limit_ == 0 ? status::not_configured : status::count_saturated);
+  }
+  BDD_COLD status reject(status reason) noexcept {
+    std::uint32_t& n = rejections_[static_cast<std::size_t>(reason)];
+    if (n != std::numeric_limits<std::uint32_t>::max()) ++n;
+    return reason;
+  }
+
+  // Hot data first: on ARMv6-M a load reaches only 124 bytes past its base register without help.
+  count_type visit_limit_ = 0;  // max_visits once configured, 0 before: one comparison refuses both
+  bank_type bank_{};
+  detail::table<cells, entry_type, true> q_hat_{};  // (run-time shape: read-only, they may be the caller's)
+  detail::table<States, entry_type, true> discounted_value_{};
+  Value bound_{};
+  std::uint64_t min_samples_ = 0;
+  std::uint32_t rejections_[refusal_counters]{};
+  status refusal_ = status::ok;  // why the last configure of an unconfigured detector was refused
+  warm_up_end end_{};
+};
+
+/// A detector whose shape is given at run time, on caller-owned storage (extents.hpp): init(), then
+/// configure as any detector, with Q-hat as a row-major pointer.
+template <typename Value, typename Threshold = paper_threshold<Value>>
+using dynamic_detector = detector<dynamic_extent, dynamic_extent, Value, Threshold>;
+
+BDD_NAMESPACE_END
+
+#endif  // BDD_DETAIL_DETECTOR_CLASS_HPP
