@@ -34,7 +34,10 @@ build_and_test() {  # 0: every suite passed; 1: some suite (or a compile-time te
       grep -q "static assertion failed\|static_assert" "$work/build.log" && return 1
       return 2
     fi
-    timeout 300 "$work/build/tests/$s" >"$work/test.log" 2>&1 || return 1
+    # A mutant that loops forever is caught by a limit of CPU seconds, not of wall time: on a loaded
+    # machine (mutate.sh run at low priority beside other work) a wall-clock limit would kill a slow
+    # but passing suite and count its mutant as caught.
+    (ulimit -t 300 && exec "$work/build/tests/$s") >"$work/test.log" 2>&1 || return 1
   done
   return 0
 }
