@@ -3,12 +3,16 @@
 # tests/check_warnings.sh SOURCE_DIR: compiles tests/instantiate_all.cpp with -Wall -Wextra -Wpedantic
 # -Wconversion -Wsign-conversion -Wshadow -Werror by g++ and clang++ for the host, by
 # arm-none-eabi-g++ and by clang++ --target=... (on the arm-none-eabi headers) for the Cortex-M4F and
-# the Cortex-M0+, at -O2 (some warnings need the optimiser). Fails if any compiler is missing.
+# the Cortex-M0+, and by riscv64-unknown-elf-g++ for RV32IMAC. GCC compiles at -O2 (some of its
+# warnings come from the optimiser); clang's warnings all come from its front end, which instantiates
+# every template it is asked for, so clang stops after it (-fsyntax-only: a second, not 14). Fails if
+# any compiler is missing.
 set -euo pipefail
 src="$1"
 tu="$src/tests/instantiate_all.cpp"
 warn=(-std=c++17 -Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow -Werror -Wno-psabi -O2
       "-I$src/include" -c -o /dev/null)
+clang_only=(-fsyntax-only)
 free=(-ffreestanding -fno-exceptions -fno-rtti)
 m4=(-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16)
 m0=(-mcpu=cortex-m0plus -mthumb)
@@ -24,14 +28,14 @@ run() {
   "$@"
 }
 run g++ "${warn[@]}" "$tu"
-run clang++ "${warn[@]}" "$tu"
+run clang++ "${warn[@]}" "${clang_only[@]}" "$tu"
 run arm-none-eabi-g++ "${warn[@]}" "${free[@]}" "${m4[@]}" "$tu"
 run arm-none-eabi-g++ "${warn[@]}" "${free[@]}" "${m0[@]}" "$tu"
 # shellcheck disable=SC2046
-run clang++ "${warn[@]}" "${free[@]}" --target=thumbv7em-none-eabihf -mcpu=cortex-m4 -mfloat-abi=hard \
+run clang++ "${warn[@]}" "${clang_only[@]}" "${free[@]}" --target=thumbv7em-none-eabihf -mcpu=cortex-m4 -mfloat-abi=hard \
   $(arm_headers "${m4[@]}") "$tu"
 # shellcheck disable=SC2046
-run clang++ "${warn[@]}" "${free[@]}" --target=thumbv6m-none-eabi -mcpu=cortex-m0plus $(arm_headers "${m0[@]}") "$tu"
+run clang++ "${warn[@]}" "${clang_only[@]}" "${free[@]}" --target=thumbv6m-none-eabi -mcpu=cortex-m0plus $(arm_headers "${m0[@]}") "$tu"
 # RV32IMAC: Debian ships no libstdc++ for riscv64-unknown-elf; as toolchain/riscv-rv32imac.cmake does,
 # the four C++ headers bdd needs come from the arm-none-eabi copy
 version=$(arm-none-eabi-g++ -dumpversion)
