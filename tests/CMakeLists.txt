@@ -272,6 +272,18 @@ foreach(target arm-cortex-m4f arm-cortex-m0plus riscv-rv32imac)
                        LABELS firmware)
 endforeach()
 
+# A user's own C project on RV32 with the toolchain file's QEMU virt option: printf over semihosting,
+# the virt memory map, an exit that ends QEMU with main's status, the C interface from bdd::c.
+find_program(BDD_QEMU_RISCV32_FOR_TESTS qemu-system-riscv32)
+add_test(NAME "consumer: a C project of its own on RV32 under QEMU virt (printf, exit status, bdd::c)"
+         COMMAND ${CMAKE_COMMAND} -DMODE=add_subdirectory -DBDD_SOURCE=${PROJECT_SOURCE_DIR}
+                 -DTOOLCHAIN=${PROJECT_SOURCE_DIR}/toolchain/riscv-rv32imac.cmake -DCONFIG=-DBDD_RISCV_QEMU_VIRT=ON
+                 -DCC=riscv64-unknown-elf-gcc -DGENERATOR=${CMAKE_GENERATOR}
+                 "-DRUNNER=${BDD_QEMU_RISCV32_FOR_TESTS};-M;virt;-nographic;-bios;none;-semihosting-config;enable=on,target=native;-kernel"
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/c-consumer-rv32-virt -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/c/run.cmake)
+set_tests_properties("consumer: a C project of its own on RV32 under QEMU virt (printf, exit status, bdd::c)"
+                     PROPERTIES LABELS firmware)
+
 # The root configures without doctest (tests off, with a message) and cross-builds with a toolchain file.
 foreach(mode no-doctest cross)
   add_test(NAME "consumer: the repository root, ${mode}"

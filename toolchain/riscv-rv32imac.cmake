@@ -56,11 +56,30 @@ if(BDD_RISCV_LINK_CXX_WITH_C)
       "${CMAKE_C_COMPILER} <FLAGS> <CMAKE_CXX_LINK_FLAGS> <LINK_FLAGS> <OBJECTS> -o <TARGET> <LINK_LIBRARIES>")
 endif()
 
+# A program for QEMU's virt machine, run as
+#   qemu-system-riscv32 -M virt -nographic -bios none -semihosting-config enable=on,target=native -kernel FILE
+# (-DBDD_RISCV_QEMU_VIRT=ON): picolibc over semihosting, so printf writes to QEMU's console and the
+# status main returns (or exit's) becomes QEMU's own exit status (its crt0-semihost, which calls exit
+# after main; the default crt0 spins after main, so QEMU never ends), and picolibc's linker script on
+# virt's DRAM at 0x80000000: the first 4 MiB for code and constants, the next 4 MiB for data, bss,
+# heap and the stack at its top -- toolchain/riscv/virt.ld's map. Off by default: a board's project
+# brings its own startup and linker script.
+option(BDD_RISCV_QEMU_VIRT "Link programs for QEMU's RV32 virt machine: picolibc semihosting, its crt0 and memory map" OFF)
+set(BDD_RISCV_VIRT_LINK_FLAGS "")
+if(BDD_RISCV_QEMU_VIRT)
+  if(BDD_RISCV_C_LIBRARY_FLAGS STREQUAL "")
+    message(FATAL_ERROR "BDD_RISCV_QEMU_VIRT needs picolibc (Debian: picolibc-riscv64-unknown-elf), which "
+                        "${CMAKE_C_COMPILER} does not find")
+  endif()
+  set(BDD_RISCV_VIRT_LINK_FLAGS
+      "--oslib=semihost --crt0=semihost -T picolibc.ld -Wl,--defsym=__flash=0x80000000 -Wl,--defsym=__flash_size=0x400000 -Wl,--defsym=__ram=0x80400000 -Wl,--defsym=__ram_size=0x400000")
+endif()
+
 set(CMAKE_C_FLAGS_INIT "${BDD_CPU_FLAGS} ${BDD_RISCV_C_LIBRARY_FLAGS} -ffunction-sections -fdata-sections")
 set(CMAKE_CXX_FLAGS_INIT
     "${BDD_CPU_FLAGS} ${BDD_RISCV_C_LIBRARY_FLAGS} ${BDD_RISCV_CXX_HEADERS} -ffunction-sections -fdata-sections")
 set(CMAKE_ASM_FLAGS_INIT "${BDD_CPU_FLAGS}")
-set(CMAKE_EXE_LINKER_FLAGS_INIT "${BDD_CPU_FLAGS} -Wl,--gc-sections")
+set(CMAKE_EXE_LINKER_FLAGS_INIT "${BDD_CPU_FLAGS} -Wl,--gc-sections ${BDD_RISCV_VIRT_LINK_FLAGS}")
 
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
 set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)

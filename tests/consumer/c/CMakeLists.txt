@@ -15,3 +15,8 @@ add_executable(c_consumer main.c)
 set_target_properties(c_consumer PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_compile_options(c_consumer PRIVATE -Wall -Wextra -Wpedantic -Werror)
 target_link_libraries(c_consumer PRIVATE bdd::c)
+# The same program returning 5: a run under an emulator must hand that status on.
+add_executable(c_consumer_status main.c)
+set_target_properties(c_consumer_status PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_definitions(c_consumer_status PRIVATE CONSUMER_EXIT_STATUS=5)
+target_link_libraries(c_consumer_status PRIVATE bdd::c)

@@ -16,5 +16,9 @@ int main(void) {
   }
   printf("bdd %s (%d.%d.%d) breach=%d\n", BDD_VERSION_STRING, BDD_VERSION_MAJOR, BDD_VERSION_MINOR,
          BDD_VERSION_PATCH, bdd_q16_paper_breached(d) ? 1 : 0);
+#ifdef CONSUMER_EXIT_STATUS
+  return CONSUMER_EXIT_STATUS; /* a test that an emulator hands the exit status on */
+#else
   return bdd_q16_paper_breached(d) ? 0 : 1;
+#endif
 }
