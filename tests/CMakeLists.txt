@@ -221,10 +221,13 @@ else()
   message(WARNING "meson not found (toolchain/install-deps.sh installs it): the Meson test is off")
 endif()
 # The packaging files name the release's version
-add_test(NAME "lint: meson.build names the project's version"
-         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_packaging.cmake)
-set_tests_properties("lint: meson.build names the project's version" PROPERTIES LABELS lint)
+# PlatformIO, Zephyr, vcpkg and Conan are not installable here: their manifests are parsed and their
+# builds emulated from the tools' rules (tests/check_packages.py says how far); meson is the real one.
+add_test(NAME "consumer: the package manifests (meson, PlatformIO, Zephyr, vcpkg, Conan) name the version and build"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_packages.py ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION}
+                 ${CMAKE_CURRENT_BINARY_DIR}/packages ${CMAKE_COMMAND} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
+set_tests_properties("consumer: the package manifests (meson, PlatformIO, Zephyr, vcpkg, Conan) name the version and build"
+                     PROPERTIES LABELS consumer COST 30)
 
 # ---- CMake consumers: find_package from an install prefix, add_subdirectory, FetchContent ----------
 foreach(mode find_package add_subdirectory fetchcontent)

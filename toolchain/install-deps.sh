@@ -7,7 +7,7 @@
 #                                        sanitizer runtimes and libFuzzer (the asan-clang preset)
 set -euo pipefail
 
-packages=(cmake ninja-build g++ doctest-dev libbenchmark-dev valgrind clang-format clang-tidy cppcheck parallel meson pkgconf)
+packages=(cmake ninja-build g++ doctest-dev libbenchmark-dev valgrind clang-format clang-tidy cppcheck parallel meson pkgconf python3 python3-yaml)
 if [[ "${1:-}" == "cross" ]]; then
   packages+=(gcc-arm-none-eabi libnewlib-dev libnewlib-arm-none-eabi libstdc++-arm-none-eabi-dev
              libstdc++-arm-none-eabi-newlib qemu-system-arm clang libclang-rt-14-dev
