@@ -49,6 +49,11 @@ trap 'rm -f "$section"' EXIT
     echo "written under QEMU (examples/firmware/stack_probe.cpp), for update() over whole streams."
     echo
     cat "$dir/stack.md"
+    echo
+    echo "The C interface's calls, the same way (examples/firmware/c_stack_probe.cpp: every family, run-time"
+    echo "shapes, update() over a whole stream with its alarm and refusals):"
+    echo
+    cat "$dir/c-stack.md"
   done
 } > "$section"
 python3 toolchain/write_section.py "$out" firmware "$section"  # the old section stays until the new one is complete

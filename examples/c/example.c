@@ -30,6 +30,11 @@ int run_readme_example(void) {
   if (!bdd_q16_paper_breached(monitor)) return 27;
   /* init checks the shape and the buffer before it writes */
   if (bdd_q16_paper_storage_bytes(3, 2) > sizeof storage) return 28;
+  /* every core this runs on (x86-64, the Cortex-M4F and M0+, RV32) is one whose layout bdd.h knows:
+   * there the macros are the exact need */
+  if (BDD_STORAGE_BYTES(BDD_Q16_16, BDD_PAPER, 3, 2) != bdd_q16_paper_storage_bytes(3, 2)) return 46;
+  if (BDD_STORAGE_BYTES(BDD_F32, BDD_SEQUENTIAL, 3, 2) != bdd_f32_sequential_storage_bytes(3, 2)) return 47;
+  if (BDD_STORAGE_BYTES(BDD_Q16_16, BDD_EPOCH, 3, 2) != bdd_q16_epoch_storage_bytes(3, 2)) return 48;
   if (bdd_q16_paper_init(monitor, sizeof storage, 0, 2) != BDD_BAD_SHAPE) return 29;
   if (bdd_q16_paper_init(monitor, bdd_q16_paper_storage_bytes(3, 2) - 1, 3, 2) != BDD_STORAGE_TOO_SMALL) return 30;
   if (bdd_q16_paper_init((bdd_detector*)((unsigned char*)storage + 4), sizeof storage - 8, 3, 2) !=

@@ -186,6 +186,16 @@ add_test(NAME firmware_stack_per_call
                  -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/stack.md -P ${CMAKE_CURRENT_SOURCE_DIR}/stack_report.cmake)
 set_tests_properties(firmware_stack_per_call PROPERTIES TIMEOUT 600)
 
+# The stack of every C-interface call, all eighteen families in one program (c_stack_probe.cpp).
+bdd_board_executable(bdd_c_stack_probe c_stack_probe.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c.cpp
+                     ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c_deviation.cpp)
+target_compile_options(bdd_c_stack_probe PRIVATE ${fw_options})
+add_test(NAME firmware_c_stack_per_call
+         COMMAND ${CMAKE_COMMAND} "-DQEMU=${CMAKE_CROSSCOMPILING_EMULATOR}" -DELF=$<TARGET_FILE:bdd_c_stack_probe>
+                 -DTARGET_NAME=${BDD_FIRMWARE_TARGET} -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/c-stack.md
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/c_stack_report.cmake)
+set_tests_properties(firmware_c_stack_per_call PROPERTIES TIMEOUT 600)
+
 if(BDD_QEMU_PLUGIN)
   add_test(NAME firmware_worst_case_per_call
            COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DQEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"

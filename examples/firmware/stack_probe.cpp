@@ -16,8 +16,7 @@
 
 #include "monitor_mode.hpp"
 #include "print.hpp"
-
-extern "C" char __bss_end[];  // the linker scripts': the free stack lies between it and the stack pointer
+#include "stack_watermark.hpp"
 
 namespace {
 
@@ -57,41 +56,6 @@ std::int32_t discounted_raw[states];
 std::uint8_t snapshot[bdd::snapshot_size<monitor_type>];
 volatile std::uintptr_t sink;  // keeps the observers' results
 bdd::status configured = bdd::status::not_configured;
-
-// ---- the watermark -------------------------------------------------------------------------------
-constexpr std::uint32_t paint = 0xA55AC33Cu;
-constexpr std::size_t deepest = 96 * 1024;  // painted at most this far below the caller (or to .bss)
-
-__attribute__((always_inline)) inline std::uintptr_t stack_pointer() {
-  std::uintptr_t sp;
-#if defined(__riscv)
-  __asm__ volatile("mv %0, sp" : "=r"(sp));
-#else
-  __asm__ volatile("mov %0, sp" : "=r"(sp));
-#endif
-  return sp;
-}
-
-void (*volatile thunk)();
-std::uintptr_t lowest_written;  // the last stack_of()'s deepest word written
-std::uintptr_t update_sp;       // the stack pointer where the stream calls update()
-
-// The bytes below this frame's stack pointer that thunk() and its callees wrote. A call that wrote
-// all the painted region reports its size, which no bound accepts.
-__attribute__((noinline)) std::size_t stack_of(void (*call)()) {
-  thunk = call;
-  const std::uintptr_t top = stack_pointer() & ~std::uintptr_t{3};
-  const std::uintptr_t floor_by_bss = (reinterpret_cast<std::uintptr_t>(__bss_end) + 64 + 3) & ~std::uintptr_t{3};
-  const std::uintptr_t low = top - floor_by_bss > deepest ? top - deepest : floor_by_bss;
-  for (auto* w = reinterpret_cast<volatile std::uint32_t*>(low); reinterpret_cast<std::uintptr_t>(w) < top; ++w) {
-    *w = paint;
-  }
-  thunk();
-  auto* w = reinterpret_cast<volatile std::uint32_t*>(low);
-  while (reinterpret_cast<std::uintptr_t>(w) < top && *w == paint) ++w;
-  lowest_written = reinterpret_cast<std::uintptr_t>(w);
-  return top - lowest_written;
-}
 
 bool all_ok = true;
 void report(const char* call, std::size_t bytes) {

@@ -189,16 +189,42 @@ typedef struct bdd_detector bdd_detector;
  * run-time detector lays them out (extents.hpp): per cell a sum (8 bytes) and a count (4), Q-hat (V
  * bytes a cell), gamma * V-hat (V a state), the warm-up bits (a 32-bit word per 32 cells), each
  * table at its alignment; the epoch detector adds two banks of sums and counts. V is 8 for f64, 4
- * otherwise. F_storage_bytes() is exact on the target; the macro exceeds it by the object bound's
- * slack (at most 104 bytes on 32-bit cores). */
+ * otherwise. F_storage_bytes() is exact on every target. The macro equals it where the compiler's
+ * predefined macros name a layout bdd knows (x86-64, and 32-bit Arm and RISC-V, as GCC and clang
+ * predefine them; c_handle.hpp asserts the object's size there): elsewhere the object term is
+ * x86-64's, a bound (at most 96 bytes over the need on a 32-bit core). */
 #define BDD_ALIGN_UP_(n, a) ((((size_t)(n)) + (size_t)(a)-1u) / (size_t)(a) * (size_t)(a))
 #define BDD_CELLS_(S, A) ((size_t)(S) * (size_t)(A))
 #define BDD_VALUE_BYTES_(arith) ((arith) == BDD_F64 ? 8u : 4u)
 #define BDD_SUM_ALIGN_(arith) ((arith) == BDD_F32 ? 4u : 8u)
-#define BDD_OBJECT_BYTES_(arith, mode)                             \
-  ((mode) == BDD_PAPER        ? ((arith) == BDD_F64 ? 280u : 272u) \
-   : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 576u : 440u) \
+/* The C++ object's bytes. Paper mode's holds 8 more where the cap is folded into t_c
+ * (BDD_FOLD_CAP_INTO_T_C, config.hpp: by default 0 on ARMv6-M, 1 elsewhere). */
+#if defined(BDD_FOLD_CAP_INTO_T_C)
+#define BDD_FOLD_CAP_BYTES_ ((BDD_FOLD_CAP_INTO_T_C) != 0 ? 8u : 0u)
+#elif defined(__ARM_ARCH_6M__)
+#define BDD_FOLD_CAP_BYTES_ 0u
+#else
+#define BDD_FOLD_CAP_BYTES_ 8u
+#endif
+#if defined(__arm__) || (defined(__riscv) && defined(__riscv_xlen) && (__riscv_xlen == 32))
+/* 32-bit Arm (AAPCS) and RV32 (ilp32): 4-byte pointers and sizes, 8-byte int64_t and double. */
+#define BDD_OBJECT_BYTES_EXACT_ 1
+#define BDD_OBJECT_BYTES_(arith, mode)                                                  \
+  ((mode) == BDD_PAPER        ? ((arith) == BDD_F64 ? 232u : 224u) + BDD_FOLD_CAP_BYTES_ \
+   : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 536u : 400u)                      \
+                              : ((arith) == BDD_F64 ? 2152u : 1728u))
+#else
+/* x86-64 (LP64): exact there; on a target bdd.h does not know, a bound. */
+#if defined(__x86_64__)
+#define BDD_OBJECT_BYTES_EXACT_ 1
+#else
+#define BDD_OBJECT_BYTES_EXACT_ 0
+#endif
+#define BDD_OBJECT_BYTES_(arith, mode)                                                  \
+  ((mode) == BDD_PAPER        ? ((arith) == BDD_F64 ? 272u : 264u) + BDD_FOLD_CAP_BYTES_ \
+   : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 576u : 440u)                      \
                               : ((arith) == BDD_F64 ? 2248u : 1824u))
+#endif
 /* The warm-up bits: a 32-bit word per 32 cells, the last table of either layout. */
 #define BDD_WARM_UP_BITS_BYTES_(S, A) (4u * ((BDD_CELLS_(S, A) + 31u) / 32u))
 /* In the buffer: the cells (12 bytes each), Q-hat and gamma * V-hat at V bytes an entry, the bits. */

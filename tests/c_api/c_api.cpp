@@ -99,7 +99,7 @@ TEST_CASE("C API: the README example in C reaches the C++ API's verdicts") {
   CHECK(run_readme_example() == 0);
 }
 
-TEST_CASE("C API: the storage macro covers every family's exact need") {
+TEST_CASE("C API: the storage macro is every family's exact need where bdd.h knows the target, and covers it elsewhere") {
   const std::size_t shapes[][2] = {{1, 1}, {3, 2}, {11, 3}, {7, 5}, {33, 2}, {256, 16}, {500, 6}, {1, 1000}};
   for (const auto& s : shapes) {
     CAPTURE(s[0]);
@@ -109,6 +109,7 @@ TEST_CASE("C API: the storage macro covers every family's exact need") {
       CHECK(exact > 0);
       CHECK(macro >= exact);
       CHECK(macro - exact <= bound);  // only the object bound's slack on this target
+      if (BDD_OBJECT_BYTES_EXACT_) CHECK(macro == exact);
     };
     covers(BDD_STORAGE_BYTES(BDD_Q16_16, BDD_PAPER, a, b), bdd_q16_paper_storage_bytes(a, b), 88);
     covers(BDD_STORAGE_BYTES(BDD_Q16_16, BDD_SEQUENTIAL, a, b), bdd_q16_sequential_storage_bytes(a, b), 88);
@@ -121,10 +122,17 @@ TEST_CASE("C API: the storage macro covers every family's exact need") {
     covers(BDD_STORAGE_BYTES(BDD_F64, BDD_EPOCH, a, b), bdd_f64_epoch_storage_bytes(a, b), 88);
     CHECK(BDD_SNAPSHOT_BYTES(a, b) >= bdd::snapshot_size<bdd::epoch_detector<1, 1, double>> - 24 + 24 * a * b);
   }
-  // On the host (64-bit) the bounds are the objects' exact sizes: the macro is exact.
-  if (sizeof(void*) == 8) {
-    CHECK(BDD_STORAGE_BYTES(BDD_Q16_16, BDD_PAPER, 11, 3) == bdd_q16_paper_storage_bytes(11, 3));
-    CHECK(BDD_STORAGE_BYTES(BDD_F64, BDD_EPOCH, 11, 3) == bdd_f64_epoch_storage_bytes(11, 3));
+  // bdd.h knows the host's layout (x86-64): its macros are exact here, borrowed tables and deviation
+  // detectors included.
+#if defined(__x86_64__)
+  CHECK(BDD_OBJECT_BYTES_EXACT_ == 1);
+#endif
+  if (BDD_OBJECT_BYTES_EXACT_) {
+    CHECK(BDD_Q16_BORROWED_STORAGE_BYTES(BDD_PAPER, 64, 4) == bdd_q16_paper_storage_bytes_borrowed(64, 4));
+    CHECK(BDD_Q16_BORROWED_STORAGE_BYTES(BDD_SEQUENTIAL, 64, 4) == bdd_q16_sequential_storage_bytes_borrowed(64, 4));
+    CHECK(BDD_Q16_BORROWED_STORAGE_BYTES(BDD_EPOCH, 64, 4) == bdd_q16_epoch_storage_bytes_borrowed(64, 4));
+    CHECK(BDD_DEVIATION_STORAGE_BYTES(BDD_F32, BDD_EPOCH, 256) == bdd_dev_f32_epoch_storage_bytes(256));
+    CHECK(BDD_DEVIATION_STORAGE_BYTES(BDD_Q16_16, BDD_PAPER, 7) == bdd_dev_q16_paper_storage_bytes(7));
   }
   CHECK(bdd_q16_paper_storage_bytes(0, 3) == 0);
   CHECK(bdd_q16_paper_storage_bytes(bdd::max_dynamic_cells, 2) == 0);

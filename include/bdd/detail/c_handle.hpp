@@ -69,6 +69,9 @@ struct c_handle {
   static constexpr std::size_t object_at = BDD_HANDLE_BYTES;  // after the header
   static constexpr std::size_t tables_at = object_at + (sizeof(Detector) + 7) / 8 * 8;
   static_assert(sizeof(Detector) <= ObjectBound, "bdd.h's BDD_OBJECT_BYTES_ is too small for this target");
+  // Where bdd.h names the target's layout, its storage macros are exact: the object's size must be it.
+  static_assert(!BDD_OBJECT_BYTES_EXACT_ || sizeof(Detector) == ObjectBound,
+                "bdd.h's BDD_OBJECT_BYTES_ is not this target's object size");
   static_assert(alignof(Detector) <= 8 && storage_alignment <= 8, "the buffer is aligned to 8");
 
   // The header a buffer at this address holds: the family with the address's low half, the family,
