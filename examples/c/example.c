@@ -49,7 +49,8 @@ int run_readme_example(void) {
   /* initialised but not configured: it watches nothing, so it reads as breached (fail closed), and
    * there is no alarm record or verdict to report */
   if (!bdd_q16_paper_breached(monitor)) return 43;
-  if (bdd_q16_paper_alarm(monitor, &a) != BDD_NOT_CONFIGURED || bdd_q16_paper_check(monitor, &v) != BDD_NOT_CONFIGURED) {
+  if (bdd_q16_paper_alarm(monitor, &a) != BDD_NOT_CONFIGURED ||
+      bdd_q16_paper_check(monitor, &v) != BDD_NOT_CONFIGURED) {
     return 44;
   }
   if (bdd_q16_paper_configure(monitor, &q_hat[0][0], 1.5, 0.2, 30, NULL) != BDD_BAD_GAMMA) return 2;

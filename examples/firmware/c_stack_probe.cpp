@@ -71,7 +71,9 @@ std::int32_t value_of<std::int32_t>(double v) {
 // sequential mode needs no warm-up; the last quarter of every stream is spoofed.
 enum class mode { paper, sequential, epoch };
 template <mode M>
-constexpr std::uint64_t samples_for = M == mode::paper ? stream_samples / 2 : M == mode::epoch ? stream_samples / 8 : 0;
+constexpr std::uint64_t samples_for = M == mode::paper   ? stream_samples / 2
+                                      : M == mode::epoch ? stream_samples / 8
+                                                         : 0;
 const bdd_calibration_options calibration = {0.05, 1.0, 2};
 
 // ---- the tabular families: F_update(d, x, u, r, x_next) --------------------------------------------
@@ -84,7 +86,7 @@ const bdd_calibration_options calibration = {0.05, 1.0, 2};
       lcg = 12345;                                                                                              \
       for (unsigned k = 0; k < stream_samples; ++k) {                                                           \
         const std::size_t x = below(states), u = below(actions), x_next = below(states);                        \
-        const double r = k < stream_samples / 4 * 3 ? static_cast<double>(below(5)) : -100.0;                  \
+        const double r = k < stream_samples / 4 * 3 ? static_cast<double>(below(5)) : -100.0;                   \
         const std::size_t bad = k % 64 == 63 ? states : 0;                                                      \
         update_sp = stack_pointer();                                                                            \
         sink = F##_update(table_monitor, x + bad, u, value_of<R>(r), x_next);                                   \
@@ -99,28 +101,28 @@ const bdd_calibration_options calibration = {0.05, 1.0, 2};
       bdd_verdict v;                                                                                            \
       sink = F##_check(table_monitor, &v) + v.breach;                                                           \
     }                                                                                                           \
-    static void samples() { sink = static_cast<long>(F##_samples(table_monitor)); }                   \
-    static void rejections() { sink = static_cast<long>(F##_rejections(table_monitor, BDD_BAD_STATE)); }                           \
-    static void snapshot_size() { sink = static_cast<long>(F##_snapshot_size(table_monitor)); }                                    \
+    static void samples() { sink = static_cast<long>(F##_samples(table_monitor)); }                             \
+    static void rejections() { sink = static_cast<long>(F##_rejections(table_monitor, BDD_BAD_STATE)); }        \
+    static void snapshot_size() { sink = static_cast<long>(F##_snapshot_size(table_monitor)); }                 \
     static void save() { sink = F##_save(table_monitor, snapshot, sizeof snapshot); }                           \
     static void restore() { sink = F##_restore(table_monitor, snapshot, sizeof snapshot); }                     \
     static void reset() { sink = F##_reset(table_monitor); }                                                    \
     static bool breached_now() { return F##_breached(table_monitor); }                                          \
   };
-#define BDD_TABLE_RAW_CALLS(F, M)                                                                                \
-  struct F##_raw_probe {                                                                                         \
-    static void configure_raw() {                                                                                \
-      sink = F##_configure_raw(table_monitor, q_raw, discounted_raw, 10 * 65536, samples_for<M>, nullptr);      \
-    }                                                                                                            \
-    static void alarm_raw() {                                                                                    \
-      bdd_alarm_q16 a;                                                                                           \
-      sink = F##_alarm_raw(table_monitor, &a) + a.raised;                                                        \
-    }                                                                                                            \
-    static void check_raw() {                                                                                    \
-      bdd_verdict_q16 v;                                                                                         \
-      sink = F##_check_raw(table_monitor, &v) + v.breach;                                                        \
-    }                                                                                                            \
-    static void init_borrowed() { sink = F##_init_borrowed(table_monitor, sizeof buffer, states, actions); }     \
+#define BDD_TABLE_RAW_CALLS(F, M)                                                                            \
+  struct F##_raw_probe {                                                                                     \
+    static void configure_raw() {                                                                            \
+      sink = F##_configure_raw(table_monitor, q_raw, discounted_raw, 10 * 65536, samples_for<M>, nullptr);   \
+    }                                                                                                        \
+    static void alarm_raw() {                                                                                \
+      bdd_alarm_q16 a;                                                                                       \
+      sink = F##_alarm_raw(table_monitor, &a) + a.raised;                                                    \
+    }                                                                                                        \
+    static void check_raw() {                                                                                \
+      bdd_verdict_q16 v;                                                                                     \
+      sink = F##_check_raw(table_monitor, &v) + v.breach;                                                    \
+    }                                                                                                        \
+    static void init_borrowed() { sink = F##_init_borrowed(table_monitor, sizeof buffer, states, actions); } \
   };
 
 BDD_TABLE_CALLS(bdd_q16_paper, std::int32_t, mode::paper)
@@ -175,58 +177,58 @@ void probe_table_raw() {
 }
 
 // ---- the deviation families: F_update(d, cell, deviation) ------------------------------------------
-#define BDD_DEVIATION_CALLS(F, R, M)                                                                             \
-  struct F##_probe {                                                                                             \
-    static constexpr const char* name = #F;                                                                      \
-    static void init() { sink = F##_init(deviation_monitor, sizeof buffer, cells); }                             \
-    static void configure() { sink = F##_configure(deviation_monitor, 5.0, samples_for<M>, nullptr); }           \
-    static void configure_reference() {                                                                          \
-      sink = F##_configure_reference(deviation_monitor, reference, 5.0, samples_for<M>, nullptr);                \
-    }                                                                                                            \
-    static void update() {                                                                                       \
-      lcg = 12345;                                                                                               \
-      for (unsigned k = 0; k < stream_samples; ++k) {                                                            \
-        const std::size_t cell = below(cells);                                                                   \
-        const double d = k < stream_samples / 4 * 3 ? static_cast<double>(below(5)) - 2.0 : 50.0;               \
-        const std::size_t bad = k % 64 == 63 ? cells : 0;                                                        \
-        update_sp = stack_pointer();                                                                             \
-        sink = F##_update(deviation_monitor, cell + bad, value_of<R>(d));                                        \
-      }                                                                                                          \
-    }                                                                                                            \
-    static void breached() { sink = F##_breached(deviation_monitor); }                                           \
-    static void alarm() {                                                                                        \
-      bdd_deviation_alarm a;                                                                                     \
-      sink = F##_alarm(deviation_monitor, &a) + a.raised;                                                        \
-    }                                                                                                            \
-    static void check() {                                                                                        \
-      bdd_deviation_verdict v;                                                                                   \
-      sink = F##_check(deviation_monitor, &v) + v.breach;                                                        \
-    }                                                                                                            \
-    static void samples() { sink = static_cast<long>(F##_samples(deviation_monitor)); }                \
-    static void rejections() { sink = static_cast<long>(F##_rejections(deviation_monitor, BDD_BAD_STATE)); }                        \
-    static void snapshot_size() { sink = static_cast<long>(F##_snapshot_size(deviation_monitor)); }                                 \
-    static void save() { sink = F##_save(deviation_monitor, snapshot, sizeof snapshot); }                        \
-    static void restore() { sink = F##_restore(deviation_monitor, snapshot, sizeof snapshot); }                  \
-    static void reset() { sink = F##_reset(deviation_monitor); }                                                 \
-    static bool breached_now() { return F##_breached(deviation_monitor); }                                       \
-    /* a clean run for calibration, in a detector of its own */                                                  \
-    static bool clean_run() {                                                                                    \
-      if (F##_init(clean_monitor, sizeof clean_buffer, cells) != BDD_OK) return false;                           \
-      if (F##_configure(clean_monitor, 1000.0, samples_for<M>, nullptr) != BDD_OK) return false;                 \
-      for (unsigned k = 0; k < stream_samples; ++k) {                                                            \
-        if (F##_update(clean_monitor, k % cells, value_of<R>(static_cast<double>(k % 5) - 2.0)) != BDD_OK) {     \
-          return false;                                                                                          \
-        }                                                                                                        \
-      }                                                                                                          \
-      return true;                                                                                               \
-    }                                                                                                            \
+#define BDD_DEVIATION_CALLS(F, R, M)                                                                         \
+  struct F##_probe {                                                                                         \
+    static constexpr const char* name = #F;                                                                  \
+    static void init() { sink = F##_init(deviation_monitor, sizeof buffer, cells); }                         \
+    static void configure() { sink = F##_configure(deviation_monitor, 5.0, samples_for<M>, nullptr); }       \
+    static void configure_reference() {                                                                      \
+      sink = F##_configure_reference(deviation_monitor, reference, 5.0, samples_for<M>, nullptr);            \
+    }                                                                                                        \
+    static void update() {                                                                                   \
+      lcg = 12345;                                                                                           \
+      for (unsigned k = 0; k < stream_samples; ++k) {                                                        \
+        const std::size_t cell = below(cells);                                                               \
+        const double d = k < stream_samples / 4 * 3 ? static_cast<double>(below(5)) - 2.0 : 50.0;            \
+        const std::size_t bad = k % 64 == 63 ? cells : 0;                                                    \
+        update_sp = stack_pointer();                                                                         \
+        sink = F##_update(deviation_monitor, cell + bad, value_of<R>(d));                                    \
+      }                                                                                                      \
+    }                                                                                                        \
+    static void breached() { sink = F##_breached(deviation_monitor); }                                       \
+    static void alarm() {                                                                                    \
+      bdd_deviation_alarm a;                                                                                 \
+      sink = F##_alarm(deviation_monitor, &a) + a.raised;                                                    \
+    }                                                                                                        \
+    static void check() {                                                                                    \
+      bdd_deviation_verdict v;                                                                               \
+      sink = F##_check(deviation_monitor, &v) + v.breach;                                                    \
+    }                                                                                                        \
+    static void samples() { sink = static_cast<long>(F##_samples(deviation_monitor)); }                      \
+    static void rejections() { sink = static_cast<long>(F##_rejections(deviation_monitor, BDD_BAD_STATE)); } \
+    static void snapshot_size() { sink = static_cast<long>(F##_snapshot_size(deviation_monitor)); }          \
+    static void save() { sink = F##_save(deviation_monitor, snapshot, sizeof snapshot); }                    \
+    static void restore() { sink = F##_restore(deviation_monitor, snapshot, sizeof snapshot); }              \
+    static void reset() { sink = F##_reset(deviation_monitor); }                                             \
+    static bool breached_now() { return F##_breached(deviation_monitor); }                                   \
+    /* a clean run for calibration, in a detector of its own */                                              \
+    static bool clean_run() {                                                                                \
+      if (F##_init(clean_monitor, sizeof clean_buffer, cells) != BDD_OK) return false;                       \
+      if (F##_configure(clean_monitor, 1000.0, samples_for<M>, nullptr) != BDD_OK) return false;             \
+      for (unsigned k = 0; k < stream_samples; ++k) {                                                        \
+        if (F##_update(clean_monitor, k % cells, value_of<R>(static_cast<double>(k % 5) - 2.0)) != BDD_OK) { \
+          return false;                                                                                      \
+        }                                                                                                    \
+      }                                                                                                      \
+      return true;                                                                                           \
+    }                                                                                                        \
   };
-#define BDD_DEVIATION_CALIBRATE(F)                                                      \
-  struct F##_calibrate_probe {                                                          \
-    static void calibrate() {                                                           \
-      double bound = 0.0;                                                               \
+#define BDD_DEVIATION_CALIBRATE(F)                                                        \
+  struct F##_calibrate_probe {                                                            \
+    static void calibrate() {                                                             \
+      double bound = 0.0;                                                                 \
       sink = F##_calibrate(clean_monitor, &calibration, reference, &bound) + (bound > 0); \
-    }                                                                                   \
+    }                                                                                     \
   };
 
 BDD_DEVIATION_CALLS(bdd_dev_q16_paper, std::int32_t, mode::paper)

@@ -2,6 +2,7 @@
 // Out-of-line instantiations for the size report: nm -S gives the code bytes of update() and check(),
 // -fstack-usage their stack, and the size of the two probe objects is sizeof(detector).
 #include <bdd/bdd.h>
+
 #include <bdd/detector.hpp>
 #include <bdd/epoch_detector.hpp>
 
@@ -39,11 +40,11 @@ using bdd_probe_run_time_sequential = bdd::dynamic_detector<bdd::q16_16, bdd::se
 using bdd_probe_run_time_epoch = bdd::dynamic_epoch_detector<bdd::q16_16>;
 bdd_probe_run_time_sequential bdd_probe_run_time_sequential_q16;
 bdd_probe_run_time_epoch bdd_probe_run_time_epoch_q16;
-#define BDD_PROBE_BUFFERS(mode, type, c_mode, S, A)                                                                   \
-  alignas(bdd::storage_alignment) unsigned char bdd_probe_buffer_##mode##_##S##x##A[type::storage_bytes(S, A)];       \
-  alignas(bdd::storage_alignment) unsigned char bdd_probe_cells_##mode##_##S##x##A[type::storage_bytes(              \
-      S, A, bdd::table_storage::borrowed)];                                                                           \
-  unsigned char bdd_probe_c_##mode##_##S##x##A[BDD_STORAGE_BYTES(BDD_Q16_16, c_mode, S, A)];                          \
+#define BDD_PROBE_BUFFERS(mode, type, c_mode, S, A)                                                             \
+  alignas(bdd::storage_alignment) unsigned char bdd_probe_buffer_##mode##_##S##x##A[type::storage_bytes(S, A)]; \
+  alignas(bdd::storage_alignment) unsigned char                                                                 \
+      bdd_probe_cells_##mode##_##S##x##A[type::storage_bytes(S, A, bdd::table_storage::borrowed)];              \
+  unsigned char bdd_probe_c_##mode##_##S##x##A[BDD_STORAGE_BYTES(BDD_Q16_16, c_mode, S, A)];                    \
   unsigned char bdd_probe_c_borrowed_##mode##_##S##x##A[BDD_Q16_BORROWED_STORAGE_BYTES(c_mode, S, A)];
 BDD_PROBE_BUFFERS(paper, bdd_probe_run_time, BDD_PAPER, 11, 3)
 BDD_PROBE_BUFFERS(paper, bdd_probe_run_time, BDD_PAPER, 64, 4)

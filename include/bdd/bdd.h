@@ -209,9 +209,9 @@ typedef struct bdd_detector bdd_detector;
 #if defined(__arm__) || (defined(__riscv) && defined(__riscv_xlen) && (__riscv_xlen == 32))
 /* 32-bit Arm (AAPCS) and RV32 (ilp32): 4-byte pointers and sizes, 8-byte int64_t and double. */
 #define BDD_OBJECT_BYTES_EXACT_ 1
-#define BDD_OBJECT_BYTES_(arith, mode)                                                  \
+#define BDD_OBJECT_BYTES_(arith, mode)                                                   \
   ((mode) == BDD_PAPER        ? ((arith) == BDD_F64 ? 232u : 224u) + BDD_FOLD_CAP_BYTES_ \
-   : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 536u : 400u)                      \
+   : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 536u : 400u)                       \
                               : ((arith) == BDD_F64 ? 2152u : 1728u))
 #else
 /* x86-64 (LP64): exact there; on a target bdd.h does not know, a bound. */
@@ -220,9 +220,9 @@ typedef struct bdd_detector bdd_detector;
 #else
 #define BDD_OBJECT_BYTES_EXACT_ 0
 #endif
-#define BDD_OBJECT_BYTES_(arith, mode)                                                  \
+#define BDD_OBJECT_BYTES_(arith, mode)                                                   \
   ((mode) == BDD_PAPER        ? ((arith) == BDD_F64 ? 272u : 264u) + BDD_FOLD_CAP_BYTES_ \
-   : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 576u : 440u)                      \
+   : (mode) == BDD_SEQUENTIAL ? ((arith) == BDD_F64 ? 576u : 440u)                       \
                               : ((arith) == BDD_F64 ? 2248u : 1824u))
 #endif
 /* The warm-up bits: a 32-bit word per 32 cells, the last table of either layout. */

@@ -14,8 +14,8 @@ int main(void) {
   for (k = 0; k < 300; ++k) {
     if (bdd_q16_paper_update(d, (size_t)(k % 3), 1, 3 * 65536, (size_t)((k + 1) % 3)) != BDD_OK) return 2;
   }
-  printf("bdd %s (%d.%d.%d) breach=%d\n", BDD_VERSION_STRING, BDD_VERSION_MAJOR, BDD_VERSION_MINOR,
-         BDD_VERSION_PATCH, bdd_q16_paper_breached(d) ? 1 : 0);
+  printf("bdd %s (%d.%d.%d) breach=%d\n", BDD_VERSION_STRING, BDD_VERSION_MAJOR, BDD_VERSION_MINOR, BDD_VERSION_PATCH,
+         bdd_q16_paper_breached(d) ? 1 : 0);
 #ifdef CONSUMER_EXIT_STATUS
   return CONSUMER_EXIT_STATUS; /* a test that an emulator hands the exit status on */
 #else
