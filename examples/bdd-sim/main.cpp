@@ -32,6 +32,8 @@ constexpr subcommand subcommands[] = {
      "P(false alarm) and P(detect) of the latched alarm against min_samples, paper and sequential"},
     {"epsilon", cli::cmd_epsilon,
      "a bootstrap epsilon_bar from the training data alone: coverage and detection against the oracle"},
+    {"lqr", cli::cmd_lqr,
+     "beyond tables: a model-free LQR agent, a least-squares adversary, the calibrated deviation detector"},
     {"replay", cli::cmd_replay, "run the detector over a logged trajectory"},
     {"train", cli::cmd_train, "train a Q-hat and export it as CSV and as a C++ header for firmware"},
     {"snapshot", cli::cmd_snapshot, "decode a detector's snapshot (bdd/snapshot.hpp), e.g. one a device saved"},
