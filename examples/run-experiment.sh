@@ -36,7 +36,11 @@ echo "== choosing min_samples: the latched alarm by t_c = 50000 against the latc
   --out-dir "$out/min-samples"
 echo "== epsilon_bar from the training data alone (bootstrap) against the oracle"
 "$sim" epsilon --trials 100 --out-dir "$out/epsilon"
+echo "== beyond tables: a model-free LQR agent, a least-squares adversary, the calibrated deviation detector"
+"$sim" lqr --plant examples/lqr/double-integrator.lqr --trials 100 --out-dir "$out/lqr-double-integrator"
+"$sim" lqr --plant examples/lqr/cartpole.lqr --train-list 1000,2000,5000,10000,20000 --trials 100 \
+  --out-dir "$out/lqr-cartpole"
 echo "== theory checks: BDPM against the theorems' limits, the adversary's drift against t_b"
 "$sim" theory --trials 4 --detect-list 1000,10000,100000,1000000 --out-dir "$out/theory"
 echo "figures in $out/: single/single.svg, {heatmap{,-sequential,-sequential-50k},gridworld,frozenlake-8x8}/heatmap_{detect,false_alarm}.svg,"
-echo "theory/theory_{tc,tb}.svg, delay/delay_{lag,fraction}.svg, roc{,-late}/roc.svg, min-samples/min_samples.svg (a CSV beside each), epsilon/epsilon.csv"
+echo "lqr-{double-integrator,cartpole}/lqr_{detect,false_alarm,drift}.svg, theory/theory_{tc,tb}.svg, delay/delay_{lag,fraction}.svg, roc{,-late}/roc.svg, min-samples/min_samples.svg (a CSV beside each), epsilon/epsilon.csv"
