@@ -34,6 +34,8 @@ constexpr subcommand subcommands[] = {
      "a bootstrap epsilon_bar from the training data alone: coverage and detection against the oracle"},
     {"lqr", cli::cmd_lqr,
      "beyond tables: a model-free LQR agent, a least-squares adversary, the calibrated deviation detector"},
+    {"plant-drift", cli::cmd_plant_drift,
+     "no adversary: the LQR plant changes after training; detection delay, sequential against epoch"},
     {"replay", cli::cmd_replay, "run the detector over a logged trajectory"},
     {"train", cli::cmd_train, "train a Q-hat and export it as CSV and as a C++ header for firmware"},
     {"snapshot", cli::cmd_snapshot, "decode a detector's snapshot (bdd/snapshot.hpp), e.g. one a device saved"},

@@ -170,3 +170,36 @@ TEST_CASE("lqr: the calibrated monitor stays quiet on the clean plant and alarms
   const quadratic_q q = train_lqr_agent(p, 1000, 0.5, 20, g);
   CHECK(monitored_run(p, q, lqr_monitor_setup{}, o, nullptr, g));
 }
+
+TEST_CASE("lqr: after a change of the plant both monitors alarm, later for a ramp, and seldom without one") {
+  const lqr_plant p = plant();
+  lqr_run_options o;
+  o.detect_steps = 8000;
+  int quiet = 0, step_detected = 0, ramp_later = 0;
+  for (std::uint64_t t = 0; t < 20; ++t) {
+    rng g(derive_seed(9, t));
+    const quadratic_q q = train_lqr_agent(p, 1000, 0.5, 20, g);
+    const lqr_monitor_setup setup = calibrate_lqr_monitor(p, q, o, g);
+    REQUIRE(setup.valid);
+    plant_change c;
+    c.row = c.col = 1;
+    c.at = 2000;
+    rng none_stream(derive_seed(10, t)), step_stream(derive_seed(10, t)), ramp_stream(derive_seed(10, t));
+    const change_alarms none = first_alarms(p, q, setup, o, c, 1000, none_stream);
+    quiet += none.sequential == 0 && none.epoch == 0 ? 1 : 0;
+    c.size = 0.2;
+    const change_alarms step = first_alarms(p, q, setup, o, c, 1000, step_stream);
+    step_detected += step.sequential > c.at && step.epoch > c.at ? 1 : 0;
+    c.ramp = 3000;
+    const change_alarms ramp = first_alarms(p, q, setup, o, c, 1000, ramp_stream);
+    ramp_later += ramp.sequential > step.sequential && ramp.epoch > step.epoch ? 1 : 0;
+  }
+  CHECK(quiet >= 15);
+  CHECK(step_detected >= 18);
+  CHECK(ramp_later >= 18);
+  // a monitor that was never set up alarms at the first sample
+  rng g(1);
+  const change_alarms failed = first_alarms(p, quadratic_q{}, lqr_monitor_setup{}, o, plant_change{}, 100, g);
+  CHECK(failed.sequential == 1);
+  CHECK(failed.epoch == 1);
+}

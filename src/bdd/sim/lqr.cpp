@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bdd/calibration.hpp>
 #include <bdd/deviation_detector.hpp>
+#include <bdd/deviation_epoch_detector.hpp>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -508,6 +509,43 @@ bool monitored_run(const lqr_plant& p, const quadratic_q& q, const lqr_monitor_s
     x = x_next;
   }
   return monitor.breached();
+}
+
+change_alarms first_alarms(const lqr_plant& p, const quadratic_q& q, const lqr_monitor_setup& setup,
+                           const lqr_run_options& o, const plant_change& change, std::uint64_t window, rng& g) {
+  change_alarms out;
+  if (!setup.valid) return {1, 1};
+  std::vector<unsigned char> sequential_storage(lqr_detector::storage_bytes(o.bins)),
+      epoch_storage(dynamic_deviation_epoch_detector<double>::storage_bytes(o.bins));
+  lqr_detector sequential;
+  dynamic_deviation_epoch_detector<double> epoch;
+  const sequential_options options{o.alpha, setup.sigma, 64.0};
+  if (sequential.init(o.bins, sequential_storage.data(), sequential_storage.size()) != storage_status::ok ||
+      sequential.configure_with_reference_from_double(setup.reference.data(), setup.bound, 0, options) != status::ok) {
+    out.sequential = 1;
+  }
+  if (epoch.init(o.bins, epoch_storage.data(), epoch_storage.size()) != storage_status::ok ||
+      epoch.configure_with_reference_from_double(setup.reference.data(), setup.bound, window, options) != status::ok) {
+    out.epoch = 1;
+  }
+  std::vector<double> x, x_next;
+  double r = 0;
+  for (std::uint64_t k = 0; k < o.detect_steps && (out.sequential == 0 || out.epoch == 0); ++k) {
+    if (k % p.horizon == 0) x = start_state(p, g);
+    const std::vector<double> u = act(q.K, x, o.deployment_exploration, g);
+    plant_step(p, x, u, g, x_next, r);
+    if (k >= change.at) {
+      const double progress =
+          change.ramp == 0 ? 1.0 : std::min(1.0, static_cast<double>(k - change.at + 1) / static_cast<double>(change.ramp));
+      x_next[change.row] += change.size * progress * x[change.col];
+    }
+    const double d = deviation_of(p, q, x, u, r, x_next);
+    const std::size_t cell = lqr_cell(setup.edges, q.value(x));
+    if (out.sequential == 0 && (sequential.update(cell, d) != status::ok || sequential.breached())) out.sequential = k + 1;
+    if (out.epoch == 0 && (epoch.update(cell, d) != status::ok || epoch.breached())) out.epoch = k + 1;
+    x = x_next;
+  }
+  return out;
 }
 
 double lqr_drift(const lqr_plant& p, const quadratic_q& q, const linear_model& model,

@@ -119,6 +119,23 @@ std::vector<lqr_transition> eavesdrop(const lqr_plant& p, const quadratic_q& q, 
 /// attack with the adversary's model. True if the monitor alarmed.
 bool monitored_run(const lqr_plant& p, const quadratic_q& q, const lqr_monitor_setup& setup, const lqr_run_options& o,
                    const linear_model* model, rng& g);
+/// The dual problem, no adversary: the plant itself changes after training. From sample `at` on,
+/// A(row, col) is A(row, col) + size * min(1, (k - at + 1) / ramp) (ramp 0: a step).
+struct plant_change {
+  std::size_t row = 0, col = 0;
+  double size = 0.0;
+  std::uint64_t at = 0, ramp = 0;
+};
+/// The samples (counted from 1) at which the two monitors of one stream first alarm -- the
+/// sequential deviation detector and the epoch detector with windows of `window` samples, both with
+/// the setup's references and bound -- 0 for no alarm within detect_steps. A monitor that could not
+/// be set up alarms at sample 1; a refused sample is an alarm there.
+struct change_alarms {
+  std::uint64_t sequential = 0, epoch = 0;
+};
+change_alarms first_alarms(const lqr_plant& p, const quadratic_q& q, const lqr_monitor_setup& setup,
+                           const lqr_run_options& o, const plant_change& change, std::uint64_t window, rng& g);
+
 /// The adversary's drift: the RMS over the states of a clean run of
 /// gamma (E_model[V-hat(x')] - E_plant[V-hat(x')]) at (x, u) -- what the attack adds to d's mean.
 double lqr_drift(const lqr_plant& p, const quadratic_q& q, const linear_model& model,
