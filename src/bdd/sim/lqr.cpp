@@ -423,6 +423,50 @@ double deviation_of(const lqr_plant& p, const quadratic_q& q, const std::vector<
 using lqr_detector = dynamic_deviation_detector<double, sequential_threshold<double>>;
 }  // namespace
 
+bool calibrate_cells(const std::vector<std::size_t>& cells, const std::vector<double>& d, std::size_t n_cells,
+                     const lqr_run_options& o, lqr_monitor_setup& setup) {
+  setup.valid = false;
+  // each cell's sample standard deviation of d: sigma is the largest times the factor
+  std::vector<double> n(n_cells, 0), s1(n_cells, 0), s2(n_cells, 0);
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    if (cells[k] >= n_cells || !std::isfinite(d[k])) return false;
+    n[cells[k]] += 1;
+    s1[cells[k]] += d[k];
+  }
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const double mean = s1[cells[k]] / n[cells[k]];
+    s2[cells[k]] += (d[k] - mean) * (d[k] - mean);
+  }
+  double sd = 0;
+  for (std::size_t c = 0; c < n_cells; ++c) {
+    if (n[c] < 2) return false;
+    sd = std::max(sd, std::sqrt(s2[c] / (n[c] - 1)));
+  }
+  setup.sigma = o.sigma_factor * sd;
+  if (!(setup.sigma > 0) || !std::isfinite(setup.sigma)) return false;
+  std::vector<unsigned char> storage(lqr_detector::storage_bytes(n_cells));
+  lqr_detector clean;
+  if (clean.init(n_cells, storage.data(), storage.size()) != storage_status::ok) return false;
+  if (clean.configure_from_double(1e12, 0, sequential_options{o.alpha, setup.sigma, 64.0}) != status::ok) return false;
+  for (std::size_t k = 0; k < cells.size(); ++k)
+    if (clean.update(cells[k], d[k]) != status::ok) return false;
+  setup.reference.assign(n_cells, 0.0);
+  calibration_options co;
+  co.alpha = o.calibration_alpha;
+  co.sigma = setup.sigma;
+  co.min_samples = 2;
+  if (calibrate(clean, co, setup.reference.data(), setup.bound) != status::ok) return false;
+  setup.valid = true;
+  return true;
+}
+
+std::vector<double> quantile_edges(std::vector<double> values, std::size_t bins) {
+  std::vector<double> edges;
+  std::sort(values.begin(), values.end());
+  for (std::size_t k = 1; k < bins && !values.empty(); ++k) edges.push_back(values[k * values.size() / bins]);
+  return edges;
+}
+
 lqr_monitor_setup calibrate_lqr_monitor(const lqr_plant& p, const quadratic_q& q, const lqr_run_options& o, rng& g) {
   lqr_monitor_setup setup;
   if (!q.valid || o.bins < 1) return setup;
@@ -435,41 +479,10 @@ lqr_monitor_setup calibrate_lqr_monitor(const lqr_plant& p, const quadratic_q& q
     d.push_back(deviation_of(p, q, t.x, t.u, t.r, t.x_next));
     if (!std::isfinite(values.back()) || !std::isfinite(d.back())) return setup;
   }
-  std::vector<double> sorted = values;
-  std::sort(sorted.begin(), sorted.end());
-  for (std::size_t k = 1; k < o.bins; ++k) setup.edges.push_back(sorted[k * sorted.size() / o.bins]);
-  // each cell's sample standard deviation of d: sigma is the largest times the factor
-  std::vector<double> n(o.bins, 0), s1(o.bins, 0), s2(o.bins, 0);
+  setup.edges = quantile_edges(values, o.bins);
   std::vector<std::size_t> cells(run.size());
-  for (std::size_t k = 0; k < run.size(); ++k) {
-    cells[k] = lqr_cell(setup.edges, values[k]);
-    n[cells[k]] += 1;
-    s1[cells[k]] += d[k];
-  }
-  for (std::size_t k = 0; k < run.size(); ++k) {
-    const double mean = s1[cells[k]] / n[cells[k]];
-    s2[cells[k]] += (d[k] - mean) * (d[k] - mean);
-  }
-  double sd = 0;
-  for (std::size_t c = 0; c < o.bins; ++c) {
-    if (n[c] < 2) return setup;
-    sd = std::max(sd, std::sqrt(s2[c] / (n[c] - 1)));
-  }
-  setup.sigma = o.sigma_factor * sd;
-  if (!(setup.sigma > 0) || !std::isfinite(setup.sigma)) return setup;
-  std::vector<unsigned char> storage(lqr_detector::storage_bytes(o.bins));
-  lqr_detector clean;
-  if (clean.init(o.bins, storage.data(), storage.size()) != storage_status::ok) return setup;
-  if (clean.configure_from_double(1e12, 0, sequential_options{o.alpha, setup.sigma, 64.0}) != status::ok) return setup;
-  for (std::size_t k = 0; k < run.size(); ++k)
-    if (clean.update(cells[k], d[k]) != status::ok) return setup;
-  setup.reference.assign(o.bins, 0.0);
-  calibration_options co;
-  co.alpha = o.calibration_alpha;
-  co.sigma = setup.sigma;
-  co.min_samples = 2;
-  if (calibrate(clean, co, setup.reference.data(), setup.bound) != status::ok) return setup;
-  setup.valid = true;
+  for (std::size_t k = 0; k < run.size(); ++k) cells[k] = lqr_cell(setup.edges, values[k]);
+  calibrate_cells(cells, d, o.bins, o, setup);
   return setup;
 }
 

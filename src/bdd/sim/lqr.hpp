@@ -110,6 +110,13 @@ struct lqr_run_options {
 };
 /// Cell of a state among the edges.
 std::size_t lqr_cell(const std::vector<double>& edges, double value);
+/// The edges of `bins` quantile bins of the values (the k/bins quantiles, k = 1 .. bins - 1).
+std::vector<double> quantile_edges(std::vector<double> values, std::size_t bins);
+/// Calibrates a monitor of n_cells cells from a clean run's (cell, d): sigma = o.sigma_factor times the
+/// largest per-cell sample standard deviation, then bdd::calibrate with o.calibration_alpha and at
+/// least 2 samples a cell; setup.edges are left as they are. False (setup.valid false) if refused.
+bool calibrate_cells(const std::vector<std::size_t>& cells, const std::vector<double>& d, std::size_t n_cells,
+                     const lqr_run_options& o, lqr_monitor_setup& setup);
 /// Runs the calibration (clean plant, the deployed policy) and returns the monitor's setup.
 lqr_monitor_setup calibrate_lqr_monitor(const lqr_plant& p, const quadratic_q& q, const lqr_run_options& o, rng& g);
 /// The transitions an eavesdropper sees on the deployed loop.
