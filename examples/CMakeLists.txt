@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # bdd-sim: the experiment harness's command line.
 add_executable(bdd-sim bdd-sim/main.cpp bdd-sim/args.cpp bdd-sim/common.cpp bdd-sim/single.cpp bdd-sim/heatmap.cpp
-                       bdd-sim/theory.cpp bdd-sim/delay.cpp bdd-sim/roc.cpp bdd-sim/min_samples.cpp bdd-sim/epsilon.cpp bdd-sim/replay.cpp bdd-sim/lqr.cpp bdd-sim/plant_drift.cpp bdd-sim/train.cpp
+                       bdd-sim/theory.cpp bdd-sim/delay.cpp bdd-sim/roc.cpp bdd-sim/min_samples.cpp bdd-sim/epsilon.cpp bdd-sim/replay.cpp bdd-sim/lqr.cpp bdd-sim/cartpole.cpp bdd-sim/plant_drift.cpp bdd-sim/train.cpp
                        bdd-sim/snapshot.cpp bdd-sim/mdp.cpp)
 target_link_libraries(bdd-sim PRIVATE bdd::sim bdd_warnings)
 target_compile_features(bdd-sim PRIVATE cxx_std_17)

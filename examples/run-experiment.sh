@@ -40,6 +40,8 @@ echo "== beyond tables: a model-free LQR agent, a least-squares adversary, the c
 "$sim" lqr --plant examples/lqr/double-integrator.lqr --trials 100 --out-dir "$out/lqr-double-integrator"
 "$sim" lqr --plant examples/lqr/cartpole.lqr --train-list 1000,2000,5000,10000,20000 --trials 100 \
   --out-dir "$out/lqr-cartpole"
+echo "== beyond tables, nonlinear: the cart-pole, a tile-coded Q-learning agent, a nearest-neighbour adversary"
+"$sim" cartpole --trials 30 --adversary-list 30,100,300,1000 --out-dir "$out/cartpole-tile-coding"
 echo "== the dual problem, no adversary: the plant changes after training (a step in A's last diagonal entry)"
 "$sim" plant-drift --plant examples/lqr/double-integrator.lqr --sizes 0.01,0.02,0.03,0.05,0.1,0.2 --trials 100 \
   --out-dir "$out/drift-double-integrator"
@@ -48,4 +50,5 @@ echo "== the dual problem, no adversary: the plant changes after training (a ste
 echo "== theory checks: BDPM against the theorems' limits, the adversary's drift against t_b"
 "$sim" theory --trials 4 --detect-list 1000,10000,100000,1000000 --out-dir "$out/theory"
 echo "figures in $out/: single/single.svg, {heatmap{,-sequential,-sequential-50k},gridworld,frozenlake-8x8}/heatmap_{detect,false_alarm}.svg,"
-echo "lqr-{double-integrator,cartpole}/lqr_{detect,false_alarm,drift}.svg, drift-{double-integrator,cartpole}/drift_{delay,detect}.svg, theory/theory_{tc,tb}.svg, delay/delay_{lag,fraction}.svg, roc{,-late}/roc.svg, min-samples/min_samples.svg (a CSV beside each), epsilon/epsilon.csv"
+echo "lqr-{double-integrator,cartpole}/lqr_{detect,false_alarm,drift}.svg, cartpole-tile-coding/cartpole_{detect,false_alarm,drift}.svg,"
+echo "drift-{double-integrator,cartpole}/drift_{delay,detect}.svg, theory/theory_{tc,tb}.svg, delay/delay_{lag,fraction}.svg, roc{,-late}/roc.svg, min-samples/min_samples.svg (a CSV beside each), epsilon/epsilon.csv"

@@ -93,7 +93,7 @@ set_tests_properties("freestanding: bdd/bdd.h as C99" PROPERTIES LABELS freestan
 
 # ---- the simulation library ------------------------------------------------------------------------
 if(TARGET bdd_sim)
-  add_executable(bdd_sim_tests main.cpp sim/mdp.cpp sim/mdp_file.cpp sim/experiment.cpp sim/io.cpp sim/lqr.cpp
+  add_executable(bdd_sim_tests main.cpp sim/mdp.cpp sim/mdp_file.cpp sim/experiment.cpp sim/io.cpp sim/lqr.cpp sim/cartpole.cpp
                                sim/roc.cpp sim/snapshot_file.cpp)
   target_link_libraries(bdd_sim_tests PRIVATE bdd::sim doctest::doctest bdd_warnings)
   target_compile_definitions(bdd_sim_tests PRIVATE BDD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -8,7 +8,7 @@ namespace cli {
 /// A subcommand: argv[1] is its name; returns the exit status (main() turns a usage_error into 2).
 using command = int(int argc, char** argv);
 command cmd_single, cmd_heatmap, cmd_merge, cmd_theory, cmd_delay, cmd_roc, cmd_min_samples, cmd_epsilon, cmd_replay,
-    cmd_train, cmd_snapshot, cmd_mdp, cmd_lqr, cmd_plant_drift;
+    cmd_train, cmd_snapshot, cmd_mdp, cmd_lqr, cmd_plant_drift, cmd_cartpole;
 }  // namespace cli
 
 #endif

@@ -34,6 +34,8 @@ constexpr subcommand subcommands[] = {
      "a bootstrap epsilon_bar from the training data alone: coverage and detection against the oracle"},
     {"lqr", cli::cmd_lqr,
      "beyond tables: a model-free LQR agent, a least-squares adversary, the calibrated deviation detector"},
+    {"cartpole", cli::cmd_cartpole,
+     "beyond tables, nonlinear: the cart-pole, a tile-coded Q-learning agent, a nearest-neighbour adversary"},
     {"plant-drift", cli::cmd_plant_drift,
      "no adversary: the LQR plant changes after training; detection delay, sequential against epoch"},
     {"replay", cli::cmd_replay, "run the detector over a logged trajectory"},

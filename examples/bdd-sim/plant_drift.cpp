@@ -57,9 +57,26 @@ double median(std::vector<double> v) {
 
 int cmd_plant_drift(int argc, char** argv) {
   const args a(argc, argv, 2,
-               {"plant", "train", "trials", "detect-steps", "change-at", "entry", "sizes", "ramp", "window",
-                "calibration-steps", "bins", "exploration", "deployment-exploration", "iterations", "alpha",
-                "calibration-alpha", "sigma-factor", "seed", "threads", "out-dir"},
+               {"plant",
+                "train",
+                "trials",
+                "detect-steps",
+                "change-at",
+                "entry",
+                "sizes",
+                "ramp",
+                "window",
+                "calibration-steps",
+                "bins",
+                "exploration",
+                "deployment-exploration",
+                "iterations",
+                "alpha",
+                "calibration-alpha",
+                "sigma-factor",
+                "seed",
+                "threads",
+                "out-dir"},
                {});
   if (a.help()) {
     std::fputs(help::plant_drift, stdout);
@@ -137,8 +154,12 @@ int cmd_plant_drift(int argc, char** argv) {
   const char* const names[2] = {"sequential", "epoch"};
   const char* const colors[2] = {"#1f77b4", "#ff7f0e"};
   for (int m = 0; m < 2; ++m) {
-    series delay_line{std::string(names[m]) + (m == 1 ? " (W = " + std::to_string(window) + ")" : ""), {}, {},
-                      colors[m], false, true};
+    series delay_line{std::string(names[m]) + (m == 1 ? " (W = " + std::to_string(window) + ")" : ""),
+                      {},
+                      {},
+                      colors[m],
+                      false,
+                      true};
     series detect_line = delay_line;
     for (std::size_t s = 0; s < ns; ++s) {
       double detected = 0, early = 0;

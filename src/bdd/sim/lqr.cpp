@@ -549,12 +549,14 @@ change_alarms first_alarms(const lqr_plant& p, const quadratic_q& q, const lqr_m
     plant_step(p, x, u, g, x_next, r);
     if (k >= change.at) {
       const double progress =
-          change.ramp == 0 ? 1.0 : std::min(1.0, static_cast<double>(k - change.at + 1) / static_cast<double>(change.ramp));
+          change.ramp == 0 ? 1.0
+                           : std::min(1.0, static_cast<double>(k - change.at + 1) / static_cast<double>(change.ramp));
       x_next[change.row] += change.size * progress * x[change.col];
     }
     const double d = deviation_of(p, q, x, u, r, x_next);
     const std::size_t cell = lqr_cell(setup.edges, q.value(x));
-    if (out.sequential == 0 && (sequential.update(cell, d) != status::ok || sequential.breached())) out.sequential = k + 1;
+    if (out.sequential == 0 && (sequential.update(cell, d) != status::ok || sequential.breached()))
+      out.sequential = k + 1;
     if (out.epoch == 0 && (epoch.update(cell, d) != status::ok || epoch.breached())) out.epoch = k + 1;
     x = x_next;
   }
