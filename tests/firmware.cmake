@@ -31,7 +31,7 @@ endif()
 # `bash toolchain/size-report.sh` (or `bash benchmarks/run.sh`, which runs it) regenerates them.
 set(docs_failures "")
 file(READ ${SOURCE}/docs/cost.md text)
-foreach(fragment size-report.md instruction-counts.md worst-case.md stack.md c-stack.md)
+foreach(fragment size-report.md instruction-counts.md worst-case.md stack.md c-stack.md td-error.md)
   if(NOT EXISTS ${WORK}/${fragment})
     continue()
   endif()

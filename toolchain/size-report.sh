@@ -54,6 +54,11 @@ trap 'rm -f "$section"' EXIT
     echo "shapes, update() over a whole stream with its alarm and refusals):"
     echo
     cat "$dir/c-stack.md"
+    echo
+    echo "What a controller other than a Q-table pays per sample (examples/firmware/td_error_probe.cpp: the"
+    echo "quadratic Q-function of \`bdd-sim lqr\`, plain loops in float):"
+    echo
+    cat "$dir/td-error.md"
   done
 } > "$section"
 python3 toolchain/write_section.py "$out" firmware "$section"  # the old section stays until the new one is complete

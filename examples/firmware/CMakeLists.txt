@@ -196,6 +196,26 @@ add_test(NAME firmware_c_stack_per_call
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/c_stack_report.cmake)
 set_tests_properties(firmware_c_stack_per_call PROPERTIES TIMEOUT 600)
 
+# What a controller other than a Q-table pays to form its TD error and feed it (td_error_probe.cpp).
+foreach(what 2 4 update)  # forming d at 2 and 4 states, and the detector's update() alone
+  foreach(calls 1000 2000)
+    set(t td_error_${what}_${calls})
+    bdd_board_executable(${t} td_error_probe.cpp)
+    target_compile_options(${t} PRIVATE ${fw_options})
+    if(what STREQUAL "update")
+      target_compile_definitions(${t} PRIVATE TD_STATES=2 TD_FORM=0 TD_CALLS=${calls})
+    else()
+      target_compile_definitions(${t} PRIVATE TD_STATES=${what} TD_FORM=1 TD_CALLS=${calls})
+    endif()
+  endforeach()
+endforeach()
+if(BDD_QEMU_PLUGIN)
+  add_test(NAME firmware_td_error_cost
+           COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DQEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"
+                   -DPLUGIN=${BDD_QEMU_PLUGIN} -DBIN_DIR=${CMAKE_CURRENT_BINARY_DIR} -DTARGET_NAME=${BDD_FIRMWARE_TARGET}
+                   -DREPORT=${CMAKE_CURRENT_BINARY_DIR}/td-error.md -P ${CMAKE_CURRENT_SOURCE_DIR}/td_error_cost.cmake)
+endif()
+
 if(BDD_QEMU_PLUGIN)
   add_test(NAME firmware_worst_case_per_call
            COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DQEMU=${CMAKE_CROSSCOMPILING_EMULATOR}"
