@@ -100,7 +100,7 @@ TEST_CASE("C API: the README example in C reaches the C++ API's verdicts") {
 }
 
 TEST_CASE(
-    "C API: the storage macro is every family's exact need where bdd.h knows the target, and covers it elsewhere") {
+    "C API: the storage macro is every family's exact need where bdd.h knows the target - and covers it elsewhere") {
   const std::size_t shapes[][2] = {{1, 1}, {3, 2}, {11, 3}, {7, 5}, {33, 2}, {256, 16}, {500, 6}, {1, 1000}};
   for (const auto& s : shapes) {
     CAPTURE(s[0]);

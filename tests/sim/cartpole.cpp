@@ -8,7 +8,7 @@
 
 using namespace bdd::sim;
 
-TEST_CASE("cartpole: the equations of motion, Euler at 0.02 s, and the failure bounds") {
+TEST_CASE("cartpole: the equations of motion - Euler at 0.02 s - and the failure bounds") {
   rng g(1);
   const cartpole_state upright{0, 0, 0, 0};
   // no noise, +10 N: the cart accelerates right, the pole falls left (Barto et al.'s signs)
@@ -30,7 +30,7 @@ TEST_CASE("cartpole: the equations of motion, Euler at 0.02 s, and the failure b
   }
 }
 
-TEST_CASE("cartpole: tile coding generalises, Q-learning learns to balance, one seed gives one agent") {
+TEST_CASE("cartpole: tile coding generalises - Q-learning learns to balance - one seed gives one agent") {
   tile_q q;
   const cartpole_state s{0.1, 0.2, 0.01, -0.1}, near{0.11, 0.2, 0.01, -0.1}, far{-2.0, 2.5, -0.2, 3.0};
   q.learn(s, 1, 8.0, 0.5);
@@ -52,7 +52,7 @@ TEST_CASE("cartpole: tile coding generalises, Q-learning learns to balance, one 
   (void)little;
 }
 
-TEST_CASE("cartpole: the neighbour model answers from what it saw, and the monitor tells a rough model's attack") {
+TEST_CASE("cartpole: the neighbour model answers from what it saw - the monitor tells a rough model's attack") {
   cartpole_options co;
   rng g(11);
   const tile_q q = train_cartpole_agent(200, co, g);

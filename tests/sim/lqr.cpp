@@ -67,7 +67,7 @@ matrix riccati_gain(const lqr_plant& p) {
 
 }  // namespace
 
-TEST_CASE("lqr: the plant file is read, and every malformed one refused with its line") {
+TEST_CASE("lqr: the plant file is read - and every malformed one refused with its line") {
   const lqr_plant p = plant();
   CHECK(p.n == 2);
   CHECK(p.m == 1);
@@ -103,7 +103,7 @@ TEST_CASE("lqr: the plant file is read, and every malformed one refused with its
   refused(with("horizon 50", "horizon"), "'horizon' has no value");
 }
 
-TEST_CASE("lqr: the agent learns the discounted Riccati gain model-free, and one seed gives one agent") {
+TEST_CASE("lqr: the agent learns the discounted Riccati gain model-free - one seed gives one agent") {
   const lqr_plant p = plant();
   const matrix k_star = riccati_gain(p);
   rng g(7), same(7);
@@ -121,7 +121,7 @@ TEST_CASE("lqr: the agent learns the discounted Riccati gain model-free, and one
   CHECK_FALSE(train_lqr_agent(p, 3, 0.5, 20, few).valid);
 }
 
-TEST_CASE("lqr: the adversary's regression recovers (A, B, Sigma) as t_b grows") {
+TEST_CASE("lqr: the adversary's regression recovers A - B and Sigma as t_b grows") {
   const lqr_plant p = plant();
   rng g(3);
   const quadratic_q q = train_lqr_agent(p, 2000, 0.5, 20, g);
@@ -171,7 +171,7 @@ TEST_CASE("lqr: the calibrated monitor stays quiet on the clean plant and alarms
   CHECK(monitored_run(p, q, lqr_monitor_setup{}, o, nullptr, g));
 }
 
-TEST_CASE("lqr: after a change of the plant both monitors alarm, later for a ramp, and seldom without one") {
+TEST_CASE("lqr: after a change of the plant both monitors alarm - later for a ramp - and seldom without one") {
   const lqr_plant p = plant();
   lqr_run_options o;
   o.detect_steps = 8000;

@@ -190,12 +190,15 @@ lqr_monitor_setup calibrate_cartpole_monitor(const tile_q& q, const cartpole_opt
   if (o.bins < 1) return setup;
   const auto run = cartpole_run(q, o.calibration_steps, co, g);
   std::vector<double> values, d;
+  values.reserve(run.size());
+  d.reserve(run.size());
   for (const auto& t : run) {
     values.push_back(q.value(t.s));
     d.push_back(cartpole_deviation(q, t, co.gamma));
   }
   setup.edges = quantile_edges(values, o.bins);
   std::vector<std::size_t> cells;
+  cells.reserve(run.size());
   for (const auto& t : run) cells.push_back(cartpole_cell(setup.edges, q, t.s, t.a));
   calibrate_cells(cells, d, o.bins * tile_q::actions, o, setup);
   return setup;
