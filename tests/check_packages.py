@@ -19,7 +19,9 @@ read here and its build emulated from the tool's documented rules, to the extent
   rewritten, the copyright), then a find_package project built and run against the package;
 - Conan's conanfile.py: loaded under a stand-in for the conan module, its exports_sources copied, its
   package() and package_info() run, then a C++ program and a C one built and run against the package.
-Exits 1 naming the manifest and what is wrong.
+Every compile is at -O0: what is checked is the sources and flags a manifest gives, not the tool's
+optimisation (the firmware and consumer tests build the same files optimised). Exits 1 naming the
+manifest and what is wrong.
 """
 import fnmatch
 import json
@@ -99,9 +101,9 @@ def platformio():
     objects = []
     for f in sources:
         obj = os.path.join(work, os.path.basename(f) + ".o")
-        run([CXX, *build["flags"], "-O2", f"-I{include}", "-c", os.path.join(src_dir, f), "-o", obj],
+        run([CXX, *build["flags"], "-O0", f"-I{include}", "-c", os.path.join(src_dir, f), "-o", obj],
             f"library.json: compiling {f} for the host")
-        run(["arm-none-eabi-g++", *build["flags"], "-O2", "-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard",
+        run(["arm-none-eabi-g++", *build["flags"], "-O0", "-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard",
              "-mfpu=fpv4-sp-d16", f"-I{include}", "-c", os.path.join(src_dir, f), "-o", obj + ".m4f"],
             f"library.json: compiling {f} for a Cortex-M4F")
         objects.append(obj)
@@ -353,7 +355,7 @@ def conan():
     objects = []
     for f in c_sources:
         obj = os.path.join(work, os.path.basename(f) + ".o")
-        run([CXX, "-std=c++17", "-fno-exceptions", "-fno-rtti", "-O2", *includes, "-c", f, "-o", obj], f"conan: compiling {f}")
+        run([CXX, "-std=c++17", "-fno-exceptions", "-fno-rtti", "-O0", *includes, "-c", f, "-o", obj], f"conan: compiling {f}")
         objects.append(obj)
     c_program = os.path.join(work, "c_program")
     run([CC, "-std=c99", *includes, C_PROGRAM, *objects, "-o", c_program], "conan: a C program on the package")

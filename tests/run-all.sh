@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# The whole test suite: installs what is missing, builds, and runs every test in the release build,
-# again under the address and undefined-behaviour sanitizers (GCC), and under clang's with the
-# libFuzzer targets, each run for a short fixed time; then the Slurm job array for real on a one-node
-# Slurm of this machine's own (examples/cluster/test-slurm.sh).
+# The whole test suite: installs what is missing, builds, and runs every test in the release build;
+# the library's suites again under GCC's address and undefined-behaviour sanitizers; the library's,
+# the harness's and the libFuzzer targets (each for a short fixed time) under clang's; then the Slurm
+# job array for real on a one-node Slurm of this machine's own (examples/cluster/test-slurm.sh).
 #   bash tests/run-all.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -55,9 +55,12 @@ target_compile_features(bdd_firmware PRIVATE cxx_std_17)
 
 # The C interface on the device: examples/c's C99 programs (the README example and the deviation
 # detector through bdd.h).
+# The C interface's two C++ files, compiled once for every program here that calls it.
+add_library(bdd_c_objects OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c_deviation.cpp)
+target_link_libraries(bdd_c_objects PRIVATE bdd::bdd)
+target_compile_options(bdd_c_objects PRIVATE ${fw_options})
 bdd_board_executable(bdd_c_example ${CMAKE_CURRENT_SOURCE_DIR}/../c/c_main.c ${CMAKE_CURRENT_SOURCE_DIR}/../c/example.c
-                     ${CMAKE_CURRENT_SOURCE_DIR}/../c/deviation_example.c ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c.cpp
-                     ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c_deviation.cpp)
+                     ${CMAKE_CURRENT_SOURCE_DIR}/../c/deviation_example.c $<TARGET_OBJECTS:bdd_c_objects>)
 target_compile_options(bdd_c_example PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${fw_options}>
                                              $<$<COMPILE_LANGUAGE:C>:-O2 -ffreestanding -Wall -Wextra -Wpedantic -Werror>)
 set_target_properties(bdd_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
@@ -187,8 +190,7 @@ add_test(NAME firmware_stack_per_call
 set_tests_properties(firmware_stack_per_call PROPERTIES TIMEOUT 600)
 
 # The stack of every C-interface call, all eighteen families in one program (c_stack_probe.cpp).
-bdd_board_executable(bdd_c_stack_probe c_stack_probe.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c.cpp
-                     ${CMAKE_CURRENT_SOURCE_DIR}/../c/bdd_c_deviation.cpp)
+bdd_board_executable(bdd_c_stack_probe c_stack_probe.cpp $<TARGET_OBJECTS:bdd_c_objects>)
 target_compile_options(bdd_c_stack_probe PRIVATE ${fw_options})
 add_test(NAME firmware_c_stack_per_call
          COMMAND ${CMAKE_COMMAND} "-DQEMU=${CMAKE_CROSSCOMPILING_EMULATOR}" -DELF=$<TARGET_FILE:bdd_c_stack_probe>
