@@ -31,7 +31,8 @@ doctest_discover_tests(bdd_tests TEST_PREFIX "unit: " PROPERTIES LABELS unit)
 # release tree checks it, and the sanitizer trees do not run every case twice).
 if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   add_test(NAME "unit: every test case in one run" COMMAND bdd_tests)
-  set_tests_properties("unit: every test case in one run" PROPERTIES LABELS unit)
+  # (whole-run: the sanitizer trees leave the one-run repeats out; their tests run there one by one)
+  set_tests_properties("unit: every test case in one run" PROPERTIES LABELS "unit;whole-run")
 endif()
 add_test(NAME "unit: test names are filterable"
          COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_test_names.cmake)
@@ -99,7 +100,7 @@ if(TARGET bdd_sim)
   target_compile_definitions(bdd_sim_tests PRIVATE BDD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   doctest_discover_tests(bdd_sim_tests TEST_PREFIX "sim: " PROPERTIES LABELS sim)
   add_test(NAME "sim: every test case in one run" COMMAND bdd_sim_tests)
-  set_tests_properties("sim: every test case in one run" PROPERTIES LABELS sim)
+  set_tests_properties("sim: every test case in one run" PROPERTIES LABELS "sim;whole-run")
   add_executable(bdd_output_signals sim/output_signals.cpp)
   target_link_libraries(bdd_output_signals PRIVATE bdd::sim bdd_warnings)
   add_test(NAME "sim: a run ended by SIGINT - SIGTERM or SIGHUP leaves no temporaries"
