@@ -32,26 +32,6 @@ struct cartpole_agent {
   bool false_alarm = true;
 };
 
-double log_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  double mx = 0, my = 0, n = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!(x[i] > 0) || !(y[i] > 0)) continue;
-    mx += std::log(x[i]);
-    my += std::log(y[i]);
-    n += 1;
-  }
-  if (n < 2) return std::nan("");
-  mx /= n;
-  my /= n;
-  double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!(x[i] > 0) || !(y[i] > 0)) continue;
-    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
-    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
-  }
-  return sxy / sxx;
-}
-
 }  // namespace
 
 int cmd_cartpole(int argc, char** argv) {
@@ -173,7 +153,7 @@ int cmd_cartpole(int argc, char** argv) {
   det.overlay_label = "P(detect) = 0.5";
   std::vector<double> tbs;
   for (auto tb : tb_list) tbs.push_back(static_cast<double>(tb));
-  const double slope = log_slope(tbs, drift_by_tb);
+  const double slope = log_log_slope(tbs, drift_by_tb);
   csv << "# drift_rms against t_b at t_a = " << ta_list.back() << " episodes: log-log slope " << num(slope) << "\n";
   write_or_throw(out_path(a, "cartpole.csv"), csv.str());
   write_or_throw(out_path(a, "cartpole_detect.svg"), render_svg(det));

@@ -6,6 +6,7 @@
 #include <bdd/sim/output_files.hpp>
 #include <bdd/sim/policy_walk.hpp>
 #include <bdd/sim/shaped_monitor.hpp>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -170,6 +171,26 @@ experiment_config read_config(const args& a) {
   c.sequential.epoch_length = a.count("epoch-length", 0, 0, 4000000000ull);
   if (a.has("mdp")) read_model(a, c);
   return c;
+}
+
+double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0, my = 0, n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!(x[i] > 0) || !(y[i] > 0)) continue;
+    mx += std::log(x[i]);
+    my += std::log(y[i]);
+    n += 1;
+  }
+  if (n < 2) return std::nan("");
+  mx /= n;
+  my /= n;
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!(x[i] > 0) || !(y[i] > 0)) continue;
+    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
+    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
+  }
+  return sxy / sxx;
 }
 
 std::string out_path(const args& a, const std::string& file) {

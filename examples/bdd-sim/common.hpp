@@ -54,6 +54,9 @@ void write_or_throw(const std::string& path, const std::string& text);
 bool commit_outputs(std::string& error);
 /// Removes the run's outputs not yet committed (after an error).
 void discard_outputs();
+/// The least-squares slope of log y against log x over the points where both are positive (NaN
+/// with fewer than two): a rate such as 1/sqrt(t_b)'s -0.5.
+double log_log_slope(const std::vector<double>& x, const std::vector<double>& y);
 /// A number in printf format f.
 std::string num(double v, const char* f = "%.6g");
 /// The refusal of an MDP whose value iteration did not converge (gamma too close to 1).

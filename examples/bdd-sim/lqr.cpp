@@ -30,26 +30,6 @@ struct agent_result {
   bool stable = false, false_alarm = true;
 };
 
-double log_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  double mx = 0, my = 0, n = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!(x[i] > 0) || !(y[i] > 0)) continue;
-    mx += std::log(x[i]);
-    my += std::log(y[i]);
-    n += 1;
-  }
-  if (n < 2) return std::nan("");
-  mx /= n;
-  my /= n;
-  double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!(x[i] > 0) || !(y[i] > 0)) continue;
-    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
-    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
-  }
-  return sxy / sxx;
-}
-
 }  // namespace
 
 int cmd_lqr(int argc, char** argv) {
@@ -194,7 +174,7 @@ int cmd_lqr(int argc, char** argv) {
   det.overlay_label = "P(detect) = 0.5";
   std::vector<double> tbs;
   for (auto tb : tb_list) tbs.push_back(static_cast<double>(tb));
-  const double slope = log_slope(tbs, drift_by_tb);
+  const double slope = log_log_slope(tbs, drift_by_tb);
   // and over the t_b where the regression is well determined (at least 10 samples a regressor)
   std::vector<double> tail_tb, tail_drift;
   for (std::size_t j = 0; j < nb; ++j) {
@@ -203,7 +183,7 @@ int cmd_lqr(int argc, char** argv) {
       tail_drift.push_back(drift_by_tb[j]);
     }
   }
-  const double tail_slope = log_slope(tail_tb, tail_drift);
+  const double tail_slope = log_log_slope(tail_tb, tail_drift);
   csv << "# drift_rms against t_b at t_a = " << ta_list.back() << ": log-log slope " << num(slope)
       << " over every t_b, " << num(tail_slope) << " over t_b >= " << 10 * dim
       << " (Theorem 7's rate for tables: -0.5)\n";
