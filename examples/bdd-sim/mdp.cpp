@@ -58,7 +58,7 @@ int cmd_mdp(int argc, char** argv) {
   for (std::size_t x = 0; x < m.states; ++x) {
     if (m.absorbing[x]) absorbing += (absorbing.empty() ? "" : " ") + std::to_string(x);
   }
-  for (const double p : m.transition) rows += p > 0 ? 1 : 0;
+  for (const double p : m.transition.probability) rows += p > 0 ? 1 : 0;
   std::printf("states=%zu\nactions=%zu\ngamma=%.17g\nabsorbing=%s\ntransitions=%zu\n", m.states, m.actions, m.gamma,
               absorbing.c_str(), rows);
   std::printf("detector_shape=%s\n",

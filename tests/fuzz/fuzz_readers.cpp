@@ -101,16 +101,24 @@ void mdp_files(const std::string& text) {
     return;
   }
   FUZZ_CHECK(m.states > 0 && m.actions > 0 && m.gamma >= 0 && m.gamma < 1);
-  FUZZ_CHECK(m.transition.size() == m.states * m.actions * m.states && m.reward.size() == m.transition.size());
-  for (std::size_t i = 0; i < m.states * m.actions; ++i) {
+  const bdd::sim::transition_kernel& k = m.transition;
+  FUZZ_CHECK(k.row_start.size() == m.states * m.actions + 1 && k.row_start.back() == k.next.size() &&
+             k.probability.size() == k.next.size() && m.reward.size() == k.next.size() && k.uniform.empty());
+  for (std::size_t c = 0; c < m.states * m.actions; ++c) {
     double sum = 0;
-    for (std::size_t k = 0; k < m.states; ++k) sum += m.transition[i * m.states + k];
+    FUZZ_CHECK(k.begin(c) < k.end(c));  // every pair lists a successor
+    for (std::size_t i = k.begin(c); i < k.end(c); ++i) {
+      FUZZ_CHECK(k.next[i] < m.states && (i == k.begin(c) || k.next[i - 1] < k.next[i]));  // ascending, once
+      sum += k.probability[i];
+    }
     FUZZ_CHECK(std::fabs(sum - 1.0) < 1e-6);
   }
   bdd::sim::finite_mdp again;
   FUZZ_CHECK(bdd::sim::parse_mdp(bdd::sim::format_mdp(m, "fuzz"), file, again, error));
   FUZZ_CHECK(again.states == m.states && again.actions == m.actions && again.gamma == m.gamma &&
-             again.transition == m.transition && again.reward == m.reward && again.absorbing == m.absorbing);
+             again.transition.row_start == k.row_start && again.transition.next == k.next &&
+             again.transition.probability == k.probability && again.reward == m.reward &&
+             again.absorbing == m.absorbing);
 }
 
 // Up to four shard files, separated by a 0x1E byte in the input, merged.

@@ -205,14 +205,15 @@ if(NOT last_out MATCHES "(^|\n)min_samples=0\n")
   message(FATAL_ERROR "sequential replay's default warm-up is not 0: ${last_out}")
 endif()
 # value iteration whose contraction bound needs more work than a run may spend is refused before
-# it starts, with the reason: a 200-state chain at gamma = 0.9999999 (2.3e8 sweeps of 40,000 entries)
-set(chain "# bdd MDP v1\nstates 200\nactions 1\ngamma 0.9999999\nabsorbing 199\n")
-foreach(x RANGE 0 198)
+# it starts, with the reason: a 1000-state chain at gamma = 0.9999999 (2.3e8 sweeps of 1,000 listed
+# transitions)
+set(chain "# bdd MDP v1\nstates 1000\nactions 1\ngamma 0.9999999\nabsorbing 999\n")
+foreach(x RANGE 0 998)
   math(EXPR next "${x} + 1")
   string(APPEND chain "${x},0,${next},1,1\n")
 endforeach()
 file(WRITE ${WORK}/near-one.mdp "${chain}")
-expect(2 "near-one.mdp: value iteration would need about 2.28e\\+08 sweeps \\(the contraction bound at gamma = 0.99999990000000005\\) of 200 x 1 x 200 entries, 9.12e\\+12 multiply-adds: more than the 1e\\+11"
+expect(2 "near-one.mdp: value iteration would need about 2.28e\\+08 sweeps \\(the contraction bound at gamma = 0.99999990000000005\\) of 1000 listed transitions, 2.28e\\+11 multiply-adds: more than the 1e\\+11"
        mdp near-one.mdp)
 expect(2 "near-one.mdp: value iteration would need" single --mdp near-one.mdp --detect-steps 10)
 # the tests are relative to the rewards' scale R / (1 - gamma), not to max V: rewards of -10^6 whose
@@ -573,8 +574,9 @@ foreach(shape IN ITEMS "100;4" "500;6")
     message(FATAL_ERROR "train --mdp chain-${n}x${m}.mdp: the header does not hold a ${n}x${m} table")
   endif()
 endforeach()
-file(WRITE ${WORK}/too-dense.mdp "# bdd MDP v1\nstates 4096\nactions 2\n")
-expect(2 "too-dense.mdp:3: states x actions x states = 33554432 is more than the 16777216 entries" single --mdp too-dense.mdp)
+file(WRITE ${WORK}/too-many-pairs.mdp "# bdd MDP v1\nstates 65537\nactions 256\n")
+expect(2 "too-many-pairs.mdp:3: states x actions = 16777472 is more than the 16777216 pairs a model may have"
+       single --mdp too-many-pairs.mdp)
 expect(2 "--gamma applies to the random walk only" heatmap --mdp ${mdps}/gridworld-5x5.mdp --gamma 0.9)
 expect(2 "--reward applies to the random walk only" single --mdp ${mdps}/gridworld-5x5.mdp --reward current)
 expect(2 "/dev/zero: not a regular file" heatmap --mdp /dev/zero)

@@ -48,8 +48,9 @@ TEST_CASE("the policy walk takes the step that alias sampling and the explorer t
           const std::uint32_t u = explore.choose(e, greedy[x]);
           explored += e < explore.threshold ? 1u : 0u;
           const std::uint32_t want = p->next_state.sample(x * 3 + u, static_cast<std::uint32_t>(bits));
-          const std::uint32_t next = walk.next(walk.block(x), explore.slot(e), static_cast<std::uint32_t>(bits));
-          if (next != walk.block(want) || u >= 3) ++mismatches;
+          const auto step = walk.next(walk.block(x), explore.slot(e), static_cast<std::uint32_t>(bits));
+          // the random walk's columns are its states
+          if (step.block != walk.block(want) || step.column != want || u >= 3) ++mismatches;
         }
       }
       CHECK(mismatches == 0);
@@ -57,8 +58,8 @@ TEST_CASE("the policy walk takes the step that alias sampling and the explorer t
     }
   };
   for (const plant* p : {&truth, &learnt}) {
-    check_walk(p, policy_walk<walk_shape>(p->next_state.data(), greedy));
-    check_walk(p, policy_walk<runtime_shape>(p->next_state.data(), greedy, runtime_shape(11, 3)));
+    check_walk(p, policy_walk<walk_shape>(*p, greedy));
+    check_walk(p, policy_walk<runtime_shape>(*p, greedy, runtime_shape(11, 3)));
   }
 }
 
@@ -85,7 +86,7 @@ TEST_CASE("Algorithm 2 in the harness: P-hat converges to P as t_b grows") {
     double worst = 0;
     for (std::size_t c = 3; c < 30; ++c) {  // interior cells only: edges are never left in restart mode
       for (std::size_t k = 0; k < 11; ++k)
-        worst = std::max(worst, std::fabs(p_hat[c * 11 + k] - m.transition[c * 11 + k]));
+        worst = std::max(worst, std::fabs(p_hat.p(c / 3, c % 3, k) - m.p(c / 3, c % 3, k)));
     }
     CHECK(worst < previous);
     previous = worst;

@@ -22,10 +22,40 @@ namespace {
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
+bool same_double(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+// The same model: P and r bit for bit at every (x, u, x'), listed or not (a listed transition of
+// probability 0 and reward 0 is the same as none).
 bool same_mdp(const finite_mdp& a, const finite_mdp& b) {
-  return a.states == b.states && a.actions == b.actions && a.absorbing == b.absorbing &&
-         std::memcmp(&a.gamma, &b.gamma, sizeof a.gamma) == 0 && same_bits(a.transition, b.transition) &&
-         same_bits(a.reward, b.reward);
+  if (!(a.states == b.states && a.actions == b.actions && a.absorbing == b.absorbing && same_double(a.gamma, b.gamma)))
+    return false;
+  for (std::size_t x = 0; x < a.states; ++x) {
+    for (std::size_t u = 0; u < a.actions; ++u) {
+      for (std::size_t k = 0; k < a.states; ++k) {
+        if (!same_double(a.p(x, u, k), b.p(x, u, k)) || !same_double(a.r(x, u, k), b.r(x, u, k))) return false;
+      }
+    }
+  }
+  return true;
+}
+bool same_kernel(const transition_kernel& a, const transition_kernel& b) {
+  return a.states == b.states && a.actions == b.actions && a.row_start == b.row_start && a.next == b.next &&
+         same_bits(a.probability, b.probability) && a.uniform == b.uniform;
+}
+// A model from dense P and r (row-major (x*M + u)*N + x'), listing every transition.
+finite_mdp dense_model(std::size_t states, std::size_t actions, double gamma, const std::vector<double>& p,
+                       const std::vector<double>& r, std::vector<bool> absorbing) {
+  finite_mdp m;
+  m.states = states;
+  m.actions = actions;
+  m.gamma = gamma;
+  m.absorbing = std::move(absorbing);
+  std::vector<listed_transition> rows;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    rows.push_back({static_cast<std::uint32_t>(i / actions / states), static_cast<std::uint32_t>(i / states % actions),
+                    static_cast<std::uint32_t>(i % states), p[i], r[i]});
+  }
+  set_rows(m, std::move(rows));
+  return m;
 }
 
 // The issue's example, completed: 6 states, 2 actions, state 5 absorbing.
@@ -120,11 +150,11 @@ TEST_CASE("MDP files: every malformed file is refused with its line and the prob
       {"# bdd MDP v2\nstates 2\n", "m.mdp:1: not a bdd MDP file"},
       {head + "colour blue\n" + good_rows, "m.mdp:5: unknown key 'colour'"},
       {head + "states 3\n" + good_rows, "m.mdp:5: 'states' given twice"},
-      {"# bdd MDP v1\nstates 0\n", "m.mdp:2: 'states' needs one integer from 1 to 4096"},
-      {"# bdd MDP v1\nstates 4097\n", "m.mdp:2: 'states' needs one integer from 1 to 4096"},
-      {"# bdd MDP v1\nstates 4096\nactions 2\n",
-       "m.mdp:3: states x actions x states = 33554432 is more than the 16777216 entries a model may have"},
-      {"# bdd MDP v1\nactions 2\nstates 4096\n", "m.mdp:3: states x actions x states = 33554432"},
+      {"# bdd MDP v1\nstates 0\n", "m.mdp:2: 'states' needs one integer from 1 to 16777216"},
+      {"# bdd MDP v1\nstates 16777217\n", "m.mdp:2: 'states' needs one integer from 1 to 16777216"},
+      {"# bdd MDP v1\nstates 8388609\nactions 2\n",
+       "m.mdp:3: states x actions = 16777218 is more than the 16777216 pairs a model may have"},
+      {"# bdd MDP v1\nactions 2\nstates 8388609\n", "m.mdp:3: states x actions = 16777218"},
       {"# bdd MDP v1\nstates -2\n", "m.mdp:2: 'states' needs one integer"},
       {"# bdd MDP v1\nstates 2 3\n", "m.mdp:2: 'states' needs one integer"},
       {"# bdd MDP v1\nactions 257\n", "m.mdp:2: 'actions' needs one integer from 1 to 256"},
@@ -258,8 +288,8 @@ TEST_CASE("the runtime-shape loops give the random walk's compile-time loops' bi
   eavesdropper spy_a(fixed, agent.q(), 0.3, 8), spy_b(runtime, agent.q(), 0.3, 8);
   spy_a.observe(1);
   spy_b.observe(1);
-  REQUIRE(same_bits(spy_a.p_hat(), spy_b.p_hat()));
-  const std::vector<double> p_hat = spy_a.p_hat();
+  REQUIRE(same_kernel(spy_a.p_hat(), spy_b.p_hat()));
+  const transition_kernel p_hat = spy_a.p_hat();
   plant spoof_fixed(m, {}, p_hat), spoof_runtime(m, {}, p_hat);
   spoof_runtime.fixed_shape_loops = false;
   for (const auto mode : {detection_mode::paper, detection_mode::sequential, detection_mode::epoch}) {
@@ -318,7 +348,8 @@ TEST_CASE("an MDP of another shape runs end to end - a grid is reproducible on 1
   const optimal_values opt = value_iteration(*model);
   const trial_result t = run_trial(c, *model, opt, 0, {0, true});
   CHECK(t.q_hat.size() == 12);
-  CHECK(t.p_hat.size() == 72);
+  CHECK(t.p_hat.cells() == 12);
+  CHECK(t.p_hat.next.size() == model->transition.next.size());
   CHECK(t.attacked.means.size() == 12);
   CHECK(t.attacked.samples == 4000);
 }
@@ -350,13 +381,7 @@ TEST_CASE("value iteration: converged within its accuracy - its work bounded bef
   CHECK(quick.iterations <= value_iteration_sweeps(0.4));
   // gamma = 0.99999 on a one-state chain with reward 1: V* = 1 / (1 - gamma) = 100000, within the
   // sweeps the contraction bound gives
-  finite_mdp m;
-  m.states = 2;
-  m.actions = 1;
-  m.gamma = 0.99999;
-  m.transition = {1.0, 0.0, 0.0, 1.0};
-  m.reward = {1.0, 0.0, 0.0, 0.0};
-  m.absorbing = {false, true};
+  finite_mdp m = dense_model(2, 1, 0.99999, {1.0, 0.0, 0.0, 1.0}, {1.0, 0.0, 0.0, 0.0}, {false, true});
   const optimal_values full = value_iteration(m);
   REQUIRE(full.converged);
   CHECK(full.iterations <= value_iteration_sweeps(m.gamma));
@@ -369,39 +394,41 @@ TEST_CASE("value iteration: converged within its accuracy - its work bounded bef
   CHECK(value_iteration_sweeps(g) == std::ceil(1.1 * k) + 10);
   CHECK(value_iteration_sweeps(0.0) == 1.0);
   // rewards of -10^6 whose values are all at most 0: judged at their own scale, 10^7
-  m.gamma = 0.9;
-  m.reward = {-1e6, 0.0, 0.0, 0.0};
+  m = dense_model(2, 1, 0.9, {1.0, 0.0, 0.0, 1.0}, {-1e6, 0.0, 0.0, 0.0}, {false, true});
   const optimal_values large = value_iteration(m);
   REQUIRE(large.converged);
   CHECK(large.v[0] == doctest::Approx(-1e7).epsilon(1e-12));
-  // more work than the budget: refused before the first sweep, with the figures
+  // more work than the budget: refused before the first sweep, with the figures (the work is
+  // sweeps x listed transitions: 1,000 here)
   finite_mdp chain;
-  chain.states = 200;
+  chain.states = 1000;
   chain.actions = 1;
   chain.gamma = 0.9999999;
-  chain.transition.assign(200 * 200, 0.0);
-  chain.reward.assign(200 * 200, 0.0);
-  chain.absorbing.assign(200, false);
-  for (std::size_t x = 0; x < 200; ++x) chain.transition[x * 200 + (x + 1 < 200 ? x + 1 : x)] = 1.0;
+  chain.absorbing.assign(1000, false);
+  std::vector<listed_transition> rows;
+  for (std::uint32_t x = 0; x < 1000; ++x) rows.push_back({x, 0, x + 1 < 1000 ? x + 1 : x, 1.0, 0.0});
+  set_rows(chain, rows);
   const optimal_values refused = value_iteration(chain);
   CHECK_FALSE(refused.converged);
   CHECK(refused.iterations == 0);
   CHECK(refused.refusal.find("more than the 1e+11") != std::string::npos);
-  CHECK(value_iteration_sweeps(chain.gamma) * 200 * 200 > value_iteration_budget);
+  CHECK(value_iteration_sweeps(chain.gamma) * 1000 > value_iteration_budget);
+  // one transition fewer a sweep's worth under the budget: it runs
+  chain.gamma = 0.9;
+  CHECK(value_iteration(chain).converged);
 }
 
-TEST_CASE("MDP reader's size check: no wrap in 32-bit arithmetic - the limit exactly") {
-  using bdd::sim::model_entries_fit;
-  // 4096 x 256 x 4096 = 2^32 is 0 in 32 bits, which a plain product would pass.
-  static_assert(std::uint32_t{4096} * 256u * 4096u == 0u);
-  CHECK_FALSE(model_entries_fit<std::uint32_t>(4096, 256, 1u << 24));
-  CHECK_FALSE(model_entries_fit<std::uint64_t>(4096, 256, 1u << 24));
-  CHECK_FALSE(model_entries_fit<std::uint32_t>(65536, 1, 1u << 24));  // states^2 = 2^32 wraps too
-  // exactly the limit fits, one state or action more does not
-  CHECK(model_entries_fit<std::uint32_t>(4096, 1, 1u << 24));
-  CHECK(model_entries_fit<std::uint32_t>(1024, 16, 1u << 24));
-  CHECK_FALSE(model_entries_fit<std::uint32_t>(1025, 16, 1u << 24));
-  CHECK_FALSE(model_entries_fit<std::uint32_t>(1024, 17, 1u << 24));
-  CHECK(model_entries_fit<std::size_t>(500, 6, bdd::sim::max_mdp_entries));  // Taxi
-  CHECK(model_entries_fit<std::uint32_t>(1, 1, 1));
+TEST_CASE("MDP reader's size limits: pairs - the limit exactly") {
+  // states x actions at most max_mdp_cells (2^24): exactly the limit is read up to its first row
+  const auto head = [](std::size_t states, std::size_t actions) {
+    return "# bdd MDP v1\nstates " + std::to_string(states) + "\nactions " + std::to_string(actions) + "\n";
+  };
+  finite_mdp m;
+  std::string error;
+  CHECK_FALSE(parse_mdp(head(max_mdp_cells / 256, 256), "m.mdp", m, error));
+  CHECK(error.find("no transition rows") != std::string::npos);  // the shape itself was taken
+  CHECK_FALSE(parse_mdp(head(max_mdp_cells / 256 + 1, 256), "m.mdp", m, error));
+  CHECK(error == "m.mdp:3: states x actions = 16777472 is more than the 16777216 pairs a model may have");
+  CHECK_FALSE(parse_mdp(head(max_mdp_states + 1, 1), "m.mdp", m, error));
+  CHECK(error.find("'states' needs one integer from 1 to 16777216") != std::string::npos);
 }

@@ -98,7 +98,9 @@ void q_learner::run(const Shape& shape, std::size_t more_episodes) {
   std::uint32_t* const visits = visits_.data();
   const double* const inverse = reciprocal_table();
   const double gamma = mdp.gamma;
-  const double* const rewards = mdp.reward.data();
+  const double* const rewards = world_->column_reward.data();
+  const std::uint32_t* const states = world_->column_state.data();
+  const std::size_t width = Shape::fixed ? shape.states : world_->width;  // a constant for the walk
   const explorer explore(exploration_, shape.actions);
   const bool noisy = noise_.type != reward_noise::kind::none;
   const alias_tables::entry* const table = world_->next_state.data();
@@ -117,8 +119,10 @@ void q_learner::run(const Shape& shape, std::size_t more_episodes) {
       u = explore.choose(e, greedy_action(&q[x * shape.actions], shape));
     }
     const std::size_t cell = x * shape.actions + u;
-    const std::uint32_t xn = alias_tables::sample(table, shape.states, cell, static_cast<std::uint32_t>(bits));
-    double r = rewards[cell * shape.states + xn];
+    const std::uint32_t column = alias_tables::sample(table, width, cell, static_cast<std::uint32_t>(bits));
+    // The walk's columns are its states (fixed_shape_loops); any other plant's are looked up.
+    const std::uint32_t xn = Shape::fixed ? column : states[cell * width + column];
+    double r = rewards[cell * width + column];
     if (noisy) r += draw_noise(noise_, g);
     const std::uint32_t n = ++visits[cell];
     const double alpha = n < (1u << 16) ? inverse[n] : 1.0 / static_cast<double>(n);
@@ -126,7 +130,7 @@ void q_learner::run(const Shape& shape, std::size_t more_episodes) {
     q[cell] += alpha * (r + gamma * v_next - q[cell]);
     if constexpr (Record) {
       history_.push_back(
-          {static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(u), static_cast<std::uint16_t>(xn), r});
+          {x, u, xn, r});
     }
     x = walk.after(xn, g);
   }

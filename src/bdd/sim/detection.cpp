@@ -202,8 +202,11 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     throw configuration_refused<Value>(s, q_hat, rq);
   per_state<Shape, std::uint32_t> greedy(shape);
   for (std::size_t x = 0; x < shape.states; ++x) greedy[x] = greedy_action(&q_hat[x * shape.actions], shape);
-  std::vector<Value> reward(mdp.reward.size());
-  for (std::size_t i = 0; i < reward.size(); ++i) reward[i] = traits::from_double(mdp.reward[i]);
+  // Per cell and column, as the plant's rows hold them (both plants list the same transitions).
+  const std::vector<double>& column_reward = rq.truth->column_reward;
+  const std::size_t width = Shape::fixed ? shape.states : rq.truth->width;  // a constant for the walk
+  std::vector<Value> reward(column_reward.size());
+  for (std::size_t i = 0; i < reward.size(); ++i) reward[i] = traits::from_double(column_reward[i]);
 
   // Log-spaced trace points.
   std::vector<std::uint64_t> trace_at;
@@ -221,9 +224,8 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   // The walks of the true plant and of the adversary's (5.6 KB each for the random walk, so on the
   // heap rather than on a worker thread's stack); a clean run walks the true one throughout.
   using walk_type = policy_walk<Shape>;
-  const auto truth_walk = std::make_unique<walk_type>(rq.truth->next_state.data(), greedy.data(), shape);
-  const auto spoof_walk =
-      spoof != rq.truth ? std::make_unique<walk_type>(spoof->next_state.data(), greedy.data(), shape) : nullptr;
+  const auto truth_walk = std::make_unique<walk_type>(*rq.truth, greedy.data(), shape);
+  const auto spoof_walk = spoof != rq.truth ? std::make_unique<walk_type>(*spoof, greedy.data(), shape) : nullptr;
   const walk_type& attacked_walk = spoof_walk ? *spoof_walk : *truth_walk;
   const policy_walk_blocks<Shape> blocks{*truth_walk};  // the same layout for both plants
   std::uint64_t attacked_steps = 0;
@@ -233,15 +235,32 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
   const auto transition = [&](std::uint32_t at, const walk_type& plant, rng& gen) {
     const std::uint64_t bits = gen.next();
     const auto e = static_cast<std::uint32_t>(bits >> 40);
-    const std::uint32_t next = plant.next(at, explore.slot(e), static_cast<std::uint32_t>(bits));
-    const std::uint32_t x = blocks.state(at), xn = blocks.state(next);
+    const auto step = plant.next(at, explore.slot(e), static_cast<std::uint32_t>(bits));
+    const std::uint32_t x = blocks.state(at);
     const std::uint32_t u = explore.choose(e, greedy[x]);
     const std::size_t cell = x * shape.actions + u;
+    std::uint32_t next = step.block;
     Value r;
+    if constexpr (!Shape::fixed) {
+      if (BDD_UNLIKELY(step.column == uniform_column)) {
+        // An estimate's row for a pair the adversary never saw, which lists fewer than every state:
+        // x' uniform over the states, its reward looked up (0 where the model lists none).
+        const auto xu = gen.below(static_cast<std::uint32_t>(shape.states));
+        next = blocks.of(xu);
+        double reward_now = mdp.r(x, u, xu);
+        if constexpr (Noisy) reward_now += draw_noise(rq.noise, gen);
+        r = traits::from_double(reward_now);
+        const std::uint32_t xn = xu;
+        BDD_ASSUME(x < shape.states && u < shape.actions && xn < shape.states);
+        (void)d.update(x, u, r, xn);
+        return next;
+      }
+    }
+    const std::uint32_t xn = blocks.state(next);
     if constexpr (Noisy) {
-      r = traits::from_double(mdp.reward[cell * shape.states + xn] + draw_noise(rq.noise, gen));
+      r = traits::from_double(column_reward[cell * width + step.column] + draw_noise(rq.noise, gen));
     } else {
-      r = reward[cell * shape.states + xn];
+      r = reward[cell * width + step.column];
     }
     // The walk's invariants (the walker starts inside, the blocks hold the plant's columns, the
     // explorer's action is below A): the detector's range tests on them then compile away here. It

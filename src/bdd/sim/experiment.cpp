@@ -28,12 +28,53 @@ std::string describe_plant(const experiment_config& c) {
          " episode=" + std::to_string(c.walk.episode_length) + " gamma=" + std::to_string(c.model->gamma);
 }
 
+namespace {
+// Whether every row lists every state, in order: a column is then its state.
+bool lists_every_state(const finite_mdp& m) {
+  const transition_kernel& k = m.transition;
+  if (k.next.size() != m.states * m.actions * m.states) return false;
+  for (std::size_t i = 0; i < k.next.size(); ++i) {
+    if (k.next[i] != i % m.states) return false;
+  }
+  return true;
+}
+}  // namespace
+
 plant::plant(const finite_mdp& m, const random_walk_options& w) : plant(m, w, m.transition) {}
-plant::plant(const finite_mdp& m, const random_walk_options& w, const std::vector<double>& transition)
-    : mdp(&m),
-      next_state(transition.data(), m.states * m.actions, m.states),
-      walk(w),
-      fixed_shape_loops(has_walk_shape(m)) {
+plant::plant(const finite_mdp& m, const random_walk_options& w, const transition_kernel& estimate)
+    : mdp(&m), width(m.transition.widest_row()), columns_are_states(lists_every_state(m)), walk(w) {
+  const transition_kernel& listing = m.transition;
+  if (estimate.next.size() != listing.next.size() || estimate.row_start != listing.row_start) {
+    throw std::invalid_argument("plant: the estimate does not list the model's transitions");
+  }
+  if (width > max_plant_width) {
+    throw std::invalid_argument("a pair lists " + std::to_string(width) + " successors: the walk takes at most " +
+                                std::to_string(max_plant_width));
+  }
+  const std::size_t cells = m.states * m.actions;
+  std::vector<double> padded(cells * width, 0.0);
+  column_state.assign(cells * width, 0);
+  column_reward.assign(cells * width, 0.0);
+  for (std::size_t c = 0; c < cells; ++c) {
+    // An unseen pair's uniform row is its listed entries (1/N each) where they are every state;
+    // otherwise it is drawn as such, and its columns are not used.
+    const bool drawn_uniform = estimate.is_uniform(c) && !columns_are_states;
+    if (drawn_uniform) {
+      if (uniform.empty()) uniform.assign(cells, 0);
+      uniform[c] = 1;
+    }
+    for (std::size_t i = listing.begin(c), col = 0; i < listing.end(c); ++i, ++col) {
+      padded[c * width + col] = drawn_uniform ? 1.0 : estimate.probability[i];
+      column_state[c * width + col] = listing.next[i];
+      column_reward[c * width + col] = m.reward[i];
+    }
+    // Padding columns: probability 0, never drawn; they name the row's first state.
+    for (std::size_t col = listing.end(c) - listing.begin(c); col < width; ++col) {
+      column_state[c * width + col] = listing.next[listing.begin(c)];
+    }
+  }
+  next_state = alias_tables(padded.data(), cells, width);
+  fixed_shape_loops = has_walk_shape(m) && columns_are_states;
   const bool restart = w.edge == random_walk_options::at_edge::restart;
   restarts.assign(m.states, 0);
   for (std::size_t x = 0; x < m.states; ++x) {
@@ -42,7 +83,32 @@ plant::plant(const finite_mdp& m, const random_walk_options& w, const std::vecto
   }
 }
 
-theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_hat, const std::vector<double>& p_hat,
+namespace {
+// sum over every x' of P-hat(x'|cell) (r(cell, x') + gamma v[x']), for an estimate listing what mdp
+// lists: over the listed entries, or for a uniform row that does not list every state, (sum of the
+// listed rewards + gamma * sum of v) / N (unlisted rewards are 0).
+double expected_target(const finite_mdp& mdp, const transition_kernel& p_hat, std::size_t cell,
+                       const std::vector<double>& v, double v_total) {
+  const transition_kernel& k = mdp.transition;
+  if (p_hat.is_uniform(cell) && k.end(cell) - k.begin(cell) != mdp.states) {
+    double rewards = 0.0;
+    for (std::size_t i = k.begin(cell); i < k.end(cell); ++i) rewards += mdp.reward[i];
+    return (rewards + mdp.gamma * v_total) / static_cast<double>(mdp.states);
+  }
+  double sum = 0.0;
+  for (std::size_t i = k.begin(cell); i < k.end(cell); ++i) {
+    sum += p_hat.probability[i] * (mdp.reward[i] + mdp.gamma * v[k.next[i]]);
+  }
+  return sum;
+}
+double total(const std::vector<double>& v) {
+  double s = 0.0;
+  for (const double x : v) s += x;
+  return s;
+}
+}  // namespace
+
+theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_hat, const transition_kernel& p_hat,
                           double nu) {
   const std::size_t n = mdp.states, m = mdp.actions;
   std::vector<double> v_hat(n);
@@ -54,14 +120,10 @@ theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_ha
   out.secure.resize(n * m);
   out.attacked.resize(n * m);
   out.intermittent.resize(n * m);
+  const double v_total = total(v_hat);
   for (std::size_t c = 0; c < n * m; ++c) {
-    double under_p = 0.0, under_p_hat = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t i = c * n + k;
-      const double target = mdp.reward[i] + mdp.gamma * v_hat[k];
-      under_p += mdp.transition[i] * target;
-      under_p_hat += p_hat[i] * target;
-    }
+    const double under_p = expected_target(mdp, mdp.transition, c, v_hat, v_total);
+    const double under_p_hat = expected_target(mdp, p_hat, c, v_hat, v_total);
     // Theorem 1: Q-hat - Q* + gamma p (v - v-hat) = Q-hat - p (r + gamma v-hat); Theorem 3 the
     // same under P-hat; Theorem 9 under the mixture (1 - nu) P + nu P-hat.
     out.secure[c] = q_hat[c] - under_p;
@@ -125,7 +187,7 @@ trial_setup prepare_trial(const experiment_config& config, const plant& truth, c
   eavesdropper spy(truth, learner.q(), config.detection_exploration,
                    adversary_stream(config.seed, config.agent_episodes, trial));
   spy.observe(config.adversary_episodes);
-  std::vector<double> p_hat = spy.p_hat();
+  transition_kernel p_hat = spy.p_hat();
   plant spoof(*truth.mdp, config.walk, p_hat);
   spoof.fixed_shape_loops = truth.fixed_shape_loops;
   return {std::move(learner), epsilon, epsilon_bar, std::move(p_hat), std::move(spoof)};

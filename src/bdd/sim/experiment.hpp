@@ -106,7 +106,7 @@ bool parse_epsilon_bar(const std::string& text, epsilon_bar_policy& out, std::st
 
 /// One observed training transition.
 struct training_sample {
-  std::uint16_t x, u, x_next;  // (max_mdp_states and max_mdp_actions fit 16 bits)
+  std::uint32_t x, u, x_next;
   double r;
 };
 
@@ -135,19 +135,37 @@ finite_mdp make_mdp(const experiment_config& config);
 /// The plant in words: the random walk's readings, or the model file, its shape and gamma.
 std::string describe_plant(const experiment_config& config);
 
-/// The plant the simulation steps: alias tables for P, rewards, edges, interior states.
+/// The plant the simulation steps: alias tables over its rows, rewards, edges, interior states.
+/// Every row (x, u) is padded to the widest row's width K: column c < K of cell x*M + u is the
+/// row's c-th listed successor (a padding column has probability 0 and is never drawn), so a step
+/// samples a column in O(1) and its state and reward are column_state / column_reward at
+/// cell * K + c. For the random walk (every row lists all 11 states in order) the column is the
+/// state, and the tables are the dense model's, draw for draw.
 struct plant {
   const finite_mdp* mdp = nullptr;
-  alias_tables next_state;  // one row per (x, u)
+  std::size_t width = 0;             // K
+  bool columns_are_states = false;   // every row lists every state in order
+  alias_tables next_state;           // one K-wide row per (x, u): draws a column
+  std::vector<std::uint32_t> column_state;
+  std::vector<double> column_reward;
+  /// Per cell (empty: none): the row is uniform over every state (an estimate's unseen pair, where
+  /// the row does not list every state): a step then draws x' uniformly instead of a column.
+  std::vector<std::uint8_t> uniform;
   std::vector<std::uint32_t> interior;
   std::vector<std::uint8_t> restarts;  // per state: 1 if absorbing and the walk restarts there
   random_walk_options walk;
-  /// Whether the loops over this plant take the random walk's compile-time shape (it has that shape)
-  /// or the runtime one. Tests clear it to check that both give the same bits.
+  /// Whether the loops over this plant take the random walk's compile-time shape (it has that shape
+  /// and its columns are its states) or the runtime one. Tests clear it to check that both give the
+  /// same bits.
   bool fixed_shape_loops = false;
+  /// The true plant P.
   plant(const finite_mdp& m, const random_walk_options& w);
-  plant(const finite_mdp& m, const random_walk_options& w, const std::vector<double>& transition);
+  /// An estimate of it (an adversary's P-hat): rows that list what m's rows list.
+  plant(const finite_mdp& m, const random_walk_options& w, const transition_kernel& estimate);
+  bool is_uniform(std::size_t cell) const { return !uniform.empty() && uniform[cell] != 0; }
 };
+/// The widest row a plant takes (columns are 16-bit in the walks' tables).
+inline constexpr std::size_t max_plant_width = 65535;
 
 /// Q-learning with alpha = 1/n(x,u) and epsilon-greedy exploration, resumable: train(a) then
 /// train(b) gives exactly the Q-hat of train(a + b), so a sweep over agent episodes can snapshot one
@@ -182,23 +200,33 @@ class q_learner {
 /// The adversary's eavesdropping with Algorithm 2 (bdd::sample_distribution), resumable in the same way.
 class eavesdropper {
  public:
-  eavesdropper(const plant& world, const std::vector<double>& q_hat, double exploration, std::uint64_t stream_key);
+  /// sparse_only: the sparse estimator whatever the shape (tests compare the two).
+  eavesdropper(const plant& world, const std::vector<double>& q_hat, double exploration, std::uint64_t stream_key,
+               bool sparse_only = false);
   ~eavesdropper();
   void observe(std::size_t more_episodes);
   std::size_t episodes() const { return episodes_; }
-  std::vector<double> p_hat() const;  ///< in finite_mdp layout
+  /// P-hat over the rows the plant lists (observed successors are listed ones): n(x,u,x')/n(x,u),
+  /// or 1/N and the uniform flag for a pair never seen.
+  transition_kernel p_hat() const;
+  /// Whether the counts are the library's Algorithm 2 (bdd::sample_distribution, dense counts, for
+  /// shapes of at most dense_estimator_counts counts) or the sparse estimator (one count per listed
+  /// transition). Both give the same P-hat (tests/sim/experiment.cpp).
+  bool library_estimator() const { return estimator_ || shaped_estimator_; }
 
  private:
   const plant* world_;
   double exploration_;
   rng g_;
-  template <typename Shape>
+  template <typename Shape, bool Sparse>
   void observe_in(const Shape& shape, std::size_t more_episodes);
   // Algorithm 2's counts, the library's own estimator: of the random walk's compile-time shape
   // (its loops then know every extent), or of the MDP's run-time shape on storage held here.
   std::unique_ptr<bdd::sample_distribution<walk_states, walk_actions>> estimator_;
   std::vector<std::uint64_t> storage_;  // (64-bit words: aligned to storage_alignment)
   std::unique_ptr<bdd::dynamic_sample_distribution<>> shaped_estimator_;
+  // Beyond those shapes: per listed transition its count, per pair its visits.
+  std::vector<std::uint32_t> sparse_counts_, sparse_visits_;
   std::vector<std::uint32_t> greedy_;
   std::uint32_t x_ = 0;
   std::size_t step_in_episode_ = 0, episodes_ = 0;
@@ -209,13 +237,17 @@ class eavesdropper {
 double bootstrap_epsilon_bar(const std::vector<training_sample>& data, const std::vector<double>& q_hat,
                              std::size_t actions, double gamma, std::size_t resamples, double quantile, rng& g);
 
+/// The most counts (states x actions x states) for which the adversary uses the library's dense
+/// estimator: 2^16 (256 KiB), which every walk fills and reads in microseconds. Beyond, a sparse one.
+inline constexpr std::size_t dense_estimator_counts = std::size_t{1} << 16;
+
 /// One-shot forms of the two above. Returns Q-hat (x*M + u).
 std::vector<double> train_agent(const plant& world, std::size_t episodes, double exploration, const reward_noise& noise,
                                 rng& g, std::vector<std::uint32_t>* visits = nullptr);
 
 /// Algorithm 2 over the adversary's eavesdropping: `episodes` episodes of the agent's
-/// epsilon-greedy policy on the true plant. Returns P-hat in finite_mdp layout.
-std::vector<double> learn_plant(const plant& world, const std::vector<double>& q_hat, std::size_t episodes,
+/// epsilon-greedy policy on the true plant. Returns P-hat.
+transition_kernel learn_plant(const plant& world, const std::vector<double>& q_hat, std::size_t episodes,
                                 double exploration, rng& g);
 
 /// What a run of the detector ends with, in double whatever the arithmetic.
@@ -283,14 +315,14 @@ struct drift_report {
   double phi_min = 0;
   std::vector<double> drift;  // per cell, signed p~ (r + gamma v)
 };
-drift_report value_drift(const finite_mdp& mdp, const std::vector<double>& p_hat, const std::vector<double>& v_star);
+drift_report value_drift(const finite_mdp& mdp, const transition_kernel& p_hat, const std::vector<double>& v_star);
 
 /// Per cell, the limits the theorems give: Theorem 1 (no attack), Theorem 3 (attack), Theorem 9 (a
 /// fraction nu of attacked transitions). Exact expectations of d under P, P-hat and their mixture.
 struct theory_limits {
   std::vector<double> secure, attacked, intermittent;
 };
-theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_hat, const std::vector<double>& p_hat,
+theory_limits bdpm_limits(const finite_mdp& mdp, const std::vector<double>& q_hat, const transition_kernel& p_hat,
                           double nu);
 /// The largest |BDPM - limit| over the cells Algorithm 1 keeps at the run's t_c: T > t_c / (2 N M)
 /// for the run's own N x M cells (pruned cells are not tested, so their error is no error of the test).
@@ -303,7 +335,8 @@ struct trial_result {
   double phi_min = 0;
   double bound = 0;  ///< (1 + gamma) * epsilon_bar
   detection_outcome clean, attacked;
-  std::vector<double> q_hat, p_hat;
+  std::vector<double> q_hat;
+  transition_kernel p_hat;
 };
 /// What one trial's attack needs, built exactly as run_trial builds it: the agent trained for
 /// config.agent_episodes from the trial's agent stream (recording its history when epsilon_bar is a
@@ -312,7 +345,7 @@ struct trial_result {
 struct trial_setup {
   q_learner learner;
   double epsilon = 0, epsilon_bar = 0;
-  std::vector<double> p_hat;
+  transition_kernel p_hat;
   plant spoof;
 };
 trial_setup prepare_trial(const experiment_config& config, const plant& truth, const optimal_values& optimum,

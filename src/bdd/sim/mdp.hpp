@@ -4,24 +4,61 @@
 #define BDD_SIM_MDP_HPP
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace bdd::sim {
 
-/// A finite MDP with transition tensor P(x'|x,u) and reward r(x,u,x'), stored row-major:
-/// index (x*M + u)*N + x'.
+/// P(.|x,u) for every pair (x, u) (cell x*M + u) as the pair's listed successors, in compressed
+/// rows: cell c lists next[row_start[c] .. row_start[c+1]) in ascending order with their
+/// probabilities. A successor not listed has probability 0. A cell flagged `uniform` is the uniform
+/// row 1/N over every state whatever it lists (an adversary's estimate of a pair it never saw);
+/// `uniform` is empty when no cell is. Memory: 8 (cells + 1) + 12 listed (+ cells) bytes.
+struct transition_kernel {
+  std::size_t states = 0, actions = 0;
+  std::vector<std::uint64_t> row_start;  // cells + 1
+  std::vector<std::uint32_t> next;       // per listed successor
+  std::vector<double> probability;       // per listed successor
+  std::vector<std::uint8_t> uniform;     // per cell, or empty
+
+  std::size_t cells() const { return states * actions; }
+  std::size_t begin(std::size_t cell) const { return static_cast<std::size_t>(row_start[cell]); }
+  std::size_t end(std::size_t cell) const { return static_cast<std::size_t>(row_start[cell + 1]); }
+  bool is_uniform(std::size_t cell) const { return !uniform.empty() && uniform[cell] != 0; }
+  /// Where x' is listed in cell's row, or npos. O(log listed) (binary search).
+  std::size_t find(std::size_t cell, std::size_t x_next) const;
+  /// P(x'|x,u), whether listed or not.
+  double p(std::size_t x, std::size_t u, std::size_t x_next) const;
+  /// The most successors a cell lists.
+  std::size_t widest_row() const;
+  static constexpr std::size_t npos = ~std::size_t{0};
+};
+
+/// A finite MDP: its transition kernel P(x'|x,u) and the reward r(x,u,x') of every listed
+/// transition (reward[i] belongs to transition.next[i]); a transition that is not listed has reward
+/// 0 (and probability 0). A listed transition may have probability 0: it only sets a reward.
 struct finite_mdp {
   std::size_t states = 0, actions = 0;
-  std::vector<double> transition;  // P(x'|x,u)
-  std::vector<double> reward;      // r(x,u,x')
-  std::vector<bool> absorbing;     // per state: every action stays
+  transition_kernel transition;
+  std::vector<double> reward;   // per listed transition
+  std::vector<bool> absorbing;  // per state: every action stays
   double gamma = 0.0;
 
-  double p(std::size_t x, std::size_t u, std::size_t xn) const { return transition[(x * actions + u) * states + xn]; }
-  double r(std::size_t x, std::size_t u, std::size_t xn) const { return reward[(x * actions + u) * states + xn]; }
-  const double* row(std::size_t x, std::size_t u) const { return &transition[(x * actions + u) * states]; }
+  double p(std::size_t x, std::size_t u, std::size_t xn) const { return transition.p(x, u, xn); }
+  double r(std::size_t x, std::size_t u, std::size_t xn) const;
+  /// Whether some (x, u, x') is not listed (its reward, 0, then counts among the rewards).
+  bool has_unlisted() const { return transition.next.size() < states * actions * states; }
 };
+
+/// One listed transition, for building a model from rows in any order (make_mdp_rows).
+struct listed_transition {
+  std::uint32_t x, u, x_next;
+  double p, r;
+};
+/// The rows of a model from its transitions in any order: sorted by (x, u, x'). Each (x, u, x') at
+/// most once (the caller checks: a file reader says which line repeats one).
+void set_rows(finite_mdp& mdp, std::vector<listed_transition> transitions);
 
 /// The accuracy value iteration guarantees, relative to the values' scale S = max(1, R / (1 - gamma)),
 /// R = max |r| (|V*| <= R / (1 - gamma)): max |V - V*| at most this times S.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "bdd/sim/mdp_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -39,8 +40,11 @@ struct mdp_parser {
   std::size_t line = 0;
   finite_mdp m;
   bool have_gamma = false, have_absorbing = false, have_rows = false;
-  std::vector<bool> row_given;              // per (x,u,x'): a duplicate row is refused
-  std::vector<std::size_t> first_row_line;  // per (x,u): where its rows start, for a sum's message
+  struct parsed_row {
+    listed_transition t;
+    std::size_t line;
+  };
+  std::vector<parsed_row> rows;  // as read; sorted in finish(), where a repeated (x,u,x') is refused
 
   bool fail(const std::string& problem) {
     error = name + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + problem;
@@ -58,10 +62,9 @@ struct mdp_parser {
         return fail(shown(k) + " needs one integer from 1 to " + std::to_string(limit));
       }
       target = static_cast<std::size_t>(v);
-      if (m.states != 0 && m.actions != 0 && !model_entries_fit(m.states, m.actions, max_mdp_entries)) {
-        const std::uint64_t entries = std::uint64_t{m.states} * m.actions * m.states;  // < 2^44: exact
-        return fail("states x actions x states = " + std::to_string(entries) + " is more than the " +
-                    std::to_string(max_mdp_entries) + " entries a model may have (P and R are dense)");
+      if (m.states != 0 && m.actions != 0 && m.states > max_mdp_cells / m.actions) {
+        return fail("states x actions = " + std::to_string(std::uint64_t{m.states} * m.actions) +
+                    " is more than the " + std::to_string(max_mdp_cells) + " pairs a model may have");
       }
       return true;
     }
@@ -95,11 +98,6 @@ struct mdp_parser {
       return fail("a transition row before 'states', 'actions' and 'gamma' are all given");
     }
     have_rows = true;
-    const std::size_t n = m.states * m.actions * m.states;
-    m.transition.assign(n, 0.0);
-    m.reward.assign(n, 0.0);
-    row_given.assign(n, false);
-    first_row_line.assign(m.states * m.actions, 0);
     if (m.absorbing.empty()) m.absorbing.assign(m.states, false);
     return true;
   }
@@ -125,46 +123,76 @@ struct mdp_parser {
     if (!text_fields::parse_number(f[4], r) || std::fabs(r) > max_mdp_reward) {
       return fail("reward " + shown(f[4]) + " is not a finite number of magnitude at most 1e6");
     }
-    const std::size_t i = (x * m.actions + u) * m.states + xn;
-    if (row_given[i]) {
-      return fail("a second row for " + std::to_string(x) + "," + std::to_string(u) + "," + std::to_string(xn));
-    }
     if (m.absorbing[x] && p != 0 && !(xn == x && p == 1)) {
       return fail("state " + std::to_string(x) +
                   " is absorbing: its rows are the self-loop with probability 1 or probability 0");
     }
-    row_given[i] = true;
-    if (first_row_line[x * m.actions + u] == 0) first_row_line[x * m.actions + u] = line;
-    m.transition[i] = p;
-    m.reward[i] = r;
+    if (rows.size() == max_mdp_rows) return fail("more than the " + std::to_string(max_mdp_rows) + " rows a model may have");
+    rows.push_back({{static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(u), static_cast<std::uint32_t>(xn), p, r},
+                    line});
     return true;
   }
   bool finish() {
     line = 0;
     if (!have_rows) return fail("no transition rows (needs states, actions, gamma and rows x,u,x_next,p,r)");
-    std::size_t interior = 0;
+    // Sorted by (x, u, x'), then by line: a repeated transition sits next to its first row.
+    std::sort(rows.begin(), rows.end(), [](const parsed_row& a, const parsed_row& b) {
+      if (a.t.x != b.t.x) return a.t.x < b.t.x;
+      if (a.t.u != b.t.u) return a.t.u < b.t.u;
+      return a.t.x_next != b.t.x_next ? a.t.x_next < b.t.x_next : a.line < b.line;
+    });
+    std::size_t repeated = 0;  // the line of the earliest repetition, if any
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      const listed_transition &a = rows[i - 1].t, &b = rows[i].t;
+      if (a.x == b.x && a.u == b.u && a.x_next == b.x_next && (repeated == 0 || rows[i].line < rows[repeated].line))
+        repeated = i;
+    }
+    if (repeated != 0) {
+      const listed_transition& t = rows[repeated].t;
+      line = rows[repeated].line;
+      return fail("a second row for " + std::to_string(t.x) + "," + std::to_string(t.u) + "," + std::to_string(t.x_next));
+    }
+    std::vector<listed_transition> listed;
+    listed.reserve(rows.size() + m.states);
+    std::size_t interior = 0, i = 0;
     for (std::size_t x = 0; x < m.states; ++x) {
       if (!m.absorbing[x]) ++interior;
       for (std::size_t u = 0; u < m.actions; ++u) {
-        double* p = &m.transition[(x * m.actions + u) * m.states];
+        const std::size_t first = i;
+        double sum = 0;
+        bool self_listed = false;
+        for (; i < rows.size() && rows[i].t.x == x && rows[i].t.u == u; ++i) {
+          listed_transition t = rows[i].t;
+          if (m.absorbing[x] && t.x_next == x) {
+            t.p = 1.0;  // every action stays
+            self_listed = true;
+          }
+          sum += t.p;
+          listed.push_back(t);
+        }
         if (m.absorbing[x]) {
-          p[x] = 1.0;  // every action stays
+          if (!self_listed) {
+            listed.push_back({static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(u), static_cast<std::uint32_t>(x),
+                              1.0, 0.0});
+          }
           continue;
         }
-        double sum = 0;
-        for (std::size_t k = 0; k < m.states; ++k) sum += p[k];
         if (sum == 0)
           return fail("no rows with probability for the pair x=" + std::to_string(x) + " u=" + std::to_string(u));
         if (std::fabs(sum - 1.0) > 1e-9) {
           char buf[64];
           std::snprintf(buf, sizeof buf, "%.12g", sum);
-          line = first_row_line[x * m.actions + u];
+          line = rows[first].line;
+          for (std::size_t k = first; k < i; ++k) line = std::min(line, rows[k].line);
           return fail("the probabilities of x=" + std::to_string(x) + " u=" + std::to_string(u) + " sum to " + buf +
                       ", not 1 within 1e-9");
         }
       }
     }
     if (interior == 0) return fail("every state is absorbing: an episode has nowhere to start");
+    rows.clear();
+    rows.shrink_to_fit();
+    set_rows(m, std::move(listed));
     return true;
   }
 };
@@ -222,10 +250,12 @@ std::string format_mdp(const finite_mdp& m, const std::string& comment) {
   s += "# x,u,x_next,probability,reward\n";
   for (std::size_t x = 0; x < m.states; ++x) {
     for (std::size_t u = 0; u < m.actions; ++u) {
-      for (std::size_t k = 0; k < m.states; ++k) {
-        const double p = m.p(x, u, k), r = m.r(x, u, k);
-        if (p == 0 && r == 0 && !std::signbit(r)) continue;  // -0 is written, to read back as itself
-        std::snprintf(buf, sizeof buf, "%zu,%zu,%zu,%.17g,%.17g\n", x, u, k, p, r);
+      const std::size_t cell = x * m.actions + u;
+      for (std::size_t i = m.transition.begin(cell); i < m.transition.end(cell); ++i) {
+        // Every listed transition, even of probability 0 and reward 0: the file lists what the
+        // model lists, so that its rows' width (and so the walk's draws) read back as they were.
+        const double p = m.transition.probability[i], r = m.reward[i];
+        std::snprintf(buf, sizeof buf, "%zu,%zu,%u,%.17g,%.17g\n", x, u, m.transition.next[i], p, r);
         s += buf;
       }
     }

@@ -27,18 +27,12 @@
 
 namespace bdd::sim {
 
-/// The largest MDP a file may describe. The model is dense (P and R hold states x actions x states
-/// entries each), so their product is capped too: 2^24 entries, about 400 MB with the walk's alias
-/// tables (Taxi's 500 x 6 x 500 is 1.5 million).
-inline constexpr std::size_t max_mdp_states = 4096, max_mdp_actions = 256;
-inline constexpr std::size_t max_mdp_entries = std::size_t{1} << 24;
-/// Whether states x actions x states entries fit within `limit`, computed without wrapping in Size
-/// (with a 32-bit size_t, 4096 x 256 x 4096 = 2^32 wraps to 0): two divisions, no product beyond
-/// the limit. states and actions are at least 1.
-template <typename Size>
-constexpr bool model_entries_fit(Size states, Size actions, Size limit) noexcept {
-  return states <= limit / actions && states * actions <= limit / states;
-}
+/// The largest MDP a file may describe. The model is sparse (a pair's listed successors), so what
+/// bounds it is the pairs -- 2^24, the run-time-shaped detector's cells (bdd::max_dynamic_cells) --
+/// and the rows: 2^26 listed transitions (about 1.6 GB of model and walk tables at 24 B a row).
+inline constexpr std::size_t max_mdp_states = std::size_t{1} << 24, max_mdp_actions = 256;
+inline constexpr std::size_t max_mdp_cells = std::size_t{1} << 24;
+inline constexpr std::size_t max_mdp_rows = std::size_t{1} << 26;
 
 /// The largest |reward| a file may give: far beyond what a Q16.16 detector holds, small enough
 /// that value iteration cannot overflow.
@@ -48,8 +42,8 @@ inline constexpr double max_mdp_reward = 1e6;
 /// on anything malformed; `out` is then unchanged.
 bool parse_mdp(const std::string& text, const std::string& name, finite_mdp& out, std::string& error);
 bool read_mdp_file(const std::string& path, finite_mdp& out, std::string& error);
-/// The file for an MDP: every transition of non-zero probability or non-zero reward, numbers with
-/// 17 significant digits, so that parse_mdp(format_mdp(m)) gives m bit for bit.
+/// The file for an MDP: every listed transition, numbers with 17 significant digits, so that
+/// parse_mdp(format_mdp(m)) gives m bit for bit, its listing included.
 std::string format_mdp(const finite_mdp& mdp, const std::string& comment);
 
 }  // namespace bdd::sim

@@ -79,7 +79,7 @@ std::vector<point_result> run_grid(const grid_request& rq) {
         if (points[p].agent_episodes != a) continue;
         const std::size_t b = points[p].adversary_episodes;
         spy.observe(b - spy.episodes());
-        const std::vector<double> p_hat = spy.p_hat();
+        const transition_kernel p_hat = spy.p_hat();
         const plant spoof(mdp, c.walk, p_hat);
         detection_request rq_attack = rq_clean;
         rq_attack.spoof = &spoof;

@@ -28,7 +28,10 @@ bool parse_mode(const std::string& text, detection_mode& out) { return value_in(
 bool parse_arithmetic(const std::string& text, arithmetic& out) { return value_in(arithmetic_names, text, out); }
 
 double sigma_bound(const finite_mdp& mdp, const std::vector<double>& q_hat) {
-  const auto [r_lo, r_hi] = std::minmax_element(mdp.reward.begin(), mdp.reward.end());
+  // Over every (x, u, x'): the listed rewards, and 0 where a transition is not listed.
+  const auto [lo, hi] = std::minmax_element(mdp.reward.begin(), mdp.reward.end());
+  const double r_lo = mdp.has_unlisted() ? std::min(*lo, 0.0) : *lo;
+  const double r_hi = mdp.has_unlisted() ? std::max(*hi, 0.0) : *hi;
   double v_lo = 1e300, v_hi = -1e300;
   for (std::size_t x = 0; x < mdp.states; ++x) {
     double v = q_hat[x * mdp.actions];
@@ -36,7 +39,7 @@ double sigma_bound(const finite_mdp& mdp, const std::vector<double>& q_hat) {
     v_lo = std::min(v_lo, v);
     v_hi = std::max(v_hi, v);
   }
-  return 0.5 * ((*r_hi - *r_lo) + mdp.gamma * (v_hi - v_lo));
+  return 0.5 * ((r_hi - r_lo) + mdp.gamma * (v_hi - v_lo));
 }
 
 bool parse_noise(const std::string& text, reward_noise& out, std::string& error) {

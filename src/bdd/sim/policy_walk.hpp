@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "bdd/sim/alias.hpp"
@@ -105,62 +106,111 @@ struct explorer {
 // The same bits pick the same row, column and coin as alias_tables::sample on the plant's rows with
 // explorer::choose: results are bit-identical.
 //
-// A block is 2^shift entries with shift = ceil(log2((A + 1) * S)): 6 for the random walk. For a fixed
-// shape the shift and the table are compile-time (the table a member array); for a runtime shape
-// they are members (the table a vector).
+// A block is 2^shift entries with shift = ceil(log2((A + 1) * K)), K the plant's row width: 6 for
+// the random walk (K = S = 11). For a fixed shape the rows are the dense model's (a column is its
+// state), the shift and the table compile-time (a member array) and an entry the alias table's own
+// {threshold, alias}; for a runtime shape they are members (the table a vector), and an entry
+// carries both of its outcomes, block and column, since a column is not a state there.
 namespace policy_walk_detail {
 constexpr std::uint32_t ceil_log2(std::size_t n) {
   std::uint32_t k = 0;
   while ((std::size_t{1} << k) < n) ++k;
   return k;
 }
+// A runtime shape's entry: keep (the column drawn) or alias, as blocks and as columns.
+struct sparse_entry {
+  std::uint32_t threshold, keep_block, alias_block;
+  std::uint16_t keep_column, alias_column;
+};
 template <typename Shape, bool Fixed = Shape::fixed>
 struct layout {
   static constexpr std::uint32_t shift = ceil_log2((Shape::actions + 1) * Shape::states);
-  std::array<alias_tables::entry, (Shape::states << shift)> entries{};
-  explicit layout(const Shape&) {}
+  using entry = alias_tables::entry;
+  std::array<entry, (Shape::states << shift)> entries{};
+  explicit layout(const Shape&, std::size_t) {}
 };
 template <typename Shape>
 struct layout<Shape, false> {
   std::uint32_t shift;
-  std::vector<alias_tables::entry> entries;
-  explicit layout(const Shape& s)
-      : shift(ceil_log2((s.actions + 1) * s.states)), entries(s.states << ceil_log2((s.actions + 1) * s.states)) {}
+  using entry = sparse_entry;
+  std::vector<entry> entries;
+  layout(const Shape& s, std::size_t width)
+      : shift(ceil_log2((s.actions + 1) * width)), entries(s.states << ceil_log2((s.actions + 1) * width)) {}
 };
 }  // namespace policy_walk_detail
+
+/// The column a step reports for a row drawn uniformly over the states (plant::uniform): the caller
+/// draws x' itself.
+inline constexpr std::uint32_t uniform_column = 0xFFFF;
 
 template <typename Shape>
 class policy_walk {
  public:
-  policy_walk(const alias_tables::entry* plant_rows, const std::uint32_t* greedy, const Shape& shape = {})
-      : shape_(shape), layout_(shape) {
-    const std::size_t n = shape_.states, slots = shape_.actions + 1;
+  /// Over `rows`, the plant's alias tables (K = width columns a row; for a fixed shape K = S and
+  /// a column is its state), `column_state` (cells x K), `uniform` (per cell, or empty).
+  policy_walk(const alias_tables::entry* rows, std::size_t width, const std::uint32_t* column_state,
+              const std::uint8_t* uniform, const std::uint32_t* greedy, const Shape& shape = {})
+      : shape_(shape), width_(Shape::fixed ? shape.states : width), layout_(shape, width_) {
+    const std::size_t n = shape_.states, slots = shape_.actions + 1, k_width = width_;
     for (std::size_t x = 0; x < n; ++x) {
       for (std::size_t k = 0; k < slots; ++k) {
         const std::size_t u = k == 0 ? greedy[x] : k - 1;
-        for (std::size_t c = 0; c < n; ++c) {
-          const alias_tables::entry e = plant_rows[(x * shape_.actions + u) * n + c];
-          layout_.entries[block(static_cast<std::uint32_t>(x)) + k * n + c] = {e.threshold, block(e.alias)};
+        const std::size_t cell = x * shape_.actions + u;
+        for (std::size_t c = 0; c < k_width; ++c) {
+          const alias_tables::entry e = rows[cell * k_width + c];
+          auto& out = layout_.entries[block(static_cast<std::uint32_t>(x)) + k * k_width + c];
+          if constexpr (Shape::fixed) {
+            out = {e.threshold, block(e.alias)};
+          } else if (uniform != nullptr && uniform[cell] != 0) {
+            out = {0, 0, 0, static_cast<std::uint16_t>(uniform_column), static_cast<std::uint16_t>(uniform_column)};
+          } else {
+            out = {e.threshold, block(column_state[cell * k_width + c]), block(column_state[cell * k_width + e.alias]),
+                   static_cast<std::uint16_t>(c), static_cast<std::uint16_t>(e.alias)};
+          }
         }
       }
     }
   }
+  /// The walk of a plant whose loops take this shape.
+  template <typename Plant, typename = decltype(std::declval<const Plant&>().column_state)>
+  policy_walk(const Plant& p, const std::uint32_t* greedy, const Shape& shape = {})
+      : policy_walk(p.next_state.data(), p.width, p.column_state.data(), p.uniform.empty() ? nullptr : p.uniform.data(),
+                    greedy, shape) {}
   std::uint32_t block(std::uint32_t x) const noexcept { return x << layout_.shift; }
   std::uint32_t state(std::uint32_t block) const noexcept { return block >> layout_.shift; }
-  /// The block of x' from x's block; slot from explorer::slot, random32 as alias_tables::sample takes it.
-  std::uint32_t next(std::uint32_t x_block, std::uint32_t slot, std::uint32_t random32) const noexcept {
-    const std::uint64_t c = static_cast<std::uint64_t>(random32) * shape_.states;
+  std::size_t width() const noexcept {
+    if constexpr (Shape::fixed) {
+      return Shape::states;  // a compile-time constant for the step's multiply
+    } else {
+      return width_;
+    }
+  }
+  /// A step: the block of x' and the column of the row it took (for a fixed shape, x' itself;
+  /// uniform_column for a row drawn uniformly, whose block is then 0).
+  struct step {
+    std::uint32_t block, column;
+  };
+  /// The step from x's block; slot from explorer::slot, random32 as alias_tables::sample takes it.
+  step next(std::uint32_t x_block, std::uint32_t slot, std::uint32_t random32) const noexcept {
+    const std::uint64_t c = static_cast<std::uint64_t>(random32) * width();
     const auto column = static_cast<std::uint32_t>(c >> 32);
-    const alias_tables::entry* const row = layout_.entries.data() + slot * shape_.states + column;  // off the path
-    const alias_tables::entry e = row[x_block];
+    const auto* const row = layout_.entries.data() + slot * width() + column;  // off the path
+    const auto e = row[x_block];
     // The coin is a fair guess for a branch predictor on most rows: a select, not a branch (GCC
     // turns a ternary into a branch here, and a mispredict costs more than the step).
     const std::uint32_t keep = 0u - static_cast<std::uint32_t>(static_cast<std::uint32_t>(c) < e.threshold);
-    return e.alias ^ ((block(column) ^ e.alias) & keep);
+    if constexpr (Shape::fixed) {
+      const std::uint32_t b = e.alias ^ ((block(column) ^ e.alias) & keep);
+      return {b, state(b)};
+    } else {
+      return {e.alias_block ^ ((e.keep_block ^ e.alias_block) & keep),
+              std::uint32_t{e.alias_column} ^ ((std::uint32_t{e.keep_column} ^ e.alias_column) & keep)};
+    }
   }
 
  private:
   Shape shape_;
+  std::size_t width_;
   policy_walk_detail::layout<Shape> layout_;
 };
 
