@@ -75,6 +75,108 @@ TEST_CASE("streams are reproducible and keyed by coordinates only") {
   CHECK(any_diff);
 }
 
+namespace {
+// A sparse model: a ring of 40 states, 2 actions, each pair listing 2 or 3 successors (x + 1 and
+// x - 1 with 0.7 / 0.3 under action 0; x, x + 2 and x + 5 under action 1), state 0 absorbing.
+finite_mdp ring_model() {
+  finite_mdp m;
+  m.states = 40;
+  m.actions = 2;
+  m.gamma = 0.7;
+  m.absorbing.assign(40, false);
+  m.absorbing[0] = true;
+  std::vector<listed_transition> rows;
+  for (std::uint32_t x = 0; x < 40; ++x) {
+    const double r = static_cast<double>(x % 7) - 3.0;
+    if (x == 0) {
+      rows.push_back({0, 0, 0, 1.0, 0.0});
+      rows.push_back({0, 1, 0, 1.0, 0.0});
+      continue;
+    }
+    rows.push_back({x, 0, (x + 1) % 40, 0.7, r});
+    rows.push_back({x, 0, (x + 39) % 40, 0.3, -r});
+    rows.push_back({x, 1, x, 0.5, 1.0});
+    rows.push_back({x, 1, (x + 2) % 40, 0.25, r});
+    rows.push_back({x, 1, (x + 5) % 40, 0.25, 2.0});
+  }
+  set_rows(m, rows);
+  return m;
+}
+bool same_kernel(const transition_kernel& a, const transition_kernel& b) {
+  return a.row_start == b.row_start && a.next == b.next && a.probability == b.probability && a.uniform == b.uniform;
+}
+}  // namespace
+
+TEST_CASE("the sparse estimator gives the library's Algorithm 2 P-hat where both run") {
+  // The same walk counted by bdd::sample_distribution (dense) and by one count per listed transition:
+  // the same P-hat, value for value, unseen pairs (uniform) included -- on the random walk (compile-
+  // time loops), on its runtime loops, and on a sparse model.
+  const finite_mdp walk_model = make_random_walk({});
+  const finite_mdp ring = ring_model();
+  plant walk(walk_model, {}), walk_runtime(walk_model, {}), ring_plant(ring, {});
+  walk_runtime.fixed_shape_loops = false;
+  REQUIRE(walk.fixed_shape_loops);
+  REQUIRE_FALSE(ring_plant.fixed_shape_loops);
+  REQUIRE_FALSE(ring_plant.columns_are_states);
+  CHECK(ring_plant.width == 3);
+  for (const plant* p : {&walk, &walk_runtime, &ring_plant}) {
+    const std::size_t cells = p->mdp->states * p->mdp->actions;
+    const std::vector<double> q(cells, 0.0);
+    for (const std::size_t episodes : {0u, 1u, 3u}) {
+      CAPTURE(episodes);
+      eavesdropper dense(*p, q, 0.3, 21), sparse(*p, q, 0.3, 21, true);
+      CHECK(dense.library_estimator());
+      CHECK_FALSE(sparse.library_estimator());
+      dense.observe(episodes);
+      sparse.observe(episodes);
+      const transition_kernel a = dense.p_hat(), b = sparse.p_hat();
+      CHECK(same_kernel(a, b));
+      std::size_t unseen = 0;
+      for (std::size_t c = 0; c < cells; ++c) unseen += a.is_uniform(c) ? 1u : 0u;
+      if (episodes == 0) CHECK(unseen == cells);
+      if (episodes == 3) CHECK(unseen < cells);
+    }
+  }
+}
+
+TEST_CASE("a sparse plant walks as its rows say - the estimate's unseen pairs drawn uniformly") {
+  // Every step of the runtime policy walk on a sparse plant is the alias sample of its row, and its
+  // column names the listed successor; an estimate's unseen pair reports uniform_column.
+  const finite_mdp ring = ring_model();
+  const plant truth(ring, {});
+  std::vector<std::uint32_t> greedy(40);
+  for (std::uint32_t x = 0; x < 40; ++x) greedy[x] = x % 2;
+  const policy_walk<runtime_shape> walk(truth, greedy.data(), runtime_shape(40, 2));
+  const explorer explore(0.3, 2);
+  rng g(3);
+  std::size_t mismatches = 0;
+  double frequency[3] = {};
+  for (int k = 0; k < 200000; ++k) {
+    const std::uint64_t bits = g.next();
+    const auto e = static_cast<std::uint32_t>(bits >> 40);
+    const std::uint32_t x = 1 + static_cast<std::uint32_t>(k % 39), u = explore.choose(e, greedy[x]);
+    const std::size_t cell = x * 2 + u;
+    const std::uint32_t column = truth.next_state.sample(cell, static_cast<std::uint32_t>(bits));
+    const auto step = walk.next(walk.block(x), explore.slot(e), static_cast<std::uint32_t>(bits));
+    if (step.column != column || walk.state(step.block) != truth.column_state[cell * 3 + column]) ++mismatches;
+    if (u == 1) frequency[column] += 1;
+  }
+  CHECK(mismatches == 0);
+  // column 0 of action 1's rows, over the states visited: x (0.5) where the ring does not wrap, else
+  // the wrapped successor (0.25); the share of its draws within 4 standard errors
+  const double ones = frequency[0] + frequency[1] + frequency[2];
+  double want = 0.0;
+  for (std::uint32_t x = 1; x < 40; ++x) want += ring.transition.probability[ring.transition.begin(x * 2 + 1)] / 39.0;
+  CHECK(std::fabs(frequency[0] / ones - want) <= 4.0 * std::sqrt(want * (1.0 - want) / ones));
+  // an estimate that has seen nothing: every pair uniform, and the walk says so
+  transition_kernel none = ring.transition;
+  none.uniform.assign(80, 1);
+  const plant guess(ring, {}, none);
+  const policy_walk<runtime_shape> blind(guess, greedy.data(), runtime_shape(40, 2));
+  CHECK(blind.next(blind.block(5), 0, 12345u).column == uniform_column);
+  CHECK(blind.next(blind.block(5), 2, 0xFFFFFFFFu).column == uniform_column);
+}
+
 TEST_CASE("Algorithm 2 in the harness: P-hat converges to P as t_b grows") {
   const finite_mdp m = make_random_walk({});
   const plant truth(m, {});

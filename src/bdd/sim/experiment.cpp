@@ -51,6 +51,15 @@ plant::plant(const finite_mdp& m, const random_walk_options& w, const transition
     throw std::invalid_argument("a pair lists " + std::to_string(width) + " successors: the walk takes at most " +
                                 std::to_string(max_plant_width));
   }
+  // The policy walk numbers its entries in 32 bits: states x 2^ceil(log2((A + 1) K)) of them.
+  const std::uint64_t walk_entries = std::uint64_t{m.states}
+                                     << policy_walk_detail::ceil_log2((m.actions + 1) * std::max<std::size_t>(width, 1));
+  if (walk_entries > 0xFFFFFFFFu) {
+    throw std::invalid_argument(std::to_string(m.states) + " states of " + std::to_string(m.actions) +
+                                " actions with rows of up to " + std::to_string(width) +
+                                " successors need a policy walk of " + std::to_string(walk_entries) +
+                                " entries: more than 2^32");
+  }
   const std::size_t cells = m.states * m.actions;
   std::vector<double> padded(cells * width, 0.0);
   column_state.assign(cells * width, 0);

@@ -18,8 +18,8 @@ struct q_table {
   std::vector<double> values;  // x*actions + u
 };
 
-/// The largest table read: the run-time-shaped detector's largest (bdd::sim::max_monitor_states and
-/// max_monitor_actions, 2^24 cells). The reader refuses a wider first row before it allocates for
+/// The largest table read: 2^16 states x 2^8 actions, 2^24 cells, the run-time-shaped detector's
+/// most (a monitor takes more states, of fewer actions: shaped_monitor.hpp). The reader refuses a wider first row before it allocates for
 /// it, and a longer table at its first extra row, so what it holds is bounded by that shape (128 MiB
 /// of doubles) whatever the file, besides the file's text.
 inline constexpr std::size_t max_q_table_states = 65536, max_q_table_actions = 256;

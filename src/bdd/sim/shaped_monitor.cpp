@@ -98,7 +98,7 @@ template std::unique_ptr<shaped_monitor<bdd::q16_16>> make_shaped_monitor<bdd::q
 
 std::string supported_shapes() {
   return "1 to " + std::to_string(max_monitor_states) + " states, 1 to " + std::to_string(max_monitor_actions) +
-         " actions";
+         " actions, at most " + std::to_string(bdd::max_dynamic_cells) + " cells";
 }
 
 }  // namespace bdd::sim

@@ -24,10 +24,11 @@
 
 namespace bdd::sim {
 
-/// The largest shapes a monitor takes: 2^16 states x 2^8 actions is the library's 2^24 cells.
-inline constexpr std::size_t max_monitor_states = 65536, max_monitor_actions = 256;
-static_assert(max_monitor_states == max_q_table_states && max_monitor_actions == max_q_table_actions,
-              "the Q-table reader takes what a monitor takes");
+/// The largest shapes a monitor takes: up to 2^24 states and 2^8 actions, their product within the
+/// library's 2^24 cells (bdd::max_dynamic_cells) -- a simulated MDP's shape (mdp_file.hpp's limits).
+inline constexpr std::size_t max_monitor_states = std::size_t{1} << 24, max_monitor_actions = 256;
+static_assert(max_q_table_states <= max_monitor_states && max_q_table_actions == max_monitor_actions,
+              "a monitor takes every Q-table the reader takes");
 
 /// Whether a detector type is an epoch_detector (configured with a window, not min_samples).
 template <typename Detector>
