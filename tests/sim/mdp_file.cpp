@@ -204,7 +204,9 @@ TEST_CASE("shaped monitors: the library's run-time shape gives the bdd::detector
   CHECK(shape_supported(17, 4));
   CHECK(shape_supported(100, 4));
   CHECK(shape_supported(500, 6));
-  CHECK(shape_supported(max_monitor_states, max_monitor_actions));
+  CHECK(shape_supported(max_monitor_states, 1));
+  CHECK(shape_supported(65536, max_monitor_actions));  // 2^24 cells: the library's most
+  CHECK_FALSE(shape_supported(65537, max_monitor_actions));
   CHECK_FALSE(shape_supported(0, 4));
   CHECK_FALSE(shape_supported(4, 0));
   CHECK_FALSE(shape_supported(max_monitor_states + 1, 1));

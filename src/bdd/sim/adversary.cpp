@@ -148,7 +148,7 @@ transition_kernel eavesdropper::p_hat() const {
 }
 
 transition_kernel learn_plant(const plant& world, const std::vector<double>& q_hat, std::size_t episodes,
-                                double exploration, rng& g) {
+                              double exploration, rng& g) {
   eavesdropper spy(world, q_hat, exploration, g.next());
   spy.observe(episodes);
   return spy.p_hat();

@@ -129,8 +129,7 @@ void q_learner::run(const Shape& shape, std::size_t more_episodes) {
     const double v_next = row_max(&q[xn * shape.actions], shape);
     q[cell] += alpha * (r + gamma * v_next - q[cell]);
     if constexpr (Record) {
-      history_.push_back(
-          {x, u, xn, r});
+      history_.push_back({x, u, xn, r});
     }
     x = walk.after(xn, g);
   }

@@ -52,8 +52,8 @@ plant::plant(const finite_mdp& m, const random_walk_options& w, const transition
                                 std::to_string(max_plant_width));
   }
   // The policy walk numbers its entries in 32 bits: states x 2^ceil(log2((A + 1) K)) of them.
-  const std::uint64_t walk_entries = std::uint64_t{m.states}
-                                     << policy_walk_detail::ceil_log2((m.actions + 1) * std::max<std::size_t>(width, 1));
+  const std::uint64_t walk_entries =
+      std::uint64_t{m.states} << policy_walk_detail::ceil_log2((m.actions + 1) * std::max<std::size_t>(width, 1));
   if (walk_entries > 0xFFFFFFFFu) {
     throw std::invalid_argument(std::to_string(m.states) + " states of " + std::to_string(m.actions) +
                                 " actions with rows of up to " + std::to_string(width) +

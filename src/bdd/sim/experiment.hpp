@@ -143,9 +143,9 @@ std::string describe_plant(const experiment_config& config);
 /// state, and the tables are the dense model's, draw for draw.
 struct plant {
   const finite_mdp* mdp = nullptr;
-  std::size_t width = 0;             // K
-  bool columns_are_states = false;   // every row lists every state in order
-  alias_tables next_state;           // one K-wide row per (x, u): draws a column
+  std::size_t width = 0;            // K
+  bool columns_are_states = false;  // every row lists every state in order
+  alias_tables next_state;          // one K-wide row per (x, u): draws a column
   std::vector<std::uint32_t> column_state;
   std::vector<double> column_reward;
   /// Per cell (empty: none): the row is uniform over every state (an estimate's unseen pair, where
@@ -248,7 +248,7 @@ std::vector<double> train_agent(const plant& world, std::size_t episodes, double
 /// Algorithm 2 over the adversary's eavesdropping: `episodes` episodes of the agent's
 /// epsilon-greedy policy on the true plant. Returns P-hat.
 transition_kernel learn_plant(const plant& world, const std::vector<double>& q_hat, std::size_t episodes,
-                                double exploration, rng& g);
+                              double exploration, rng& g);
 
 /// What a run of the detector ends with, in double whatever the arithmetic.
 struct detection_outcome {

@@ -19,9 +19,9 @@ struct q_table {
 };
 
 /// The largest table read: 2^16 states x 2^8 actions, 2^24 cells, the run-time-shaped detector's
-/// most (a monitor takes more states, of fewer actions: shaped_monitor.hpp). The reader refuses a wider first row before it allocates for
-/// it, and a longer table at its first extra row, so what it holds is bounded by that shape (128 MiB
-/// of doubles) whatever the file, besides the file's text.
+/// most (a monitor takes more states, of fewer actions: shaped_monitor.hpp). The reader refuses a wider first row
+/// before it allocates for it, and a longer table at its first extra row, so what it holds is bounded by that shape
+/// (128 MiB of doubles) whatever the file, besides the file's text.
 inline constexpr std::size_t max_q_table_states = 65536, max_q_table_actions = 256;
 
 /// States rows x Actions columns of numbers, separated by commas and/or blanks. Blank lines and

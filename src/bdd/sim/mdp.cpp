@@ -38,9 +38,10 @@ double finite_mdp::r(std::size_t x, std::size_t u, std::size_t xn) const {
 }
 
 void set_rows(finite_mdp& mdp, std::vector<listed_transition> rows) {
-  std::sort(rows.begin(), rows.end(), [](const listed_transition& a, const listed_transition& b) {
+  const auto before = [](const listed_transition& a, const listed_transition& b) {
     return a.x != b.x ? a.x < b.x : a.u != b.u ? a.u < b.u : a.x_next < b.x_next;
-  });
+  };
+  if (!std::is_sorted(rows.begin(), rows.end(), before)) std::sort(rows.begin(), rows.end(), before);
   transition_kernel& k = mdp.transition;
   k.states = mdp.states;
   k.actions = mdp.actions;

@@ -63,8 +63,8 @@ struct mdp_parser {
       }
       target = static_cast<std::size_t>(v);
       if (m.states != 0 && m.actions != 0 && m.states > max_mdp_cells / m.actions) {
-        return fail("states x actions = " + std::to_string(std::uint64_t{m.states} * m.actions) +
-                    " is more than the " + std::to_string(max_mdp_cells) + " pairs a model may have");
+        return fail("states x actions = " + std::to_string(std::uint64_t{m.states} * m.actions) + " is more than the " +
+                    std::to_string(max_mdp_cells) + " pairs a model may have");
       }
       return true;
     }
@@ -127,20 +127,23 @@ struct mdp_parser {
       return fail("state " + std::to_string(x) +
                   " is absorbing: its rows are the self-loop with probability 1 or probability 0");
     }
-    if (rows.size() == max_mdp_rows) return fail("more than the " + std::to_string(max_mdp_rows) + " rows a model may have");
-    rows.push_back({{static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(u), static_cast<std::uint32_t>(xn), p, r},
-                    line});
+    if (rows.size() == max_mdp_rows)
+      return fail("more than the " + std::to_string(max_mdp_rows) + " rows a model may have");
+    rows.push_back(
+        {{static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(u), static_cast<std::uint32_t>(xn), p, r}, line});
     return true;
   }
   bool finish() {
     line = 0;
     if (!have_rows) return fail("no transition rows (needs states, actions, gamma and rows x,u,x_next,p,r)");
     // Sorted by (x, u, x'), then by line: a repeated transition sits next to its first row.
-    std::sort(rows.begin(), rows.end(), [](const parsed_row& a, const parsed_row& b) {
+    const auto before = [](const parsed_row& a, const parsed_row& b) {
       if (a.t.x != b.t.x) return a.t.x < b.t.x;
       if (a.t.u != b.t.u) return a.t.u < b.t.u;
       return a.t.x_next != b.t.x_next ? a.t.x_next < b.t.x_next : a.line < b.line;
-    });
+    };
+    // Files usually list their rows in order: a check, then no sort.
+    if (!std::is_sorted(rows.begin(), rows.end(), before)) std::sort(rows.begin(), rows.end(), before);
     std::size_t repeated = 0;  // the line of the earliest repetition, if any
     for (std::size_t i = 1; i < rows.size(); ++i) {
       const listed_transition &a = rows[i - 1].t, &b = rows[i].t;
@@ -150,7 +153,8 @@ struct mdp_parser {
     if (repeated != 0) {
       const listed_transition& t = rows[repeated].t;
       line = rows[repeated].line;
-      return fail("a second row for " + std::to_string(t.x) + "," + std::to_string(t.u) + "," + std::to_string(t.x_next));
+      return fail("a second row for " + std::to_string(t.x) + "," + std::to_string(t.u) + "," +
+                  std::to_string(t.x_next));
     }
     std::vector<listed_transition> listed;
     listed.reserve(rows.size() + m.states);
@@ -172,8 +176,8 @@ struct mdp_parser {
         }
         if (m.absorbing[x]) {
           if (!self_listed) {
-            listed.push_back({static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(u), static_cast<std::uint32_t>(x),
-                              1.0, 0.0});
+            listed.push_back({static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(u),
+                              static_cast<std::uint32_t>(x), 1.0, 0.0});
           }
           continue;
         }

@@ -50,15 +50,20 @@ bool run(const q_table& q, const std::vector<transition_record>& records, double
 
 }  // namespace
 
-bool replay_shape_supported(std::size_t states, std::size_t actions) { return shape_supported(states, actions); }
-std::string replay_supported_shapes() { return supported_shapes(); }
+bool replay_shape_supported(std::size_t states, std::size_t actions) {
+  return states <= max_q_table_states && shape_supported(states, actions);
+}
+std::string replay_supported_shapes() {
+  return "1 to " + std::to_string(max_q_table_states) + " states, 1 to " + std::to_string(max_q_table_actions) +
+         " actions";
+}
 
 bool replay(const q_table& q, const std::vector<transition_record>& records, double gamma, double epsilon_bar,
             arithmetic arith, std::uint64_t min_samples, replay_result& out, std::string& error,
             const replay_mode& mode) {
-  if (!shape_supported(q.states, q.actions)) {
+  if (!replay_shape_supported(q.states, q.actions)) {
     error = "a " + std::to_string(q.states) + "x" + std::to_string(q.actions) +
-            " Q-table is not a shape replay takes (" + supported_shapes() + ")";
+            " Q-table is not a shape replay takes (" + replay_supported_shapes() + ")";
     return false;
   }
   out = replay_result{};
