@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "bdd/sim/io.hpp"
@@ -16,21 +17,38 @@ namespace {
 constexpr const char* blanks = " \t\r\v\f";
 constexpr const char* format_tag = "# bdd MDP v1";
 
-std::string trim(const std::string& s) {
+// Views into the file's text: a row is read without a copy or an allocation (a 10^6-state model has
+// ten million of them).
+std::string_view trim(std::string_view s) {
   const auto a = s.find_first_not_of(blanks), b = s.find_last_not_of(blanks);
-  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+  return a == std::string_view::npos ? std::string_view() : s.substr(a, b - a + 1);
 }
 // What is echoed of a bad field: printable ASCII, at most 40 characters.
-std::string shown(const std::string& s) {
+std::string shown(std::string_view s) {
   std::string out;
   for (const char c : s.substr(0, 40)) out += (c >= 0x20 && c < 0x7F) ? c : '?';
   return "'" + out + (s.size() > 40 ? "...'" : "'");
 }
-bool parse_index(const std::string& s, std::size_t limit, std::size_t& out) {
+bool parse_index(std::string_view s, std::size_t limit, std::size_t& out) {
+  // digits only, at most 18 (text_fields::parse_count's rule): no sign, no blank, no base prefix
+  if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string_view::npos) return false;
   std::uint64_t v = 0;
-  if (!text_fields::parse_count(s, v) || v >= limit) return false;
+  for (const char c : s) v = v * 10 + static_cast<std::uint64_t>(c - '0');
+  if (v >= limit) return false;
   out = static_cast<std::size_t>(v);
   return true;
+}
+// text_fields::parse_number on a view: strtod over a terminated copy (on the stack when short).
+bool parse_number(std::string_view s, double& out) {
+  char buffer[64];
+  if (s.size() < sizeof buffer) {
+    s.copy(buffer, s.size());
+    buffer[s.size()] = '\0';
+    char* end = nullptr;
+    out = std::strtod(buffer, &end);
+    return !s.empty() && end == buffer + s.size() && std::isfinite(out);
+  }
+  return text_fields::parse_number(std::string(s), out);
 }
 
 struct mdp_parser {
@@ -101,14 +119,19 @@ struct mdp_parser {
     if (m.absorbing.empty()) m.absorbing.assign(m.states, false);
     return true;
   }
-  bool row(const std::string& text) {
+  bool row(std::string_view text) {
     if (!have_rows && !start_rows()) return false;
-    const std::vector<std::string> raw = text_fields::split(text, ',');
-    if (raw.size() != 5)
-      return fail("a row has 5 fields x,u,x_next,probability,reward; this one has " + std::to_string(raw.size()));
-    std::vector<std::string> f;
-    f.reserve(raw.size());
-    for (const auto& r : raw) f.push_back(trim(r));
+    std::string_view f[5];
+    std::size_t fields = 0, start = 0;
+    for (;;) {
+      const std::size_t at = text.find(',', start);
+      if (fields < 5) f[fields] = trim(text.substr(start, at == std::string_view::npos ? at : at - start));
+      ++fields;
+      if (at == std::string_view::npos) break;
+      start = at + 1;
+    }
+    if (fields != 5)
+      return fail("a row has 5 fields x,u,x_next,probability,reward; this one has " + std::to_string(fields));
     std::size_t x = 0, u = 0, xn = 0;
     if (!parse_index(f[0], m.states, x))
       return fail("x " + shown(f[0]) + " is not a state index below " + std::to_string(m.states));
@@ -117,10 +140,10 @@ struct mdp_parser {
     if (!parse_index(f[2], m.states, xn))
       return fail("x_next " + shown(f[2]) + " is not a state index below " + std::to_string(m.states));
     double p = 0, r = 0;
-    if (!text_fields::parse_number(f[3], p) || p < 0 || p > 1) {
+    if (!parse_number(f[3], p) || p < 0 || p > 1) {
       return fail("probability " + shown(f[3]) + " is not a finite number in [0, 1]");
     }
-    if (!text_fields::parse_number(f[4], r) || std::fabs(r) > max_mdp_reward) {
+    if (!parse_number(f[4], r) || std::fabs(r) > max_mdp_reward) {
       return fail("reward " + shown(f[4]) + " is not a finite number of magnitude at most 1e6");
     }
     if (m.absorbing[x] && p != 0 && !(xn == x && p == 1)) {
@@ -205,23 +228,26 @@ struct mdp_parser {
 
 bool parse_mdp(const std::string& text, const std::string& name, finite_mdp& out, std::string& error) {
   mdp_parser p(name, error);
-  std::istringstream in(text);
-  std::string raw;
-  while (std::getline(in, raw)) {
+  const std::string_view all(text);
+  for (std::size_t start = 0; start < all.size();) {
+    // getline's lines: up to each '\n', the last one without it
+    const std::size_t end = all.find('\n', start);
+    std::string_view raw = all.substr(start, end == std::string_view::npos ? end : end - start);
+    start = end == std::string_view::npos ? all.size() : end + 1;
     ++p.line;
-    if (!raw.empty() && raw.back() == '\r') raw.pop_back();
+    if (!raw.empty() && raw.back() == '\r') raw.remove_suffix(1);
     if (p.line == 1) {
       if (trim(raw) != format_tag) return p.fail("not a bdd MDP file: the first line must be '# bdd MDP v1'");
       continue;
     }
-    if (raw.find('\0') != std::string::npos) return p.fail("a NUL byte: not a text file");
-    const std::string line = trim(raw.substr(0, raw.find('#')));
+    if (raw.find('\0') != std::string_view::npos) return p.fail("a NUL byte: not a text file");
+    const std::string_view line = trim(raw.substr(0, raw.find('#')));
     if (line.empty()) continue;
-    if (line.find(',') != std::string::npos) {
+    if (line.find(',') != std::string_view::npos) {
       if (!p.row(line)) return false;
       continue;
     }
-    std::istringstream words_of(line);
+    std::istringstream words_of{std::string(line)};
     std::vector<std::string> words;
     for (std::string w; words_of >> w;) words.push_back(w);
     if (!p.key(words)) return false;
