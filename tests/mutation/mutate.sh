@@ -5,7 +5,10 @@
 # configurations and reports which mutants no suite noticed. The habit: run it after changing a
 # header; a survivor is a missing test, or an equivalent mutant to explain in mutants.txt.
 #   bash tests/mutation/mutate.sh [REGEX]    only the mutants whose line matches REGEX
-# Takes 10-40 s a mutant on 2 cores (a warning does not stop a mutant from building). Exit status: 0 if every mutant was caught, 1 otherwise.
+# Takes about 20 s a mutant on 2 cores (a warning does not stop a mutant from building). Exit status: 0 if every mutant was caught, 1 otherwise.
+# The suites build at -O0 (NDEBUG as in Release): a mutant's rebuild is compile time, which -O0
+# cuts to a third, and a suite stops at its first failed assertion (doctest's --abort-after=1), so
+# a caught mutant costs its build and a few seconds.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 list="$root/tests/mutation/mutants.txt"
@@ -21,7 +24,8 @@ mkdir -p "$work/src"
 rm -rf "$work/pristine"
 cp -r "$work/src/include/bdd" "$work/pristine"
 list="$work/src/tests/mutation/mutants.txt"  # the list as it was at the start too
-cmake -S "$work/src" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBDD_BUILD_TESTS=ON \
+cmake -S "$work/src" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O0 -DNDEBUG" \
+  -DBDD_BUILD_TESTS=ON \
   -DBDD_BUILD_EXAMPLES=OFF -DBDD_BUILD_BENCHMARKS=OFF -DBDD_WARNINGS_AS_ERRORS=OFF >/dev/null
 suites=(bdd_tests bdd_c_api_tests bdd_tests_sums_returns0_fold_cap0 bdd_tests_sums_returns1_fold_cap0 bdd_tests_sums_returns0_fold_cap1)
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -37,7 +41,7 @@ build_and_test() {  # 0: every suite passed; 1: some suite (or a compile-time te
     # A mutant that loops forever is caught by a limit of CPU seconds, not of wall time: on a loaded
     # machine (mutate.sh run at low priority beside other work) a wall-clock limit would kill a slow
     # but passing suite and count its mutant as caught.
-    (ulimit -t 300 && exec "$work/build/tests/$s") >"$work/test.log" 2>&1 || return 1
+    (ulimit -t 300 && exec "$work/build/tests/$s" --abort-after=1) >"$work/test.log" 2>&1 || return 1
   done
   return 0
 }
