@@ -22,7 +22,7 @@ add_executable(bdd_tests ${bdd_unit_sources} ${bdd_dynamic_sources})
 # ARMv6-M's below): they add no layout-dependent code of their own. Calibration reads a detector
 # through its observers only, exact in every layout, and the epoch twin runs the epoch detector's
 # own banks: each built once, here.
-target_sources(bdd_tests PRIVATE deviation_detector.cpp deviation_epoch_detector.cpp calibration.cpp)
+target_sources(bdd_tests PRIVATE deviation_detector.cpp deviation_epoch_detector.cpp calibration.cpp lifecycle.cpp)
 target_link_libraries(bdd_tests PRIVATE bdd::bdd doctest::doctest bdd_warnings)
 target_compile_definitions(bdd_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
 doctest_discover_tests(bdd_tests TEST_PREFIX "unit: " PROPERTIES LABELS unit)
@@ -86,6 +86,10 @@ target_link_libraries(bdd_c_api_tests PRIVATE bdd::bdd doctest::doctest bdd_warn
 target_compile_definitions(bdd_c_api_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
 add_test(NAME "unit: the C interface (C99 example against the C++ API)" COMMAND bdd_c_api_tests)
 set_tests_properties("unit: the C interface (C99 example against the C++ API)" PROPERTIES LABELS unit)
+add_test(NAME "C API: every C function is written out in bdd.h and defined"
+         COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DBINARY=$<TARGET_FILE:bdd_c_api_tests>
+                 -DHEADER=${PROJECT_SOURCE_DIR}/include/bdd/bdd.h -P ${CMAKE_CURRENT_SOURCE_DIR}/check_c_prototypes.cmake)
+set_tests_properties("C API: every C function is written out in bdd.h and defined" PROPERTIES LABELS unit)
 # bdd.h alone, as strict C99 and freestanding
 add_test(NAME "freestanding: bdd/bdd.h as C99"
          COMMAND ${CMAKE_C_COMPILER} -std=c99 -ffreestanding -fsyntax-only -Wall -Wextra -Wpedantic -Werror

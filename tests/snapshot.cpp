@@ -965,6 +965,25 @@ TEST_CASE("snapshot: epoch banks that are not one stream's and forged epoch reco
     put_u64(b, bank0 + 4, bdd::detail::bits_of(1000.0 * 8));
     CHECK(restore(b) == snapshot_status::bad_contents);
   }
+  SUBCASE("an epoch record naming the bank that did not raise it") {
+    // An attack from the first sample that needs more than W = 10 samples to cross: bank 1
+    // restarts at 10 and loses it, so bank 0 (window 1) raises first. The deviation is the largest
+    // of a descending list for which that is so (found once, the same on every build).
+    monitor a;
+    for (const double d : {0.3, 0.25, 0.2, 0.18, 0.16, 0.15, 0.14, 0.13, 0.12, 0.115, 0.11}) {
+      a = monitor{};
+      configure(a);
+      while (!a.breached() && a.samples() < 20) REQUIRE(a.update(1, 0, -d, 0) == status::ok);
+      if (a.breached() && a.alarm().bank == 0) break;
+    }
+    REQUIRE(a.breached());
+    REQUIRE(a.alarm().bank == 0);
+    REQUIRE(a.alarm().window == 1);
+    bytes b = snapshot_of(a);
+    REQUIRE(restore(b) == snapshot_status::ok);
+    b[241] = 1;  // bank 1, whose own record (if any) is not earlier: only the window says no
+    CHECK(restore(b) == snapshot_status::bad_contents);
+  }
   SUBCASE("epoch records") {
     monitor a;
     configure(a);

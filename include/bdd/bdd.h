@@ -259,50 +259,167 @@ typedef struct bdd_detector bdd_detector;
 #define BDD_SNAPSHOT_BYTES(S, A) (24u * BDD_CELLS_(S, A) + 256u)
 
 /* ---- the families ------------------------------------------------------------------------------- */
-#define BDD_C_FAMILY_(F, REWARD)                                                                                     \
-  size_t F##_storage_bytes(size_t states, size_t actions);                                                           \
-  bdd_status F##_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);                                 \
-  bdd_status F##_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar, uint64_t samples, \
-                           const bdd_sequential_options* options);                                                   \
-  bdd_status F##_update(bdd_detector* d, size_t x, size_t u, REWARD r, size_t x_next);                               \
-  bool F##_breached(const bdd_detector* d);                                                                          \
-  bdd_status F##_alarm(const bdd_detector* d, bdd_alarm* out);                                                       \
-  bdd_status F##_check(const bdd_detector* d, bdd_verdict* out);                                                     \
-  uint64_t F##_samples(const bdd_detector* d);                                                                       \
-  uint32_t F##_rejections(const bdd_detector* d, int reason);                                                        \
-  size_t F##_snapshot_size(const bdd_detector* d);                                                                   \
-  bdd_snapshot_status F##_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);                             \
-  bdd_snapshot_status F##_restore(bdd_detector* d, const uint8_t* data, size_t size)
-#define BDD_C_RESET_(F) bdd_status F##_reset(bdd_detector* d)
-#define BDD_C_RAW_(F)                                                                                       \
-  size_t F##_storage_bytes_borrowed(size_t states, size_t actions);                                         \
-  bdd_status F##_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions);               \
-  bdd_status F##_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,    \
-                               int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options); \
-  bdd_status F##_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out);                                      \
-  bdd_status F##_check_raw(const bdd_detector* d, bdd_verdict_q16* out)
+/* bdd_q16_paper */
+size_t bdd_q16_paper_storage_bytes(size_t states, size_t actions);
+bdd_status bdd_q16_paper_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_q16_paper_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_paper_update(bdd_detector* d, size_t x, size_t u, int32_t r, size_t x_next);
+bool bdd_q16_paper_breached(const bdd_detector* d);
+bdd_status bdd_q16_paper_alarm(const bdd_detector* d, bdd_alarm* out);
+bdd_status bdd_q16_paper_check(const bdd_detector* d, bdd_verdict* out);
+uint64_t bdd_q16_paper_samples(const bdd_detector* d);
+uint32_t bdd_q16_paper_rejections(const bdd_detector* d, int reason);
+size_t bdd_q16_paper_snapshot_size(const bdd_detector* d);
+bdd_snapshot_status bdd_q16_paper_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_q16_paper_restore(bdd_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_q16_paper_reset(bdd_detector* d);
+size_t bdd_q16_paper_storage_bytes_borrowed(size_t states, size_t actions);
+bdd_status bdd_q16_paper_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_q16_paper_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,
+                                       int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_paper_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out);
+bdd_status bdd_q16_paper_check_raw(const bdd_detector* d, bdd_verdict_q16* out);
 
-BDD_C_FAMILY_(bdd_q16_paper, int32_t);
-BDD_C_FAMILY_(bdd_q16_sequential, int32_t);
-BDD_C_FAMILY_(bdd_q16_epoch, int32_t);
-BDD_C_FAMILY_(bdd_f32_paper, float);
-BDD_C_FAMILY_(bdd_f32_sequential, float);
-BDD_C_FAMILY_(bdd_f32_epoch, float);
-BDD_C_FAMILY_(bdd_f64_paper, double);
-BDD_C_FAMILY_(bdd_f64_sequential, double);
-BDD_C_FAMILY_(bdd_f64_epoch, double);
-BDD_C_RAW_(bdd_q16_paper);
-BDD_C_RAW_(bdd_q16_sequential);
-BDD_C_RAW_(bdd_q16_epoch);
-BDD_C_RESET_(bdd_q16_paper);
-BDD_C_RESET_(bdd_q16_sequential);
-BDD_C_RESET_(bdd_f32_paper);
-BDD_C_RESET_(bdd_f32_sequential);
-BDD_C_RESET_(bdd_f64_paper);
-BDD_C_RESET_(bdd_f64_sequential);
-BDD_C_RESET_(bdd_q16_epoch);
-BDD_C_RESET_(bdd_f32_epoch);
-BDD_C_RESET_(bdd_f64_epoch);
+/* bdd_q16_sequential */
+size_t bdd_q16_sequential_storage_bytes(size_t states, size_t actions);
+bdd_status bdd_q16_sequential_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_q16_sequential_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                        uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_sequential_update(bdd_detector* d, size_t x, size_t u, int32_t r, size_t x_next);
+bool bdd_q16_sequential_breached(const bdd_detector* d);
+bdd_status bdd_q16_sequential_alarm(const bdd_detector* d, bdd_alarm* out);
+bdd_status bdd_q16_sequential_check(const bdd_detector* d, bdd_verdict* out);
+uint64_t bdd_q16_sequential_samples(const bdd_detector* d);
+uint32_t bdd_q16_sequential_rejections(const bdd_detector* d, int reason);
+size_t bdd_q16_sequential_snapshot_size(const bdd_detector* d);
+bdd_snapshot_status bdd_q16_sequential_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_q16_sequential_restore(bdd_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_q16_sequential_reset(bdd_detector* d);
+size_t bdd_q16_sequential_storage_bytes_borrowed(size_t states, size_t actions);
+bdd_status bdd_q16_sequential_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_q16_sequential_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,
+                                            int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_sequential_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out);
+bdd_status bdd_q16_sequential_check_raw(const bdd_detector* d, bdd_verdict_q16* out);
+
+/* bdd_q16_epoch */
+size_t bdd_q16_epoch_storage_bytes(size_t states, size_t actions);
+bdd_status bdd_q16_epoch_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_q16_epoch_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_epoch_update(bdd_detector* d, size_t x, size_t u, int32_t r, size_t x_next);
+bool bdd_q16_epoch_breached(const bdd_detector* d);
+bdd_status bdd_q16_epoch_alarm(const bdd_detector* d, bdd_alarm* out);
+bdd_status bdd_q16_epoch_check(const bdd_detector* d, bdd_verdict* out);
+uint64_t bdd_q16_epoch_samples(const bdd_detector* d);
+uint32_t bdd_q16_epoch_rejections(const bdd_detector* d, int reason);
+size_t bdd_q16_epoch_snapshot_size(const bdd_detector* d);
+bdd_snapshot_status bdd_q16_epoch_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_q16_epoch_restore(bdd_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_q16_epoch_reset(bdd_detector* d);
+size_t bdd_q16_epoch_storage_bytes_borrowed(size_t states, size_t actions);
+bdd_status bdd_q16_epoch_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_q16_epoch_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,
+                                       int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_epoch_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out);
+bdd_status bdd_q16_epoch_check_raw(const bdd_detector* d, bdd_verdict_q16* out);
+
+/* bdd_f32_paper */
+size_t bdd_f32_paper_storage_bytes(size_t states, size_t actions);
+bdd_status bdd_f32_paper_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_f32_paper_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f32_paper_update(bdd_detector* d, size_t x, size_t u, float r, size_t x_next);
+bool bdd_f32_paper_breached(const bdd_detector* d);
+bdd_status bdd_f32_paper_alarm(const bdd_detector* d, bdd_alarm* out);
+bdd_status bdd_f32_paper_check(const bdd_detector* d, bdd_verdict* out);
+uint64_t bdd_f32_paper_samples(const bdd_detector* d);
+uint32_t bdd_f32_paper_rejections(const bdd_detector* d, int reason);
+size_t bdd_f32_paper_snapshot_size(const bdd_detector* d);
+bdd_snapshot_status bdd_f32_paper_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_f32_paper_restore(bdd_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_f32_paper_reset(bdd_detector* d);
+
+/* bdd_f32_sequential */
+size_t bdd_f32_sequential_storage_bytes(size_t states, size_t actions);
+bdd_status bdd_f32_sequential_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_f32_sequential_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                        uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f32_sequential_update(bdd_detector* d, size_t x, size_t u, float r, size_t x_next);
+bool bdd_f32_sequential_breached(const bdd_detector* d);
+bdd_status bdd_f32_sequential_alarm(const bdd_detector* d, bdd_alarm* out);
+bdd_status bdd_f32_sequential_check(const bdd_detector* d, bdd_verdict* out);
+uint64_t bdd_f32_sequential_samples(const bdd_detector* d);
+uint32_t bdd_f32_sequential_rejections(const bdd_detector* d, int reason);
+size_t bdd_f32_sequential_snapshot_size(const bdd_detector* d);
+bdd_snapshot_status bdd_f32_sequential_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_f32_sequential_restore(bdd_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_f32_sequential_reset(bdd_detector* d);
+
+/* bdd_f32_epoch */
+size_t bdd_f32_epoch_storage_bytes(size_t states, size_t actions);
+bdd_status bdd_f32_epoch_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_f32_epoch_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f32_epoch_update(bdd_detector* d, size_t x, size_t u, float r, size_t x_next);
+bool bdd_f32_epoch_breached(const bdd_detector* d);
+bdd_status bdd_f32_epoch_alarm(const bdd_detector* d, bdd_alarm* out);
+bdd_status bdd_f32_epoch_check(const bdd_detector* d, bdd_verdict* out);
+uint64_t bdd_f32_epoch_samples(const bdd_detector* d);
+uint32_t bdd_f32_epoch_rejections(const bdd_detector* d, int reason);
+size_t bdd_f32_epoch_snapshot_size(const bdd_detector* d);
+bdd_snapshot_status bdd_f32_epoch_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_f32_epoch_restore(bdd_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_f32_epoch_reset(bdd_detector* d);
+
+/* bdd_f64_paper */
+size_t bdd_f64_paper_storage_bytes(size_t states, size_t actions);
+bdd_status bdd_f64_paper_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_f64_paper_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f64_paper_update(bdd_detector* d, size_t x, size_t u, double r, size_t x_next);
+bool bdd_f64_paper_breached(const bdd_detector* d);
+bdd_status bdd_f64_paper_alarm(const bdd_detector* d, bdd_alarm* out);
+bdd_status bdd_f64_paper_check(const bdd_detector* d, bdd_verdict* out);
+uint64_t bdd_f64_paper_samples(const bdd_detector* d);
+uint32_t bdd_f64_paper_rejections(const bdd_detector* d, int reason);
+size_t bdd_f64_paper_snapshot_size(const bdd_detector* d);
+bdd_snapshot_status bdd_f64_paper_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_f64_paper_restore(bdd_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_f64_paper_reset(bdd_detector* d);
+
+/* bdd_f64_sequential */
+size_t bdd_f64_sequential_storage_bytes(size_t states, size_t actions);
+bdd_status bdd_f64_sequential_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_f64_sequential_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                        uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f64_sequential_update(bdd_detector* d, size_t x, size_t u, double r, size_t x_next);
+bool bdd_f64_sequential_breached(const bdd_detector* d);
+bdd_status bdd_f64_sequential_alarm(const bdd_detector* d, bdd_alarm* out);
+bdd_status bdd_f64_sequential_check(const bdd_detector* d, bdd_verdict* out);
+uint64_t bdd_f64_sequential_samples(const bdd_detector* d);
+uint32_t bdd_f64_sequential_rejections(const bdd_detector* d, int reason);
+size_t bdd_f64_sequential_snapshot_size(const bdd_detector* d);
+bdd_snapshot_status bdd_f64_sequential_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_f64_sequential_restore(bdd_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_f64_sequential_reset(bdd_detector* d);
+
+/* bdd_f64_epoch */
+size_t bdd_f64_epoch_storage_bytes(size_t states, size_t actions);
+bdd_status bdd_f64_epoch_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
+bdd_status bdd_f64_epoch_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f64_epoch_update(bdd_detector* d, size_t x, size_t u, double r, size_t x_next);
+bool bdd_f64_epoch_breached(const bdd_detector* d);
+bdd_status bdd_f64_epoch_alarm(const bdd_detector* d, bdd_alarm* out);
+bdd_status bdd_f64_epoch_check(const bdd_detector* d, bdd_verdict* out);
+uint64_t bdd_f64_epoch_samples(const bdd_detector* d);
+uint32_t bdd_f64_epoch_rejections(const bdd_detector* d, int reason);
+size_t bdd_f64_epoch_snapshot_size(const bdd_detector* d);
+bdd_snapshot_status bdd_f64_epoch_save(const bdd_detector* d, uint8_t* buffer, size_t capacity);
+bdd_snapshot_status bdd_f64_epoch_restore(bdd_detector* d, const uint8_t* data, size_t size);
+bdd_status bdd_f64_epoch_reset(bdd_detector* d);
 
 /* ---- the deviation detector (bdd/deviation_detector.hpp) -----------------------------------------
  * For a controller that forms its own TD error d and a cell for it (a DQN, tile-coded or linear

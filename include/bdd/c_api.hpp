@@ -132,7 +132,7 @@ using c_sequential = dynamic_detector<Value, sequential_threshold<Value>>;
 }  // namespace detail
 BDD_NAMESPACE_END
 
-// One family's functions (declared in bdd.h by BDD_C_FAMILY_).
+// One family's functions (each prototype written out in bdd.h).
 #define BDD_C_DEFINE_FAMILY_(F, Impl)                                                                                 \
   extern "C" size_t F##_storage_bytes(size_t states, size_t actions) { return Impl::storage_bytes(states, actions); } \
   extern "C" bdd_status F##_init(bdd_detector* d, size_t bytes, size_t states, size_t actions) {                      \

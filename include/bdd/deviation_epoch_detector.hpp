@@ -128,6 +128,8 @@ class deviation_epoch_detector {
   void reset() noexcept { engine_.reset(); }
 
   bool configured() const noexcept { return engine_.configured(); }
+  /// ok once configured; before, not_configured, or why the last configure was refused.
+  status configuration() const noexcept { return engine_.configuration(); }
   Value bound() const noexcept { return engine_.primary_.bound(); }
   std::size_t cell_count() const noexcept { return engine_.cell_count(); }
   std::uint64_t samples() const noexcept { return engine_.samples(); }

@@ -191,6 +191,12 @@ class epoch_detector {
   }
 
   bool configured() const noexcept { return epoch_length_ != 0; }
+  /// ok once configured; before, not_configured, or why the last configure was refused (as
+  /// detector::configuration(); a refusal keeps an earlier configuration, and ok with it).
+  status configuration() const noexcept {
+    if (configured()) return status::ok;
+    return primary_.refusal_ == status::ok ? status::not_configured : primary_.refusal_;
+  }
   /// The latched alarm; true too while not configured (fail closed, as detector::breached()).
   bool breached() const noexcept { return alarm_.raised || epoch_length_ == 0; }
   /// What the latch recorded (O(1): the update that raised it left the mean, one division, to here).
@@ -235,16 +241,16 @@ class epoch_detector {
   // anything is written (no second detector on the stack) -- then the banks and windows.
   template <typename Configure>
   status configure_epoch(std::uint64_t epoch_length, Configure configure) noexcept {
-    if (epoch_length == 0 || epoch_length > max_epoch_length) return status::bad_epoch_length;
+    if (epoch_length == 0 || epoch_length > max_epoch_length) return primary_.record(status::bad_epoch_length);
     const auto last_window_alarms = [epoch_length](const sequential_threshold<Value>& first) {
       // the top bucket of window 2^64, computed as every window's is
       sequential_threshold<Value> last_window = first;
       table_job::build_bucket(last_window, 0x1p64, top_bucket(epoch_length));
       return last_window.alarms_within(2 * epoch_length) ? status::ok : status::bad_threshold_options;
     };
-    if (const status s = configure(last_window_alarms); s != status::ok) return s;
+    if (const status s = configure(last_window_alarms); s != status::ok) return primary_.record(s);
     begin_stream(epoch_length);
-    return status::ok;
+    return status::ok;  // configuration() reads the refusal only while unconfigured
   }
   // The state of a stream's first sample: three empty banks, windows 1 and 2 open, window 3's bank
   // prepared, no alarm (after a configuration, or a reset). Inlined into both: out of line, its
