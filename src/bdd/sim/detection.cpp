@@ -239,28 +239,23 @@ detection_outcome detect(const detection_request& rq, const std::vector<double>&
     const std::uint32_t x = blocks.state(at);
     const std::uint32_t u = explore.choose(e, greedy[x]);
     const std::size_t cell = x * shape.actions + u;
-    std::uint32_t next = step.block;
+    std::uint32_t next = step.block, xn;
     Value r;
-    if constexpr (!Shape::fixed) {
-      if (BDD_UNLIKELY(step.column == uniform_column)) {
-        // An estimate's row for a pair the adversary never saw, which lists fewer than every state:
-        // x' uniform over the states, its reward looked up (0 where the model lists none).
-        const auto xu = gen.below(static_cast<std::uint32_t>(shape.states));
-        next = blocks.of(xu);
-        double reward_now = mdp.r(x, u, xu);
-        if constexpr (Noisy) reward_now += draw_noise(rq.noise, gen);
-        r = traits::from_double(reward_now);
-        const std::uint32_t xn = xu;
-        BDD_ASSUME(x < shape.states && u < shape.actions && xn < shape.states);
-        (void)d.update(x, u, r, xn);
-        return next;
-      }
-    }
-    const std::uint32_t xn = blocks.state(next);
-    if constexpr (Noisy) {
-      r = traits::from_double(column_reward[cell * width + step.column] + draw_noise(rq.noise, gen));
+    if (!Shape::fixed && BDD_UNLIKELY(step.column == uniform_column)) {
+      // An estimate's row for a pair the adversary never saw, which lists fewer than every state:
+      // x' uniform over the states, its reward looked up (0 where the model lists none).
+      xn = gen.below(static_cast<std::uint32_t>(shape.states));
+      next = blocks.of(xn);
+      double reward_now = mdp.r(x, u, xn);
+      if constexpr (Noisy) reward_now += draw_noise(rq.noise, gen);
+      r = traits::from_double(reward_now);
     } else {
-      r = reward[cell * width + step.column];
+      xn = blocks.state(next);
+      if constexpr (Noisy) {
+        r = traits::from_double(column_reward[cell * width + step.column] + draw_noise(rq.noise, gen));
+      } else {
+        r = reward[cell * width + step.column];
+      }
     }
     // The walk's invariants (the walker starts inside, the blocks hold the plant's columns, the
     // explorer's action is below A): the detector's range tests on them then compile away here. It

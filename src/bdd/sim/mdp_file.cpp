@@ -30,25 +30,10 @@ std::string shown(std::string_view s) {
   return "'" + out + (s.size() > 40 ? "...'" : "'");
 }
 bool parse_index(std::string_view s, std::size_t limit, std::size_t& out) {
-  // digits only, at most 18 (text_fields::parse_count's rule): no sign, no blank, no base prefix
-  if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string_view::npos) return false;
   std::uint64_t v = 0;
-  for (const char c : s) v = v * 10 + static_cast<std::uint64_t>(c - '0');
-  if (v >= limit) return false;
+  if (!text_fields::parse_count(s, v) || v >= limit) return false;
   out = static_cast<std::size_t>(v);
   return true;
-}
-// text_fields::parse_number on a view: strtod over a terminated copy (on the stack when short).
-bool parse_number(std::string_view s, double& out) {
-  char buffer[64];
-  if (s.size() < sizeof buffer) {
-    s.copy(buffer, s.size());
-    buffer[s.size()] = '\0';
-    char* end = nullptr;
-    out = std::strtod(buffer, &end);
-    return !s.empty() && end == buffer + s.size() && std::isfinite(out);
-  }
-  return text_fields::parse_number(std::string(s), out);
 }
 
 struct mdp_parser {
@@ -140,10 +125,10 @@ struct mdp_parser {
     if (!parse_index(f[2], m.states, xn))
       return fail("x_next " + shown(f[2]) + " is not a state index below " + std::to_string(m.states));
     double p = 0, r = 0;
-    if (!parse_number(f[3], p) || p < 0 || p > 1) {
+    if (!text_fields::parse_number(f[3], p) || p < 0 || p > 1) {
       return fail("probability " + shown(f[3]) + " is not a finite number in [0, 1]");
     }
-    if (!parse_number(f[4], r) || std::fabs(r) > max_mdp_reward) {
+    if (!text_fields::parse_number(f[4], r) || std::fabs(r) > max_mdp_reward) {
       return fail("reward " + shown(f[4]) + " is not a finite number of magnitude at most 1e6");
     }
     if (m.absorbing[x] && p != 0 && !(xn == x && p == 1)) {

@@ -8,19 +8,35 @@
 #include <cstdlib>
 #include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace bdd::sim::text_fields {
 
-inline bool parse_number(const std::string& text, double& out) {
+/// A finite number as strtod reads it, the whole of `text` (a view: strtod runs on a terminated copy,
+/// on the stack when short, so that a file reader parses its fields without an allocation).
+inline bool parse_number(std::string_view text, double& out) {
   if (text.empty()) return false;
+  char buffer[64];
+  std::string long_copy;
+  const char* start = buffer;
+  if (text.size() < sizeof buffer) {
+    text.copy(buffer, text.size());
+    buffer[text.size()] = '\0';
+  } else {
+    long_copy.assign(text);
+    start = long_copy.c_str();
+  }
   char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && std::isfinite(out);
+  out = std::strtod(start, &end);
+  return end == start + text.size() && std::isfinite(out);
 }
-inline bool parse_count(const std::string& text, std::uint64_t& out) {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos || text.size() > 18) return false;
-  out = std::stoull(text);
+/// Digits only, at most 18 (no sign, no blank, no base prefix).
+inline bool parse_count(std::string_view text, std::uint64_t& out) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string_view::npos || text.size() > 18) return false;
+  std::uint64_t v = 0;
+  for (const char c : text) v = v * 10 + static_cast<std::uint64_t>(c - '0');
+  out = v;
   return true;
 }
 inline std::vector<std::string> split(const std::string& text, char sep) {
