@@ -47,25 +47,25 @@ int run_deviation_example(void) {
   if (!bdd_dev_q16_paper_breached(monitor)) return 102;
   if (bdd_dev_q16_paper_storage_bytes(CELLS) > sizeof monitor_storage) return 103;
   if (bdd_dev_q16_paper_storage_bytes(0) != 0) return 104;
-  if (bdd_dev_q16_paper_init(monitor, sizeof monitor_storage, 0) != BDD_BAD_SHAPE) return 105;
-  if (bdd_dev_q16_paper_init(monitor, bdd_dev_q16_paper_storage_bytes(CELLS) - 1u, CELLS) != BDD_STORAGE_TOO_SMALL) {
+  if (bdd_dev_q16_paper_init(monitor, 0, sizeof monitor_storage) != BDD_BAD_SHAPE) return 105;
+  if (bdd_dev_q16_paper_init(monitor, CELLS, bdd_dev_q16_paper_storage_bytes(CELLS) - 1u) != BDD_STORAGE_TOO_SMALL) {
     return 106;
   }
-  if (bdd_dev_q16_paper_init(monitor, sizeof monitor_storage, CELLS) != BDD_OK) return 107;
+  if (bdd_dev_q16_paper_init(monitor, CELLS, sizeof monitor_storage) != BDD_OK) return 107;
   /* initialised, not configured: still fail closed, no record to report */
   if (!bdd_dev_q16_paper_breached(monitor)) return 108;
   if (bdd_dev_q16_paper_alarm_raw(monitor, &a) != BDD_NOT_CONFIGURED) return 109;
   if (bdd_dev_q16_paper_update(monitor, 0, 0) != BDD_NOT_CONFIGURED) return 110;
   /* a tabular detector's buffer is not a deviation detector, nor the reverse */
-  if (bdd_q16_paper_init(tabular, sizeof tabular_storage, 1, CELLS) != BDD_OK) return 111;
+  if (bdd_q16_paper_init(tabular, 1, CELLS, sizeof tabular_storage) != BDD_OK) return 111;
   if (bdd_dev_q16_paper_update((bdd_deviation_detector*)tabular, 0, 0) != BDD_NOT_INITIALISED) return 112;
   if (bdd_q16_paper_update((bdd_detector*)monitor, 0, 0, 0, 0) != BDD_NOT_INITIALISED) return 113;
   /* configure: references and bound in raw Q16.16, the latch from t_c = 16 */
-  if (bdd_dev_q16_paper_configure_reference_raw(monitor, reference_raw, -1, 16, NULL) != BDD_BAD_EPSILON_BAR) {
+  if (bdd_dev_q16_paper_configure_with_reference_from_raw(monitor, reference_raw, -1, 16, NULL) != BDD_BAD_EPSILON_BAR) {
     return 114;
   }
-  if (bdd_dev_q16_paper_configure_reference_raw(monitor, NULL, BOUND_RAW, 16, NULL) != BDD_BAD_Q_TABLE) return 115;
-  if (bdd_dev_q16_paper_configure_reference_raw(monitor, reference_raw, BOUND_RAW, 16, NULL) != BDD_OK) return 116;
+  if (bdd_dev_q16_paper_configure_with_reference_from_raw(monitor, NULL, BOUND_RAW, 16, NULL) != BDD_BAD_Q_TABLE) return 115;
+  if (bdd_dev_q16_paper_configure_with_reference_from_raw(monitor, reference_raw, BOUND_RAW, 16, NULL) != BDD_OK) return 116;
   if (bdd_dev_q16_paper_breached(monitor)) return 117;
   /* bad input: refused, counted, nothing else changes */
   if (bdd_dev_q16_paper_update(monitor, CELLS, 0) != BDD_BAD_ACTION) return 118;
@@ -81,10 +81,10 @@ int run_deviation_example(void) {
   if (bdd_dev_q16_paper_check_raw(monitor, &v) != BDD_OK || v.breach || v.cells_kept != CELLS) return 125;
   /* a snapshot of the clean state, restored into a second detector configured alike */
   if (bdd_dev_q16_paper_save(monitor, saved, sizeof saved) != BDD_SNAPSHOT_OK) return 126;
-  if (bdd_dev_q16_paper_init(resumed, sizeof resumed_storage, CELLS) != BDD_OK) return 127;
-  if (bdd_dev_q16_paper_configure_raw(resumed, BOUND_RAW, 16, NULL) != BDD_OK) return 128; /* no references */
+  if (bdd_dev_q16_paper_init(resumed, CELLS, sizeof resumed_storage) != BDD_OK) return 127;
+  if (bdd_dev_q16_paper_configure_from_raw(resumed, BOUND_RAW, 16, NULL) != BDD_OK) return 128; /* no references */
   if (bdd_dev_q16_paper_restore(resumed, saved, sizeof saved) != BDD_SNAPSHOT_OTHER_CONFIGURATION) return 129;
-  if (bdd_dev_q16_paper_configure_reference_raw(resumed, reference_raw, BOUND_RAW, 16, NULL) != BDD_OK) return 130;
+  if (bdd_dev_q16_paper_configure_with_reference_from_raw(resumed, reference_raw, BOUND_RAW, 16, NULL) != BDD_OK) return 130;
   if (bdd_dev_q16_paper_restore(resumed, saved, sizeof saved) != BDD_SNAPSHOT_OK) return 131;
   /* the attack: cell 2 reads 0.5 where its clean mean is 0; both raise the alarm at the same sample */
   for (k = 64u; k < 200u; ++k) {
@@ -113,8 +113,8 @@ static int sequential_float(void) {
   const bdd_sequential_options options = {0.05, 0.125, 64.0};
   bdd_deviation_alarm a;
   unsigned k;
-  if (bdd_dev_f32_sequential_init(monitor, sizeof sequential_storage, CELLS) != BDD_OK) return 150;
-  if (bdd_dev_f32_sequential_configure_reference(monitor, reference, 0.2, 0, &options) != BDD_OK) return 151;
+  if (bdd_dev_f32_sequential_init(monitor, CELLS, sizeof sequential_storage) != BDD_OK) return 150;
+  if (bdd_dev_f32_sequential_configure_with_reference_from_double(monitor, reference, 0.2, 0, &options) != BDD_OK) return 151;
   for (k = 0; k < 64u; ++k) {
     const float d = (float)deviation_raw(k, 64u) / 65536.0f;
     if (bdd_dev_f32_sequential_update(monitor, k % CELLS, d) != BDD_OK) return 152;
@@ -140,9 +140,9 @@ static int calibrated(void) {
   int32_t mu[CELLS];
   int32_t xi = -1;
   unsigned k;
-  if (bdd_dev_q16_paper_init(clean, sizeof clean_storage, CELLS) != BDD_OK) return 160;
+  if (bdd_dev_q16_paper_init(clean, CELLS, sizeof clean_storage) != BDD_OK) return 160;
   if (bdd_dev_q16_paper_calibrate_raw(clean, &options, mu, &xi) != BDD_NOT_CONFIGURED || xi != -1) return 161;
-  if (bdd_dev_q16_paper_configure_raw(clean, BOUND_RAW, 0, NULL) != BDD_OK) return 162;
+  if (bdd_dev_q16_paper_configure_from_raw(clean, BOUND_RAW, 0, NULL) != BDD_OK) return 162;
   for (k = 0; k < 6u; ++k) {
     if (bdd_dev_q16_paper_update(clean, k % CELLS, deviation_raw(k, 64u)) != BDD_OK) return 163;
   }
@@ -162,7 +162,7 @@ static int calibrated(void) {
     const double bound = bdd_paper_bound((double)xi / 65536.0, CELLS, 0.125, 64u, 0.05);
     const int32_t bound_raw = (int32_t)(bound * 65536.0) + 1; /* rounded up */
     if (!(bound > (double)xi / 65536.0) || bound > 1.0) return 170;
-    if (bdd_dev_q16_paper_configure_reference_raw(monitor, mu, bound_raw, 64u, NULL) != BDD_OK) return 171;
+    if (bdd_dev_q16_paper_configure_with_reference_from_raw(monitor, mu, bound_raw, 64u, NULL) != BDD_OK) return 171;
   }
   for (k = 0; k < 64u; ++k) {
     if (bdd_dev_q16_paper_update(monitor, k % CELLS, deviation_raw(k, 64u)) != BDD_OK) return 172;
@@ -178,12 +178,12 @@ static int epoch(void) {
   const bdd_sequential_options options = {0.05, 0.125, 64.0};
   bdd_deviation_alarm_q16 a;
   unsigned k;
-  if (bdd_dev_q16_epoch_init(monitor, sizeof epoch_storage, CELLS) != BDD_OK) return 180;
-  if (bdd_dev_q16_epoch_configure_reference_raw(monitor, reference_raw, BOUND_RAW, 0, &options) !=
+  if (bdd_dev_q16_epoch_init(monitor, CELLS, sizeof epoch_storage) != BDD_OK) return 180;
+  if (bdd_dev_q16_epoch_configure_with_reference_from_raw(monitor, reference_raw, BOUND_RAW, 0, &options) !=
       BDD_BAD_EPOCH_LENGTH) {
     return 181;
   }
-  if (bdd_dev_q16_epoch_configure_reference_raw(monitor, reference_raw, BOUND_RAW, 64, &options) != BDD_OK) return 182;
+  if (bdd_dev_q16_epoch_configure_with_reference_from_raw(monitor, reference_raw, BOUND_RAW, 64, &options) != BDD_OK) return 182;
   for (k = 0; k < 2048u && !bdd_dev_q16_epoch_breached(monitor); ++k) {
     if (bdd_dev_q16_epoch_update(monitor, k % CELLS, deviation_raw(k, 512u)) != BDD_OK) return 183;
   }

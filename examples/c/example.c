@@ -35,14 +35,14 @@ int run_readme_example(void) {
   if (BDD_STORAGE_BYTES(BDD_Q16_16, BDD_PAPER, 3, 2) != bdd_q16_paper_storage_bytes(3, 2)) return 46;
   if (BDD_STORAGE_BYTES(BDD_F32, BDD_SEQUENTIAL, 3, 2) != bdd_f32_sequential_storage_bytes(3, 2)) return 47;
   if (BDD_STORAGE_BYTES(BDD_Q16_16, BDD_EPOCH, 3, 2) != bdd_q16_epoch_storage_bytes(3, 2)) return 48;
-  if (bdd_q16_paper_init(monitor, sizeof storage, 0, 2) != BDD_BAD_SHAPE) return 29;
-  if (bdd_q16_paper_init(monitor, bdd_q16_paper_storage_bytes(3, 2) - 1, 3, 2) != BDD_STORAGE_TOO_SMALL) return 30;
-  if (bdd_q16_paper_init((bdd_detector*)((unsigned char*)storage + 4), sizeof storage - 8, 3, 2) !=
+  if (bdd_q16_paper_init(monitor, 0, 2, sizeof storage) != BDD_BAD_SHAPE) return 29;
+  if (bdd_q16_paper_init(monitor, 3, 2, bdd_q16_paper_storage_bytes(3, 2) - 1) != BDD_STORAGE_TOO_SMALL) return 30;
+  if (bdd_q16_paper_init((bdd_detector*)((unsigned char*)storage + 4), 3, 2, sizeof storage - 8) !=
       BDD_MISALIGNED_STORAGE) {
     return 31;
   }
-  if (bdd_q16_paper_init(NULL, sizeof storage, 3, 2) != BDD_NO_STORAGE) return 32;
-  if (bdd_q16_paper_init(monitor, sizeof storage, 3, 2) != BDD_OK) return 33;
+  if (bdd_q16_paper_init(NULL, 3, 2, sizeof storage) != BDD_NO_STORAGE) return 32;
+  if (bdd_q16_paper_init(monitor, 3, 2, sizeof storage) != BDD_OK) return 33;
   /* another family's functions do not take it */
   if (bdd_q16_sequential_update(monitor, 0, 0, 0, 0) != BDD_NOT_INITIALISED) return 34;
   if (bdd_q16_paper_update(monitor, 0, 0, 0, 0) != BDD_NOT_CONFIGURED) return 35;
@@ -53,9 +53,11 @@ int run_readme_example(void) {
       bdd_q16_paper_check(monitor, &v) != BDD_NOT_CONFIGURED) {
     return 44;
   }
-  if (bdd_q16_paper_configure(monitor, &q_hat[0][0], 1.5, 0.2, 30, NULL) != BDD_BAD_GAMMA) return 2;
+  if (bdd_q16_paper_configure_from_double(monitor, &q_hat[0][0], 1.5, 0.2, 30, NULL) != BDD_BAD_GAMMA) return 2;
   if (!bdd_q16_paper_breached(monitor)) return 45; /* a refused configuration leaves it unconfigured */
-  if (bdd_q16_paper_configure(monitor, &q_hat[0][0], 0.4, 0.2, 30, NULL) != BDD_OK) return 3;
+  if (bdd_q16_paper_configuration(monitor) != BDD_BAD_GAMMA) return 49;           /* and says why */
+  if (bdd_q16_paper_configure_from_double(monitor, &q_hat[0][0], 0.4, 0.2, 30, NULL) != BDD_OK) return 3;
+  if (bdd_q16_paper_configuration(monitor) != BDD_OK) return 50;
   for (k = 0; k < 300; ++k) {
     const size_t x = k % 3, x_next = (k + 1) % 3;
     if (bdd_q16_paper_update(monitor, x, 1, 3 * 65536, x_next) != BDD_OK) return 4; /* reward 3.0 in Q16.16 */
@@ -81,8 +83,8 @@ int run_readme_example(void) {
   if (bdd_q16_paper_snapshot_size(monitor) > sizeof saved) return 19;
   if (bdd_q16_paper_save(monitor, saved, sizeof saved) != BDD_SNAPSHOT_OK) return 20;
   if (bdd_q16_paper_restore(resumed, saved, sizeof saved) != BDD_SNAPSHOT_NOT_CONFIGURED) return 21;
-  if (bdd_q16_paper_init(resumed, sizeof resumed_storage, 3, 2) != BDD_OK) return 22;
-  if (bdd_q16_paper_configure(resumed, &q_hat[0][0], 0.4, 0.2, 30, NULL) != BDD_OK) return 22;
+  if (bdd_q16_paper_init(resumed, 3, 2, sizeof resumed_storage) != BDD_OK) return 22;
+  if (bdd_q16_paper_configure_from_double(resumed, &q_hat[0][0], 0.4, 0.2, 30, NULL) != BDD_OK) return 22;
   if (bdd_q16_paper_restore(resumed, saved, sizeof saved) != BDD_SNAPSHOT_OK) return 23;
   if (!bdd_q16_paper_breached(resumed) || bdd_q16_paper_samples(resumed) != README_ALARM_SAMPLE ||
       bdd_q16_paper_rejections(resumed, BDD_BAD_STATE) != 1) {
@@ -96,8 +98,8 @@ int run_readme_example(void) {
   if (bdd_q16_paper_reset(monitor) != BDD_OK) return 11;
   if (bdd_q16_paper_breached(monitor) || bdd_q16_paper_samples(monitor) != 0) return 11;
   /* sequential mode, float rewards: a deviation of 4 on every sample alarms at once */
-  if (bdd_f32_sequential_init(sequential, sizeof sequential_storage, 3, 2) != BDD_OK) return 12;
-  if (bdd_f32_sequential_configure(sequential, &q_hat[0][0], 0.4, 0.2, 0, &options) != BDD_OK) return 12;
+  if (bdd_f32_sequential_init(sequential, 3, 2, sizeof sequential_storage) != BDD_OK) return 12;
+  if (bdd_f32_sequential_configure_from_double(sequential, &q_hat[0][0], 0.4, 0.2, 0, &options) != BDD_OK) return 12;
   for (k = 0; k < 50 && !bdd_f32_sequential_breached(sequential); ++k) {
     if (bdd_f32_sequential_update(sequential, 0, 0, 0.0f, 0) != BDD_OK) return 13; /* d = 4 - 0 - 0.4*5 = 2 */
   }
@@ -127,7 +129,7 @@ static int raw_tables_and_epoch(int32_t q_raw[3][2], int32_t discounted_raw[3]) 
   bdd_alarm_q16 a;
   bdd_verdict_q16 v;
   unsigned k;
-  if (bdd_q16_paper_configure_raw(monitor, &q_raw[0][0], discounted_raw, 18350, 30, NULL) != BDD_OK) return 15;
+  if (bdd_q16_paper_configure_from_raw(monitor, &q_raw[0][0], discounted_raw, 18350, 30, NULL) != BDD_OK) return 15;
   for (k = 0; k < 300 && !bdd_q16_paper_breached(monitor); ++k) {
     if (bdd_q16_paper_update(monitor, k % 3, 1, 3 * 65536, (k + 1) % 3) != BDD_OK) return 16;
   }
@@ -136,11 +138,11 @@ static int raw_tables_and_epoch(int32_t q_raw[3][2], int32_t discounted_raw[3]) 
   if (a.threshold != 18350 || a.statistic <= a.threshold) return 18; /* raw Q16.16: xi = 0.28 */
   if (bdd_q16_paper_check_raw(monitor, &v) != BDD_OK || !v.breach || v.bound != 18350) return 37;
   /* the epoch detector (window W = 100), from the same raw tables */
-  if (bdd_q16_epoch_init(epoch, sizeof epoch_storage, 3, 2) != BDD_OK) return 38;
-  if (bdd_q16_epoch_configure_raw(epoch, &q_raw[0][0], discounted_raw, 18350, 0, NULL) != BDD_BAD_EPOCH_LENGTH) {
+  if (bdd_q16_epoch_init(epoch, 3, 2, sizeof epoch_storage) != BDD_OK) return 38;
+  if (bdd_q16_epoch_configure_from_raw(epoch, &q_raw[0][0], discounted_raw, 18350, 0, NULL) != BDD_BAD_EPOCH_LENGTH) {
     return 39; /* W = 0 */
   }
-  if (bdd_q16_epoch_configure_raw(epoch, &q_raw[0][0], discounted_raw, 18350, 100, NULL) != BDD_OK) return 40;
+  if (bdd_q16_epoch_configure_from_raw(epoch, &q_raw[0][0], discounted_raw, 18350, 100, NULL) != BDD_OK) return 40;
   for (k = 0; k < 1000 && !bdd_q16_epoch_breached(epoch); ++k) {
     if (bdd_q16_epoch_update(epoch, k % 3, 1, 3 * 65536, (k + 1) % 3) != BDD_OK) return 41;
   }

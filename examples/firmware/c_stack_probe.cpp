@@ -77,52 +77,55 @@ constexpr std::uint64_t samples_for = M == mode::paper   ? stream_samples / 2
 const bdd_calibration_options calibration = {0.05, 1.0, 2};
 
 // ---- the tabular families: F_update(d, x, u, r, x_next) --------------------------------------------
-#define BDD_TABLE_CALLS(F, R, M)                                                                                \
-  struct F##_probe {                                                                                            \
-    static constexpr const char* name = #F;                                                                     \
-    static void init() { sink = F##_init(table_monitor, sizeof buffer, states, actions); }                      \
-    static void configure() { sink = F##_configure(table_monitor, q_hat, 0.5, 10.0, samples_for<M>, nullptr); } \
-    static void update() {                                                                                      \
-      lcg = 12345;                                                                                              \
-      for (unsigned k = 0; k < stream_samples; ++k) {                                                           \
-        const std::size_t x = below(states), u = below(actions), x_next = below(states);                        \
-        const double r = k < stream_samples / 4 * 3 ? static_cast<double>(below(5)) : -100.0;                   \
-        const std::size_t bad = k % 64 == 63 ? states : 0;                                                      \
-        update_sp = stack_pointer();                                                                            \
-        sink = F##_update(table_monitor, x + bad, u, value_of<R>(r), x_next);                                   \
-      }                                                                                                         \
-    }                                                                                                           \
-    static void breached() { sink = F##_breached(table_monitor); }                                              \
-    static void alarm() {                                                                                       \
-      bdd_alarm a;                                                                                              \
-      sink = F##_alarm(table_monitor, &a) + a.raised;                                                           \
-    }                                                                                                           \
-    static void check() {                                                                                       \
-      bdd_verdict v;                                                                                            \
-      sink = F##_check(table_monitor, &v) + v.breach;                                                           \
-    }                                                                                                           \
-    static void samples() { sink = static_cast<long>(F##_samples(table_monitor)); }                             \
-    static void rejections() { sink = static_cast<long>(F##_rejections(table_monitor, BDD_BAD_STATE)); }        \
-    static void snapshot_size() { sink = static_cast<long>(F##_snapshot_size(table_monitor)); }                 \
-    static void save() { sink = F##_save(table_monitor, snapshot, sizeof snapshot); }                           \
-    static void restore() { sink = F##_restore(table_monitor, snapshot, sizeof snapshot); }                     \
-    static void reset() { sink = F##_reset(table_monitor); }                                                    \
-    static bool breached_now() { return F##_breached(table_monitor); }                                          \
+#define BDD_TABLE_CALLS(F, R, M)                                                                         \
+  struct F##_probe {                                                                                     \
+    static constexpr const char* name = #F;                                                              \
+    static void init() { sink = F##_init(table_monitor, states, actions, sizeof buffer); }               \
+    static void configure() {                                                                            \
+      sink = F##_configure_from_double(table_monitor, q_hat, 0.5, 10.0, samples_for<M>, nullptr);        \
+    }                                                                                                    \
+    static void update() {                                                                               \
+      lcg = 12345;                                                                                       \
+      for (unsigned k = 0; k < stream_samples; ++k) {                                                    \
+        const std::size_t x = below(states), u = below(actions), x_next = below(states);                 \
+        const double r = k < stream_samples / 4 * 3 ? static_cast<double>(below(5)) : -100.0;            \
+        const std::size_t bad = k % 64 == 63 ? states : 0;                                               \
+        update_sp = stack_pointer();                                                                     \
+        sink = F##_update(table_monitor, x + bad, u, value_of<R>(r), x_next);                            \
+      }                                                                                                  \
+    }                                                                                                    \
+    static void configuration() { sink = F##_configuration(table_monitor); }                             \
+    static void breached() { sink = F##_breached(table_monitor); }                                       \
+    static void alarm() {                                                                                \
+      bdd_alarm a;                                                                                       \
+      sink = F##_alarm(table_monitor, &a) + a.raised;                                                    \
+    }                                                                                                    \
+    static void check() {                                                                                \
+      bdd_verdict v;                                                                                     \
+      sink = F##_check(table_monitor, &v) + v.breach;                                                    \
+    }                                                                                                    \
+    static void samples() { sink = static_cast<long>(F##_samples(table_monitor)); }                      \
+    static void rejections() { sink = static_cast<long>(F##_rejections(table_monitor, BDD_BAD_STATE)); } \
+    static void snapshot_size() { sink = static_cast<long>(F##_snapshot_size(table_monitor)); }          \
+    static void save() { sink = F##_save(table_monitor, snapshot, sizeof snapshot); }                    \
+    static void restore() { sink = F##_restore(table_monitor, snapshot, sizeof snapshot); }              \
+    static void reset() { sink = F##_reset(table_monitor); }                                             \
+    static bool breached_now() { return F##_breached(table_monitor); }                                   \
   };
-#define BDD_TABLE_RAW_CALLS(F, M)                                                                            \
-  struct F##_raw_probe {                                                                                     \
-    static void configure_raw() {                                                                            \
-      sink = F##_configure_raw(table_monitor, q_raw, discounted_raw, 10 * 65536, samples_for<M>, nullptr);   \
-    }                                                                                                        \
-    static void alarm_raw() {                                                                                \
-      bdd_alarm_q16 a;                                                                                       \
-      sink = F##_alarm_raw(table_monitor, &a) + a.raised;                                                    \
-    }                                                                                                        \
-    static void check_raw() {                                                                                \
-      bdd_verdict_q16 v;                                                                                     \
-      sink = F##_check_raw(table_monitor, &v) + v.breach;                                                    \
-    }                                                                                                        \
-    static void init_borrowed() { sink = F##_init_borrowed(table_monitor, sizeof buffer, states, actions); } \
+#define BDD_TABLE_RAW_CALLS(F, M)                                                                               \
+  struct F##_raw_probe {                                                                                        \
+    static void configure_raw() {                                                                               \
+      sink = F##_configure_from_raw(table_monitor, q_raw, discounted_raw, 10 * 65536, samples_for<M>, nullptr); \
+    }                                                                                                           \
+    static void alarm_raw() {                                                                                   \
+      bdd_alarm_q16 a;                                                                                          \
+      sink = F##_alarm_raw(table_monitor, &a) + a.raised;                                                       \
+    }                                                                                                           \
+    static void check_raw() {                                                                                   \
+      bdd_verdict_q16 v;                                                                                        \
+      sink = F##_check_raw(table_monitor, &v) + v.breach;                                                       \
+    }                                                                                                           \
+    static void init_borrowed() { sink = F##_init_borrowed(table_monitor, states, actions, sizeof buffer); }    \
   };
 
 BDD_TABLE_CALLS(bdd_q16_paper, std::int32_t, mode::paper)
@@ -148,10 +151,12 @@ template <typename P>
 void probe_table() {
   report(P::name, "init", stack_of(&P::init));
   expect(sink == BDD_OK, P::name, "init");
-  report(P::name, "configure", stack_of(&P::configure));
-  expect(sink == BDD_OK, P::name, "configure");
+  report(P::name, "configure_from_double", stack_of(&P::configure));
+  expect(sink == BDD_OK, P::name, "configure_from_double");
   report(P::name, "update", deepest_update(&P::update));
   expect(P::breached_now(), P::name, "an alarm from the spoofed samples");
+  report(P::name, "configuration", stack_of(&P::configuration));
+  expect(sink == BDD_OK, P::name, "configuration");
   report(P::name, "breached", stack_of(&P::breached));
   report(P::name, "alarm", stack_of(&P::alarm));
   report(P::name, "check", stack_of(&P::check));
@@ -167,8 +172,8 @@ void probe_table() {
 template <typename P, typename Raw>
 void probe_table_raw() {
   probe_table<P>();
-  report(P::name, "configure_raw", stack_of(&Raw::configure_raw));
-  expect(sink == BDD_OK, P::name, "configure_raw");
+  report(P::name, "configure_from_raw", stack_of(&Raw::configure_raw));
+  expect(sink == BDD_OK, P::name, "configure_from_raw");
   (void)stack_of(&P::update);
   report(P::name, "alarm_raw", stack_of(&Raw::alarm_raw));
   report(P::name, "check_raw", stack_of(&Raw::check_raw));
@@ -177,51 +182,52 @@ void probe_table_raw() {
 }
 
 // ---- the deviation families: F_update(d, cell, deviation) ------------------------------------------
-#define BDD_DEVIATION_CALLS(F, R, M)                                                                         \
-  struct F##_probe {                                                                                         \
-    static constexpr const char* name = #F;                                                                  \
-    static void init() { sink = F##_init(deviation_monitor, sizeof buffer, cells); }                         \
-    static void configure() { sink = F##_configure(deviation_monitor, 5.0, samples_for<M>, nullptr); }       \
-    static void configure_reference() {                                                                      \
-      sink = F##_configure_reference(deviation_monitor, reference, 5.0, samples_for<M>, nullptr);            \
-    }                                                                                                        \
-    static void update() {                                                                                   \
-      lcg = 12345;                                                                                           \
-      for (unsigned k = 0; k < stream_samples; ++k) {                                                        \
-        const std::size_t cell = below(cells);                                                               \
-        const double d = k < stream_samples / 4 * 3 ? static_cast<double>(below(5)) - 2.0 : 50.0;            \
-        const std::size_t bad = k % 64 == 63 ? cells : 0;                                                    \
-        update_sp = stack_pointer();                                                                         \
-        sink = F##_update(deviation_monitor, cell + bad, value_of<R>(d));                                    \
-      }                                                                                                      \
-    }                                                                                                        \
-    static void breached() { sink = F##_breached(deviation_monitor); }                                       \
-    static void alarm() {                                                                                    \
-      bdd_deviation_alarm a;                                                                                 \
-      sink = F##_alarm(deviation_monitor, &a) + a.raised;                                                    \
-    }                                                                                                        \
-    static void check() {                                                                                    \
-      bdd_deviation_verdict v;                                                                               \
-      sink = F##_check(deviation_monitor, &v) + v.breach;                                                    \
-    }                                                                                                        \
-    static void samples() { sink = static_cast<long>(F##_samples(deviation_monitor)); }                      \
-    static void rejections() { sink = static_cast<long>(F##_rejections(deviation_monitor, BDD_BAD_STATE)); } \
-    static void snapshot_size() { sink = static_cast<long>(F##_snapshot_size(deviation_monitor)); }          \
-    static void save() { sink = F##_save(deviation_monitor, snapshot, sizeof snapshot); }                    \
-    static void restore() { sink = F##_restore(deviation_monitor, snapshot, sizeof snapshot); }              \
-    static void reset() { sink = F##_reset(deviation_monitor); }                                             \
-    static bool breached_now() { return F##_breached(deviation_monitor); }                                   \
-    /* a clean run for calibration, in a detector of its own */                                              \
-    static bool clean_run() {                                                                                \
-      if (F##_init(clean_monitor, sizeof clean_buffer, cells) != BDD_OK) return false;                       \
-      if (F##_configure(clean_monitor, 1000.0, samples_for<M>, nullptr) != BDD_OK) return false;             \
-      for (unsigned k = 0; k < stream_samples; ++k) {                                                        \
-        if (F##_update(clean_monitor, k % cells, value_of<R>(static_cast<double>(k % 5) - 2.0)) != BDD_OK) { \
-          return false;                                                                                      \
-        }                                                                                                    \
-      }                                                                                                      \
-      return true;                                                                                           \
-    }                                                                                                        \
+#define BDD_DEVIATION_CALLS(F, R, M)                                                                               \
+  struct F##_probe {                                                                                               \
+    static constexpr const char* name = #F;                                                                        \
+    static void init() { sink = F##_init(deviation_monitor, cells, sizeof buffer); }                               \
+    static void configure() { sink = F##_configure_from_double(deviation_monitor, 5.0, samples_for<M>, nullptr); } \
+    static void configure_reference() {                                                                            \
+      sink = F##_configure_with_reference_from_double(deviation_monitor, reference, 5.0, samples_for<M>, nullptr); \
+    }                                                                                                              \
+    static void update() {                                                                                         \
+      lcg = 12345;                                                                                                 \
+      for (unsigned k = 0; k < stream_samples; ++k) {                                                              \
+        const std::size_t cell = below(cells);                                                                     \
+        const double d = k < stream_samples / 4 * 3 ? static_cast<double>(below(5)) - 2.0 : 50.0;                  \
+        const std::size_t bad = k % 64 == 63 ? cells : 0;                                                          \
+        update_sp = stack_pointer();                                                                               \
+        sink = F##_update(deviation_monitor, cell + bad, value_of<R>(d));                                          \
+      }                                                                                                            \
+    }                                                                                                              \
+    static void configuration() { sink = F##_configuration(deviation_monitor); }                                   \
+    static void breached() { sink = F##_breached(deviation_monitor); }                                             \
+    static void alarm() {                                                                                          \
+      bdd_deviation_alarm a;                                                                                       \
+      sink = F##_alarm(deviation_monitor, &a) + a.raised;                                                          \
+    }                                                                                                              \
+    static void check() {                                                                                          \
+      bdd_deviation_verdict v;                                                                                     \
+      sink = F##_check(deviation_monitor, &v) + v.breach;                                                          \
+    }                                                                                                              \
+    static void samples() { sink = static_cast<long>(F##_samples(deviation_monitor)); }                            \
+    static void rejections() { sink = static_cast<long>(F##_rejections(deviation_monitor, BDD_BAD_STATE)); }       \
+    static void snapshot_size() { sink = static_cast<long>(F##_snapshot_size(deviation_monitor)); }                \
+    static void save() { sink = F##_save(deviation_monitor, snapshot, sizeof snapshot); }                          \
+    static void restore() { sink = F##_restore(deviation_monitor, snapshot, sizeof snapshot); }                    \
+    static void reset() { sink = F##_reset(deviation_monitor); }                                                   \
+    static bool breached_now() { return F##_breached(deviation_monitor); }                                         \
+    /* a clean run for calibration, in a detector of its own */                                                    \
+    static bool clean_run() {                                                                                      \
+      if (F##_init(clean_monitor, cells, sizeof clean_buffer) != BDD_OK) return false;                             \
+      if (F##_configure_from_double(clean_monitor, 1000.0, samples_for<M>, nullptr) != BDD_OK) return false;       \
+      for (unsigned k = 0; k < stream_samples; ++k) {                                                              \
+        if (F##_update(clean_monitor, k % cells, value_of<R>(static_cast<double>(k % 5) - 2.0)) != BDD_OK) {       \
+          return false;                                                                                            \
+        }                                                                                                          \
+      }                                                                                                            \
+      return true;                                                                                                 \
+    }                                                                                                              \
   };
 #define BDD_DEVIATION_CALIBRATE(F)                                                        \
   struct F##_calibrate_probe {                                                            \
@@ -251,12 +257,14 @@ template <typename P>
 void probe_deviation() {
   report(P::name, "init", stack_of(&P::init));
   expect(sink == BDD_OK, P::name, "init");
-  report(P::name, "configure", stack_of(&P::configure));
-  expect(sink == BDD_OK, P::name, "configure");
-  report(P::name, "configure_reference", stack_of(&P::configure_reference));
-  expect(sink == BDD_OK, P::name, "configure_reference");
+  report(P::name, "configure_from_double", stack_of(&P::configure));
+  expect(sink == BDD_OK, P::name, "configure_from_double");
+  report(P::name, "configure_with_reference_from_double", stack_of(&P::configure_reference));
+  expect(sink == BDD_OK, P::name, "configure_with_reference_from_double");
   report(P::name, "update", deepest_update(&P::update));
   expect(P::breached_now(), P::name, "an alarm from the spoofed samples");
+  report(P::name, "configuration", stack_of(&P::configuration));
+  expect(sink == BDD_OK, P::name, "configuration");
   report(P::name, "breached", stack_of(&P::breached));
   report(P::name, "alarm", stack_of(&P::alarm));
   report(P::name, "check", stack_of(&P::check));

@@ -45,8 +45,9 @@ struct c_monitor {
   std::uint64_t storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, states, actions)];
   bdd_detector* detector() { return reinterpret_cast<bdd_detector*>(storage); }
   bool configure(double epsilon_bar) {
-    return bdd_q16_paper_init(detector(), sizeof storage, states, actions) == BDD_OK &&
-           bdd_q16_paper_configure(detector(), &q_hat[0][0], 0.5, epsilon_bar, samples / 2, nullptr) == BDD_OK;
+    return bdd_q16_paper_init(detector(), states, actions, sizeof storage) == BDD_OK &&
+           bdd_q16_paper_configure_from_double(detector(), &q_hat[0][0], 0.5, epsilon_bar, samples / 2, nullptr) ==
+               BDD_OK;
   }
   bool update(std::size_t x, std::size_t u, std::int32_t raw, std::size_t x_next) {
     return update_fn(detector(), x, u, raw, x_next) == BDD_OK;

@@ -7,8 +7,8 @@
  *
  *   static uint64_t storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, 11, 3)];
  *   bdd_detector* monitor = (bdd_detector*)storage;
- *   if (bdd_q16_paper_init(monitor, sizeof storage, 11, 3) != BDD_OK) { ... }
- *   bdd_q16_paper_configure_raw(monitor, &q_hat_raw[0][0], discounted_raw, bound_raw, 5000, NULL);
+ *   if (bdd_q16_paper_init(monitor, 11, 3, sizeof storage) != BDD_OK) { ... }
+ *   bdd_q16_paper_configure_from_raw(monitor, &q_hat_raw[0][0], discounted_raw, bound_raw, 5000, NULL);
  *   if (bdd_q16_paper_update(monitor, x, u, reward_raw, x_next) != BDD_OK) { ... refused ... }
  *   if (bdd_q16_paper_breached(monitor)) { ... fail safe ... }
  *
@@ -27,20 +27,25 @@
  * can check without reading them. Functions of a family F (q_hat and the raw
  * tables row-major):
  *   size_t     F_storage_bytes(size_t states, size_t actions);   exact; 0 for a shape init refuses
- *   bdd_status F_init(bdd_detector*, size_t bytes, size_t states, size_t actions);   unconfigured
- *   bdd_status F_configure(bdd_detector*, const double* q_hat, double gamma, double epsilon_bar,
- *                          uint64_t samples, const bdd_sequential_options* options);
+ *   bdd_status F_init(bdd_detector*, size_t states, size_t actions, size_t bytes);   unconfigured
+ *   bdd_status F_configure_from_double(bdd_detector*, const double* q_hat, double gamma,
+ *                                      double epsilon_bar, uint64_t samples,
+ *                                      const bdd_sequential_options* options);
  *              samples: min_samples (paper, sequential) or W (epoch); options: NULL for the
  *              defaults (alpha 0.05, sigma 1, rho 64), ignored in paper mode
- *   bdd_status F_configure_raw(bdd_detector*, const int32_t* q_hat_raw, const int32_t* discounted_raw,
- *                              int32_t bound_raw, uint64_t samples, const bdd_sequential_options*);
+ *   bdd_status F_configure_from_raw(bdd_detector*, const int32_t* q_hat_raw,
+ *                                   const int32_t* discounted_raw, int32_t bound_raw,
+ *                                   uint64_t samples, const bdd_sequential_options*);
  *              q16 only: the tables bdd-sim train exports, no double arithmetic in paper mode
  *   size_t     F_storage_bytes_borrowed(size_t states, size_t actions);   q16 only: exact
- *   bdd_status F_init_borrowed(bdd_detector*, size_t bytes, size_t states, size_t actions);
+ *   bdd_status F_init_borrowed(bdd_detector*, size_t states, size_t actions, size_t bytes);
  *              q16 only: a buffer of the cells alone (BDD_Q16_BORROWED_STORAGE_BYTES); Q-hat and
  *              gamma * V-hat stay where the caller keeps them (e.g. const arrays in flash), lent by
- *              F_configure_raw and read in place: they must outlive the configuration unchanged.
- *              F_configure, which computes tables, refuses there (BDD_BAD_Q_TABLE).
+ *              F_configure_from_raw and read in place: they must outlive the configuration unchanged.
+ *              F_configure_from_double, which computes tables, refuses there (BDD_BAD_Q_TABLE).
+ *   bdd_status F_configuration(const bdd_detector*);   BDD_OK once configured; before,
+ *              BDD_NOT_CONFIGURED or why the last configure was refused (BDD_NOT_INITIALISED for a
+ *              buffer init has not accepted)
  *   bdd_status F_update(bdd_detector*, size_t x, size_t u, REWARD r, size_t x_next);
  *   bool       F_breached(const bdd_detector*);
  *   bdd_status F_alarm(const bdd_detector*, bdd_alarm* out);       values in double
@@ -261,10 +266,11 @@ typedef struct bdd_detector bdd_detector;
 /* ---- the families ------------------------------------------------------------------------------- */
 /* bdd_q16_paper */
 size_t bdd_q16_paper_storage_bytes(size_t states, size_t actions);
-bdd_status bdd_q16_paper_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_q16_paper_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
-                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_paper_init(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_q16_paper_configure_from_double(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                               uint64_t samples, const bdd_sequential_options* options);
 bdd_status bdd_q16_paper_update(bdd_detector* d, size_t x, size_t u, int32_t r, size_t x_next);
+bdd_status bdd_q16_paper_configuration(const bdd_detector* d);
 bool bdd_q16_paper_breached(const bdd_detector* d);
 bdd_status bdd_q16_paper_alarm(const bdd_detector* d, bdd_alarm* out);
 bdd_status bdd_q16_paper_check(const bdd_detector* d, bdd_verdict* out);
@@ -275,18 +281,20 @@ bdd_snapshot_status bdd_q16_paper_save(const bdd_detector* d, uint8_t* buffer, s
 bdd_snapshot_status bdd_q16_paper_restore(bdd_detector* d, const uint8_t* data, size_t size);
 bdd_status bdd_q16_paper_reset(bdd_detector* d);
 size_t bdd_q16_paper_storage_bytes_borrowed(size_t states, size_t actions);
-bdd_status bdd_q16_paper_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_q16_paper_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,
-                                       int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_paper_init_borrowed(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_q16_paper_configure_from_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,
+                                            int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options);
 bdd_status bdd_q16_paper_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out);
 bdd_status bdd_q16_paper_check_raw(const bdd_detector* d, bdd_verdict_q16* out);
 
 /* bdd_q16_sequential */
 size_t bdd_q16_sequential_storage_bytes(size_t states, size_t actions);
-bdd_status bdd_q16_sequential_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_q16_sequential_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
-                                        uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_sequential_init(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_q16_sequential_configure_from_double(bdd_detector* d, const double* q_hat, double gamma,
+                                                    double epsilon_bar, uint64_t samples,
+                                                    const bdd_sequential_options* options);
 bdd_status bdd_q16_sequential_update(bdd_detector* d, size_t x, size_t u, int32_t r, size_t x_next);
+bdd_status bdd_q16_sequential_configuration(const bdd_detector* d);
 bool bdd_q16_sequential_breached(const bdd_detector* d);
 bdd_status bdd_q16_sequential_alarm(const bdd_detector* d, bdd_alarm* out);
 bdd_status bdd_q16_sequential_check(const bdd_detector* d, bdd_verdict* out);
@@ -297,18 +305,20 @@ bdd_snapshot_status bdd_q16_sequential_save(const bdd_detector* d, uint8_t* buff
 bdd_snapshot_status bdd_q16_sequential_restore(bdd_detector* d, const uint8_t* data, size_t size);
 bdd_status bdd_q16_sequential_reset(bdd_detector* d);
 size_t bdd_q16_sequential_storage_bytes_borrowed(size_t states, size_t actions);
-bdd_status bdd_q16_sequential_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_q16_sequential_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,
-                                            int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_sequential_init_borrowed(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_q16_sequential_configure_from_raw(bdd_detector* d, const int32_t* q_hat_raw,
+                                                 const int32_t* discounted_raw, int32_t bound_raw, uint64_t samples,
+                                                 const bdd_sequential_options* options);
 bdd_status bdd_q16_sequential_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out);
 bdd_status bdd_q16_sequential_check_raw(const bdd_detector* d, bdd_verdict_q16* out);
 
 /* bdd_q16_epoch */
 size_t bdd_q16_epoch_storage_bytes(size_t states, size_t actions);
-bdd_status bdd_q16_epoch_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_q16_epoch_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
-                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_epoch_init(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_q16_epoch_configure_from_double(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                               uint64_t samples, const bdd_sequential_options* options);
 bdd_status bdd_q16_epoch_update(bdd_detector* d, size_t x, size_t u, int32_t r, size_t x_next);
+bdd_status bdd_q16_epoch_configuration(const bdd_detector* d);
 bool bdd_q16_epoch_breached(const bdd_detector* d);
 bdd_status bdd_q16_epoch_alarm(const bdd_detector* d, bdd_alarm* out);
 bdd_status bdd_q16_epoch_check(const bdd_detector* d, bdd_verdict* out);
@@ -319,18 +329,19 @@ bdd_snapshot_status bdd_q16_epoch_save(const bdd_detector* d, uint8_t* buffer, s
 bdd_snapshot_status bdd_q16_epoch_restore(bdd_detector* d, const uint8_t* data, size_t size);
 bdd_status bdd_q16_epoch_reset(bdd_detector* d);
 size_t bdd_q16_epoch_storage_bytes_borrowed(size_t states, size_t actions);
-bdd_status bdd_q16_epoch_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_q16_epoch_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,
-                                       int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_q16_epoch_init_borrowed(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_q16_epoch_configure_from_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw,
+                                            int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options);
 bdd_status bdd_q16_epoch_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out);
 bdd_status bdd_q16_epoch_check_raw(const bdd_detector* d, bdd_verdict_q16* out);
 
 /* bdd_f32_paper */
 size_t bdd_f32_paper_storage_bytes(size_t states, size_t actions);
-bdd_status bdd_f32_paper_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_f32_paper_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
-                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f32_paper_init(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_f32_paper_configure_from_double(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                               uint64_t samples, const bdd_sequential_options* options);
 bdd_status bdd_f32_paper_update(bdd_detector* d, size_t x, size_t u, float r, size_t x_next);
+bdd_status bdd_f32_paper_configuration(const bdd_detector* d);
 bool bdd_f32_paper_breached(const bdd_detector* d);
 bdd_status bdd_f32_paper_alarm(const bdd_detector* d, bdd_alarm* out);
 bdd_status bdd_f32_paper_check(const bdd_detector* d, bdd_verdict* out);
@@ -343,10 +354,12 @@ bdd_status bdd_f32_paper_reset(bdd_detector* d);
 
 /* bdd_f32_sequential */
 size_t bdd_f32_sequential_storage_bytes(size_t states, size_t actions);
-bdd_status bdd_f32_sequential_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_f32_sequential_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
-                                        uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f32_sequential_init(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_f32_sequential_configure_from_double(bdd_detector* d, const double* q_hat, double gamma,
+                                                    double epsilon_bar, uint64_t samples,
+                                                    const bdd_sequential_options* options);
 bdd_status bdd_f32_sequential_update(bdd_detector* d, size_t x, size_t u, float r, size_t x_next);
+bdd_status bdd_f32_sequential_configuration(const bdd_detector* d);
 bool bdd_f32_sequential_breached(const bdd_detector* d);
 bdd_status bdd_f32_sequential_alarm(const bdd_detector* d, bdd_alarm* out);
 bdd_status bdd_f32_sequential_check(const bdd_detector* d, bdd_verdict* out);
@@ -359,10 +372,11 @@ bdd_status bdd_f32_sequential_reset(bdd_detector* d);
 
 /* bdd_f32_epoch */
 size_t bdd_f32_epoch_storage_bytes(size_t states, size_t actions);
-bdd_status bdd_f32_epoch_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_f32_epoch_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
-                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f32_epoch_init(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_f32_epoch_configure_from_double(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                               uint64_t samples, const bdd_sequential_options* options);
 bdd_status bdd_f32_epoch_update(bdd_detector* d, size_t x, size_t u, float r, size_t x_next);
+bdd_status bdd_f32_epoch_configuration(const bdd_detector* d);
 bool bdd_f32_epoch_breached(const bdd_detector* d);
 bdd_status bdd_f32_epoch_alarm(const bdd_detector* d, bdd_alarm* out);
 bdd_status bdd_f32_epoch_check(const bdd_detector* d, bdd_verdict* out);
@@ -375,10 +389,11 @@ bdd_status bdd_f32_epoch_reset(bdd_detector* d);
 
 /* bdd_f64_paper */
 size_t bdd_f64_paper_storage_bytes(size_t states, size_t actions);
-bdd_status bdd_f64_paper_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_f64_paper_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
-                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f64_paper_init(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_f64_paper_configure_from_double(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                               uint64_t samples, const bdd_sequential_options* options);
 bdd_status bdd_f64_paper_update(bdd_detector* d, size_t x, size_t u, double r, size_t x_next);
+bdd_status bdd_f64_paper_configuration(const bdd_detector* d);
 bool bdd_f64_paper_breached(const bdd_detector* d);
 bdd_status bdd_f64_paper_alarm(const bdd_detector* d, bdd_alarm* out);
 bdd_status bdd_f64_paper_check(const bdd_detector* d, bdd_verdict* out);
@@ -391,10 +406,12 @@ bdd_status bdd_f64_paper_reset(bdd_detector* d);
 
 /* bdd_f64_sequential */
 size_t bdd_f64_sequential_storage_bytes(size_t states, size_t actions);
-bdd_status bdd_f64_sequential_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_f64_sequential_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
-                                        uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f64_sequential_init(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_f64_sequential_configure_from_double(bdd_detector* d, const double* q_hat, double gamma,
+                                                    double epsilon_bar, uint64_t samples,
+                                                    const bdd_sequential_options* options);
 bdd_status bdd_f64_sequential_update(bdd_detector* d, size_t x, size_t u, double r, size_t x_next);
+bdd_status bdd_f64_sequential_configuration(const bdd_detector* d);
 bool bdd_f64_sequential_breached(const bdd_detector* d);
 bdd_status bdd_f64_sequential_alarm(const bdd_detector* d, bdd_alarm* out);
 bdd_status bdd_f64_sequential_check(const bdd_detector* d, bdd_verdict* out);
@@ -407,10 +424,11 @@ bdd_status bdd_f64_sequential_reset(bdd_detector* d);
 
 /* bdd_f64_epoch */
 size_t bdd_f64_epoch_storage_bytes(size_t states, size_t actions);
-bdd_status bdd_f64_epoch_init(bdd_detector* d, size_t bytes, size_t states, size_t actions);
-bdd_status bdd_f64_epoch_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
-                                   uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_f64_epoch_init(bdd_detector* d, size_t states, size_t actions, size_t bytes);
+bdd_status bdd_f64_epoch_configure_from_double(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,
+                                               uint64_t samples, const bdd_sequential_options* options);
 bdd_status bdd_f64_epoch_update(bdd_detector* d, size_t x, size_t u, double r, size_t x_next);
+bdd_status bdd_f64_epoch_configuration(const bdd_detector* d);
 bool bdd_f64_epoch_breached(const bdd_detector* d);
 bdd_status bdd_f64_epoch_alarm(const bdd_detector* d, bdd_alarm* out);
 bdd_status bdd_f64_epoch_check(const bdd_detector* d, bdd_verdict* out);
@@ -427,17 +445,20 @@ bdd_status bdd_f64_epoch_reset(bdd_detector* d);
  * configured, a reference mean mu per cell (the statistic is then |D/T - mu|). Families
  * bdd_dev_<arith>_<mode>, arith q16 (deviations as raw int32_t Q16.16), f32 or f64, mode paper,
  * sequential or epoch (its `samples` is the window W, and it has no F_calibrate: calibrate with a
- * paper or sequential family's clean run). A handle is a bdd_deviation_detector: a tabular handle passed here does not compile
- * without a cast, and with one it is refused (BDD_NOT_INITIALISED). Storage, handles, fail closed,
+ * paper or sequential family's clean run). A handle is a bdd_deviation_detector: a tabular handle
+ * passed here does not compile without a cast, and with one it is refused (BDD_NOT_INITIALISED).
+ * Storage, handles, fail closed,
  * snapshots and the numeric contract as above; a cell index out of range is BDD_BAD_ACTION (C++
  * bdd::status::bad_cell, one value), a d that is NaN (q16: INT32_MIN) BDD_REWARD_NOT_FINITE, a d
  * outside Value's range (q16: +-INT32_MAX; float/double: |d| >= 2^64) BDD_REWARD_OUT_OF_RANGE.
- *   F_configure(d, bound, min_samples, options): every mu 0 (the paper's case); bound in double,
- *              rounded once; options NULL for the defaults, ignored in paper mode
- *   F_configure_reference(d, reference, bound, ...): reference = cell_count() doubles (NULL, or one
- *              not finite or out of range: BDD_BAD_Q_TABLE, C++ bad_reference)
- *   q16 only: F_configure_raw(d, bound_raw, ...) and F_configure_reference_raw(d, reference_raw,
- *              bound_raw, ...) from raw Q16.16, with no double arithmetic in paper mode
+ *   F_init(d, cells, bytes): as the tabular F_init, with the cell count for the shape
+ *   F_configure_from_double(d, bound, min_samples, options): every mu 0 (the paper's case); bound
+ *              in double, rounded once; options NULL for the defaults, ignored in paper mode
+ *   F_configure_with_reference_from_double(d, reference, bound, ...): reference = cell_count()
+ *              doubles (NULL, or one not finite or out of range: BDD_BAD_Q_TABLE, C++ bad_reference)
+ *   q16 only: F_configure_from_raw(d, bound_raw, ...) and F_configure_with_reference_from_raw(d,
+ *              reference_raw, bound_raw, ...) from raw Q16.16, with no double arithmetic in paper mode
+ *   F_configuration(d): as the tabular one
  *   F_alarm / F_check: the cell and its mu, values in double (q16: F_alarm_raw / F_check_raw, raw)
  *   F_calibrate(clean, options, reference, bound): from a clean run (a detector of the family fed the
  *              unattacked stream), each cell's mean into reference[cell_count()] and the bound xi
@@ -513,17 +534,19 @@ typedef struct bdd_deviation_alarm_q16 {
 
 /* bdd_dev_q16_paper */
 size_t bdd_dev_q16_paper_storage_bytes(size_t cells);
-bdd_status bdd_dev_q16_paper_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
-bdd_status bdd_dev_q16_paper_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
-                                       const bdd_sequential_options* options);
-bdd_status bdd_dev_q16_paper_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
-                                                 uint64_t min_samples, const bdd_sequential_options* options);
-bdd_status bdd_dev_q16_paper_configure_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t min_samples,
-                                           const bdd_sequential_options* options);
-bdd_status bdd_dev_q16_paper_configure_reference_raw(bdd_deviation_detector* d, const int32_t* reference_raw,
-                                                     int32_t bound_raw, uint64_t min_samples,
-                                                     const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_paper_init(bdd_deviation_detector* d, size_t cells, size_t bytes);
+bdd_status bdd_dev_q16_paper_configure_from_double(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                                   const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_paper_configure_with_reference_from_double(bdd_deviation_detector* d, const double* reference,
+                                                                  double bound, uint64_t min_samples,
+                                                                  const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_paper_configure_from_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t min_samples,
+                                                const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_paper_configure_with_reference_from_raw(bdd_deviation_detector* d, const int32_t* reference_raw,
+                                                               int32_t bound_raw, uint64_t min_samples,
+                                                               const bdd_sequential_options* options);
 bdd_status bdd_dev_q16_paper_update(bdd_deviation_detector* d, size_t cell, int32_t deviation);
+bdd_status bdd_dev_q16_paper_configuration(const bdd_deviation_detector* d);
 bool bdd_dev_q16_paper_breached(const bdd_deviation_detector* d);
 bdd_status bdd_dev_q16_paper_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
 bdd_status bdd_dev_q16_paper_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
@@ -541,17 +564,21 @@ bdd_status bdd_dev_q16_paper_calibrate_raw(const bdd_deviation_detector* clean, 
                                            int32_t* reference_raw, int32_t* bound_raw);
 /* bdd_dev_q16_sequential */
 size_t bdd_dev_q16_sequential_storage_bytes(size_t cells);
-bdd_status bdd_dev_q16_sequential_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
-bdd_status bdd_dev_q16_sequential_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
-                                            const bdd_sequential_options* options);
-bdd_status bdd_dev_q16_sequential_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
-                                                      uint64_t min_samples, const bdd_sequential_options* options);
-bdd_status bdd_dev_q16_sequential_configure_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t min_samples,
-                                                const bdd_sequential_options* options);
-bdd_status bdd_dev_q16_sequential_configure_reference_raw(bdd_deviation_detector* d, const int32_t* reference_raw,
-                                                          int32_t bound_raw, uint64_t min_samples,
-                                                          const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_sequential_init(bdd_deviation_detector* d, size_t cells, size_t bytes);
+bdd_status bdd_dev_q16_sequential_configure_from_double(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                                        const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_sequential_configure_with_reference_from_double(bdd_deviation_detector* d,
+                                                                       const double* reference, double bound,
+                                                                       uint64_t min_samples,
+                                                                       const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_sequential_configure_from_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t min_samples,
+                                                     const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_sequential_configure_with_reference_from_raw(bdd_deviation_detector* d,
+                                                                    const int32_t* reference_raw, int32_t bound_raw,
+                                                                    uint64_t min_samples,
+                                                                    const bdd_sequential_options* options);
 bdd_status bdd_dev_q16_sequential_update(bdd_deviation_detector* d, size_t cell, int32_t deviation);
+bdd_status bdd_dev_q16_sequential_configuration(const bdd_deviation_detector* d);
 bool bdd_dev_q16_sequential_breached(const bdd_deviation_detector* d);
 bdd_status bdd_dev_q16_sequential_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
 bdd_status bdd_dev_q16_sequential_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
@@ -570,12 +597,14 @@ bdd_status bdd_dev_q16_sequential_calibrate_raw(const bdd_deviation_detector* cl
                                                 int32_t* bound_raw);
 /* bdd_dev_f32_paper */
 size_t bdd_dev_f32_paper_storage_bytes(size_t cells);
-bdd_status bdd_dev_f32_paper_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
-bdd_status bdd_dev_f32_paper_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
-                                       const bdd_sequential_options* options);
-bdd_status bdd_dev_f32_paper_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
-                                                 uint64_t min_samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_paper_init(bdd_deviation_detector* d, size_t cells, size_t bytes);
+bdd_status bdd_dev_f32_paper_configure_from_double(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                                   const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_paper_configure_with_reference_from_double(bdd_deviation_detector* d, const double* reference,
+                                                                  double bound, uint64_t min_samples,
+                                                                  const bdd_sequential_options* options);
 bdd_status bdd_dev_f32_paper_update(bdd_deviation_detector* d, size_t cell, float deviation);
+bdd_status bdd_dev_f32_paper_configuration(const bdd_deviation_detector* d);
 bool bdd_dev_f32_paper_breached(const bdd_deviation_detector* d);
 bdd_status bdd_dev_f32_paper_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
 bdd_status bdd_dev_f32_paper_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
@@ -589,12 +618,15 @@ bdd_status bdd_dev_f32_paper_calibrate(const bdd_deviation_detector* clean, cons
                                        double* reference, double* bound);
 /* bdd_dev_f32_sequential */
 size_t bdd_dev_f32_sequential_storage_bytes(size_t cells);
-bdd_status bdd_dev_f32_sequential_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
-bdd_status bdd_dev_f32_sequential_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
-                                            const bdd_sequential_options* options);
-bdd_status bdd_dev_f32_sequential_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
-                                                      uint64_t min_samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_sequential_init(bdd_deviation_detector* d, size_t cells, size_t bytes);
+bdd_status bdd_dev_f32_sequential_configure_from_double(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                                        const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_sequential_configure_with_reference_from_double(bdd_deviation_detector* d,
+                                                                       const double* reference, double bound,
+                                                                       uint64_t min_samples,
+                                                                       const bdd_sequential_options* options);
 bdd_status bdd_dev_f32_sequential_update(bdd_deviation_detector* d, size_t cell, float deviation);
+bdd_status bdd_dev_f32_sequential_configuration(const bdd_deviation_detector* d);
 bool bdd_dev_f32_sequential_breached(const bdd_deviation_detector* d);
 bdd_status bdd_dev_f32_sequential_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
 bdd_status bdd_dev_f32_sequential_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
@@ -608,12 +640,14 @@ bdd_status bdd_dev_f32_sequential_calibrate(const bdd_deviation_detector* clean,
                                             double* reference, double* bound);
 /* bdd_dev_f64_paper */
 size_t bdd_dev_f64_paper_storage_bytes(size_t cells);
-bdd_status bdd_dev_f64_paper_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
-bdd_status bdd_dev_f64_paper_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
-                                       const bdd_sequential_options* options);
-bdd_status bdd_dev_f64_paper_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
-                                                 uint64_t min_samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_paper_init(bdd_deviation_detector* d, size_t cells, size_t bytes);
+bdd_status bdd_dev_f64_paper_configure_from_double(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                                   const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_paper_configure_with_reference_from_double(bdd_deviation_detector* d, const double* reference,
+                                                                  double bound, uint64_t min_samples,
+                                                                  const bdd_sequential_options* options);
 bdd_status bdd_dev_f64_paper_update(bdd_deviation_detector* d, size_t cell, double deviation);
+bdd_status bdd_dev_f64_paper_configuration(const bdd_deviation_detector* d);
 bool bdd_dev_f64_paper_breached(const bdd_deviation_detector* d);
 bdd_status bdd_dev_f64_paper_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
 bdd_status bdd_dev_f64_paper_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
@@ -627,12 +661,15 @@ bdd_status bdd_dev_f64_paper_calibrate(const bdd_deviation_detector* clean, cons
                                        double* reference, double* bound);
 /* bdd_dev_f64_sequential */
 size_t bdd_dev_f64_sequential_storage_bytes(size_t cells);
-bdd_status bdd_dev_f64_sequential_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
-bdd_status bdd_dev_f64_sequential_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,
-                                            const bdd_sequential_options* options);
-bdd_status bdd_dev_f64_sequential_configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
-                                                      uint64_t min_samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_sequential_init(bdd_deviation_detector* d, size_t cells, size_t bytes);
+bdd_status bdd_dev_f64_sequential_configure_from_double(bdd_deviation_detector* d, double bound, uint64_t min_samples,
+                                                        const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_sequential_configure_with_reference_from_double(bdd_deviation_detector* d,
+                                                                       const double* reference, double bound,
+                                                                       uint64_t min_samples,
+                                                                       const bdd_sequential_options* options);
 bdd_status bdd_dev_f64_sequential_update(bdd_deviation_detector* d, size_t cell, double deviation);
+bdd_status bdd_dev_f64_sequential_configuration(const bdd_deviation_detector* d);
 bool bdd_dev_f64_sequential_breached(const bdd_deviation_detector* d);
 bdd_status bdd_dev_f64_sequential_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
 bdd_status bdd_dev_f64_sequential_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
@@ -647,14 +684,19 @@ bdd_status bdd_dev_f64_sequential_calibrate(const bdd_deviation_detector* clean,
 
 /* bdd_dev_q16_epoch: samples is the window W */
 size_t bdd_dev_q16_epoch_storage_bytes(size_t cells);
-bdd_status bdd_dev_q16_epoch_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
-bdd_status bdd_dev_q16_epoch_configure(bdd_deviation_detector* d, double bound, uint64_t samples, const bdd_sequential_options* options);
-bdd_status bdd_dev_q16_epoch_configure_reference(bdd_deviation_detector* d, const double* reference, double bound, uint64_t samples,
-                                       const bdd_sequential_options* options);
-bdd_status bdd_dev_q16_epoch_configure_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t samples, const bdd_sequential_options* options);
-bdd_status bdd_dev_q16_epoch_configure_reference_raw(bdd_deviation_detector* d, const int32_t* reference_raw, int32_t bound_raw,
-                                           uint64_t samples, const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_epoch_init(bdd_deviation_detector* d, size_t cells, size_t bytes);
+bdd_status bdd_dev_q16_epoch_configure_from_double(bdd_deviation_detector* d, double bound, uint64_t samples,
+                                                   const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_epoch_configure_with_reference_from_double(bdd_deviation_detector* d, const double* reference,
+                                                                  double bound, uint64_t samples,
+                                                                  const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_epoch_configure_from_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t samples,
+                                                const bdd_sequential_options* options);
+bdd_status bdd_dev_q16_epoch_configure_with_reference_from_raw(bdd_deviation_detector* d, const int32_t* reference_raw,
+                                                               int32_t bound_raw, uint64_t samples,
+                                                               const bdd_sequential_options* options);
 bdd_status bdd_dev_q16_epoch_update(bdd_deviation_detector* d, size_t cell, int32_t deviation);
+bdd_status bdd_dev_q16_epoch_configuration(const bdd_deviation_detector* d);
 bool bdd_dev_q16_epoch_breached(const bdd_deviation_detector* d);
 bdd_status bdd_dev_q16_epoch_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
 bdd_status bdd_dev_q16_epoch_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
@@ -668,11 +710,14 @@ bdd_snapshot_status bdd_dev_q16_epoch_save(const bdd_deviation_detector* d, uint
 bdd_snapshot_status bdd_dev_q16_epoch_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
 /* bdd_dev_f32_epoch: samples is the window W */
 size_t bdd_dev_f32_epoch_storage_bytes(size_t cells);
-bdd_status bdd_dev_f32_epoch_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
-bdd_status bdd_dev_f32_epoch_configure(bdd_deviation_detector* d, double bound, uint64_t samples, const bdd_sequential_options* options);
-bdd_status bdd_dev_f32_epoch_configure_reference(bdd_deviation_detector* d, const double* reference, double bound, uint64_t samples,
-                                       const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_epoch_init(bdd_deviation_detector* d, size_t cells, size_t bytes);
+bdd_status bdd_dev_f32_epoch_configure_from_double(bdd_deviation_detector* d, double bound, uint64_t samples,
+                                                   const bdd_sequential_options* options);
+bdd_status bdd_dev_f32_epoch_configure_with_reference_from_double(bdd_deviation_detector* d, const double* reference,
+                                                                  double bound, uint64_t samples,
+                                                                  const bdd_sequential_options* options);
 bdd_status bdd_dev_f32_epoch_update(bdd_deviation_detector* d, size_t cell, float deviation);
+bdd_status bdd_dev_f32_epoch_configuration(const bdd_deviation_detector* d);
 bool bdd_dev_f32_epoch_breached(const bdd_deviation_detector* d);
 bdd_status bdd_dev_f32_epoch_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
 bdd_status bdd_dev_f32_epoch_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);
@@ -684,11 +729,14 @@ bdd_snapshot_status bdd_dev_f32_epoch_save(const bdd_deviation_detector* d, uint
 bdd_snapshot_status bdd_dev_f32_epoch_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size);
 /* bdd_dev_f64_epoch: samples is the window W */
 size_t bdd_dev_f64_epoch_storage_bytes(size_t cells);
-bdd_status bdd_dev_f64_epoch_init(bdd_deviation_detector* d, size_t bytes, size_t cells);
-bdd_status bdd_dev_f64_epoch_configure(bdd_deviation_detector* d, double bound, uint64_t samples, const bdd_sequential_options* options);
-bdd_status bdd_dev_f64_epoch_configure_reference(bdd_deviation_detector* d, const double* reference, double bound, uint64_t samples,
-                                       const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_epoch_init(bdd_deviation_detector* d, size_t cells, size_t bytes);
+bdd_status bdd_dev_f64_epoch_configure_from_double(bdd_deviation_detector* d, double bound, uint64_t samples,
+                                                   const bdd_sequential_options* options);
+bdd_status bdd_dev_f64_epoch_configure_with_reference_from_double(bdd_deviation_detector* d, const double* reference,
+                                                                  double bound, uint64_t samples,
+                                                                  const bdd_sequential_options* options);
 bdd_status bdd_dev_f64_epoch_update(bdd_deviation_detector* d, size_t cell, double deviation);
+bdd_status bdd_dev_f64_epoch_configuration(const bdd_deviation_detector* d);
 bool bdd_dev_f64_epoch_breached(const bdd_deviation_detector* d);
 bdd_status bdd_dev_f64_epoch_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out);
 bdd_status bdd_dev_f64_epoch_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out);

@@ -43,15 +43,15 @@ struct c_family : c_handle<Detector, Family, ObjectBound, bdd_detector> {
     const std::size_t cells = Detector::storage_bytes(states, actions, tables);
     return cells == 0 ? 0 : handle::tables_at + cells;
   }
-  static bdd_status init(bdd_detector* d, std::size_t bytes, std::size_t states, std::size_t actions,
+  static bdd_status init(bdd_detector* d, std::size_t states, std::size_t actions, std::size_t bytes,
                          table_storage tables = table_storage::in_buffer) noexcept {
     return handle::init_handle(
         d, bytes, storage_bytes(states, actions, tables),
         [&](Detector& o, void* at, std::size_t left) { return o.init(states, actions, at, left, tables); });
   }
 
-  static bdd_status configure(bdd_detector* d, const double* q, double gamma, double epsilon_bar, std::uint64_t samples,
-                              const bdd_sequential_options* o) noexcept {
+  static bdd_status configure_from_double(bdd_detector* d, const double* q, double gamma, double epsilon_bar,
+                                          std::uint64_t samples, const bdd_sequential_options* o) noexcept {
     Detector* m = object(d);
     if (m == nullptr) return BDD_NOT_INITIALISED;
     if constexpr (c_is_epoch<Detector>) {
@@ -62,8 +62,9 @@ struct c_family : c_handle<Detector, Family, ObjectBound, bdd_detector> {
           m->configure_from_double(q, gamma, epsilon_bar, samples, c_options<typename Detector::threshold_options>(o)));
     }
   }
-  static bdd_status configure_raw(bdd_detector* d, const std::int32_t* q, const std::int32_t* discounted,
-                                  std::int32_t bound, std::uint64_t samples, const bdd_sequential_options* o) noexcept {
+  static bdd_status configure_from_raw(bdd_detector* d, const std::int32_t* q, const std::int32_t* discounted,
+                                       std::int32_t bound, std::uint64_t samples,
+                                       const bdd_sequential_options* o) noexcept {
     Detector* m = object(d);
     if (m == nullptr) return BDD_NOT_INITIALISED;
     if constexpr (c_is_epoch<Detector>) {
@@ -135,17 +136,19 @@ BDD_NAMESPACE_END
 // One family's functions (each prototype written out in bdd.h).
 #define BDD_C_DEFINE_FAMILY_(F, Impl)                                                                                 \
   extern "C" size_t F##_storage_bytes(size_t states, size_t actions) { return Impl::storage_bytes(states, actions); } \
-  extern "C" bdd_status F##_init(bdd_detector* d, size_t bytes, size_t states, size_t actions) {                      \
-    return Impl::init(d, bytes, states, actions);                                                                     \
+  extern "C" bdd_status F##_init(bdd_detector* d, size_t states, size_t actions, size_t bytes) {                      \
+    return Impl::init(d, states, actions, bytes);                                                                     \
   }                                                                                                                   \
-  extern "C" bdd_status F##_configure(bdd_detector* d, const double* q_hat, double gamma, double epsilon_bar,         \
-                                      uint64_t samples, const bdd_sequential_options* options) {                      \
-    return Impl::configure(d, q_hat, gamma, epsilon_bar, samples, options);                                           \
+  extern "C" bdd_status F##_configure_from_double(bdd_detector* d, const double* q_hat, double gamma,                 \
+                                                  double epsilon_bar, uint64_t samples,                               \
+                                                  const bdd_sequential_options* options) {                            \
+    return Impl::configure_from_double(d, q_hat, gamma, epsilon_bar, samples, options);                               \
   }                                                                                                                   \
   extern "C" bdd_status F##_update(bdd_detector* d, size_t x, size_t u,                                               \
                                    ::bdd::detail::c_reward<Impl::value_type>::type r, size_t x_next) {                \
     return Impl::update(d, x, u, r, x_next);                                                                          \
   }                                                                                                                   \
+  extern "C" bdd_status F##_configuration(const bdd_detector* d) { return Impl::configuration(d); }                   \
   extern "C" bool F##_breached(const bdd_detector* d) { return Impl::breached(d); }                                   \
   extern "C" bdd_status F##_alarm(const bdd_detector* d, bdd_alarm* out) {                                            \
     return Impl::alarm(d, out, [](Impl::value_type v) { return ::bdd::detail::c_double(v); });                        \
@@ -164,23 +167,23 @@ BDD_NAMESPACE_END
   }
 #define BDD_C_DEFINE_RESET_(F, Impl) \
   extern "C" bdd_status F##_reset(bdd_detector* d) { return Impl::reset(d); }
-#define BDD_C_DEFINE_RAW_(F, Impl)                                                                                  \
-  extern "C" size_t F##_storage_bytes_borrowed(size_t states, size_t actions) {                                     \
-    return Impl::storage_bytes(states, actions, ::bdd::table_storage::borrowed);                                    \
-  }                                                                                                                 \
-  extern "C" bdd_status F##_init_borrowed(bdd_detector* d, size_t bytes, size_t states, size_t actions) {           \
-    return Impl::init(d, bytes, states, actions, ::bdd::table_storage::borrowed);                                   \
-  }                                                                                                                 \
-  extern "C" bdd_status F##_configure_raw(bdd_detector* d, const int32_t* q_hat_raw, const int32_t* discounted_raw, \
-                                          int32_t bound_raw, uint64_t samples,                                      \
-                                          const bdd_sequential_options* options) {                                  \
-    return Impl::configure_raw(d, q_hat_raw, discounted_raw, bound_raw, samples, options);                          \
-  }                                                                                                                 \
-  extern "C" bdd_status F##_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out) {                                  \
-    return Impl::alarm(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                         \
-  }                                                                                                                 \
-  extern "C" bdd_status F##_check_raw(const bdd_detector* d, bdd_verdict_q16* out) {                                \
-    return Impl::check(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                         \
+#define BDD_C_DEFINE_RAW_(F, Impl)                                                                                 \
+  extern "C" size_t F##_storage_bytes_borrowed(size_t states, size_t actions) {                                    \
+    return Impl::storage_bytes(states, actions, ::bdd::table_storage::borrowed);                                   \
+  }                                                                                                                \
+  extern "C" bdd_status F##_init_borrowed(bdd_detector* d, size_t states, size_t actions, size_t bytes) {          \
+    return Impl::init(d, states, actions, bytes, ::bdd::table_storage::borrowed);                                  \
+  }                                                                                                                \
+  extern "C" bdd_status F##_configure_from_raw(bdd_detector* d, const int32_t* q_hat_raw,                          \
+                                               const int32_t* discounted_raw, int32_t bound_raw, uint64_t samples, \
+                                               const bdd_sequential_options* options) {                            \
+    return Impl::configure_from_raw(d, q_hat_raw, discounted_raw, bound_raw, samples, options);                    \
+  }                                                                                                                \
+  extern "C" bdd_status F##_alarm_raw(const bdd_detector* d, bdd_alarm_q16* out) {                                 \
+    return Impl::alarm(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                        \
+  }                                                                                                                \
+  extern "C" bdd_status F##_check_raw(const bdd_detector* d, bdd_verdict_q16* out) {                               \
+    return Impl::check(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                        \
   }
 
 BDD_NAMESPACE_BEGIN

@@ -35,32 +35,33 @@ struct c_deviation_family : c_handle<Detector, Family, ObjectBound, bdd_deviatio
     const std::size_t need = Detector::storage_bytes(cells);
     return need == 0 ? 0 : handle::tables_at + need;
   }
-  static bdd_status init(bdd_deviation_detector* d, std::size_t bytes, std::size_t cells) noexcept {
+  static bdd_status init(bdd_deviation_detector* d, std::size_t cells, std::size_t bytes) noexcept {
     return handle::init_handle(d, bytes, storage_bytes(cells),
                                [&](Detector& o, void* at, std::size_t left) { return o.init(cells, at, left); });
   }
-  static bdd_status configure(bdd_deviation_detector* d, double bound, std::uint64_t min_samples,
-                              const bdd_sequential_options* o) noexcept {
+  static bdd_status configure_from_double(bdd_deviation_detector* d, double bound, std::uint64_t min_samples,
+                                          const bdd_sequential_options* o) noexcept {
     Detector* m = object(d);
     if (m == nullptr) return BDD_NOT_INITIALISED;
     return static_cast<bdd_status>(m->configure_from_double(bound, min_samples, c_options<options_type>(o)));
   }
-  static bdd_status configure_reference(bdd_deviation_detector* d, const double* reference, double bound,
-                                        std::uint64_t min_samples, const bdd_sequential_options* o) noexcept {
+  static bdd_status configure_with_reference_from_double(bdd_deviation_detector* d, const double* reference,
+                                                         double bound, std::uint64_t min_samples,
+                                                         const bdd_sequential_options* o) noexcept {
     Detector* m = object(d);
     if (m == nullptr) return BDD_NOT_INITIALISED;
     return static_cast<bdd_status>(
         m->configure_with_reference_from_double(reference, bound, min_samples, c_options<options_type>(o)));
   }
-  static bdd_status configure_raw(bdd_deviation_detector* d, std::int32_t bound, std::uint64_t min_samples,
-                                  const bdd_sequential_options* o) noexcept {
+  static bdd_status configure_from_raw(bdd_deviation_detector* d, std::int32_t bound, std::uint64_t min_samples,
+                                       const bdd_sequential_options* o) noexcept {
     Detector* m = object(d);
     if (m == nullptr) return BDD_NOT_INITIALISED;
     return static_cast<bdd_status>(m->configure(value_type::from_raw(bound), min_samples, c_options<options_type>(o)));
   }
-  static bdd_status configure_reference_raw(bdd_deviation_detector* d, const std::int32_t* reference,
-                                            std::int32_t bound, std::uint64_t min_samples,
-                                            const bdd_sequential_options* o) noexcept {
+  static bdd_status configure_with_reference_from_raw(bdd_deviation_detector* d, const std::int32_t* reference,
+                                                      std::int32_t bound, std::uint64_t min_samples,
+                                                      const bdd_sequential_options* o) noexcept {
     Detector* m = object(d);
     if (m == nullptr) return BDD_NOT_INITIALISED;
     return static_cast<bdd_status>(
@@ -135,57 +136,59 @@ struct c_deviation_family : c_handle<Detector, Family, ObjectBound, bdd_deviatio
 BDD_NAMESPACE_END
 
 // One deviation family's functions (declared in bdd.h, each written out).
-#define BDD_C_DEFINE_DEVIATION_FAMILY_(F, Impl)                                                                   \
-  extern "C" size_t F##_storage_bytes(size_t cells) { return Impl::storage_bytes(cells); }                        \
-  extern "C" bdd_status F##_init(bdd_deviation_detector* d, size_t bytes, size_t cells) {                         \
-    return Impl::init(d, bytes, cells);                                                                           \
-  }                                                                                                               \
-  extern "C" bdd_status F##_configure(bdd_deviation_detector* d, double bound, uint64_t min_samples,              \
-                                      const bdd_sequential_options* options) {                                    \
-    return Impl::configure(d, bound, min_samples, options);                                                       \
-  }                                                                                                               \
-  extern "C" bdd_status F##_configure_reference(bdd_deviation_detector* d, const double* reference, double bound, \
-                                                uint64_t min_samples, const bdd_sequential_options* options) {    \
-    return Impl::configure_reference(d, reference, bound, min_samples, options);                                  \
-  }                                                                                                               \
-  extern "C" bdd_status F##_update(bdd_deviation_detector* d, size_t cell,                                        \
-                                   ::bdd::detail::c_reward<Impl::value_type>::type deviation) {                   \
-    return Impl::update(d, cell, deviation);                                                                      \
-  }                                                                                                               \
-  extern "C" bool F##_breached(const bdd_deviation_detector* d) { return Impl::breached(d); }                     \
-  extern "C" bdd_status F##_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out) {                    \
-    return Impl::alarm(d, out, [](Impl::value_type v) { return ::bdd::detail::c_double(v); });                    \
-  }                                                                                                               \
-  extern "C" bdd_status F##_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out) {                  \
-    return Impl::check(d, out, [](Impl::value_type v) { return ::bdd::detail::c_double(v); });                    \
-  }                                                                                                               \
-  extern "C" bdd_status F##_reset(bdd_deviation_detector* d) { return Impl::reset(d); }                           \
-  extern "C" uint64_t F##_samples(const bdd_deviation_detector* d) { return Impl::samples(d); }                   \
-  extern "C" uint32_t F##_rejections(const bdd_deviation_detector* d, int reason) {                               \
-    return Impl::rejections(d, reason);                                                                           \
-  }                                                                                                               \
-  extern "C" size_t F##_snapshot_size(const bdd_deviation_detector* d) { return Impl::snapshot_size(d); }         \
-  extern "C" bdd_snapshot_status F##_save(const bdd_deviation_detector* d, uint8_t* buffer, size_t capacity) {    \
-    return Impl::save(d, buffer, capacity);                                                                       \
-  }                                                                                                               \
-  extern "C" bdd_snapshot_status F##_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size) {       \
-    return Impl::restore(d, data, size);                                                                          \
+#define BDD_C_DEFINE_DEVIATION_FAMILY_(F, Impl)                                                                      \
+  extern "C" size_t F##_storage_bytes(size_t cells) { return Impl::storage_bytes(cells); }                           \
+  extern "C" bdd_status F##_init(bdd_deviation_detector* d, size_t cells, size_t bytes) {                            \
+    return Impl::init(d, cells, bytes);                                                                              \
+  }                                                                                                                  \
+  extern "C" bdd_status F##_configure_from_double(bdd_deviation_detector* d, double bound, uint64_t min_samples,     \
+                                                  const bdd_sequential_options* options) {                           \
+    return Impl::configure_from_double(d, bound, min_samples, options);                                              \
+  }                                                                                                                  \
+  extern "C" bdd_status F##_configure_with_reference_from_double(bdd_deviation_detector* d, const double* reference, \
+                                                                 double bound, uint64_t min_samples,                 \
+                                                                 const bdd_sequential_options* options) {            \
+    return Impl::configure_with_reference_from_double(d, reference, bound, min_samples, options);                    \
+  }                                                                                                                  \
+  extern "C" bdd_status F##_update(bdd_deviation_detector* d, size_t cell,                                           \
+                                   ::bdd::detail::c_reward<Impl::value_type>::type deviation) {                      \
+    return Impl::update(d, cell, deviation);                                                                         \
+  }                                                                                                                  \
+  extern "C" bdd_status F##_configuration(const bdd_deviation_detector* d) { return Impl::configuration(d); }        \
+  extern "C" bool F##_breached(const bdd_deviation_detector* d) { return Impl::breached(d); }                        \
+  extern "C" bdd_status F##_alarm(const bdd_deviation_detector* d, bdd_deviation_alarm* out) {                       \
+    return Impl::alarm(d, out, [](Impl::value_type v) { return ::bdd::detail::c_double(v); });                       \
+  }                                                                                                                  \
+  extern "C" bdd_status F##_check(const bdd_deviation_detector* d, bdd_deviation_verdict* out) {                     \
+    return Impl::check(d, out, [](Impl::value_type v) { return ::bdd::detail::c_double(v); });                       \
+  }                                                                                                                  \
+  extern "C" bdd_status F##_reset(bdd_deviation_detector* d) { return Impl::reset(d); }                              \
+  extern "C" uint64_t F##_samples(const bdd_deviation_detector* d) { return Impl::samples(d); }                      \
+  extern "C" uint32_t F##_rejections(const bdd_deviation_detector* d, int reason) {                                  \
+    return Impl::rejections(d, reason);                                                                              \
+  }                                                                                                                  \
+  extern "C" size_t F##_snapshot_size(const bdd_deviation_detector* d) { return Impl::snapshot_size(d); }            \
+  extern "C" bdd_snapshot_status F##_save(const bdd_deviation_detector* d, uint8_t* buffer, size_t capacity) {       \
+    return Impl::save(d, buffer, capacity);                                                                          \
+  }                                                                                                                  \
+  extern "C" bdd_snapshot_status F##_restore(bdd_deviation_detector* d, const uint8_t* data, size_t size) {          \
+    return Impl::restore(d, data, size);                                                                             \
   }
-#define BDD_C_DEFINE_DEVIATION_RAW_(F, Impl)                                                                  \
-  extern "C" bdd_status F##_configure_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t min_samples, \
-                                          const bdd_sequential_options* options) {                            \
-    return Impl::configure_raw(d, bound_raw, min_samples, options);                                           \
-  }                                                                                                           \
-  extern "C" bdd_status F##_configure_reference_raw(bdd_deviation_detector* d, const int32_t* reference_raw,  \
-                                                    int32_t bound_raw, uint64_t min_samples,                  \
-                                                    const bdd_sequential_options* options) {                  \
-    return Impl::configure_reference_raw(d, reference_raw, bound_raw, min_samples, options);                  \
-  }                                                                                                           \
-  extern "C" bdd_status F##_alarm_raw(const bdd_deviation_detector* d, bdd_deviation_alarm_q16* out) {        \
-    return Impl::alarm(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                   \
-  }                                                                                                           \
-  extern "C" bdd_status F##_check_raw(const bdd_deviation_detector* d, bdd_deviation_verdict_q16* out) {      \
-    return Impl::check(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                   \
+#define BDD_C_DEFINE_DEVIATION_RAW_(F, Impl)                                                                           \
+  extern "C" bdd_status F##_configure_from_raw(bdd_deviation_detector* d, int32_t bound_raw, uint64_t min_samples,     \
+                                               const bdd_sequential_options* options) {                                \
+    return Impl::configure_from_raw(d, bound_raw, min_samples, options);                                               \
+  }                                                                                                                    \
+  extern "C" bdd_status F##_configure_with_reference_from_raw(bdd_deviation_detector* d, const int32_t* reference_raw, \
+                                                              int32_t bound_raw, uint64_t min_samples,                 \
+                                                              const bdd_sequential_options* options) {                 \
+    return Impl::configure_with_reference_from_raw(d, reference_raw, bound_raw, min_samples, options);                 \
+  }                                                                                                                    \
+  extern "C" bdd_status F##_alarm_raw(const bdd_deviation_detector* d, bdd_deviation_alarm_q16* out) {                 \
+    return Impl::alarm(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                            \
+  }                                                                                                                    \
+  extern "C" bdd_status F##_check_raw(const bdd_deviation_detector* d, bdd_deviation_verdict_q16* out) {               \
+    return Impl::check(d, out, [](Impl::value_type v) { return ::bdd::detail::c_raw(v); });                            \
   }
 
 // Calibration, for the families whose detector keeps a clean run's sums (paper and sequential).

@@ -15,6 +15,7 @@
 #include <sys/mman.h>
 #endif
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "../support.hpp"
@@ -54,22 +55,23 @@ struct unparen<void(T)> {
 };
 
 // One C family's functions, and the C++ detector of the same arithmetic and mode.
-#define BDD_TEST_FAMILY(F, Cpp, Reward)                       \
-  struct F##_api {                                            \
-    using cpp = unparen<void Cpp>::type;                      \
-    using reward = Reward;                                    \
-    static constexpr auto storage_bytes = &F##_storage_bytes; \
-    static constexpr auto init = &F##_init;                   \
-    static constexpr auto configure = &F##_configure;         \
-    static constexpr auto update = &F##_update;               \
-    static constexpr auto breached = &F##_breached;           \
-    static constexpr auto alarm = &F##_alarm;                 \
-    static constexpr auto check = &F##_check;                 \
-    static constexpr auto samples = &F##_samples;             \
-    static constexpr auto rejections = &F##_rejections;       \
-    static constexpr auto snapshot_size = &F##_snapshot_size; \
-    static constexpr auto save = &F##_save;                   \
-    static constexpr auto restore = &F##_restore;             \
+#define BDD_TEST_FAMILY(F, Cpp, Reward)                           \
+  struct F##_api {                                                \
+    using cpp = unparen<void Cpp>::type;                          \
+    using reward = Reward;                                        \
+    static constexpr auto storage_bytes = &F##_storage_bytes;     \
+    static constexpr auto init = &F##_init;                       \
+    static constexpr auto configure = &F##_configure_from_double; \
+    static constexpr auto configuration = &F##_configuration;     \
+    static constexpr auto update = &F##_update;                   \
+    static constexpr auto breached = &F##_breached;               \
+    static constexpr auto alarm = &F##_alarm;                     \
+    static constexpr auto check = &F##_check;                     \
+    static constexpr auto samples = &F##_samples;                 \
+    static constexpr auto rejections = &F##_rejections;           \
+    static constexpr auto snapshot_size = &F##_snapshot_size;     \
+    static constexpr auto save = &F##_save;                       \
+    static constexpr auto restore = &F##_restore;                 \
   };
 BDD_TEST_FAMILY(bdd_q16_paper, (bdd::detector<3, 2, bdd::q16_16>), std::int32_t)
 BDD_TEST_FAMILY(bdd_q16_sequential, (bdd::detector<3, 2, bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>>),
@@ -144,12 +146,12 @@ TEST_CASE(
     auto* base = raw.data() + (8 - reinterpret_cast<std::uintptr_t>(raw.data()) % 8) % 8;
     auto* d = reinterpret_cast<bdd_detector*>(base);
     if (extra == 0) {
-      CHECK(bdd_f64_epoch_init(d, need - 1, 11, 3) == BDD_STORAGE_TOO_SMALL);
+      CHECK(bdd_f64_epoch_init(d, 11, 3, need - 1) == BDD_STORAGE_TOO_SMALL);
       CHECK(bdd_f64_epoch_update(d, 0, 0, 0.0, 0) == BDD_NOT_INITIALISED);  // and the refusal wrote nothing
     }
-    REQUIRE(bdd_f64_epoch_init(d, need, 11, 3) == BDD_OK);
+    REQUIRE(bdd_f64_epoch_init(d, 11, 3, need) == BDD_OK);
     std::vector<double> q(33, 1.0);
-    REQUIRE(bdd_f64_epoch_configure(d, q.data(), 0.5, 0.2, 100, nullptr) == BDD_OK);
+    REQUIRE(bdd_f64_epoch_configure_from_double(d, q.data(), 0.5, 0.2, 100, nullptr) == BDD_OK);
     for (std::size_t t = 0; t < 3000; ++t) REQUIRE(bdd_f64_epoch_update(d, t % 11, t % 3, 1.0, (t + 1) % 11) == BDD_OK);
     for (std::size_t k = need; k < need + 64; ++k) REQUIRE(base[k] == 0xEE);
   }
@@ -164,7 +166,7 @@ TEST_CASE_TEMPLATE("C API: every family gives the C++ detector's statuses - alar
   constexpr bool epoch = std::is_same_v<cpp, bdd::epoch_detector<3, 2, value>>;
   buffer storage(Api::storage_bytes(3, 2));
   bdd_detector* d = storage.get();
-  REQUIRE(Api::init(d, storage.size(), 3, 2) == BDD_OK);
+  REQUIRE(Api::init(d, 3, 2, storage.size()) == BDD_OK);
   bdd_sequential_options o = {0.05, 1.0, 64.0};
   bdd::sequential_options so;
   cpp c;
@@ -232,6 +234,7 @@ TEST_CASE_TEMPLATE("C API: a buffer init has not accepted is refused by every fu
     bdd_detector* d = storage.get();
     const std::vector<std::uint64_t> before = storage.words;
     CHECK(Api::configure(d, &q3x2[0][0], 0.4, 0.2, 100, nullptr) == BDD_NOT_INITIALISED);
+    CHECK(Api::configuration(d) == BDD_NOT_INITIALISED);
     CHECK(Api::update(d, 0, 0, typename Api::reward{}, 0) == BDD_NOT_INITIALISED);
     CHECK(Api::breached(d));  // fail closed
     bdd_alarm a;
@@ -249,7 +252,7 @@ TEST_CASE_TEMPLATE("C API: a buffer init has not accepted is refused by every fu
   // A detector's bytes copied to another buffer are not a detector there; another family's functions
   // do not take it either.
   buffer one(Api::storage_bytes(3, 2)), two(Api::storage_bytes(3, 2));
-  REQUIRE(Api::init(one.get(), one.size(), 3, 2) == BDD_OK);
+  REQUIRE(Api::init(one.get(), 3, 2, one.size()) == BDD_OK);
   REQUIRE(Api::configure(one.get(), &q3x2[0][0], 0.4, 0.2, 100, nullptr) == BDD_OK);
   two.words = one.words;
   CHECK(Api::update(two.get(), 0, 0, typename Api::reward{}, 0) == BDD_NOT_INITIALISED);
@@ -257,11 +260,12 @@ TEST_CASE_TEMPLATE("C API: a buffer init has not accepted is refused by every fu
   if constexpr (!std::is_same_v<Api, bdd_f64_paper_api>) {
     CHECK(bdd_f64_paper_update(one.get(), 0, 0, 0.0, 0) == BDD_NOT_INITIALISED);
   }
-  CHECK(Api::init(one.get(), one.size(), 0, 2) == BDD_BAD_SHAPE);
+  CHECK(Api::init(one.get(), 0, 2, one.size()) == BDD_BAD_SHAPE);
   // Initialised, not configured (or its configuration refused): it reads as breached, and has no
   // alarm record or verdict to report.
   buffer fresh(Api::storage_bytes(3, 2));
-  REQUIRE(Api::init(fresh.get(), fresh.size(), 3, 2) == BDD_OK);
+  REQUIRE(Api::init(fresh.get(), 3, 2, fresh.size()) == BDD_OK);
+  CHECK(Api::configuration(fresh.get()) == BDD_NOT_CONFIGURED);
   for (int attempt = 0; attempt < 2; ++attempt) {
     CHECK(Api::breached(fresh.get()));
     bdd_alarm fa;
@@ -269,10 +273,36 @@ TEST_CASE_TEMPLATE("C API: a buffer init has not accepted is refused by every fu
     CHECK(Api::alarm(fresh.get(), &fa) == BDD_NOT_CONFIGURED);
     CHECK(Api::check(fresh.get(), &fv) == BDD_NOT_CONFIGURED);
     CHECK(Api::configure(fresh.get(), &q3x2[0][0], 1.5, 0.2, 100, nullptr) == BDD_BAD_GAMMA);
+    CHECK(Api::configuration(fresh.get()) == BDD_BAD_GAMMA);  // why the last configure was refused
   }
   REQUIRE(Api::configure(fresh.get(), &q3x2[0][0], 0.4, 0.2, 100, nullptr) == BDD_OK);
+  CHECK(Api::configuration(fresh.get()) == BDD_OK);
+  CHECK_FALSE(Api::breached(fresh.get()));
+  // A refused reconfiguration changes nothing: the detector stays configured (C++ configuration()).
+  CHECK(Api::configure(fresh.get(), &q3x2[0][0], 0.4, -1.0, 100, nullptr) == BDD_BAD_EPSILON_BAR);
+  CHECK(Api::configuration(fresh.get()) == BDD_OK);
   CHECK_FALSE(Api::breached(fresh.get()));
   CHECK(Api::update(one.get(), 0, 0, typename Api::reward{}, 0) == BDD_OK);  // a refused init changed nothing
+}
+
+// init's arguments follow C++'s init(states, actions, storage, bytes), the handle being the storage.
+// A call written for the order before 0.3.0, (d, bytes, states, actions), reads as a shape of `bytes`
+// x `states` with `actions` bytes of buffer: always too few (12 bytes a cell at least), so it is
+// refused and writes nothing.
+TEST_CASE_TEMPLATE("C API: an init call in the order before 0.3.0 is refused", Api, bdd_q16_paper_api,
+                   bdd_q16_epoch_api, bdd_f32_sequential_api, bdd_f64_paper_api) {
+  for (const auto& [states, actions] : {std::pair<std::size_t, std::size_t>{3, 2}, {11, 3}, {1, 1}, {256, 16}}) {
+    CAPTURE(states);
+    CAPTURE(actions);
+    buffer storage(Api::storage_bytes(states, actions));
+    const std::vector<std::uint64_t> before = storage.words;
+    const bdd_status s = Api::init(storage.get(), storage.size(), states, actions);
+    CHECK((s == BDD_STORAGE_TOO_SMALL || s == BDD_BAD_SHAPE));
+    CHECK(storage.words == before);
+    CHECK(Api::configuration(storage.get()) == BDD_NOT_INITIALISED);
+    REQUIRE(Api::init(storage.get(), states, actions, storage.size()) == BDD_OK);
+    CHECK(Api::configuration(storage.get()) == BDD_NOT_CONFIGURED);
+  }
 }
 
 TEST_CASE_TEMPLATE("C API: a handle off by a byte is refused before anything is read", Api, bdd_q16_paper_api,
@@ -281,7 +311,7 @@ TEST_CASE_TEMPLATE("C API: a handle off by a byte is refused before anything is 
   // header bytes inside the buffer: the refusal must come from the alignment, not from the tag (a
   // 4-byte load at an odd address is a HardFault on ARMv6-M; UBSan's alignment check watches here).
   buffer storage(Api::storage_bytes(3, 2) + 8);
-  REQUIRE(Api::init(storage.get(), storage.size(), 3, 2) == BDD_OK);
+  REQUIRE(Api::init(storage.get(), 3, 2, storage.size()) == BDD_OK);
   REQUIRE(Api::configure(storage.get(), &q3x2[0][0], 0.4, 0.2, 100, nullptr) == BDD_OK);
   const std::vector<std::uint64_t> before = storage.words;
   for (std::size_t offset = 1; offset < 8; ++offset) {
@@ -357,8 +387,8 @@ TEST_CASE("C API: a copy is refused wherever it lies - the whole address is comp
   }
   REQUIRE(place[2] != nullptr);  // some three places could be mapped
   auto* one = static_cast<bdd_detector*>(place[0]);
-  REQUIRE(bdd_q16_paper_init(one, length, 3, 2) == BDD_OK);
-  REQUIRE(bdd_q16_paper_configure(one, &q3x2[0][0], 0.4, 0.2, 100, nullptr) == BDD_OK);
+  REQUIRE(bdd_q16_paper_init(one, 3, 2, length) == BDD_OK);
+  REQUIRE(bdd_q16_paper_configure_from_double(one, &q3x2[0][0], 0.4, 0.2, 100, nullptr) == BDD_OK);
   for (int j = 1; j < 3; ++j) {
     CAPTURE(j);
     std::memcpy(place[j], place[0], length);
@@ -382,9 +412,9 @@ TEST_CASE("C API: the epoch families report the alarm's bank - both banks raise 
     CAPTURE(start);
     buffer storage(bdd_f64_epoch_storage_bytes(3, 2));
     bdd_detector* d = storage.get();
-    REQUIRE(bdd_f64_epoch_init(d, storage.size(), 3, 2) == BDD_OK);
+    REQUIRE(bdd_f64_epoch_init(d, 3, 2, storage.size()) == BDD_OK);
     const bdd_sequential_options o = {0.05, 0.5, 64.0};
-    REQUIRE(bdd_f64_epoch_configure(d, &zeros[0][0], 0.0, 0.2, 20, &o) == BDD_OK);
+    REQUIRE(bdd_f64_epoch_configure_from_double(d, &zeros[0][0], 0.0, 0.2, 20, &o) == BDD_OK);
     bdd::epoch_detector<3, 2, double> c;
     REQUIRE(c.configure_from_double(zeros, 0.0, 0.2, 20, bdd::sequential_options{0.05, 0.5, 64.0}) == bdd::status::ok);
     for (std::uint64_t t = 0; t < start + 400 && !c.breached(); ++t) {
@@ -409,10 +439,10 @@ TEST_CASE("C API: the epoch families report the alarm's bank - both banks raise 
 TEST_CASE("C API: raw Q16.16 observers report the C++ detector's raw values") {
   buffer storage(bdd_q16_sequential_storage_bytes(3, 2));
   bdd_detector* d = storage.get();
-  REQUIRE(bdd_q16_sequential_init(d, storage.size(), 3, 2) == BDD_OK);
+  REQUIRE(bdd_q16_sequential_init(d, 3, 2, storage.size()) == BDD_OK);
   auto c = bdd::detector<3, 2, bdd::q16_16, bdd::sequential_threshold<bdd::q16_16>>();
   REQUIRE(c.configure_from_double(q3x2, 0.4, 0.2, 0, {}) == bdd::status::ok);
-  REQUIRE(bdd_q16_sequential_configure(d, &q3x2[0][0], 0.4, 0.2, 0, nullptr) == BDD_OK);
+  REQUIRE(bdd_q16_sequential_configure_from_double(d, &q3x2[0][0], 0.4, 0.2, 0, nullptr) == BDD_OK);
   for (int k = 0; k < 40; ++k) {
     REQUIRE(bdd_q16_sequential_update(d, 1, 0, bdd::q16_16(3.4).raw(), 2) == BDD_OK);
     REQUIRE(c.update(1, 0, bdd::q16_16(3.4), 2) == bdd::status::ok);
@@ -466,18 +496,18 @@ TEST_CASE("C API: Q16.16 on borrowed tables - the cells alone in the buffer and 
     decltype(&bdd_q16_paper_init_borrowed) init_borrowed;
     decltype(&bdd_q16_paper_storage_bytes) bytes;
     decltype(&bdd_q16_paper_init) init;
-    decltype(&bdd_q16_paper_configure) configure;
-    decltype(&bdd_q16_paper_configure_raw) configure_raw;
+    decltype(&bdd_q16_paper_configure_from_double) configure;
+    decltype(&bdd_q16_paper_configure_from_raw) configure_raw;
     decltype(&bdd_q16_paper_update) update;
     decltype(&bdd_q16_paper_alarm_raw) alarm_raw;
     decltype(&bdd_q16_paper_save) save;
     decltype(&bdd_q16_paper_snapshot_size) snapshot_size;
     std::uint64_t samples;
   };
-#define BDD_TEST_BORROWED(F, n)                                                                                       \
-  family {                                                                                                            \
-#F, F##_storage_bytes_borrowed, F##_init_borrowed, F##_storage_bytes, F##_init, F##_configure, F##_configure_raw, \
-        F##_update, F##_alarm_raw, F##_save, F##_snapshot_size, n                                                     \
+#define BDD_TEST_BORROWED(F, n)                                                                                \
+  family {                                                                                                     \
+#F, F##_storage_bytes_borrowed, F##_init_borrowed, F##_storage_bytes, F##_init, F##_configure_from_double, \
+        F##_configure_from_raw, F##_update, F##_alarm_raw, F##_save, F##_snapshot_size, n                      \
   }
   const family families[] = {BDD_TEST_BORROWED(bdd_q16_paper, 30), BDD_TEST_BORROWED(bdd_q16_sequential, 0),
                              BDD_TEST_BORROWED(bdd_q16_epoch, 20)};
@@ -487,9 +517,9 @@ TEST_CASE("C API: Q16.16 on borrowed tables - the cells alone in the buffer and 
     buffer cells(f.borrowed_bytes(3, 2)), whole(f.bytes(3, 2));
     bdd_detector* lent = cells.get();
     bdd_detector* own = whole.get();
-    CHECK(f.init_borrowed(lent, f.borrowed_bytes(3, 2) - 1, 3, 2) == BDD_STORAGE_TOO_SMALL);
-    REQUIRE(f.init_borrowed(lent, f.borrowed_bytes(3, 2), 3, 2) == BDD_OK);
-    REQUIRE(f.init(own, whole.size(), 3, 2) == BDD_OK);
+    CHECK(f.init_borrowed(lent, 3, 2, f.borrowed_bytes(3, 2) - 1) == BDD_STORAGE_TOO_SMALL);
+    REQUIRE(f.init_borrowed(lent, 3, 2, f.borrowed_bytes(3, 2)) == BDD_OK);
+    REQUIRE(f.init(own, 3, 2, whole.size()) == BDD_OK);
     // computing tables needs room for them: refused on borrowed storage, which stays unconfigured
     CHECK(f.configure(lent, &q3x2[0][0], 0.4, 0.2, f.samples, nullptr) == BDD_BAD_Q_TABLE);
     CHECK(f.update(lent, 0, 0, 0, 0) == BDD_NOT_CONFIGURED);

@@ -35,25 +35,26 @@ struct unparen<void(T)> {
   using type = T;
 };
 
-#define BDD_TEST_DEVIATION_FAMILY(F, Cpp, Deviation)                      \
-  struct F##_api {                                                        \
-    using cpp = unparen<void Cpp>::type;                                  \
-    using deviation = Deviation;                                          \
-    static constexpr auto storage_bytes = &F##_storage_bytes;             \
-    static constexpr auto init = &F##_init;                               \
-    static constexpr auto configure = &F##_configure;                     \
-    static constexpr auto configure_reference = &F##_configure_reference; \
-    static constexpr auto update = &F##_update;                           \
-    static constexpr auto breached = &F##_breached;                       \
-    static constexpr auto alarm = &F##_alarm;                             \
-    static constexpr auto check = &F##_check;                             \
-    static constexpr auto reset = &F##_reset;                             \
-    static constexpr auto samples = &F##_samples;                         \
-    static constexpr auto rejections = &F##_rejections;                   \
-    static constexpr auto snapshot_size = &F##_snapshot_size;             \
-    static constexpr auto save = &F##_save;                               \
-    static constexpr auto restore = &F##_restore;                         \
-    static constexpr auto calibrate = &F##_calibrate;                     \
+#define BDD_TEST_DEVIATION_FAMILY(F, Cpp, Deviation)                                       \
+  struct F##_api {                                                                         \
+    using cpp = unparen<void Cpp>::type;                                                   \
+    using deviation = Deviation;                                                           \
+    static constexpr auto storage_bytes = &F##_storage_bytes;                              \
+    static constexpr auto init = &F##_init;                                                \
+    static constexpr auto configure = &F##_configure_from_double;                          \
+    static constexpr auto configure_reference = &F##_configure_with_reference_from_double; \
+    static constexpr auto configuration = &F##_configuration;                              \
+    static constexpr auto update = &F##_update;                                            \
+    static constexpr auto breached = &F##_breached;                                        \
+    static constexpr auto alarm = &F##_alarm;                                              \
+    static constexpr auto check = &F##_check;                                              \
+    static constexpr auto reset = &F##_reset;                                              \
+    static constexpr auto samples = &F##_samples;                                          \
+    static constexpr auto rejections = &F##_rejections;                                    \
+    static constexpr auto snapshot_size = &F##_snapshot_size;                              \
+    static constexpr auto save = &F##_save;                                                \
+    static constexpr auto restore = &F##_restore;                                          \
+    static constexpr auto calibrate = &F##_calibrate;                                      \
   };
 BDD_TEST_DEVIATION_FAMILY(bdd_dev_q16_paper, (bdd::dynamic_deviation_detector<bdd::q16_16>), std::int32_t)
 BDD_TEST_DEVIATION_FAMILY(bdd_dev_q16_sequential,
@@ -105,7 +106,7 @@ TEST_CASE("C API: the deviation storage macro covers every family's exact need")
     covers(BDD_DEVIATION_STORAGE_BYTES(BDD_F64, BDD_PAPER, cells), bdd_dev_f64_paper_storage_bytes(cells));
     covers(BDD_DEVIATION_STORAGE_BYTES(BDD_F64, BDD_SEQUENTIAL, cells), bdd_dev_f64_sequential_storage_bytes(cells));
     buffer b(bdd_dev_f64_sequential_storage_bytes(cells));
-    REQUIRE(bdd_dev_f64_sequential_init(b.get(), b.size(), cells) == BDD_OK);
+    REQUIRE(bdd_dev_f64_sequential_init(b.get(), cells, b.size()) == BDD_OK);
     CHECK(bdd_dev_f64_sequential_snapshot_size(b.get()) > 0);
     CHECK(BDD_DEVIATION_SNAPSHOT_BYTES(cells) >= bdd_dev_f64_sequential_snapshot_size(b.get()));
   }
@@ -121,7 +122,7 @@ TEST_CASE_TEMPLATE("C API: every deviation family gives the C++ deviation detect
   constexpr std::size_t cells = 6;
   buffer storage(Api::storage_bytes(cells));
   bdd_deviation_detector* d = storage.get();
-  REQUIRE(Api::init(d, storage.size(), cells) == BDD_OK);
+  REQUIRE(Api::init(d, cells, storage.size()) == BDD_OK);
   std::vector<std::uint64_t> cpp_storage(cpp::storage_bytes(cells) / 8 + 1);
   cpp c;
   REQUIRE(c.init(cells, cpp_storage.data(), cpp_storage.size() * 8) == bdd::storage_status::ok);
@@ -130,13 +131,18 @@ TEST_CASE_TEMPLATE("C API: every deviation family gives the C++ deviation detect
   const double mu[cells] = {0.25, 0.0, -0.5, 0.0, 1.0, 0.0};
   typename cpp::threshold_options options{};
   if constexpr (!cpp::threshold_type::prunes) options = so;
-  // refusals agree too
+  // refusals agree too, and configuration() reports them as C++ does
+  CHECK(static_cast<int>(Api::configuration(d)) == static_cast<int>(c.configuration()));
   CHECK(static_cast<int>(Api::configure_reference(d, nullptr, 0.3, 20, &o)) ==
         static_cast<int>(c.configure_with_reference_from_double(nullptr, 0.3, 20, options)));
+  CHECK(static_cast<int>(Api::configuration(d)) == static_cast<int>(c.configuration()));
+  CHECK(Api::configuration(d) == BDD_BAD_Q_TABLE);  // C++ bad_reference, one value
   CHECK(static_cast<int>(Api::configure(d, -0.3, 20, &o)) ==
         static_cast<int>(c.configure_from_double(-0.3, 20, options)));
+  CHECK(static_cast<int>(Api::configuration(d)) == static_cast<int>(c.configuration()));
   REQUIRE(Api::configure_reference(d, mu, 0.3, 20, &o) == BDD_OK);
   REQUIRE(c.configure_with_reference_from_double(mu, 0.3, 20, options) == bdd::status::ok);
+  CHECK(Api::configuration(d) == BDD_OK);
   test::rng g(23);
   std::vector<std::uint8_t> c_bytes, cpp_bytes;
   std::uint64_t samples_saved = 0;
@@ -232,10 +238,10 @@ TEST_CASE("C API: a deviation handle init has not accepted for its family is ref
   buffer tabular(bdd_f32_paper_storage_bytes(1, cells) + 64);
   buffer other(bdd_dev_f32_sequential_storage_bytes(cells) + 64);
   buffer good(bdd_dev_f32_paper_storage_bytes(cells) + 64);
-  REQUIRE(bdd_f32_paper_init(reinterpret_cast<bdd_detector*>(tabular.get()), tabular.size(), 1, cells) == BDD_OK);
-  REQUIRE(bdd_dev_f32_sequential_init(other.get(), other.size(), cells) == BDD_OK);
-  REQUIRE(bdd_dev_f32_paper_init(good.get(), good.size(), cells) == BDD_OK);
-  REQUIRE(bdd_dev_f32_paper_configure(good.get(), 0.5, 0, nullptr) == BDD_OK);
+  REQUIRE(bdd_f32_paper_init(reinterpret_cast<bdd_detector*>(tabular.get()), 1, cells, tabular.size()) == BDD_OK);
+  REQUIRE(bdd_dev_f32_sequential_init(other.get(), cells, other.size()) == BDD_OK);
+  REQUIRE(bdd_dev_f32_paper_init(good.get(), cells, good.size()) == BDD_OK);
+  REQUIRE(bdd_dev_f32_paper_configure_from_double(good.get(), 0.5, 0, nullptr) == BDD_OK);
   REQUIRE(bdd_dev_f32_paper_update(good.get(), 1, 0.25f) == BDD_OK);
   buffer copy(good.size());
   std::memcpy(copy.words.data(), good.words.data(), good.size());
@@ -252,8 +258,9 @@ TEST_CASE("C API: a deviation handle init has not accepted for its family is ref
                                     static_cast<bdd_deviation_detector*>(nullptr)}) {
     const std::vector<std::uint64_t> before = words_of(h) != nullptr ? *words_of(h) : std::vector<std::uint64_t>{};
     CHECK(bdd_dev_f32_paper_update(h, 0, 0.0f) == BDD_NOT_INITIALISED);
-    CHECK(bdd_dev_f32_paper_configure(h, 0.5, 0, nullptr) == BDD_NOT_INITIALISED);
-    CHECK(bdd_dev_f32_paper_configure_reference(h, mu, 0.5, 0, nullptr) == BDD_NOT_INITIALISED);
+    CHECK(bdd_dev_f32_paper_configure_from_double(h, 0.5, 0, nullptr) == BDD_NOT_INITIALISED);
+    CHECK(bdd_dev_f32_paper_configure_with_reference_from_double(h, mu, 0.5, 0, nullptr) == BDD_NOT_INITIALISED);
+    CHECK(bdd_dev_f32_paper_configuration(h) == BDD_NOT_INITIALISED);
     CHECK(bdd_dev_f32_paper_breached(h));
     bdd_deviation_alarm a;
     bdd_deviation_verdict v;
@@ -273,8 +280,8 @@ TEST_CASE("C API: a deviation handle init has not accepted for its family is ref
   // the good one still works, and the q16 raw functions refuse alike
   CHECK(bdd_dev_f32_paper_samples(good.get()) == 1);
   const std::int32_t mu_raw[4] = {};
-  CHECK(bdd_dev_q16_paper_configure_raw(never.get(), 1, 0, nullptr) == BDD_NOT_INITIALISED);
-  CHECK(bdd_dev_q16_paper_configure_reference_raw(never.get(), mu_raw, 1, 0, nullptr) == BDD_NOT_INITIALISED);
+  CHECK(bdd_dev_q16_paper_configure_from_raw(never.get(), 1, 0, nullptr) == BDD_NOT_INITIALISED);
+  CHECK(bdd_dev_q16_paper_configure_with_reference_from_raw(never.get(), mu_raw, 1, 0, nullptr) == BDD_NOT_INITIALISED);
   bdd_deviation_alarm_q16 aq;
   bdd_deviation_verdict_q16 vq;
   CHECK(bdd_dev_q16_paper_alarm_raw(never.get(), &aq) == BDD_NOT_INITIALISED);
@@ -284,20 +291,20 @@ TEST_CASE("C API: a deviation handle init has not accepted for its family is ref
 }
 
 namespace {
-#define BDD_TEST_DEVIATION_EPOCH_FAMILY(F, Value, Deviation)  \
-  struct F##_api {                                            \
-    using cpp = bdd::dynamic_deviation_epoch_detector<Value>; \
-    using deviation = Deviation;                              \
-    static constexpr auto storage_bytes = &F##_storage_bytes; \
-    static constexpr auto init = &F##_init;                   \
-    static constexpr auto configure = &F##_configure;         \
-    static constexpr auto update = &F##_update;               \
-    static constexpr auto breached = &F##_breached;           \
-    static constexpr auto alarm = &F##_alarm;                 \
-    static constexpr auto check = &F##_check;                 \
-    static constexpr auto samples = &F##_samples;             \
-    static constexpr auto snapshot_size = &F##_snapshot_size; \
-    static constexpr auto save = &F##_save;                   \
+#define BDD_TEST_DEVIATION_EPOCH_FAMILY(F, Value, Deviation)      \
+  struct F##_api {                                                \
+    using cpp = bdd::dynamic_deviation_epoch_detector<Value>;     \
+    using deviation = Deviation;                                  \
+    static constexpr auto storage_bytes = &F##_storage_bytes;     \
+    static constexpr auto init = &F##_init;                       \
+    static constexpr auto configure = &F##_configure_from_double; \
+    static constexpr auto update = &F##_update;                   \
+    static constexpr auto breached = &F##_breached;               \
+    static constexpr auto alarm = &F##_alarm;                     \
+    static constexpr auto check = &F##_check;                     \
+    static constexpr auto samples = &F##_samples;                 \
+    static constexpr auto snapshot_size = &F##_snapshot_size;     \
+    static constexpr auto save = &F##_save;                       \
   };
 BDD_TEST_DEVIATION_EPOCH_FAMILY(bdd_dev_q16_epoch, bdd::q16_16, std::int32_t)
 BDD_TEST_DEVIATION_EPOCH_FAMILY(bdd_dev_f32_epoch, float, float)
@@ -313,7 +320,7 @@ TEST_CASE_TEMPLATE("C API: every deviation epoch family gives the C++ deviation 
   buffer storage(Api::storage_bytes(cells));
   bdd_deviation_detector* d = storage.get();
   CHECK(BDD_DEVIATION_STORAGE_BYTES(BDD_F64, BDD_EPOCH, cells) >= Api::storage_bytes(cells));
-  REQUIRE(Api::init(d, storage.size(), cells) == BDD_OK);
+  REQUIRE(Api::init(d, cells, storage.size()) == BDD_OK);
   std::vector<std::uint64_t> cpp_storage(cpp::storage_bytes(cells) / 8 + 1);
   cpp c;
   REQUIRE(c.init(cells, cpp_storage.data(), cpp_storage.size() * 8) == bdd::storage_status::ok);

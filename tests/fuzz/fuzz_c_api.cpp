@@ -42,10 +42,10 @@ struct family {
   bool detector;  // not the epoch detector: one bank, check() is the latch's own verdict
 };
 
-#define BDD_FUZZ_FAMILY(F, RAW, RESET, DETECTOR)                                                            \
-  {                                                                                                         \
-    F##_storage_bytes, F##_init, F##_configure, RAW, F##_update, F##_breached, F##_alarm, F##_check, RESET, \
-        F##_samples, F##_rejections, F##_snapshot_size, F##_save, F##_restore, DETECTOR                     \
+#define BDD_FUZZ_FAMILY(F, RAW, RESET, DETECTOR)                                                                 \
+  {                                                                                                              \
+    F##_storage_bytes, F##_init, F##_configure_from_double, RAW, F##_update, F##_breached, F##_alarm, F##_check, \
+        RESET, F##_samples, F##_rejections, F##_snapshot_size, F##_save, F##_restore, DETECTOR                   \
   }
 
 bool is_status(bdd_status s) {
@@ -79,7 +79,7 @@ void drive(fuzz::input& in, const family<Reward>& api) {
         const bool offset = in.byte() % 8 == 0;
         auto* at = offset ? reinterpret_cast<bdd_detector*>(reinterpret_cast<std::uint8_t*>(words.data()) + 4) : d;
         const bytes before = buffer();
-        const bdd_status st = api.init(at, size, s, a);
+        const bdd_status st = api.init(at, s, a, size);
         FUZZ_CHECK(is_status(st));
         if (st != BDD_OK) {
           FUZZ_CHECK(buffer() == before);
@@ -193,19 +193,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   switch (data[0] % 9) {
     case 0: {
       const family<std::int32_t> f =
-          BDD_FUZZ_FAMILY(bdd_q16_paper, bdd_q16_paper_configure_raw, bdd_q16_paper_reset, true);
+          BDD_FUZZ_FAMILY(bdd_q16_paper, bdd_q16_paper_configure_from_raw, bdd_q16_paper_reset, true);
       drive(in, f);
       break;
     }
     case 1: {
       const family<std::int32_t> f =
-          BDD_FUZZ_FAMILY(bdd_q16_sequential, bdd_q16_sequential_configure_raw, bdd_q16_sequential_reset, true);
+          BDD_FUZZ_FAMILY(bdd_q16_sequential, bdd_q16_sequential_configure_from_raw, bdd_q16_sequential_reset, true);
       drive(in, f);
       break;
     }
     case 2: {
       const family<std::int32_t> f =
-          BDD_FUZZ_FAMILY(bdd_q16_epoch, bdd_q16_epoch_configure_raw, bdd_q16_epoch_reset, false);
+          BDD_FUZZ_FAMILY(bdd_q16_epoch, bdd_q16_epoch_configure_from_raw, bdd_q16_epoch_reset, false);
       drive(in, f);
       break;
     }

@@ -42,7 +42,7 @@ Reward reward_of(std::uint64_t bits) {
 
 #define BDD_FUZZ_FAMILY(F, REWARD)                                                          \
   family {                                                                                  \
-    F##_storage_bytes, F##_init, F##_configure,                                             \
+    F##_storage_bytes, F##_init, F##_configure_from_double,                                 \
         [](bdd_detector* d, std::size_t x, std::size_t u, std::uint64_t r, std::size_t n) { \
           return F##_update(d, x, u, reward_of<REWARD>(r), n);                              \
         },                                                                                  \
@@ -114,7 +114,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const std::size_t need = f.storage_bytes(states, actions);
         FUZZ_CHECK(need >= BDD_HANDLE_BYTES);
         s.make(need);
-        const bdd_status st = f.init(s.handle(), need, states, actions);
+        const bdd_status st = f.init(s.handle(), states, actions, need);
         FUZZ_CHECK(st == BDD_OK);
         s.family_of_bytes = fam;
         s.written_at = s.bytes;

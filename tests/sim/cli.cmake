@@ -501,9 +501,9 @@ file(WRITE ${WORK}/grid-train/use.c "#include <bdd/bdd.h>\n#include \"q_hat.h\"\
      "static const double q_hat[BDD_EXPORT_STATES][BDD_EXPORT_ACTIONS] = BDD_EXPORT_Q_HAT;\n"
      "static uint64_t storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, BDD_EXPORT_STATES, BDD_EXPORT_ACTIONS)];\n"
      "int configure(void) {\n  bdd_detector* d = (bdd_detector*)storage;\n"
-     "  if (bdd_q16_paper_init(d, sizeof storage, BDD_EXPORT_STATES, BDD_EXPORT_ACTIONS) != BDD_OK) return 1;\n"
+     "  if (bdd_q16_paper_init(d, BDD_EXPORT_STATES, BDD_EXPORT_ACTIONS, sizeof storage) != BDD_OK) return 1;\n"
      "  if (q_hat[0][0] > 1e9) return 2;\n"
-     "  return (int)bdd_q16_paper_configure_raw(d, &q_raw[0][0], discounted_raw, BDD_EXPORT_BOUND_Q16_16, 100, NULL);\n}\n")
+     "  return (int)bdd_q16_paper_configure_from_raw(d, &q_raw[0][0], discounted_raw, BDD_EXPORT_BOUND_Q16_16, 100, NULL);\n}\n")
 execute_process(COMMAND ${CC} -std=c99 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -I${SOURCE}/include
                         -I${WORK}/grid-train ${WORK}/grid-train/use.c RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)

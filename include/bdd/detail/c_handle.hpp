@@ -126,6 +126,12 @@ struct c_handle {
     m->reset();
     return BDD_OK;
   }
+  // configuration(): BDD_OK once configured; before, BDD_NOT_CONFIGURED or why the last configure
+  // was refused (a buffer init has not accepted: BDD_NOT_INITIALISED).
+  static bdd_status configuration(const Handle* d) noexcept {
+    const Detector* m = object(d);
+    return m == nullptr ? BDD_NOT_INITIALISED : static_cast<bdd_status>(m->configuration());
+  }
   static std::uint64_t samples(const Handle* d) noexcept {
     const Detector* m = object(d);
     return m == nullptr ? 0 : m->samples();

@@ -403,7 +403,7 @@ std::string format_firmware_c_header(const q_table& q, double gamma, double epsi
     << " * belong (const: flash), e.g.\n"
     << " *   static const int32_t q_raw[" << p << "_STATES][" << p << "_ACTIONS] = " << p << "_Q_HAT_Q16_16;\n"
     << " *   static const int32_t discounted_raw[" << p << "_STATES] = " << p << "_DISCOUNTED_VALUE_Q16_16;\n"
-    << " *   bdd_q16_paper_configure_raw(monitor, &q_raw[0][0], discounted_raw, " << p
+    << " *   bdd_q16_paper_configure_from_raw(monitor, &q_raw[0][0], discounted_raw, " << p
     << "_BOUND_Q16_16, min_samples, NULL);\n"
     << " * Q16.16 raw values are each rounded once from the double; gamma * V-hat and the bound\n"
     << " * xi = (1 + gamma) * epsilon_bar as configure from the doubles computes them. */\n"

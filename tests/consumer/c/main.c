@@ -9,8 +9,8 @@ int main(void) {
   static const double q_hat[6] = {4.0, 5.0, 6.0, 7.5, 5.0, 4.5};
   bdd_detector* d = (bdd_detector*)storage;
   int k;
-  if (bdd_q16_paper_init(d, sizeof storage, 3, 2) != BDD_OK) return 2;
-  if (bdd_q16_paper_configure(d, q_hat, 0.4, 0.2, 30, NULL) != BDD_OK) return 2;
+  if (bdd_q16_paper_init(d, 3, 2, sizeof storage) != BDD_OK) return 2;
+  if (bdd_q16_paper_configure_from_double(d, q_hat, 0.4, 0.2, 30, NULL) != BDD_OK) return 2;
   for (k = 0; k < 300; ++k) {
     if (bdd_q16_paper_update(d, (size_t)(k % 3), 1, 3 * 65536, (size_t)((k + 1) % 3)) != BDD_OK) return 2;
   }
