@@ -183,8 +183,18 @@ int main() {
   report("update", deepest_update);
 
   // The observers, on a monitor that has alarmed.
-  measure("check", [] { sink = static_cast<std::uintptr_t>(monitor.check().breach); });
-  measure("alarm", [] { sink = static_cast<std::uintptr_t>(monitor.alarm().sample); });
+  // Every field of the verdict and the record is read: reading one would let the compiler drop the
+  // rest of the call (the mean's division) where it inlines it, and measure a call nobody makes.
+  measure("check", [] {
+    const auto v = monitor.check();
+    sink = static_cast<std::uintptr_t>(v.breach) + v.x + v.u + v.cells_kept +
+           static_cast<std::uintptr_t>(v.statistic > v.threshold) + static_cast<std::uintptr_t>(v.sign);
+  });
+  measure("alarm", [] {
+    const auto a = monitor.alarm();
+    sink = static_cast<std::uintptr_t>(a.sample) + a.x + a.u + static_cast<std::uintptr_t>(a.statistic > a.threshold) +
+           static_cast<std::uintptr_t>(a.sign);
+  });
   measure("breached", [] { sink = monitor.breached(); });
   measure("mean", [] { sink = static_cast<std::uintptr_t>(monitor.mean(states - 1, actions - 1) > value(0)); });
   measure("visits", [] { sink = monitor.visits(states - 1, actions - 1); });
