@@ -346,3 +346,29 @@ TEST_CASE("paper threshold: kept() at the pruning boundary exactly - both produc
     }
   }
 }
+
+// The warm-up's end keeps a cell by one comparison with kept_above(t_c, p): it must be kept()'s
+// exact integer test, at the boundary itself (T = t_c / p, pruned) and one visit on either side.
+TEST_CASE("paper threshold: kept_above gives kept()'s decision at the pruning boundary exactly") {
+  using paper = bdd::paper_threshold<bdd::q16_16>;
+  using sequential = bdd::sequential_threshold<bdd::q16_16>;
+  for (const std::uint64_t p : {std::uint64_t{2}, std::uint64_t{6}, std::uint64_t{66}, std::uint64_t{256},
+                                std::uint64_t{8192}, std::uint64_t{1} << 25}) {
+    for (const std::uint64_t boundary : {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{7}, std::uint64_t{1000},
+                                         (std::uint64_t{1} << 30) - 1, (std::uint64_t{1} << 31) - 3}) {
+      for (const std::uint64_t off : {std::uint64_t{0}, std::uint64_t{1}, p - 1}) {
+        const std::uint64_t t_c = boundary * p + off;
+        CAPTURE(p);
+        CAPTURE(t_c);
+        const std::uint32_t above = paper::kept_above(t_c, p);
+        CHECK(above == boundary);
+        for (const std::uint64_t t :
+             {boundary == 0 ? std::uint64_t{0} : boundary - 1, boundary, boundary + 1, boundary + 2}) {
+          const auto visits = static_cast<std::uint32_t>(t);
+          CHECK(paper::kept(visits, t_c, p) == (visits > above));
+          CHECK(sequential::kept(visits, t_c, p) == (visits > sequential::kept_above(t_c, p)));
+        }
+      }
+    }
+  }
+}

@@ -95,6 +95,12 @@ class paper_threshold {
     }
     return prune_factor * visits > samples;
   }
+  /// The same test at a t_c fixed in advance, as one comparison: kept(T, samples, p) iff T > this,
+  /// since for integers p >= 1, p * T > s iff T > floor(s / p). For samples <= max_samples() =
+  /// cells * max_visits and p = 2 * cells the quotient is at most max_visits / 2: it fits.
+  static constexpr std::uint32_t kept_above(std::uint64_t samples, std::uint64_t prune_factor) noexcept {
+    return static_cast<std::uint32_t>(samples / prune_factor);
+  }
   constexpr bool exceeds(const typename traits::accumulator& sum, std::uint32_t visits, Value bound) const noexcept {
     return traits::exceeds(sum, visits, bound);
   }
@@ -218,6 +224,7 @@ class sequential_threshold {
   static constexpr bool kept(std::uint32_t visits, std::uint64_t /*samples*/, std::uint64_t /*prune*/) noexcept {
     return visits > 0;
   }
+  static constexpr std::uint32_t kept_above(std::uint64_t /*samples*/, std::uint64_t /*prune*/) noexcept { return 0; }
   bool exceeds(const typename traits::accumulator& sum, std::uint32_t visits, Value /*bound*/) const noexcept {
     const unsigned k = detail::highest_bit(visits);
     return k >= first_testable_ && traits::exceeds(sum, visits, thresholds_[k]);

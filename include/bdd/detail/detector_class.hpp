@@ -180,7 +180,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
       // no accumulation path to shorten; ARMv6-M, BDD_FOLD_CAP_INTO_T_C).
       if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) return reject_full_cell();
       if (bank_.clock.count_sample()) {
-        if (BDD_UNLIKELY(bank_.clock.before_armed())) return add_and_end_warm_up(i, r, x_next);
+        if (BDD_UNLIKELY(bank_.clock.before_armed())) return end_warm_up(i, r, x_next);
         add_to_cell(bank_, i, r, x_next);
         return test_cell(bank_, i);
       }
@@ -296,14 +296,9 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
     }
     // Decided before the sum, which the cold path does itself: the armed path is the sum and its
     // test alone (x86-64: 2 instructions fewer than deciding after it).
-    if (BDD_UNLIKELY(bank_.clock.before_armed())) return add_and_end_warm_up(i, r, x_next);
+    if (BDD_UNLIKELY(bank_.clock.before_armed())) return end_warm_up(i, r, x_next);
     add_to_cell(bank_, i, r, x_next);
     return test_cell(bank_, i);
-  }
-  BDD_COLD status add_and_end_warm_up(std::size_t i, Value r, std::size_t x_next) noexcept {
-    const accumulator_type before = bank_.sums[i];
-    add_to_cell(bank_, i, r, x_next);
-    return end_warm_up(i, before);
   }
   // The epoch detector's second bank: a sample already validated, whose cell cannot be full there
   // (W <= max_visits / 2). Its latch tests from the first sample (no warm-up), so testing the
@@ -414,13 +409,16 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
 
   // ---- the warm-up's end (defined in detail/detector_warm_up_end.hpp) ---------------------------
   // A sample counted from scan_from to latch_from, or one while an alarm raised at latch_from has
-  // its record completed; its cell i is updated, `before` is its sum before. At most two cell
-  // evaluations or two comparisons with the record's leader a call; no loop.
-  BDD_COLD status end_warm_up(std::size_t i, accumulator_type before) noexcept;
+  // its record completed: it adds the sample to cell i itself (one call, not two, from the sample
+  // path). At most two cell evaluations or two comparisons with the record's leader a call; no loop.
+  BDD_COLD status end_warm_up(std::size_t i, Value r, std::size_t x_next) noexcept;
   bool completing() const noexcept;
   bool flagged(std::size_t i) const noexcept;
-  void set_flag(std::size_t i, bool breaching) noexcept;
-  void evaluate(std::size_t i) noexcept;
+  // Inlined into the warm-up's end: the two evaluations of its costliest calls are then straight
+  // code (out of line, their calls cost 10 to 20 instructions more on each core: docs/cost.md's
+  // per-call tables).
+  [[gnu::always_inline]] void set_flag(std::size_t i, bool breaching) noexcept;
+  [[gnu::always_inline]] void evaluate(std::size_t i) noexcept;
   static void nominate(candidate& leader, const candidate& c) noexcept;
   candidate cell_now(std::size_t i) const noexcept;
   void nominate_and_clear(std::size_t i) noexcept;
@@ -440,6 +438,9 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
 
   // Hot data first: on ARMv6-M a load reaches only 124 bytes past its base register without help.
   count_type visit_limit_ = 0;  // max_visits once configured, 0 before: one comparison refuses both
+  // The warm-up's end keeps a cell iff T > this: Threshold::kept at t_c = first_test_at() as one
+  // comparison (set with it by rebuild_warm_up_end; it fills the padding before the bank).
+  count_type warm_up_kept_above_ = 0;
   bank_type bank_{};
   detail::table<cells, entry_type, true> q_hat_{};  // (run-time shape: read-only, they may be the caller's)
   detail::table<States, entry_type, true> discounted_value_{};

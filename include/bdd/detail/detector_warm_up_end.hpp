@@ -80,7 +80,9 @@ inline void detector<States, Actions, Value, Threshold>::resume(bank_type& b, st
 // evaluations (this cell's and the cursor's), or two comparisons with the record's leader; no loop.
 // (Not `inline`: it is declared BDD_COLD, never inlined; a template's definition needs no `inline`.)
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-status detector<States, Actions, Value, Threshold>::end_warm_up(std::size_t i, accumulator_type before) noexcept {
+status detector<States, Actions, Value, Threshold>::end_warm_up(std::size_t i, Value r, std::size_t x_next) noexcept {
+  const accumulator_type before = bank_.sums[i];
+  add_to_cell(bank_, i, r, x_next);
   if (completing()) {
     // One comparison a call: the updated cell's, if it is still to be compared (its D and T at
     // latch_from are those before this update), else the cursor's, which then moves on. Each call
@@ -156,8 +158,7 @@ inline void detector<States, Actions, Value, Threshold>::set_flag(std::size_t i,
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
 inline void detector<States, Actions, Value, Threshold>::evaluate(std::size_t i) noexcept {
   const count_type n = bank_.visits[i];
-  set_flag(i, Threshold::kept(n, first_test_at(), prune_factor()) &&
-                  bank_.threshold.exceeds(deviation(bank_, i), n, bound_));
+  set_flag(i, n > warm_up_kept_above_ && bank_.threshold.exceeds(deviation(bank_, i), n, bound_));
 }
 
 // check()'s order: the larger |D/T| wins, and among equal means the lower index.
@@ -201,6 +202,7 @@ template <std::size_t States, std::size_t Actions, typename Value, typename Thre
 inline void detector<States, Actions, Value, Threshold>::rebuild_warm_up_end(std::uint64_t t_c) noexcept {
   clear_warm_up_end();
   const std::uint64_t at = first_test_at();
+  warm_up_kept_above_ = Threshold::kept_above(at, prune_factor());  // (one division: at configure, reset, restore)
   if (bank_.alarm.raised || t_c < scan_from(at) || t_c >= at) return;
   for (std::size_t i = 0; i < cell_count(); ++i) evaluate(i);
   end_.cursor = static_cast<std::uint32_t>(cell_count());
