@@ -171,7 +171,10 @@ TEST_CASE_TEMPLATE("C API: every family gives the C++ detector's statuses - alar
   bdd::sequential_options so;
   cpp c;
   const std::uint64_t samples = epoch ? 200 : 40;
+  CHECK(Api::configuration(d) == BDD_NOT_CONFIGURED);
+  CHECK(static_cast<int>(Api::configuration(d)) == static_cast<int>(c.configuration()));
   REQUIRE(Api::configure(d, &q3x2[0][0], 0.4, 0.2, samples, &o) == BDD_OK);
+  CHECK(Api::configuration(d) == BDD_OK);
   if constexpr (epoch) {
     REQUIRE(c.configure_from_double(q3x2, 0.4, 0.2, samples, so) == bdd::status::ok);
   } else if constexpr (cpp::threshold_type::prunes) {
@@ -291,7 +294,10 @@ TEST_CASE_TEMPLATE("C API: a buffer init has not accepted is refused by every fu
 // refused and writes nothing.
 TEST_CASE_TEMPLATE("C API: an init call in the order before 0.3.0 is refused", Api, bdd_q16_paper_api,
                    bdd_q16_epoch_api, bdd_f32_sequential_api, bdd_f64_paper_api) {
-  for (const auto& [states, actions] : {std::pair<std::size_t, std::size_t>{3, 2}, {11, 3}, {1, 1}, {256, 16}}) {
+  for (const std::pair<std::size_t, std::size_t>& shape :
+       {std::pair<std::size_t, std::size_t>{3, 2}, {11, 3}, {1, 1}, {256, 16}}) {
+    // (no structured binding: clang, in C++17, does not let CAPTURE's lambda name one)
+    const std::size_t states = shape.first, actions = shape.second;
     CAPTURE(states);
     CAPTURE(actions);
     buffer storage(Api::storage_bytes(states, actions));
