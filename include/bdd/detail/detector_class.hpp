@@ -439,7 +439,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   // Hot data first: on ARMv6-M a load reaches only 124 bytes past its base register without help.
   count_type visit_limit_ = 0;  // max_visits once configured, 0 before: one comparison refuses both
   // The warm-up's end keeps a cell iff T > this: Threshold::kept at t_c = first_test_at() as one
-  // comparison (set with it by rebuild_warm_up_end; it fills the padding before the bank).
+  // comparison (set with min_samples by finish_configuration; it fills the padding before the bank).
   count_type warm_up_kept_above_ = 0;
   bank_type bank_{};
   detail::table<cells, entry_type, true> q_hat_{};  // (run-time shape: read-only, they may be the caller's)

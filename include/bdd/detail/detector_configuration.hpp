@@ -304,6 +304,8 @@ inline void detector<States, Actions, Value, Threshold>::finish_configuration(Va
   bank_.threshold = threshold;
   bound_ = xi;
   min_samples_ = min_samples;
+  // It depends on min_samples and the shape alone: one division, here (reset and restore keep it).
+  warm_up_kept_above_ = Threshold::kept_above(first_test_at(), prune_factor());
   visit_limit_ = max_visits;
   reset();
 }

@@ -202,7 +202,6 @@ template <std::size_t States, std::size_t Actions, typename Value, typename Thre
 inline void detector<States, Actions, Value, Threshold>::rebuild_warm_up_end(std::uint64_t t_c) noexcept {
   clear_warm_up_end();
   const std::uint64_t at = first_test_at();
-  warm_up_kept_above_ = Threshold::kept_above(at, prune_factor());  // (one division: at configure, reset, restore)
   if (bank_.alarm.raised || t_c < scan_from(at) || t_c >= at) return;
   for (std::size_t i = 0; i < cell_count(); ++i) evaluate(i);
   end_.cursor = static_cast<std::uint32_t>(cell_count());

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <bdd/fixed.hpp>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 #include <string_view>
+
+#include "bdd/sim/text_fields.hpp"
 
 namespace bdd::sim {
 namespace {
@@ -72,32 +73,6 @@ std::string quoted(std::string_view s) {
   return out + (s.size() > 40 ? "...'" : "'");
 }
 
-bool parse_real(std::string_view s, double& v) {
-  if (s.empty()) return false;
-  // strtod reads a NUL-terminated string: a short field is copied to the stack, a long one (many
-  // leading zeros, say) to the heap, once.
-  char buffer[64];
-  std::string long_field;
-  const char* begin = buffer;
-  if (s.size() < sizeof buffer) {
-    s.copy(buffer, s.size());
-    buffer[s.size()] = '\0';
-  } else {
-    long_field.assign(s);
-    begin = long_field.c_str();
-  }
-  char* end = nullptr;
-  errno = 0;
-  v = std::strtod(begin, &end);
-  return end == begin + s.size();  // "nan", "inf" parse; overflow gives +-inf, which is a number here
-}
-bool parse_index(std::string_view s, std::size_t& v) {
-  if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string_view::npos) return false;
-  std::uint64_t n = 0;
-  for (const char c : s) n = n * 10 + static_cast<std::uint64_t>(c - '0');
-  v = static_cast<std::size_t>(n);
-  return true;
-}
 std::string where(const std::string& name, std::size_t line) { return name + ":" + std::to_string(line) + ": "; }
 bool skip(std::string_view line) {
   const auto first = line.find_first_not_of(blanks);
@@ -180,7 +155,7 @@ bool parse_q_table(const std::string& text, const std::string& name, q_table& ou
     }
     const bool numbers = for_each_field(line, columns, [&](std::size_t k, std::string_view cell) {
       double v;
-      if (!parse_real(cell, v)) {
+      if (!text_fields::parse_real(cell, v)) {
         error = where(name, number) + "column " + std::to_string(k + 1) + ": " + quoted(cell) + " is not a number";
         return false;
       }
@@ -253,16 +228,18 @@ bool parse_trajectory(const std::string& text, const std::string& name, std::siz
     std::size_t* indices[4] = {&t.x, &t.u, nullptr, &t.x_next};
     for (std::size_t k = 0; k < 4; ++k) {
       if (k == 2) {
-        if (!parse_real(cells[2], t.r)) {
+        if (!text_fields::parse_real(cells[2], t.r)) {
           error = where(name, number) + "r: " + quoted(cells[2]) + " is not a number";
           return false;
         }
         continue;
       }
-      if (!parse_index(cells[k], *indices[k])) {
+      std::uint64_t index = 0;
+      if (!text_fields::parse_count(cells[k], index)) {
         error = where(name, number) + names[k] + ": " + quoted(cells[k]) + " is not a non-negative integer";
         return false;
       }
+      *indices[k] = static_cast<std::size_t>(index);
     }
     if (t.x >= states || t.x_next >= states) {
       error = where(name, number) + (t.x >= states ? "x" : "x_next") + " = " +

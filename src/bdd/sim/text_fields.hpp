@@ -13,9 +13,10 @@
 
 namespace bdd::sim::text_fields {
 
-/// A finite number as strtod reads it, the whole of `text` (a view: strtod runs on a terminated copy,
-/// on the stack when short, so that a file reader parses its fields without an allocation).
-inline bool parse_number(std::string_view text, double& out) {
+/// A number as strtod reads it, the whole of `text`, "nan" and "inf" included, an overflow as +-inf
+/// (a view: strtod runs on a terminated copy, on the stack when short, so that a file reader parses
+/// its fields without an allocation).
+inline bool parse_real(std::string_view text, double& out) {
   if (text.empty()) return false;
   char buffer[64];
   std::string long_copy;
@@ -29,8 +30,10 @@ inline bool parse_number(std::string_view text, double& out) {
   }
   char* end = nullptr;
   out = std::strtod(start, &end);
-  return end == start + text.size() && std::isfinite(out);
+  return end == start + text.size();
 }
+/// A finite number, the whole of `text`.
+inline bool parse_number(std::string_view text, double& out) { return parse_real(text, out) && std::isfinite(out); }
 /// Digits only, at most 18 (no sign, no blank, no base prefix).
 inline bool parse_count(std::string_view text, std::uint64_t& out) {
   if (text.empty() || text.find_first_not_of("0123456789") != std::string_view::npos || text.size() > 18) return false;
