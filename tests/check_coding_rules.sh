@@ -14,7 +14,7 @@ rules=(
   '(^|[^_[:alnum:]])(throw|try|catch)([^_[:alnum:]]|$)@exceptions@'
   '(^|[^_[:alnum:]])(dynamic_cast|typeid)([^_[:alnum:]]|$)@RTTI@'
   '(^|[^_[:alnum:]])virtual([^_[:alnum:]]|$)@virtual functions@'
-  '(^|[^_[:alnum:]])reinterpret_cast([^_[:alnum:]]|$)@reinterpret_cast@extents.hpp c_handle.hpp'
+  '(^|[^_[:alnum:]])reinterpret_cast([^_[:alnum:]]|$)@reinterpret_cast@extents.hpp c_handle.hpp epoch_detector.hpp'
   '(^|[^_[:alnum:]])const_cast([^_[:alnum:]]|$)@const_cast@'
   '(^|[^_[:alnum:]])union([^_[:alnum:]]|$)@a union@'
   '(^|[^_[:alnum:]])(__asm__|asm)([^_[:alnum:]]|$)@inline assembly@config.hpp'

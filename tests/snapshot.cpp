@@ -46,9 +46,11 @@ snapshot_status restore_resealed(Monitor& m, bytes b) {
   return s;
 }
 void put_u32(bytes& b, std::size_t at, std::uint32_t v) {
+  REQUIRE(at + 4 <= b.size());
   for (unsigned k = 0; k < 4; ++k) b[at + k] = static_cast<std::uint8_t>(v >> (8 * k));
 }
 void put_u64(bytes& b, std::size_t at, std::uint64_t v) {
+  REQUIRE(at + 8 <= b.size());
   for (unsigned k = 0; k < 8; ++k) b[at + k] = static_cast<std::uint8_t>(v >> (8 * k));
 }
 

@@ -103,10 +103,11 @@ class epoch_detector {
       b.clock.set(0, bank_type::never, bank_type::never, 0);
     }
     for (auto& w : window_of_) w = 0;
-    epoch_length_ = samples_ = windows_started_ = until_restart_ = 0;
+    epoch_length_ = windows_started_ = 0;
+    until_restart_ = 0;
     clear_per_sample_ = steps_per_sample_ = cleared_ = 0;
     preparing_ = false;
-    for (auto& slot : slot_) slot = 0;
+    for (auto& at : bank_at_) at = 0;
     next_bank_ = 0;
     alarm_ = {};
     job_ = {};
@@ -160,24 +161,25 @@ class epoch_detector {
     if (BDD_UNLIKELY(u >= action_count())) return primary_.reject(status::bad_action);
     if (BDD_UNLIKELY(x_next >= state_count())) return primary_.reject(status::bad_next_state);
     if (BDD_UNLIKELY(!traits::accepts(r))) return primary_.reject(traits::classify_rejected(r));
-    if (BDD_UNLIKELY(epoch_length_ == 0)) return primary_.reject(status::not_configured);
+    // The countdown to the next restart is 1..W once configured and 0 before: one 32-bit test.
+    const std::uint32_t left = until_restart_;
+    if (BDD_UNLIKELY(left == 0)) return primary_.reject(status::not_configured);
+    // Counted first, so that an alarm raised by this sample records it (samples() reads the countdown).
+    until_restart_ = left - 1;
     // A bank holds at most 2W <= max_visits samples (W <= max_visits / 2): no counter can be full.
     const std::size_t i = x * action_count() + u;
-    // Both banks found once: the stores below may alias slot_ (a char) as far as the compiler knows.
-    bank_type& first = bank(0);
-    bank_type& second = bank(1);
-    primary_.add_and_count(first, i, r, x_next);
-    primary_.add_and_count(second, i, r, x_next);
-    ++samples_;
-    // Until the first alarm this runs every sample: one test of both banks' flags, and the raising
-    // only when one has just been raised (by both at once: bank 1's record, the later test).
-    if (BDD_UNLIKELY(first.alarm.raised || second.alarm.raised) && !alarm_.raised) raise(second.alarm.raised ? 1u : 0u);
+    // Bank 1 first: where both banks cross on one sample the epoch records bank 1's crossing (the
+    // later window's), and bank 0's raising then finds the epoch's alarm raised. No test of the
+    // banks' flags on the way: a bank raises the epoch's alarm itself, in its cold path.
+    const auto term = primary_.term(i, r, x_next);  // formed once for both
+    feed(1, i, term);
+    feed(0, i, term);
     if (BDD_UNLIKELY(preparing_)) prepare_spare();
     // bank 1 restarts first at W, then every 2W; bank 0 at 2W, 4W, ... (a countdown: no division)
-    if (BDD_UNLIKELY(--until_restart_ == 0)) {
+    if (BDD_UNLIKELY(left == 1)) {
       start_window(next_bank_);
       next_bank_ ^= 1u;
-      until_restart_ = epoch_length_;
+      until_restart_ = static_cast<std::uint32_t>(epoch_length_);
     }
     return status::ok;
   }
@@ -190,7 +192,7 @@ class epoch_detector {
     if (configured()) begin_stream(epoch_length_);
   }
 
-  bool configured() const noexcept { return epoch_length_ != 0; }
+  bool configured() const noexcept { return until_restart_ != 0; }
   /// ok once configured; before, not_configured, or why the last configure was refused (as
   /// detector::configuration(); a refusal keeps an earlier configuration, and ok with it).
   status configuration() const noexcept {
@@ -214,7 +216,11 @@ class epoch_detector {
   }
   std::uint64_t bank_samples(unsigned b) const noexcept { return bank(b).samples(); }
   const sequential_threshold<Value>& bank_threshold(unsigned b) const noexcept { return bank(b).threshold; }
-  std::uint64_t samples() const noexcept { return samples_; }
+  /// The samples accepted since configuration (or reset): the windows opened so far and the
+  /// countdown to the next give it (W samples between restarts), so update() counts it once.
+  std::uint64_t samples() const noexcept {
+    return configured() ? (windows_started_ - 2) * epoch_length_ + (epoch_length_ - until_restart_) : 0;
+  }
   std::uint64_t epoch_length() const noexcept { return epoch_length_; }
   std::uint64_t windows_started() const noexcept { return windows_started_; }
   std::uint32_t rejections(status reason) const noexcept { return primary_.rejections(reason); }
@@ -260,9 +266,8 @@ class epoch_detector {
       b.threshold = primary_.bank_.threshold;
       primary_.restart(b);
     }
-    for (unsigned b = 0; b < 3; ++b) slot_[b] = static_cast<unsigned char>(b);
+    for (unsigned b = 0; b < 3; ++b) bank_at_[b] = distance_to(physical(b));
     epoch_length_ = epoch_length;
-    samples_ = 0;
     windows_started_ = 0;
     alarm_ = {};
     // What a sample does for the next window: all of it within the W samples before it opens.
@@ -277,26 +282,34 @@ class epoch_detector {
     }
     prepare_spare_from_scratch();
     next_bank_ = 1;
-    until_restart_ = epoch_length;
+    until_restart_ = static_cast<std::uint32_t>(epoch_length);  // W <= max_visits / 2 < 2^32
   }
 
   // Bank b: 0 and 1 are the two windows' banks, 2 the next window's, being prepared. Three banks in
-  // fixed places (the primary detector's and two more); slot_ says which serves which role.
-  // (Both operands of ?: are lvalues of bank_type: the result is one of them, not a temporary, as
-  // cppcheck's returnTempReference supposes.)
-  // cppcheck-suppress returnTempReference
-  const bank_type& physical(unsigned p) const noexcept { return p == 0 ? primary_.bank_ : spare_[p - 1]; }
+  // fixed places (the primary detector's and two more), which rotate through the roles: a role's
+  // bank is held as its distance in bytes from the primary's, so that finding it is one load and an
+  // add on the sample path, and the object stays copyable (no pointer into itself). Zero, the
+  // primary's bank, until configured. (Both operands of ?: are lvalues of bank_type: the result is
+  // one of them, not a temporary, as cppcheck's returnTempReference supposes.)
   // cppcheck-suppress returnTempReference
   bank_type& physical(unsigned p) noexcept { return p == 0 ? primary_.bank_ : spare_[p - 1]; }
-  const bank_type& bank(unsigned b) const noexcept { return physical(slot_[b]); }
-  bank_type& bank(unsigned b) noexcept { return physical(slot_[b]); }
+  std::uint32_t distance_to(const bank_type& b) const noexcept {
+    return static_cast<std::uint32_t>(reinterpret_cast<const unsigned char*>(&b) -
+                                      reinterpret_cast<const unsigned char*>(&primary_.bank_));
+  }
+  const bank_type& bank(unsigned b) const noexcept {
+    return *reinterpret_cast<const bank_type*>(reinterpret_cast<const unsigned char*>(&primary_.bank_) + bank_at_[b]);
+  }
+  bank_type& bank(unsigned b) noexcept {
+    return *reinterpret_cast<bank_type*>(reinterpret_cast<unsigned char*>(&primary_.bank_) + bank_at_[b]);
+  }
   unsigned older() const noexcept { return bank(0).samples() >= bank(1).samples() ? 0u : 1u; }
 
   // Bank b's window ends: the prepared bank, its cells clear and its table built, takes its place.
   void start_window(unsigned b) noexcept {
-    const unsigned char retired = slot_[b];
-    slot_[b] = slot_[2];
-    slot_[2] = retired;
+    const std::uint32_t retired = bank_at_[b];
+    bank_at_[b] = bank_at_[2];
+    bank_at_[2] = retired;
     ++windows_started_;
     window_of_[b] = windows_started_;
     bank(b).alarm = {};
@@ -338,11 +351,24 @@ class epoch_detector {
   static constexpr unsigned top_bucket(std::uint64_t epoch_length) noexcept {
     return detail::highest_bit(static_cast<std::uint32_t>(2 * epoch_length));
   }
+  // One bank's share of a sample: the sum, and its latch's test of the updated cell (sequential
+  // mode: every sample of a bank whose alarm has not been raised). Inlined into update() on every
+  // core (GCC leaves it out of line on ARMv6-M, where the two calls cost 20 instructions more).
+  [[gnu::always_inline]] void feed(unsigned b, std::size_t i, const typename detector_type::term_type& term) noexcept {
+    bank_type& target = bank(b);
+    primary_.add_term_to_cell(target, i, term);
+    if (target.clock.count_sample() && primary_.crosses(target, i)) raise_in(b, target, i);
+  }
+  // A bank's latch raised, and the epoch's with it unless an earlier crossing raised that.
+  BDD_COLD void raise_in(unsigned b, bank_type& target, std::size_t i) noexcept {
+    (void)primary_.raise_alarm(target, i);
+    if (!alarm_.raised) raise(b);
+  }
   // The epoch's record from the bank's, its mean and cell left to alarm() as the bank left them.
   BDD_COLD void raise(unsigned b) noexcept {
     const auto& a = bank(b).alarm;
     alarm_.raised = true;
-    alarm_.sample = samples_;
+    alarm_.sample = samples();
     alarm_.window = window_of_[b];
     alarm_.bank = b;
     alarm_.sign = a.sign;
@@ -355,11 +381,13 @@ class epoch_detector {
   std::uint64_t window_of_[2]{};
   // All zero until configured (a static epoch detector lands in .bss); update() refuses every
   // sample before that, so the countdown is never taken.
-  std::uint64_t epoch_length_ = 0, samples_ = 0, windows_started_ = 0, until_restart_ = 0;
+  std::uint64_t epoch_length_ = 0, windows_started_ = 0;
   std::size_t clear_per_sample_ = 0, steps_per_sample_ = 0;
   std::size_t cleared_ = 0;  // the next window's bank's cells below this are clear
-  unsigned char slot_[3]{};
-  bool preparing_ = false;  // the next window's bank is not ready yet (prepare_spare has work)
+  // Samples to the next restart: W down to 1, 0 until configured (the configured test itself).
+  std::uint32_t until_restart_ = 0;
+  std::uint32_t bank_at_[3]{};  // each role's bank: its distance in bytes from the primary's
+  bool preparing_ = false;      // the next window's bank is not ready yet (prepare_spare has work)
   unsigned next_bank_ = 0;
   detail::latched_alarm<epoch_alarm_record<Value>, typename detector_type::accumulator_type> alarm_{};
   table_job job_{};

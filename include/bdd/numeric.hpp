@@ -144,13 +144,19 @@ template <>
 struct numeric_traits<float> : detail::floating_traits_base<float> {
   using accumulator = detail::compensated_sum<float>;
 
-  /// Adds d = q - r - gv with Kahan compensation. q - r - gv itself rounds twice (relative u).
-  static constexpr void accumulate(accumulator& a, float q, float r, float gv) noexcept {
-    const float y = (q - r - gv) - a.compensation;
+  /// A sample's term, which add_term() adds to a cell: d = q - r - gv (it rounds twice, relative u).
+  /// The epoch detector forms it once for both its banks.
+  using term_type = float;
+  static constexpr float term(float q, float r, float gv) noexcept { return q - r - gv; }
+  /// Adds a term with Kahan compensation.
+  static constexpr void add_term(accumulator& a, float d) noexcept {
+    const float y = d - a.compensation;
     const float t = a.sum + y;
     a.compensation = (t - a.sum) - y;
     a.sum = t;
   }
+  /// Adds d = q - r - gv.
+  static constexpr void accumulate(accumulator& a, float q, float r, float gv) noexcept { add_term(a, term(q, r, gv)); }
   static constexpr float total(const accumulator& a) noexcept { return a.sum - a.compensation; }
   static constexpr bool exceeds(const accumulator& a, std::uint32_t count, float bound) noexcept {
     return detail::abs(total(a)) > bound * static_cast<float>(count);
@@ -179,7 +185,13 @@ template <>
 struct numeric_traits<double> : detail::floating_traits_base<double> {
   using accumulator = double;
 
-  static constexpr void accumulate(accumulator& a, double q, double r, double gv) noexcept { a += q - r - gv; }
+  /// A sample's term d = q - r - gv, and its sum (as float's).
+  using term_type = double;
+  static constexpr double term(double q, double r, double gv) noexcept { return q - r - gv; }
+  static constexpr void add_term(accumulator& a, double d) noexcept { a += d; }
+  static constexpr void accumulate(accumulator& a, double q, double r, double gv) noexcept {
+    add_term(a, term(q, r, gv));
+  }
   static constexpr double total(const accumulator& a) noexcept { return a; }
   static constexpr bool exceeds(const accumulator& a, std::uint32_t count, double bound) noexcept {
     return detail::abs(a) > bound * static_cast<double>(count);
@@ -259,10 +271,20 @@ struct numeric_traits<fixed<F, Storage>> {
     if constexpr (stores_deviation) {
       a.add_within_budget(static_cast<std::int64_t>(q.raw()) - r.raw() - gv.raw());
     } else {
+      // Two sign-extending additions, not the 64-bit sum of r and gv added once: one instruction
+      // fewer on a Cortex-M4.
       a.add_within_budget(r.raw());
       a.add_within_budget(gv.raw());
     }
   }
+  /// A sample's term, what accumulate() adds, as one exact int64 (|term| < 3 * 2^31): formed once
+  /// where one sample goes to two cells (the epoch detector's banks), then added to each.
+  using term_type = std::int64_t;
+  static constexpr std::int64_t term(value_type q, value_type r, value_type gv) noexcept {
+    if constexpr (stores_deviation) return static_cast<std::int64_t>(q.raw()) - r.raw() - gv.raw();
+    return static_cast<std::int64_t>(r.raw()) + gv.raw();
+  }
+  static constexpr void add_term(accumulator& a, std::int64_t t) noexcept { a.add_within_budget(t); }
   /// D = T * Q-hat - R. No overflow: |R| <= 2*max*T and |T*Q-hat| <= max*T, and max_visits caps
   /// 3*max*T below 2^63 (the same budget as summing d directly). The map is its own inverse
   /// (R = T * Q-hat - D), which is how a test starts a cell at a given D.

@@ -281,6 +281,16 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
     traits::accumulate(b.sums[i], q_entry(i), r, discounted_entry(x_next));
     ++b.visits[i];
   }
+  // The same with the sample's term formed by the caller (traits::term), for a sample that goes to
+  // more than one bank (the epoch detector's).
+  using term_type = typename traits::term_type;
+  term_type term(std::size_t i, Value r, std::size_t x_next) const noexcept {
+    return traits::term(q_entry(i), r, discounted_entry(x_next));
+  }
+  void add_term_to_cell(bank_type& b, std::size_t i, const term_type& t) noexcept {
+    traits::add_term(b.sums[i], t);
+    ++b.visits[i];
+  }
   // A sample counted at or past the trigger (paper mode, the cap folded): its cell's cap, then the
   // rest. visit_limit_ is max_visits once configured and 0 before, so the one comparison refuses
   // both a full counter and an unconfigured detector (whose trigger is 1: every sample comes here).
@@ -299,13 +309,6 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
     if (BDD_UNLIKELY(bank_.clock.before_armed())) return end_warm_up(i, r, x_next);
     add_to_cell(bank_, i, r, x_next);
     return test_cell(bank_, i);
-  }
-  // The epoch detector's second bank: a sample already validated, whose cell cannot be full there
-  // (W <= max_visits / 2). Its latch tests from the first sample (no warm-up), so testing the
-  // updated cell is the whole test.
-  void add_and_count(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
-    add_to_cell(b, i, r, x_next);
-    if (b.clock.count_sample()) (void)test_cell(b, i);
   }
   // ---- the latch's schedule (defined in detail/detector_warm_up_end.hpp) -------------------------
   // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
@@ -381,8 +384,12 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   // The O(1) latch: only the cell just updated can have newly crossed the bound. Returns
   // status::ok from the end of every path, so that the cold alarm call is a tail call.
   status test_cell(bank_type& b, std::size_t i) noexcept {
-    if (kept(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_)) return raise_alarm(b, i);
+    if (crosses(b, i)) return raise_alarm(b, i);
     return status::ok;
+  }
+  // Whether cell i of bank b is kept and over its threshold (check()'s test of one cell).
+  bool crosses(const bank_type& b, std::size_t i) const noexcept {
+    return kept(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_);
   }
   BDD_COLD status raise_alarm(bank_type& b, std::size_t i) noexcept {
     b.alarm.raised = true;

@@ -21,7 +21,7 @@ namespace detail {
 struct epoch_snapshot : detector_snapshot {
   template <std::size_t S, std::size_t A, typename V>
   static std::uint32_t fingerprint(const epoch_detector<S, A, V>& e) noexcept {
-    if (e.epoch_length_ == 0) return 0;
+    if (!e.configured()) return 0;
     snapshot_writer w;
     put_configuration(w, e.primary_);
     w.u64(e.epoch_length_);
@@ -30,7 +30,7 @@ struct epoch_snapshot : detector_snapshot {
 
   template <std::size_t S, std::size_t A, typename V>
   static snapshot_status save(const epoch_detector<S, A, V>& e, std::uint8_t* buffer, std::size_t capacity) noexcept {
-    if (e.epoch_length_ == 0) return snapshot_status::not_configured;
+    if (!e.configured()) return snapshot_status::not_configured;
     if (buffer == nullptr || capacity < snapshot_bytes(e)) return snapshot_status::buffer_too_small;
     using codec = snapshot_codec<V>;
     snapshot_writer w{buffer};
@@ -38,7 +38,7 @@ struct epoch_snapshot : detector_snapshot {
     put_bank(w, e.primary_, e.bank(0));
     put_bank(w, e.primary_, e.bank(1));
     put_counters(w, e.primary_);
-    w.u64(e.samples_);
+    w.u64(e.samples());
     const epoch_alarm_record<V> a = e.alarm();
     w.u8(a.raised ? 1 : 0);
     w.u64(a.sample);
@@ -113,7 +113,7 @@ struct epoch_snapshot : detector_snapshot {
   static snapshot_status restore(epoch_detector<S, A, V>& e, const std::uint8_t* data, std::size_t size) noexcept {
     using codec = snapshot_codec<V>;
     using traits = numeric_traits<V>;
-    const bool configured = e.epoch_length_ != 0;
+    const bool configured = e.configured();
     if (const snapshot_status s = check_identity(e, data, size, configured ? fingerprint(e) : 0, configured);
         s != snapshot_status::ok) {
       return s;
@@ -182,12 +182,11 @@ struct epoch_snapshot : detector_snapshot {
       }
       if (!fine) return snapshot_status::bad_contents;
       if (commit) {
-        e.samples_ = samples;
         e.alarm_ = {};
         static_cast<epoch_alarm_record<V>&>(e.alarm_) = a;  // complete: no crossing left to name
         e.windows_started_ = 2 + p.restarts;
         e.next_bank_ = static_cast<unsigned>((1 + p.restarts) % 2);
-        e.until_restart_ = w - samples % w;
+        e.until_restart_ = static_cast<std::uint32_t>(w - samples % w);  // W <= max_visits / 2
         for (unsigned b = 0; b < 2; ++b) e.window_of_[b] = p.window_of[b];
         e.prepare_spare_from_scratch();
       }
