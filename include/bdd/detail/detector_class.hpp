@@ -384,10 +384,11 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   // The O(1) latch: only the cell just updated can have newly crossed the bound. Returns
   // status::ok from the end of every path, so that the cold alarm call is a tail call.
   status test_cell(bank_type& b, std::size_t i) noexcept {
-    if (crosses(b, i)) return raise_alarm(b, i);
+    if (kept(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_)) return raise_alarm(b, i);
     return status::ok;
   }
-  // Whether cell i of bank b is kept and over its threshold (check()'s test of one cell).
+  // The same test for the epoch detector's banks, which raise the epoch's alarm too. (test_cell does
+  // not call it: written as a bool there, GCC adds an instruction to the armed path on the M4F.)
   bool crosses(const bank_type& b, std::size_t i) const noexcept {
     return kept(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_);
   }
