@@ -102,77 +102,41 @@ int cmd_cartpole(int argc, char** argv) {
 
   std::ostringstream csv;
   csv << "t_a,t_b,trials,p_detect,p_false_alarm,mean_balance_steps,monitors_uncalibrated,drift_rms\n";
-  heatmap_chart det, fa;
-  det.title = "P(detect), cart-pole, tile-coded Q-learning, deviation detector (sequential)";
-  fa.title = "P(false alarm), the same monitors on the clean plant";
-  for (auto* c : {&det, &fa}) {
-    c->x_label = "t_b (adversary's transitions)";
-    c->y_label = "t_a (agent's training episodes)";
-    c->colorbar_label = c == &det ? "P(detect)" : "P(false alarm)";
-    for (auto tb : tb_list) c->x_values.push_back(static_cast<double>(tb));
-    for (auto ta : ta_list) c->y_values.push_back(static_cast<double>(ta));
-    c->values.assign(na, std::vector<double>(nb, 0.0));
-  }
-  std::vector<double> drift_by_tb(nb, std::nan(""));
+  std::vector<double> p_fa(na), balance(na), uncalibrated(na);
   for (std::size_t i = 0; i < na; ++i) {
-    double false_alarms = 0, balance = 0, uncalibrated = 0;
+    double false_alarms = 0;
     for (std::uint64_t t = 0; t < trials; ++t) {
       const cartpole_agent& r = agents[i * trials + t];
       false_alarms += r.false_alarm ? 1 : 0;
-      balance += r.balance / static_cast<double>(trials);
-      uncalibrated += r.setup.valid ? 0 : 1;
+      balance[i] += r.balance / static_cast<double>(trials);
+      uncalibrated[i] += r.setup.valid ? 0 : 1;
     }
-    const double p_fa = false_alarms / static_cast<double>(trials);
-    double previous = 1.0;
-    for (std::size_t j = 0; j < nb; ++j) {
-      double hits = 0, sq = 0, nd = 0;
-      for (std::uint64_t t = 0; t < trials; ++t) {
-        const std::size_t k = (i * nb + j) * trials + t;
-        hits += detected[k];
-        if (std::isfinite(drift[k])) {
-          sq += drift[k] * drift[k];
-          nd += 1;
-        }
-      }
-      const double p_det = hits / static_cast<double>(trials), rms = nd > 0 ? std::sqrt(sq / nd) : std::nan("");
-      det.values[i][j] = p_det;
-      fa.values[i][j] = p_fa;
-      if (i + 1 == na) drift_by_tb[j] = rms;
-      if (j > 0 && previous >= 0.5 && p_det < 0.5) {
-        const double f = (previous - 0.5) / (previous - p_det);
-        det.overlay_x.push_back(det.x_values[j - 1] + f * (det.x_values[j] - det.x_values[j - 1]));
-        det.overlay_y.push_back(det.y_values[i]);
-      }
-      previous = p_det;
-      csv << ta_list[i] << ',' << tb_list[j] << ',' << trials << ',' << num(p_det) << ',' << num(p_fa) << ','
-          << num(balance) << ',' << uncalibrated << ',' << num(rms) << '\n';
-    }
+    p_fa[i] = false_alarms / static_cast<double>(trials);
   }
-  det.marker_x = det.overlay_x;
-  det.marker_y = det.overlay_y;
-  det.overlay_label = "P(detect) = 0.5";
+  const detection_grid grid = summarize_detection_grid(
+      ta_list, tb_list, trials, detected, drift, p_fa,
+      "P(detect), cart-pole, tile-coded Q-learning, deviation detector (sequential)", "t_a (agent's training episodes)",
+      [&](std::size_t i, std::size_t j, double p_det, double rms) {
+        csv << ta_list[i] << ',' << tb_list[j] << ',' << trials << ',' << num(p_det) << ',' << num(p_fa[i]) << ','
+            << num(balance[i]) << ',' << uncalibrated[i] << ',' << num(rms) << '\n';
+      });
   std::vector<double> tbs;
   for (auto tb : tb_list) tbs.push_back(static_cast<double>(tb));
-  const double slope = log_log_slope(tbs, drift_by_tb);
+  const double slope = log_log_slope(tbs, grid.drift_by_tb);
   csv << "# drift_rms against t_b at t_a = " << ta_list.back() << " episodes: log-log slope " << num(slope) << "\n";
   write_or_throw(out_path(a, "cartpole.csv"), csv.str());
-  write_or_throw(out_path(a, "cartpole_detect.svg"), render_svg(det));
-  write_or_throw(out_path(a, "cartpole_false_alarm.svg"), render_svg(fa));
-  line_chart dc;
-  dc.title = "the adversary's drift against t_b (t_a = " + std::to_string(ta_list.back()) + " episodes)";
-  dc.x_label = "t_b (log)";
-  dc.y_label = "RMS gamma (V(model's s') - E_plant V(s')) (log)";
-  dc.log_x = dc.log_y = true;
-  std::vector<double> reference;
-  for (double tb : tbs) reference.push_back(drift_by_tb.front() * std::sqrt(tbs.front() / tb));
-  dc.lines = {{"drift (slope " + num(slope, "%.2f") + ")", tbs, drift_by_tb, "#1f77b4", false, true},
-              {"1/sqrt(t_b)", tbs, reference, "#777", true}};
-  write_or_throw(out_path(a, "cartpole_drift.svg"), render_svg(dc));
+  write_or_throw(out_path(a, "cartpole_detect.svg"), render_svg(grid.detect));
+  write_or_throw(out_path(a, "cartpole_false_alarm.svg"), render_svg(grid.false_alarm));
+  write_or_throw(out_path(a, "cartpole_drift.svg"),
+                 render_svg(drift_chart(
+                     "the adversary's drift against t_b (t_a = " + std::to_string(ta_list.back()) + " episodes)",
+                     "RMS gamma (V(model's s') - E_plant V(s')) (log)", tbs, grid.drift_by_tb,
+                     "drift (slope " + num(slope, "%.2f") + ")")));
   std::printf("cartpole: drift against t_b, log-log slope %.3f (1/sqrt(t_b): -0.5)\n", slope);
   for (std::size_t i = 0; i < na; ++i) {
     std::printf("t_a = %zu episodes: P(false alarm) %.3f, P(detect) at t_b = %zu: %.3f, at t_b = %zu: %.3f\n",
-                ta_list[i], fa.values[i][0], tb_list.front(), det.values[i].front(), tb_list.back(),
-                det.values[i].back());
+                ta_list[i], p_fa[i], tb_list.front(), grid.detect.values[i].front(), tb_list.back(),
+                grid.detect.values[i].back());
   }
   return 0;
 }

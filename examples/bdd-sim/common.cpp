@@ -173,6 +173,87 @@ experiment_config read_config(const args& a) {
   return c;
 }
 
+lqr_command_options read_lqr_command_options(const args& a, std::uint64_t detect_steps_default,
+                                             std::uint64_t detect_steps_least) {
+  lqr_command_options c;
+  bdd::sim::lqr_run_options& o = c.run;
+  o.detect_steps = a.count("detect-steps", detect_steps_default, detect_steps_least, 10000000);
+  o.calibration_steps = a.count("calibration-steps", 20000, 100, 10000000);
+  o.bins = a.count("bins", 8, 1, 1024);
+  if (o.calibration_steps < 2 * o.bins) throw usage_error{"--calibration-steps: at least 2 per bin (--bins)"};
+  c.exploration = a.real("exploration", 0.5, 0.0, 1e6);
+  o.deployment_exploration = a.real("deployment-exploration", 0.1, 0.0, 1e6);
+  c.iterations = static_cast<unsigned>(a.count("iterations", 20, 1, 1000));
+  o.alpha = a.real("alpha", 0.05, 1e-12, 0.999999);
+  o.calibration_alpha = a.real("calibration-alpha", 0.05, 1e-12, 0.999999);
+  o.sigma_factor = a.real("sigma-factor", 1.0, 1e-6, 1e6);
+  return c;
+}
+
+detection_grid summarize_detection_grid(const std::vector<std::size_t>& ta_list,
+                                        const std::vector<std::size_t>& tb_list, std::uint64_t trials,
+                                        const std::vector<unsigned char>& detected, const std::vector<double>& drift,
+                                        const std::vector<double>& p_false_alarm, const std::string& detect_title,
+                                        const std::string& ta_label,
+                                        const std::function<void(std::size_t, std::size_t, double, double)>& point) {
+  const std::size_t na = ta_list.size(), nb = tb_list.size();
+  detection_grid g;
+  g.detect.title = detect_title;
+  g.false_alarm.title = "P(false alarm), the same monitors on the clean plant";
+  for (auto* c : {&g.detect, &g.false_alarm}) {
+    c->x_label = "t_b (adversary's transitions)";
+    c->y_label = ta_label;
+    c->colorbar_label = c == &g.detect ? "P(detect)" : "P(false alarm)";
+    for (auto tb : tb_list) c->x_values.push_back(static_cast<double>(tb));
+    for (auto ta : ta_list) c->y_values.push_back(static_cast<double>(ta));
+    c->values.assign(na, std::vector<double>(nb, 0.0));
+  }
+  g.drift_by_tb.assign(nb, std::nan(""));
+  for (std::size_t i = 0; i < na; ++i) {
+    double previous = 1.0;
+    for (std::size_t j = 0; j < nb; ++j) {
+      double hits = 0, sq = 0, nd = 0;
+      for (std::uint64_t t = 0; t < trials; ++t) {
+        const std::size_t k = (i * nb + j) * trials + t;
+        hits += detected[k];
+        if (std::isfinite(drift[k])) {
+          sq += drift[k] * drift[k];
+          nd += 1;
+        }
+      }
+      const double p_det = hits / static_cast<double>(trials), rms = nd > 0 ? std::sqrt(sq / nd) : std::nan("");
+      g.detect.values[i][j] = p_det;
+      g.false_alarm.values[i][j] = p_false_alarm[i];
+      if (i + 1 == na) g.drift_by_tb[j] = rms;  // at the best-trained agents
+      // the P(detect) = 0.5 crossing along the row, interpolated between the grid's t_b
+      if (j > 0 && previous >= 0.5 && p_det < 0.5) {
+        const double f = (previous - 0.5) / (previous - p_det);
+        g.detect.overlay_x.push_back(g.detect.x_values[j - 1] + f * (g.detect.x_values[j] - g.detect.x_values[j - 1]));
+        g.detect.overlay_y.push_back(g.detect.y_values[i]);
+      }
+      previous = p_det;
+      point(i, j, p_det, rms);
+    }
+  }
+  g.detect.marker_x = g.detect.overlay_x;
+  g.detect.marker_y = g.detect.overlay_y;
+  g.detect.overlay_label = "P(detect) = 0.5";
+  return g;
+}
+
+bdd::sim::line_chart drift_chart(const std::string& title, const std::string& y_label, const std::vector<double>& tbs,
+                                 const std::vector<double>& drift_by_tb, const std::string& drift_label) {
+  bdd::sim::line_chart dc;
+  dc.title = title;
+  dc.x_label = "t_b (log)";
+  dc.y_label = y_label;
+  dc.log_x = dc.log_y = true;
+  std::vector<double> reference;
+  for (double tb : tbs) reference.push_back(drift_by_tb.front() * std::sqrt(tbs.front() / tb));
+  dc.lines = {{drift_label, tbs, drift_by_tb, "#1f77b4", false, true}, {"1/sqrt(t_b)", tbs, reference, "#777", true}};
+  return dc;
+}
+
 double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
   double mx = 0, my = 0, n = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {

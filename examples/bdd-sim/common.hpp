@@ -5,7 +5,11 @@
 #define BDD_SIM_COMMON_HPP
 
 #include <bdd/sim/experiment.hpp>
+#include <bdd/sim/lqr.hpp>
+#include <bdd/sim/plot.hpp>
 #include <bdd/sim/roc.hpp>
+#include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -57,6 +61,36 @@ void discard_outputs();
 /// The least-squares slope of log y against log x over the points where both are positive (NaN
 /// with fewer than two): a rate such as 1/sqrt(t_b)'s -0.5.
 double log_log_slope(const std::vector<double>& x, const std::vector<double>& y);
+/// The options of the subcommands that train and monitor a model-free LQR agent (lqr, plant-drift),
+/// read in one order: --detect-steps (default and least as given), --calibration-steps, --bins (at
+/// least 2 calibration steps a bin), --exploration, --deployment-exploration, --iterations, --alpha,
+/// --calibration-alpha, --sigma-factor.
+struct lqr_command_options {
+  bdd::sim::lqr_run_options run;
+  double exploration = 0.5;  ///< the training's exploration noise
+  unsigned iterations = 20;  ///< policy iterations
+};
+lqr_command_options read_lqr_command_options(const args& a, std::uint64_t detect_steps_default,
+                                             std::uint64_t detect_steps_least);
+/// The two heatmaps of a detection grid beyond tables (t_b across, t_a down; lqr, cartpole), and
+/// the drift the adversary's model leaves, against t_b, at the grid's last t_a.
+struct detection_grid {
+  bdd::sim::heatmap_chart detect, false_alarm;  ///< detect carries the P(detect) = 0.5 crossings
+  std::vector<double> drift_by_tb;              ///< the RMS drift a t_b; NaN where no trial measured one
+};
+/// From one flag and one drift a trial (index (i * tb_list.size() + j) * trials + t; drift NaN where
+/// not measured) and P(false alarm) a t_a row: P(detect) a point, with each row's crossings of
+/// P(detect) = 0.5 interpolated between the grid's t_b. point(i, j, p_detect, rms_drift) is called
+/// for every point, row by row (the caller's table).
+detection_grid summarize_detection_grid(const std::vector<std::size_t>& ta_list,
+                                        const std::vector<std::size_t>& tb_list, std::uint64_t trials,
+                                        const std::vector<unsigned char>& detected, const std::vector<double>& drift,
+                                        const std::vector<double>& p_false_alarm, const std::string& detect_title,
+                                        const std::string& ta_label,
+                                        const std::function<void(std::size_t, std::size_t, double, double)>& point);
+/// The drift against t_b on log axes, with the line 1/sqrt(t_b) through its first point.
+bdd::sim::line_chart drift_chart(const std::string& title, const std::string& y_label, const std::vector<double>& tbs,
+                                 const std::vector<double>& drift_by_tb, const std::string& drift_label);
 /// A number in printf format f.
 std::string num(double v, const char* f = "%.6g");
 /// The refusal of an MDP whose value iteration did not converge (gamma too close to 1).

@@ -63,17 +63,10 @@ int cmd_lqr(int argc, char** argv) {
     throw usage_error{"--train-list, --adversary-list: at most 1000000 transitions"};
   }
   const std::uint64_t trials = a.count("trials", 100, 1, 100000);
-  lqr_run_options o;
-  o.detect_steps = a.count("detect-steps", 5000, 1, 10000000);
-  o.calibration_steps = a.count("calibration-steps", 20000, 100, 10000000);
-  o.bins = a.count("bins", 8, 1, 1024);
-  if (o.calibration_steps < 2 * o.bins) throw usage_error{"--calibration-steps: at least 2 per bin (--bins)"};
-  const double exploration = a.real("exploration", 0.5, 0.0, 1e6);
-  o.deployment_exploration = a.real("deployment-exploration", 0.1, 0.0, 1e6);
-  const unsigned iterations = static_cast<unsigned>(a.count("iterations", 20, 1, 1000));
-  o.alpha = a.real("alpha", 0.05, 1e-12, 0.999999);
-  o.calibration_alpha = a.real("calibration-alpha", 0.05, 1e-12, 0.999999);
-  o.sigma_factor = a.real("sigma-factor", 1.0, 1e-6, 1e6);
+  const lqr_command_options lqr_options = read_lqr_command_options(a, 5000, 1);
+  const lqr_run_options& o = lqr_options.run;
+  const double exploration = lqr_options.exploration;
+  const unsigned iterations = lqr_options.iterations;
   const std::uint64_t seed = a.count("seed", 1);
   const unsigned threads = static_cast<unsigned>(a.count("threads", 0, 0, 1024));
 
@@ -120,58 +113,24 @@ int cmd_lqr(int argc, char** argv) {
   // The table: a row per (t_a, t_b).
   std::ostringstream csv;
   csv << "t_a,t_b,trials,p_detect,p_false_alarm,agents_unstable,monitors_uncalibrated,drift_rms\n";
-  heatmap_chart det, fa;
-  det.title = "P(detect), model-free LQR, deviation detector (sequential)";
-  fa.title = "P(false alarm), the same monitors on the clean plant";
-  for (auto* c : {&det, &fa}) {
-    c->x_label = "t_b (adversary's transitions)";
-    c->y_label = "t_a (agent's training transitions)";
-    c->colorbar_label = c == &det ? "P(detect)" : "P(false alarm)";
-    for (auto tb : tb_list) c->x_values.push_back(static_cast<double>(tb));
-    for (auto ta : ta_list) c->y_values.push_back(static_cast<double>(ta));
-    c->values.assign(na, std::vector<double>(nb, 0.0));
-  }
-  std::vector<double> drift_by_tb(nb, 0.0);
+  std::vector<double> p_fa(na), unstable(na), uncalibrated(na);
   for (std::size_t i = 0; i < na; ++i) {
-    double false_alarms = 0, unstable = 0, uncalibrated = 0;
+    double false_alarms = 0;
     for (std::uint64_t t = 0; t < trials; ++t) {
       const agent_result& r = agents[i * trials + t];
       false_alarms += r.false_alarm ? 1 : 0;
-      unstable += r.stable ? 0 : 1;
-      uncalibrated += r.setup.valid ? 0 : 1;
+      unstable[i] += r.stable ? 0 : 1;
+      uncalibrated[i] += r.setup.valid ? 0 : 1;
     }
-    const double p_fa = false_alarms / static_cast<double>(trials);
-    double previous = 1.0;
-    for (std::size_t j = 0; j < nb; ++j) {
-      double hits = 0, sq = 0, nd = 0;
-      for (std::uint64_t t = 0; t < trials; ++t) {
-        const std::size_t k = (i * nb + j) * trials + t;
-        hits += detected[k];
-        if (std::isfinite(drift[k])) {
-          sq += drift[k] * drift[k];
-          nd += 1;
-        }
-      }
-      const double p_det = hits / static_cast<double>(trials), rms = nd > 0 ? std::sqrt(sq / nd) : std::nan("");
-      det.values[i][j] = p_det;
-      fa.values[i][j] = p_fa;
-      if (i + 1 == na && nd > 0) {  // the drift against t_b at the best-trained agents
-        drift_by_tb[j] = rms;
-      }
-      // the P(detect) = 0.5 crossing along the row, interpolated between the grid's t_b
-      if (j > 0 && previous >= 0.5 && p_det < 0.5) {
-        const double f = (previous - 0.5) / (previous - p_det);
-        det.overlay_x.push_back(det.x_values[j - 1] + f * (det.x_values[j] - det.x_values[j - 1]));
-        det.overlay_y.push_back(det.y_values[i]);
-      }
-      previous = p_det;
-      csv << ta_list[i] << ',' << tb_list[j] << ',' << trials << ',' << num(p_det) << ',' << num(p_fa) << ','
-          << unstable << ',' << uncalibrated << ',' << num(rms) << '\n';
-    }
+    p_fa[i] = false_alarms / static_cast<double>(trials);
   }
-  det.marker_x = det.overlay_x;
-  det.marker_y = det.overlay_y;
-  det.overlay_label = "P(detect) = 0.5";
+  const detection_grid grid = summarize_detection_grid(
+      ta_list, tb_list, trials, detected, drift, p_fa, "P(detect), model-free LQR, deviation detector (sequential)",
+      "t_a (agent's training transitions)", [&](std::size_t i, std::size_t j, double p_det, double rms) {
+        csv << ta_list[i] << ',' << tb_list[j] << ',' << trials << ',' << num(p_det) << ',' << num(p_fa[i]) << ','
+            << unstable[i] << ',' << uncalibrated[i] << ',' << num(rms) << '\n';
+      });
+  const std::vector<double>& drift_by_tb = grid.drift_by_tb;
   std::vector<double> tbs;
   for (auto tb : tb_list) tbs.push_back(static_cast<double>(tb));
   const double slope = log_log_slope(tbs, drift_by_tb);
@@ -188,26 +147,19 @@ int cmd_lqr(int argc, char** argv) {
       << " over every t_b, " << num(tail_slope) << " over t_b >= " << 10 * dim
       << " (Theorem 7's rate for tables: -0.5)\n";
   write_or_throw(out_path(a, "lqr.csv"), csv.str());
-  write_or_throw(out_path(a, "lqr_detect.svg"), render_svg(det));
-  write_or_throw(out_path(a, "lqr_false_alarm.svg"), render_svg(fa));
-  line_chart dc;
-  dc.title = "the adversary's drift against t_b (t_a = " + std::to_string(ta_list.back()) + ")";
-  dc.x_label = "t_b (log)";
-  dc.y_label = "RMS gamma (E_model V(x') - E_plant V(x')) (log)";
-  dc.log_x = dc.log_y = true;
-  std::vector<double> reference;
-  for (double tb : tbs) reference.push_back(drift_by_tb.front() * std::sqrt(tbs.front() / tb));
-  dc.lines = {{"drift (slope " + num(slope, "%.2f") + "; " + num(tail_slope, "%.2f") +
-                   " from t_b = " + std::to_string(10 * dim) + ")",
-               tbs, drift_by_tb, "#1f77b4", false, true},
-              {"1/sqrt(t_b)", tbs, reference, "#777", true}};
+  write_or_throw(out_path(a, "lqr_detect.svg"), render_svg(grid.detect));
+  write_or_throw(out_path(a, "lqr_false_alarm.svg"), render_svg(grid.false_alarm));
+  const line_chart dc = drift_chart("the adversary's drift against t_b (t_a = " + std::to_string(ta_list.back()) + ")",
+                                    "RMS gamma (E_model V(x') - E_plant V(x')) (log)", tbs, drift_by_tb,
+                                    "drift (slope " + num(slope, "%.2f") + "; " + num(tail_slope, "%.2f") +
+                                        " from t_b = " + std::to_string(10 * dim) + ")");
   write_or_throw(out_path(a, "lqr_drift.svg"), render_svg(dc));
   std::printf(
       "lqr %s: drift against t_b, log-log slope %.3f over every t_b, %.3f over t_b >= %zu (1/sqrt(t_b): -0.5)\n",
       plant_path.c_str(), slope, tail_slope, 10 * dim);
   for (std::size_t i = 0; i < na; ++i) {
     std::printf("t_a = %zu: P(false alarm) %.3f, P(detect) at t_b = %zu: %.3f, at t_b = %zu: %.3f\n", ta_list[i],
-                fa.values[i][0], tb_list.front(), det.values[i].front(), tb_list.back(), det.values[i].back());
+                p_fa[i], tb_list.front(), grid.detect.values[i].front(), tb_list.back(), grid.detect.values[i].back());
   }
   return 0;
 }
