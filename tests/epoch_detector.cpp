@@ -166,6 +166,36 @@ TEST_CASE("epoch detector: the alarm record is frozen at the first alarm of eith
   CHECK(d.alarm().statistic == first.statistic);
 }
 
+TEST_CASE("epoch detector: an alarm on a window's last sample records that sample - the countdown reads 0 there") {
+  // The first alarm of a stream that starts attacked comes at the same sample for every W past it
+  // (no restart before it, the same thresholds); with W equal to that sample it is bank 1's window's
+  // last, where update() has counted the countdown down to 0 before the banks' tests.
+  bdd::sequential_options o;
+  o.sigma = 1.0;
+  const auto first_alarm = [&](std::uint64_t w, bdd::epoch_alarm_record<double>& record) {
+    bdd::epoch_detector<2, 2, double> d;
+    REQUIRE(d.configure_from_double(zero_q, 0.0, 0.1, w, o) == status::ok);
+    std::uint64_t t = 0;
+    while (!d.breached() && t < 1000) {
+      REQUIRE(d.update(0, 0, -3.0, 0) == status::ok);
+      ++t;
+    }
+    REQUIRE(d.breached());
+    record = d.alarm();
+    CHECK(d.samples() == t);
+    return t;
+  };
+  bdd::epoch_alarm_record<double> a{}, at_window_end{};
+  const std::uint64_t t0 = first_alarm(1000, a);
+  REQUIRE(t0 > 1);
+  CHECK(a.sample == t0);
+  REQUIRE(first_alarm(t0, at_window_end) == t0);
+  CHECK(at_window_end.sample == t0);
+  CHECK(at_window_end.window == a.window);
+  CHECK(at_window_end.bank == a.bank);
+  CHECK(at_window_end.statistic == a.statistic);
+}
+
 TEST_CASE("epoch detector: W is at most max_visits / 2 - so that no window of 2W samples can fill a counter") {
   using E = bdd::epoch_detector<2, 2, double>;
   constexpr std::uint64_t largest = E::detector_type::max_visits / 2;

@@ -217,9 +217,11 @@ class epoch_detector {
   std::uint64_t bank_samples(unsigned b) const noexcept { return bank(b).samples(); }
   const sequential_threshold<Value>& bank_threshold(unsigned b) const noexcept { return bank(b).threshold; }
   /// The samples accepted since configuration (or reset): the windows opened so far and the
-  /// countdown to the next give it (W samples between restarts), so update() counts it once.
+  /// countdown to the next give it (W samples between restarts), so update() counts it once. Exact
+  /// inside update() too, where an alarm records it: in a window's last sample the countdown reads 0
+  /// (not configured() then, but windows_started_ >= 2 still says it is) and this gives (n - 1) W.
   std::uint64_t samples() const noexcept {
-    return configured() ? (windows_started_ - 2) * epoch_length_ + (epoch_length_ - until_restart_) : 0;
+    return windows_started_ < 2 ? 0 : (windows_started_ - 2) * epoch_length_ + (epoch_length_ - until_restart_);
   }
   std::uint64_t epoch_length() const noexcept { return epoch_length_; }
   std::uint64_t windows_started() const noexcept { return windows_started_; }
