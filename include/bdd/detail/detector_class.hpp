@@ -390,7 +390,15 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   // The same test for the epoch detector's banks, which raise the epoch's alarm too. (test_cell does
   // not call it: written as a bool there, GCC adds an instruction to the armed path on the M4F.)
   bool crosses(const bank_type& b, std::size_t i) const noexcept {
-    return kept(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_);
+    return kept_when_updated(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_);
+  }
+  // kept() of the cell a sample has just been added to (T >= 1): a threshold that never prunes keeps
+  // every visited cell, so an epoch bank's test does not test T > 0 again. (Sequential mode's own
+  // test_cell keeps the test: without it GCC lays the M4F's and RV32's sample path out worse, 0.8
+  // instructions a sample more, for 2 fewer on the M0+.)
+  bool kept_when_updated(const bank_type& b, std::size_t i) const noexcept {
+    if constexpr (!Threshold::prunes) return true;
+    return kept(b, i);
   }
   BDD_COLD status raise_alarm(bank_type& b, std::size_t i) noexcept {
     b.alarm.raised = true;
