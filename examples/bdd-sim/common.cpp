@@ -241,16 +241,26 @@ detection_grid summarize_detection_grid(const std::vector<std::size_t>& ta_list,
   return g;
 }
 
+bdd::sim::line_chart log_log_chart(const std::string& title, const std::string& x_label, const std::string& y_label) {
+  bdd::sim::line_chart c;
+  c.title = title;
+  c.x_label = x_label;
+  c.y_label = y_label;
+  c.log_x = c.log_y = true;
+  return c;
+}
+
+bdd::sim::series root_rate_reference(const std::string& name, const std::vector<double>& x, double at_first) {
+  std::vector<double> y;
+  for (double t : x) y.push_back(at_first * std::sqrt(x.front() / t));
+  return {name, x, y, "#777", true};
+}
+
 bdd::sim::line_chart drift_chart(const std::string& title, const std::string& y_label, const std::vector<double>& tbs,
                                  const std::vector<double>& drift_by_tb, const std::string& drift_label) {
-  bdd::sim::line_chart dc;
-  dc.title = title;
-  dc.x_label = "t_b (log)";
-  dc.y_label = y_label;
-  dc.log_x = dc.log_y = true;
-  std::vector<double> reference;
-  for (double tb : tbs) reference.push_back(drift_by_tb.front() * std::sqrt(tbs.front() / tb));
-  dc.lines = {{drift_label, tbs, drift_by_tb, "#1f77b4", false, true}, {"1/sqrt(t_b)", tbs, reference, "#777", true}};
+  bdd::sim::line_chart dc = log_log_chart(title, "t_b (log)", y_label);
+  dc.lines = {{drift_label, tbs, drift_by_tb, "#1f77b4", false, true},
+              root_rate_reference("1/sqrt(t_b)", tbs, drift_by_tb.front())};
   return dc;
 }
 

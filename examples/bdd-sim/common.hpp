@@ -88,6 +88,10 @@ detection_grid summarize_detection_grid(const std::vector<std::size_t>& ta_list,
                                         const std::vector<double>& p_false_alarm, const std::string& detect_title,
                                         const std::string& ta_label,
                                         const std::function<void(std::size_t, std::size_t, double, double)>& point);
+/// A chart with both axes logarithmic.
+bdd::sim::line_chart log_log_chart(const std::string& title, const std::string& x_label, const std::string& y_label);
+/// The dashed 1/sqrt(x) line through (x[0], at_first): the rate the theorems predict.
+bdd::sim::series root_rate_reference(const std::string& name, const std::vector<double>& x, double at_first);
 /// The drift against t_b on log axes, with the line 1/sqrt(t_b) through its first point.
 bdd::sim::line_chart drift_chart(const std::string& title, const std::string& y_label, const std::vector<double>& tbs,
                                  const std::vector<double>& drift_by_tb, const std::string& drift_label);

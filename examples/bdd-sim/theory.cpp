@@ -20,44 +20,7 @@ namespace cli {
 
 using namespace bdd::sim;
 
-namespace {
-
-line_chart log_log_chart(const std::string& title, const std::string& x_label, const std::string& y_label) {
-  line_chart c;
-  c.title = title;
-  c.x_label = x_label;
-  c.y_label = y_label;
-  c.log_x = c.log_y = true;
-  return c;
-}
-
-// The dashed 1/sqrt(x) line through the first point: the rate the theorems predict.
-series root_rate_reference(const std::string& name, const std::vector<double>& x, double at_first) {
-  std::vector<double> y;
-  for (double t : x) y.push_back(at_first * std::sqrt(x.front() / t));
-  return {name, x, y, "#777", true};
-}
-
-double fit_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  double mx = 0, my = 0, n = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (x[i] <= 0 || y[i] <= 0) continue;
-    mx += std::log(x[i]);
-    my += std::log(y[i]);
-    n += 1;
-  }
-  mx /= n;
-  my /= n;
-  double sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (x[i] <= 0 || y[i] <= 0) continue;
-    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
-    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
-  }
-  return sxy / sxx;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 int cmd_theory(int argc, char** argv) {
   const auto parsed = experiment_command(
@@ -119,7 +82,7 @@ int cmd_theory(int argc, char** argv) {
     err_attack.push_back(e_attack);
   }
   write_or_throw(out_path(a, "theory_cells.csv"), cells.str());
-  const double slope_clean = fit_log_slope(tcs, err_clean), slope_attack = fit_log_slope(tcs, err_attack);
+  const double slope_clean = log_log_slope(tcs, err_clean), slope_attack = log_log_slope(tcs, err_attack);
   std::ostringstream tc_csv;
   tc_csv << "t_c,max_error_no_attack,max_error_attack\n";
   for (std::size_t k = 0; k < tcs.size(); ++k)
@@ -156,7 +119,7 @@ int cmd_theory(int argc, char** argv) {
     tbs.push_back(static_cast<double>(tb_list[k]) * static_cast<double>(c.walk.episode_length));
     drift.push_back(total);
   }
-  const double slope_tb = fit_log_slope(tbs, drift);
+  const double slope_tb = log_log_slope(tbs, drift);
   std::ostringstream tb_csv;
   tb_csv << "t_b,rms_drift\n";
   for (std::size_t k = 0; k < tbs.size(); ++k) tb_csv << tbs[k] << ',' << num(drift[k]) << '\n';
