@@ -2,9 +2,13 @@
 # bdd_plugin_ranges(OUT ELF INCLUDE_REGEX [ENTRY_REGEX ENTRY_OUT]): the counting plugin's argument for
 # the functions of ELF whose demangled names match INCLUDE_REGEX ("PLUGIN,range=lo:hi,..."), and, given
 # ENTRY_REGEX, the start address of the one function among them that matches it. Thumb addresses have
-# their low bit cleared. Used by instruction_counts.cmake and worst_case.cmake.
+# their low bit cleared. Used by instruction_counts.cmake, td_error_cost.cmake and worst_case.cmake.
 function(bdd_plugin_ranges out elf include_regex)
-  set(entry_regex "${ARGV3}")
+  # (ARGC, not ARGV3 alone: an ARGVn this call was not given is the calling function's own.)
+  set(entry_regex "")
+  if(ARGC GREATER 3)
+    set(entry_regex "${ARGV3}")
+  endif()
   execute_process(COMMAND ${NM} -S -C ${elf} OUTPUT_VARIABLE syms)
   string(REPLACE "\n" ";" lines "${syms}")
   set(merged "${PLUGIN}")
@@ -39,4 +43,31 @@ function(bdd_plugin_ranges out elf include_regex)
     endif()
     set(${ARGV4} ${entry} PARENT_SCOPE)
   endif()
+endfunction()
+
+# bdd_plugin_total(OUT ELF INCLUDE_REGEX [DONE_REGEX]): the instructions QEMU with the counting plugin
+# executes in ELF's functions matching INCLUDE_REGEX (the sum of the plugin's insns= lines). Fails if
+# QEMU fails, if its output does not match DONE_REGEX (given: the program's own line that it ran to the
+# end), or if nothing was counted. QEMU is the emulator's command line without -kernel.
+function(bdd_plugin_total out elf include_regex)
+  set(done_regex "")
+  if(ARGC GREATER 3)
+    set(done_regex "${ARGV3}")
+  endif()
+  bdd_plugin_ranges(merged ${elf} "${include_regex}")
+  execute_process(COMMAND ${QEMU} -plugin ${merged} -d plugin -kernel ${elf}
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e TIMEOUT 300)
+  if(NOT rc EQUAL 0 OR (NOT done_regex STREQUAL "" AND NOT "${o}${e}" MATCHES "${done_regex}"))
+    message(FATAL_ERROR "QEMU with the counting plugin failed on ${elf} (${rc}): ${o} ${e}")
+  endif()
+  string(REGEX MATCHALL "insns=[0-9]+" counts "${o}${e}")
+  set(total 0)
+  foreach(c IN LISTS counts)
+    string(REPLACE "insns=" "" n "${c}")
+    math(EXPR total "${total} + ${n}")
+  endforeach()
+  if(total EQUAL 0)
+    message(FATAL_ERROR "the plugin counted nothing for '${include_regex}' in ${elf}: ${o} ${e}")
+  endif()
+  set(${out} ${total} PARENT_SCOPE)
 endfunction()
