@@ -269,7 +269,7 @@ struct numeric_traits<fixed<F, Storage>> {
   /// Floating types cannot do this: T*Q-hat - R would cancel catastrophically, so they sum d.
   static constexpr void accumulate(accumulator& a, value_type q, value_type r, value_type gv) noexcept {
     if constexpr (stores_deviation) {
-      a.add_within_budget(static_cast<std::int64_t>(q.raw()) - r.raw() - gv.raw());
+      add_term(a, term(q, r, gv));
     } else {
       // Two sign-extending additions, not the 64-bit sum of r and gv added once: one instruction
       // fewer on a Cortex-M4.
