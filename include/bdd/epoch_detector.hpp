@@ -287,6 +287,10 @@ class epoch_detector {
     until_restart_ = static_cast<std::uint32_t>(epoch_length);  // W <= max_visits / 2 < 2^32
   }
 
+  // Whether an object of `bytes` bytes keeps every distance within it in 32 bits (bank_at_).
+  static constexpr bool fits_32_bits(std::size_t bytes) noexcept {
+    return static_cast<std::uint64_t>(bytes) <= 0xFFFFFFFFu;
+  }
   // Bank b: 0 and 1 are the two windows' banks, 2 the next window's, being prepared. Three banks in
   // fixed places (the primary detector's and two more), which rotate through the roles: a role's
   // bank is held as its distance in bytes from the primary's, so that finding it is one load and an
@@ -296,6 +300,8 @@ class epoch_detector {
   // cppcheck-suppress returnTempReference
   bank_type& physical(unsigned p) noexcept { return p == 0 ? primary_.bank_ : spare_[p - 1]; }
   std::uint32_t distance_to(const bank_type& b) const noexcept {
+    // (In a member function the class is complete. A run-time shape's object holds pointers only.)
+    static_assert(fits_32_bits(sizeof(epoch_detector)), "a bank's distance from the primary's is 32 bits");
     return static_cast<std::uint32_t>(reinterpret_cast<const unsigned char*>(&b) -
                                       reinterpret_cast<const unsigned char*>(&primary_.bank_));
   }
