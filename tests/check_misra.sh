@@ -12,7 +12,7 @@ python=/usr/bin/python3
 [ -x "$python" ] || python=python3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-files=("$root/include/bdd/bdd.h" "$root/include/bdd/version.h" "$root/examples/c/example.c"
+files=("$root/include/bdd/bdd.h" "$root/include/bdd/version.h" "$root/include/bdd/layout.h" "$root/examples/c/example.c"
        "$root/examples/c/deviation_example.c" "$root/examples/c/c_main.c")
 (cd "$work" && "$cppcheck" --addon=misra --addon-python="$python" --std=c99 --language=c --quiet \
   -I"$root/include" -I"$root/examples/c" --template='{file}:{line}: {id}' "${files[@]}") 2>"$work/report" || {

@@ -72,6 +72,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "bdd/layout.h"  /* BDD_FOLD_CAP_INTO_T_C: the object's bytes below, config.hpp's own */
 #include "bdd/version.h" /* BDD_VERSION_MAJOR, _MINOR, _PATCH, _STRING: config.hpp's own */
 
 #ifdef __cplusplus
@@ -203,14 +204,8 @@ typedef struct bdd_detector bdd_detector;
 #define BDD_VALUE_BYTES_(arith) ((arith) == BDD_F64 ? 8u : 4u)
 #define BDD_SUM_ALIGN_(arith) ((arith) == BDD_F32 ? 4u : 8u)
 /* The C++ object's bytes. Paper mode's holds 8 more where the cap is folded into t_c
- * (BDD_FOLD_CAP_INTO_T_C, config.hpp: by default 0 on ARMv6-M, 1 elsewhere). */
-#if defined(BDD_FOLD_CAP_INTO_T_C)
+ * (BDD_FOLD_CAP_INTO_T_C, bdd/layout.h). */
 #define BDD_FOLD_CAP_BYTES_ ((BDD_FOLD_CAP_INTO_T_C) != 0 ? 8u : 0u)
-#elif defined(__ARM_ARCH_6M__)
-#define BDD_FOLD_CAP_BYTES_ 0u
-#else
-#define BDD_FOLD_CAP_BYTES_ 8u
-#endif
 #if defined(__arm__) || (defined(__riscv) && defined(__riscv_xlen) && (__riscv_xlen == 32))
 /* 32-bit Arm (AAPCS) and RV32 (ilp32): 4-byte pointers and sizes, 8-byte int64_t and double. */
 #define BDD_OBJECT_BYTES_EXACT_ 1

@@ -7,6 +7,7 @@
 #ifndef BDD_CONFIG_HPP
 #define BDD_CONFIG_HPP
 
+#include "bdd/layout.h"   // BDD_FOLD_CAP_INTO_T_C, BDD_FIXED_SUMS_RETURNS
 #include "bdd/version.h"  // BDD_VERSION_MAJOR, _MINOR, _PATCH, _STRING
 
 #if __cplusplus < 201703L && !(defined(_MSVC_LANG) && _MSVC_LANG >= 201703L)
@@ -57,41 +58,9 @@
 #define BDD_OPAQUE(x) ((void)0)
 #endif
 
-// Whether paper mode's update() skips a cell's cap test while t_c is below the cap (detail/sample_clock.hpp):
-// while t_c < max_visits no cell can be full, so below min(latch_from, max_visits) one sign test of
-// t_c does the cap and the latch, and a sample is its sum, its count and t_c. Default 1, except on
-// ARMv6-M: there the second, full path that it needs from the trigger on costs more than it saves
-// once the latch is armed (on the Cortex-M0+ it shortens the accumulation path but lengthens the
-// armed latch's and grows update()'s code; docs/cost.md has the counts of the setting in
-// use). Both settings give the same results; the library suite runs under each.
-#ifndef BDD_FOLD_CAP_INTO_T_C
-#if defined(__ARM_ARCH_6M__)
-#define BDD_FOLD_CAP_INTO_T_C 0
-#else
-#define BDD_FOLD_CAP_INTO_T_C 1
-#endif
-#endif
-
-// How a fixed-point cell stores its deviation sum D (numeric.hpp): as the sum of the returns
-// R = sum(r + gamma*V-hat), D = T*Q-hat - R formed on reading (1, fewer instructions per sample), or
-// as D itself (0). Both are exact and give bit-identical results; only the cost moves. Forming D
-// needs a 32x32->64-bit multiply, which ARMv6-M (Cortex-M0/M0+/M1) lacks -- there it is a libgcc
-// call, and the latch, which forms D after every sample, gets slower than the sum it saves -- so
-// the default is 0 on ARMv6-M and 1 elsewhere.
-#ifndef BDD_FIXED_SUMS_RETURNS
-#if defined(__ARM_ARCH_6M__)
-#define BDD_FIXED_SUMS_RETURNS 0
-#else
-#define BDD_FIXED_SUMS_RETURNS 1
-#endif
-#endif
-
-#if (BDD_FOLD_CAP_INTO_T_C != 0 && BDD_FOLD_CAP_INTO_T_C != 1) || \
-    (BDD_FIXED_SUMS_RETURNS != 0 && BDD_FIXED_SUMS_RETURNS != 1)
-#error "bdd: BDD_FOLD_CAP_INTO_T_C and BDD_FIXED_SUMS_RETURNS are 0 or 1"
-#endif
-
-// The two macros above change the layout of detector, epoch_detector and their cells. Everything
+// The layout macros, BDD_FOLD_CAP_INTO_T_C and BDD_FIXED_SUMS_RETURNS, and their defaults: bdd/layout.h,
+// which bdd.h includes too.
+// The two layout macros change the layout of detector, epoch_detector and their cells. Everything
 // bdd declares lives in an inline namespace named after the layout in use (the way nlohmann/json tags
 // its ABI), so two translation units built with different settings do not share one symbol with
 // two meanings: a function of one that takes or returns a detector of the other fails to link

@@ -261,7 +261,7 @@ struct numeric_traits<fixed<F, Storage>> {
   static constexpr bool is_nan(value_type v) noexcept { return v.is_nan(); }
   static constexpr value_type abs(value_type v) noexcept { return v.raw() < 0 ? -v : v; }
 
-  /// By default (BDD_FIXED_SUMS_RETURNS, config.hpp) a fixed-point cell stores the sum of the
+  /// By default (BDD_FIXED_SUMS_RETURNS, layout.h) a fixed-point cell stores the sum of the
   /// observed returns, R = sum(r + gamma*V-hat(x')), not D itself. Every term of a cell has the same
   /// Q-hat(x,u), so D = T*Q-hat(x,u) - R exactly in integers, and the sample path saves the load of
   /// Q-hat and a 64-bit subtraction (on a Cortex-M4 two sign-extending add-with-carry pairs instead

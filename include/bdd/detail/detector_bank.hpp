@@ -61,7 +61,7 @@ struct latched_alarm : Record {
 template <std::size_t Cells, typename Value, typename Threshold>
 struct detector_bank {
   /// Whether a sample below the trigger skips its cell's cap test (paper mode; sample_clock and
-  /// BDD_FOLD_CAP_INTO_T_C in config.hpp).
+  /// BDD_FOLD_CAP_INTO_T_C in layout.h).
   static constexpr bool cap_folded = Threshold::prunes && BDD_FOLD_CAP_INTO_T_C != 0;
   using clock_type = sample_clock<cap_folded>;
   static constexpr std::uint64_t never = clock_type::never;

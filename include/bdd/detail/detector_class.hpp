@@ -322,7 +322,7 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   // D/T of a cell of bank b (detail/detector_observers.hpp).
   Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept;
   // D of cell i. Floating cells store D; fixed-point cells store, by default, the sum of the returns
-  // and D is formed here, exactly (numeric.hpp and BDD_FIXED_SUMS_RETURNS in config.hpp say why).
+  // and D is formed here, exactly (numeric.hpp and BDD_FIXED_SUMS_RETURNS in layout.h say why).
   accumulator_type deviation(const bank_type& b, std::size_t i) const noexcept {
     return traits::deviation(b.sums[i], b.visits[i], q_entry(i));
   }
