@@ -289,7 +289,7 @@ class epoch_detector {
 
   // Whether an object of `bytes` bytes keeps every distance within it in 32 bits (bank_at_).
   static constexpr bool fits_32_bits(std::size_t bytes) noexcept {
-    return static_cast<std::uint64_t>(bytes) <= 0xFFFFFFFFu;
+    return (static_cast<std::uint64_t>(bytes) >> 32) == 0;  // (a comparison with 2^32 - 1 warns on 32-bit cores)
   }
   // Bank b: 0 and 1 are the two windows' banks, 2 the next window's, being prepared. Three banks in
   // fixed places (the primary detector's and two more), which rotate through the roles: a role's
