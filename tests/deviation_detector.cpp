@@ -22,11 +22,11 @@ using bdd::status;
 
 BDD_NAMESPACE_BEGIN
 namespace detail {
-// The tabular detector a deviation detector runs on, for the tests that start counters near their end.
+// The core a deviation detector runs on, for the tests that start counters near their end.
 struct deviation_test_access {
   template <typename Deviation>
-  static auto& engine(Deviation& d) {
-    return d.engine_;
+  static auto& core(Deviation& d) {
+    return d.core_;
   }
 };
 }  // namespace detail
@@ -377,9 +377,9 @@ TEST_CASE_TEMPLATE("deviation_detector: the first alarm's record survives the en
     for (int k = 0; k < 8; ++k) REQUIRE(d->update(1, calm) == status::ok);
     const auto first = d->alarm();
     REQUIRE(first.cell == 0);
-    auto& engine = dev_access::engine(*d);
-    using engine_type = std::remove_reference_t<decltype(engine)>;
-    bdd::detail::detector_test_access::set_cell(engine, 0, 1, typename engine_type::accumulator_type{},
+    auto& core = dev_access::core(*d);
+    using core_type = std::remove_reference_t<decltype(core)>;
+    bdd::detail::detector_test_access::set_cell(core, 0, 1, typename core_type::accumulator_type{},
                                                 D::max_visits - 3 - d->visits(0));
     REQUIRE(d->samples() == D::max_visits - 3);
     for (int k = 0; k < 6; ++k) REQUIRE(d->update(0, hostile) == status::ok);

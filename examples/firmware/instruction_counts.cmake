@@ -8,7 +8,7 @@ include(${CMAKE_CURRENT_LIST_DIR}/plugin_ranges.cmake)
 list(REMOVE_ITEM QEMU "-kernel")
 function(count_in out elf function)
   # the function itself and the compiler's helpers (libgcc)
-  bdd_plugin_total(total ${elf} "^(__|(bdd::[a-z_]+::detector<.*>|baseline::(float_)?floor_loop<.*>)::${function})")
+  bdd_plugin_total(total ${elf} "^(__|(bdd::[a-z_]+::(detail::deviation_core|detector)<.*>|baseline::(float_)?floor_loop<.*>)::${function})")
   set(${out} ${total} PARENT_SCOPE)
 endfunction()
 

@@ -521,8 +521,8 @@ typedef struct bdd_deviation_alarm_q16 {
   int32_t reference;
 } bdd_deviation_alarm_q16;
 
-/* A deviation detector is the tabular one over one state and `cells` actions (Q-hat holding the
- * references): its buffer and snapshot are that shape's. */
+/* A deviation detector's core is laid out as a tabular detector's of one state and `cells` actions
+ * (the references in Q-hat's place): its buffer and snapshot are that shape's. */
 #define BDD_DEVIATION_STORAGE_BYTES(arith, mode, cells) BDD_STORAGE_BYTES(arith, mode, 1u, cells)
 #define BDD_DEVIATION_STORAGE_WORDS(arith, mode, cells) BDD_STORAGE_WORDS(arith, mode, 1u, cells)
 #define BDD_DEVIATION_SNAPSHOT_BYTES(cells) BDD_SNAPSHOT_BYTES(1u, cells)

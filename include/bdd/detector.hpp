@@ -7,6 +7,10 @@
 // T <= t_c / (2*States*Actions) are pruned, and a breach is declared iff the largest |D/T| of the
 // kept cells exceeds the security bound xi = (1 + gamma) * epsilon_bar.
 //
+// The detector is a front end on the deviation core (detail/deviation_core.hpp), the per-cell test
+// every bdd monitor runs: it validates (x, u, r, x'), names the cell x * Actions + u and hands the core
+// the sample's parts, Q-hat(x,u) being the cell's reference and gamma * V-hat(x') row x''s offset.
+//
 // Cost: update() is O(1) -- no loop over cells, no division, no heap; check() is one pass over the
 // cells with no division on the decision path (one division reports the winning cell's mean).
 // State is a plain object the caller owns and places (static storage, stack, a linker section):
@@ -15,14 +19,6 @@
 #define BDD_DETECTOR_HPP
 
 #include "bdd/detail/detector_class.hpp"
-
-// Definitions declared in the class (detail/detector_class.hpp), none on the armed per-sample path: the configuration,
-// Algorithm 1's pass over the cells, the observers, the alarm's record, and the warm-up's end (the
-// samples leading up to the latch's first test).
-#include "bdd/detail/detector_alarm_record.hpp"
-#include "bdd/detail/detector_check.hpp"
-#include "bdd/detail/detector_configuration.hpp"
-#include "bdd/detail/detector_observers.hpp"
-#include "bdd/detail/detector_warm_up_end.hpp"
+#include "bdd/detail/deviation_core.hpp"
 
 #endif  // BDD_DETECTOR_HPP

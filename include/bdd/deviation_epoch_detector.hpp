@@ -2,8 +2,9 @@
 // bdd/deviation_epoch_detector.hpp -- the epoch detector's test for any controller: two sequential
 // banks restarted in turn every W samples (epoch_detector.hpp), fed (cell, d).
 //
-// As bdd::deviation_detector is bdd::detector over one state, this is bdd::epoch_detector over one
-// state and Cells actions, Q-hat(0, i) = mu_i and gamma * V-hat = 0, fed r = d: its banks accumulate
+// As bdd::deviation_detector is the deviation core over one row, this is bdd::epoch_detector (whose
+// banks are the core's, on a tabular front end) over one state and Cells actions, Q-hat(0, i) = mu_i
+// and gamma * V-hat = 0, fed r = d: its banks accumulate
 // mu_i - d, the exact negation of d - mu_i, so every decision, window, latch and record is the
 // epoch detector's on the stream d - mu_i, the reports giving the sign back. P(any false alarm,
 // ever) <= alpha when each cell's d is sigma-sub-Gaussian about mu_i (docs/sequential.md); with
@@ -114,13 +115,14 @@ class deviation_epoch_detector {
 
   /// The verdict of the bank that has run longer; fail closed before configuration.
   deviation_verdict<Value> check() const noexcept {
-    return detail::deviation_report(engine_.check(), engine_.primary_);
+    const verdict<Value> v = engine_.check();
+    return detail::deviation_report(v, reference(v.u));  // (0 for no cell)
   }
   bool breached() const noexcept { return engine_.breached(); }
   deviation_epoch_alarm<Value> alarm() const noexcept {
     const epoch_alarm_record<Value> a = engine_.alarm();
     deviation_epoch_alarm<Value> out;
-    detail::deviation_record(out, a, engine_.primary_);
+    detail::deviation_record(out, a, reference(a.u));
     out.window = a.window;
     out.bank = a.bank;
     return out;

@@ -210,7 +210,9 @@ class epoch_detector {
     return v;
   }
   /// D/T and T of a cell in that bank.
-  Value mean(std::size_t x, std::size_t u) const noexcept { return primary_.mean_in(bank(older()), x, u); }
+  Value mean(std::size_t x, std::size_t u) const noexcept {
+    return primary_.in_range(x, u) ? primary_.mean_in(bank(older()), x * action_count() + u) : traits::nan();
+  }
   std::uint32_t visits(std::size_t x, std::size_t u) const noexcept {
     return primary_.in_range(x, u) ? bank(older()).visits[x * action_count() + u] : 0;
   }

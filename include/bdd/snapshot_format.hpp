@@ -155,8 +155,10 @@ struct deviation_snapshot;  // bdd/detail/deviation_snapshot.hpp
 template <typename Monitor>
 struct snapshot_traits;
 
+// The deviation core's (its rows and columns are the header's states and actions), which the tabular
+// detector's and the deviation detector's are.
 template <std::size_t S, std::size_t A, typename V, typename T>
-struct snapshot_traits<detector<S, A, V, T>> {
+struct snapshot_traits<deviation_core<S, A, V, T>> {
   using access = detector_snapshot;
   static_assert(S != dynamic_extent || A == dynamic_extent, "");
   static constexpr std::uint8_t kind = 1;
@@ -164,6 +166,8 @@ struct snapshot_traits<detector<S, A, V, T>> {
     return snapshot_header_size + snapshot_bank_bytes<V>(cells) + snapshot_counter_bytes + 4;
   }
 };
+template <std::size_t S, std::size_t A, typename V, typename T>
+struct snapshot_traits<detector<S, A, V, T>> : snapshot_traits<deviation_core<S, A, V, T>> {};
 template <std::size_t S, std::size_t A, typename V>
 struct snapshot_traits<epoch_detector<S, A, V>> {
   using access = epoch_snapshot;
@@ -174,13 +178,13 @@ struct snapshot_traits<epoch_detector<S, A, V>> {
   }
 };
 
-// A deviation detector's snapshot is the tabular detector's underneath it (one state, Cells actions).
+// A deviation detector's snapshot is its core's (one row of Cells cells).
 template <std::size_t C, typename V, typename T>
 struct snapshot_traits<deviation_detector<C, V, T>> {
   using access = deviation_snapshot;
   static constexpr std::uint8_t kind = 1;
   static constexpr std::size_t size(std::size_t cells) noexcept {
-    return snapshot_traits<detector<C == dynamic_extent ? dynamic_extent : 1, C, V, T>>::size(cells);
+    return snapshot_traits<deviation_core<C == dynamic_extent ? dynamic_extent : 1, C, V, T>>::size(cells);
   }
 };
 template <std::size_t C, typename V>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// bdd/detail/detector_alarm_record.hpp -- reading the latched alarm (detector.hpp declares it): the
+// bdd/detail/detector_alarm_record.hpp -- reading the latched alarm (deviation_core_class.hpp declares it): the
 // call that raises an alarm keeps the crossing cell's D, index and T and its threshold, no division
-// (detector::latch_crossing); alarm(), snapshots and the epoch detector's alarm() form the record's
+// (deviation_core::latch_crossing); alarm(), snapshots and the epoch detector's alarm() form the record's
 // mean and (x, u) here from that crossing. For the detector's own bank while the record of an alarm
 // raised at the warm-up's end is still being compared (detail/detector_warm_up_end.hpp), the
 // comparison is finished here first.
@@ -12,15 +12,15 @@
 #include <cstdint>
 
 #include "bdd/config.hpp"
-#include "bdd/detail/detector_class.hpp"
+#include "bdd/detail/deviation_core_class.hpp"
 #include "bdd/verdict.hpp"
 
 BDD_NAMESPACE_BEGIN
 
 // The record with every field written (the mean and the cell formed from a pending crossing).
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
 template <typename Record>
-inline Record detector<States, Actions, Value, Threshold>::completed(
+inline Record detail::deviation_core<Rows, Cols, Value, Threshold>::completed(
     const detail::latched_alarm<Record, accumulator_type>& latched) const noexcept {
   Record a = latched;
   if (latched.crossing.visits != 0) name_cell(a, latched.crossing);
@@ -28,9 +28,10 @@ inline Record detector<States, Actions, Value, Threshold>::completed(
 }
 
 // The fields that name the cell and its mean, from its D and T when it crossed.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
 template <typename Record>
-inline void detector<States, Actions, Value, Threshold>::name_cell(Record& a, const candidate& c) const noexcept {
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::name_cell(Record& a,
+                                                                            const candidate& c) const noexcept {
   a.x = c.cell / action_count();
   a.u = c.cell % action_count();
   a.statistic = traits::abs(traits::mean(c.deviation, c.visits));
@@ -38,8 +39,8 @@ inline void detector<States, Actions, Value, Threshold>::name_cell(Record& a, co
 
 // The bank's record, every field written; for the detector's own bank while it is being completed,
 // completed here (one pass over the bits).
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline alarm_record<Value> detector<States, Actions, Value, Threshold>::recorded_alarm(
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline alarm_record<Value> detail::deviation_core<Rows, Cols, Value, Threshold>::recorded_alarm(
     const bank_type& b) const noexcept {
   if (&b != &bank_ || !completing()) return completed(b.alarm);
   candidate leader = end_.leader;

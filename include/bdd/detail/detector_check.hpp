@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// bdd/detail/detector_check.hpp -- Algorithm 1 at the current t_c (detector.hpp declares it): one
-// pass over the cells, pruning those with T <= t_c / (2*States*Actions), the largest |D/T| of the
+// bdd/detail/detector_check.hpp -- Algorithm 1 at the current t_c (deviation_core_class.hpp declares it): one
+// pass over the cells, pruning those with T <= t_c / (2*cells), the largest |D/T| of the
 // rest against the threshold. No division decides anything: cells are ordered by exact cross
 // products, and one division reports the winning cell's mean. Not on the per-sample path.
 #ifndef BDD_DETAIL_DETECTOR_CHECK_HPP
@@ -9,13 +9,14 @@
 #include <cstddef>
 
 #include "bdd/config.hpp"
-#include "bdd/detail/detector_class.hpp"
+#include "bdd/detail/deviation_core_class.hpp"
 #include "bdd/verdict.hpp"
 
 BDD_NAMESPACE_BEGIN
 
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline verdict<Value> detector<States, Actions, Value, Threshold>::check_bank(const bank_type& b) const noexcept {
+// (Not `inline`: it is declared noinline; a template's definition needs no `inline`.)
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+verdict<Value> detail::deviation_core<Rows, Cols, Value, Threshold>::check_bank(const bank_type& b) const noexcept {
   verdict<Value> v;
   v.samples = b.samples();
   v.bound = bound_;
@@ -61,8 +62,8 @@ inline verdict<Value> detector<States, Actions, Value, Threshold>::check_bank(co
 // |sum / visits| > |D_j / T_j|, exactly for fixed point (cross products, no division). D_j is the
 // cached copy where forming it again would cost a multiply (fixed point); floating cells hold D
 // already, and re-reading it beats keeping the copy live (the copy's stores are then dead).
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline bool detector<States, Actions, Value, Threshold>::larger_mean(
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline bool detail::deviation_core<Rows, Cols, Value, Threshold>::larger_mean(
     const bank_type& b, const accumulator_type& sum, count_type visits, std::size_t j,
     const accumulator_type& cached_d_j) const noexcept {
   if constexpr (traits::stores_deviation) {

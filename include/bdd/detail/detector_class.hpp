@@ -1,19 +1,11 @@
 // SPDX-License-Identifier: MIT
 // bdd/detail/detector_class.hpp -- the class bdd::detector (bdd/detector.hpp is the header to include):
-// its members, the per-sample path defined in place; the rest is defined by the parts under
-// bdd/detail/ that bdd/detector.hpp includes after it, each of which includes this file alone.
-// Algorithm 1 of the paper: the streaming Bellman Deviation Detector.
-//
-// For every observed transition (x, u, r, x') the detector adds the Bellman deviation
-//     d = Q-hat(x,u) - r - gamma * V-hat(x'),   V-hat(k) = max_u Q-hat(k,u)
-// to its cell: D[x][u] += d, T[x][u] += 1. check() is Algorithm 1 at the current t_c: cells with
-// T <= t_c / (2*States*Actions) are pruned, and a breach is declared iff the largest |D/T| of the
-// kept cells exceeds the security bound xi = (1 + gamma) * epsilon_bar.
-//
-// Cost: update() is O(1) -- no loop over cells, no division, no heap; check() is one pass over the
-// cells with no division on the decision path (one division reports the winning cell's mean).
-// State is a plain object the caller owns and places (static storage, stack, a linker section):
-// sizeof(detector) is fixed at compile time and nothing is allocated.
+// the tabular front end on the deviation core. It validates a transition (x, u, r, x'), names its
+// cell x * Actions + u, and hands the core r and the row x' whose offset gamma * V-hat(x') is; it
+// computes the core's tables from Q-hat, gamma and epsilon_bar (the references are Q-hat itself),
+// and reads the core's cells by (x, u). Everything else -- the sums, the clock, the latch, check(),
+// the alarm's record, the refusal counts, a run-time shape's storage -- is the core's
+// (detail/deviation_core.hpp), with the same cost a sample: the core's add_sample() is inlined here.
 #ifndef BDD_DETAIL_DETECTOR_CLASS_HPP
 #define BDD_DETAIL_DETECTOR_CLASS_HPP
 
@@ -23,9 +15,8 @@
 #include <type_traits>
 
 #include "bdd/config.hpp"
-#include "bdd/detail/detector_bank.hpp"
+#include "bdd/detail/deviation_core.hpp"
 #include "bdd/detail/float_bits.hpp"
-#include "bdd/detail/table_entry.hpp"
 #include "bdd/extents.hpp"
 #include "bdd/numeric.hpp"
 #include "bdd/status.hpp"
@@ -34,28 +25,14 @@
 
 BDD_NAMESPACE_BEGIN
 
-namespace detail {
-struct detector_test_access;  // defined by the test suite only: starts counters near their limits
-struct detector_snapshot;     // detail/detector_snapshot.hpp: saves and restores the state below
-struct epoch_snapshot;        // detail/epoch_snapshot.hpp: the same for an epoch detector
-}  // namespace detail
-
-template <std::size_t States, std::size_t Actions, typename Value>
-class epoch_detector;
-template <std::size_t Cells, typename Value, typename Threshold>
-class deviation_detector;
-template <std::size_t Cells, typename Value>
-class deviation_epoch_detector;
-
 /// Threshold: paper_threshold<Value> (Algorithm 1, the default) or sequential_threshold<Value>
 /// (the anytime-valid test); see threshold.hpp. States and Actions: the shape, or both
 /// dynamic_extent for a shape given at run time with caller-owned storage (extents.hpp; the alias
 /// dynamic_detector below).
 template <std::size_t States, std::size_t Actions, typename Value, typename Threshold = paper_threshold<Value>>
-class detector : detail::extents<States, Actions, numeric_traits<Value>::max_visits>,
-                 detail::table_home<States == dynamic_extent, typename detail::raw_entry<Value>::type> {
+class detector : detail::deviation_core<States, Actions, Value, Threshold> {
+  using core = detail::deviation_core<States, Actions, Value, Threshold>;
   using traits = numeric_traits<Value>;
-  using shape = detail::extents<States, Actions, numeric_traits<Value>::max_visits>;
 
  public:
   using value_type = Value;
@@ -64,41 +41,42 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   using count_type = std::uint32_t;
   using accumulator_type = typename traits::accumulator;
   /// Whether the shape is given at run time (init()).
-  static constexpr bool dynamic = States == dynamic_extent;
+  using core::dynamic;
   static constexpr std::size_t states = States;  ///< dynamic_extent for a run-time shape
   static constexpr std::size_t actions = Actions;
-  static constexpr std::size_t cells = dynamic ? dynamic_extent : States * Actions;
+  using core::cells;
   /// The shape, at compile time or as init() set it (0 before).
-  using shape::action_count;
-  using shape::cell_count;
-  using shape::state_count;
+  using core::action_count;
+  using core::cell_count;
+  using core::state_count;
   /// A cell's visit counter stops here (status::count_saturated); see numeric.hpp for why.
-  static constexpr count_type max_visits = traits::max_visits;
-
-  // (The shape asserts that t_c, the sum of every cell's visits, stays below 2^63: extents.hpp.)
+  using core::max_visits;
   /// Pruning factor: a cell is kept iff prune_factor() * T > t_c, i.e. T > t_c / (2*States*Actions)
   /// exactly as Algorithm 1's PRUNE, in integers, so T == t_c / (2*States*Actions) is pruned.
-  using shape::prune_factor;
+  using core::prune_factor;
   /// The largest t_c a detector can reach: every cell at max_visits. A min_samples beyond it would
   /// leave the latch unable to ever test, so configure refuses it (status::bad_min_samples).
-  /// Both are static constexpr for a compile-time shape; for a run-time one, as init() set it.
-  using shape::max_samples;
+  using core::max_samples;
 
   /// The bytes of caller storage a run-time detector of this shape needs (0 for a shape it does not
   /// take); see extents.hpp. The storage holds the cells, the warm-up bits and, unless the detector
   /// borrows them (table_storage::borrowed), Q-hat and gamma * V-hat.
   template <bool D = dynamic, typename = std::enable_if_t<D>>
   static constexpr std::size_t storage_bytes(std::size_t n_states, std::size_t n_actions,
-                                             table_storage tables = table_storage::in_buffer) noexcept;
+                                             table_storage tables = table_storage::in_buffer) noexcept {
+    return core::storage_bytes(n_states, n_actions, tables);
+  }
   /// Gives a run-time detector its shape and storage: `bytes` at `storage` (at least
   /// storage_bytes(states, actions, tables), aligned to storage_alignment), which it clears. The
   /// detector is then unconfigured, its refusal counts zero. A refusal changes nothing.
   template <bool D = dynamic, typename = std::enable_if_t<D>>
   storage_status init(std::size_t n_states, std::size_t n_actions, void* storage, std::size_t bytes,
-                      table_storage tables = table_storage::in_buffer) noexcept;
+                      table_storage tables = table_storage::in_buffer) noexcept {
+    return core::init(n_states, n_actions, storage, bytes, tables);
+  }
   /// Whether the detector reads Q-hat and gamma * V-hat where the caller keeps them (a run-time shape
   /// initialised with table_storage::borrowed).
-  bool borrows_tables() const noexcept;
+  bool borrows_tables() const noexcept { return core::borrows_tables(); }
 
   /// Not configured: every update() is refused with status::not_configured until configure().
   constexpr detector() noexcept = default;
@@ -168,87 +146,55 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
     if (BDD_UNLIKELY(u >= action_count())) return reject(status::bad_action);
     if (BDD_UNLIKELY(x_next >= state_count())) return reject(status::bad_next_state);
     if (BDD_UNLIKELY(!traits::accepts(r))) return reject(traits::classify_rejected(r));
-    const std::size_t i = x * action_count() + u;
-    if constexpr (bank_type::cap_folded) {
-      // Below the trigger (detail/sample_clock.hpp) no cell can be full and the latch does not test: the sum,
-      // the visit and t_c are all this sample does.
-      if (BDD_UNLIKELY(bank_.clock.count_sample())) return update_in_full(i, r, x_next);
-      add_to_cell(bank_, i, r, x_next);
-      return status::ok;
-    } else {
-      // Every sample tests its cell's cap (sequential mode tests the latch from its first sample on:
-      // no accumulation path to shorten; ARMv6-M, BDD_FOLD_CAP_INTO_T_C).
-      if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) return reject_full_cell();
-      if (bank_.clock.count_sample()) {
-        if (BDD_UNLIKELY(bank_.clock.before_armed())) return end_warm_up(i, r, x_next);
-        add_to_cell(bank_, i, r, x_next);
-        return test_cell(bank_, i);
-      }
-      add_to_cell(bank_, i, r, x_next);
-      return status::ok;
-    }
+    return add_sample(x * action_count() + u, r, x_next);
   }
 
   /// Algorithm 1 at the current t_c.
-  verdict<Value> check() const noexcept { return check_bank(bank_); }
-
-  /// The latched alarm: true once check() would have declared a breach at some t_c >= min_samples.
-  ///
-  /// Why testing only the updated cell is enough: between two visits of a cell its mean D/T does
-  /// not change, while the pruning boundary t_c / (2*States*Actions) only rises, so a cell can go
-  /// from kept to pruned between visits but never from pruned to kept. Hence if check() at time t
-  /// finds cell k kept with |mean| > xi, then at k's last visit t_k <= t it had the same mean and was
-  /// kept too (2SA*T_k > t >= t_k), and the test after that update fired. The one exception is a
-  /// last visit before the warm-up ended (t_k < min_samples <= t), which the test at t_c =
-  /// min_samples must cover: it decides for every cell, not only the updated one.
-  ///
-  /// That test is spread over the warm-up's last cells + 1 samples, so that no call scans the table,
-  /// and fires exactly when check() at t_c = min_samples would, on check()'s cell (the argument:
-  /// detail/detector_warm_up_end.hpp; tests/detector.cpp checks it, and the record, on random streams).
-  ///
-  /// In sequential mode the argument is simpler still: no cell is ever pruned, and a cell's
-  /// statistic and threshold (which depends on T only) are constant between its visits.
-  ///
-  /// Fail closed: true too while the detector is not configured (never configured, zero-initialised
-  /// in .bss, or its configuration refused), so that a caller polling breached() is never told all is
-  /// well by a monitor that watches nothing. alarm() reports the latch alone (raised false before
-  /// configuration), and configured() tells the two apart.
-  bool breached() const noexcept { return bank_.alarm.raised || visit_limit_ == 0; }
-  /// What the latch recorded. O(1) (one division forms the mean), except in the first 2 * cells
-  /// samples at most after an alarm raised by the warm-up's end, while its record is being
-  /// completed: then O(cells) (one pass over the bits).
-  alarm_record<Value> alarm() const noexcept { return recorded_alarm(bank_); }
-  const Threshold& threshold_policy() const noexcept { return bank_.threshold; }
-
+  verdict<Value> check() const noexcept { return core::check(); }
+  /// The latched alarm: true once check() would have declared a breach at some t_c >= min_samples
+  /// (the proof that testing the updated cell suffices: detail/deviation_core_class.hpp). Fail
+  /// closed: true too while the detector is not configured; alarm() reports the latch alone.
+  bool breached() const noexcept { return core::breached(); }
+  /// What the latch recorded. O(1), except in the first 2 * cells samples at most after an alarm
+  /// raised by the warm-up's end, while its record is being completed: then O(cells).
+  alarm_record<Value> alarm() const noexcept { return core::alarm(); }
+  const Threshold& threshold_policy() const noexcept { return core::threshold_policy(); }
   /// Clears D, T, t_c, the alarm and the refusal counts; keeps the configuration.
-  void reset() noexcept {
-    restart(bank_);
-    for (std::size_t s = 0; s < refusal_counters; ++s) rejections_[s] = 0;
-  }
+  void reset() noexcept { core::reset(); }
 
-  // ---- observers (the longer ones defined in detail/detector_observers.hpp) ----------------------
-  /// ok once configured; before, not_configured, or why the last configure was refused.
-  status configuration() const noexcept;
-  bool configured() const noexcept { return visit_limit_ != 0; }
-  std::uint64_t samples() const noexcept { return bank_.samples(); }
-  std::uint64_t min_samples() const noexcept { return min_samples_; }
-  Value bound() const noexcept { return bound_; }
+  // ---- observers ----------------------------------------------------------------------------------
+  /// configuration(): ok once configured; before, not_configured, or why the last configure was refused.
+  status configuration() const noexcept { return core::configuration(); }
+  bool configured() const noexcept { return core::configured(); }
+  std::uint64_t samples() const noexcept { return core::samples(); }
+  std::uint64_t min_samples() const noexcept { return core::min_samples(); }
+  Value bound() const noexcept { return core::bound(); }
   /// Q-hat(x,u) as stored (rounded to Value); 0 for an index out of range (or no table yet: a
   /// detector that borrows its tables before its first configuration).
-  Value q_hat(std::size_t x, std::size_t u) const noexcept;
+  Value q_hat(std::size_t x, std::size_t u) const noexcept {
+    return in_range(x, u) ? core::reference(x * action_count() + u) : traits::zero();
+  }
   /// gamma * V-hat(x) as stored; 0 for an index out of range (or no table yet).
-  Value discounted_value(std::size_t x) const noexcept;
+  Value discounted_value(std::size_t x) const noexcept { return core::offset(x); }
   /// T of the cell; 0 for a bad index.
-  count_type visits(std::size_t x, std::size_t u) const noexcept;
+  count_type visits(std::size_t x, std::size_t u) const noexcept {
+    return in_range(x, u) ? core::visits(x * action_count() + u) : 0;
+  }
   /// D/T rounded to Value; NaN (the NaN marker for fixed) for an unvisited cell or a bad index.
-  Value mean(std::size_t x, std::size_t u) const noexcept { return mean_in(bank_, x, u); }
+  Value mean(std::size_t x, std::size_t u) const noexcept {
+    return in_range(x, u) ? core::mean(x * action_count() + u) : traits::nan();
+  }
   /// D as a double (exact for fixed while |raw| < 2^53); NaN for a bad index.
-  double sum_as_double(std::size_t x, std::size_t u) const noexcept;
+  double sum_as_double(std::size_t x, std::size_t u) const noexcept {
+    return in_range(x, u) ? core::sum_as_double(x * action_count() + u) : std::numeric_limits<double>::quiet_NaN();
+  }
   /// Whether Algorithm 1 would prune the cell now (true for a bad index: it is not tested).
-  bool pruned(std::size_t x, std::size_t u) const noexcept;
+  bool pruned(std::size_t x, std::size_t u) const noexcept {
+    return !in_range(x, u) || core::pruned(x * action_count() + u);
+  }
   /// The refused samples of one reason (saturating), and of all.
-  std::uint32_t rejections(status reason) const noexcept;
-  std::uint64_t rejected() const noexcept;
+  std::uint32_t rejections(status reason) const noexcept { return core::rejections(reason); }
+  std::uint64_t rejected() const noexcept { return core::rejected(); }
 
  private:
   friend struct detail::detector_test_access;
@@ -256,221 +202,147 @@ class detector : detail::extents<States, Actions, numeric_traits<Value>::max_vis
   friend struct detail::epoch_snapshot;
   template <std::size_t, std::size_t, typename>
   friend class epoch_detector;
-  template <std::size_t, typename, typename>
-  friend class deviation_detector;  // deviation_detector.hpp: this detector over one state, fed r = d
   template <std::size_t, typename>
   friend class deviation_epoch_detector;  // its epoch twin configures this one as the epoch detector's primary
 
-  using bank_type = detail::detector_bank<cells, Value, Threshold>;
-  static constexpr std::uint64_t never = bank_type::never;
-  // A table entry: Value in a compile-time shape's arrays, Value's raw representation in a run-time
-  // shape's (detail::raw_entry).
-  using entry_traits = std::conditional_t<dynamic, detail::raw_entry<Value>, detail::raw_entry<Value, false>>;
-  using entry_type = typename entry_traits::type;
-  using lent_tables = detail::lent_tables<entry_type>;
-
-  // A cell, its D and its T: the alarm's record is described from these.
-  using candidate = detail::cell_evidence<accumulator_type>;
-  static_assert(dynamic || cells <= 0xFFFFFFFFu, "a cell index fits 32 bits");
-  static constexpr std::size_t bit_words = dynamic ? dynamic_extent : (detail::extent_or(cells, 0) + 31) / 32;
-  using warm_up_end = detail::warm_up_end_state<bit_words, accumulator_type>;
-
-  // D[i] += d, T[i] += 1: the one copy of the per-sample sum, for every path and both of the epoch
-  // detector's banks. Inputs are validated, and t_c counted, by the caller.
-  void add_to_cell(bank_type& b, std::size_t i, Value r, std::size_t x_next) noexcept {
-    traits::accumulate(b.sums[i], q_entry(i), r, discounted_entry(x_next));
-    ++b.visits[i];
-  }
-  // The same with the sample's term formed by the caller (traits::term), for a sample that goes to
-  // more than one bank (the epoch detector's).
-  using term_type = typename traits::term_type;
-  term_type term(std::size_t i, Value r, std::size_t x_next) const noexcept {
-    return traits::term(q_entry(i), r, discounted_entry(x_next));
-  }
-  void add_term_to_cell(bank_type& b, std::size_t i, const term_type& t) noexcept {
-    traits::add_term(b.sums[i], t);
-    ++b.visits[i];
-  }
-  // A sample counted at or past the trigger (paper mode, the cap folded): its cell's cap, then the
-  // rest. visit_limit_ is max_visits once configured and 0 before, so the one comparison refuses
-  // both a full counter and an unconfigured detector (whose trigger is 1: every sample comes here).
-  status update_in_full(std::size_t i, Value r, std::size_t x_next) noexcept {
-    // This path reads t_c and the cell's count again and forms the cell's addresses afresh, so that
-    // the accumulation path neither keeps them in registers for it nor hoists the count's load out
-    // of it: there GCC then adds to t_c and the count in memory (x86-64; no-ops elsewhere).
-    BDD_RELOAD(bank_.clock.past_trigger);
-    BDD_OPAQUE(i);
-    if (BDD_UNLIKELY(bank_.visits[i] >= visit_limit_)) {
-      bank_.clock.uncount_sample();  // a refused sample changes nothing
-      return reject_full_cell();
-    }
-    // Decided before the sum, which the cold path does itself: the armed path is the sum and its
-    // test alone (x86-64: 2 instructions fewer than deciding after it).
-    if (BDD_UNLIKELY(bank_.clock.before_armed())) return end_warm_up(i, r, x_next);
-    add_to_cell(bank_, i, r, x_next);
-    return test_cell(bank_, i);
-  }
-  // ---- the latch's schedule (defined in detail/detector_warm_up_end.hpp) -------------------------
-  // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
-  void restart(bank_type& b) noexcept;
-  // The t_c of the latch's first test: max(min_samples, 1).
-  std::uint64_t first_test_at() const noexcept;
-  // The first t_c of the warm-up's end, the last cells + 1 samples up to `at` = first_test_at().
-  std::uint64_t scan_from(std::uint64_t at) const noexcept;
-  // Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot).
-  void resume(bank_type& b, std::uint64_t t_c) noexcept;
-  // D/T of a cell of bank b (detail/detector_observers.hpp).
-  Value mean_in(const bank_type& b, std::size_t x, std::size_t u) const noexcept;
-  // D of cell i. Floating cells store D; fixed-point cells store, by default, the sum of the returns
-  // and D is formed here, exactly (numeric.hpp and BDD_FIXED_SUMS_RETURNS in layout.h say why).
-  accumulator_type deviation(const bank_type& b, std::size_t i) const noexcept {
-    return traits::deviation(b.sums[i], b.visits[i], q_entry(i));
-  }
-  // Algorithm 1 at the bank's t_c (defined in detail/detector_check.hpp).
-  verdict<Value> check_bank(const bank_type& b) const noexcept;
-
-  // ---- configuration and storage (defined in detail/detector_configuration.hpp) ------------------
-  // Records the outcome of a configure call (configuration() reads it).
-  status record(status s) noexcept;
-  // The validation and writing every configure path shares, Q-hat as entry(k, j) row-major (an
-  // array's rows, or a run-time shape's pointer); `accept` is the policy check beyond its own
-  // configure() (detail::any_threshold), `lent` the caller's tables a detector that borrows them keeps.
-  using any_threshold = detail::any_threshold;
+  // The core's configuration and refusal paths, which the configure family and update() end in.
+  using core::add_sample;
+  using core::borrowable;
+  using core::configure_in_tables;
+  using core::record;
+  using core::reject;
+  using core::unreadable;
+  using typename core::any_threshold;
+  // A caller's Q-hat as entry(k, j); V-hat(k) = max_j Q-hat(k, j).
+  template <typename Table>
+  auto entries(const Table& q_hat) const noexcept;
+  template <typename Entry>
+  constexpr auto row_max(Entry q_hat, std::size_t k) const noexcept;
+  // The configure paths from Q-hat: gamma * V-hat and xi computed in Value or in double, then the
+  // core's validation and writing (configure_in_tables). `accept` is the policy check beyond its
+  // own configure() (detail::any_threshold).
   template <typename Entry, typename Accept = any_threshold>
   status configure_in_value_arithmetic(Entry q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples,
                                        const threshold_options& options, Accept accept = {}) noexcept;
   template <typename Entry, typename Accept = any_threshold>
   status configure_in_double(Entry q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples,
                              const threshold_options& options, Accept accept = {}) noexcept;
-  template <typename Entry, typename Discounted, typename Accept = any_threshold>
-  status configure_in_tables(Entry q_hat, Discounted discounted_value, Value xi, std::uint64_t min_samples,
-                             const threshold_options& options, Accept accept = {}, lent_tables lent = {}) noexcept;
-  void finish_configuration(Value xi, std::uint64_t min_samples, const Threshold& threshold) noexcept;
-  void unconfigure() noexcept;
-  template <typename... Tables>
-  status unreadable(const Tables&... tables) const noexcept;
-  template <typename Q, typename V>
-  static lent_tables borrowable(const Q& q_hat, const V& discounted_value) noexcept;
-  static constexpr void lay_out(detail::storage_layout& layout, std::size_t n_states, std::size_t n_actions,
-                                table_storage tables, detector* d, bank_type* bank) noexcept;
-  static constexpr void lay_out_bank(detail::storage_layout& layout, std::size_t n, bank_type* bank) noexcept;
-  entry_type* writable_q_hat() noexcept;
-  entry_type* writable_discounted_value() noexcept;
-  void read_in_place(const lent_tables& lent) noexcept;
-  bool has_tables() const noexcept;
-
-  // A caller's Q-hat as entry(k, j); V-hat(k) = max_j Q-hat(k, j).
-  template <typename Table>
-  auto entries(const Table& q_hat) const noexcept;
-  template <typename Entry>
-  constexpr auto row_max(Entry q_hat, std::size_t k) const noexcept;
-  // The tables' entries as Value (a run-time shape's hold the raw representation).
-  Value q_entry(std::size_t i) const noexcept { return entry_traits::value(q_hat_[i]); }
-  Value discounted_entry(std::size_t k) const noexcept { return entry_traits::value(discounted_value_[k]); }
-  static constexpr entry_type as_entry(Value v) noexcept { return entry_traits::entry(v); }
   constexpr bool in_range(std::size_t x, std::size_t u) const noexcept {
     return x < state_count() && u < action_count();
   }
-  static constexpr bool usable_threshold(Value xi) noexcept {
-    return traits::accepts(xi) && !(xi < traits::zero()) && !(traits::largest_threshold() < xi);
-  }
-  bool kept(const bank_type& b, std::size_t i) const noexcept {
-    return Threshold::kept(b.visits[i], b.samples(), prune_factor());
-  }
-  // |sum / visits| > |D_j / T_j|, exactly (detail/detector_check.hpp).
-  bool larger_mean(const bank_type& b, const accumulator_type& sum, count_type visits, std::size_t j,
-                   const accumulator_type& cached_d_j) const noexcept;
-
-  // The O(1) latch: only the cell just updated can have newly crossed the bound. Returns
-  // status::ok from the end of every path, so that the cold alarm call is a tail call.
-  status test_cell(bank_type& b, std::size_t i) noexcept {
-    if (kept(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_)) return raise_alarm(b, i);
-    return status::ok;
-  }
-  // The same test for the epoch detector's banks, which raise the epoch's alarm too. (test_cell does
-  // not call it: written as a bool there, GCC adds an instruction to the armed path on the M4F.)
-  bool crosses(const bank_type& b, std::size_t i) const noexcept {
-    return kept_when_updated(b, i) && b.threshold.exceeds(deviation(b, i), b.visits[i], bound_);
-  }
-  // kept() of the cell a sample has just been added to (T >= 1): a threshold that never prunes keeps
-  // every visited cell, so an epoch bank's test does not test T > 0 again. (Sequential mode's own
-  // test_cell keeps the test: without it GCC lays the M4F's and RV32's sample path out worse, 0.8
-  // instructions a sample more, for 2 fewer on the M0+.)
-  bool kept_when_updated(const bank_type& b, std::size_t i) const noexcept {
-    if constexpr (!Threshold::prunes) return true;
-    return kept(b, i);
-  }
-  BDD_COLD status raise_alarm(bank_type& b, std::size_t i) noexcept {
-    b.alarm.raised = true;
-    b.alarm.sample = b.samples();
-    latch_crossing(b.alarm, b, {deviation(b, i), static_cast<std::uint32_t>(i), b.visits[i]});
-    b.clock.set(b.samples(), never, never, visit_limit_);
-    return status::ok;
-  }
-  // The record from the crossing cell's D and T: its sign and threshold now, the rest (a division)
-  // when the record is read (latched_alarm).
-  template <typename Record>
-  void latch_crossing(detail::latched_alarm<Record, accumulator_type>& a, const bank_type& b,
-                      const candidate& c) const noexcept {
-    a.sign = traits::sign(c.deviation);
-    a.threshold = b.threshold.threshold(c.visits, bound_);
-    a.crossing.copy_from(c);
-  }
-  // ---- the record read (defined in detail/detector_alarm_record.hpp) ----------------------------
-  template <typename Record>
-  Record completed(const detail::latched_alarm<Record, accumulator_type>& latched) const noexcept;
-  template <typename Record>
-  void name_cell(Record& a, const candidate& c) const noexcept;
-  alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept;
-
-  // ---- the warm-up's end (defined in detail/detector_warm_up_end.hpp) ---------------------------
-  // A sample counted from scan_from to latch_from, or one while an alarm raised at latch_from has
-  // its record completed: it adds the sample to cell i itself (one call, not two, from the sample
-  // path). At most two cell evaluations or two comparisons with the record's leader a call; no loop.
-  BDD_COLD status end_warm_up(std::size_t i, Value r, std::size_t x_next) noexcept;
-  bool completing() const noexcept;
-  bool flagged(std::size_t i) const noexcept;
-  // Inlined into the warm-up's end: the two evaluations of its costliest calls are then straight
-  // code (out of line, their calls cost 10 to 20 instructions more on each core: docs/cost.md's
-  // per-call tables).
-  [[gnu::always_inline]] void set_flag(std::size_t i, bool breaching) noexcept;
-  [[gnu::always_inline]] void evaluate(std::size_t i) noexcept;
-  static void nominate(candidate& leader, const candidate& c) noexcept;
-  candidate cell_now(std::size_t i) const noexcept;
-  void nominate_and_clear(std::size_t i) noexcept;
-  void clear_warm_up_end() noexcept;
-  std::size_t bit_word_count() const noexcept { return (cell_count() + 31) / 32; }
-  void rebuild_warm_up_end(std::uint64_t t_c) noexcept;
-  // Out of line, it reads visit_limit_ again itself: the sample path then needs the limit only for
-  // its comparison, which takes it straight from memory (x86-64: one instruction fewer).
-  BDD_COLD status reject_full_cell() noexcept {
-    return reject(visit_limit_ == 0 ? status::not_configured : status::count_saturated);
-  }
-  BDD_COLD status reject(status reason) noexcept {
-    std::uint32_t& n = rejections_[static_cast<std::size_t>(reason)];
-    if (n != std::numeric_limits<std::uint32_t>::max()) ++n;
-    return reason;
-  }
-
-  // Hot data first: on ARMv6-M a load reaches only 124 bytes past its base register without help.
-  count_type visit_limit_ = 0;  // max_visits once configured, 0 before: one comparison refuses both
-  // The warm-up's end keeps a cell iff T > this: Threshold::kept at t_c = first_test_at() as one
-  // comparison (set with min_samples by finish_configuration; it fills the padding before the bank).
-  count_type warm_up_kept_above_ = 0;
-  bank_type bank_{};
-  detail::table<cells, entry_type, true> q_hat_{};  // (run-time shape: read-only, they may be the caller's)
-  detail::table<States, entry_type, true> discounted_value_{};
-  Value bound_{};
-  std::uint64_t min_samples_ = 0;
-  std::uint32_t rejections_[refusal_counters]{};
-  status refusal_ = status::ok;  // why the last configure of an unconfigured detector was refused
-  warm_up_end end_{};
 };
 
 /// A detector whose shape is given at run time, on caller-owned storage (extents.hpp): init(), then
 /// configure as any detector, with Q-hat as a row-major pointer.
 template <typename Value, typename Threshold = paper_threshold<Value>>
 using dynamic_detector = detector<dynamic_extent, dynamic_extent, Value, Threshold>;
+
+// ---- a caller's Q-hat as entry(k, j), and V-hat(k) = max_j Q-hat(k, j) ------------------------
+
+// (By reference: an array is not copied, and a pointer is the caller's argument, which outlives
+// the configure call that uses this.)
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <typename Table>
+inline auto detector<States, Actions, Value, Threshold>::entries(const Table& q_hat) const noexcept {
+  const std::size_t columns = action_count();
+  return [=, &q_hat](std::size_t k, std::size_t j) { return detail::entry(q_hat, k, j, columns); };
+}
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <typename Entry>
+constexpr auto detector<States, Actions, Value, Threshold>::row_max(Entry q_hat, std::size_t k) const noexcept {
+  auto m = q_hat(k, 0);
+  for (std::size_t j = 1; j < action_count(); ++j) m = q_hat(k, j) > m ? q_hat(k, j) : m;
+  return m;
+}
+
+// ---- the configure family (declared, with its contracts, in the class above) ----------------------
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <bool D, typename>
+inline detector<States, Actions, Value, Threshold>::detector(matrix<Value> q_hat, Value gamma, Value epsilon_bar,
+                                                             std::uint64_t min_samples,
+                                                             const threshold_options& options) noexcept {
+  (void)configure(q_hat, gamma, epsilon_bar, min_samples, options);  // configuration() keeps the status
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <bool D, typename>
+inline detector<States, Actions, Value, Threshold> detector<States, Actions, Value, Threshold>::from_double(
+    matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples,
+    const threshold_options& options) noexcept {
+  detector d;
+  (void)d.configure_from_double(q_hat, gamma, epsilon_bar, min_samples, options);  // d.configuration() keeps it
+  return d;
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline status detector<States, Actions, Value, Threshold>::configure(matrix<Value> q_hat, Value gamma,
+                                                                     Value epsilon_bar, std::uint64_t min_samples,
+                                                                     const threshold_options& options) noexcept {
+  if (const status s = unreadable(q_hat); s != status::ok) return record(s);
+  return record(configure_in_value_arithmetic(entries(q_hat), gamma, epsilon_bar, min_samples, options));
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline status detector<States, Actions, Value, Threshold>::configure_from_double(
+    matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples,
+    const threshold_options& options) noexcept {
+  if (const status s = unreadable(q_hat); s != status::ok) return record(s);
+  return record(configure_in_double(entries(q_hat), gamma, epsilon_bar, min_samples, options));
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+inline status detector<States, Actions, Value, Threshold>::configure_from_tables(
+    matrix<Value> q_hat, vector<Value> discounted_value, Value bound, std::uint64_t min_samples,
+    const threshold_options& options) noexcept {
+  if (const status s = unreadable(q_hat, discounted_value); s != status::ok) return record(s);
+  return record(configure_in_tables(
+      entries(q_hat), [&](std::size_t k) { return discounted_value[k]; }, bound, min_samples, options, any_threshold{},
+      borrowable(q_hat, discounted_value)));
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <typename Raw, typename V, typename>
+inline status detector<States, Actions, Value, Threshold>::configure_from_raw(
+    matrix<Raw> q_hat, vector<Raw> discounted_value, Raw bound, std::uint64_t min_samples,
+    const threshold_options& options) noexcept {
+  static_assert(std::is_same_v<Raw, typename V::storage_type>, "raw values of the detector's own fixed type");
+  if (const status s = unreadable(q_hat, discounted_value); s != status::ok) return record(s);
+  const auto raw = entries(q_hat);
+  return record(configure_in_tables([&](std::size_t k, std::size_t j) { return V::from_raw(raw(k, j)); },
+                                    [&](std::size_t k) { return V::from_raw(discounted_value[k]); }, V::from_raw(bound),
+                                    min_samples, options, any_threshold{}, borrowable(q_hat, discounted_value)));
+}
+
+// Q-hat as entry(k, j), row-major for every path: an array's rows, or a run-time shape's pointer.
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <typename Entry, typename Accept>
+inline status detector<States, Actions, Value, Threshold>::configure_in_value_arithmetic(
+    Entry q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples, const threshold_options& options,
+    Accept accept) noexcept {
+  if (!traits::accepts(gamma) || gamma < traits::zero() || gamma > Value(1)) return status::bad_gamma;
+  if (min_samples > max_samples()) return status::bad_min_samples;
+  if (!traits::accepts(epsilon_bar) || epsilon_bar < traits::zero()) return status::bad_epsilon_bar;
+  const Value xi = epsilon_bar + gamma * epsilon_bar;  // not (1 + gamma): 1 + gamma may not fit Value
+  return configure_in_tables(
+      q_hat, [&](std::size_t k) { return gamma * row_max(q_hat, k); }, xi, min_samples, options, accept);
+}
+
+template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <typename Entry, typename Accept>
+inline status detector<States, Actions, Value, Threshold>::configure_in_double(Entry q_hat, double gamma,
+                                                                               double epsilon_bar,
+                                                                               std::uint64_t min_samples,
+                                                                               const threshold_options& options,
+                                                                               Accept accept) noexcept {
+  if (!detail::is_finite(gamma) || gamma < 0.0 || gamma > 1.0) return status::bad_gamma;
+  if (min_samples > max_samples()) return status::bad_min_samples;
+  if (!detail::is_finite(epsilon_bar) || epsilon_bar < 0.0) return status::bad_epsilon_bar;
+  // A non-finite entry converts to a value Value does not accept, so the tables' test refuses it.
+  return configure_in_tables([&](std::size_t k, std::size_t j) { return traits::from_double(q_hat(k, j)); },
+                             [&](std::size_t k) { return traits::from_double(gamma * row_max(q_hat, k)); },
+                             traits::from_double((1.0 + gamma) * epsilon_bar), min_samples, options, accept);
+}
 
 BDD_NAMESPACE_END
 

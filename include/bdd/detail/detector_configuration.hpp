@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// bdd/detail/detector_configuration.hpp -- the detector's configuration (detector.hpp declares it):
-// validating Q-hat, gamma * V-hat, xi, min_samples and the threshold options before anything is
-// written, writing the tables or lending the caller's, and laying a run-time shape's storage out.
-// None of it runs per sample.
+// bdd/detail/detector_configuration.hpp -- the core's configuration (deviation_core_class.hpp declares it):
+// validating the references (Q-hat), the offsets (gamma * V-hat), xi, min_samples and the threshold
+// options before anything is written, writing the tables or lending the caller's, and laying a
+// run-time shape's storage out. What a front end computes the tables from is its own (the tabular
+// detector's Q-hat, gamma and epsilon_bar: detector_class.hpp). None of it runs per sample.
 #ifndef BDD_DETAIL_DETECTOR_CONFIGURATION_HPP
 #define BDD_DETAIL_DETECTOR_CONFIGURATION_HPP
 
@@ -11,100 +12,23 @@
 #include <type_traits>
 
 #include "bdd/config.hpp"
-#include "bdd/detail/detector_class.hpp"
+#include "bdd/detail/deviation_core_class.hpp"
 #include "bdd/detail/float_bits.hpp"
 #include "bdd/extents.hpp"
 #include "bdd/status.hpp"
 
 BDD_NAMESPACE_BEGIN
 
-// ---- a caller's Q-hat as entry(k, j), and V-hat(k) = max_j Q-hat(k, j) ------------------------
-
-// (By reference: an array is not copied, and a pointer is the caller's argument, which outlives
-// the configure call that uses this.)
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-template <typename Table>
-inline auto detector<States, Actions, Value, Threshold>::entries(const Table& q_hat) const noexcept {
-  const std::size_t columns = action_count();
-  return [=, &q_hat](std::size_t k, std::size_t j) { return detail::entry(q_hat, k, j, columns); };
-}
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-template <typename Entry>
-constexpr auto detector<States, Actions, Value, Threshold>::row_max(Entry q_hat, std::size_t k) const noexcept {
-  auto m = q_hat(k, 0);
-  for (std::size_t j = 1; j < action_count(); ++j) m = q_hat(k, j) > m ? q_hat(k, j) : m;
-  return m;
-}
-
-// ---- the configure family (declared, with its contracts, in detector.hpp) ------------------------
-
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-template <bool D, typename>
-inline detector<States, Actions, Value, Threshold>::detector(matrix<Value> q_hat, Value gamma, Value epsilon_bar,
-                                                             std::uint64_t min_samples,
-                                                             const threshold_options& options) noexcept {
-  (void)configure(q_hat, gamma, epsilon_bar, min_samples, options);  // configuration() keeps the status
-}
-
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-template <bool D, typename>
-inline detector<States, Actions, Value, Threshold> detector<States, Actions, Value, Threshold>::from_double(
-    matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples,
-    const threshold_options& options) noexcept {
-  detector d;
-  (void)d.configure_from_double(q_hat, gamma, epsilon_bar, min_samples, options);  // d.configuration() keeps it
-  return d;
-}
-
 // A refusal keeps an earlier configuration, and with it configuration() == ok (which then does not
 // read refusal_); on an unconfigured detector configuration() tells why.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline status detector<States, Actions, Value, Threshold>::record(status s) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline status detail::deviation_core<Rows, Cols, Value, Threshold>::record(status s) noexcept {
   refusal_ = s;
   return s;
 }
 
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline status detector<States, Actions, Value, Threshold>::configure(matrix<Value> q_hat, Value gamma,
-                                                                     Value epsilon_bar, std::uint64_t min_samples,
-                                                                     const threshold_options& options) noexcept {
-  if (const status s = unreadable(q_hat); s != status::ok) return record(s);
-  return record(configure_in_value_arithmetic(entries(q_hat), gamma, epsilon_bar, min_samples, options));
-}
-
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline status detector<States, Actions, Value, Threshold>::configure_from_double(
-    matrix<double> q_hat, double gamma, double epsilon_bar, std::uint64_t min_samples,
-    const threshold_options& options) noexcept {
-  if (const status s = unreadable(q_hat); s != status::ok) return record(s);
-  return record(configure_in_double(entries(q_hat), gamma, epsilon_bar, min_samples, options));
-}
-
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline status detector<States, Actions, Value, Threshold>::configure_from_tables(
-    matrix<Value> q_hat, vector<Value> discounted_value, Value bound, std::uint64_t min_samples,
-    const threshold_options& options) noexcept {
-  if (const status s = unreadable(q_hat, discounted_value); s != status::ok) return record(s);
-  return record(configure_in_tables(
-      entries(q_hat), [&](std::size_t k) { return discounted_value[k]; }, bound, min_samples, options, any_threshold{},
-      borrowable(q_hat, discounted_value)));
-}
-
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-template <typename Raw, typename V, typename>
-inline status detector<States, Actions, Value, Threshold>::configure_from_raw(
-    matrix<Raw> q_hat, vector<Raw> discounted_value, Raw bound, std::uint64_t min_samples,
-    const threshold_options& options) noexcept {
-  static_assert(std::is_same_v<Raw, typename V::storage_type>, "raw values of the detector's own fixed type");
-  if (const status s = unreadable(q_hat, discounted_value); s != status::ok) return record(s);
-  const auto raw = entries(q_hat);
-  return record(configure_in_tables([&](std::size_t k, std::size_t j) { return V::from_raw(raw(k, j)); },
-                                    [&](std::size_t k) { return V::from_raw(discounted_value[k]); }, V::from_raw(bound),
-                                    min_samples, options, any_threshold{}, borrowable(q_hat, discounted_value)));
-}
-
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline bool detector<States, Actions, Value, Threshold>::borrows_tables() const noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline bool detail::deviation_core<Rows, Cols, Value, Threshold>::borrows_tables() const noexcept {
   if constexpr (dynamic) {
     return this->writable == nullptr && cell_count() != 0;
   } else {
@@ -112,50 +36,18 @@ inline bool detector<States, Actions, Value, Threshold>::borrows_tables() const 
   }
 }
 
-// ---- the validation and writing they share --------------------------------------------------------
-
-// Q-hat as entry(k, j), row-major for every path: an array's rows, or a run-time shape's pointer.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-template <typename Entry, typename Accept>
-inline status detector<States, Actions, Value, Threshold>::configure_in_value_arithmetic(
-    Entry q_hat, Value gamma, Value epsilon_bar, std::uint64_t min_samples, const threshold_options& options,
-    Accept accept) noexcept {
-  if (!traits::accepts(gamma) || gamma < traits::zero() || gamma > Value(1)) return status::bad_gamma;
-  if (min_samples > max_samples()) return status::bad_min_samples;
-  if (!traits::accepts(epsilon_bar) || epsilon_bar < traits::zero()) return status::bad_epsilon_bar;
-  const Value xi = epsilon_bar + gamma * epsilon_bar;  // not (1 + gamma): 1 + gamma may not fit Value
-  return configure_in_tables(
-      q_hat, [&](std::size_t k) { return gamma * row_max(q_hat, k); }, xi, min_samples, options, accept);
-}
-
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-template <typename Entry, typename Accept>
-inline status detector<States, Actions, Value, Threshold>::configure_in_double(Entry q_hat, double gamma,
-                                                                               double epsilon_bar,
-                                                                               std::uint64_t min_samples,
-                                                                               const threshold_options& options,
-                                                                               Accept accept) noexcept {
-  if (!detail::is_finite(gamma) || gamma < 0.0 || gamma > 1.0) return status::bad_gamma;
-  if (min_samples > max_samples()) return status::bad_min_samples;
-  if (!detail::is_finite(epsilon_bar) || epsilon_bar < 0.0) return status::bad_epsilon_bar;
-  // A non-finite entry converts to a value Value does not accept, so the tables' test refuses it.
-  return configure_in_tables([&](std::size_t k, std::size_t j) { return traits::from_double(q_hat(k, j)); },
-                             [&](std::size_t k) { return traits::from_double(gamma * row_max(q_hat, k)); },
-                             traits::from_double((1.0 + gamma) * epsilon_bar), min_samples, options, accept);
-}
+// ---- the validation and writing every configure path shares ----------------------------------------
 
 // The one place that validates the tables and writes them, for every configure path. gamma * V-hat
 // computed from the entries needs no test of its own (gamma in [0, 1]: |gamma * V-hat(k)| <=
 // |V-hat(k)|, rounding is monotone, and V-hat(k) is an entry); given as a table, it is tested.
 // `lent`: the caller's tables themselves, where a detector that borrows its tables can keep them
 // (null where the call computes or converts them: then such a detector refuses, bad_q_table).
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
 template <typename Entry, typename Discounted, typename Accept>
-inline status detector<States, Actions, Value, Threshold>::configure_in_tables(Entry q_hat, Discounted discounted_value,
-                                                                               Value xi, std::uint64_t min_samples,
-                                                                               const threshold_options& options,
-                                                                               Accept accept,
-                                                                               lent_tables lent) noexcept {
+inline status detail::deviation_core<Rows, Cols, Value, Threshold>::configure_in_tables(
+    Entry q_hat, Discounted discounted_value, Value xi, std::uint64_t min_samples, const threshold_options& options,
+    Accept accept, lent_tables lent) noexcept {
   if (borrows_tables() && lent.q_hat == nullptr) return status::bad_q_table;
   if (min_samples > max_samples()) return status::bad_min_samples;
   if (!usable_threshold(xi)) return status::bad_epsilon_bar;
@@ -185,9 +77,9 @@ inline status detector<States, Actions, Value, Threshold>::configure_in_tables(E
 }
 
 // Why a caller's tables cannot be read: a run-time shape without storage, or a null table.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
 template <typename... Tables>
-inline status detector<States, Actions, Value, Threshold>::unreadable(const Tables&... tables) const noexcept {
+inline status detail::deviation_core<Rows, Cols, Value, Threshold>::unreadable(const Tables&... tables) const noexcept {
   if (cell_count() == 0) return status::not_configured;
   return (detail::readable(tables) && ...) ? status::ok : status::bad_q_table;
 }
@@ -195,11 +87,12 @@ inline status detector<States, Actions, Value, Threshold>::unreadable(const Tabl
 // A run-time shape's storage (extents.hpp), in one order for measuring and carving: the cells,
 // Q-hat and gamma * V-hat (one run of entries; none if borrowed), the warm-up bits. With `d`
 // (carving) the tables are d's, the cells `bank`'s.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-constexpr void detector<States, Actions, Value, Threshold>::lay_out(detail::storage_layout& layout,
-                                                                    std::size_t n_states, std::size_t n_actions,
-                                                                    table_storage tables, detector* d,
-                                                                    bank_type* bank) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+constexpr void detail::deviation_core<Rows, Cols, Value, Threshold>::lay_out(detail::storage_layout& layout,
+                                                                             std::size_t n_states,
+                                                                             std::size_t n_actions,
+                                                                             table_storage tables, deviation_core* d,
+                                                                             bank_type* bank) noexcept {
   const std::size_t n = n_states * n_actions;
   lay_out_bank(layout, n, bank);
   entry_type* q = tables == table_storage::borrowed ? nullptr : layout.take<entry_type>(n + n_states);
@@ -216,9 +109,9 @@ constexpr void detector<States, Actions, Value, Threshold>::lay_out(detail::stor
 
 // The tables as configure writes them: a compile-time shape's arrays, or a run-time shape's run of
 // entries in its buffer (not called when the detector borrows its tables).
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline typename detector<States, Actions, Value, Threshold>::entry_type*
-detector<States, Actions, Value, Threshold>::writable_q_hat() noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline typename detail::deviation_core<Rows, Cols, Value, Threshold>::entry_type*
+detail::deviation_core<Rows, Cols, Value, Threshold>::writable_q_hat() noexcept {
   if constexpr (dynamic) {
     return this->writable;
   } else {
@@ -226,9 +119,9 @@ detector<States, Actions, Value, Threshold>::writable_q_hat() noexcept {
   }
 }
 
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline typename detector<States, Actions, Value, Threshold>::entry_type*
-detector<States, Actions, Value, Threshold>::writable_discounted_value() noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline typename detail::deviation_core<Rows, Cols, Value, Threshold>::entry_type*
+detail::deviation_core<Rows, Cols, Value, Threshold>::writable_discounted_value() noexcept {
   if constexpr (dynamic) {
     return this->writable + cell_count();
   } else {
@@ -237,8 +130,8 @@ detector<States, Actions, Value, Threshold>::writable_discounted_value() noexcep
 }
 
 // A detector that borrows its tables reads these from now on.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline void detector<States, Actions, Value, Threshold>::read_in_place(const lent_tables& lent) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::read_in_place(const lent_tables& lent) noexcept {
   if constexpr (dynamic) {  // (only a run-time shape borrows)
     q_hat_ = lent.q_hat;
     discounted_value_ = lent.discounted_value;
@@ -249,8 +142,8 @@ inline void detector<States, Actions, Value, Threshold>::read_in_place(const len
 
 // Whether the tables can be read: always, but for a detector that borrows its tables before its
 // first configuration (which update() never reaches: it refuses every sample unconfigured).
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline bool detector<States, Actions, Value, Threshold>::has_tables() const noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline bool detail::deviation_core<Rows, Cols, Value, Threshold>::has_tables() const noexcept {
   if constexpr (dynamic) {
     return q_hat_ != nullptr;
   } else {
@@ -260,10 +153,10 @@ inline bool detector<States, Actions, Value, Threshold>::has_tables() const noex
 
 // The caller's tables a detector that borrows its tables can keep: theirs when they are in the
 // representation the detector reads (a run-time shape's raw entries), else none.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
 template <typename Q, typename V>
-inline typename detector<States, Actions, Value, Threshold>::lent_tables
-detector<States, Actions, Value, Threshold>::borrowable(const Q& q_hat, const V& discounted_value) noexcept {
+inline typename detail::deviation_core<Rows, Cols, Value, Threshold>::lent_tables
+detail::deviation_core<Rows, Cols, Value, Threshold>::borrowable(const Q& q_hat, const V& discounted_value) noexcept {
   if constexpr (std::is_same_v<Q, const entry_type*> && std::is_same_v<V, const entry_type*>) {
     return {q_hat, discounted_value};
   } else {
@@ -274,9 +167,10 @@ detector<States, Actions, Value, Threshold>::borrowable(const Q& q_hat, const V&
 }
 
 // A bank's cells: the sums, then the counts.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-constexpr void detector<States, Actions, Value, Threshold>::lay_out_bank(detail::storage_layout& layout, std::size_t n,
-                                                                         bank_type* bank) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+constexpr void detail::deviation_core<Rows, Cols, Value, Threshold>::lay_out_bank(detail::storage_layout& layout,
+                                                                                  std::size_t n,
+                                                                                  bank_type* bank) noexcept {
   accumulator_type* sums = layout.take<accumulator_type>(n);
   count_type* visits = layout.take<count_type>(n);
   if constexpr (dynamic) {
@@ -288,8 +182,8 @@ constexpr void detector<States, Actions, Value, Threshold>::lay_out_bank(detail:
 }
 
 // Every member but the storage's pointers as a default-constructed detector has them: unconfigured.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline void detector<States, Actions, Value, Threshold>::unconfigure() noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::unconfigure() noexcept {
   visit_limit_ = 0;
   bound_ = Value{};
   min_samples_ = 0;
@@ -298,9 +192,9 @@ inline void detector<States, Actions, Value, Threshold>::unconfigure() noexcept 
   reset();  // (the storage is zero already; this clears the rest, as unconfigured)
 }
 
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline void detector<States, Actions, Value, Threshold>::finish_configuration(Value xi, std::uint64_t min_samples,
-                                                                              const Threshold& threshold) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::finish_configuration(
+    Value xi, std::uint64_t min_samples, const Threshold& threshold) noexcept {
   bank_.threshold = threshold;
   bound_ = xi;
   min_samples_ = min_samples;
@@ -312,22 +206,22 @@ inline void detector<States, Actions, Value, Threshold>::finish_configuration(Va
 
 // ---- a run-time shape's storage ---------------------------------------------------------------
 
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
 template <bool D, typename>
-constexpr std::size_t detector<States, Actions, Value, Threshold>::storage_bytes(std::size_t n_states,
-                                                                                 std::size_t n_actions,
-                                                                                 table_storage tables) noexcept {
+constexpr std::size_t detail::deviation_core<Rows, Cols, Value, Threshold>::storage_bytes(
+    std::size_t n_states, std::size_t n_actions, table_storage tables) noexcept {
   if (!shape::valid(n_states, n_actions)) return 0;
   detail::storage_layout layout;
   lay_out(layout, n_states, n_actions, tables, nullptr, nullptr);
   return layout.used();
 }
 
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
 template <bool D, typename>
-inline storage_status detector<States, Actions, Value, Threshold>::init(std::size_t n_states, std::size_t n_actions,
-                                                                        void* storage, std::size_t bytes,
-                                                                        table_storage tables) noexcept {
+inline storage_status detail::deviation_core<Rows, Cols, Value, Threshold>::init(std::size_t n_states,
+                                                                                 std::size_t n_actions, void* storage,
+                                                                                 std::size_t bytes,
+                                                                                 table_storage tables) noexcept {
   const storage_status s = detail::check_storage(shape::valid(n_states, n_actions), storage, bytes,
                                                  storage_bytes(n_states, n_actions, tables));
   if (s != storage_status::ok) return s;

@@ -23,7 +23,7 @@ namespace detail {
 struct detector_snapshot {
   // The configuration, as the fingerprint sees it.
   template <std::size_t S, std::size_t A, typename V, typename T>
-  static void put_configuration(snapshot_writer& w, const detector<S, A, V, T>& d) noexcept {
+  static void put_configuration(snapshot_writer& w, const deviation_core<S, A, V, T>& d) noexcept {
     using codec = snapshot_codec<V>;
     for (std::size_t i = 0; i < d.cell_count(); ++i) codec::put(w, d.q_entry(i));
     for (std::size_t k = 0; k < d.state_count(); ++k) codec::put(w, d.discounted_entry(k));
@@ -37,7 +37,7 @@ struct detector_snapshot {
     }
   }
   template <std::size_t S, std::size_t A, typename V, typename T>
-  static std::uint32_t fingerprint(const detector<S, A, V, T>& d) noexcept {
+  static std::uint32_t fingerprint(const deviation_core<S, A, V, T>& d) noexcept {
     if (!d.configured()) return 0;
     snapshot_writer w;
     put_configuration(w, d);
@@ -76,7 +76,7 @@ struct detector_snapshot {
   }
 
   template <std::size_t S, std::size_t A, typename V, typename T, typename Bank>
-  static void put_bank(snapshot_writer& w, const detector<S, A, V, T>& d, const Bank& b) noexcept {
+  static void put_bank(snapshot_writer& w, const deviation_core<S, A, V, T>& d, const Bank& b) noexcept {
     using codec = snapshot_codec<V>;
     w.u64(b.samples());
     const alarm_record<V> alarm = d.recorded_alarm(b);  // complete, even while the detector completes it
@@ -93,7 +93,7 @@ struct detector_snapshot {
     }
   }
   template <std::size_t S, std::size_t A, typename V, typename T>
-  static void put_counters(snapshot_writer& w, const detector<S, A, V, T>& d) noexcept {
+  static void put_counters(snapshot_writer& w, const deviation_core<S, A, V, T>& d) noexcept {
     for (std::size_t s = 0; s < refusal_counters; ++s) w.u32(d.rejections_[s]);
   }
 
@@ -127,7 +127,8 @@ struct detector_snapshot {
   // today's count, its threshold not one the policy gives, its statistic below its threshold).
   // The latch starts at max(min_samples, 1) unless the record says it fired.
   template <std::size_t S, std::size_t A, typename V, typename T, typename Bank>
-  static bank_reading<V> get_bank(snapshot_reader& r, detector<S, A, V, T>& d, const T& policy, Bank* into) noexcept {
+  static bank_reading<V> get_bank(snapshot_reader& r, deviation_core<S, A, V, T>& d, const T& policy,
+                                  Bank* into) noexcept {
     using codec = snapshot_codec<V>;
     using traits = numeric_traits<V>;
     // The shape (constants for a compile-time shape).
@@ -194,14 +195,20 @@ struct detector_snapshot {
       fine = fine && !(t_c >= from && breaching);
     }
     if (fine && into != nullptr) {
-      into->alarm = {};
-      static_cast<alarm_record<V>&>(into->alarm) = a;  // complete: no crossing left to name
+      store_alarm(*into, a);
       d.resume(*into, t_c);
     }
     return {fine, t_c, a};
   }
+  // A restored bank's record, complete: no crossing left to name. (Out of line: inlined into
+  // restore_snapshot, GCC 12 loses track of which object `b` is and reports an overflow.)
+  template <typename Bank, typename V>
+  BDD_COLD static void store_alarm(Bank& b, const alarm_record<V>& a) noexcept {
+    b.alarm = {};
+    static_cast<alarm_record<V>&>(b.alarm) = a;
+  }
   template <std::size_t S, std::size_t A, typename V, typename T>
-  static bool get_counters(snapshot_reader& r, detector<S, A, V, T>* into) noexcept {
+  static bool get_counters(snapshot_reader& r, deviation_core<S, A, V, T>* into) noexcept {
     bool fine = true;
     for (std::size_t s = 0; s < refusal_counters; ++s) {
       const std::uint32_t n = r.u32();
@@ -236,8 +243,23 @@ struct detector_snapshot {
     return snapshot_status::ok;
   }
 
+  // The tabular detector's snapshot is its core's (a friend of the detector reaches its private base).
+  template <std::size_t S, std::size_t A, typename V, typename T>
+  static std::uint32_t fingerprint(const detector<S, A, V, T>& d) noexcept {
+    return fingerprint(static_cast<const deviation_core<S, A, V, T>&>(d));
+  }
   template <std::size_t S, std::size_t A, typename V, typename T>
   static snapshot_status save(const detector<S, A, V, T>& d, std::uint8_t* buffer, std::size_t capacity) noexcept {
+    return save(static_cast<const deviation_core<S, A, V, T>&>(d), buffer, capacity);
+  }
+  template <std::size_t S, std::size_t A, typename V, typename T>
+  static snapshot_status restore(detector<S, A, V, T>& d, const std::uint8_t* data, std::size_t size) noexcept {
+    return restore(static_cast<deviation_core<S, A, V, T>&>(d), data, size);
+  }
+
+  template <std::size_t S, std::size_t A, typename V, typename T>
+  static snapshot_status save(const deviation_core<S, A, V, T>& d, std::uint8_t* buffer,
+                              std::size_t capacity) noexcept {
     if (!d.configured()) return snapshot_status::not_configured;
     if (buffer == nullptr || capacity < snapshot_bytes(d)) return snapshot_status::buffer_too_small;
     snapshot_writer w{buffer};
@@ -249,7 +271,7 @@ struct detector_snapshot {
   }
 
   template <std::size_t S, std::size_t A, typename V, typename T>
-  static snapshot_status restore(detector<S, A, V, T>& d, const std::uint8_t* data, std::size_t size) noexcept {
+  static snapshot_status restore(deviation_core<S, A, V, T>& d, const std::uint8_t* data, std::size_t size) noexcept {
     if (const snapshot_status s = check_identity(d, data, size, d.configured() ? fingerprint(d) : 0, d.configured());
         s != snapshot_status::ok) {
       return s;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// bdd/detail/detector_warm_up_end.hpp -- the warm-up's end (detector.hpp declares it): the latch's
+// bdd/detail/detector_warm_up_end.hpp -- the warm-up's end (deviation_core_class.hpp declares it): the latch's
 // first test, at t_c = latch_from = max(min_samples, 1), must decide for every cell, not only the
-// updated one (detector::breached() says why the test of the updated cell suffices after it).
+// updated one (deviation_core::breached() says why the test of the updated cell suffices after it).
 //
 // That decision is spread over the last cells + 1 samples up to latch_from, so that no call scans
 // the table: each of them evaluates "kept at t_c = latch_from and over its threshold" for the cell
@@ -25,7 +25,7 @@
 #include <cstdint>
 
 #include "bdd/config.hpp"
-#include "bdd/detail/detector_class.hpp"
+#include "bdd/detail/deviation_core_class.hpp"
 #include "bdd/status.hpp"
 #include "bdd/verdict.hpp"
 
@@ -34,8 +34,8 @@ BDD_NAMESPACE_BEGIN
 // ---- the latch's schedule: when the warm-up's end begins and the latch first tests ------------------
 
 // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline void detector<States, Actions, Value, Threshold>::restart(bank_type& b) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::restart(bank_type& b) noexcept {
   for (std::size_t i = 0; i < cell_count(); ++i) {
     b.sums[i] = accumulator_type{};
     b.visits[i] = 0;
@@ -46,24 +46,24 @@ inline void detector<States, Actions, Value, Threshold>::restart(bank_type& b) n
 }
 
 // The t_c of the latch's first test: max(min_samples, 1).
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline std::uint64_t detector<States, Actions, Value, Threshold>::first_test_at() const noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline std::uint64_t detail::deviation_core<Rows, Cols, Value, Threshold>::first_test_at() const noexcept {
   return min_samples_ > 1 ? min_samples_ : 1;
 }
 
 // The first t_c of the warm-up's end: the last cells + 1 samples up to `at` = first_test_at() (from
 // the first sample if the warm-up is shorter). The cursor's pass then ends a sample before the
 // latch's first test, so that the call which may raise the alarm evaluates only its own cell.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline std::uint64_t detector<States, Actions, Value, Threshold>::scan_from(std::uint64_t at) const noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline std::uint64_t detail::deviation_core<Rows, Cols, Value, Threshold>::scan_from(std::uint64_t at) const noexcept {
   return at > cell_count() ? at - cell_count() : 1;
 }
 
 // Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot): the
 // latch tests from max(min_samples, 1) on, unless it has fired or the detector is unconfigured; for
 // the detector's own bank, the warm-up's end is rebuilt from the cells.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline void detector<States, Actions, Value, Threshold>::resume(bank_type& b, std::uint64_t t_c) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::resume(bank_type& b, std::uint64_t t_c) noexcept {
   const std::uint64_t at = first_test_at();
   if (visit_limit_ == 0 || b.alarm.raised || at > never) {
     b.clock.set(t_c, never, never, visit_limit_);
@@ -79,8 +79,9 @@ inline void detector<States, Actions, Value, Threshold>::resume(bank_type& b, st
 // record completed; its cell i is updated, `before` is its sum before. Per call: at most two cell
 // evaluations (this cell's and the cursor's), or two comparisons with the record's leader; no loop.
 // (Not `inline`: it is declared BDD_COLD, never inlined; a template's definition needs no `inline`.)
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-status detector<States, Actions, Value, Threshold>::end_warm_up(std::size_t i, Value r, std::size_t x_next) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+status detail::deviation_core<Rows, Cols, Value, Threshold>::end_warm_up(std::size_t i, Value r,
+                                                                         std::size_t x_next) noexcept {
   const accumulator_type before = bank_.sums[i];
   add_to_cell(bank_, i, r, x_next);
   if (completing()) {
@@ -132,19 +133,19 @@ status detector<States, Actions, Value, Threshold>::end_warm_up(std::size_t i, V
 }
 
 // Whether the alarm raised at latch_from still has breaching cells to compare for its record.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline bool detector<States, Actions, Value, Threshold>::completing() const noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline bool detail::deviation_core<Rows, Cols, Value, Threshold>::completing() const noexcept {
   return end_.breaching != 0 && bank_.alarm.raised;
 }
 
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline bool detector<States, Actions, Value, Threshold>::flagged(std::size_t i) const noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline bool detail::deviation_core<Rows, Cols, Value, Threshold>::flagged(std::size_t i) const noexcept {
   return ((end_.bits[i / 32] >> (i % 32)) & 1u) != 0;
 }
 
 // Cell i's bit, and the count of set bits with it.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline void detector<States, Actions, Value, Threshold>::set_flag(std::size_t i, bool breaching) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::set_flag(std::size_t i, bool breaching) noexcept {
   if (breaching == flagged(i)) return;
   end_.bits[i / 32] ^= std::uint32_t{1} << (i % 32);
   if (breaching) {
@@ -155,15 +156,16 @@ inline void detector<States, Actions, Value, Threshold>::set_flag(std::size_t i,
 }
 
 // Cell i's verdict at t_c = latch_from, from its D and T now.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline void detector<States, Actions, Value, Threshold>::evaluate(std::size_t i) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::evaluate(std::size_t i) noexcept {
   const count_type n = bank_.visits[i];
   set_flag(i, n > warm_up_kept_above_ && bank_.threshold.exceeds(deviation(bank_, i), n, bound_));
 }
 
 // check()'s order: the larger |D/T| wins, and among equal means the lower index.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline void detector<States, Actions, Value, Threshold>::nominate(candidate& leader, const candidate& c) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::nominate(candidate& leader,
+                                                                           const candidate& c) noexcept {
   if (leader.visits != 0) {
     // One exact three-way comparison of the cross products decides both the mean and the tie.
     const int order = traits::compare_abs_means(c.deviation, c.visits, leader.deviation, leader.visits);
@@ -172,21 +174,21 @@ inline void detector<States, Actions, Value, Threshold>::nominate(candidate& lea
   leader.copy_from(c);
 }
 
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline auto detector<States, Actions, Value, Threshold>::cell_now(std::size_t i) const noexcept -> candidate {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline auto detail::deviation_core<Rows, Cols, Value, Threshold>::cell_now(std::size_t i) const noexcept -> candidate {
   return {deviation(bank_, i), static_cast<std::uint32_t>(i), bank_.visits[i]};
 }
 
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline void detector<States, Actions, Value, Threshold>::nominate_and_clear(std::size_t i) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::nominate_and_clear(std::size_t i) noexcept {
   nominate(end_.leader, cell_now(i));
   set_flag(i, false);
 }
 
 // Every bit clear, nothing counted, no record begun (member by member for a run-time shape, whose
 // bits are a pointer into its storage).
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline void detector<States, Actions, Value, Threshold>::clear_warm_up_end() noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::clear_warm_up_end() noexcept {
   if constexpr (dynamic) {
     for (std::size_t w = 0; w < bit_word_count(); ++w) end_.bits[w] = 0;
     end_.breaching = 0;
@@ -198,8 +200,8 @@ inline void detector<States, Actions, Value, Threshold>::clear_warm_up_end() noe
 }
 
 // From the cells alone (a restart, a restored snapshot): every bit as the cursor would have left it.
-template <std::size_t States, std::size_t Actions, typename Value, typename Threshold>
-inline void detector<States, Actions, Value, Threshold>::rebuild_warm_up_end(std::uint64_t t_c) noexcept {
+template <std::size_t Rows, std::size_t Cols, typename Value, typename Threshold>
+inline void detail::deviation_core<Rows, Cols, Value, Threshold>::rebuild_warm_up_end(std::uint64_t t_c) noexcept {
   clear_warm_up_end();
   const std::uint64_t at = first_test_at();
   if (bank_.alarm.raised || t_c < scan_from(at) || t_c >= at) return;
