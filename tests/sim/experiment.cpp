@@ -8,7 +8,10 @@
 #include <bdd/sim/policy_walk.hpp>
 #include <cmath>
 
+#include "kernel_support.hpp"
+
 using namespace bdd::sim;
+using test_sim::same_kernel;
 
 TEST_CASE("alias tables sample the kernel") {
   const finite_mdp m = make_random_walk({});
@@ -101,9 +104,6 @@ finite_mdp ring_model() {
   }
   set_rows(m, rows);
   return m;
-}
-bool same_kernel(const transition_kernel& a, const transition_kernel& b) {
-  return a.row_start == b.row_start && a.next == b.next && a.probability == b.probability && a.uniform == b.uniform;
 }
 }  // namespace
 

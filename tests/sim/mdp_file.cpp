@@ -15,13 +15,14 @@
 #include <string>
 #include <vector>
 
+#include "kernel_support.hpp"
+
 using namespace bdd::sim;
 
 namespace {
 
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
-}
+using test_sim::same_bits;
+using test_sim::same_kernel;
 bool same_double(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 // The same model: P and r bit for bit at every (x, u, x'), listed or not (a listed transition of
 // probability 0 and reward 0 is the same as none).
@@ -36,10 +37,6 @@ bool same_mdp(const finite_mdp& a, const finite_mdp& b) {
     }
   }
   return true;
-}
-bool same_kernel(const transition_kernel& a, const transition_kernel& b) {
-  return a.states == b.states && a.actions == b.actions && a.row_start == b.row_start && a.next == b.next &&
-         same_bits(a.probability, b.probability) && a.uniform == b.uniform;
 }
 // A model from dense P and r (row-major (x*M + u)*N + x'), listing every transition.
 finite_mdp dense_model(std::size_t states, std::size_t actions, double gamma, const std::vector<double>& p,
