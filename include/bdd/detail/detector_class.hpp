@@ -35,11 +35,11 @@ class detector : detail::deviation_core<States, Actions, Value, Threshold> {
   using traits = numeric_traits<Value>;
 
  public:
-  using value_type = Value;
-  using threshold_type = Threshold;
-  using threshold_options = typename Threshold::options;
-  using count_type = std::uint32_t;
-  using accumulator_type = typename traits::accumulator;
+  using typename core::accumulator_type;
+  using typename core::count_type;
+  using typename core::threshold_options;
+  using typename core::threshold_type;
+  using typename core::value_type;
   /// Whether the shape is given at run time (init()).
   using core::dynamic;
   static constexpr std::size_t states = States;  ///< dynamic_extent for a run-time shape
