@@ -8,7 +8,8 @@
 // call, and the instructions executed in any range until the next one are that call's (callees in
 // the ranges included; code outside them, such as the caller's loop, is not counted: the program must
 // run nothing in the ranges between two calls but the calls). At exit it
-// prints "icount calls=N total=T max=M" and the distribution, one "icount calls_with insns=I count=C"
+// prints "icount calls=N total=T max=M", "icount longest_call index=K" (the first call with M, from 0)
+// and the distribution, one "icount calls_with insns=I count=C"
 // line per distinct count, in increasing order.
 //
 // Debian's QEMU 7.2 is built with plugin support but ships no plugin header, so the few API entry
@@ -62,7 +63,7 @@ int range_count = 0;
 // count, in an open-addressed table of distinct counts (fixed storage, as above).
 std::uint64_t entry_address = 0;
 bool have_entry = false, call_open = false;
-std::uint64_t in_call = 0, calls = 0, total = 0, longest = 0;
+std::uint64_t in_call = 0, calls = 0, total = 0, longest = 0, longest_at = 0;
 struct bucket {
   std::uint64_t insns, count;
   bool used;
@@ -74,7 +75,10 @@ bool distribution_full = false;
 void close_call() {
   ++calls;
   total += in_call;
-  if (in_call > longest) longest = in_call;
+  if (in_call > longest) {
+    longest = in_call;
+    longest_at = calls - 1;  // (the first of the longest calls, counted from 0)
+  }
   std::size_t h = static_cast<std::size_t>(in_call * 0x9E3779B97F4A7C15ull) & (max_distinct - 1);
   for (std::size_t probe = 0; probe < max_distinct; ++probe, h = (h + 1) & (max_distinct - 1)) {
     bucket& b = distribution[h];
@@ -131,6 +135,8 @@ void on_exit(qemu_plugin_id_t, void*) {
     std::snprintf(line, sizeof line, "icount calls=%llu total=%llu max=%llu%s\n",
                   static_cast<unsigned long long>(calls), static_cast<unsigned long long>(total),
                   static_cast<unsigned long long>(longest), distribution_full ? " distribution=incomplete" : "");
+    qemu_plugin_outs(line);
+    std::snprintf(line, sizeof line, "icount longest_call index=%llu\n", static_cast<unsigned long long>(longest_at));
     qemu_plugin_outs(line);
     // the distinct counts in increasing order (a selection each time: few distinct counts)
     std::uint64_t after = 0;
