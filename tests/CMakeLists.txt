@@ -171,13 +171,18 @@ add_test(NAME "freestanding: no hosted header is included"
          COMMAND ${CMAKE_COMMAND} -DDIR=${PROJECT_SOURCE_DIR}/include -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 set_tests_properties("freestanding: no hosted header is included" PROPERTIES LABELS freestanding)
 
-# ---- what must not compile: a compile-time shape beyond what the layout's offsets can address -----
+# ---- what must not compile: a compile-time shape beyond what the layout's offsets can address, a constant size of none
 add_test(NAME "freestanding: a compile-time epoch detector over 4 GiB does not compile"
          COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include
                  ${CMAKE_CURRENT_SOURCE_DIR}/must_not_compile/epoch_detector_over_4_gib.cpp)
 # The message itself, not the exit status: a file that failed for another reason would pass otherwise.
 set_tests_properties("freestanding: a compile-time epoch detector over 4 GiB does not compile"
                      PROPERTIES LABELS freestanding PASS_REGULAR_EXPRESSION "a bank's distance from the primary's is 32 bits")
+add_test(NAME "freestanding: the constant snapshot size of a run-time shape does not compile"
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++17 -fsyntax-only -I${PROJECT_SOURCE_DIR}/include
+                 ${CMAKE_CURRENT_SOURCE_DIR}/must_not_compile/run_time_shape_constant_snapshot_size.cpp)
+set_tests_properties("freestanding: the constant snapshot size of a run-time shape does not compile"
+                     PROPERTIES LABELS freestanding PASS_REGULAR_EXPRESSION "a run-time shape's snapshot size is snapshot_size")
 
 # ---- warnings: every public template instantiated, g++ and clang++, host and both Cortex-M targets --
 add_test(NAME "warnings: every public template compiles warning-free with g++ and clang++, host and Cortex-M"

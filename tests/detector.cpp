@@ -635,7 +635,7 @@ void keep_the_first_alarm_past_the_count(D& d, std::uint64_t min_samples) {
   CHECK(d.breached());
   test::require_same_alarm(d.alarm(), first);
   // The monitor saves itself and a detector configured alike restores it, the record unchanged.
-  std::vector<std::uint8_t> saved(bdd::snapshot_bytes(d));
+  std::vector<std::uint8_t> saved(bdd::snapshot_size(d));
   REQUIRE(bdd::save_snapshot(d, saved.data(), saved.size()) == bdd::snapshot_status::ok);
   d.reset();
   CHECK_FALSE(d.breached());

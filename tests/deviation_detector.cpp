@@ -343,7 +343,7 @@ TEST_CASE_TEMPLATE("deviation_detector: snapshots restore into the same configur
   REQUIRE(other->configure(v<Value>(0.75), 10, options) == status::ok);  // references 0
   test::rng g(5);
   for (int k = 0; k < 400; ++k) REQUIRE(a->update(g.below(6), v<Value>(g.uniform(-1.0, 1.0))) == status::ok);
-  std::vector<std::uint8_t> bytes(bdd::snapshot_size<D>);
+  std::vector<std::uint8_t> bytes(bdd::snapshot_size<D>());
   REQUIRE(bdd::save_snapshot(*a, bytes.data(), bytes.size()) == bdd::snapshot_status::ok);
   CHECK(bdd::snapshot_fingerprint(*a) == bdd::snapshot_fingerprint(*b));
   CHECK(bdd::snapshot_fingerprint(*a) != bdd::snapshot_fingerprint(*other));
@@ -390,7 +390,7 @@ TEST_CASE_TEMPLATE("deviation_detector: the first alarm's record survives the en
     CHECK(last.sample == first.sample);
     CHECK(last.cell == first.cell);
     CHECK(test::same_bits(last.statistic, first.statistic));
-    std::vector<std::uint8_t> saved(bdd::snapshot_bytes(*d));
+    std::vector<std::uint8_t> saved(bdd::snapshot_size(*d));
     REQUIRE(bdd::save_snapshot(*d, saved.data(), saved.size()) == bdd::snapshot_status::ok);
     d->reset();
     REQUIRE(bdd::restore_snapshot(*d, saved.data(), saved.size()) == bdd::snapshot_status::ok);

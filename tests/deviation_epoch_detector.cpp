@@ -168,7 +168,7 @@ TEST_CASE_TEMPLATE("deviation_epoch_detector: references - refusals and snapshot
     REQUIRE(d->update(cell, v<Value>(test::to_double(mu[cell]) + g.uniform(-0.3, 0.3))) == status::ok);
   }
   CHECK_FALSE(d->breached());
-  std::vector<std::uint8_t> bytes(bdd::snapshot_size<D>);
+  std::vector<std::uint8_t> bytes(bdd::snapshot_size<D>());
   REQUIRE(bdd::save_snapshot(*d, bytes.data(), bytes.size()) == bdd::snapshot_status::ok);
   auto twin = std::make_unique<D>(), other = std::make_unique<D>();
   REQUIRE(twin->configure_with_reference(mu, v<Value>(0.2), 200, tight()) == status::ok);

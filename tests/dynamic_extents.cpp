@@ -53,7 +53,7 @@ struct guarded_storage {
 
 template <typename Monitor>
 bytes snapshot_of(const Monitor& m) {
-  bytes b(bdd::snapshot_bytes(m));
+  bytes b(bdd::snapshot_size(m));
   REQUIRE(bdd::save_snapshot(m, b.data(), b.size()) == snapshot_status::ok);
   return b;
 }
@@ -170,7 +170,7 @@ bool agree_on_random_streams(std::uint64_t seed) {
                                    options) == status::ok);
   REQUIRE(d->configure_from_double(w.q.data(), w.gamma, epsilon_bar, min_samples, options) == status::ok);
   REQUIRE(bdd::snapshot_fingerprint(*c) == bdd::snapshot_fingerprint(*d));
-  REQUIRE(bdd::snapshot_bytes(*d) == bdd::snapshot_size<fixed_shape>);
+  REQUIRE(bdd::snapshot_size(*d) == bdd::snapshot_size<fixed_shape>());
   // A third, on the compile-time detector's tables where the caller keeps them.
   const lent_tables<Value> tables(*c);
   auto b = std::make_unique<run_time>();
@@ -251,7 +251,7 @@ void epochs_agree_on_random_streams(std::uint64_t seed) {
   REQUIRE(c->configure_from_double(*reinterpret_cast<const double(*)[S][A]>(w.q.data()), w.gamma, 0.4, epoch_length,
                                    options) == status::ok);
   REQUIRE(d->configure_from_double(w.q.data(), w.gamma, 0.4, epoch_length, options) == status::ok);
-  REQUIRE(bdd::snapshot_bytes(*d) == bdd::snapshot_size<fixed_shape>);
+  REQUIRE(bdd::snapshot_size(*d) == bdd::snapshot_size<fixed_shape>());
   // A third on borrowed tables: those a detector of the same configuration holds.
   bdd::detector<S, A, Value, bdd::sequential_threshold<Value>> same_tables;
   REQUIRE(same_tables.configure_from_double(*reinterpret_cast<const double(*)[S][A]>(w.q.data()), w.gamma, 0.4, 0,

@@ -346,7 +346,7 @@ TEST_CASE_TEMPLATE("epoch detector: reset() continues as a detector configured a
   CHECK(used.samples() == 0);
   CHECK(used.windows_started() == 2);
   CHECK(used.rejections(status::bad_state) == 0);
-  std::uint8_t a[bdd::snapshot_size<decltype(used)>], b[sizeof a];
+  std::uint8_t a[bdd::snapshot_size<decltype(used)>()], b[sizeof a];
   for (int t = 0; t < 300; ++t) {
     const std::size_t x = g.below(states), u = g.below(actions), x_next = g.below(states);
     const Value r = traits::from_double(x == 2 && u == 1 && t > 150 ? 4.0 : g.uniform(-0.2, 0.2));

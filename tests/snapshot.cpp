@@ -21,7 +21,7 @@ using bytes = std::vector<std::uint8_t>;
 
 template <typename Monitor>
 bytes snapshot_of(const Monitor& m) {
-  bytes b(bdd::snapshot_size<Monitor>);
+  bytes b(bdd::snapshot_size<Monitor>());
   REQUIRE(bdd::save_snapshot(m, b.data(), b.size()) == snapshot_status::ok);
   return b;
 }
@@ -318,9 +318,9 @@ TEST_CASE("snapshot: the header says what was saved") {
   CHECK(h.fingerprint == bdd::snapshot_fingerprint(d));
   CHECK(h.counters == bdd::refusal_counters);
   // 32 header + bank (8 + 26 + 6 cells * 12) + 13 counters * 4 + 4 checksum
-  CHECK(bdd::snapshot_size<paper<bdd::q16_16>::monitor> == 32 + 8 + 26 + 6 * 12 + 52 + 4);
-  CHECK(bdd::snapshot_size<bdd::detector<11, 3, bdd::q16_16>> == 518);  // docs/firmware.md quotes it
-  CHECK(bdd::snapshot_size<epoch<float>::monitor> == 32 + 2 * (8 + 26 + 6 * 12) + 52 + 8 + 35 + 4);
+  CHECK(bdd::snapshot_size<paper<bdd::q16_16>::monitor>() == 32 + 8 + 26 + 6 * 12 + 52 + 4);
+  CHECK(bdd::snapshot_size<bdd::detector<11, 3, bdd::q16_16>>() == 518);  // docs/firmware.md quotes it
+  CHECK(bdd::snapshot_size<epoch<float>::monitor>() == 32 + 2 * (8 + 26 + 6 * 12) + 52 + 8 + 35 + 4);
 }
 
 namespace {

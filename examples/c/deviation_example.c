@@ -14,7 +14,7 @@ static uint64_t sequential_storage[BDD_DEVIATION_STORAGE_WORDS(BDD_F32, BDD_SEQU
 static uint64_t tabular_storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, 1, CELLS)];
 static uint64_t clean_storage[BDD_DEVIATION_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, CELLS)];
 static uint64_t epoch_storage[BDD_DEVIATION_STORAGE_WORDS(BDD_Q16_16, BDD_EPOCH, CELLS)];
-static uint8_t saved[BDD_DEVIATION_SNAPSHOT_BYTES(CELLS)];
+static uint8_t saved[BDD_DEVIATION_SNAPSHOT_SIZE(CELLS)];
 
 /* The clean means, in Q16.16 raw (value * 65536): 0.5, -0.25, 0, 1. */
 static const int32_t reference_raw[CELLS] = {32768, -16384, 0, 65536};

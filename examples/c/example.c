@@ -11,7 +11,7 @@ static uint64_t storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, 3, 2)];
 static uint64_t resumed_storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_PAPER, 3, 2)];
 static uint64_t sequential_storage[BDD_STORAGE_WORDS(BDD_F32, BDD_SEQUENTIAL, 3, 2)];
 static uint64_t epoch_storage[BDD_STORAGE_WORDS(BDD_Q16_16, BDD_EPOCH, 3, 2)];
-static uint8_t saved[BDD_SNAPSHOT_BYTES(3, 2)]; /* e.g. RAM that survives a reset */
+static uint8_t saved[BDD_SNAPSHOT_SIZE(3, 2)]; /* e.g. RAM that survives a reset */
 
 static const double q_hat[3][2] = {{4.0, 5.0}, {6.0, 7.5}, {5.0, 4.5}};
 

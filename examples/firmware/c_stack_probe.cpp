@@ -20,7 +20,7 @@ constexpr std::size_t buffer_words = largest(BDD_STORAGE_WORDS(BDD_F64, BDD_EPOC
 std::uint64_t buffer[buffer_words];
 // a deviation detector fed a clean run, for calibration (paper and sequential mode only)
 std::uint64_t clean_buffer[BDD_DEVIATION_STORAGE_WORDS(BDD_F64, BDD_SEQUENTIAL, cells)];
-std::uint8_t snapshot[BDD_SNAPSHOT_BYTES(states, actions)];
+std::uint8_t snapshot[BDD_SNAPSHOT_SIZE(states, actions)];
 double q_hat[cells];
 std::int32_t q_raw[cells];
 std::int32_t discounted_raw[states];

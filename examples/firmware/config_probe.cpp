@@ -13,7 +13,7 @@
 namespace {
 bdd::detector<11, 3, bdd::q16_16> monitor;
 #if BDD_CONFIG_SNAPSHOT
-std::uint8_t retained[bdd::snapshot_size<decltype(monitor)>];
+std::uint8_t retained[bdd::snapshot_size<decltype(monitor)>()];
 #endif
 }  // namespace
 

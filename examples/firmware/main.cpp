@@ -30,7 +30,7 @@ using q16_monitor = bdd::detector<11, 3, bdd::q16_16>;
 // What survives the reset: whether the checks before it passed, and the snapshot.
 struct retained_state {
   std::uint32_t checks_before_reset_passed;
-  std::uint8_t snapshot[bdd::snapshot_size<q16_monitor>];
+  std::uint8_t snapshot[bdd::snapshot_size<q16_monitor>()];
 };
 static_assert(sizeof(retained_state) <= 1024, "the linker scripts keep 1 KiB at the top of RAM");
 extern "C" retained_state bdd_retained;  // placed by the linker script, outside every section

@@ -55,7 +55,7 @@ std::uint32_t snapshot_crc_of(const double (&q)[11][3], double gamma, double eps
   for (const auto& t : tr) {
     if (d.update(t.x, t.u, bdd::q16_16(t.r), t.x_next) != bdd::status::ok) std::abort();
   }
-  std::uint8_t bytes[bdd::snapshot_size<decltype(d)>];
+  std::uint8_t bytes[bdd::snapshot_size<decltype(d)>()];
   if (bdd::save_snapshot(d, bytes, sizeof bytes) != bdd::snapshot_status::ok) std::abort();
   std::uint32_t crc = 0;
   for (unsigned k = 0; k < 4; ++k) crc |= static_cast<std::uint32_t>(bytes[sizeof bytes - 4 + k]) << (8 * k);

@@ -53,7 +53,7 @@ value discounted[states];
 std::int32_t q_raw[states][actions];
 std::int32_t discounted_raw[states];
 #endif
-std::uint8_t snapshot[bdd::snapshot_size<monitor_type>];
+std::uint8_t snapshot[bdd::snapshot_size<monitor_type>()];
 volatile std::uintptr_t sink;  // keeps the observers' results
 bdd::status configured = bdd::status::not_configured;
 

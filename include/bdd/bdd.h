@@ -256,7 +256,7 @@ typedef struct bdd_detector bdd_detector;
 /* Bytes of a detector's snapshot, an upper bound in any arithmetic and mode (F_snapshot_size() is
  * exact): a header, 12 bytes a cell, t_c, the alarm and the refusal counts; twice the cells and
  * more for the epoch detector. */
-#define BDD_SNAPSHOT_BYTES(S, A) (24u * BDD_CELLS_(S, A) + 256u)
+#define BDD_SNAPSHOT_SIZE(S, A) (24u * BDD_CELLS_(S, A) + 256u)
 
 /* ---- the families ------------------------------------------------------------------------------- */
 /* bdd_q16_paper */
@@ -525,7 +525,7 @@ typedef struct bdd_deviation_alarm_q16 {
  * (the references in Q-hat's place): its buffer and snapshot are that shape's. */
 #define BDD_DEVIATION_STORAGE_BYTES(arith, mode, cells) BDD_STORAGE_BYTES(arith, mode, 1u, cells)
 #define BDD_DEVIATION_STORAGE_WORDS(arith, mode, cells) BDD_STORAGE_WORDS(arith, mode, 1u, cells)
-#define BDD_DEVIATION_SNAPSHOT_BYTES(cells) BDD_SNAPSHOT_BYTES(1u, cells)
+#define BDD_DEVIATION_SNAPSHOT_SIZE(cells) BDD_SNAPSHOT_SIZE(1u, cells)
 
 /* bdd_dev_q16_paper */
 size_t bdd_dev_q16_paper_storage_bytes(size_t cells);

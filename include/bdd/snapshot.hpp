@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // bdd/snapshot.hpp -- a monitor's accumulated evidence, saved to bytes and restored after a reset.
 //
-//   std::uint8_t buffer[bdd::snapshot_size<decltype(d)>];
+//   std::uint8_t buffer[bdd::snapshot_size<decltype(d)>()];
 //   bdd::save_snapshot(d, buffer, sizeof buffer);       // e.g. to a RAM region that survives a reset
 //   ... reset: configure d exactly as before, then
 //   bdd::restore_snapshot(d, buffer, sizeof buffer);    // ok: d continues as if never interrupted
@@ -29,7 +29,7 @@
 BDD_NAMESPACE_BEGIN
 
 /// Writes the whole state of a configured monitor (bdd::detector, bdd::deviation_detector or bdd::epoch_detector) to
-/// `buffer`, snapshot_size<Monitor> bytes. Refuses an unconfigured monitor (not_configured) and a
+/// `buffer`, snapshot_size<Monitor>() bytes. Refuses an unconfigured monitor (not_configured) and a
 /// buffer of fewer bytes (buffer_too_small), writing nothing.
 template <typename Monitor>
 snapshot_status save_snapshot(const Monitor& monitor, std::uint8_t* buffer, std::size_t capacity) noexcept {

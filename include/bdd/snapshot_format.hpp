@@ -198,15 +198,20 @@ struct snapshot_traits<deviation_epoch_detector<C, V>> {
 
 }  // namespace detail
 
-/// The bytes a snapshot of a Monitor (a bdd::detector or bdd::epoch_detector type) takes.
+/// The bytes a snapshot of a Monitor takes (any detector type of this library with a compile-time
+/// shape), as a constant expression: `std::uint8_t buffer[bdd::snapshot_size<decltype(d)>()];`.
+/// A run-time shape's size is known only once init() has given it: snapshot_size(monitor).
 template <typename Monitor>
-inline constexpr std::size_t snapshot_size = detail::snapshot_traits<Monitor>::size(Monitor::cells);
-// (A run-time shape's Monitor::cells is dynamic_extent: snapshot_bytes(monitor) gives its size.)
+constexpr std::size_t snapshot_size() noexcept {
+  static_assert(Monitor::cells != dynamic_extent,
+                "a run-time shape's snapshot size is snapshot_size(monitor), from the shape init() gave it");
+  return detail::snapshot_traits<Monitor>::size(Monitor::cells);
+}
 
-/// The bytes a snapshot of this monitor takes: snapshot_size for a compile-time shape; for a
-/// run-time shape, from the shape init() gave it.
+/// The bytes a snapshot of this monitor takes: snapshot_size<Monitor>() for a compile-time shape;
+/// for a run-time shape, from the shape init() gave it (before init(), the size of no cells).
 template <typename Monitor>
-constexpr std::size_t snapshot_bytes(const Monitor& monitor) noexcept {
+constexpr std::size_t snapshot_size(const Monitor& monitor) noexcept {
   return detail::snapshot_traits<Monitor>::size(monitor.cell_count());
 }
 

@@ -123,7 +123,7 @@ TEST_CASE(
     covers(BDD_STORAGE_BYTES(BDD_F64, BDD_PAPER, a, b), bdd_f64_paper_storage_bytes(a, b), 88);
     covers(BDD_STORAGE_BYTES(BDD_F64, BDD_SEQUENTIAL, a, b), bdd_f64_sequential_storage_bytes(a, b), 88);
     covers(BDD_STORAGE_BYTES(BDD_F64, BDD_EPOCH, a, b), bdd_f64_epoch_storage_bytes(a, b), 88);
-    CHECK(BDD_SNAPSHOT_BYTES(a, b) >= bdd::snapshot_size<bdd::epoch_detector<1, 1, double>> - 24 + 24 * a * b);
+    CHECK(BDD_SNAPSHOT_SIZE(a, b) >= bdd::snapshot_size<bdd::epoch_detector<1, 1, double>>() - 24 + 24 * a * b);
   }
   // bdd.h knows the host's layout (x86-64): its macros are exact here, borrowed tables and deviation
   // detectors included.
@@ -220,8 +220,8 @@ TEST_CASE_TEMPLATE("C API: every family gives the C++ detector's statuses - alar
     CAPTURE(reason);
     CHECK(Api::rejections(d, reason) == 0);
   }
-  REQUIRE(Api::snapshot_size(d) == bdd::snapshot_size<cpp>);
-  bytes from_c(Api::snapshot_size(d)), from_cpp(bdd::snapshot_size<cpp>);
+  REQUIRE(Api::snapshot_size(d) == bdd::snapshot_size<cpp>());
+  bytes from_c(Api::snapshot_size(d)), from_cpp(bdd::snapshot_size<cpp>());
   REQUIRE(Api::save(d, from_c.data(), from_c.size()) == BDD_SNAPSHOT_OK);
   REQUIRE(bdd::save_snapshot(c, from_cpp.data(), from_cpp.size()) == bdd::snapshot_status::ok);
   CHECK(from_c == from_cpp);

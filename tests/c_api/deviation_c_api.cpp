@@ -108,7 +108,7 @@ TEST_CASE("C API: the deviation storage macro covers every family's exact need")
     buffer b(bdd_dev_f64_sequential_storage_bytes(cells));
     REQUIRE(bdd_dev_f64_sequential_init(b.get(), cells, b.size()) == BDD_OK);
     CHECK(bdd_dev_f64_sequential_snapshot_size(b.get()) > 0);
-    CHECK(BDD_DEVIATION_SNAPSHOT_BYTES(cells) >= bdd_dev_f64_sequential_snapshot_size(b.get()));
+    CHECK(BDD_DEVIATION_SNAPSHOT_SIZE(cells) >= bdd_dev_f64_sequential_snapshot_size(b.get()));
   }
   CHECK(bdd_dev_q16_paper_storage_bytes(0) == 0);
   CHECK(bdd_dev_f64_sequential_storage_bytes(bdd::max_dynamic_cells + 1) == 0);
@@ -161,7 +161,7 @@ TEST_CASE_TEMPLATE("C API: every deviation family gives the C++ deviation detect
     REQUIRE(Api::breached(d) == c.breached());
     if (t == 1000) {  // snapshots: the same bytes
       c_bytes.assign(Api::snapshot_size(d), 0);
-      cpp_bytes.assign(bdd::snapshot_bytes(c), 0);
+      cpp_bytes.assign(bdd::snapshot_size(c), 0);
       REQUIRE(Api::save(d, c_bytes.data(), c_bytes.size()) == BDD_SNAPSHOT_OK);
       REQUIRE(bdd::save_snapshot(c, cpp_bytes.data(), cpp_bytes.size()) == bdd::snapshot_status::ok);
       CHECK(c_bytes == cpp_bytes);
@@ -359,7 +359,7 @@ TEST_CASE_TEMPLATE("C API: every deviation epoch family gives the C++ deviation 
   REQUIRE(Api::check(d, &v) == BDD_OK);
   CHECK(v.breach == c.check().breach);
   CHECK(v.cell == c.check().cell);
-  std::vector<std::uint8_t> c_bytes(Api::snapshot_size(d)), cpp_bytes(bdd::snapshot_bytes(c));
+  std::vector<std::uint8_t> c_bytes(Api::snapshot_size(d)), cpp_bytes(bdd::snapshot_size(c));
   REQUIRE(Api::save(d, c_bytes.data(), c_bytes.size()) == BDD_SNAPSHOT_OK);
   REQUIRE(bdd::save_snapshot(c, cpp_bytes.data(), cpp_bytes.size()) == bdd::snapshot_status::ok);
   CHECK(c_bytes == cpp_bytes);

@@ -38,7 +38,7 @@ std::uint64_t get(const bytes& b, std::size_t at, unsigned width) {
 
 template <typename Monitor>
 bytes saved(const Monitor& m) {
-  bytes b(bdd::snapshot_bytes(m));
+  bytes b(bdd::snapshot_size(m));
   FUZZ_CHECK(bdd::save_snapshot(m, b.data(), b.size()) == bdd::snapshot_status::ok);
   return b;
 }

@@ -29,7 +29,7 @@ const double q[2][2] = {{1.0, 0.5}, {0.25, 2.0}};
 
 template <typename Monitor>
 bytes saved(const Monitor& m) {
-  bytes b(bdd::snapshot_size<Monitor>);
+  bytes b(bdd::snapshot_size<Monitor>());
   FUZZ_CHECK(bdd::save_snapshot(m, b.data(), b.size()) == bdd::snapshot_status::ok);
   return b;
 }

@@ -246,7 +246,7 @@ TEST_CASE("shaped monitors: the library's run-time shape gives the bdd::detector
     CHECK(shaped->breached() == direct.breached());
     CHECK(shaped->alarm().sample == direct.alarm().sample);
     CHECK(shaped->check().statistic == direct.check().statistic);
-    std::vector<std::uint8_t> bytes(bdd::snapshot_size<decltype(direct)>);
+    std::vector<std::uint8_t> bytes(bdd::snapshot_size<decltype(direct)>());
     REQUIRE(bdd::save_snapshot(direct, bytes.data(), bytes.size()) == bdd::snapshot_status::ok);
     CHECK(shaped->save() == bytes);
     CHECK(shaped->mean(3, 2) == direct.mean(3, 2));
@@ -262,7 +262,7 @@ TEST_CASE("shaped monitors: the library's run-time shape gives the bdd::detector
     stream(w);
     CHECK(shaped->breached() == direct.breached());
     CHECK(shaped->alarm().sample == direct.alarm().sample);
-    std::vector<std::uint8_t> bytes(bdd::snapshot_size<decltype(direct)>);
+    std::vector<std::uint8_t> bytes(bdd::snapshot_size<decltype(direct)>());
     REQUIRE(bdd::save_snapshot(direct, bytes.data(), bytes.size()) == bdd::snapshot_status::ok);
     CHECK(shaped->save() == bytes);
   }

@@ -24,7 +24,7 @@ TEST_CASE("snapshot file: an epoch detector's snapshot decodes to its observers"
   for (std::size_t k = 0; k < 25; ++k) REQUIRE(e.update(1, 1, -3.0f, 0) == bdd::status::ok);
   REQUIRE(e.update(5, 0, 0.0f, 0) == bdd::status::bad_state);
   REQUIRE(e.breached());
-  std::vector<std::uint8_t> b(bdd::snapshot_size<decltype(e)>);
+  std::vector<std::uint8_t> b(bdd::snapshot_size<decltype(e)>());
   REQUIRE(bdd::save_snapshot(e, b.data(), b.size()) == bdd::snapshot_status::ok);
   std::string text, error;
   REQUIRE(bdd::sim::describe_snapshot(b, "e.snap", text, error));
@@ -42,7 +42,7 @@ TEST_CASE("snapshot file: an epoch detector's snapshot decodes to its observers"
 TEST_CASE("snapshot file: a header whose shape the bytes cannot hold is refused") {
   bdd::detector<2, 2, double> d;
   REQUIRE(d.configure_from_double(q, 0.5, 0.1) == bdd::status::ok);
-  std::vector<std::uint8_t> b(bdd::snapshot_size<decltype(d)>);
+  std::vector<std::uint8_t> b(bdd::snapshot_size<decltype(d)>());
   REQUIRE(bdd::save_snapshot(d, b.data(), b.size()) == bdd::snapshot_status::ok);
   std::string text, error;
   // 2^32 - 1 states of 2^32 - 1 actions: the cell count times 12 would wrap 64 bits

@@ -145,7 +145,7 @@ struct c_handle {
   }
   static std::size_t snapshot_size(const Handle* d) noexcept {
     const Detector* m = object(d);
-    return m == nullptr ? 0 : snapshot_bytes(*m);
+    return m == nullptr ? 0 : bdd::snapshot_size(*m);  // (the library's, not this member)
   }
   static bdd_snapshot_status save(const Handle* d, std::uint8_t* buffer, std::size_t capacity) noexcept {
     const Detector* m = object(d);

@@ -61,7 +61,7 @@ struct detector_snapshot {
     w.u8(0);
     w.u32(static_cast<std::uint32_t>(m.state_count()));
     w.u32(static_cast<std::uint32_t>(m.action_count()));
-    w.u32(static_cast<std::uint32_t>(snapshot_bytes(m)));
+    w.u32(static_cast<std::uint32_t>(snapshot_size(m)));
     w.u32(fingerprint);
     w.u8(refusal_counters);
     w.uint(0, 3);
@@ -224,7 +224,7 @@ struct detector_snapshot {
                                         std::uint32_t fingerprint, bool configured) noexcept {
     using codec = snapshot_codec<typename Monitor::value_type>;
     // The shape and length this monitor's snapshots have (constants for a compile-time shape).
-    const std::size_t states = m.state_count(), actions = m.action_count(), length = snapshot_bytes(m);
+    const std::size_t states = m.state_count(), actions = m.action_count(), length = snapshot_size(m);
     if (!configured) return snapshot_status::not_configured;
     snapshot_header h;
     if (const snapshot_status s = read_snapshot_header(data, size, h); s != snapshot_status::ok) return s;
@@ -261,7 +261,7 @@ struct detector_snapshot {
   static snapshot_status save(const deviation_core<S, A, V, T>& d, std::uint8_t* buffer,
                               std::size_t capacity) noexcept {
     if (!d.configured()) return snapshot_status::not_configured;
-    if (buffer == nullptr || capacity < snapshot_bytes(d)) return snapshot_status::buffer_too_small;
+    if (buffer == nullptr || capacity < snapshot_size(d)) return snapshot_status::buffer_too_small;
     snapshot_writer w{buffer};
     put_header(w, d, fingerprint(d));
     put_bank(w, d, d.bank_);

@@ -31,7 +31,7 @@ struct epoch_snapshot : detector_snapshot {
   template <std::size_t S, std::size_t A, typename V>
   static snapshot_status save(const epoch_detector<S, A, V>& e, std::uint8_t* buffer, std::size_t capacity) noexcept {
     if (!e.configured()) return snapshot_status::not_configured;
-    if (buffer == nullptr || capacity < snapshot_bytes(e)) return snapshot_status::buffer_too_small;
+    if (buffer == nullptr || capacity < snapshot_size(e)) return snapshot_status::buffer_too_small;
     using codec = snapshot_codec<V>;
     snapshot_writer w{buffer};
     put_header(w, e, fingerprint(e));

@@ -49,7 +49,7 @@ class runtime_monitor final : public shaped_monitor<Value> {
   std::uint32_t visits(std::size_t x, std::size_t u) const override { return d_.visits(x, u); }
   std::uint32_t rejections(bdd::status reason) const override { return d_.rejections(reason); }
   std::vector<std::uint8_t> save() const override {
-    std::vector<std::uint8_t> out(bdd::snapshot_bytes(d_));
+    std::vector<std::uint8_t> out(bdd::snapshot_size(d_));
     (void)bdd::save_snapshot(d_, out.data(), out.size());  // ok once configured; unconfigured: refused
     return out;
   }

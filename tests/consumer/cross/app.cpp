@@ -10,7 +10,7 @@ bdd::detector<3, 2, bdd::q16_16> monitor;
 bdd::detector<3, 2, float, bdd::sequential_threshold<float>> sequential;
 bdd::epoch_detector<3, 2, bdd::q16_16> epoch;
 const double q_hat[3][2] = {{4.0, 5.0}, {6.0, 7.5}, {5.0, 4.5}};
-std::uint8_t retained[bdd::snapshot_size<bdd::epoch_detector<3, 2, bdd::q16_16>>];
+std::uint8_t retained[bdd::snapshot_size<bdd::epoch_detector<3, 2, bdd::q16_16>>()];
 }  // namespace
 
 // GCC may call these for any loop or copy, freestanding or not; an image without a C library supplies
