@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.21)  # PROJECT_IS_TOP_LEVEL
-project(bdd VERSION 0.3.0 DESCRIPTION "Bellman Deviation Detection: MITM attack detection for RL controllers"
+project(bdd VERSION 0.4.0 DESCRIPTION "Bellman Deviation Detection: MITM attack detection for RL controllers"
         LANGUAGES CXX)
 include(GNUInstallDirs)
 # One version: the header's macros must say what the project says.

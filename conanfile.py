@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # A Conan 2 recipe for the header-only library, from this source tree:
-#   conan create .            (then require "bdd/0.3.0"; CMakeDeps gives bdd::bdd)
+#   conan create .            (then require "bdd/0.4.0"; CMakeDeps gives bdd::bdd)
 # The C interface's two C++ files are packaged with the headers (share/bdd/c): a C project compiles
 # them with its own toolchain, as with find_package.
 from conan import ConanFile
@@ -10,7 +10,7 @@ import os
 
 class BddConan(ConanFile):
     name = "bdd"
-    version = "0.3.0"
+    version = "0.4.0"
     license = "MIT"
     description = ("Bellman Deviation Detection: a freestanding, allocation-free monitor for "
                    "reinforcement-learning controllers (C++17, header-only, with a C99 interface)")

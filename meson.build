@@ -3,7 +3,7 @@
 #   bdd_dep = subproject('bdd').get_variable('bdd_dep')       the header-only C++17 library
 #   bdd_c_dep = subproject('bdd').get_variable('bdd_c_dep')   the C interface (bdd.h), for C code
 # The version is the release's (tests/check_packaging.cmake keeps it equal to CMakeLists.txt's).
-project('bdd', 'cpp', version : '0.3.0', license : 'MIT', meson_version : '>=0.56.0',
+project('bdd', 'cpp', version : '0.4.0', license : 'MIT', meson_version : '>=0.56.0',
         default_options : ['cpp_std=c++17'])
 
 bdd_inc = include_directories('include')

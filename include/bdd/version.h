@@ -6,8 +6,8 @@
 #define BDD_VERSION_H
 
 #define BDD_VERSION_MAJOR 0
-#define BDD_VERSION_MINOR 3
+#define BDD_VERSION_MINOR 4
 #define BDD_VERSION_PATCH 0
-#define BDD_VERSION_STRING "0.3.0"
+#define BDD_VERSION_STRING "0.4.0"
 
 #endif /* BDD_VERSION_H */

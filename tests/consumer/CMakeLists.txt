@@ -2,7 +2,7 @@
 cmake_minimum_required(VERSION 3.21)
 project(bdd_consumer LANGUAGES CXX)
 if(MODE STREQUAL "find_package")
-  find_package(bdd 0.3 REQUIRED CONFIG)
+  find_package(bdd 0.4 REQUIRED CONFIG)
 elseif(MODE STREQUAL "add_subdirectory")
   add_subdirectory(${BDD_SOURCE} bdd)
 elseif(MODE STREQUAL "fetchcontent")
