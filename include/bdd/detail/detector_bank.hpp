@@ -33,7 +33,7 @@ struct cell_evidence {
   }
 };
 
-/// The warm-up's end (detail/detector_warm_up_end.hpp): a bit per cell (breaching at latch_from as
+/// The warm-up's end (detail/deviation_core_warm_up_end.hpp): a bit per cell (breaching at latch_from as
 /// last evaluated; BitWords of them, or a pointer into a run-time shape's storage), how many are set,
 /// the cursor, and the record being completed -- while the alarm is raised and some bit is still
 /// set. All zero when idle (a static detector lands in .bss).

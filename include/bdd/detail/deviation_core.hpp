@@ -10,10 +10,10 @@
 
 // The configuration, check()'s pass over the cells, the observers, the alarm's record, and the
 // warm-up's end (the samples leading up to the latch's first test).
-#include "bdd/detail/detector_alarm_record.hpp"
-#include "bdd/detail/detector_check.hpp"
-#include "bdd/detail/detector_configuration.hpp"
-#include "bdd/detail/detector_observers.hpp"
-#include "bdd/detail/detector_warm_up_end.hpp"
+#include "bdd/detail/deviation_core_alarm_record.hpp"
+#include "bdd/detail/deviation_core_check.hpp"
+#include "bdd/detail/deviation_core_configuration.hpp"
+#include "bdd/detail/deviation_core_observers.hpp"
+#include "bdd/detail/deviation_core_warm_up_end.hpp"
 
 #endif  // BDD_DETAIL_DEVIATION_CORE_HPP

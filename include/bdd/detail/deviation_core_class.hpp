@@ -129,7 +129,7 @@ class deviation_core : extents<Rows, Cols, numeric_traits<Value>::max_visits>,
   ///
   /// That test is spread over the warm-up's last cells + 1 samples, so that no call scans the table,
   /// and fires exactly when check() at t_c = min_samples would, on check()'s cell (the argument:
-  /// detail/detector_warm_up_end.hpp; tests/detector.cpp checks it, and the record, on random streams).
+  /// detail/deviation_core_warm_up_end.hpp; tests/detector.cpp checks it, and the record, on random streams).
   ///
   /// In sequential mode the argument is simpler still: no cell is ever pruned, and a cell's
   /// statistic and threshold (which depends on T only) are constant between its visits.
@@ -151,7 +151,7 @@ class deviation_core : extents<Rows, Cols, numeric_traits<Value>::max_visits>,
     for (std::size_t s = 0; s < refusal_counters; ++s) rejections_[s] = 0;
   }
 
-  // ---- observers (the longer ones defined in detail/detector_observers.hpp) ----------------------
+  // ---- observers (the longer ones defined in detail/deviation_core_observers.hpp) ----------------------
   /// ok once configured; before, not_configured, or why the last configure was refused.
   status configuration() const noexcept;
   bool configured() const noexcept { return visit_limit_ != 0; }
@@ -262,7 +262,7 @@ class deviation_core : extents<Rows, Cols, numeric_traits<Value>::max_visits>,
     add_to_cell(bank_, i, r, k);
     return test_cell(bank_, i);
   }
-  // ---- the latch's schedule (defined in detail/detector_warm_up_end.hpp) -------------------------
+  // ---- the latch's schedule (defined in detail/deviation_core_warm_up_end.hpp) -------------------------
   // Clears a bank's sums, counts, t_c and alarm; keeps its threshold table and the tables here.
   void restart(bank_type& b) noexcept;
   // The t_c of the latch's first test: max(min_samples, 1).
@@ -271,19 +271,19 @@ class deviation_core : extents<Rows, Cols, numeric_traits<Value>::max_visits>,
   std::uint64_t scan_from(std::uint64_t at) const noexcept;
   // Sets the t_c of a bank whose cells and alarm are in place (a restart, a restored snapshot).
   void resume(bank_type& b, std::uint64_t t_c) noexcept;
-  // D/T of cell i of bank b (detail/detector_observers.hpp).
+  // D/T of cell i of bank b (detail/deviation_core_observers.hpp).
   Value mean_in(const bank_type& b, std::size_t i) const noexcept;
   // D of cell i. Floating cells store D; fixed-point cells store, by default, the sum of the returns
   // and D is formed here, exactly (numeric.hpp and BDD_FIXED_SUMS_RETURNS in layout.h say why).
   accumulator_type deviation(const bank_type& b, std::size_t i) const noexcept {
     return traits::deviation(b.sums[i], b.visits[i], q_entry(i));
   }
-  // Algorithm 1 at the bank's t_c (defined in detail/detector_check.hpp). Out of line: a front end's
+  // Algorithm 1 at the bank's t_c (defined in detail/deviation_core_check.hpp). Out of line: a front end's
   // check() is its caller, and inlined there its frame and code would be each front end's and each
   // table size's to choose (the inliner weighs the loop's constant trip count).
   [[gnu::noinline]] verdict<Value> check_bank(const bank_type& b) const noexcept;
 
-  // ---- configuration and storage (defined in detail/detector_configuration.hpp) ------------------
+  // ---- configuration and storage (defined in detail/deviation_core_configuration.hpp) ------------------
   // Records the outcome of a configure call (configuration() reads it).
   status record(status s) noexcept;
   // The validation and writing every configure path shares, Q-hat as entry(k, j) row-major (an
@@ -317,7 +317,7 @@ class deviation_core : extents<Rows, Cols, numeric_traits<Value>::max_visits>,
   bool kept(const bank_type& b, std::size_t i) const noexcept {
     return Threshold::kept(b.visits[i], b.samples(), prune_factor());
   }
-  // |sum / visits| > |D_j / T_j|, exactly (detail/detector_check.hpp).
+  // |sum / visits| > |D_j / T_j|, exactly (detail/deviation_core_check.hpp).
   bool larger_mean(const bank_type& b, const accumulator_type& sum, count_type visits, std::size_t j,
                    const accumulator_type& cached_d_j) const noexcept;
 
@@ -356,14 +356,14 @@ class deviation_core : extents<Rows, Cols, numeric_traits<Value>::max_visits>,
     a.threshold = b.threshold.threshold(c.visits, bound_);
     a.crossing.copy_from(c);
   }
-  // ---- the record read (defined in detail/detector_alarm_record.hpp) ----------------------------
+  // ---- the record read (defined in detail/deviation_core_alarm_record.hpp) ----------------------------
   template <typename Record>
   Record completed(const detail::latched_alarm<Record, accumulator_type>& latched) const noexcept;
   template <typename Record>
   void name_cell(Record& a, const candidate& c) const noexcept;
   alarm_record<Value> recorded_alarm(const bank_type& b) const noexcept;
 
-  // ---- the warm-up's end (defined in detail/detector_warm_up_end.hpp) ---------------------------
+  // ---- the warm-up's end (defined in detail/deviation_core_warm_up_end.hpp) ---------------------------
   // A sample counted from scan_from to latch_from, or one while an alarm raised at latch_from has
   // its record completed: it adds the sample to cell i itself (one call, not two, from the sample
   // path). At most two cell evaluations or two comparisons with the record's leader a call; no loop.

@@ -30,7 +30,7 @@ struct latch_offset<false> {
 ///   - the cells' cap (CapFolded: paper mode, BDD_FOLD_CAP_INTO_T_C): a cell holds at most t_c
 ///     visits, so below the cap no cell is full and a sample skips its cell's cap test;
 ///   - scan_from, the first sample of the warm-up's end (the last cells + 1 samples up to the
-///     latch's first test, detail/detector_warm_up_end.hpp);
+///     latch's first test, detail/deviation_core_warm_up_end.hpp);
 ///   - latch_from, the latch's first test; from there on before_armed() is false and every sample
 ///     takes the armed test.
 /// Past the trigger, before_armed() tells the warm-up's end (t_c <= latch_from, or an alarm's record

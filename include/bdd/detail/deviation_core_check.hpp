@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: MIT
-// bdd/detail/detector_check.hpp -- Algorithm 1 at the current t_c (deviation_core_class.hpp declares it): one
+// bdd/detail/deviation_core_check.hpp -- Algorithm 1 at the current t_c (deviation_core_class.hpp declares it): one
 // pass over the cells, pruning those with T <= t_c / (2*cells), the largest |D/T| of the
 // rest against the threshold. No division decides anything: cells are ordered by exact cross
 // products, and one division reports the winning cell's mean. Not on the per-sample path.
-#ifndef BDD_DETAIL_DETECTOR_CHECK_HPP
-#define BDD_DETAIL_DETECTOR_CHECK_HPP
+#ifndef BDD_DETAIL_DEVIATION_CORE_CHECK_HPP
+#define BDD_DETAIL_DEVIATION_CORE_CHECK_HPP
 
 #include <cstddef>
 
@@ -75,4 +75,4 @@ inline bool detail::deviation_core<Rows, Cols, Value, Threshold>::larger_mean(
 
 BDD_NAMESPACE_END
 
-#endif  // BDD_DETAIL_DETECTOR_CHECK_HPP
+#endif  // BDD_DETAIL_DEVIATION_CORE_CHECK_HPP

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// bdd/detail/detector_warm_up_end.hpp -- the warm-up's end (deviation_core_class.hpp declares it): the latch's
+// bdd/detail/deviation_core_warm_up_end.hpp -- the warm-up's end (deviation_core_class.hpp declares it): the latch's
 // first test, at t_c = latch_from = max(min_samples, 1), must decide for every cell, not only the
 // updated one (deviation_core::breached() says why the test of the updated cell suffices after it).
 //
@@ -18,8 +18,8 @@
 //
 // None of it is on the armed path: a sample comes here only while the bank's clock (sample_clock.hpp)
 // says the warm-up's end or a record's completion is due.
-#ifndef BDD_DETAIL_DETECTOR_WARM_UP_END_HPP
-#define BDD_DETAIL_DETECTOR_WARM_UP_END_HPP
+#ifndef BDD_DETAIL_DEVIATION_CORE_WARM_UP_END_HPP
+#define BDD_DETAIL_DEVIATION_CORE_WARM_UP_END_HPP
 
 #include <cstddef>
 #include <cstdint>
@@ -211,4 +211,4 @@ inline void detail::deviation_core<Rows, Cols, Value, Threshold>::rebuild_warm_u
 
 BDD_NAMESPACE_END
 
-#endif  // BDD_DETAIL_DETECTOR_WARM_UP_END_HPP
+#endif  // BDD_DETAIL_DEVIATION_CORE_WARM_UP_END_HPP

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-// bdd/detail/detector_alarm_record.hpp -- reading the latched alarm (deviation_core_class.hpp declares it): the
+// bdd/detail/deviation_core_alarm_record.hpp -- reading the latched alarm (deviation_core_class.hpp declares it): the
 // call that raises an alarm keeps the crossing cell's D, index and T and its threshold, no division
 // (deviation_core::latch_crossing); alarm(), snapshots and the epoch detector's alarm() form the record's
 // mean and (x, u) here from that crossing. For the detector's own bank while the record of an alarm
-// raised at the warm-up's end is still being compared (detail/detector_warm_up_end.hpp), the
+// raised at the warm-up's end is still being compared (detail/deviation_core_warm_up_end.hpp), the
 // comparison is finished here first.
-#ifndef BDD_DETAIL_DETECTOR_ALARM_RECORD_HPP
-#define BDD_DETAIL_DETECTOR_ALARM_RECORD_HPP
+#ifndef BDD_DETAIL_DEVIATION_CORE_ALARM_RECORD_HPP
+#define BDD_DETAIL_DEVIATION_CORE_ALARM_RECORD_HPP
 
 #include <cstddef>
 #include <cstdint>
@@ -54,4 +54,4 @@ inline alarm_record<Value> detail::deviation_core<Rows, Cols, Value, Threshold>:
 
 BDD_NAMESPACE_END
 
-#endif  // BDD_DETAIL_DETECTOR_ALARM_RECORD_HPP
+#endif  // BDD_DETAIL_DEVIATION_CORE_ALARM_RECORD_HPP

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: MIT
-// bdd/detail/detector_configuration.hpp -- the core's configuration (deviation_core_class.hpp declares it):
+// bdd/detail/deviation_core_configuration.hpp -- the core's configuration (deviation_core_class.hpp declares it):
 // validating the references (Q-hat), the offsets (gamma * V-hat), xi, min_samples and the threshold
 // options before anything is written, writing the tables or lending the caller's, and laying a
 // run-time shape's storage out. What a front end computes the tables from is its own (the tabular
 // detector's Q-hat, gamma and epsilon_bar: detector_class.hpp). None of it runs per sample.
-#ifndef BDD_DETAIL_DETECTOR_CONFIGURATION_HPP
-#define BDD_DETAIL_DETECTOR_CONFIGURATION_HPP
+#ifndef BDD_DETAIL_DEVIATION_CORE_CONFIGURATION_HPP
+#define BDD_DETAIL_DEVIATION_CORE_CONFIGURATION_HPP
 
 #include <cstddef>
 #include <cstdint>
@@ -234,4 +234,4 @@ inline storage_status detail::deviation_core<Rows, Cols, Value, Threshold>::init
 
 BDD_NAMESPACE_END
 
-#endif  // BDD_DETAIL_DETECTOR_CONFIGURATION_HPP
+#endif  // BDD_DETAIL_DEVIATION_CORE_CONFIGURATION_HPP

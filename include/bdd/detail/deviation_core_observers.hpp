@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-// bdd/detail/detector_observers.hpp -- what the core's state reads as (deviation_core_class.hpp declares
+// bdd/detail/deviation_core_observers.hpp -- what the core's state reads as (deviation_core_class.hpp declares
 // these): a cell's tables, count and sum, the refusal counts and why a configuration is missing.
 // Reads only; none is on the per-sample path.
-#ifndef BDD_DETAIL_DETECTOR_OBSERVERS_HPP
-#define BDD_DETAIL_DETECTOR_OBSERVERS_HPP
+#ifndef BDD_DETAIL_DEVIATION_CORE_OBSERVERS_HPP
+#define BDD_DETAIL_DEVIATION_CORE_OBSERVERS_HPP
 
 #include <cstddef>
 #include <cstdint>
@@ -58,4 +58,4 @@ inline std::uint64_t detail::deviation_core<Rows, Cols, Value, Threshold>::rejec
 
 BDD_NAMESPACE_END
 
-#endif  // BDD_DETAIL_DETECTOR_OBSERVERS_HPP
+#endif  // BDD_DETAIL_DEVIATION_CORE_OBSERVERS_HPP
