@@ -38,14 +38,18 @@ double frobenius(const matrix& x) {
   for (double v : x.a) s += v * v;
   return std::sqrt(s);
 }
-// y = M v
-std::vector<double> times(const matrix& M, const std::vector<double>& v) {
-  std::vector<double> y(M.rows, 0.0);
+// y = M v, into M.rows values at y (v: M.cols values). The per-step paths below write into buffers
+// sized once a run, so that a step allocates nothing; every sum runs in the same order as times().
+void times_into(const matrix& M, const double* v, double* y) {
   for (std::size_t i = 0; i < M.rows; ++i) {
     double s = 0;
     for (std::size_t j = 0; j < M.cols; ++j) s += M(i, j) * v[j];
     y[i] = s;
   }
+}
+std::vector<double> times(const matrix& M, const std::vector<double>& v) {
+  std::vector<double> y(M.rows, 0.0);
+  times_into(M, v.data(), y.data());
   return y;
 }
 // L with L L' = S for a symmetric positive definite S; false if S is not.
@@ -229,10 +233,9 @@ double standard_normal(rng& g) {
 namespace {
 
 // z = (x, u) and the features of Q-hat: z_i z_j for i <= j, then 1.
-std::vector<double> joined(const std::vector<double>& x, const std::vector<double>& u) {
-  std::vector<double> z(x);
+void join_into(const std::vector<double>& x, const std::vector<double>& u, std::vector<double>& z) {
+  z.assign(x.begin(), x.end());
   z.insert(z.end(), u.begin(), u.end());
-  return z;
 }
 std::size_t feature_count(std::size_t p) { return p * (p + 1) / 2 + 1; }
 void features(const std::vector<double>& z, std::vector<double>& phi) {
@@ -249,20 +252,31 @@ double reward_of(const lqr_plant& p, const std::vector<double>& x, const std::ve
     for (std::size_t j = 0; j < p.m; ++j) c += u[i] * p.R(i, j) * u[j];
   return -c;
 }
-std::vector<double> noisy(const matrix& factor, const std::vector<double>& mean, rng& g) {
-  std::vector<double> e(mean.size());
-  for (double& v : e) v = standard_normal(g);
-  std::vector<double> out = mean;
-  const std::vector<double> w = times(factor, e);
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] += w[i];
-  return out;
+// The buffers of a step: the action, the noise, and the products on the way; sized for the plant.
+struct step_buffers {
+  std::vector<double> u, mean, bu, e, w, greedy;
+  explicit step_buffers(const lqr_plant& p) : u(p.m), mean(p.n), bu(p.n), e(p.n), w(p.n), greedy(p.m) {}
+};
+// out = mean + factor e, e ~ N(0, I) drawn in order (out may not be mean).
+void noisy_into(const matrix& factor, const std::vector<double>& mean, rng& g, step_buffers& b,
+                std::vector<double>& out) {
+  for (double& v : b.e) v = standard_normal(g);
+  times_into(factor, b.e.data(), b.w.data());
+  out.resize(mean.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = mean[i] + b.w[i];
 }
 // u = K x + exploration * N(0, I)
-std::vector<double> act(const matrix& K, const std::vector<double>& x, double exploration, rng& g) {
-  std::vector<double> u = times(K, x);
+void act_into(const matrix& K, const std::vector<double>& x, double exploration, rng& g, std::vector<double>& u) {
+  times_into(K, x.data(), u.data());
   if (exploration > 0)
     for (double& v : u) v += exploration * standard_normal(g);
-  return u;
+}
+// b.mean = A x + B u
+void linear_mean_into(const matrix& A, const matrix& B, const std::vector<double>& x, const std::vector<double>& u,
+                      step_buffers& b) {
+  times_into(A, x.data(), b.mean.data());
+  times_into(B, u.data(), b.bu.data());
+  for (std::size_t i = 0; i < b.mean.size(); ++i) b.mean[i] += b.bu[i];
 }
 std::vector<double> linear_mean(const matrix& A, const matrix& B, const std::vector<double>& x,
                                 const std::vector<double>& u) {
@@ -271,22 +285,45 @@ std::vector<double> linear_mean(const matrix& A, const matrix& B, const std::vec
   for (std::size_t i = 0; i < m.size(); ++i) m[i] += bu[i];
   return m;
 }
+// x_next and r of a step of the plant (or of a model of it: A, B and its noise factor).
+void step_into(const lqr_plant& p, const matrix& A, const matrix& B, const matrix& noise_factor,
+               const std::vector<double>& x, const std::vector<double>& u, rng& g, step_buffers& b,
+               std::vector<double>& x_next, double& r) {
+  r = reward_of(p, x, u);
+  linear_mean_into(A, B, x, u, b);
+  noisy_into(noise_factor, b.mean, g, b, x_next);
+}
+
+// c + z' H z for z = (x, u), without forming z: the terms in the order of z's indices.
+double quadratic_form(const matrix& H, double c, const double* x, std::size_t n, const double* u, std::size_t m) {
+  double s = c;
+  for (std::size_t i = 0; i < n + m; ++i) {
+    const double zi = i < n ? x[i] : u[i - n];
+    for (std::size_t j = 0; j < n; ++j) s += zi * H(i, j) * x[j];
+    for (std::size_t j = 0; j < m; ++j) s += zi * H(i, n + j) * u[j];
+  }
+  return s;
+}
+// V-hat(x) = Q-hat(x, K x), with K x into `greedy` (m values).
+double value_into(const quadratic_q& q, const std::vector<double>& x, std::vector<double>& greedy) {
+  times_into(q.K, x.data(), greedy.data());
+  return quadratic_form(q.H, q.c, x.data(), x.size(), greedy.data(), greedy.size());
+}
 
 }  // namespace
 
 double quadratic_q::operator()(const std::vector<double>& x, const std::vector<double>& u) const {
-  const std::vector<double> z = joined(x, u);
-  double s = c;
-  for (std::size_t i = 0; i < z.size(); ++i)
-    for (std::size_t j = 0; j < z.size(); ++j) s += z[i] * H(i, j) * z[j];
-  return s;
+  return quadratic_form(H, c, x.data(), x.size(), u.data(), u.size());
 }
-double quadratic_q::value(const std::vector<double>& x) const { return (*this)(x, times(K, x)); }
+double quadratic_q::value(const std::vector<double>& x) const {
+  std::vector<double> greedy(K.rows);
+  return value_into(*this, x, greedy);
+}
 
 void plant_step(const lqr_plant& p, const std::vector<double>& x, const std::vector<double>& u, rng& g,
                 std::vector<double>& x_next, double& r) {
-  r = reward_of(p, x, u);
-  x_next = noisy(p.noise_factor, linear_mean(p.A, p.B, x, u), g);
+  step_buffers b(p);
+  step_into(p, p.A, p.B, p.noise_factor, x, u, g, b, x_next, r);
 }
 
 std::vector<double> start_state(const lqr_plant& p, rng& g) {
@@ -302,12 +339,14 @@ std::vector<lqr_transition> run_loop(const lqr_plant& p, const matrix& K, std::u
   std::vector<lqr_transition> out;
   out.reserve(samples);
   std::vector<double> x;
+  step_buffers b(p);
   for (std::uint64_t k = 0; k < samples; ++k) {
     if (k % p.horizon == 0) x = start_state(p, g);
     lqr_transition t;
     t.x = x;
-    t.u = act(K, x, exploration, g);
-    plant_step(p, t.x, t.u, g, t.x_next, t.r);
+    t.u.resize(p.m);
+    act_into(K, x, exploration, g, t.u);
+    step_into(p, p.A, p.B, p.noise_factor, t.x, t.u, g, b, t.x_next, t.r);
     x = t.x_next;
     out.push_back(std::move(t));
   }
@@ -323,13 +362,16 @@ quadratic_q train_lqr_agent(const lqr_plant& p, std::uint64_t samples, double ex
   q.K = p.initial_gain;
   q.H = matrix(dim, dim);
   q.valid = false;
-  std::vector<double> phi, phi_next;
+  std::vector<double> phi, phi_next, z, greedy(p.m);
   for (unsigned it = 0; it < iterations; ++it) {
     // LSTD-Q for the policy u = K x: sum phi (phi - gamma phi')' w = sum phi r
     matrix M(f, f), b(f, 1);
     for (const auto& t : data) {
-      features(joined(t.x, t.u), phi);
-      features(joined(t.x_next, times(q.K, t.x_next)), phi_next);
+      join_into(t.x, t.u, z);
+      features(z, phi);
+      times_into(q.K, t.x_next.data(), greedy.data());
+      join_into(t.x_next, greedy, z);
+      features(z, phi_next);
       for (std::size_t i = 0; i < f; ++i) {
         for (std::size_t j = 0; j < f; ++j) M(i, j) += phi[i] * (phi[j] - p.gamma * phi_next[j]);
         b(i, 0) += phi[i] * t.r;
@@ -375,8 +417,9 @@ linear_model fit_linear_model(const std::vector<lqr_transition>& seen, std::size
   if (seen.size() < dim + 2) return model;
   // Theta' = (Z Z')^-1 Z X'  with rows of Z the z = (x, u), X' the next states
   matrix zz(dim, dim), zx(dim, n);
+  std::vector<double> z;
   for (const auto& t : seen) {
-    const std::vector<double> z = joined(t.x, t.u);
+    join_into(t.x, t.u, z);
     for (std::size_t i = 0; i < dim; ++i) {
       for (std::size_t j = 0; j < dim; ++j) zz(i, j) += z[i] * z[j];
       for (std::size_t j = 0; j < n; ++j) zx(i, j) += z[i] * t.x_next[j];
@@ -416,9 +459,11 @@ std::size_t lqr_cell(const std::vector<double>& edges, double value) {
 }
 
 namespace {
+// d = Q-hat(x, u) - r - gamma V-hat(x'), with K x' into `greedy`.
 double deviation_of(const lqr_plant& p, const quadratic_q& q, const std::vector<double>& x,
-                    const std::vector<double>& u, double r, const std::vector<double>& x_next) {
-  return q(x, u) - r - p.gamma * q.value(x_next);
+                    const std::vector<double>& u, double r, const std::vector<double>& x_next,
+                    std::vector<double>& greedy) {
+  return q(x, u) - r - p.gamma * value_into(q, x_next, greedy);
 }
 using lqr_detector = dynamic_deviation_detector<double, sequential_threshold<double>>;
 }  // namespace
@@ -471,12 +516,12 @@ lqr_monitor_setup calibrate_lqr_monitor(const lqr_plant& p, const quadratic_q& q
   lqr_monitor_setup setup;
   if (!q.valid || o.bins < 1) return setup;
   const std::vector<lqr_transition> run = run_loop(p, q.K, o.calibration_steps, o.deployment_exploration, g);
-  std::vector<double> values, d;
+  std::vector<double> values, d, greedy(p.m);
   values.reserve(run.size());
   d.reserve(run.size());
   for (const auto& t : run) {
-    values.push_back(q.value(t.x));
-    d.push_back(deviation_of(p, q, t.x, t.u, t.r, t.x_next));
+    values.push_back(value_into(q, t.x, greedy));
+    d.push_back(deviation_of(p, q, t.x, t.u, t.r, t.x_next, greedy));
     if (!std::isfinite(values.back()) || !std::isfinite(d.back())) return setup;
   }
   setup.edges = quantile_edges(values, o.bins);
@@ -504,22 +549,22 @@ bool monitored_run(const lqr_plant& p, const quadratic_q& q, const lqr_monitor_s
   }
   std::vector<double> x, x_next;
   double r = 0;
+  step_buffers b(p);
   for (std::uint64_t k = 0; k < o.detect_steps; ++k) {
     if (k % p.horizon == 0) x = start_state(p, g);  // the adversary relays the real reset state
-    const std::vector<double> u = act(q.K, x, o.deployment_exploration, g);
+    act_into(q.K, x, o.deployment_exploration, g, b.u);
     if (model == nullptr) {
-      plant_step(p, x, u, g, x_next, r);
+      step_into(p, p.A, p.B, p.noise_factor, x, b.u, g, b, x_next, r);
     } else {
       // the synchronous attack: the agent sees its own (x, u) answered by the adversary's model,
       // with the reward the cost gives it (a noise-free function of (x, u))
-      r = reward_of(p, x, u);
-      x_next = noisy(model->noise_factor, linear_mean(model->A, model->B, x, u), g);
+      step_into(p, model->A, model->B, model->noise_factor, x, b.u, g, b, x_next, r);
     }
-    const double d = deviation_of(p, q, x, u, r, x_next);
+    const double d = deviation_of(p, q, x, b.u, r, x_next, b.greedy);
     // a sample the monitor refuses (d not finite, or out of range) leaves the loop unmonitored:
     // counted as an alarm, as a caller that fails safe would
-    if (monitor.update(lqr_cell(setup.edges, q.value(x)), d) != status::ok) return true;
-    x = x_next;
+    if (monitor.update(lqr_cell(setup.edges, value_into(q, x, b.greedy)), d) != status::ok) return true;
+    x.swap(x_next);
   }
   return monitor.breached();
 }
@@ -543,22 +588,23 @@ change_alarms first_alarms(const lqr_plant& p, const quadratic_q& q, const lqr_m
   }
   std::vector<double> x, x_next;
   double r = 0;
+  step_buffers b(p);
   for (std::uint64_t k = 0; k < o.detect_steps && (out.sequential == 0 || out.epoch == 0); ++k) {
     if (k % p.horizon == 0) x = start_state(p, g);
-    const std::vector<double> u = act(q.K, x, o.deployment_exploration, g);
-    plant_step(p, x, u, g, x_next, r);
+    act_into(q.K, x, o.deployment_exploration, g, b.u);
+    step_into(p, p.A, p.B, p.noise_factor, x, b.u, g, b, x_next, r);
     if (k >= change.at) {
       const double progress =
           change.ramp == 0 ? 1.0
                            : std::min(1.0, static_cast<double>(k - change.at + 1) / static_cast<double>(change.ramp));
       x_next[change.row] += change.size * progress * x[change.col];
     }
-    const double d = deviation_of(p, q, x, u, r, x_next);
-    const std::size_t cell = lqr_cell(setup.edges, q.value(x));
+    const double d = deviation_of(p, q, x, b.u, r, x_next, b.greedy);
+    const std::size_t cell = lqr_cell(setup.edges, value_into(q, x, b.greedy));
     if (out.sequential == 0 && (sequential.update(cell, d) != status::ok || sequential.breached()))
       out.sequential = k + 1;
     if (out.epoch == 0 && (epoch.update(cell, d) != status::ok || epoch.breached())) out.epoch = k + 1;
-    x = x_next;
+    x.swap(x_next);
   }
   return out;
 }
