@@ -42,15 +42,33 @@ cartpole_state cartpole_start(rng& g) {
   return s;
 }
 
+namespace {
+// Each coordinate's interval width and each tiling's shift: they depend on neither the state nor the
+// weights, so they are computed once (a libm fmod per tiling and coordinate was most of a call).
+struct tiling_grid {
+  double width[4] = {};
+  double shift[tile_q::tilings][4] = {};
+  tiling_grid() {
+    for (std::size_t i = 0; i < 4; ++i) width[i] = (high[i] - low[i]) / static_cast<double>(tile_q::intervals - 1);
+    for (std::size_t k = 0; k < tile_q::tilings; ++k)
+      for (std::size_t i = 0; i < 4; ++i)
+        shift[k][i] = std::fmod(static_cast<double>(k) * offsets[i] / static_cast<double>(tile_q::tilings), 1.0);
+  }
+};
+const tiling_grid& grid() {
+  static const tiling_grid g;
+  return g;
+}
+}  // namespace
+
 std::array<std::size_t, tile_q::tilings> tile_q::tiles_of(const cartpole_state& s) const {
+  const tiling_grid& g = grid();
   std::array<std::size_t, tilings> out{};
   for (std::size_t k = 0; k < tilings; ++k) {
     std::size_t index = 0;
     for (std::size_t i = 0; i < 4; ++i) {
-      const double width = (high[i] - low[i]) / static_cast<double>(intervals - 1);
       const double clipped = std::min(high[i], std::max(low[i], s[i]));
-      const double shift = std::fmod(static_cast<double>(k) * offsets[i] / static_cast<double>(tilings), 1.0);
-      std::size_t c = static_cast<std::size_t>((clipped - low[i]) / width + shift);
+      std::size_t c = static_cast<std::size_t>((clipped - low[i]) / g.width[i] + g.shift[k][i]);
       if (c >= intervals) c = intervals - 1;
       index = index * intervals + c;
     }
