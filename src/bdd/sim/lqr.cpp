@@ -39,18 +39,13 @@ double frobenius(const matrix& x) {
   return std::sqrt(s);
 }
 // y = M v, into M.rows values at y (v: M.cols values). The per-step paths below write into buffers
-// sized once a run, so that a step allocates nothing; every sum runs in the same order as times().
+// sized once a run, so that a step allocates nothing.
 void times_into(const matrix& M, const double* v, double* y) {
   for (std::size_t i = 0; i < M.rows; ++i) {
     double s = 0;
     for (std::size_t j = 0; j < M.cols; ++j) s += M(i, j) * v[j];
     y[i] = s;
   }
-}
-std::vector<double> times(const matrix& M, const std::vector<double>& v) {
-  std::vector<double> y(M.rows, 0.0);
-  times_into(M, v.data(), y.data());
-  return y;
 }
 // L with L L' = S for a symmetric positive definite S; false if S is not.
 bool cholesky(const matrix& S, matrix& L) {
@@ -271,26 +266,19 @@ void act_into(const matrix& K, const std::vector<double>& x, double exploration,
   if (exploration > 0)
     for (double& v : u) v += exploration * standard_normal(g);
 }
-// b.mean = A x + B u
+// mean = A x + B u, with B u into bu on the way (both of A's rows).
 void linear_mean_into(const matrix& A, const matrix& B, const std::vector<double>& x, const std::vector<double>& u,
-                      step_buffers& b) {
-  times_into(A, x.data(), b.mean.data());
-  times_into(B, u.data(), b.bu.data());
-  for (std::size_t i = 0; i < b.mean.size(); ++i) b.mean[i] += b.bu[i];
-}
-std::vector<double> linear_mean(const matrix& A, const matrix& B, const std::vector<double>& x,
-                                const std::vector<double>& u) {
-  std::vector<double> m = times(A, x);
-  const std::vector<double> bu = times(B, u);
-  for (std::size_t i = 0; i < m.size(); ++i) m[i] += bu[i];
-  return m;
+                      std::vector<double>& mean, std::vector<double>& bu) {
+  times_into(A, x.data(), mean.data());
+  times_into(B, u.data(), bu.data());
+  for (std::size_t i = 0; i < mean.size(); ++i) mean[i] += bu[i];
 }
 // x_next and r of a step of the plant (or of a model of it: A, B and its noise factor).
 void step_into(const lqr_plant& p, const matrix& A, const matrix& B, const matrix& noise_factor,
                const std::vector<double>& x, const std::vector<double>& u, rng& g, step_buffers& b,
                std::vector<double>& x_next, double& r) {
   r = reward_of(p, x, u);
-  linear_mean_into(A, B, x, u, b);
+  linear_mean_into(A, B, x, u, b.mean, b.bu);
   noisy_into(noise_factor, b.mean, g, b, x_next);
 }
 
@@ -434,8 +422,9 @@ linear_model fit_linear_model(const std::vector<lqr_transition>& seen, std::size
     for (std::size_t j = 0; j < m; ++j) model.B(i, j) = theta_t(n + j, i);
   }
   matrix sigma(n, n);
+  std::vector<double> mean(n), bu(n);
   for (const auto& t : seen) {
-    const std::vector<double> mean = linear_mean(model.A, model.B, t.x, t.u);
+    linear_mean_into(model.A, model.B, t.x, t.u, mean, bu);
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = 0; j < n; ++j) sigma(i, j) += (t.x_next[i] - mean[i]) * (t.x_next[j] - mean[j]);
   }
@@ -642,9 +631,11 @@ double lqr_drift(const lqr_plant& p, const quadratic_q& q, const linear_model& m
     return s;
   };
   double sq = 0;
+  std::vector<double> spoofed(n), real(n), bu(n);
   for (const auto& t : states) {
-    const double drift =
-        p.gamma * (quad(linear_mean(model.A, model.B, t.x, t.u)) - quad(linear_mean(p.A, p.B, t.x, t.u)) + noise_shift);
+    linear_mean_into(model.A, model.B, t.x, t.u, spoofed, bu);
+    linear_mean_into(p.A, p.B, t.x, t.u, real, bu);
+    const double drift = p.gamma * (quad(spoofed) - quad(real) + noise_shift);
     sq += drift * drift;
   }
   return std::sqrt(sq / static_cast<double>(states.size()));
