@@ -109,7 +109,7 @@ add_test(NAME firmware_size_report
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/size_report.cmake)
 
 # ---- exact instruction counts under QEMU (needs the host-built plugin: -DBDD_QEMU_PLUGIN=path) -------
-foreach(arith q16 f32 q16s q16a floor floorf)
+foreach(arith q16 f32 q16s q16a q16d floor floorf)
   set(variants u1 u2 c1 c2)
   if(arith MATCHES "^floor|q16a")
     set(variants u1 u2)  # the floor has no check(); the armed latch's check() is q16's
@@ -132,6 +132,7 @@ foreach(arith q16 f32 q16s q16a floor floorf)
                                             BENCH_FLOAT=$<IF:$<STREQUAL:${arith},f32>,1,0>
                                             BENCH_SEQUENTIAL=$<IF:$<STREQUAL:${arith},q16s>,1,0>
                                             BENCH_ARMED=$<IF:$<STREQUAL:${arith},q16a>,1,0>
+                                            BENCH_DYNAMIC=$<IF:$<STREQUAL:${arith},q16d>,1,0>
                                             BENCH_FLOOR=$<IF:$<STREQUAL:${arith},floor>,1,$<IF:$<STREQUAL:${arith},floorf>,2,0>>)
     list(APPEND bench_targets ${t})
   endforeach()

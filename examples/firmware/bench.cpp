@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Firmware benchmark for exact instruction counts under QEMU (toolchain/qemu/icount_plugin.cpp).
-// Built in variants: BENCH_FLOAT (0: q16_16, 1: float), BENCH_ROUNDS update rounds over the two
+// Built in variants: BENCH_FLOAT (0: q16_16, 1: float), BENCH_DYNAMIC (1: the same detector with its
+// shape given at run time, dynamic_detector on a static buffer), BENCH_ROUNDS update rounds over the two
 // stored trajectories (4000 updates each), BENCH_CHECKS calls of check(). The counting script runs two
 // variants that differ only in one count and divides the difference of the instructions executed
 // inside update() or check() and the compiler's helper functions (libgcc: 64-bit multiply and
@@ -50,10 +51,17 @@ using threshold_type = bdd::paper_threshold<value>;
 constexpr double bench_epsilon_bar = BENCH_SEQUENTIAL || BENCH_ARMED ? 1000.0 : bdd_firmware_q::epsilon_bar;
 
 namespace {
-using detector_type = bdd::detector<11, 3, value, threshold_type>;
+using fixed_shape_type = bdd::detector<11, 3, value, threshold_type>;
 #if !BENCH_SEQUENTIAL && !BENCH_ARMED
 // the latch waits for the largest t_c the table can reach: the accumulation path alone
-constexpr unsigned long long warm_up = detector_type::max_samples();
+constexpr unsigned long long warm_up = fixed_shape_type::max_samples();
+#endif
+#if BENCH_DYNAMIC
+// The shape and the tables' addresses are read from the object, not folded into the code.
+using detector_type = bdd::dynamic_detector<value, threshold_type>;
+alignas(bdd::storage_alignment) unsigned char storage[detector_type::storage_bytes(11, 3)];
+#else
+using detector_type = fixed_shape_type;
 #endif
 detector_type d;
 // Called through volatile member pointers, update() and check() cannot be inlined into this loop:
@@ -64,8 +72,13 @@ bdd::verdict<value> (detector_type::*volatile check_fn)() const = &detector_type
 
 int main() {
   typename threshold_type::options options{};
-  if (d.configure_from_double(bdd_firmware_q::q_hat, bdd_firmware_q::gamma, bench_epsilon_bar, warm_up, options) !=
-      bdd::status::ok) {
+#if BENCH_DYNAMIC
+  if (d.init(11, 3, storage, sizeof storage) != bdd::storage_status::ok) return 1;
+  const double* const q_hat = &bdd_firmware_q::q_hat[0][0];
+#else
+  const auto& q_hat = bdd_firmware_q::q_hat;
+#endif
+  if (d.configure_from_double(q_hat, bdd_firmware_q::gamma, bench_epsilon_bar, warm_up, options) != bdd::status::ok) {
     return 1;
   }
   unsigned bad = 0;

@@ -15,6 +15,10 @@ set(microbit_f32_cell_max_x100 42800)       # 398.03
 set(microbit_q16s_cell_max_x100 44500)      # 419.18
 set(mps2-an386_q16a_update_max_x100 7050)           # 66.84: paper mode after its warm-up, latch tested every sample
 set(microbit_q16a_update_max_x100 18650)            # 177.32: no libgcc call (16x16 products)
+set(mps2-an386_q16d_update_max_x100 4350)           # 41.00: the run-time shape (dynamic_detector)
+set(mps2-an386_q16d_cell_max_x100 4250)             # 40.03
+set(microbit_q16d_update_max_x100 9950)             # 94.00
+set(microbit_q16d_cell_max_x100 17100)              # 161.27
 # RV32IMAC on QEMU virt (riscv64-unknown-elf-gcc 12.2 -O2, no FPU: float is soft float)
 set(virt_q16_update_max_x100 5200)          # 49.00
 set(virt_f32_update_max_x100 59400)         # 560.36
@@ -23,3 +27,5 @@ set(virt_q16_cell_max_x100 4850)            # 45.54
 set(virt_f32_cell_max_x100 34900)           # 328.96
 set(virt_q16s_cell_max_x100 8250)           # 77.78
 set(virt_q16a_update_max_x100 9400)         # 88.56
+set(virt_q16d_update_max_x100 5400)         # 51.00
+set(virt_q16d_cell_max_x100 4400)           # 41.06

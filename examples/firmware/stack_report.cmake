@@ -4,13 +4,18 @@ cmake_minimum_required(VERSION 3.21)
 # stack probes (stack_probe.cpp) under QEMU. Writes REPORT and enforces the contract:
 #   - update() needs at most 256 bytes, its alarm and every refusal included;
 #   - every call at most 1 KiB;
-#   - no call's stack grows with the table: at every shape within 256 bytes of its figure at the
-#     smallest (256x16 has 124 times the cells of 11x3; what differs is the compiler's inlining,
-#     which a table's constant size steers: a frame that held anything per cell would be kilobytes).
+#   - no call's stack grows with the table: at every shape within 64 bytes of its figure at the
+#     smallest (256x16 has 124 times the cells of 11x3: a frame that held anything per cell would be
+#     kilobytes). What does differ is the code a constant shape gives: GCC's -fcallgraph-info shows
+#     cold callees (the threshold's build, resume, the record's completion) inlined at 11x3 and called
+#     at 256x16, and frames a word or two larger where the shape's constants need registers; the
+#     largest difference is RV32 float's sequential configure (docs/cost.md). Pinning those callees
+#     out of line raises the 11x3 figures more than it lowers the differences (-fcallgraph-info of
+#     both builds).
 #   -DQEMU="qemu-system-arm;-M;...;-kernel" -DBIN_DIR= -DTARGET_NAME= -DSHAPES="11x3;32x4" -DREPORT=
 set(update_limit 256)
 set(call_limit 1024)
-set(shape_slack 256)
+set(shape_slack 64)
 set(modes "paper" "sequential" "epoch")
 set(values "Q16.16" "float")
 set(failures "")
