@@ -20,6 +20,9 @@ foreach(target IN ITEMS detector fixed epoch readers snapshot args c_api output 
     target_sources(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples/c/bdd_c.cpp)
     target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples/c)
   endif()
+  if(target STREQUAL "c_families")  # and the deviation families'
+    target_sources(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR}/examples/c/bdd_c_deviation.cpp)
+  endif()
   # New inputs go to a scratch folder; the committed corpus is only read.
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/new-${target})
   add_test(NAME "fuzz: ${target} for ${BDD_FUZZ_SECONDS} s from its seed corpus"

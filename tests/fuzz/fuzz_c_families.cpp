@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// tests/fuzz/fuzz_c_families.cpp -- libFuzzer target: the nine C families at once, driven by a byte
-// stream, on heap buffers of exactly the bytes each was initialised with (malloc'd to that size, so
+// tests/fuzz/fuzz_c_families.cpp -- libFuzzer target: the eighteen C families at once (the nine
+// tabular and the nine deviation ones: a family's init tags the buffer), driven by a byte stream, on
+// heap buffers of exactly the bytes each was initialised with (malloc'd to that size, so
 // that AddressSanitizer sees any read past a detector's own storage). Operations: init a slot with
 // any family and shape, configure, update with any indices and reward bits, copy a slot's bytes to
 // another slot of the same size, call any family's functions on any slot (the wrong family's
@@ -20,7 +21,9 @@
 
 namespace {
 
-// One family's functions, with the reward as a raw 64-bit pattern its own type is formed from.
+// One family's functions, with the reward as a raw 64-bit pattern its own type is formed from. A
+// deviation family is driven through the same shape: states x actions cells, cell x * 5 + u (so
+// that some indices are out of range), d the reward, the bound epsilon_bar; Q-hat, gamma and x' unused.
 struct family {
   std::size_t (*storage_bytes)(std::size_t, std::size_t);
   bdd_status (*init)(bdd_detector*, std::size_t, std::size_t, std::size_t);
@@ -48,13 +51,52 @@ Reward reward_of(std::uint64_t bits) {
         },                                                                                  \
         F##_breached, F##_samples, F##_snapshot_size, F##_save, F##_restore                 \
   }
-const family families[9] = {
-    BDD_FUZZ_FAMILY(bdd_q16_paper, std::int32_t), BDD_FUZZ_FAMILY(bdd_q16_sequential, std::int32_t),
-    BDD_FUZZ_FAMILY(bdd_q16_epoch, std::int32_t), BDD_FUZZ_FAMILY(bdd_f32_paper, float),
-    BDD_FUZZ_FAMILY(bdd_f32_sequential, float),   BDD_FUZZ_FAMILY(bdd_f32_epoch, float),
-    BDD_FUZZ_FAMILY(bdd_f64_paper, double),       BDD_FUZZ_FAMILY(bdd_f64_sequential, double),
-    BDD_FUZZ_FAMILY(bdd_f64_epoch, double)};
+bdd_deviation_detector* as_deviation(bdd_detector* d) { return reinterpret_cast<bdd_deviation_detector*>(d); }
+const bdd_deviation_detector* as_deviation(const bdd_detector* d) {
+  return reinterpret_cast<const bdd_deviation_detector*>(d);
+}
+#define BDD_FUZZ_DEVIATION_FAMILY(F, REWARD)                                                                         \
+  family {                                                                                                           \
+    [](std::size_t s, std::size_t a) { return F##_storage_bytes(s * a); },                                           \
+        [](bdd_detector* d, std::size_t s, std::size_t a, std::size_t n) {                                           \
+          return F##_init(as_deviation(d), s * a, n);                                                                \
+        },                                                                                                           \
+        [](bdd_detector* d, const double*, double, double bound, std::uint64_t m, const bdd_sequential_options* o) { \
+          return F##_configure_from_double(as_deviation(d), bound, m, o);                                            \
+        },                                                                                                           \
+        [](bdd_detector* d, std::size_t x, std::size_t u, std::uint64_t r, std::size_t) {                            \
+          return F##_update(as_deviation(d), x * 5 + u, reward_of<REWARD>(r));                                       \
+        },                                                                                                           \
+        [](const bdd_detector* d) { return F##_breached(as_deviation(d)); },                                         \
+        [](const bdd_detector* d) { return F##_samples(as_deviation(d)); },                                          \
+        [](const bdd_detector* d) { return F##_snapshot_size(as_deviation(d)); },                                    \
+        [](const bdd_detector* d, std::uint8_t* b, std::size_t n) { return F##_save(as_deviation(d), b, n); },       \
+        [](bdd_detector* d, const std::uint8_t* b, std::size_t n) { return F##_restore(as_deviation(d), b, n); }     \
+  }
+// In each group of nine: Q16.16, float, double x paper, sequential, epoch (so fam % 3 == 2 is an
+// epoch family, fam % 9 < 3 a Q16.16 one).
+constexpr int family_count = 18;
+const family families[family_count] = {BDD_FUZZ_FAMILY(bdd_q16_paper, std::int32_t),
+                                       BDD_FUZZ_FAMILY(bdd_q16_sequential, std::int32_t),
+                                       BDD_FUZZ_FAMILY(bdd_q16_epoch, std::int32_t),
+                                       BDD_FUZZ_FAMILY(bdd_f32_paper, float),
+                                       BDD_FUZZ_FAMILY(bdd_f32_sequential, float),
+                                       BDD_FUZZ_FAMILY(bdd_f32_epoch, float),
+                                       BDD_FUZZ_FAMILY(bdd_f64_paper, double),
+                                       BDD_FUZZ_FAMILY(bdd_f64_sequential, double),
+                                       BDD_FUZZ_FAMILY(bdd_f64_epoch, double),
+                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_q16_paper, std::int32_t),
+                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_q16_sequential, std::int32_t),
+                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_q16_epoch, std::int32_t),
+                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f32_paper, float),
+                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f32_sequential, float),
+                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f32_epoch, float),
+                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f64_paper, double),
+                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f64_sequential, double),
+                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f64_epoch, double)};
 #undef BDD_FUZZ_FAMILY
+#undef BDD_FUZZ_DEVIATION_FAMILY
+bool is_q16(int fam) { return fam % 9 < 3; }
 
 bool is_status(bdd_status s) {
   return (s >= BDD_OK && s <= BDD_BAD_EPOCH_LENGTH) || (s >= BDD_BAD_SHAPE && s <= BDD_NOT_INITIALISED);
@@ -106,7 +148,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (slot& s : slots) s.make(BDD_HANDLE_BYTES);
   for (int steps = 0; steps < 64 && !in.empty(); ++steps) {
     slot& s = slots[in.byte() % 3];
-    const int fam = in.byte() % 9;
+    const int fam = in.byte() % family_count;
     const family& f = families[fam];
     switch (in.byte() % 7) {
       case 0: {  // a new buffer of exactly this family's need for a shape, and its init
@@ -133,8 +175,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 2: {  // updates with any indices and reward bits
         for (int k = 0, n = 1 + in.byte() % 16; k < n; ++k) {
           const std::size_t x = in.byte() % 7, u = in.byte() % 5, next = in.byte() % 7;
-          const std::uint64_t bits = (in.byte() % 4 == 0) ? in.bits(8) : in.bits(1) << (fam < 3 ? 16 : 0);
-          const bdd_status st = f.update(s.handle(), x, u, fam < 3 ? bits : 0, next);
+          const std::uint64_t bits = (in.byte() % 4 == 0) ? in.bits(8) : in.bits(1) << (is_q16(fam) ? 16 : 0);
+          const bdd_status st = f.update(s.handle(), x, u, bits, next);
           FUZZ_CHECK(is_status(st));
           if (s.owner() != fam) FUZZ_CHECK(st == BDD_NOT_INITIALISED);
         }
@@ -146,7 +188,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         std::memcpy(s.bytes, from.bytes, s.size);
         s.family_of_bytes = from.family_of_bytes;
         s.written_at = from.written_at;
-        for (int g = 0; g < 9; ++g) {
+        for (int g = 0; g < family_count; ++g) {
           if (s.owner() != g) refused_by(families[g], s, s.handle());
         }
         break;
