@@ -73,27 +73,17 @@ const bdd_deviation_detector* as_deviation(const bdd_detector* d) {
         [](const bdd_detector* d, std::uint8_t* b, std::size_t n) { return F##_save(as_deviation(d), b, n); },       \
         [](bdd_detector* d, const std::uint8_t* b, std::size_t n) { return F##_restore(as_deviation(d), b, n); }     \
   }
-// In each group of nine: Q16.16, float, double x paper, sequential, epoch (so fam % 3 == 2 is an
-// epoch family, fam % 9 < 3 a Q16.16 one).
+// Each arithmetic and mode, in the order the family index assumes: Q16.16, float, double x paper,
+// sequential, epoch (so fam % 3 == 2 is an epoch family, fam % 9 < 3 a Q16.16 one), tabular first.
+#define BDD_FUZZ_EACH(FAMILY, PREFIX)                                                                             \
+  FAMILY(PREFIX##q16_paper, std::int32_t), FAMILY(PREFIX##q16_sequential, std::int32_t),                          \
+      FAMILY(PREFIX##q16_epoch, std::int32_t), FAMILY(PREFIX##f32_paper, float),                                  \
+      FAMILY(PREFIX##f32_sequential, float), FAMILY(PREFIX##f32_epoch, float), FAMILY(PREFIX##f64_paper, double), \
+      FAMILY(PREFIX##f64_sequential, double), FAMILY(PREFIX##f64_epoch, double)
 constexpr int family_count = 18;
-const family families[family_count] = {BDD_FUZZ_FAMILY(bdd_q16_paper, std::int32_t),
-                                       BDD_FUZZ_FAMILY(bdd_q16_sequential, std::int32_t),
-                                       BDD_FUZZ_FAMILY(bdd_q16_epoch, std::int32_t),
-                                       BDD_FUZZ_FAMILY(bdd_f32_paper, float),
-                                       BDD_FUZZ_FAMILY(bdd_f32_sequential, float),
-                                       BDD_FUZZ_FAMILY(bdd_f32_epoch, float),
-                                       BDD_FUZZ_FAMILY(bdd_f64_paper, double),
-                                       BDD_FUZZ_FAMILY(bdd_f64_sequential, double),
-                                       BDD_FUZZ_FAMILY(bdd_f64_epoch, double),
-                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_q16_paper, std::int32_t),
-                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_q16_sequential, std::int32_t),
-                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_q16_epoch, std::int32_t),
-                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f32_paper, float),
-                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f32_sequential, float),
-                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f32_epoch, float),
-                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f64_paper, double),
-                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f64_sequential, double),
-                                       BDD_FUZZ_DEVIATION_FAMILY(bdd_dev_f64_epoch, double)};
+const family families[family_count] = {BDD_FUZZ_EACH(BDD_FUZZ_FAMILY, bdd_),
+                                       BDD_FUZZ_EACH(BDD_FUZZ_DEVIATION_FAMILY, bdd_dev_)};
+#undef BDD_FUZZ_EACH
 #undef BDD_FUZZ_FAMILY
 #undef BDD_FUZZ_DEVIATION_FAMILY
 bool is_q16(int fam) { return fam % 9 < 3; }
