@@ -266,7 +266,7 @@ void act_into(const matrix& K, const std::vector<double>& x, double exploration,
   if (exploration > 0)
     for (double& v : u) v += exploration * standard_normal(g);
 }
-// mean = A x + B u, with B u into bu on the way (both of A's rows).
+// mean = A x + B u, B u formed in bu (each A.rows values).
 void linear_mean_into(const matrix& A, const matrix& B, const std::vector<double>& x, const std::vector<double>& u,
                       std::vector<double>& mean, std::vector<double>& bu) {
   times_into(A, x.data(), mean.data());
